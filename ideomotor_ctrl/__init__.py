@@ -1,0 +1,32 @@
+"""ideomotor-ctrl: model-free adaptive control with reservoir networks.
+
+The ideomotor recurrent neural network (IDRNN, Galtier) as python-control discrete-time systems,
+with the plants of the paper and the baselines needed to judge it.
+
+Examples
+--------
+>>> import ideomotor_ctrl as ic
+>>> plant = ic.plants.make("rnn-oscillatory", seed=3)
+>>> run = ic.simulate(plant, ic.IDRNN(seed=0), ic.targets.sine(period=100), steps=100)
+>>> run.y.shape
+(100, 1)
+"""
+
+from . import metrics, plants, rls, targets
+from .controllers import IDRNN
+from .controllers.base import Controller, ControllerFault
+from .simulate import SimulationResult, simulate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "IDRNN",
+    "Controller",
+    "ControllerFault",
+    "SimulationResult",
+    "metrics",
+    "plants",
+    "rls",
+    "simulate",
+    "targets",
+]

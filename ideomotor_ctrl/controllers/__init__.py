@@ -1,0 +1,40 @@
+"""Controllers: the IDRNN and the baselines, made by name from a registry.
+
+Each entry is a factory ``factory(seed=..., **params) -> controller``; comparisons make
+controllers by these names, so a new controller joins by registering here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from .base import Controller, ControllerFault
+from .idrnn import IDRNN
+
+_REGISTRY: dict[str, tuple[Callable, str]] = {}
+
+
+def register(name: str, factory: Callable, description: str = "") -> None:
+    """Add a controller factory under ``name``."""
+    _REGISTRY[name] = (factory, description)
+
+
+def names() -> list[str]:
+    """Names of the registered controllers."""
+    return list(_REGISTRY)
+
+
+def make(name: str, seed=None, **params):
+    """Make the registered controller ``name``."""
+    if name not in _REGISTRY:
+        raise ValueError(f"controller {name!r} is unknown: choose one of {sorted(_REGISTRY)}")
+    return _REGISTRY[name][0](seed=seed, **params)
+
+
+register("idrnn", lambda seed=None, **p: IDRNN(seed=seed, **p),
+         "ideomotor RNN, Algorithm 2 (Algorithm 3 with delay > 0), default preset")
+register("idrnn-paper-literal",
+         lambda seed=None, **p: IDRNN(seed=seed, preset="paper-literal", **p),
+         "ideomotor RNN exactly as printed (fails: see PAPER-NOTES)")
+
+__all__ = ["IDRNN", "Controller", "ControllerFault", "make", "names", "register"]

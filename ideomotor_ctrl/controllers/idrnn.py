@@ -1,0 +1,394 @@
+"""The ideomotor recurrent neural network (IDRNN): Algorithm 2, and Algorithm 3 (delayed).
+
+Names.  Outside, the package speaks python-control; inside, this module keeps the paper's names:
+
+============================  =================  =================================
+paper                         outside            here
+============================  =================  =================================
+stimuli ``u_t``               ``y`` (measured)   ``y``
+action ``v^a_t``              ``u``              ``v_a``
+target ``z_t``                ``r``              ``r``
+reservoir, perception, future internal           ``v_r``, ``v_p``, ``v_f``
+``W^{pr}, W^{ar}, W^{fr}``    learned read-outs  ``W_pr``, ``W_ar``, ``W_fr``
+``W^{rr}, W^{rp}, W^{ra}``    fixed weights      ``W_rr``, ``W_rp``, ``W_ra``
+``P^p, P^a, P^f``             RLS matrices       ``P_p``, ``P_a``, ``P_f``
+============================  =================  =================================
+
+One tick (DESIGN.md): the plant shows ``y[k]``, the reference is ``r[k]``, :meth:`IDRNN.step`
+runs one pass of the algorithm's main loop and returns ``u[k]``, which drives the plant to
+``y[k+1]``.  The pass, with Algorithm 2's line numbers (Algorithm 3's in brackets):
+
+- line 8 [8]: motor target ``y_m = M^+ (r - W ((1 - l tau) v_r + tau (W_rr s(v_r) + W_rp v_p)))``
+  divided by ``tau`` (the derivation after equation (4); Algorithm 2 as printed omits it,
+  ``motor_target="printed"``), with ``M = W W_ra`` and ``W`` the controlled rows of ``W_pr``
+  [``W_fr``];
+- line 9 [9]: ``P_a, W_ar <- RLS_STEP(P_a, W_ar, y_m, v_r, mu_a, lambda_a)``;
+- line 11 [11]: ``v_r <- (1 - l tau) v_r + tau W_r (v_p, s(v_r), v_a)``, with the action of the
+  previous tick (not recomputed after motor learning: PAPER-NOTES item 5);
+- line 13 [14]: ``P_p, W_pr <- RLS_STEP(P_p, W_pr, y, v_r, mu_p, lambda_p)``;
+- [15]: ``P_f, W_fr <- RLS_STEP(P_f, W_fr, y, v_r[k - delay], mu_f, lambda_f)`` (skipped while
+  ``k < delay``: no observation exists yet);
+- line 15 [17]: ``v_p <- (1 - alpha) W_pr v_r + alpha y``;
+- [18]: ``v_f <- W_fr v_r`` (printed ``W_f v_f``, a typo: PAPER-NOTES item 11);
+- line 16 [19]: ``v_a <- W_ar v_r``, clipped to ``[u_min, u_max]`` (the motor target too).
+
+``W_fr v_r[k]`` predicts ``y[k + delay]``, so the delayed form makes ``y[k + delay]`` follow the
+``r`` it is given: with ``preview = delay`` (the default), ``simulate`` gives it
+``r[k + delay]`` and ``y`` tracks ``r`` without lag.
+
+The readings of the paper's ambiguities and the remedies are options; the two presets and the
+measurements behind the default are in :mod:`ideomotor_ctrl.controllers.presets`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import rls
+from ..reservoir import SCALES, Reservoir
+from ..state import StateVector
+from ..validation import check_array, check_choice, check_int, check_real
+from .base import ControllerFault
+from .presets import PRESETS
+
+MOTOR_TARGETS = ("derivation", "printed")
+
+
+class IDRNN:
+    """Ideomotor recurrent neural network controller (paper, Algorithms 2 and 3).
+
+    Every parameter defaults to the chosen ``preset``; any given value overrides it.
+
+    Parameters
+    ----------
+    delay : int
+        ``delta`` of Algorithm 3; 0 gives Algorithm 2 (instantaneous).
+    preset : {"default", "paper-literal"}
+        Parameter set (:mod:`~ideomotor_ctrl.controllers.presets`).
+    seed : int, SeedSequence or Generator, optional
+        Fixes the random weights and the babbling sequence.
+    n_y, n_u : int
+        Numbers of measured outputs (``n_p``) and actions (``n_a``).
+    controlled : sequence of int, optional
+        Indices of the outputs that follow the reference (``q`` of them; default all).
+    n_r : int
+        Reservoir size.
+    sigma, kappa, gamma : float
+        Stds of ``W_rr``, ``W_rp``, ``W_ra`` (``W_rr``'s divided by ``sqrt(n_r)`` when
+        ``reservoir_scale="sqrt_n"``).
+    leak, tau, bias : float
+        ``l``, ``tau`` and the offset of ``s(x) = tanh(x + bias)``.
+    alpha : float
+        Weight of the stimuli in the perception, in ``[0, 1]``.
+    eta : float
+        ``P_p, P_a, P_f <- eta I`` at start.
+    lambda_p, lambda_a, lambda_f : float
+        Forgetting factors in ``(0, 1]`` (``lambda_f=None``: ``lambda_p``).
+    mu_p, mu_a, mu_f : float
+        Non-fading regularisation, ``>= 0`` (``mu_f=None``: ``mu_p``).
+    reservoir_scale : {"sqrt_n", "literal"}
+        PAPER-NOTES item 1.
+    motor_target : {"derivation", "printed"}
+        PAPER-NOTES item 2.
+    regularizer : {"safe", "first-order", "exact"}
+        Line 1 of Algorithm 1 (:mod:`ideomotor_ctrl.rls`).
+    symmetrize : bool
+        Keep ``P`` symmetric (PAPER-NOTES item 3).
+    pr_init_std : float
+        Std of the initial ``W_pr`` (Algorithm 2) or ``W_fr`` (Algorithm 3); ``N(0, *)`` in the
+        paper.
+    u_min, u_max : float or array_like
+        Action limits (normalised units); the motor target is clipped to them too.
+    warmup : int
+        Ticks of motor learning off with AR(1) babbling actions.
+    babble_amplitude, babble_coefficient : float
+        Stationary std and coefficient of the AR(1) babbling.
+    inverse_damping : float
+        ``eps >= 0`` in the damped inverse ``M' (M M' + eps I)^-1`` (0: the pseudo-inverse).
+    preview : int, optional
+        Ticks of reference preview asked of ``simulate`` (``None``: ``delay``).
+    learn : bool
+        False gives the frozen form: weights fixed, state = network activity only.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> ctrl = ic.IDRNN(seed=0)
+    >>> run = ic.simulate(ic.plants.make("rnn-converging", seed=1), ctrl,
+    ...                   ic.targets.sine(period=100), steps=300)
+    >>> run.status
+    'finished'
+    """
+
+    def __init__(self, *, delay: int = 0, preset: str = "default", seed=None, n_y: int = 1,
+                 n_u: int = 1, controlled=None, learn: bool = True, **params):
+        check_choice("preset", preset, list(PRESETS))
+        unknown = set(params) - set(PRESETS[preset])
+        if unknown:
+            raise TypeError(f"IDRNN got unknown parameters {sorted(unknown)}: "
+                            f"allowed {sorted(PRESETS[preset])}")
+        p = PRESETS[preset] | params
+        self.preset = preset
+        self.seed = seed
+        self.learn = bool(learn)
+        self.delay = check_int("delay", delay, low=0)
+        self.n_y = check_int("n_y", n_y, low=1)
+        self.n_u = check_int("n_u", n_u, low=1)
+        ctl = list(range(self.n_y)) if controlled is None else [int(i) for i in controlled]
+        if not ctl or len(set(ctl)) != len(ctl) or min(ctl) < 0 or max(ctl) >= self.n_y:
+            raise ValueError(f"controlled={controlled!r} must be distinct indices in "
+                             f"[0, {self.n_y - 1}]")
+        self.controlled = np.array(ctl)
+        self.n_r = check_int("n_r", p["n_r"], low=1)
+        self.sigma = check_real("sigma", p["sigma"], low=0.0)
+        self.kappa = check_real("kappa", p["kappa"], low=0.0)
+        self.gamma = check_real("gamma", p["gamma"], low=0.0)
+        self.alpha = check_real("alpha", p["alpha"], low=0.0, high=1.0)
+        self.eta = check_real("eta", p["eta"], low=0.0, low_open=True)
+        self.lambda_p = check_real("lambda_p", p["lambda_p"], low=0.0, high=1.0, low_open=True)
+        self.lambda_a = check_real("lambda_a", p["lambda_a"], low=0.0, high=1.0, low_open=True)
+        lam_f = self.lambda_p if p["lambda_f"] is None else p["lambda_f"]
+        self.lambda_f = check_real("lambda_f", lam_f, low=0.0, high=1.0, low_open=True)
+        self.mu_p = check_real("mu_p", p["mu_p"], low=0.0)
+        self.mu_a = check_real("mu_a", p["mu_a"], low=0.0)
+        self.mu_f = check_real("mu_f", self.mu_p if p["mu_f"] is None else p["mu_f"], low=0.0)
+        self.reservoir_scale = check_choice("reservoir_scale", p["reservoir_scale"], SCALES)
+        self.motor_target = check_choice("motor_target", p["motor_target"], MOTOR_TARGETS)
+        self.regularizer = check_choice("regularizer", p["regularizer"], rls.REGULARIZERS)
+        self.symmetrize = bool(p["symmetrize"])
+        self.pr_init_std = check_real("pr_init_std", p["pr_init_std"], low=0.0)
+        self.u_min = check_array("u_min", np.broadcast_to(p["u_min"], (self.n_u,)), allow_inf=True)
+        self.u_max = check_array("u_max", np.broadcast_to(p["u_max"], (self.n_u,)), allow_inf=True)
+        if np.any(self.u_min >= self.u_max):
+            raise ValueError(f"u_min={self.u_min} must be below u_max={self.u_max}")
+        self.warmup = check_int("warmup", p["warmup"], low=0)
+        self.babble_amplitude = check_real("babble_amplitude", p["babble_amplitude"], low=0.0)
+        self.babble_coefficient = check_real("babble_coefficient", p["babble_coefficient"],
+                                             low=0.0, high=1.0, high_open=True)
+        self.inverse_damping = check_real("inverse_damping", p["inverse_damping"], low=0.0)
+        preview = self.delay if p["preview"] is None else p["preview"]
+        self.preview = check_int("preview", preview, low=0)
+        self.params = {k: getattr(self, k) if hasattr(self, k) else p[k] for k in p}
+
+        rng = np.random.default_rng(seed)
+        self.reservoir = Reservoir.random(
+            self.n_r, [self.n_y, self.n_u], input_std=[self.kappa, self.gamma],
+            sigma=self.sigma, scale=self.reservoir_scale, seed=rng, leak=p["leak"],
+            tau=p["tau"], bias=p["bias"])
+        self.W_rr = self.reservoir.W_rr
+        self.W_rp = self.reservoir.W_in[:, : self.n_y]
+        self.W_ra = np.ascontiguousarray(self.reservoir.W_in[:, self.n_y :])
+        q = self.controlled.size
+        self._readout0 = rng.normal(0.0, self.pr_init_std, (q if self.delay else self.n_y,
+                                                            self.n_r))
+        self._babble = self._babble_sequence(rng)
+        self.state = StateVector(self._layout())
+        self._work = rls.RLSWorkspace(self.n_r)
+        self._h = np.empty(self.n_r)
+        self._v_new = np.empty(self.n_r)
+        self._signals: dict[str, np.ndarray] = {}
+        self.signal_units = {"prediction": "y", "perception": "y", "future": "y",
+                             "motor_target": "u"}
+        self.reset()
+
+    # --- set-up -----------------------------------------------------------------------------
+    def _layout(self) -> dict[str, tuple[int, ...]]:
+        n, q = self.n_r, self.controlled.size
+        layout = {"v_r": (n,), "v_p": (self.n_y,), "v_a": (self.n_u,)}
+        weights = {"W_pr": (self.n_y, n), "W_ar": (self.n_u, n)}
+        if self.delay:
+            weights["W_fr"] = (q, n)
+        if not self.learn:
+            return layout
+        layout |= {"tick": ()} | weights | {"P_p": (n, n), "P_a": (n, n)}
+        if self.delay:
+            layout |= {"P_f": (n, n), "history": (self.delay + 1, n)}
+        return layout
+
+    def _babble_sequence(self, rng) -> np.ndarray:
+        """AR(1) babbling of the warm-up, drawn once: a pure function of seed and tick."""
+        c, amp = self.babble_coefficient, self.babble_amplitude
+        w = rng.normal(0.0, amp * math.sqrt(1.0 - c * c), (self.warmup, self.n_u))
+        seq = np.empty_like(w)
+        prev = rng.normal(0.0, amp, self.n_u) if self.warmup else None
+        for k in range(self.warmup):
+            prev = c * prev + w[k]
+            seq[k] = prev
+        return np.clip(seq, self.u_min, self.u_max)
+
+    def reset(self) -> None:
+        """Back to the initial state of Algorithm 2 (3): activity 0, ``W_ar`` 0, ``P = eta I``."""
+        s = self.state
+        s.flat[...] = 0.0
+        if not self.learn:
+            return
+        if self.delay:
+            s.W_fr[...] = self._readout0
+        else:
+            s.W_pr[...] = self._readout0
+        for name in ("P_p", "P_a") + (("P_f",) if self.delay else ()):
+            np.fill_diagonal(getattr(s, name), self.eta)
+
+    # --- the algorithm ----------------------------------------------------------------------
+    @property
+    def _weights(self) -> StateVector:
+        return self.state if self.learn else self._frozen_weights
+
+    @property
+    def tick(self) -> int:
+        """Number of ticks run since the last reset (0 for the frozen form, which has no clock)."""
+        return int(self.state.get("tick")) if self.learn else 0
+
+    def _readout(self) -> np.ndarray:
+        """The read-out whose output motor learning drives to ``r``: ``W_pr|`` or ``W_fr``."""
+        w = self._weights
+        return w.W_fr if self.delay else w.W_pr[self.controlled]
+
+    def _motor(self, r: np.ndarray):
+        """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)).
+
+        Returns the drive ``W_rr s(v_r) + W_rp v_p``, the motor target, and the RLS gain and
+        denominator (``None`` when motor learning is off at this tick).
+        """
+        s = self.state
+        h = self.reservoir.drive(s.v_r, s.v_p, self.W_rp, out=self._h)
+        if not self.learn or self.tick < self.warmup:
+            return h, None, None, None
+        W = self._readout()
+        M = W @ self.W_ra
+        base = W @ self.reservoir.advance(s.v_r, h, out=self._v_new)
+        resid = r - base
+        if self.motor_target == "derivation":
+            resid /= self.reservoir.tau
+        target = np.clip(self._inverse(M) @ resid, self.u_min, self.u_max)
+        g, denom = rls.gain(s.P_a, s.v_r, self.mu_a, self.lambda_a, self.regularizer,
+                            self._work)
+        return h, target, g, denom
+
+    def _inverse(self, M: np.ndarray) -> np.ndarray:
+        """``M^+`` (or the damped inverse ``M' (M M' + eps I)^-1``) of the ``q x n_a`` matrix."""
+        eps = self.inverse_damping
+        if M.size == 1:
+            m = float(M[0, 0])
+            d = m * m + eps
+            return np.array([[m / d if d > 0.0 else 0.0]])
+        if eps:
+            return M.T @ np.linalg.inv(M @ M.T + eps * np.eye(M.shape[0]))
+        return np.linalg.pinv(M)
+
+    def _action(self, v_r_new: np.ndarray, W_ar: np.ndarray, tick: int) -> np.ndarray:
+        """Line 16: ``v_a = W_ar v_r`` clipped (the babbling during the warm-up)."""
+        if self.learn and tick < self.warmup:
+            return self._babble[tick].copy()
+        return np.clip(W_ar @ v_r_new, self.u_min, self.u_max)
+
+    def output(self, y, r) -> np.ndarray:
+        """The action :meth:`step` would return for ``(y, r)``, without changing the state.
+
+        O(n_r^2): the motor-learning change of ``W_ar`` is applied to the new reservoir state
+        through the RLS gain alone (DESIGN.md); python-control's output function calls this.
+        """
+        s = self.state
+        r = np.asarray(r, dtype=float)
+        h, target, g, denom = self._motor(r)
+        v_new = self.reservoir.advance(s.v_r, h + self.W_ra @ s.v_a)
+        W_ar = self._weights.W_ar
+        tick = self.tick
+        if target is None:
+            return self._action(v_new, W_ar, tick)
+        err = target - W_ar @ s.v_r
+        u = W_ar @ v_new + err * (float(g @ v_new) / denom)
+        return np.clip(u, self.u_min, self.u_max)
+
+    def step(self, y, r) -> np.ndarray:
+        """One pass of Algorithm 2 (3) with stimuli ``y[k]`` and target ``r``; returns ``u[k]``.
+
+        Raises
+        ------
+        ControllerFault
+            When ``y`` or ``r`` is not finite or an RLS step would write non-finite values; the
+            learned weights are left as they were before that RLS step.
+        """
+        y = np.asarray(y, dtype=float).reshape(self.n_y)
+        r = np.asarray(r, dtype=float).reshape(self.controlled.size)
+        if not (np.isfinite(y).all() and np.isfinite(r).all()):
+            raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {self.tick}")
+        s, tick = self.state, self.tick
+        h, target, _, _ = self._motor(r)
+        try:
+            if target is not None:  # lines 8-9
+                rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self.mu_a, lam=self.lambda_a,
+                             regularizer=self.regularizer, symmetrize=self.symmetrize,
+                             work=self._work)
+            h += self.W_ra @ s.v_a  # line 11, with the previous action
+            self.reservoir.advance(s.v_r, h, out=s.v_r)
+            W = self._weights
+            prediction = W.W_pr @ s.v_r
+            if self.learn:  # line 13 [14-15]
+                rls.rls_step(s.P_p, s.W_pr, y, s.v_r, mu=self.mu_p, lam=self.lambda_p,
+                             regularizer=self.regularizer, symmetrize=self.symmetrize,
+                             work=self._work)
+                if self.delay:
+                    slot = tick % (self.delay + 1)
+                    s.history[slot] = s.v_r
+                    if tick >= self.delay:
+                        past = s.history[(tick + 1) % (self.delay + 1)]
+                        rls.rls_step(s.P_f, s.W_fr, y[self.controlled], past, mu=self.mu_f,
+                                     lam=self.lambda_f, regularizer=self.regularizer,
+                                     symmetrize=self.symmetrize, work=self._work)
+        except rls.NumericalFault as exc:
+            raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
+        np.dot(W.W_pr, s.v_r, out=s.v_p)  # line 15 [17]
+        s.v_p *= 1.0 - self.alpha
+        s.v_p += self.alpha * y
+        s.v_a[...] = self._action(s.v_r, W.W_ar, tick)  # line 16 [19]
+        if self.learn:
+            s.set("tick", tick + 1)
+        self._signals = {"prediction": prediction, "perception": s.v_p}
+        if self.delay:
+            self._signals["future"] = W.W_fr @ s.v_r  # [18]
+        if target is not None:
+            self._signals["motor_target"] = target
+        return s.v_a.copy()
+
+    # --- inspection, checkpoints, frozen form -----------------------------------------------
+    def signals(self) -> dict[str, np.ndarray]:
+        """Internal signals of the last tick: ``prediction`` (``W_pr v_r`` before learning on
+        ``y[k]``), ``perception`` (``v_p``), ``future`` (``W_fr v_r``, the delayed form's
+        prediction of ``y[k + delay]``) and ``motor_target`` (after the warm-up)."""
+        return self._signals
+
+    def motor_gain(self) -> np.ndarray:
+        """``M = W W_ra``, the network's estimate of the action's effect on its prediction."""
+        return self._readout() @ self.W_ra
+
+    def get_state(self) -> np.ndarray:
+        """A copy of the whole state (a checkpoint)."""
+        return self.state.flat.copy()
+
+    def set_state(self, flat) -> None:
+        """Resume from :meth:`get_state`'s vector, bit for bit."""
+        self.state.copy_from(flat)
+
+    def frozen(self) -> IDRNN:
+        """A learning-off copy with the current weights and activity (state: ``v_r, v_p, v_a``).
+
+        Examples
+        --------
+        >>> ctrl = IDRNN(seed=0)
+        >>> ctrl.frozen().state.flat.size
+        102
+        """
+        params = {k: v for k, v in self.params.items() if k in PRESETS[self.preset]}
+        params["preview"] = self.preview
+        twin = IDRNN(delay=self.delay, preset=self.preset, seed=self.seed, n_y=self.n_y,
+                     n_u=self.n_u, controlled=self.controlled.tolist(), learn=False, **params)
+        twin._frozen_weights = StateVector(
+            {k: v for k, v in self._weights.layout.items() if k.startswith("W_")})
+        for name in twin._frozen_weights.layout:
+            getattr(twin._frozen_weights, name)[...] = getattr(self._weights, name)
+        for name in ("v_r", "v_p", "v_a"):
+            getattr(twin.state, name)[...] = getattr(self.state, name)
+        return twin

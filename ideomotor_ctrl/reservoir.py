@@ -1,0 +1,116 @@
+"""The leaky reservoir of the paper's equation (1), shared by the IDRNN and the DRA.
+
+Equation (1), first line::
+
+    v_r[t] = (1 - l tau) v_r[t-1] + tau W_r . (s(v_r[t-1]), inputs[t-1])
+
+with ``W_r = (W_rr  W_in)``: the recurrent weights ``W_rr`` (``n_r x n_r``, entries
+``N(0, sigma^2)``) and the input weights, one block per input group (for the IDRNN ``W_rp``
+with std ``kappa`` and ``W_ra`` with std ``gamma``).  ``s(x) = tanh(x + bias)`` (paper:
+``bias = 0.01``, so that ``v_r = 0`` is no equilibrium).
+
+Reading (PAPER-NOTES item 1): literally ``W_rr`` entries ``N(0, sigma^2)`` with ``sigma = 1.5``,
+``n_r = 100`` give a spectral radius of about 15 and a saturated reservoir.  The paper's remark
+that ``sigma > 1`` gives spontaneous activity is the classical result for entries
+``N(0, sigma^2 / n_r)``: ``scale="sqrt_n"`` (the default) divides the std by ``sqrt(n_r)``;
+``scale="literal"`` does not.
+
+Examples
+--------
+>>> import numpy as np
+>>> res = Reservoir.random(100, [1, 1], input_std=[0.1, 0.1], sigma=1.5, seed=0)
+>>> v = np.zeros(100)
+>>> res.step(v, np.array([0.5, 0.0])).shape
+(100,)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from .validation import check_array, check_choice, check_int, check_real
+
+SCALES = ("sqrt_n", "literal")
+
+
+class Reservoir:
+    """Fixed random weights and the leaky update of equation (1).
+
+    Parameters
+    ----------
+    W_rr : ndarray, shape (n_r, n_r)
+        Recurrent weights.
+    W_in : ndarray, shape (n_r, n_in)
+        Input weights (the IDRNN's ``(W_rp W_ra)``).
+    leak, tau : float
+        ``l`` and ``tau`` of equation (1) (paper: 1 and 0.1).
+    bias : float
+        ``s(x) = tanh(x + bias)`` (paper: 0.01).
+    """
+
+    def __init__(self, W_rr, W_in, *, leak: float = 1.0, tau: float = 0.1, bias: float = 0.01):
+        W_rr = check_array("W_rr", W_rr)
+        if W_rr.ndim != 2 or W_rr.shape[0] != W_rr.shape[1]:
+            raise ValueError(f"W_rr has shape {W_rr.shape}: expected a square (n_r, n_r) matrix")
+        self.W_rr = W_rr
+        self.W_in = check_array("W_in", W_in, (W_rr.shape[0], np.shape(W_in)[-1]))
+        self.leak = check_real("leak", leak, low=0.0)
+        self.tau = check_real("tau", tau, low=0.0, low_open=True)
+        self.bias = check_real("bias", bias)
+        self.decay = 1.0 - self.leak * self.tau
+        self._s = np.empty(self.n_r)
+
+    @classmethod
+    def random(cls, n_r: int, input_sizes: Sequence[int], *, input_std: Sequence[float],
+               sigma: float = 1.5, scale: str = "sqrt_n", seed=None, **kwargs) -> Reservoir:
+        """Draw ``W_rr`` and one input block per entry of ``input_sizes`` (stds ``input_std``)."""
+        n_r = check_int("n_r", n_r, low=1)
+        sigma = check_real("sigma", sigma, low=0.0)
+        check_choice("scale", scale, SCALES)
+        if len(input_std) != len(input_sizes):
+            raise ValueError(f"input_std={list(input_std)} needs one std per input group "
+                             f"({len(input_sizes)})")
+        rng = np.random.default_rng(seed)
+        std = sigma / np.sqrt(n_r) if scale == "sqrt_n" else sigma
+        W_rr = rng.normal(0.0, std, (n_r, n_r))
+        blocks = [rng.normal(0.0, check_real("input_std", s, low=0.0), (n_r, check_int(
+            "input size", m, low=1))) for m, s in zip(input_sizes, input_std, strict=True)]
+        return cls(W_rr, np.hstack(blocks), **kwargs)
+
+    @property
+    def n_r(self) -> int:
+        """Number of reservoir neurons."""
+        return self.W_rr.shape[0]
+
+    @property
+    def n_in(self) -> int:
+        """Number of inputs."""
+        return self.W_in.shape[1]
+
+    def activation(self, v_r: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """``s(v_r) = tanh(v_r + bias)``."""
+        out = np.add(v_r, self.bias, out=out)
+        return np.tanh(out, out=out)
+
+    def drive(self, v_r: np.ndarray, inputs: np.ndarray, W_in=None, out=None) -> np.ndarray:
+        """``W_rr s(v_r) + W_in inputs`` (``W_in`` may be a column block of the input weights)."""
+        s = self.activation(v_r, out=self._s)
+        h = np.dot(self.W_rr, s, out=out)
+        h += np.dot(self.W_in if W_in is None else W_in, inputs)
+        return h
+
+    def advance(self, v_r: np.ndarray, drive: np.ndarray, out=None) -> np.ndarray:
+        """Equation (1): ``(1 - l tau) v_r + tau drive``."""
+        out = np.multiply(v_r, self.decay, out=out)
+        out += self.tau * drive
+        return out
+
+    def step(self, v_r: np.ndarray, inputs: np.ndarray, out=None) -> np.ndarray:
+        """One update of equation (1) from ``v_r`` with ``inputs`` (new array unless ``out``)."""
+        return self.advance(v_r, self.drive(v_r, inputs), out=out)
+
+    def spectral_radius(self) -> float:
+        """Largest eigenvalue modulus of ``W_rr``."""
+        return float(np.max(np.abs(np.linalg.eigvals(self.W_rr))))

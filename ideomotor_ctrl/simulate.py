@@ -1,0 +1,224 @@
+"""The lean closed loop: plant and controller, tick by tick, without storing controller states.
+
+``simulate`` knows the two protocols (:mod:`~ideomotor_ctrl.plants.base`,
+:mod:`~ideomotor_ctrl.controllers.base`), never a concrete class.  At tick ``k``: the plant
+shows ``y[k]``; a non-finite or too large measurement ends the run with that status; the
+controller reads the normalised ``y[k]`` and ``r[k + preview]`` and answers ``u[k]``
+(normalised), which is scaled to physical units, clipped to the plant's limits, recorded and
+applied.  Results are in physical units.
+
+Examples
+--------
+>>> import ideomotor_ctrl as ic
+>>> run = ic.simulate(ic.plants.make("rnn-converging", seed=1), ic.IDRNN(seed=0),
+...                   ic.targets.sine(period=100), steps=200)
+>>> run.y.shape, run.status
+((200, 1), 'finished')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import metrics
+from .controllers.base import ControllerFault
+from .targets import as_array
+
+STATUSES = ("finished", "diverged", "invalid-measurement", "controller-fault")
+
+
+@dataclass
+class SimulationResult:
+    """What a run recorded and how it ended.
+
+    Attributes
+    ----------
+    y, u, r : ndarray, shape (ticks, n)
+        Measurements, applied actions and the reference at each tick run, physical units.
+    x : ndarray or None
+        Plant states (``record_states=True``).
+    signals : dict of str to ndarray
+        Recorded internal signals of the controller.
+    status : str
+        ``"finished"``, ``"diverged"``, ``"invalid-measurement"`` or ``"controller-fault"``.
+    end_tick : int
+        Ticks run; for a run that did not finish, the tick at which it ended.
+    message : str
+        What ended the run.
+    """
+
+    y: np.ndarray
+    u: np.ndarray
+    r: np.ndarray
+    x: np.ndarray | None = None
+    signals: dict[str, np.ndarray] = field(default_factory=dict)
+    status: str = "finished"
+    end_tick: int = 0
+    message: str = ""
+    steps: int = 0
+    dt: float | bool = True
+    plant: str = ""
+    controller: str = ""
+
+    @property
+    def finished(self) -> bool:
+        """True when the run completed every requested tick."""
+        return self.status == "finished"
+
+    # --- metrics ----------------------------------------------------------------------------
+    def mae(self, *, last: int | None = None, start: int = 0, delay: int = 0) -> float:
+        """Mean absolute error ``|r[k] - y[k + delay]|`` (``inf`` if the run did not finish)."""
+        if not self.finished:
+            return float("inf")
+        return metrics.mae(self.y, self.r, last=last, start=start, delay=delay)
+
+    def sliding_l1(self, *, window: int = 900, delay: int = 0) -> np.ndarray:
+        """The paper's sliding index over the ticks run (:func:`metrics.sliding_l1`)."""
+        return metrics.sliding_l1(self.y, self.r, window=window, delay=delay)
+
+    def metrics(self, *, last: int = 100) -> dict[str, float]:
+        """The standard metrics: MAE over the last ``last`` ticks, IAE, ISE, control effort."""
+        ok = self.finished
+        inf = float("inf")
+        out = {
+            "mae_last": self.mae(last=last),
+            "iae": metrics.iae(self.y, self.r) if ok else inf,
+            "ise": metrics.ise(self.y, self.r) if ok else inf,
+        }
+        effort = metrics.control_effort(self.u) if len(self.u) else {}
+        out |= {f"u_{k}": v for k, v in effort.items()}
+        return out
+
+    # --- conversions ------------------------------------------------------------------------
+    def to_pandas(self):
+        """A ``pandas.DataFrame`` indexed by tick, one column per signal."""
+        import pandas as pd
+
+        cols = {}
+        for name, arr in [("y", self.y), ("u", self.u), ("r", self.r)] + list(
+                self.signals.items()):
+            arr = np.asarray(arr).reshape(len(arr), -1)
+            for j in range(arr.shape[1]):
+                cols[f"{name}[{j}]"] = arr[:, j]
+        return pd.DataFrame(cols, index=pd.RangeIndex(len(self.y), name="tick"))
+
+    def to_time_response(self):
+        """The run as python-control's ``TimeResponseData`` (inputs ``r``, outputs ``y``, ``u``)."""
+        from .controllers.base import time_response
+
+        return time_response(self)
+
+    def plot(self, ax=None, **kwargs):
+        """Plot y, r and u (see :func:`ideomotor_ctrl.plotting.plot_run`)."""
+        from .plotting import plot_run
+
+        return plot_run(self, ax=ax, **kwargs)
+
+
+def simulate(plant, controller, reference, steps: int, *, x0=None, record: Iterable[str] = (),
+             record_states: bool = False, scaled: bool = True,
+             divergence: float = 1e6) -> SimulationResult:
+    """Run ``controller`` on ``plant`` for ``steps`` ticks following ``reference``.
+
+    Parameters
+    ----------
+    plant : Plant
+        Discrete-time plant without feedthrough (:mod:`ideomotor_ctrl.plants`).
+    controller : Controller
+        Anything with ``step(y, r) -> u``; its ``preview`` attribute (ticks) is honoured.
+    reference : Target, callable, scalar or array
+        The reference in physical units (:func:`ideomotor_ctrl.targets.as_array`); an array
+        needs ``steps + preview`` rows.
+    steps : int
+        Ticks to run.
+    x0 : array_like, optional
+        Initial plant state (default ``plant.x0``).
+    record : iterable of str
+        Names of controller signals to record (``controller.signals()``), or ``("all",)``.
+    record_states : bool
+        Also record the plant's state.
+    scaled : bool
+        Give the controller normalised signals (the plant's scaling); else physical ones.
+    divergence : float
+        A measurement larger than this in magnitude ends the run as ``"diverged"``.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    if steps < 0 or int(steps) != steps:
+        raise ValueError(f"steps={steps!r} must be a non-negative integer")
+    steps = int(steps)
+    if not np.isfinite(divergence) or divergence <= 0:
+        raise ValueError(f"divergence={divergence!r} must be a finite positive number")
+    preview = int(getattr(controller, "preview", 0) or 0)
+    R = as_array(reference, steps + preview)
+    n_r = R.shape[1]
+    scaling = plant.scaling
+    if scaled:
+        Rn = (R - scaling.y_offset[:n_r]) / scaling.y_scale[:n_r]
+    else:
+        Rn = R
+    x = np.array(plant.x0 if x0 is None else x0, dtype=float)
+    if x.shape != plant.x0.shape:
+        raise ValueError(f"x0 has shape {x.shape}: plant {plant.name!r} has {plant.x0.shape}")
+    Y = np.empty((steps, plant.n_y))
+    U = np.empty((steps, plant.n_u))
+    X = np.empty((steps, plant.n_x)) if record_states else None
+    wanted = tuple(record)
+    sig: dict[str, list] = {}
+    status, message, k = "finished", "", steps
+    for k in range(steps):  # noqa: B007 (k is the end tick)
+        y = plant.output(x)
+        if not np.isfinite(y).all() or not np.isfinite(x).all():
+            status, message = "invalid-measurement", f"non-finite measurement {y} at tick {k}"
+            break
+        if np.abs(y).max() > divergence:
+            status = "diverged"
+            message = f"|y| = {np.abs(y).max():.3g} > {divergence:g} at tick {k}"
+            break
+        yn = (y - scaling.y_offset) / scaling.y_scale if scaled else y
+        try:
+            un = np.asarray(controller.step(yn, Rn[k + preview]), dtype=float)
+        except ControllerFault as exc:
+            status, message = "controller-fault", str(exc)
+            break
+        if un.size != plant.n_u or not np.isfinite(un).all():
+            status, message = "controller-fault", f"controller returned u={un} at tick {k}"
+            break
+        u = plant.saturate(scaling.u_offset + scaling.u_scale * un if scaled else un.ravel())
+        Y[k], U[k] = y, u
+        if X is not None:
+            X[k] = x
+        if wanted:
+            current = controller.signals()
+            names = current if wanted == ("all",) else wanted
+            for name in names:
+                sig.setdefault(name, []).append(np.array(current.get(name, np.nan), float))
+        x = plant.update(x, u)
+    else:
+        k = steps
+    n = k
+    signals = {name: _to_physical(controller, name, np.array(v), scaling, scaled)
+               for name, v in sig.items()}
+    return SimulationResult(
+        y=Y[:n], u=U[:n], r=R[:n], x=None if X is None else X[:n], signals=signals,
+        status=status, end_tick=n, message=message, steps=steps, dt=plant.dt,
+        plant=plant.name, controller=type(controller).__name__)
+
+
+def _to_physical(controller, name, values, scaling, scaled):
+    """Scale a recorded signal back to physical units when the controller says what it is."""
+    unit = getattr(controller, "signal_units", {}).get(name)
+    if not scaled or unit is None:
+        return values
+    values = values.reshape(len(values), -1)
+    if unit == "y":
+        m = values.shape[1]
+        return scaling.y_offset[:m] + scaling.y_scale[:m] * values
+    if unit == "u":
+        return scaling.u_offset + scaling.u_scale * values
+    return values

@@ -1,0 +1,73 @@
+"""Explicit, saveable controller state: named arrays that are views into one flat vector.
+
+A controller's whole state (network activity, learned weights, RLS matrices, counters) lives in
+one float64 vector, so that a checkpoint is one copy, a resume is one assignment, and the
+python-control adapter's state is exactly the controller's.
+
+Examples
+--------
+>>> s = StateVector({"v": (3,), "P": (3, 3), "tick": ()})
+>>> s.P[...] = 1.0
+>>> s.flat.size, float(s.flat.sum())
+(13, 9.0)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class StateVector:
+    """Named views into a single flat vector.
+
+    Parameters
+    ----------
+    layout : dict of str to tuple
+        Name and shape of each part, in order.  A shape ``()`` is a scalar, read and written as
+        ``s.view(name)[()]``; use :meth:`get` and :meth:`set` for convenience.
+    """
+
+    def __init__(self, layout: dict[str, tuple[int, ...]]):
+        self.layout = {k: tuple(v) for k, v in layout.items()}
+        self.flat = np.zeros(sum(math.prod(s) for s in self.layout.values()))
+        self._views: dict[str, np.ndarray] = {}
+        self.slices: dict[str, slice] = {}
+        start = 0
+        for name, shape in self.layout.items():
+            size = math.prod(shape)
+            self.slices[name] = slice(start, start + size)
+            self._views[name] = self.flat[start : start + size].reshape(shape)
+            start += size
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        views = self.__dict__.get("_views")
+        if views is not None and name in views:
+            return views[name]
+        raise AttributeError(name)
+
+    def get(self, name: str) -> float:
+        """Value of a scalar part."""
+        return float(self._views[name][()])
+
+    def set(self, name: str, value: float) -> None:
+        """Assign a scalar part."""
+        self._views[name][()] = value
+
+    def copy_from(self, flat) -> None:
+        """Load a whole state (a checkpoint or python-control's state vector)."""
+        flat = np.asarray(flat, dtype=float)
+        if flat.shape != self.flat.shape:
+            raise ValueError(f"state has shape {flat.shape}: expected {self.flat.shape}")
+        self.flat[...] = flat
+
+    def names(self) -> list[str]:
+        """State names for python-control, one per entry (``"W_ar[0,3]"``)."""
+        out = []
+        for name, shape in self.layout.items():
+            if shape == ():
+                out.append(name)
+            else:
+                out.extend(f"{name}[{','.join(map(str, idx))}]" for idx in np.ndindex(*shape))
+        return out

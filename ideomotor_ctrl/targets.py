@@ -1,0 +1,152 @@
+"""References (the paper's targets): named profiles, arrays and callables of the tick.
+
+A :class:`Target` maps ticks to reference values, vectorised: ``target(np.arange(n))`` has shape
+``(n, n_r)``.  :func:`as_array` turns any accepted reference (a Target, a callable of the tick, a
+scalar or an array) into the ``(steps, n_r)`` array ``simulate`` runs on.
+
+Examples
+--------
+>>> import numpy as np
+>>> s = sine(period=100)
+>>> np.round(s(np.array([0, 25])), 6)[:, 0]
+array([0., 1.])
+>>> heating_tank_profile()(np.array([0, 300, 500, 899]))[:, 0].round(2)
+array([35.  , 37.67, 32.  , 26.03])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from .validation import check_array, check_int, check_real
+
+
+class Target:
+    """A reference as a vectorised function of the tick.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(ticks) -> array`` of shape ``(len(ticks),)`` or ``(len(ticks), n_r)``.
+    name : str
+        Description used in reports.
+    """
+
+    def __init__(self, fn: Callable[[np.ndarray], np.ndarray], name: str = "target"):
+        self.fn = fn
+        self.name = name
+
+    def __call__(self, ticks) -> np.ndarray:
+        k = np.atleast_1d(np.asarray(ticks))
+        out = np.asarray(self.fn(k), dtype=float)
+        return out.reshape(len(k), -1)
+
+    def __repr__(self) -> str:
+        return f"Target({self.name})"
+
+
+def sine(period: float = 100.0, amplitude: float = 1.0, offset: float = 0.0,
+         phase: float = 0.0) -> Target:
+    """``offset + amplitude sin(2 pi k / period + phase)``; the paper's target by default."""
+    period = check_real("period", period, low=0.0, low_open=True)
+    amplitude = check_real("amplitude", amplitude)
+    offset = check_real("offset", offset)
+    phase = check_real("phase", phase)
+    return Target(lambda k: offset + amplitude * np.sin(2 * np.pi * k / period + phase),
+                  f"sine(period={period:g}, amplitude={amplitude:g})")
+
+
+def constant(value: float | Sequence[float]) -> Target:
+    """A constant set point (one value per reference channel)."""
+    v = check_array("value", np.atleast_1d(value))
+    return Target(lambda k: np.broadcast_to(v, (len(k), v.size)), f"constant({v.tolist()})")
+
+
+def piecewise_linear(times: Sequence[float], values: Sequence[float], *, period: int | None = None,
+                     name: str = "piecewise") -> Target:
+    """Linear interpolation through ``(times, values)``; held after the last point, or repeated
+    every ``period`` ticks.  Equal consecutive times make a step."""
+    t = check_array("times", times)
+    v = check_array("values", values, t.shape)
+    if t.ndim != 1 or t.size < 1 or np.any(np.diff(t) < 0):
+        raise ValueError(f"times={t.tolist()} must be a non-empty non-decreasing sequence")
+    if period is not None:
+        period = check_int("period", period, low=1)
+
+    def fn(k):
+        kk = np.mod(k, period) if period else k
+        return np.interp(kk, t, v)
+
+    return Target(fn, name)
+
+
+def steps(levels: Sequence[float], duration: int, *, repeat: bool = True) -> Target:
+    """Set-point steps: each level held ``duration`` ticks, cycling when ``repeat``."""
+    lv = check_array("levels", levels)
+    duration = check_int("duration", duration, low=1)
+    if lv.ndim != 1 or lv.size < 1:
+        raise ValueError(f"levels={levels!r} must be a non-empty sequence")
+
+    def fn(k):
+        idx = k // duration
+        idx = np.mod(idx, lv.size) if repeat else np.minimum(idx, lv.size - 1)
+        return lv[idx]
+
+    return Target(fn, f"steps({lv.tolist()}, duration={duration})")
+
+
+def ramp(start: float, stop: float, duration: int) -> Target:
+    """From ``start`` to ``stop`` over ``duration`` ticks, then held."""
+    duration = check_int("duration", duration, low=1)
+    return piecewise_linear([0, duration], [start, stop], name=f"ramp({start}->{stop})")
+
+
+def heating_tank_profile() -> Target:
+    """The heating-tank benchmark target of PLANTS.md section 3 (degC), period 900 ticks.
+
+    Four segments of 225 ticks: hold 35 (entered by a step from the previous segment's end),
+    ramp 35 to 43, step down to 32 and hold, ramp 32 to 26; repeated.  The period equals the
+    900-tick window of the paper's index, so the index does not depend on where it is read.
+    The paper's own target is "much faster" than Waegeman et al.'s and not given numerically;
+    this one is fixed as part of the benchmark.
+    """
+    def fn(k):
+        kk = np.mod(k, 900).astype(float)
+        seg, t = np.divmod(kk, 225.0)
+        return np.select(
+            [seg == 0, seg == 1, seg == 2],
+            [np.full_like(kk, 35.0), 35.0 + 8.0 * t / 225.0, np.full_like(kk, 32.0)],
+            32.0 - 6.0 * t / 225.0,
+        )
+
+    return Target(fn, "heating-tank profile (900-tick period)")
+
+
+def as_array(reference, steps: int, n_r: int | None = None) -> np.ndarray:
+    """The reference for ticks ``0 .. steps - 1`` as an array of shape ``(steps, n_r)``.
+
+    Accepts a :class:`Target`, a callable of the (integer) tick, a scalar, or an array with at
+    least ``steps`` rows.
+    """
+    steps = check_int("steps", steps, low=0)
+    if isinstance(reference, Target):
+        out = reference(np.arange(steps))
+    elif callable(reference):
+        out = np.array([np.atleast_1d(reference(k)) for k in range(steps)], dtype=float)
+        out = out.reshape(steps, -1)
+    else:
+        arr = np.asarray(reference, dtype=float)
+        if arr.ndim == 0:
+            arr = np.full((steps, 1), float(arr))
+        arr = arr.reshape(arr.shape[0], -1)
+        if arr.shape[0] < steps:
+            raise ValueError(f"reference has {arr.shape[0]} ticks: {steps} are needed "
+                             "(the run's steps plus the controller's preview)")
+        out = arr[:steps]
+    if n_r is not None and out.shape[1] != n_r:
+        raise ValueError(f"reference has {out.shape[1]} channels: the controller expects {n_r}")
+    if not np.isfinite(out).all():
+        raise ValueError("reference has non-finite values")
+    return out

@@ -1,0 +1,144 @@
+"""The IDRNN (Algorithms 2 and 3): one tick by hand, presets, purity, checkpoints, bad input."""
+
+import numpy as np
+import pytest
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl import rls
+from ideomotor_ctrl.controllers.idrnn import IDRNN
+
+
+def manual_tick(c, y, r):
+    """Algorithm 2 written out with plain numpy, from the controller's current state."""
+    s = c.state
+    v_r, v_p, v_a = s.v_r.copy(), s.v_p.copy(), s.v_a.copy()
+    P_a, W_ar, P_p, W_pr = s.P_a.copy(), s.W_ar.copy(), s.P_p.copy(), s.W_pr.copy()
+    l_tau, tau = c.reservoir.leak * c.reservoir.tau, c.reservoir.tau
+    sv = np.tanh(v_r + c.reservoir.bias)
+    W = W_pr[c.controlled]
+    M = W @ c.W_ra
+    ym = np.linalg.pinv(M) @ (r - (1 - l_tau) * W @ v_r - tau * W @ c.W_rr @ sv
+                              - tau * W @ c.W_rp @ v_p) / tau
+    ym = np.clip(ym, c.u_min, c.u_max)
+    rls.rls_step(P_a, W_ar, ym, v_r, mu=c.mu_a, lam=c.lambda_a, regularizer=c.regularizer)
+    v_r = (1 - l_tau) * v_r + tau * (c.W_rp @ v_p + c.W_rr @ sv + c.W_ra @ v_a)
+    rls.rls_step(P_p, W_pr, y, v_r, mu=c.mu_p, lam=c.lambda_p, regularizer=c.regularizer)
+    v_p = (1 - c.alpha) * W_pr @ v_r + c.alpha * y
+    return np.clip(W_ar @ v_r, c.u_min, c.u_max), v_r, W_ar, W_pr
+
+
+def test_one_tick_matches_algorithm_2_by_hand():
+    c = IDRNN(seed=1, warmup=0)
+    rng = np.random.default_rng(0)
+    for _ in range(30):  # leave the trivial initial state
+        c.step(rng.normal(size=1), rng.normal(size=1))
+    y, r = np.array([0.3]), np.array([-0.2])
+    u_hand, v_r, W_ar, W_pr = manual_tick(c, y, r)
+    u = c.step(y, r)
+    np.testing.assert_allclose(u, u_hand, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(c.state.v_r, v_r, rtol=1e-12)
+    np.testing.assert_allclose(c.state.W_ar, W_ar, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(c.state.W_pr, W_pr, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("delay", [0, 7])
+def test_output_predicts_step_without_changing_state(delay):
+    c = IDRNN(seed=2, delay=delay, warmup=20)
+    rng = np.random.default_rng(1)
+    for _ in range(60):
+        y, r = rng.normal(size=1), rng.normal(size=1)
+        before = c.get_state()
+        u_pred = c.output(y, r)
+        assert np.array_equal(before, c.get_state())
+        np.testing.assert_allclose(c.step(y, r), u_pred, rtol=1e-9, atol=1e-12)
+
+
+def test_checkpoint_resume_is_bit_for_bit():
+    plant = ic.plants.make("rnn-oscillatory", seed=4)
+    ref = ic.targets.sine(period=100)
+    a = IDRNN(seed=3, delay=5)
+    full = ic.simulate(plant, a, ref, steps=400)
+    b = IDRNN(seed=3, delay=5)
+    first = ic.simulate(plant, b, ref, steps=200, record_states=True)
+    saved = b.get_state()
+    c = IDRNN(seed=3, delay=5)
+    c.set_state(saved)
+    x200 = plant.update(first.x[-1], first.u[-1])
+    ref_tail = ic.targets.as_array(ref, 400 + 5)[200:]
+    second = ic.simulate(plant, c, ref_tail, steps=200, x0=x200)
+    assert np.array_equal(np.vstack([first.y, second.y]), full.y)
+    assert np.array_equal(np.vstack([first.u, second.u]), full.u)
+
+
+def test_reset_repeats_the_run():
+    plant = ic.plants.make("rnn-converging", seed=1)
+    c = IDRNN(seed=0)
+    r1 = ic.simulate(plant, c, ic.targets.sine(), steps=700)
+    c.reset()
+    r2 = ic.simulate(plant, c, ic.targets.sine(), steps=700)
+    assert np.array_equal(r1.u, r2.u)
+
+
+def test_default_preset_tracks_a_typical_draw():
+    run = ic.simulate(ic.plants.make("rnn-converging", seed=1), IDRNN(seed=0),
+                      ic.targets.sine(period=100), steps=3000)
+    assert run.status == "finished"
+    assert run.mae(last=100) < 0.01
+
+
+def test_paper_literal_fails_as_documented():
+    run = ic.simulate(ic.plants.make("rnn-converging", seed=1), IDRNN(seed=0,
+                      preset="paper-literal"), ic.targets.sine(period=100), steps=3000)
+    assert run.status != "finished" or run.mae(last=100) > 0.05
+
+
+def test_delayed_form_learns_the_future_readout():
+    c = IDRNN(seed=0, delay=20)
+    assert c.preview == 20 and c.state.W_fr.shape == (1, 100)
+    run = ic.simulate(ic.plants.make("linear-oscillator"), c, ic.targets.sine(period=100),
+                      steps=200, record=["future", "perception"])
+    assert run.signals["future"].shape == (200, 1)
+
+
+def test_multi_output_and_action_sizes():
+    c = IDRNN(seed=0, n_y=3, n_u=2, controlled=[0, 2], warmup=0)
+    u = c.step(np.ones(3), np.zeros(2))
+    assert u.shape == (2,) and c.motor_gain().shape == (2, 2)
+
+
+def test_frozen_form_is_small_and_learns_nothing():
+    c = IDRNN(seed=0)
+    ic.simulate(ic.plants.make("rnn-converging", seed=1), c, ic.targets.sine(), steps=600)
+    f = c.frozen()
+    assert f.state.flat.size == 100 + 1 + 1
+    w = f._weights.W_ar.copy()
+    for _ in range(5):
+        f.step(np.array([0.1]), np.array([0.0]))
+    assert np.array_equal(w, f._weights.W_ar)
+    np.testing.assert_array_equal(f._weights.W_ar, c.state.W_ar)
+
+
+def test_non_finite_measurement_writes_nothing():
+    c = IDRNN(seed=0)
+    c.step(np.array([0.1]), np.array([0.0]))
+    before = c.get_state()
+    with pytest.raises(ic.ControllerFault, match="non-finite"):
+        c.step(np.array([np.nan]), np.array([0.0]))
+    assert np.array_equal(before, c.get_state())
+
+
+@pytest.mark.parametrize("kw,match", [
+    ({"lambda_p": 0.0}, "lambda_p=0.0"), ({"lambda_a": 1.5}, "lambda_a=1.5"),
+    ({"mu_p": -1.0}, "mu_p=-1.0"), ({"alpha": 2.0}, "alpha=2.0"), ({"n_r": 0}, "n_r=0"),
+    ({"delay": -1}, "delay=-1"), ({"eta": 0.0}, "eta=0.0"), ({"sigma": float("nan")}, "sigma"),
+    ({"regularizer": "magic"}, "regularizer='magic'"), ({"preset": "best"}, "preset='best'"),
+    ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"controlled": [3]}, "controlled"),
+])
+def test_bad_parameters_name_the_parameter(kw, match):
+    with pytest.raises(ValueError, match=match):
+        IDRNN(**kw)
+
+
+def test_unknown_parameter_lists_the_allowed_ones():
+    with pytest.raises(TypeError, match="lambda_p"):
+        IDRNN(lamda_p=0.9)

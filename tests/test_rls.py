@@ -1,0 +1,123 @@
+"""RLS (Algorithm 1) against closed-form oracles."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ideomotor_ctrl import rls
+
+
+def ridge_oracle(X, Y, lam, eta, W0):
+    """Exponentially weighted ridge with prior P0 = eta I around W0, after len(X) samples."""
+    t = len(X)
+    w = lam ** np.arange(t - 1, -1, -1)
+    A = (Y * w[:, None]).T @ Y + lam**t / eta * np.eye(Y.shape[1])
+    B = (X * w[:, None]).T @ Y + lam**t / eta * W0
+    return np.linalg.solve(A.T, B.T).T
+
+
+@pytest.mark.parametrize("lam,eta,m", [(1.0, 1.0, 1), (0.95, 0.5, 2), (0.9, 10.0, 3)])
+def test_rls_equals_weighted_ridge_at_every_step(lam, eta, m):
+    rng = np.random.default_rng(1)
+    n, T = 6, 120
+    Y = rng.normal(size=(T, n))
+    X = Y @ rng.normal(size=(n, m)) + 0.1 * rng.normal(size=(T, m))
+    W0 = rng.normal(size=(m, n))
+    P, W = eta * np.eye(n), W0.copy()
+    ws = rls.RLSWorkspace(n)
+    for t in range(T):
+        rls.rls_step(P, W, X[t], Y[t], mu=0.0, lam=lam, work=ws)
+        ref = ridge_oracle(X[: t + 1], Y[: t + 1], lam, eta, W0)
+        assert np.abs(W - ref).max() <= 1e-9 * max(1.0, np.abs(ref).max())
+
+
+def test_single_output_vector_weights():
+    rng = np.random.default_rng(2)
+    P1, P2 = np.eye(4), np.eye(4)
+    w, W = np.zeros(4), np.zeros((1, 4))
+    for _ in range(50):
+        y, x = rng.normal(size=4), rng.normal()
+        rls.rls_step(P1, w, x, y, mu=1e-3, lam=0.99)
+        rls.rls_step(P2, W, np.array([x]), y, mu=1e-3, lam=0.99)
+    np.testing.assert_allclose(w, W[0], rtol=1e-12)
+
+
+@pytest.mark.parametrize("regularizer", rls.REGULARIZERS)
+def test_P_stays_symmetric_positive_definite_over_long_runs(regularizer):
+    rng = np.random.default_rng(3)
+    n = 20
+    P, W = np.eye(n), np.zeros((1, n))
+    basis = rng.normal(size=(n, 3))  # poorly exciting data: 3 directions of 20
+    for _ in range(5000):
+        y = basis @ rng.normal(size=3)
+        rls.rls_step(P, W, np.array([y.sum()]), y, mu=1e-6, lam=0.9, regularizer=regularizer)
+    assert np.array_equal(P, P.T)
+    assert np.linalg.eigvalsh(P).min() > 0
+    assert np.isfinite(W).all()
+
+
+def test_first_order_form_loses_definiteness_where_safe_form_does_not():
+    """PAPER-NOTES item 6: mu eta > 1 makes P - mu P^2 negative definite at once."""
+    y = np.ones(3) / np.sqrt(3)
+    P, W = 1e4 * np.eye(3), np.zeros((1, 3))
+    with pytest.raises(rls.NumericalFault):
+        rls.rls_step(P, W, np.array([1.0]), y, mu=1e-3, lam=0.99, regularizer="first-order")
+    assert np.array_equal(P, 1e4 * np.eye(3)) and not W.any()  # nothing written
+    rls.rls_step(P, W, np.array([1.0]), y, mu=1e-3, lam=0.99, regularizer="safe")
+    assert np.linalg.eigvalsh(P).min() > 0
+
+
+def test_exact_regularizer_is_the_inverse_form():
+    rng = np.random.default_rng(4)
+    A = rng.normal(size=(5, 5))
+    P0 = A @ A.T + np.eye(5)
+    y = rng.normal(size=5)
+    mu, lam = 0.05, 0.97
+    P, W = P0.copy(), np.zeros((1, 5))
+    rls.rls_step(P, W, np.array([1.0]), y, mu=mu, lam=lam, regularizer="exact")
+    P1 = np.linalg.inv(np.linalg.inv(P0) + mu * np.eye(5))
+    expect = np.linalg.inv(lam * np.linalg.inv(P1) + np.outer(y, y))
+    np.testing.assert_allclose(P, expect, rtol=1e-10)
+
+
+def test_gain_is_pure_and_matches_the_step():
+    rng = np.random.default_rng(5)
+    A = rng.normal(size=(8, 8))
+    P = A @ A.T / 8 + np.eye(8)
+    W = rng.normal(size=(2, 8))
+    y, x = rng.normal(size=8), rng.normal(size=2)
+    P_before = P.copy()
+    g, denom = rls.gain(P, y, 1e-3, 0.9)
+    assert np.array_equal(P, P_before)
+    expect = W + np.outer(x - W @ y, g / denom)
+    rls.rls_step(P, W, x, y, mu=1e-3, lam=0.9)
+    np.testing.assert_allclose(W, expect, rtol=1e-12)
+
+
+def test_non_finite_target_writes_nothing():
+    P, W = np.eye(3), np.ones((1, 3))
+    with pytest.raises(rls.NumericalFault):
+        rls.rls_step(P, W, np.array([np.nan]), np.ones(3), mu=0.0, lam=1.0)
+    assert np.array_equal(P, np.eye(3)) and np.array_equal(W, np.ones((1, 3)))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(0.5, 1.0), st.floats(1e-3, 1e3), st.integers(0, 10_000))
+def test_symmetrized_P_is_exactly_symmetric(lam, eta, seed):
+    rng = np.random.default_rng(seed)
+    P, W = eta * np.eye(5), np.zeros((1, 5))
+    for _ in range(20):
+        rls.rls_step(P, W, rng.normal(size=1), rng.normal(size=5), mu=1e-4, lam=lam,
+                     regularizer="safe")
+    assert np.array_equal(P, P.T)
+
+
+def test_lms_converges_to_least_squares():
+    rng = np.random.default_rng(6)
+    w_true = np.array([[1.0, -2.0, 0.5]])
+    W = np.zeros((1, 3))
+    for _ in range(3000):
+        y = rng.normal(size=3)
+        rls.lms_step(W, w_true @ y, y, rate=0.05)
+    np.testing.assert_allclose(W, w_true, atol=1e-6)

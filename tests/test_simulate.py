@@ -1,0 +1,116 @@
+"""The lean closed loop: tick convention, statuses, scaling, preview, metrics."""
+
+import numpy as np
+import pytest
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl import metrics
+
+
+class Echo:
+    """u[k] = gain * (r - y): a user's own controller class."""
+
+    def __init__(self, gain=0.5, preview=0):
+        self.gain, self.preview, self.seen = gain, preview, []
+
+    def reset(self):
+        self.seen = []
+
+    def step(self, y, r):
+        self.seen.append((np.copy(y), np.copy(r)))
+        return self.gain * (np.asarray(r) - np.asarray(y))
+
+
+def test_tick_convention_and_user_controller():
+    plant = ic.plants.make("linear-oscillator")
+    ctrl = Echo()
+    run = ic.simulate(plant, ctrl, 1.0, steps=50, record_states=True)
+    x = plant.x0
+    for k in range(50):
+        y = plant.output(x)
+        np.testing.assert_allclose(run.y[k], y)
+        u = 0.5 * (1.0 - y)
+        np.testing.assert_allclose(run.u[k], u)
+        x = plant.update(x, u)
+
+
+def test_preview_gives_the_reference_ahead():
+    ref = np.arange(20.0)
+    ctrl = Echo(preview=3)
+    run = ic.simulate(ic.plants.make("linear-oscillator"), ctrl, ref, steps=15)
+    assert [float(r[0]) for _, r in ctrl.seen] == list(ref[3:18])
+    np.testing.assert_array_equal(run.r[:, 0], ref[:15])
+    with pytest.raises(ValueError, match="18 are needed"):
+        ic.simulate(ic.plants.make("linear-oscillator"), Echo(preview=3), ref[:17], steps=15)
+
+
+def test_divergence_and_invalid_measurement_statuses():
+    plant = ic.plants.make("linear-oscillator")
+    run = ic.simulate(plant, Echo(gain=-50.0), 1.0, steps=500)
+    assert run.status == "diverged" and 0 < run.end_tick < 500
+    assert len(run.y) == run.end_tick and np.isfinite(run.y).all()
+    assert run.mae(last=10) == float("inf")
+
+    class Bad(Echo):
+        def step(self, y, r):
+            return np.array([np.nan])
+
+    run = ic.simulate(plant, Bad(), 1.0, steps=10)
+    assert run.status == "controller-fault" and run.end_tick == 0
+
+
+def test_nan_in_plant_state_is_reported_with_its_tick():
+    plant = ic.plants.make("linear-oscillator")
+    x0 = np.array([np.nan, 0.0])
+    run = ic.simulate(plant, Echo(), 0.0, steps=10, x0=x0)
+    assert run.status == "invalid-measurement" and run.end_tick == 0
+    assert "tick 0" in run.message
+
+
+def test_scaling_gives_the_controller_normalised_signals():
+    plant = ic.plants.make("linear-oscillator")
+    plant.scaling = ic.plants.Scaling([1.0], [2.0], [3.0], [4.0])
+    ctrl = Echo(gain=0.0)
+    run = ic.simulate(plant, ctrl, 5.0, steps=3)
+    y0, r0 = ctrl.seen[0]
+    np.testing.assert_allclose(r0, [(5.0 - 1.0) / 2.0])
+    np.testing.assert_allclose(y0, (run.y[0] - 1.0) / 2.0)
+    np.testing.assert_allclose(run.u, 3.0)  # u = 3 + 4 * 0
+
+
+def test_recorded_idrnn_signals_and_pandas():
+    run = ic.simulate(ic.plants.make("rnn-converging", seed=1), ic.IDRNN(seed=0),
+                      ic.targets.sine(), steps=50, record=["prediction", "perception"])
+    assert run.signals["prediction"].shape == (50, 1)
+    df = run.to_pandas()
+    assert {"y[0]", "u[0]", "r[0]", "prediction[0]"} <= set(df.columns)
+
+
+def test_metrics_oracles():
+    y = np.array([0.0, 1.0, 2.0, 3.0])
+    r = np.array([1.0, 1.0, 1.0, 1.0])
+    assert metrics.mae(y, r) == pytest.approx(1.0)
+    assert metrics.mae(y, r, last=2) == pytest.approx(1.5)
+    assert metrics.iae(y, r, dt=2.0) == pytest.approx(8.0)
+    assert metrics.ise(y, r) == pytest.approx(6.0)
+    np.testing.assert_allclose(metrics.sliding_l1(y, r, window=2), [0.5, 0.5, 1.5])
+    np.testing.assert_allclose(metrics.sliding_l1(y, r, window=2, delay=1), [0.5, 1.5])
+    e = np.r_[np.ones(50), np.zeros(100)]
+    assert metrics.time_to_converge(e, np.zeros(150), tol=0.01, window=10) == 50
+    assert metrics.time_to_converge(np.ones(50), np.zeros(50), tol=0.01, window=10) is None
+
+
+def test_targets():
+    s = ic.targets.sine(period=100)
+    np.testing.assert_allclose(s(np.array([25]))[0], [1.0])
+    st = ic.targets.steps([1.0, 2.0], duration=3)
+    assert st(np.arange(7))[:, 0].tolist() == [1, 1, 1, 2, 2, 2, 1]
+    h = ic.targets.heating_tank_profile()
+    v = h(np.arange(1800))[:, 0]
+    assert np.array_equal(v[:900], v[900:])
+    assert v[0] == 35 and v[449] == pytest.approx(43 - 8 / 225) and v[450] == 32
+    assert v.min() >= 26 and v.max() <= 43
+    arr = ic.targets.as_array(lambda k: np.sin(k), 5)
+    assert arr.shape == (5, 1)
+    with pytest.raises(ValueError, match="period"):
+        ic.targets.sine(period=0)
