@@ -1,0 +1,78 @@
+"""The CasADi form of a plant, derived from the same equations as its numpy form.
+
+A plant's :meth:`~ideomotor_ctrl.plants.base.Plant.update` and ``output`` take an ``ops``
+namespace; evaluated with :data:`CASADI` on symbols they give CasADi expressions of the very same
+code, so a model-based controller (the NMPC) predicts with the plant's own equations, limits
+(the input clipping) included.  This module is the plants' CasADi adapter: nothing else in
+``plants`` imports CasADi.
+
+Examples
+--------
+>>> import numpy as np
+>>> import ideomotor_ctrl as ic
+>>> plant = ic.plants.make("linear-oscillator")
+>>> F, H = casadi_functions(plant)
+>>> x1 = np.array(F(plant.x0, [1.0])).ravel()
+>>> np.allclose(x1, plant.update(plant.x0, [1.0]))
+True
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import casadi as ca
+
+
+def _concat(parts):
+    return ca.vertcat(*parts)
+
+
+def _clip(x, lo, hi):
+    return ca.fmin(ca.fmax(x, lo), hi)
+
+
+CASADI = SimpleNamespace(
+    name="casadi",
+    matmul=ca.mtimes,
+    tanh=ca.tanh,
+    exp=ca.exp,
+    log=ca.log,
+    sqrt=ca.sqrt,
+    sin=ca.sin,
+    cos=ca.cos,
+    fmin=ca.fmin,
+    fmax=ca.fmax,
+    clip=_clip,
+    concat=_concat,
+    if_else=ca.if_else,
+    zeros=lambda n: ca.DM.zeros(n),
+)
+"""The CasADi evaluation of the plant-equation namespace (:mod:`ideomotor_ctrl.ops`)."""
+
+
+def casadi_functions(plant, symbol=ca.SX) -> tuple[ca.Function, ca.Function]:
+    """``F(x, u) -> x_next`` and ``H(x) -> y`` as CasADi functions of ``plant``'s equations.
+
+    Parameters
+    ----------
+    plant : Plant
+        Any plant of the package (its equations written against ``ops``).
+    symbol : casadi.SX or casadi.MX
+        Symbol type.
+
+    Returns
+    -------
+    F, H : casadi.Function
+    """
+    x = symbol.sym("x", plant.n_x)
+    u = symbol.sym("u", plant.n_u)
+    try:
+        x_next = plant.update(x, u, ops=CASADI)
+        y = plant.output(x, ops=CASADI)
+    except Exception as exc:  # a plant whose equations are not written against ops
+        raise TypeError(f"plant {plant.name!r} has no CasADi form: its equations could not be "
+                        f"evaluated on CasADi symbols ({exc})") from exc
+    F = ca.Function("F", [x, u], [x_next], ["x", "u"], ["x_next"])
+    H = ca.Function("H", [x], [y], ["x"], ["y"])
+    return F, H
