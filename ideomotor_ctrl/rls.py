@@ -52,6 +52,9 @@ array([[0.98, 1.96]])
 
 from __future__ import annotations
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 from scipy.linalg import blas, lapack
 
@@ -71,9 +74,17 @@ class RLSWorkspace:
         self.pg = np.empty(n)
 
 
-def infinity_norm(P: np.ndarray) -> float:
+class Gain(NamedTuple):
+    """Line 3's gain ``k = g / denom`` (``g = P1 y``), and the form of line 1 it was made with."""
+
+    g: np.ndarray
+    denom: float
+    form: str
+
+
+def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
     """``max_i sum_j |P_ij|``, an upper bound of ``lambda_max(P)`` for symmetric ``P``."""
-    return float(np.abs(P).sum(axis=1).max())
+    return float(np.abs(P, out=work).sum(axis=1).max())
 
 
 def _exact(P: np.ndarray, mu: float, rhs: np.ndarray) -> np.ndarray:
@@ -86,50 +97,42 @@ def _exact(P: np.ndarray, mu: float, rhs: np.ndarray) -> np.ndarray:
     return x
 
 
-def line1_form(P: np.ndarray, mu: float, regularizer: str) -> str:
-    """Which form of line 1 applies to this ``P``: ``"none"``, ``"first-order"`` or ``"exact"``."""
+def line1_form(P: np.ndarray, mu: float, regularizer: str,
+               work: np.ndarray | None = None) -> str:
+    """Which form of line 1 applies to this ``P``: ``"none"``, ``"first-order"`` or ``"exact"``.
+
+    For ``"safe"``: first-order when ``mu`` times an upper bound of ``lambda_max(P)`` is at most
+    1/2 (the trace, O(n), then the infinity norm, O(n^2)), exact otherwise.
+    """
     if mu == 0.0:
         return "none"
-    if regularizer == "safe":
-        return "first-order" if mu * infinity_norm(P) <= 0.5 else "exact"
-    return regularizer
-
-
-def regularized_times(P: np.ndarray, y: np.ndarray, mu: float, regularizer: str,
-                      out: np.ndarray | None = None, work: np.ndarray | None = None) -> np.ndarray:
-    """``P1 y`` where ``P1`` is line 1's regularised ``P``, without forming ``P1`` (O(n^2)).
-
-    For ``"exact"`` this solves ``(I + mu P) z = P y`` (O(n^3)).
-    """
-    g = np.dot(P, y, out=out)
-    form = line1_form(P, mu, regularizer)
-    if form == "none":
-        return g
-    if form == "exact":
-        g[:] = _exact(P, mu, g)
-        return g
-    pg = np.dot(P, g, out=work)
-    g -= mu * pg
-    return g
+    if regularizer != "safe":
+        return regularizer
+    if mu * P.trace() <= 0.5 or mu * infinity_norm(P, work) <= 0.5:
+        return "first-order"
+    return "exact"
 
 
 def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str = "first-order",
-         work: RLSWorkspace | None = None) -> tuple[np.ndarray, float]:
-    """Line 3's gain ``k = P_new y`` and line 2's denominator ``lambda + y' P1 y``.
+         work: RLSWorkspace | None = None) -> Gain:
+    """Line 3's gain ``k = P_new y = g / denom``, with ``g = P1 y`` and ``denom = lambda +
+    y' P1 y``, formed from the ``P`` before line 1 without forming ``P1`` (O(n^2); for the
+    exact form one Cholesky solve).  Pure: ``P`` is not modified.
 
-    ``P`` is the matrix before line 1.  Returns ``(g, denom)`` with ``k = g / denom``; ``g`` is
-    ``P1 y`` (a workspace buffer when ``work`` is given).  Pure: ``P`` is not modified.
+    ``g`` is a workspace buffer when ``work`` is given.
     """
-    g = regularized_times(P, y, mu, regularizer,
-                          out=None if work is None else work.g,
-                          work=None if work is None else work.pg)
-    denom = lam + float(np.dot(y, g))
-    return g, denom
+    form = line1_form(P, mu, regularizer, None if work is None else work.square)
+    g = np.dot(P, y, out=None if work is None else work.g)
+    if form == "exact":
+        g[:] = _exact(P, mu, g)
+    elif form == "first-order":
+        g -= mu * np.dot(P, g, out=None if work is None else work.pg)
+    return Gain(g, lam + float(np.dot(y, g)), form)
 
 
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
              lam: float, regularizer: str = "first-order", symmetrize: bool = True,
-             work: RLSWorkspace | None = None) -> None:
+             work: RLSWorkspace | None = None, precomputed: Gain | None = None) -> None:
     """One regularised RLS step (Algorithm 1), in place on ``P`` (``n x n``) and ``W``
     (``m x n``, or ``n`` for one output).
 
@@ -151,6 +154,8 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         Replace ``P`` by ``(P + P') / 2`` after the step (PAPER-NOTES item 3).
     work : RLSWorkspace, optional
         Scratch buffers, to allocate nothing.
+    precomputed : Gain, optional
+        :func:`gain` of this very ``(P, y, mu, lam, regularizer)``, when the caller has it.
 
     Raises
     ------
@@ -160,31 +165,31 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     """
     if work is None:
         work = RLSWorkspace(P.shape[0])
-    g, denom = gain(P, y, mu, lam, regularizer, work)
+    g, denom, form = precomputed or gain(P, y, mu, lam, regularizer, work)
     err = x - np.dot(W, y)
-    if not (denom > 0.0 and np.isfinite(denom)) or not np.isfinite(g).all():
+    # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
+    if not (denom > 0.0 and math.isfinite(denom)):
         raise NumericalFault(f"RLS denominator lambda + y'Py = {denom!r} (must be finite > 0)")
-    if not np.all(np.isfinite(err)):
+    if not math.isfinite(float(np.sum(err))):
         raise NumericalFault(f"RLS prediction error is not finite: {err!r}")
-    # Line 1 into the scratch matrix, checked before it replaces P.
+    # Lines 1-2 into the scratch matrix, checked before they replace P.  The factors 1/lambda
+    # (line 2) and 1/2 (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.
     sq = work.square
-    form = line1_form(P, mu, regularizer)
-    if form == "none":
+    half = 0.5 if symmetrize else 1.0
+    scale = half / lam
+    if form == "first-order":  # S = scale (P - mu P P), one fused GEMM (P.T: Fortran view)
         sq[...] = P
-    elif form == "exact":
-        sq[...] = _exact(P, mu, P)
+        blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
     else:
-        np.dot(P, P, out=sq)
-        sq *= -mu
-        sq += P
+        sq[...] = _exact(P, mu, P) if form == "exact" else P
+        sq *= scale
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
-    blas.dger(-1.0 / denom, g, g, a=sq.T, overwrite_a=True)
-    sq *= 1.0 / lam
-    if not np.isfinite(sq.sum()):
+    blas.dger(-scale / denom, g, g, a=sq.T, overwrite_a=True)
+    # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace suffices.
+    if not math.isfinite(sq.trace()):
         raise NumericalFault("RLS inverse correlation matrix would become non-finite")
     if symmetrize:
         np.add(sq, sq.T, out=P)
-        P *= 0.5
     else:
         P[...] = sq
     # Line 3 with k = P_new y = g / denom.

@@ -39,13 +39,9 @@ class StateVector:
             size = math.prod(shape)
             self.slices[name] = slice(start, start + size)
             self._views[name] = self.flat[start : start + size].reshape(shape)
+            if not hasattr(type(self), name):
+                setattr(self, name, self._views[name])  # plain attribute: fast in the hot loop
             start += size
-
-    def __getattr__(self, name: str) -> np.ndarray:
-        views = self.__dict__.get("_views")
-        if views is not None and name in views:
-            return views[name]
-        raise AttributeError(name)
 
     def get(self, name: str) -> float:
         """Value of a scalar part."""

@@ -249,13 +249,13 @@ class IDRNN:
     def _motor(self, r: np.ndarray):
         """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)).
 
-        Returns the drive ``W_rr s(v_r) + W_rp v_p``, the motor target, and the RLS gain and
-        denominator (``None`` when motor learning is off at this tick).
+        Returns the drive ``W_rr s(v_r) + W_rp v_p``, the motor target, and the RLS gain
+        (:class:`~ideomotor_ctrl.rls.Gain`); both ``None`` when motor learning is off.
         """
         s = self.state
         h = self.reservoir.drive(s.v_r, s.v_p, self.W_rp, out=self._h)
         if not self.learn or self.tick < self.warmup:
-            return h, None, None, None
+            return h, None, None
         W = self._readout()
         M = W @ self.W_ra
         base = W @ self.reservoir.advance(s.v_r, h, out=self._v_new)
@@ -263,9 +263,8 @@ class IDRNN:
         if self.motor_target == "derivation":
             resid /= self.reservoir.tau
         target = np.clip(self._inverse(M) @ resid, self.u_min, self.u_max)
-        g, denom = rls.gain(s.P_a, s.v_r, self.mu_a, self.lambda_a, self.regularizer,
-                            self._work)
-        return h, target, g, denom
+        return h, target, rls.gain(s.P_a, s.v_r, self.mu_a, self.lambda_a, self.regularizer,
+                                   self._work)
 
     def _inverse(self, M: np.ndarray) -> np.ndarray:
         """``M^+`` (or the damped inverse ``M' (M M' + eps I)^-1``) of the ``q x n_a`` matrix."""
@@ -292,14 +291,14 @@ class IDRNN:
         """
         s = self.state
         r = np.asarray(r, dtype=float)
-        h, target, g, denom = self._motor(r)
+        h, target, k = self._motor(r)
         v_new = self.reservoir.advance(s.v_r, h + self.W_ra @ s.v_a)
         W_ar = self._weights.W_ar
         tick = self.tick
         if target is None:
             return self._action(v_new, W_ar, tick)
         err = target - W_ar @ s.v_r
-        u = W_ar @ v_new + err * (float(g @ v_new) / denom)
+        u = W_ar @ v_new + err * (float(k.g @ v_new) / k.denom)
         return np.clip(u, self.u_min, self.u_max)
 
     def step(self, y, r) -> np.ndarray:
@@ -316,12 +315,12 @@ class IDRNN:
         if not (np.isfinite(y).all() and np.isfinite(r).all()):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {self.tick}")
         s, tick = self.state, self.tick
-        h, target, _, _ = self._motor(r)
+        h, target, k = self._motor(r)
         try:
             if target is not None:  # lines 8-9
                 rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self.mu_a, lam=self.lambda_a,
                              regularizer=self.regularizer, symmetrize=self.symmetrize,
-                             work=self._work)
+                             work=self._work, precomputed=k)
             h += self.W_ra @ s.v_a  # line 11, with the previous action
             self.reservoir.advance(s.v_r, h, out=s.v_r)
             W = self._weights

@@ -1,0 +1,79 @@
+"""Per-tick time of the IDRNN and the delayed IDRNN against the floor of the exact algorithm.
+
+The floor is the time of the same number of ``n_r x n_r`` BLAS products as one tick performs
+(``P^2`` of line 1 of Algorithm 1 for each RLS matrix: two for Algorithm 2, three for
+Algorithm 3), measured in the same process, interleaved with the controller's ticks so that a
+noisy shared machine affects both alike.  The printed ratio is what counts, not the seconds.
+
+Run: ``python benchmarks/bench_idrnn.py [--ticks 3000] [--repeats 5]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import ideomotor_ctrl as ic
+
+
+def time_controller(ctrl, plant, ticks: int) -> float:
+    """Median over blocks of the per-tick time of ``ctrl.step`` in a closed loop (seconds)."""
+    ref = ic.targets.sine(period=100)(np.arange(ticks + ctrl.preview))
+    x = plant.x0.copy()
+    per_block, block = [], 100
+    for start in range(0, ticks, block):
+        t0 = time.perf_counter()
+        for k in range(start, min(start + block, ticks)):
+            y = plant.output(x)
+            u = ctrl.step(y, ref[k + ctrl.preview])
+            x = plant.update(x, u)
+        per_block.append((time.perf_counter() - t0) / block)
+    return float(np.median(per_block))
+
+
+def time_floor(n: int, products: int, repeats: int = 2000) -> float:
+    """Median time of ``products`` ``n x n`` matrix products (seconds)."""
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=(n, n))
+    P = a @ a.T / n
+    out = np.empty((n, n))
+    samples = []
+    for _ in range(repeats // 20):
+        t0 = time.perf_counter()
+        for _ in range(20):
+            for _ in range(products):
+                np.dot(P, P, out=out)
+        samples.append((time.perf_counter() - t0) / 20)
+    return float(np.median(samples))
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ticks", type=int, default=3000)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args(argv)
+    cases = [
+        ("IDRNN (Algorithm 2)", lambda: ic.IDRNN(seed=0, warmup=0), "rnn-converging", 2),
+        ("delayed IDRNN (Algorithm 3, delay 20)", lambda: ic.IDRNN(seed=0, delay=20, warmup=0),
+         "linear-oscillator", 3),
+    ]
+    print(f"{'controller':40s} {'tick [us]':>10s} {'floor [us]':>11s} {'ratio':>6s}")
+    for label, make, plant_name, products in cases:
+        ratios, ticks_us, floors_us = [], [], []
+        for _ in range(args.repeats):
+            floor = time_floor(100, products)
+            tick = time_controller(make(), ic.plants.make(plant_name, seed=1), args.ticks)
+            floor = 0.5 * (floor + time_floor(100, products))
+            ratios.append(tick / floor)
+            ticks_us.append(tick * 1e6)
+            floors_us.append(floor * 1e6)
+        print(f"{label:40s} {np.median(ticks_us):10.1f} {np.median(floors_us):11.1f} "
+              f"{np.median(ratios):6.2f}")
+    print("ratio = controller tick / floor of the same number of 100x100 BLAS products "
+          "(aim: <= 2)")
+
+
+if __name__ == "__main__":
+    main()
