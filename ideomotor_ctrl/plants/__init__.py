@@ -3,8 +3,8 @@
 Examples
 --------
 >>> import ideomotor_ctrl as ic
->>> sorted(ic.plants.names())[:3]
-['linear-oscillator', 'rnn-converging', 'rnn-delayed']
+>>> {"rnn-converging", "linear-oscillator", "heating-tank"} <= set(ic.plants.names())
+True
 >>> ic.plants.make("rnn-oscillatory", seed=3).tau
 0.15
 """
@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from .base import InputDelay, Plant, Scaling
+from .heating_tank import HeatingTank
 from .oscillator import LinearOscillator
 from .random_rnn import RandomRNN, delayed_rnn, regime
 
@@ -66,8 +67,11 @@ register("rnn-delayed", delayed_rnn,
          "random 5-neuron network, action delayed 50 ticks (paper Fig. 6)")
 register("linear-oscillator", lambda seed=None, **p: LinearOscillator(**p),
          "linear oscillator with one positive control direction (paper Fig. 5)")
+register("heating-tank", lambda seed=None, **p: HeatingTank(**p),
+         "heated tank with a plug-flow pipe, flow 2-10 L/min, dt 2 s (paper Fig. 7, PLANTS.md 3)")
 
 __all__ = [
+    "HeatingTank",
     "InputDelay",
     "LinearOscillator",
     "Plant",
