@@ -24,6 +24,22 @@ def names() -> list[str]:
     return list(_REGISTRY)
 
 
+def describe(name: str) -> str:
+    """One-line description of a registered controller."""
+    return _REGISTRY[_known(name)][1]
+
+
+def factory(name: str) -> Callable:
+    """The factory registered under ``name`` (to inspect which keywords it accepts)."""
+    return _REGISTRY[_known(name)][0]
+
+
+def _known(name: str) -> str:
+    if name not in _REGISTRY:
+        raise ValueError(f"controller {name!r} is unknown: choose one of {sorted(_REGISTRY)}")
+    return name
+
+
 def make(name: str, seed=None, **params):
     """Make the registered controller ``name``."""
     if name not in _REGISTRY:
@@ -37,4 +53,5 @@ register("idrnn-paper-literal",
          lambda seed=None, **p: IDRNN(seed=seed, preset="paper-literal", **p),
          "ideomotor RNN exactly as printed (fails: see PAPER-NOTES)")
 
-__all__ = ["IDRNN", "Controller", "ControllerFault", "make", "names", "register"]
+__all__ = ["IDRNN", "Controller", "ControllerFault", "describe", "factory", "make", "names",
+           "register"]
