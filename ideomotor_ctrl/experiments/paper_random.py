@@ -1,0 +1,222 @@
+"""The paper's first experiments over many draws: random networks, the oscillator, the delayed
+network (paper Figs. 2 to 6; PLANTS.md sections 1 and 2).
+
+For each plant and each controller specification, ``seeds`` runs; seed ``s`` draws the plant
+and the controller from separate streams (:func:`ideomotor_ctrl.seeding.seed_streams`).  The
+error of a run is the mean ``|y - r|`` over its last 100 ticks (the paper's "L1 error over the
+last 100 time steps", sum or mean unsaid: PAPER-NOTES item 9).  A run that did not finish
+(diverged, invalid measurement, controller fault) counts as diverged and its error as
+infinite.  The delayed IDRNN is given the reference ``delay`` ticks ahead (its ``preview``), so
+its error is the plain ``|y[k] - r[k]|``: the "delay alignment" the table names.
+
+Other controllers join the table by appending a :class:`ControllerSpec` to
+:data:`CONTROLLER_SPECS` (a factory of the case, the plant and the seed).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from .. import plants as plant_registry
+from ..controllers.idrnn import IDRNN
+from ..seeding import seed_streams
+from ..simulate import simulate
+from ..targets import sine
+
+
+@dataclass(frozen=True)
+class PlantCase:
+    """One plant of the experiment with the paper's plant-specific settings."""
+
+    plant: str
+    steps: int
+    delay: int = 0
+    lambda_f: float | None = None
+    paper_eta: float = 1.0
+    paper_figure: float | None = None
+    paper_note: str = ""
+
+
+CASES = [
+    PlantCase("rnn-converging", 3000, paper_figure=0.0006, paper_note="Fig. 2"),
+    PlantCase("rnn-oscillatory", 3000, paper_figure=0.0046, paper_note="Fig. 3"),
+    PlantCase("rnn-diverging", 3000, paper_figure=0.0017, paper_note="Fig. 4"),
+    PlantCase("linear-oscillator", 3000, delay=20, lambda_f=0.995, paper_eta=1e-4,
+              paper_note="Fig. 5 (no figure given)"),
+    PlantCase("rnn-delayed", 6000, delay=55, paper_eta=1e4,
+              paper_note="Fig. 6: converges after about 4000 ticks"),
+]
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A row group of the table: a label, a factory and the settings to print beside it."""
+
+    label: str
+    factory: Callable  # (case, plant, seed) -> controller
+    settings: str = ""
+    plants: tuple[str, ...] | None = None  # None: every case
+    extra: dict = field(default_factory=dict)
+
+
+def _idrnn(preset: str):
+    def factory(case: PlantCase, plant, seed):
+        kw = {"delay": case.delay}
+        if case.lambda_f is not None:
+            kw["lambda_f"] = case.lambda_f
+        if preset == "paper-literal":
+            kw["eta"] = case.paper_eta
+        return IDRNN(preset=preset, seed=seed, **kw)
+
+    return factory
+
+
+CONTROLLER_SPECS: list[ControllerSpec] = [
+    ControllerSpec("IDRNN default", _idrnn("default"),
+                   "preset default; delay and lambda_f per plant (paper)"),
+    ControllerSpec("IDRNN paper-literal", _idrnn("paper-literal"),
+                   "Algorithms 2/3 as printed; paper's eta per plant"),
+]
+
+
+def run_one(case: PlantCase, spec: ControllerSpec, seed: int, *, record: bool = False):
+    """One run of the experiment; returns its summary (and the run when ``record``)."""
+    plant_seed, ctrl_seed = seed_streams(seed)
+    plant = plant_registry.make(case.plant, seed=plant_seed)
+    ctrl = spec.factory(case, plant, ctrl_seed)
+    run = simulate(plant, ctrl, sine(period=100), case.steps, record_states=record,
+                   record=("perception", "future") if record else ())
+    summary = {"plant": case.plant, "controller": spec.label, "seed": seed,
+               "status": run.status, "end_tick": run.end_tick, "mae_last100": run.mae(last=100)}
+    return (summary, run) if record else summary
+
+
+def _job(args):
+    case, spec_idx, seed = args  # specs by index: their factories need not pickle
+    return run_one(case, CONTROLLER_SPECS[spec_idx], seed)
+
+
+def summarise(rows: list[dict]) -> dict:
+    """Median, 90th percentile, success fractions and divergence fraction of a row group."""
+    err = np.array([r["mae_last100"] for r in rows], dtype=float)
+    finished = np.array([r["status"] == "finished" for r in rows])
+    return {
+        "seeds": len(rows),
+        "median": float(np.median(err)),
+        "p90": float(np.percentile(err, 90, method="higher")),  # defined with inf errors too
+        "below_0.01": float(np.mean(err < 0.01)),
+        "below_0.05": float(np.mean(err < 0.05)),
+        "diverged": float(np.mean(~finished)),
+    }
+
+
+def _fmt(v: float) -> str:
+    return "-" if not math.isfinite(v) else f"{v:.2g}"
+
+
+def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False) -> list[Path]:
+    """Run the experiment and write the table (Markdown, CSV) and the figures under
+    ``out / "paper"``.  Returns the paths written."""
+    seeds = (3 if quick else 50) if seeds is None else seeds
+    if seeds < 1:
+        raise ValueError(f"seeds={seeds} must be >= 1")
+    cases = [replace(c, steps=600) for c in CASES] if quick else CASES
+    out = Path(out) / "paper"
+    out.mkdir(parents=True, exist_ok=True)
+    jobs_list = [(c, j, s) for c in cases for j, spec in
+                 enumerate(CONTROLLER_SPECS) if spec.plants is None or c.plant in spec.plants
+                 for s in range(seeds)]
+    if jobs > 1:
+        with ProcessPoolExecutor(jobs) as pool:
+            rows = list(pool.map(_job, jobs_list, chunksize=4))
+    else:
+        rows = [_job(a) for a in jobs_list]
+    written = [_write_csv(out / "random-networks-runs.csv", rows)]
+    table = []
+    for case in cases:
+        for spec in CONTROLLER_SPECS:
+            group = [r for r in rows if r["plant"] == case.plant and r["controller"] == spec.label]
+            if group:
+                table.append({"plant": case.plant, "controller": spec.label} | summarise(group)
+                             | {"paper": case.paper_figure, "paper_note": case.paper_note,
+                                "settings": spec.settings})
+    written.append(_write_csv(out / "random-networks.csv", table))
+    written.append(_write_markdown(out / "random-networks.md", table, seeds, quick))
+    written += _figures(out, rows, cases)
+    return written
+
+
+def _write_csv(path: Path, rows: list[dict]) -> Path:
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return path
+
+
+def _write_markdown(path: Path, table: list[dict], seeds: int, quick: bool) -> Path:
+    lines = [
+        "# The paper's first experiments over many draws",
+        "",
+        "Generated by `ideomotor-ctrl reproduce random-networks"
+        + (" --quick" if quick else "") + f" --seeds {seeds}`; do not edit by hand.",
+        "",
+        "Error: mean |y[k] - r[k]| over the last 100 ticks (3000-tick runs, 6000 for "
+        "`rnn-delayed`), target sin(2 pi k / 100). A seed draws both the plant and the network "
+        "(separate streams). Diverged: the run ended early (|y| > 1e6, non-finite measurement "
+        "or controller fault); its error counts as infinite. The delayed IDRNN is fed r[k + "
+        "delay] (its preview), so y[k] is compared with r[k] without lag. Paper: its single "
+        "hand-picked draw per plant (mean assumed, PAPER-NOTES item 9).",
+        "",
+        "| plant | controller | seeds | median | p90 | < 0.01 | < 0.05 | diverged | paper |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for t in table:
+        paper = t["paper_note"] if t["paper"] is None else f"{t['paper']:g} ({t['paper_note']})"
+        lines.append(
+            f"| {t['plant']} | {t['controller']} | {t['seeds']} | {_fmt(t['median'])} | "
+            f"{_fmt(t['p90'])} | {t['below_0.01']:.2f} | {t['below_0.05']:.2f} | "
+            f"{t['diverged']:.2f} | {paper} |")
+    lines += ["", "Settings:", ""]
+    for label in dict.fromkeys(t["controller"] for t in table):
+        settings = next(t["settings"] for t in table if t["controller"] == label)
+        lines.append(f"- {label}: {settings}")
+    lines += ["", "Figures: `random-networks-<plant>.png`, the run of the default IDRNN whose "
+              "error is the median of its seeds (states grey, y blue, u red, r green)."]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _figures(out: Path, rows: list[dict], cases: list[PlantCase]) -> list[Path]:
+    from ..plotting import plot_run, pyplot
+
+    plt = pyplot()
+    written = []
+    spec = CONTROLLER_SPECS[0]
+    for case in cases:
+        group = [r for r in rows if r["plant"] == case.plant and r["controller"] == spec.label]
+        if not group:
+            continue
+        errs = np.array([r["mae_last100"] for r in group])
+        order = np.argsort(errs, kind="stable")
+        typical = group[order[len(order) // 2]]
+        _, res = run_one(case, spec, typical["seed"], record=True)
+        fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 5.2), sharex=False)
+        plot_run(res, ax1, title=f"{case.plant}, {spec.label}, seed {typical['seed']} "
+                 f"(median error {typical['mae_last100']:.2g}; {case.paper_note})")
+        plot_run(res, ax2, start=max(0, len(res.y) - 300), states=False,
+                 signals=("perception", "future"), title="last 300 ticks")
+        ax1.set_ylim(-4, 4)
+        fig.tight_layout()
+        path = out / f"random-networks-{case.plant}.png"
+        fig.savefig(path, dpi=80)
+        plt.close(fig)
+        written.append(path)
+    return written

@@ -1,0 +1,62 @@
+"""Figures of runs (matplotlib, imported lazily with the Agg backend).
+
+Colours follow the paper's figures: plant states grey, measurement ``y`` blue, action ``u``
+red, reference ``r`` green; the IDRNN's perception orange and future prediction cyan.
+"""
+
+from __future__ import annotations
+
+COLOURS = {"x": "0.7", "y": "tab:blue", "u": "tab:red", "r": "tab:green",
+           "perception": "tab:orange", "future": "tab:cyan", "prediction": "tab:purple"}
+
+
+def pyplot():
+    """``matplotlib.pyplot`` on the non-interactive Agg backend."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_run(run, ax=None, *, states: bool = True, signals=(), title: str | None = None,
+             start: int = 0, stop: int | None = None):
+    """Plot one run like the paper's figures 2 to 6: states, ``y``, ``u`` and ``r``.
+
+    Parameters
+    ----------
+    run : SimulationResult
+        The run (its ``x`` is drawn when it was recorded and ``states`` is true).
+    ax : matplotlib Axes, optional
+        Where to draw (a new figure otherwise).
+    signals : sequence of str
+        Recorded controller signals to add (``"perception"``, ``"future"``).
+    title : str, optional
+        Axes title.
+    start, stop : int
+        Tick range.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    plt = pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3.2))
+    sl = slice(start, stop)
+    k = range(len(run.y))[sl]
+    if states and run.x is not None:
+        ax.plot(k, run.x[sl, : min(run.x.shape[1], 10)], color=COLOURS["x"], lw=0.6)
+    ax.plot(k, run.u[sl, 0], color=COLOURS["u"], lw=0.7, label="u (action)")
+    for name in signals:
+        if name in run.signals:
+            ax.plot(k, run.signals[name][sl, 0], color=COLOURS.get(name, "k"), lw=0.8,
+                    label=name)
+    ax.plot(k, run.r[sl, 0], color=COLOURS["r"], lw=1.0, ls="--", label="r (target)")
+    ax.plot(k, run.y[sl, 0], color=COLOURS["y"], lw=1.0, label="y (measurement)")
+    ax.set_xlabel("tick")
+    ax.legend(loc="upper right", fontsize=7, ncol=4)
+    if title:
+        ax.set_title(title, fontsize=9)
+    return ax
