@@ -13,7 +13,7 @@ Examples
 """
 
 from . import metrics, plants, rls, targets
-from .controllers import IDRNN
+from .controllers import IDRNN, PID
 from .controllers.base import Controller, ControllerFault
 from .simulate import SimulationResult, simulate
 
@@ -21,6 +21,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "IDRNN",
+    "PID",
     "Controller",
     "ControllerFault",
     "SimulationResult",

@@ -10,6 +10,7 @@ from collections.abc import Callable
 
 from .base import Controller, ControllerFault
 from .idrnn import IDRNN
+from .pid import PID
 
 _REGISTRY: dict[str, tuple[Callable, str]] = {}
 
@@ -53,5 +54,20 @@ register("idrnn-paper-literal",
          lambda seed=None, **p: IDRNN(seed=seed, preset="paper-literal", **p),
          "ideomotor RNN exactly as printed (fails: see PAPER-NOTES)")
 
-__all__ = ["IDRNN", "Controller", "ControllerFault", "describe", "factory", "make", "names",
-           "register"]
+
+def _pid_relay(seed=None, plant=None, rule="ziegler-nichols", **params):
+    """A PID tuned on ``plant`` by a relay experiment (:func:`.pid_tuning.relay_autotune`)."""
+    from .pid_tuning import relay_autotune
+
+    if plant is None:
+        raise ValueError("pid-relay needs plant=...: it is tuned by an experiment on the plant")
+    return relay_autotune(plant, rule=rule).pid(**params)
+
+
+register("pid", lambda seed=None, **p: PID(**p),
+         "discrete PID, parallel form, derivative on the measurement, anti-windup")
+register("pid-relay", _pid_relay,
+         "PID tuned by a relay experiment on the plant (Astrom-Hagglund), Ziegler-Nichols rule")
+
+__all__ = ["IDRNN", "PID", "Controller", "ControllerFault", "describe", "factory", "make",
+           "names", "register"]

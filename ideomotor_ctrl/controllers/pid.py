@@ -1,0 +1,235 @@
+"""A discrete PID controller: parallel form, derivative on the measurement with a first-order
+filter, output limits, anti-windup and set-point weighting.
+
+The algorithm is the computer implementation of Astrom and Hagglund (*Advanced PID Control*,
+ISA 2006, section 13.4, and *PID Controllers*, 1995, section 3.7), in parallel gains, with the
+sampling period ``h`` (``dt``)::
+
+    P[k] = kp (b r[k] - y[k])                                   set-point weight b
+    D[k] = Tf/(Tf+h) D[k-1] + kd/(Tf+h) (yd[k] - yd[k-1]),  yd = c r - y
+    v[k] = u0 + s (P[k] + I[k] + D[k])                           s = direction (+1 or -1)
+    u[k] = clip(v[k], u_min, u_max)
+    I[k+1] = I[k] + ki h e[k] + (h/Tt) s (u[k] - v[k])           e = r - y (back-calculation)
+
+``c = 0`` (the default) puts the derivative on the measurement only, so a step of ``r`` gives no
+derivative kick; the derivative filter is backward Euler (stable for every ``Tf >= 0``), the
+integral forward Euler.  With ``b = c = 1``, no limits and ``s = 1`` the controller is the linear
+system ``u = u0 + C(z) e`` with
+
+    C(z) = kp + ki h / (z - 1) + kd (z - 1) / ((Tf + h) z - Tf),
+
+which the tests check against python-control's response of that transfer function.
+
+Anti-windup (``anti_windup``): ``"back-calculation"`` (tracking time constant ``Tt``, default
+``sqrt(Ti Td)`` or ``Ti`` when there is no derivative, Astrom-Hagglund's rule of thumb),
+``"conditional"`` (the integral is frozen while the output is saturated and the error would drive
+it further into saturation), or ``"none"``.
+
+The PID is single-input single-output and works in the signals ``simulate`` gives it (the
+plant's normalised units); ``u_min``/``u_max`` are in those units too
+(:func:`~ideomotor_ctrl.controllers.pid_tuning.normalised_limits` gives a plant's).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..state import StateVector
+from ..validation import check_choice, check_real
+from .base import ControllerFault
+
+ANTI_WINDUP = ("back-calculation", "conditional", "none")
+
+
+class PID:
+    """Discrete parallel-form PID with filtered derivative on the measurement.
+
+    Parameters
+    ----------
+    kp, ki, kd : float
+        Proportional, integral (per second) and derivative (seconds) gains, ``>= 0``; the sign
+        of the loop is ``direction``.
+    dt : float
+        Sampling period ``h`` (the plant's ``dt``; 1 for a plant in ticks).
+    tf : float, optional
+        Time constant of the derivative filter, ``>= 0``.  Default ``kd / (kp N)`` with
+        ``N = n_filter`` (``Td / N``, Astrom-Hagglund), or ``dt`` when ``kp = 0``.
+    n_filter : float
+        ``N`` of the default filter, ``> 0`` (typical 2 to 20).
+    b, c : float
+        Set-point weights of the proportional and derivative terms, in ``[0, 1]``.
+    u_min, u_max : float
+        Output limits (``-inf``/``inf`` for none); ``u_min <= u_max``.
+    anti_windup : {"back-calculation", "conditional", "none"}
+        Anti-windup scheme.
+    tt : float, optional
+        Tracking time constant of the back-calculation, ``> 0``.
+    direction : {1, -1}
+        ``-1`` for a reverse-acting loop (the plant's gain is negative).
+    u0 : float
+        Output bias (the operating point's action).
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> pid = ic.PID(kp=0.5, ki=0.1, kd=0.0)
+    >>> run = ic.simulate(ic.plants.make("linear-oscillator"), pid, 0.5, steps=3)
+    >>> [round(float(u), 3) for u in run.u[:, 0]]
+    [0.25, 0.287, 0.321]
+    """
+
+    n_y = 1
+    n_r = 1
+    n_u = 1
+    preview = 0
+    signal_units = {"p": None, "i": None, "d": None, "v": "u"}
+
+    def __init__(self, kp: float = 1.0, ki: float = 0.0, kd: float = 0.0, *, dt: float = 1.0,
+                 tf: float | None = None, n_filter: float = 10.0, b: float = 1.0, c: float = 0.0,
+                 u_min: float = -math.inf, u_max: float = math.inf,
+                 anti_windup: str = "back-calculation", tt: float | None = None,
+                 direction: int = 1, u0: float = 0.0, seed=None):
+        self.kp = check_real("kp", kp, low=0.0)
+        self.ki = check_real("ki", ki, low=0.0)
+        self.kd = check_real("kd", kd, low=0.0)
+        self.dt = check_real("dt", dt, low=0.0, low_open=True)
+        self.n_filter = check_real("n_filter", n_filter, low=0.0, low_open=True)
+        if tf is None:
+            tf = self.kd / (self.kp * self.n_filter) if self.kp > 0 else self.dt
+        self.tf = check_real("tf", tf, low=0.0)
+        self.b = check_real("b", b, low=0.0, high=1.0)
+        self.c = check_real("c", c, low=0.0, high=1.0)
+        self.u_min = _limit("u_min", u_min)
+        self.u_max = _limit("u_max", u_max)
+        if self.u_min > self.u_max:
+            raise ValueError(f"u_min={u_min} exceeds u_max={u_max}: need u_min <= u_max")
+        self.anti_windup = check_choice("anti_windup", anti_windup, ANTI_WINDUP)
+        if tt is None:
+            ti = self.kp / self.ki if self.ki > 0 and self.kp > 0 else self.dt
+            td = self.kd / self.kp if self.kp > 0 else 0.0
+            tt = math.sqrt(ti * td) if td > 0 else ti
+            tt = max(tt, self.dt)
+        self.tt = check_real("tt", tt, low=0.0, low_open=True)
+        if direction not in (1, -1):
+            raise ValueError(f"direction={direction!r} is not allowed: choose 1 or -1")
+        self.direction = int(direction)
+        self.u0 = check_real("u0", u0)
+        self.seed = seed  # unused: the PID is deterministic; accepted for the registry
+        self._ad = self.tf / (self.tf + self.dt)
+        self._bd = self.kd / (self.tf + self.dt)
+        self.state = StateVector({"I": (), "D": (), "yd_prev": (), "started": (), "u": ()})
+        self._signals: dict[str, np.ndarray] = {}
+        self.reset()
+
+    @property
+    def params(self) -> dict[str, float | str | int]:
+        """The constructor's parameters (to record beside results)."""
+        return {"kp": self.kp, "ki": self.ki, "kd": self.kd, "dt": self.dt, "tf": self.tf,
+                "b": self.b, "c": self.c, "u_min": self.u_min, "u_max": self.u_max,
+                "anti_windup": self.anti_windup, "tt": self.tt, "direction": self.direction,
+                "u0": self.u0}
+
+    def reset(self) -> None:
+        """Integral, filter and derivative memory back to zero."""
+        self.state.flat[...] = 0.0
+        self._signals = {}
+
+    def _terms(self, y: float, r: float):
+        s = self.state
+        yd = self.c * r - y
+        yd_prev = s.get("yd_prev") if s.get("started") else yd  # no kick at the first tick
+        p = self.kp * (self.b * r - y)
+        d = self._ad * s.get("D") + self._bd * (yd - yd_prev)
+        v = self.u0 + self.direction * (p + s.get("I") + d)
+        u = min(max(v, self.u_min), self.u_max)
+        return p, d, v, u, yd
+
+    @staticmethod
+    def _scalars(y, r) -> tuple[float, float]:
+        y = np.asarray(y, dtype=float).reshape(-1)
+        r = np.asarray(r, dtype=float).reshape(-1)
+        if y.size != 1 or r.size != 1:
+            raise ValueError(f"PID is single-loop: got y of size {y.size} and r of size {r.size}")
+        return float(y[0]), float(r[0])
+
+    def output(self, y, r) -> np.ndarray:
+        """The action :meth:`step` would return for ``(y, r)``, without changing the state."""
+        y, r = self._scalars(y, r)
+        return np.array([self._terms(y, r)[3]])
+
+    def step(self, y, r) -> np.ndarray:
+        """One tick: ``u[k]`` from ``y[k]`` and ``r[k]``; then the integral is updated."""
+        y, r = self._scalars(y, r)
+        if not (math.isfinite(y) and math.isfinite(r)):
+            raise ControllerFault(f"PID got a non-finite input y={y}, r={r}")
+        s = self.state
+        p, d, v, u, yd = self._terms(y, r)
+        e = r - y
+        i_old = s.get("I")
+        if self.anti_windup == "back-calculation":
+            i_new = i_old + self.ki * self.dt * e + self.dt / self.tt * self.direction * (u - v)
+        elif self.anti_windup == "conditional":
+            pushing = (v > self.u_max and self.direction * e > 0) or (
+                v < self.u_min and self.direction * e < 0)
+            i_new = i_old if pushing else i_old + self.ki * self.dt * e
+        else:
+            i_new = i_old + self.ki * self.dt * e
+        s.set("I", i_new)
+        s.set("D", d)
+        s.set("yd_prev", yd)
+        s.set("started", 1.0)
+        s.set("u", u)
+        self._signals = {"p": np.array([p]), "i": np.array([i_old]), "d": np.array([d]),
+                         "v": np.array([v]), "saturated": np.array([float(u != v)])}
+        return np.array([u])
+
+    def signals(self) -> dict[str, np.ndarray]:
+        """The last tick's terms ``p``, ``i``, ``d`` (PID units), unsaturated output ``v`` and
+        ``saturated`` (1 when the output limit was active)."""
+        return self._signals
+
+    def get_state(self) -> np.ndarray:
+        """A copy of the whole state (a checkpoint)."""
+        return self.state.flat.copy()
+
+    def set_state(self, flat) -> None:
+        """Resume from :meth:`get_state`'s vector, bit for bit."""
+        self.state.copy_from(flat)
+
+    def frozen(self) -> PID:
+        """The PID does not learn: a copy with the same parameters and state."""
+        twin = PID(**{k: v for k, v in self.params.items()})
+        twin.set_state(self.get_state())
+        return twin
+
+    def transfer_function(self):
+        """``C(z)`` from ``e`` to ``u - u0`` for ``b = c = 1`` and no limits (python-control).
+
+        Examples
+        --------
+        >>> C = PID(kp=1.0, ki=0.5, kd=0.2, tf=0.1).transfer_function()
+        >>> C.dt
+        1.0
+        """
+        import control
+
+        h, tf = self.dt, self.tf
+        z = control.tf([1.0, 0.0], [1.0], h)
+        return self.direction * (self.kp + self.ki * h / (z - 1)
+                                 + self.kd * (z - 1) / ((tf + h) * z - tf))
+
+    def __repr__(self) -> str:
+        return (f"PID(kp={self.kp:.4g}, ki={self.ki:.4g}, kd={self.kd:.4g}, "
+                f"direction={self.direction}, anti_windup={self.anti_windup!r})")
+
+
+def _limit(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}={value!r} is not a real number") from None
+    if math.isnan(v):
+        raise ValueError(f"{name}={value!r} is NaN: give a real number or +-inf")
+    return v
