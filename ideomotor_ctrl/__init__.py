@@ -15,6 +15,7 @@ Examples
 from . import metrics, plants, rls, targets
 from .controllers import IDRNN, PID
 from .controllers.base import Controller, ControllerFault
+from .interconnect import closed_loop
 from .simulate import SimulationResult, simulate
 
 __version__ = "0.1.0"
@@ -25,6 +26,7 @@ __all__ = [
     "Controller",
     "ControllerFault",
     "SimulationResult",
+    "closed_loop",
     "metrics",
     "plants",
     "rls",

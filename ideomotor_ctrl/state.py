@@ -51,6 +51,14 @@ class StateVector:
         """Assign a scalar part."""
         self._views[name][()] = value
 
+    def __deepcopy__(self, memo) -> StateVector:
+        """A copy whose views are views of its own flat vector (``copy.deepcopy`` of a
+        controller: numpy's deepcopy of the views alone would detach them from ``flat``)."""
+        twin = StateVector(self.layout)
+        twin.flat[...] = self.flat
+        memo[id(self)] = twin
+        return twin
+
     def copy_from(self, flat) -> None:
         """Load a whole state (a checkpoint or python-control's state vector)."""
         flat = np.asarray(flat, dtype=float)

@@ -50,13 +50,13 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault
+from .base import ControllerFault, IOSystemMixin
 from .presets import PRESETS
 
 MOTOR_TARGETS = ("derivation", "printed")
 
 
-class IDRNN:
+class IDRNN(IOSystemMixin):
     """Ideomotor recurrent neural network controller (paper, Algorithms 2 and 3).
 
     Every parameter defaults to the chosen ``preset``; any given value overrides it.

@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from .base import InputDelay, Plant, Scaling
+from .from_iosystem import IOSystemPlant, discretize, from_iosystem
 from .heating_tank import HeatingTank
 from .oscillator import LinearOscillator
 from .random_rnn import RandomRNN, delayed_rnn, regime
@@ -71,6 +72,9 @@ register("heating-tank", lambda seed=None, **p: HeatingTank(**p),
          "heated tank with a plug-flow pipe, flow 2-10 L/min, dt 2 s (paper Fig. 7, PLANTS.md 3)")
 
 __all__ = [
+    "IOSystemPlant",
+    "discretize",
+    "from_iosystem",
     "HeatingTank",
     "InputDelay",
     "LinearOscillator",
