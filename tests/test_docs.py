@@ -1,0 +1,24 @@
+"""The Sphinx site builds (the examples are run by tests/test_examples.py, skipped here)."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_docs_build(tmp_path):
+    pytest.importorskip("sphinx")
+    pytest.importorskip("numpydoc")
+    env = dict(os.environ, IDEOMOTOR_DOCS_SKIP_EXAMPLES="1")
+    proc = subprocess.run(
+        [sys.executable, "-m", "sphinx", "-q", "-b", "html", "-d", str(tmp_path / "doctrees"),
+         str(ROOT / "docs"), str(tmp_path / "html")],
+        capture_output=True, text=True, env=env, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    html = (tmp_path / "html" / "index.html").read_text()
+    assert "ideomotor-ctrl" in html
+    assert (tmp_path / "html" / "generated" / "ideomotor_ctrl.IDRNN.html").exists()
