@@ -78,6 +78,19 @@ def test_varying_flow_matches_a_fine_plug_flow_simulation():
     np.testing.assert_allclose(ys, fine_outlet(p, flows, p.x0[0]), atol=2e-4)
 
 
+@pytest.mark.parametrize("extra", np.linspace(0.0, 0.05, 11))
+def test_pipe_volume_ending_on_a_tick_boundary_counts_one_tick(extra):
+    # At q_min the pipe holds exactly 15 ticks of water: rounding decides in which tick the exit
+    # instant falls, and exactly one tick may be chosen (a double count once gave 80 degC).
+    p = HeatingTank()
+    n = p.history
+    x = p.x0.copy()
+    x[1 : n + 1] = 40.0
+    x[n + 1 :] = 2.0
+    x[-1] = 2.0 + extra
+    assert p.output(x)[0] == pytest.approx(40.0, abs=1e-6)
+
+
 def test_limits_are_enforced():
     p = HeatingTank()
     np.testing.assert_array_equal(p.update(p.x0, [0.5]), p.update(p.x0, [2.0]))

@@ -30,9 +30,9 @@ such a flow, so the discrete plant has no discretisation error at all:
 State, a fixed-size vector so that the CasADi form (:mod:`.casadi_form`) is the same code:
 ``[T[k], T[k-1], ..., T[k-N], q[k-1], ..., q[k-N]]`` with ``N = history`` ticks, which must
 cover the longest delay (``V_pipe`` at ``q_min``: 15 ticks with the defaults, so ``N = 16``).
-The tick ``m`` is chosen without branches: each past tick ``i`` gets the weight
-``[A_i >= V_pipe] - [A_{i+1} >= V_pipe]`` (exactly one is 1) through ``ops.if_else``, which
-CasADi evaluates elementwise.
+The tick ``m`` is chosen without branches: with ``R_i = [A_i >= V_pipe]`` (``i = 0`` the last
+tick, the oldest forced to 1) each past tick gets the weight ``R_i - R_{i-1}``, exactly one of
+which is 1 (``ops.if_else``, which CasADi evaluates elementwise).
 
 =========================  ==============  ===================================
 parameter                  default         unit
@@ -123,8 +123,7 @@ class HeatingTank(Plant):
             history = longest + 1
         self.history = check_int("history", history, low=longest + 1)
         n = self.history
-        # Volume of past tick i (0 = the last one) and the volume pumped after it, as matrices
-        # on the flow history: cum = L q, after = cum - q dt / 60.
+        # Volume pumped since the start of past tick i (0 = the last one): cum = L q dt / 60.
         self._liters = self.dt_s / 60.0
         self._cum = np.tril(np.ones((n, n))) * self._liters
         T0 = self.steady_state(self.q0)
@@ -163,11 +162,11 @@ class HeatingTank(Plant):
     def _measure(self, x, ops):
         n = self.history
         T_past, q_past = x[1 : n + 1], x[n + 1 :]
-        cum = ops.matmul(self._cum, q_past)  # volume pumped since the start of past tick i
-        after = cum - self._liters * q_past  # ... since its end
+        cum = ops.matmul(self._cum, q_past)  # A_i: volume pumped since the start of past tick i
+        after = ops.concat([0.0, cum[0 : n - 1]])  # ... since its end
         s = ops.clip(self.dt_s - 60.0 * (self.v_pipe - after) / q_past, 0.0, self.dt_s)
         candidate = self._relax(T_past, q_past, s, ops)
-        reached = ops.if_else(cum >= self.v_pipe, 1.0, 0.0)
-        reached = ops.concat([reached[0 : n - 1], 1.0])  # the oldest tick closes the chain
-        before = ops.if_else(after >= self.v_pipe, 0.0, 1.0)
-        return ops.concat([ops.matmul((reached * before).T, candidate)])
+        # The first past tick whose volume reaches V_pipe; the oldest one closes the chain.
+        reached = ops.concat([ops.if_else(cum[0 : n - 1] >= self.v_pipe, 1.0, 0.0), 1.0])
+        first = reached - ops.concat([0.0, reached[0 : n - 1]])
+        return ops.concat([ops.matmul(first.T, candidate)])
