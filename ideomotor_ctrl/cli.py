@@ -16,6 +16,7 @@ import sys
 
 COMMAND_MODULES = [
     "ideomotor_ctrl.experiments",  # reproduce: the paper's experiments
+    "ideomotor_ctrl.compare.commands",  # compare, list, run: comparisons (the main job)
 ]
 
 

@@ -1,0 +1,179 @@
+"""The subcommands ``compare``, ``list`` and ``run`` of ``ideomotor-ctrl``.
+
+``ideomotor-ctrl compare [SCENARIO]``
+    Run a scenario (a path, a name under ``comparisons/``, or an embedded name; none: the
+    embedded ``default``) into ``--out`` (default ``comparisons/<name>/``), skipping runs already
+    stored, and write its report there.
+``ideomotor-ctrl list``
+    The registered plants and controllers and the scenarios found, with descriptions.
+``ideomotor-ctrl run PLANT CONTROLLER``
+    One run through the same code as a comparison; prints the metrics and saves the run and a
+    plot under ``--out`` (default ``runs/``).
+
+Examples
+--------
+>>> from ideomotor_ctrl.cli import main
+>>> main(["list"])  # doctest: +ELLIPSIS
+plants:
+...
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from pathlib import Path
+
+import tomllib
+
+from .. import controllers, plants
+
+
+def add_command(subparsers) -> None:
+    """Register ``compare``, ``list`` and ``run``."""
+    from .executors import EXECUTORS
+
+    p = subparsers.add_parser(
+        "compare", help="run a comparison scenario and write its report (the main job)",
+        description="Run every plant x controller x seed of a scenario (TOML), store each run "
+                    "as it finishes (a re-run skips what is done), and write an HTML, Markdown "
+                    "and CSV report into the output folder.")
+    p.add_argument("scenario", nargs="?", default=None,
+                   help="scenario file or name (default: the embedded 'default', about a minute)")
+    p.add_argument("--jobs", type=int, default=1, help="parallel workers (default 1)")
+    p.add_argument("--executor", choices=EXECUTORS, default=None,
+                   help="serial, process or dask (default: serial for --jobs 1, else process; "
+                        "dask with --scheduler)")
+    p.add_argument("--scheduler", default=None,
+                   help="address of a Dask scheduler (default: a local cluster for the run)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="output folder (default comparisons/<scenario name>/)")
+    p.add_argument("--seeds", type=int, default=None,
+                   help="use only the first N seeds of the scenario")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace results of another scenario found in --out")
+    p.add_argument("--no-report", action="store_true", help="run only, write no report")
+    p.set_defaults(func=_compare)
+
+    p = subparsers.add_parser("list", help="list plants, controllers and scenarios",
+                              description="The registered plants and controllers, and the "
+                                          "scenarios under comparisons/ and embedded ones.")
+    p.add_argument("--folder", type=Path, default=Path("comparisons"),
+                   help="where to look for scenario files (default comparisons/)")
+    p.set_defaults(func=_list)
+
+    p = subparsers.add_parser(
+        "run", help="one plant, one controller: metrics and a plot",
+        description="Run one controller on one plant with the comparisons' code; prints the "
+                    "metrics and writes the run (.npz) and a plot (.png) under --out.")
+    p.add_argument("plant", help="registered plant name (see `ideomotor-ctrl list`)")
+    p.add_argument("controller", help="registered controller name")
+    p.add_argument("--steps", type=int, default=3000, help="ticks (default 3000)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the plant and controller draws")
+    p.add_argument("--out", type=Path, default=Path("runs"), help="output folder (default runs/)")
+    p.add_argument("--reference", default=None,
+                   help="reference kind: sine (period 100), heating-tank, ... (default: "
+                        "heating-tank for the heating-tank plant, else sine)")
+    p.add_argument("-p", "--param", action="append", default=[], metavar="KEY=VALUE",
+                   help="controller parameter (TOML value), repeatable, e.g. -p delay=20")
+    p.add_argument("--plant-param", action="append", default=[], metavar="KEY=VALUE",
+                   help="plant parameter (TOML value), repeatable")
+    p.set_defaults(func=_run)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from . import find, load, run_scenario
+
+    path = find(args.scenario)
+    scenario = load(path)
+    if args.seeds is not None:
+        if not 1 <= args.seeds <= len(scenario.seeds):
+            raise ValueError(f"--seeds={args.seeds} must be in [1, {len(scenario.seeds)}] "
+                             f"(the scenario's seeds)")
+        scenario = replace(scenario, seeds=scenario.seeds[: args.seeds])
+    executor = args.executor or ("dask" if args.scheduler else
+                                 "serial" if args.jobs == 1 else "process")
+    out = args.out or Path("comparisons") / scenario.name
+    command = "ideomotor-ctrl compare " + " ".join(shlex.quote(a) for a in sys.argv[2:])
+    res = run_scenario(scenario, out, executor=executor, jobs=args.jobs,
+                       scheduler=args.scheduler, overwrite=args.overwrite, progress=None,
+                       report=not args.no_report, command=command.strip())
+    print(f"{scenario.name}: {res.ran} runs done, {res.skipped} already stored, in {out}")
+    for f in res.files:
+        if f.name.startswith("report"):
+            print(f)
+    return 0
+
+
+def _list(args: argparse.Namespace) -> int:
+    from .scenario import available, description_of
+
+    print("plants:")
+    for name in sorted(plants.names()):
+        print(f"  {name:22s} {plants.describe(name)}")
+    print("controllers:")
+    for name in sorted(controllers.names()):
+        print(f"  {name:22s} {controllers.describe(name)}")
+    print("scenarios:")
+    for name, path in sorted(available(args.folder).items()):
+        print(f"  {name:22s} {description_of(path)}  [{path}]")
+    return 0
+
+
+def _parse_params(items: list[str], what: str) -> dict:
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ValueError(f"{what} {item!r} must look like KEY=VALUE")
+        try:
+            out[key.strip()] = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key.strip()] = value
+    return out
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .report import colours, trajectory_figure
+    from .runner import run_task
+    from .scenario import METRICS_DEFAULT, ControllerSpec, PlantSpec, Scenario, _Validator
+    from .store import save_run
+
+    if args.plant not in plants.names():
+        raise ValueError(f"plant {args.plant!r} is unknown: choose one of "
+                         f"{sorted(plants.names())}")
+    if args.controller not in controllers.names():
+        raise ValueError(f"controller {args.controller!r} is unknown: choose one of "
+                         f"{sorted(controllers.names())}")
+    if args.steps < 1 or args.seed < 0:
+        raise ValueError(f"--steps={args.steps} must be >= 1 and --seed={args.seed} >= 0")
+    kind = args.reference or ("heating-tank" if args.plant == "heating-tank" else "sine")
+    ref = {"kind": kind} | ({"period": 100} if kind == "sine" else {})
+    v = _Validator("command line")
+    ref = v.reference(ref, "--reference")
+    metrics = v.metrics({}, "metrics", METRICS_DEFAULT)
+    plant = PlantSpec(name=args.plant, label=args.plant,
+                      params=_parse_params(args.plant_param, "--plant-param"), steps=args.steps,
+                      reference=ref, metrics=metrics)
+    ctrl = ControllerSpec(name=args.controller, label=args.controller,
+                          params=_parse_params(args.param, "--param"), per_plant={}, plants=None,
+                          plant_arg="auto", record=())
+    sc = Scenario(name="run", description="", source="command line", text="",
+                  seeds=(args.seed,), plants=(plant,), controllers=(ctrl,))
+    task = sc.tasks()[0]
+    result = run_task(task)
+    path = save_run(args.out / f"{task['key']}.npz", result)
+    meta = result["meta"]
+    png = args.out / f"{task['key']}.png"
+    png.write_bytes(trajectory_figure(plant, {ctrl.label: (result["arrays"], meta)},
+                                      colours([ctrl.label])))
+    print(f"{task['key']}: {meta['status']} after {meta['end_tick']} ticks "
+          f"({meta['seconds_run']:.2f} s) {meta['message']}".rstrip())
+    print(json.dumps(meta["metrics"], indent=1))
+    print(path)
+    print(png)
+    return 0

@@ -1,0 +1,85 @@
+"""Scenario files: validated on load, with the file, the key and the reason in every error."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from compare_helpers import TINY, tiny
+
+from ideomotor_ctrl.compare import ScenarioError, available, find, load, loads
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = TINY.format(name="t", steps=50, seeds=2, n_r=10, steps2=60)
+
+
+def test_tasks_are_the_cross_product_with_per_plant_params(tmp_path):
+    sc = load(tiny(tmp_path, seeds=3))
+    tasks = sc.tasks()
+    assert len(tasks) == 2 * 2 * 3
+    assert len({t["key"] for t in tasks}) == len(tasks)
+    lin = [t for t in tasks if t["plant"]["label"] == "linear-oscillator"
+           and t["controller"]["label"] == "idrnn-small"]
+    assert all(t["controller"]["params"] == {"n_r": 20, "warmup": 20, "delay": 5} for t in lin)
+    conv = [t for t in tasks if t["plant"]["label"] == "rnn-converging"]
+    assert all("delay" not in t["controller"]["params"] for t in conv)
+    assert {t["metrics"]["window"] for t in lin} == {60}
+    assert {t["metrics"]["window"] for t in conv} == {0}
+    # the configuration hash follows what fixes the numbers, not the key
+    assert len({t["config_hash"] for t in tasks}) == len(tasks)
+
+
+@pytest.mark.parametrize("old, new, key, reason", [
+    ('name = "rnn-converging"', 'name = "rnn-nope"', "[[plants]][0].name",
+     "unknown plant 'rnn-nope': choose one of"),
+    ('name = "idrnn"', 'name = "magic"', "[[controllers]][0].name",
+     "unknown controller 'magic': choose one of"),
+    ("steps = 50", 'steps = "many"', "[scenario].steps", "must be an integer >= 1"),
+    ("seeds = 2", "seeds = 0", "[scenario].seeds", "must be >= 1"),
+    ("last = 50", "last = 50\nwindw = 3", "[metrics].windw", "unknown key"),
+    ("n_r = 10, warmup = 20", "n_r = -3", "[[controllers]][0].params (idrnn-small on",
+     "n_r=-3 is out of range"),
+    ("n_r = 10, warmup = 20", "n_rr = 3", "[[controllers]][0].params", "unknown parameters"),
+    ("[controllers.per_plant.linear-oscillator]", "[controllers.per_plant.linear-osc]",
+     "[[controllers]][0].per_plant.linear-osc", "no plant has this label"),
+    ('label = "literal-small"', 'label = "idrnn-small"', "[[controllers]]", "used twice"),
+    ('label = "literal-small"', 'label = "a b"', "[[controllers]][1].label",
+     "letters, digits"),
+    ("[metrics]", '[metrics]\nprimary = "index_final"', "[metrics].primary", "is not computed"),
+    ('description = "test scenario"', 'reference = { kind = "sine", period = -1 }',
+     "[scenario].reference", "period=-1"),
+    ('description = "test scenario"', 'reference = { kind = "square" }',
+     "[scenario].reference.kind", "choose one of"),
+])
+def test_bad_input_names_file_key_and_reason(old, new, key, reason):
+    assert old in BASE
+    with pytest.raises(ScenarioError) as err:
+        loads(BASE.replace(old, new, 1), source="my.toml")
+    msg = str(err.value)
+    assert msg.startswith(f"my.toml: {key}"), msg
+    assert reason in msg, msg
+
+
+def test_unknown_names_list_what_exists():
+    with pytest.raises(ScenarioError, match=r"'rnn-converging'.*'rnn-delayed'"):
+        loads(BASE.replace('name = "rnn-converging"', 'name = "nope"'), source="x.toml")
+
+
+def test_invalid_toml_and_missing_file(tmp_path):
+    with pytest.raises(ScenarioError, match="x.toml: not valid TOML"):
+        loads("[scenario\n", source="x.toml")
+    with pytest.raises(ScenarioError, match="cannot read"):
+        load(tmp_path / "absent.toml")
+    with pytest.raises(ScenarioError, match="unknown: choose one of"):
+        find("no-such-scenario", folder=tmp_path)
+
+
+def test_repository_scenarios_are_valid():
+    """Every committed scenario parses; those whose names are all registered load fully."""
+    files = sorted((ROOT / "comparisons").glob("*.toml"))
+    assert {"random-networks", "heating-tank", "everything"} <= {f.stem for f in files}
+    for f in files:
+        load(f, check=False)
+    load(ROOT / "comparisons" / "random-networks.toml")
+    sc = load(find(None))  # the embedded default
+    assert sc.name == "default" and "default" in available(ROOT / "comparisons")
