@@ -20,8 +20,18 @@ from .simulate import SimulationResult, simulate
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name: str):
+    """``NEPSAC`` imports CasADi: loaded on first use, so ``import ideomotor_ctrl`` stays lean."""
+    if name == "NEPSAC":
+        from .controllers.nmpc import NEPSAC
+
+        return NEPSAC
+    raise AttributeError(f"module 'ideomotor_ctrl' has no attribute {name!r}")
+
 __all__ = [
     "IDRNN",
+    "NEPSAC",
     "PID",
     "Controller",
     "ControllerFault",

@@ -112,7 +112,7 @@ def _dask(tasks, jobs, scheduler, dask_processes):
     cluster = None
     if scheduler is None:
         cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=dask_processes,
-                               host="127.0.0.1", dashboard_address=None)
+                               host="127.0.0.1", protocol="tcp", dashboard_address=None)
         client = Client(cluster)
     else:
         client = Client(scheduler)

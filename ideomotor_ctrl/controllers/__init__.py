@@ -69,5 +69,25 @@ register("pid", lambda seed=None, **p: PID(**p),
 register("pid-relay", _pid_relay,
          "PID tuned by a relay experiment on the plant (Astrom-Hagglund), Ziegler-Nichols rule")
 
+
+def _nmpc(cls_name):
+    def factory(seed=None, plant=None, model=None, **params):
+        """NEPSAC-like NMPC; its model is ``model`` or, by default, the plant itself."""
+        from . import nmpc, nmpc_ipopt
+
+        cls = nmpc.NEPSAC if cls_name == "NEPSAC" else nmpc_ipopt.IpoptNMPC
+        model = plant if model is None else model
+        if model is None:
+            raise ValueError(f"{cls_name} needs model=... (or plant=...): its prediction model")
+        return cls(model=model, seed=seed, **params)
+
+    return factory
+
+
+register("nepsac", _nmpc("NEPSAC"),
+         "NEPSAC-like NMPC on the plant's CasADi equations (bounded QP, iterated), Nu=3")
+register("nmpc-ipopt", _nmpc("IpoptNMPC"),
+         "the NEPSAC problem solved by Ipopt (multiple shooting, warm-started): slow reference")
+
 __all__ = ["IDRNN", "PID", "Controller", "ControllerFault", "describe", "factory", "make",
            "names", "register"]

@@ -1,0 +1,429 @@
+"""A NEPSAC-like nonlinear predictive controller on the plant's own CasADi equations.
+
+EPSAC / NEPSAC (De Keyser, *Model based predictive control for linear systems*, UNESCO EOLSS
+2003; De Keyser and Ionescu, "The disturbance model in model based predictive control", IEEE CCA
+2003), as PLANTS.md section 5 fixes it (the original texts are not available here):
+
+- Model.  The controller simulates the plant's equations (:func:`casadi_functions`: the same
+  code as the plant, dead time included, since the plant's state holds it) in parallel with the
+  plant: ``x[k+1] = F(x[k], u[k])``.  The measurement is ``y = H(x) + n``.
+- Disturbance.  ``n[k] = y[k] - H(x[k])`` is modelled as filtered white noise with the filter
+  ``1 / (1 - q^-1)``, whose best prediction is ``n[k + j | k] = n[k]``: offset-free tracking of
+  a constant reference whatever the model error.  ``noise_filter = c`` in ``[0, 1)`` low-passes
+  ``n`` first (``n_f = c n_f + (1 - c) n``; 0 gives the pure form).
+- Input.  ``Nu`` free moves ``U = (u[k], ..., u[k + Nu - 1])``, then held to the end of the
+  horizon; ``U = U_base + dU``.
+- Prediction.  ``Y = Y_base + G dU`` over ``j = N1 .. N2``, with ``Y_base`` the model's response
+  to ``U_base`` and ``G = dY/dU`` from CasADi's derivatives at ``U_base``.
+- Criterion (normalised units, so that the weights do not depend on the plant's units)::
+
+      J = sum_{j=N1}^{N2} ((R[k+j] - Y[k+j] - n) / y_scale)^2
+          + lam sum_{i=0}^{Nu-1} ((u[k+i] - u[k+i-1]) / u_scale)^2
+
+  with ``R`` the reference (constant, or EPSAC's first-order trajectory from ``y[k]`` with
+  ``ref_filter``), under ``u_min <= u <= u_max`` and ``|u[k+i] - u[k+i-1]| <= du_max``: a
+  bounded quadratic problem in ``dU`` solved by ``casadi.qpsol`` (``daqp`` or ``qrqp``, both
+  shipped in the CasADi wheel).  A ridge of ``1e-10`` times the Hessian's largest diagonal keeps
+  it strictly convex when moves have no effect within the horizon.
+- Iteration (NEPSAC): ``U_base <- U_base + dU`` until ``max |dU / u_scale| <= tol``, or until
+  the linearisation is seen to be exact (the prediction at the new base equals ``Y_base + G dU``
+  and ``G`` is unchanged, to round-off: then the next QP would return ``dU = 0``; this is what
+  makes a linear plant converge in one iteration), capped at ``max_iter``.
+- Warm start: ``U_base`` of a tick is the previous tick's solution shifted by one move.
+
+Choices where the sources are silent: the QP's bounds are moved inward by ``1e-9`` of their
+magnitude, so that the base never sits exactly on the kink of the plant's own input clipping
+(where CasADi's derivative of ``fmin`` is 1/2); ``N1`` defaults to the plant's dead time ``d``
+(the first output an input can change, found from the structural sparsity of the CasADi
+Jacobian) and ``N2`` to ``d + 30``.
+
+Failure.  If the QP solver reports failure in the first iteration of a tick, the controller
+applies the previous input (documented fallback; never NaN) and counts the failure; in a later
+iteration it keeps the last successful base.  ``signals()`` gives ``solver_ok``, ``iterations``,
+``converged``, ``failures`` (cumulative) and :meth:`NEPSAC.report` a summary of the run.
+
+python-control.  The adapter calls ``output(y, r)`` several times per tick and then the update
+(``step``); each distinct ``(state, y, r)`` is solved once and cached (the last few keys), so
+the output function never re-solves and ``step`` reuses the cached solution.
+
+Units: ``step``/``output`` speak the normalised signals ``simulate`` gives (the model's
+``scaling``); inside, everything is in the model's physical units, and ``u_min``, ``u_max``,
+``du_max`` and ``u0`` are physical too.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from ..plants.casadi_form import casadi_functions
+from ..state import StateVector
+from ..validation import check_choice, check_int, check_real
+from .base import ControllerFault
+
+QP_SOLVERS = ("daqp", "qrqp", "osqp", "qpoases", "proxqp")
+
+
+def dead_time(model, horizon: int = 400) -> int:
+    """First ``j >= 1`` such that ``y[k + j]`` depends on ``u[k]`` (structurally, in CasADi).
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> dead_time(ic.plants.make("rnn-delayed", seed=0))
+    51
+    """
+    F, H = casadi_functions(model)
+    x = ca.SX.sym("x", model.n_x)
+    u = ca.SX.sym("u", model.n_u)
+    zero = ca.DM.zeros(model.n_u)
+    xj = F(x, u)
+    for j in range(1, horizon + 1):
+        if ca.jacobian(H(xj), u).nnz() > 0:
+            return j
+        xj = F(xj, zero)
+    raise ValueError(f"model {model.name!r}: the output does not depend on the input within "
+                     f"{horizon} ticks")
+
+
+def _check_casadi_form(model, F, H) -> None:
+    """The CasADi form must give the numpy form's numbers (a plant that converts symbols to
+    floats evaluates to NaN on CasADi symbols instead of failing)."""
+    x0 = np.asarray(model.x0, dtype=float)
+    u = np.clip(model.scaling.u_offset, model.u_min, model.u_max)
+    pairs = [(F(x0, u).full().ravel(), np.asarray(model.update(x0, u), dtype=float).ravel()),
+             (H(x0).full().ravel(), np.asarray(model.output(x0), dtype=float).ravel())]
+    for cas, num in pairs:
+        if cas.shape != num.shape or not np.allclose(cas, num, rtol=1e-9, atol=1e-9):
+            raise TypeError(f"NEPSAC needs a model with a CasADi form: plant {model.name!r} "
+                            f"evaluates differently on CasADi symbols (its equations are not "
+                            f"written against ops)")
+
+
+class NEPSAC:
+    """NEPSAC-like NMPC with the plant's equations as prediction model.
+
+    Parameters
+    ----------
+    model : Plant
+        The prediction model (a plant of the package: it must have a CasADi form).  Its
+        ``scaling`` maps the normalised ``y``, ``r``, ``u`` of ``step`` to physical units.
+    N1, N2 : int, optional
+        First and last predicted output in the criterion; defaults ``d`` and ``d + 30``
+        (``d``: the dead time).  ``1 <= N1 <= N2`` and ``N2 >= d``.
+    Nu : int
+        Free moves, ``1 <= Nu <= N2``.
+    lam : float
+        Weight of the (normalised) input moves, ``>= 0``.
+    u_min, u_max : float or array_like, optional
+        Input limits, physical; default the model's.  ``u_min <= u_max``.
+    du_max : float or array_like, optional
+        Largest move per tick, physical, ``> 0`` (default none).
+    tol : float
+        Stop when the largest normalised increment is below it, ``> 0``.
+    max_iter : int
+        Iterations per tick, ``>= 1``.
+    qp_solver : {"daqp", "qrqp", "osqp", "qpoases", "proxqp"}
+        ``casadi.qpsol`` plugin.
+    ref_filter : float
+        ``alpha`` of the reference trajectory ``R[k+j] = alpha^j y[k] + (1 - alpha^j) r``, in
+        ``[0, 1)`` (0: the reference itself).
+    noise_filter : float
+        Low-pass of the disturbance estimate, in ``[0, 1)`` (0: the pure ``1/(1 - q^-1)``).
+    preview : int
+        Ticks of reference preview asked of ``simulate``, ``>= 0``: the ``r`` given at tick
+        ``k`` is then ``r[k + preview]`` and is assumed constant over the horizon (with
+        ``preview = d`` a delayed plant's first controllable output aims at the right value;
+        the delayed IDRNN gets the same preview).
+    x0 : array_like, optional
+        Initial model state (default ``model.x0``).
+    u0 : float or array_like, optional
+        Input before the first tick, physical (default the scaling's ``u_offset``, clipped).
+    seed : optional
+        Unused (deterministic); accepted for the registry.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> plant = ic.plants.make("rnn-converging", seed=1)
+    >>> ctrl = ic.NEPSAC(model=plant, N2=20, Nu=3, lam=0.1)
+    >>> run = ic.simulate(plant, ctrl, 0.5, steps=100)
+    >>> round(float(run.y[-1, 0]), 6), int(ctrl.report()["failures"])
+    (0.5, 0)
+    """
+
+    signal_units = {"disturbance": None}
+
+    def __init__(self, model, *, N1: int | None = None, N2: int | None = None, Nu: int = 3,
+                 lam: float = 0.01, u_min=None, u_max=None, du_max=None, tol: float = 1e-4,
+                 max_iter: int = 10, qp_solver: str = "daqp", ref_filter: float = 0.0,
+                 noise_filter: float = 0.0, preview: int = 0, x0=None, u0=None, seed=None):
+        for attr in ("update", "output", "scaling", "n_x", "n_u", "n_y"):
+            if not hasattr(model, attr):
+                raise TypeError(f"model={model!r} is not a plant of the package (no {attr!r})")
+        try:
+            self.F, self.H = casadi_functions(model)
+        except TypeError as exc:
+            raise TypeError(f"NEPSAC needs a model with a CasADi form: {exc}") from exc
+        _check_casadi_form(model, self.F, self.H)
+        self.model = model
+        self.n_x, self.n_u, self.n_y = model.n_x, model.n_u, model.n_y
+        self.n_r = self.n_y
+        self.seed = seed
+        self.preview = check_int("preview", preview, low=0)
+        self.delay = dead_time(model)
+        d = self.delay
+        self.N2 = check_int("N2", d + 30 if N2 is None else N2, low=1)
+        if self.N2 < d:
+            raise ValueError(f"N2={self.N2} is shorter than the plant's dead time d={d}: no input "
+                             f"can change the predicted outputs; need N2 >= {d}")
+        self.N1 = check_int("N1", min(d, self.N2) if N1 is None else N1, low=1, high=self.N2)
+        self.Nu = check_int("Nu", Nu, low=1, high=self.N2)
+        self.lam = check_real("lam", lam, low=0.0)
+        self.tol = check_real("tol", tol, low=0.0, low_open=True)
+        self.max_iter = check_int("max_iter", max_iter, low=1)
+        self.qp_solver = check_choice("qp_solver", qp_solver, QP_SOLVERS)
+        self.ref_filter = check_real("ref_filter", ref_filter, low=0.0, high=1.0, high_open=True)
+        self.noise_filter = check_real("noise_filter", noise_filter, low=0.0, high=1.0,
+                                       high_open=True)
+        self.u_min = self._vec("u_min", model.u_min if u_min is None else u_min, inf_ok=True)
+        self.u_max = self._vec("u_max", model.u_max if u_max is None else u_max, inf_ok=True)
+        if np.any(self.u_min > self.u_max):
+            raise ValueError(f"u_min={self.u_min} exceeds u_max={self.u_max}: infeasible "
+                             f"limits, need u_min <= u_max")
+        self.du_max = self._vec("du_max", np.inf if du_max is None else du_max, inf_ok=True)
+        if np.any(self.du_max <= 0):
+            raise ValueError(f"du_max={self.du_max} must be > 0")
+        sc = model.scaling
+        self.x0 = np.array(model.x0 if x0 is None else x0, dtype=float)
+        if self.x0.shape != (self.n_x,):
+            raise ValueError(f"x0 has shape {self.x0.shape}: the model has {self.n_x} states")
+        u0 = np.clip(sc.u_offset if u0 is None else self._vec("u0", u0), self.u_min, self.u_max)
+        self.u0 = u0
+        self._ys, self._us = np.abs(sc.y_scale), np.abs(sc.u_scale)
+        margin = 1e-9 * np.maximum(1.0, np.abs(np.where(np.isfinite(self.u_min), self.u_min, 0)))
+        self._lo = np.where(np.isfinite(self.u_min), self.u_min + margin, -np.inf)
+        margin = 1e-9 * np.maximum(1.0, np.abs(np.where(np.isfinite(self.u_max), self.u_max, 0)))
+        self._hi = np.where(np.isfinite(self.u_max), self.u_max - margin, np.inf)
+        self._hi = np.maximum(self._hi, self._lo)
+        self.n_v = self.Nu * self.n_u
+        self._build()
+        self.state = StateVector({"x_model": (self.n_x,), "u_prev": (self.n_u,),
+                                  "U": (self.Nu, self.n_u), "n_f": (self.n_y,), "started": (),
+                                  "ticks": (), "failures": (), "iterations": (),
+                                  "unconverged": ()})
+        self._cache: dict[bytes, tuple] = {}
+        self.reset()
+
+    def _vec(self, name, value, inf_ok=False) -> np.ndarray:
+        arr = np.broadcast_to(np.asarray(value, dtype=float), (self.n_u,)).copy()
+        if np.isnan(arr).any() or (not inf_ok and not np.isfinite(arr).all()):
+            raise ValueError(f"{name}={value!r} has non-finite entries")
+        return arr
+
+    # --- the problem, built once ---------------------------------------------------------------
+    def _rollout(self, x, U):
+        """Predicted outputs ``N1 .. N2`` (stacked) from state ``x`` and free moves ``U``."""
+        ys = []
+        for j in range(self.N2):
+            i = min(j, self.Nu - 1)
+            x = self.F(x, U[i * self.n_u:(i + 1) * self.n_u])
+            if j + 1 >= self.N1:
+                ys.append(self.H(x))
+        return ca.vertcat(*ys)
+
+    def _build(self) -> None:
+        """One CasADi function per NEPSAC iteration: prediction, Jacobian and the bounded QP."""
+        nu, nv = self.n_u, self.n_v
+        x = ca.SX.sym("x", self.n_x)
+        U = ca.SX.sym("U", nv)
+        Y = self._rollout(x, U)
+        self._pred = ca.Function("nepsac_prediction", [x, U], [Y, ca.jacobian(Y, U)],
+                                 {"cse": True})
+        D = np.eye(nv) - np.eye(nv, k=-nu)  # move i: U_i - U_{i-1} (U_{-1} = u_prev)
+        self._D = D
+        n_out = (self.N2 - self.N1 + 1) * self.n_y
+        wy = np.tile(1.0 / self._ys**2, self.N2 - self.N1 + 1)
+        wu = self.lam * np.tile(1.0 / self._us**2, self.Nu)
+        opts = {"error_on_fail": False}
+        if self.qp_solver == "qrqp":
+            opts |= {"print_iter": False, "print_header": False, "print_info": False}
+        elif self.qp_solver == "osqp":
+            opts |= {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10}}
+        elif self.qp_solver == "qpoases":
+            opts |= {"printLevel": "none"}
+        Dm = ca.DM(D)
+        qp = ca.conic("nepsac_qp", self.qp_solver,
+                      {"h": ca.Sparsity.dense(nv, nv), "a": Dm.sparsity()}, opts)
+        xm, Um = ca.MX.sym("x", self.n_x), ca.MX.sym("U", nv)
+        target, u_prev = ca.MX.sym("target", n_out), ca.MX.sym("u_prev", nu)
+        Ym, Gm = self._pred(xm, Um)
+        first = np.zeros((nv, nu))
+        first[:nu] = np.eye(nu)
+        mv = ca.mtimes(Dm, Um) - ca.mtimes(ca.DM(first), u_prev)
+        Gw = ca.mtimes(Gm.T, ca.diag(ca.DM(wy)))
+        DtWu = ca.DM(D.T * wu)
+        Hm = 2.0 * (ca.mtimes(Gw, Gm) + ca.DM(DtWu @ D))
+        Hm = Hm + 1e-10 * ca.fmax(ca.mmax(ca.diag(Hm)), 1e-300) * ca.DM.eye(nv)
+        g = 2.0 * (-ca.mtimes(Gw, target - Ym) + ca.mtimes(DtWu, mv))
+        lo, hi = np.tile(self._lo, self.Nu), np.tile(self._hi, self.Nu)
+        dlo, dhi = np.tile(-self.du_max, self.Nu), np.tile(self.du_max, self.Nu)
+        sol = qp(h=Hm, g=g, a=Dm, lbx=ca.DM(lo) - Um, ubx=ca.DM(hi) - Um,
+                 lba=ca.DM(dlo) - mv, uba=ca.DM(dhi) - mv)
+        self._iterate = ca.Function("nepsac_iteration", [xm, Um, target, u_prev],
+                                    [Ym, Gm, sol["x"]])
+
+    # --- bookkeeping ---------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Model state back to ``x0``, previous input ``u0``, counters to zero."""
+        s = self.state
+        s.flat[...] = 0.0
+        s.x_model[...] = self.x0
+        s.u_prev[...] = self.u0
+        s.U[...] = self.u0
+        self._cache.clear()
+        self._signals: dict[str, np.ndarray] = {}
+
+    def get_state(self) -> np.ndarray:
+        """A copy of the whole state (a checkpoint)."""
+        return self.state.flat.copy()
+
+    def set_state(self, flat) -> None:
+        """Resume from :meth:`get_state`'s vector, bit for bit."""
+        self.state.copy_from(flat)
+
+    def frozen(self):
+        """NEPSAC does not learn: itself (its state is the model state and the plan)."""
+        return self
+
+    def signals(self) -> dict[str, np.ndarray]:
+        """Last tick: ``solver_ok``, ``iterations``, ``converged``, ``failures`` (cumulative),
+        ``disturbance`` (``n``, physical) and ``prediction`` (model output ``H(x[k])``)."""
+        return self._signals
+
+    def report(self) -> dict[str, float]:
+        """Ticks run, QP failures, mean iterations per tick, ticks that hit ``max_iter``."""
+        s = self.state
+        ticks = s.get("ticks")
+        return {"ticks": ticks, "failures": s.get("failures"),
+                "mean_iterations": s.get("iterations") / ticks if ticks else 0.0,
+                "unconverged": s.get("unconverged")}
+
+    @property
+    def params(self) -> dict:
+        """The horizons and weights (to record beside results)."""
+        return {"N1": self.N1, "N2": self.N2, "Nu": self.Nu, "lam": self.lam, "tol": self.tol,
+                "max_iter": self.max_iter, "qp_solver": self.qp_solver, "dead_time": self.delay,
+                "du_max": self.du_max.tolist(), "ref_filter": self.ref_filter,
+                "noise_filter": self.noise_filter,
+                "preview": self.preview}
+
+    # --- one tick -------------------------------------------------------------------------------
+    def _reference(self, y, r) -> np.ndarray:
+        j = np.arange(self.N1, self.N2 + 1)[:, None]
+        if self.ref_filter == 0.0:
+            return np.broadcast_to(r, (j.size, self.n_y)).ravel()
+        a = self.ref_filter ** j
+        return (a * y + (1 - a) * r).ravel()
+
+    def _call(self, x, U, target, u_prev):
+        """One linearisation and QP: ``(Y_base, G, dU, ok)``."""
+        try:
+            Y, G, dU = self._iterate(x, U, target, u_prev)
+        except RuntimeError:  # an ill-posed QP (cannot happen with feasible bounds)
+            return None, None, None, False
+        dU = dU.full().ravel()
+        ok = bool(self._iterate.stats().get("success", True)) and bool(np.isfinite(dU).all())
+        return Y.full().ravel(), G.full(), dU, ok
+
+    def _optimise(self, x, U, target, u_prev):
+        """NEPSAC iterations from the warm start ``U``: ``(U, solver_ok, iterations, converged)``.
+
+        ``iterations`` counts the QP increments applied to the base; the stop test after an
+        increment uses the next linearisation (computed in the same call as its QP).
+        """
+        Y, G, dU, ok = self._call(x, U, target, u_prev)
+        if not ok:
+            return U, False, 0, False
+        its = 0
+        while True:
+            U = U + dU
+            its += 1
+            if np.max(np.abs(dU).reshape(self.Nu, self.n_u) / self._us) <= self.tol:
+                return U, True, its, True
+            if its >= self.max_iter:
+                return U, True, its, False
+            Y2, G2, dU2, ok = self._call(x, U, target, u_prev)
+            if not ok:  # keep the last successful base
+                return U, True, its, False
+            lin = Y + G @ dU
+            if (np.max(np.abs(Y2 - lin)) <= 1e-10 * (1.0 + np.max(np.abs(Y2)))
+                    and np.max(np.abs(G2 - G)) <= 1e-10 * (1.0 + np.max(np.abs(G)))):
+                return U + dU2, True, its, True  # exact linearisation: dU2 is round-off
+            Y, G, dU = Y2, G2, dU2
+
+    def _solve(self, y, r):
+        """Everything a tick decides, without changing the state (cached by key)."""
+        s = self.state
+        key = s.flat.tobytes() + y.tobytes() + r.tobytes()
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        sc = self.model.scaling
+        y_phys = sc.physical_y(y)
+        r_phys = sc.physical_y(r)
+        x = s.x_model.copy()
+        u_prev = s.u_prev.copy()
+        n = y_phys - np.asarray(self.model.output(x), dtype=float).ravel()
+        started = s.get("started") > 0
+        n_f = self.noise_filter * s.n_f + (1 - self.noise_filter) * n if started else n
+        target = self._reference(y_phys, r_phys) - np.tile(n_f, self.N2 - self.N1 + 1)
+        U0 = np.vstack([s.U[1:], s.U[-1:]]) if started else s.U.copy()
+        U0 = np.clip(U0, self._lo, self._hi).ravel()
+        U, ok, iters, converged = self._optimise(x, U0, target, u_prev)
+        u = U[: self.n_u].copy() if ok else u_prev.copy()
+        if not np.isfinite(u).all():
+            u, ok = u_prev.copy(), False
+        result = (u, U.reshape(self.Nu, self.n_u), n_f, n, ok, iters, converged)
+        if len(self._cache) >= 4:
+            self._cache.pop(next(iter(self._cache)))
+        self._cache[key] = result
+        return result
+
+    @staticmethod
+    def _inputs(y, r, n_y):
+        y = np.asarray(y, dtype=float).reshape(n_y)
+        r = np.asarray(r, dtype=float).reshape(n_y)
+        if not (np.isfinite(y).all() and np.isfinite(r).all()):
+            raise ControllerFault(f"NEPSAC got a non-finite input y={y}, r={r}")
+        return y, r
+
+    def output(self, y, r) -> np.ndarray:
+        """The normalised action of the coming tick; solves once per distinct (state, y, r)."""
+        y, r = self._inputs(y, r, self.n_y)
+        return self.model.scaling.normalise_u(self._solve(y, r)[0])
+
+    def step(self, y, r) -> np.ndarray:
+        """One tick: solve (or reuse the cached solution), advance the model, return ``u[k]``."""
+        y, r = self._inputs(y, r, self.n_y)
+        u, U, n_f, n, ok, iters, converged = self._solve(y, r)
+        s = self.state
+        prediction = np.asarray(self.model.output(s.x_model), dtype=float).ravel()
+        s.x_model[...] = self.model.update(s.x_model.copy(), u)
+        s.u_prev[...] = u
+        s.U[...] = U if ok else u
+        s.n_f[...] = n_f
+        s.set("started", 1.0)
+        s.set("ticks", s.get("ticks") + 1)
+        s.set("iterations", s.get("iterations") + iters)
+        s.set("failures", s.get("failures") + (not ok))
+        s.set("unconverged", s.get("unconverged") + (not converged))
+        self._signals = {"solver_ok": np.array([float(ok)]), "iterations": np.array([iters]),
+                         "converged": np.array([float(converged)]),
+                         "failures": np.array([s.get("failures")]), "disturbance": n,
+                         "prediction": prediction}
+        return self.model.scaling.normalise_u(u)
+
+    def __repr__(self) -> str:
+        return (f"{type(self).__name__}(model={self.model.name!r}, N1={self.N1}, N2={self.N2}, "
+                f"Nu={self.Nu}, lam={self.lam:g})")

@@ -1,0 +1,117 @@
+"""The report: self-contained HTML that headless Chromium renders with every figure loaded and
+no console error; Markdown and CSVs; the ``list`` and ``run`` commands."""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+import shutil
+import subprocess
+
+import pytest
+from compare_helpers import tiny
+
+from ideomotor_ctrl.cli import main
+from ideomotor_ctrl.compare import load, run_scenario
+
+CHECK = """<script>
+window.__errors = [];
+window.addEventListener('error', e => window.__errors.push(
+  'error: ' + (e.message || (e.target && (e.target.src || e.target.tagName)))), true);
+window.addEventListener('load', () => {
+  const imgs = [...document.images];
+  const bad = imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.alt);
+  const sizes = imgs.map(i => [i.naturalWidth, i.naturalHeight]);
+  const d = document.createElement('pre'); d.id = '__check';
+  d.textContent = JSON.stringify({images: imgs.length, bad: bad, sizes: sizes,
+                                  errors: window.__errors});
+  document.body.appendChild(d);
+});
+</script>"""
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("report")
+    sc = load(tiny(tmp, steps=120, seeds=3, n_r=20, steps2=150))
+    res = run_scenario(sc, tmp / "out", command="pytest")
+    return sc, tmp / "out", res
+
+
+def test_report_files_and_tables(report):
+    sc, out, res = report
+    names = {p.name for p in res.files}
+    assert {"report.html", "report.md", "runs.csv", "summary.csv", "settings.csv",
+            "timings.csv"} <= names
+    with open(out / "runs.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == len(sc.tasks())
+    with open(out / "summary.csv") as fh:
+        summary = list(csv.DictReader(fh))
+    assert len(summary) == 4 and {r["metric"] for r in summary} == {"mae_last"}
+    for r in summary:  # the summary is the statistics of the runs table
+        vals = sorted(float(x["mae_last"]) for x in rows
+                      if x["plant"] == r["plant"] and x["controller"] == r["controller"])
+        assert float(r["median"]) == vals[1]
+        assert float(r["frac<0.05"]) == sum(v < 0.05 for v in vals) / 3
+        assert float(r["failed"]) == sum(v == float("inf") for v in vals) / 3
+    lin = [x for x in rows if x["plant"] == "linear-oscillator"]
+    assert all("index_final" in x and x["index_final"] != "" for x in lin)
+    md = (out / "report.md").read_text()
+    for fig in re.findall(r"\]\((figures/[^)]+)\)", md):
+        assert (out / fig).stat().st_size > 1000
+    assert md.count("![") == 4 and "Fig. 2" in md
+    html = (out / "report.html").read_text()
+    assert html.count('src="data:image/png;base64,') == 4
+    assert "http://" not in html and "https://" not in html   # readable offline
+    settings = list(csv.reader(open(out / "settings.csv")))
+    assert settings[0][:2] == ["controller", "plant"] and len(settings) == 5
+    recorded = json.loads(settings[2][4])["params"]   # as the controller reported itself
+    assert settings[2][:2] == ["idrnn-small", "linear-oscillator"]
+    assert recorded["n_r"] == 20 and recorded["preview"] == 5
+
+
+def test_report_renders_in_headless_chromium(report, tmp_path):
+    browser = _chromium()
+    if browser is None:
+        pytest.skip("Chromium is not installed (apt-get install chromium): the report's browser "
+                    "check is skipped")
+    _, out, _ = report
+    page = tmp_path / "checked.html"
+    html = (out / "report.html").read_text()
+    page.write_text(html.replace("<head>", "<head>" + CHECK, 1))
+    cmd = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
+           "--v=0", f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=5000",
+           "--dump-dom", page.as_uri()]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    found = re.search(r'<pre id="__check">(.*?)</pre>', done.stdout, re.S)
+    assert found, f"no check result: {done.stderr[-2000:]}"
+    check = json.loads(found.group(1).replace("&quot;", '"'))
+    assert check["images"] == 4 and check["bad"] == [], check
+    assert all(w >= 400 and h >= 200 for w, h in check["sizes"]), check
+    assert check["errors"] == []
+    console = [ln for ln in done.stderr.splitlines() if ":CONSOLE" in ln]
+    assert console == [], console
+
+
+def test_list_and_run_commands(tmp_path, capsys):
+    assert main(["list", "--folder", str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert "rnn-delayed" in text and "idrnn-paper-literal" in text and "default" in text
+    assert main(["run", "rnn-converging", "idrnn", "--steps", "80", "--seed", "2", "--out",
+                 str(tmp_path), "-p", "n_r=15"]) == 0
+    text = capsys.readouterr().out
+    assert "rnn-converging--idrnn--seed0002: finished after 80 ticks" in text
+    assert (tmp_path / "rnn-converging--idrnn--seed0002.png").stat().st_size > 1000
+    assert (tmp_path / "rnn-converging--idrnn--seed0002.npz").exists()
+    assert main(["run", "rnn-nope", "idrnn", "--out", str(tmp_path)]) == 2
+    assert "choose one of" in capsys.readouterr().err

@@ -1,0 +1,259 @@
+"""NEPSAC and the Ipopt NMPC: closed-form and QP oracles, offset-free tracking under model
+mismatch, bad input, the once-per-tick solve, failure fallback, every registered plant."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.controllers.nmpc import NEPSAC, dead_time
+from ideomotor_ctrl.controllers.nmpc_ipopt import IpoptNMPC
+from ideomotor_ctrl.plants.oscillator import LinearOscillator
+
+
+def _prime(ctrl, x, u_prev, U_warm):
+    """Put the controller mid-run: model state x, previous input, an arbitrary warm start."""
+    s = ctrl.state
+    s.x_model[...] = x
+    s.u_prev[...] = u_prev
+    s.U[...] = np.reshape(U_warm, s.U.shape)
+    s.set("started", 1.0)
+
+
+def _linear_problem(plant, x, N1, N2, Nu):
+    """Free response and G of a linear plant by numpy simulation (no CasADi)."""
+    def outputs(U):
+        xs, ys = np.array(x, float), []
+        for j in range(N2):
+            xs = plant.update(xs, [U[min(j, Nu - 1)]])
+            if j + 1 >= N1:
+                ys.append(plant.output(xs)[0])
+        return np.array(ys)
+
+    free = outputs(np.zeros(Nu))
+    G = np.column_stack([outputs(np.eye(Nu)[i]) - free for i in range(Nu)])
+    return free, G
+
+
+def _quadratic(plant, x, y, r, u_prev, N1, N2, Nu, lam):
+    """The criterion of the direct formulation in U: 0.5 U'HU + f'U."""
+    free, G = _linear_problem(plant, x, N1, N2, Nu)
+    n = y - plant.output(x)[0]
+    e = r - n - free
+    D = np.eye(Nu) - np.eye(Nu, k=-1)
+    d0 = np.zeros(Nu)
+    d0[0] = u_prev
+    H = 2 * (G.T @ G + lam * D.T @ D)
+    f = -2 * (G.T @ e + lam * D.T @ d0)
+    return H, f
+
+
+CASE = dict(x=np.array([0.7, -0.4]), y=0.9, r=0.3, u_prev=0.2, N1=2, N2=25, Nu=3, lam=0.05)
+
+
+def test_dead_time_from_the_casadi_form():
+    assert dead_time(ic.plants.make("linear-oscillator")) == 1
+    assert dead_time(ic.plants.make("rnn-delayed", seed=0)) == 51
+
+
+def test_linear_unconstrained_is_closed_form_in_one_iteration():
+    plant = LinearOscillator()
+    c = CASE
+    ctrl = NEPSAC(model=plant, N1=c["N1"], N2=c["N2"], Nu=c["Nu"], lam=c["lam"])
+    _prime(ctrl, c["x"], c["u_prev"], [5.0, -3.0, 1.0])
+    u = ctrl.step([c["y"]], [c["r"]])[0]
+    H, f = _quadratic(plant, c["x"], c["y"], c["r"], c["u_prev"], c["N1"], c["N2"], c["Nu"],
+                      c["lam"])
+    U_star = np.linalg.solve(H, -f)
+    assert u == pytest.approx(U_star[0], rel=1e-7, abs=1e-9)
+    np.testing.assert_allclose(ctrl.state.U.ravel(), U_star, rtol=1e-7, atol=1e-9)
+    sig = ctrl.signals()
+    assert sig["iterations"][0] == 1 and sig["converged"][0] == 1 and sig["solver_ok"][0] == 1
+
+
+def _box_qp(H, f, lo, hi):
+    """Exact minimiser of a strictly convex QP with box bounds by active-set enumeration."""
+    n = len(f)
+    best, best_val = None, np.inf
+    for pattern in itertools.product((0, 1, 2), repeat=n):  # free, at lo, at hi
+        U = np.zeros(n)
+        fixed = [i for i in range(n) if pattern[i]]
+        free = [i for i in range(n) if not pattern[i]]
+        for i in fixed:
+            U[i] = lo[i] if pattern[i] == 1 else hi[i]
+        if free:
+            Hf = H[np.ix_(free, free)]
+            U[free] = np.linalg.solve(Hf, -(f[free] + H[np.ix_(free, fixed)] @ U[fixed]))
+        if np.all(U >= lo - 1e-12) and np.all(U <= hi + 1e-12):
+            val = 0.5 * U @ H @ U + f @ U
+            if val < best_val:
+                best, best_val = U, val
+    return best
+
+
+@pytest.mark.parametrize("qp_solver", ["daqp", "qrqp"])
+def test_active_limits_equal_direct_qp(qp_solver):
+    plant = LinearOscillator()
+    c = CASE
+    lo, hi = -0.5, 0.6
+    ctrl = NEPSAC(model=plant, N1=c["N1"], N2=c["N2"], Nu=c["Nu"], lam=c["lam"], u_min=lo,
+                  u_max=hi, qp_solver=qp_solver)
+    _prime(ctrl, c["x"], c["u_prev"], [0.0, 0.0, 0.0])
+    H, f = _quadratic(plant, c["x"], c["y"], c["r"], c["u_prev"], c["N1"], c["N2"], c["Nu"],
+                      c["lam"])
+    unconstrained = np.linalg.solve(H, -f)
+    assert np.any(unconstrained < lo) or np.any(unconstrained > hi)  # the limits do bind
+    oracle = _box_qp(H, f, np.full(3, lo), np.full(3, hi))
+    ctrl.step([c["y"]], [c["r"]])
+    np.testing.assert_allclose(ctrl.state.U.ravel(), oracle, atol=1e-7)
+
+
+def test_rate_limits_equal_direct_qp():
+    from scipy.optimize import minimize
+
+    plant = LinearOscillator()
+    c = CASE
+    du = 0.15
+    ctrl = NEPSAC(model=plant, N1=c["N1"], N2=c["N2"], Nu=c["Nu"], lam=c["lam"], u_min=-1.0,
+                  u_max=1.0, du_max=du)
+    _prime(ctrl, c["x"], c["u_prev"], [0.2, 0.2, 0.2])
+    ctrl.step([c["y"]], [c["r"]])
+    H, f = _quadratic(plant, c["x"], c["y"], c["r"], c["u_prev"], c["N1"], c["N2"], c["Nu"],
+                      c["lam"])
+    D = np.eye(3) - np.eye(3, k=-1)
+    d0 = np.array([c["u_prev"], 0, 0])
+    cons = [{"type": "ineq", "fun": lambda U: du - (D @ U - d0), "jac": lambda U: -D},
+            {"type": "ineq", "fun": lambda U: du + (D @ U - d0), "jac": lambda U: D}]
+    res = minimize(lambda U: 0.5 * U @ H @ U + f @ U, np.full(3, c["u_prev"]),
+                   jac=lambda U: H @ U + f, bounds=[(-1, 1)] * 3, constraints=cons,
+                   method="SLSQP", options={"ftol": 1e-14, "maxiter": 500})
+    assert np.max(np.abs(D @ res.x - d0)) == pytest.approx(du, abs=1e-8)  # rate limit binds
+    np.testing.assert_allclose(ctrl.state.U.ravel(), res.x, atol=1e-6)
+
+
+def test_offset_free_with_gain_mismatch():
+    plant = ic.plants.make("rnn-converging", seed=1)
+    model = ic.plants.make("rnn-converging", seed=1)
+    model.B = 1.1 * model.B  # the model's input gain 10 % off
+    ctrl = NEPSAC(model=model, N2=30, Nu=3, lam=0.05)
+    run = ic.simulate(plant, ctrl, 0.5, steps=400)
+    assert run.finished
+    assert np.max(np.abs(run.y[-50:, 0] - 0.5)) < 1e-6
+    assert np.max(np.abs(ctrl.signals()["disturbance"])) > 1e-3  # the model is really off
+
+
+def test_offset_free_heating_tank_with_power_mismatch():
+    if "heating-tank" not in ic.plants.names():
+        pytest.skip("heating tank not registered")
+    plant = ic.plants.make("heating-tank")
+    model = ic.plants.make("heating-tank", power=5.5)  # heater power 10 % off
+    ctrl = NEPSAC(model=model, N2=60, Nu=3)
+    run = ic.simulate(plant, ctrl, 35.0, steps=400)
+    assert run.finished
+    assert np.max(np.abs(run.y[-50:, 0] - 35.0)) < 1e-4
+    assert ctrl.report()["failures"] == 0
+
+
+@pytest.mark.parametrize("kwargs, word", [
+    ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"Nu": 0}, "Nu"), ({"N2": 5, "Nu": 6}, "Nu"),
+    ({"lam": -1.0}, "lam"), ({"tol": 0.0}, "tol"), ({"qp_solver": "magic"}, "qp_solver"),
+    ({"du_max": 0.0}, "du_max"), ({"N1": 10, "N2": 5}, "N1"), ({"preview": -1}, "preview"),
+])
+def test_bad_parameters_are_named(kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        NEPSAC(model=LinearOscillator(), **kwargs)
+
+
+def test_horizon_shorter_than_dead_time_is_an_error():
+    with pytest.raises(ValueError, match="dead time d=51"):
+        NEPSAC(model=ic.plants.make("rnn-delayed", seed=0), N2=40)
+
+
+class _NumpyOnly(ic.plants.Plant):
+    def __init__(self):
+        self._setup(name="numpy-only", x0=[0.0], n_u=1, n_y=1)
+
+    def _dynamics(self, x, u, ops):
+        return np.array([math.tanh(float(x[0])) + float(u[0])])  # floats only: no CasADi form
+
+    def _measure(self, x, ops):
+        return x
+
+
+def test_plant_without_casadi_form_is_an_error():
+    with pytest.raises(TypeError, match="CasADi form"):
+        NEPSAC(model=_NumpyOnly())
+    with pytest.raises(TypeError, match="not a plant"):
+        NEPSAC(model=object())
+
+
+def test_output_solves_once_per_tick_and_is_pure():
+    plant = ic.plants.make("rnn-oscillatory", seed=1)
+    ctrl = NEPSAC(model=plant, N2=20)
+    calls = []
+    inner = ctrl._optimise
+    ctrl._optimise = lambda *a: calls.append(1) or inner(*a)
+    y, r = np.array([0.3]), np.array([0.1])
+    before = ctrl.get_state()
+    outs = [ctrl.output(y, r) for _ in range(4)]  # what python-control's interconnect does
+    np.testing.assert_array_equal(ctrl.get_state(), before)
+    u = ctrl.step(y, r)
+    assert len(calls) == 1
+    np.testing.assert_array_equal(u, outs[0])
+    ctrl.step(np.array([0.2]), r)
+    assert len(calls) == 2
+
+
+def test_solver_failure_falls_back_to_previous_input():
+    plant = LinearOscillator()
+    ctrl = NEPSAC(model=plant, N2=20)
+    u1 = ctrl.step([0.0], [0.5])
+    ctrl._call = lambda *a: (None, None, None, False)
+    u2 = ctrl.step([0.1], [0.5])
+    np.testing.assert_array_equal(u2, u1)
+    sig = ctrl.signals()
+    assert sig["solver_ok"][0] == 0 and sig["failures"][0] == 1
+    assert ctrl.report()["failures"] == 1 and np.isfinite(u2).all()
+
+
+def test_checkpoint_resumes_bit_for_bit():
+    plant = ic.plants.make("rnn-converging", seed=3)
+    ref = ic.targets.sine(period=50)
+    ctrl = NEPSAC(model=plant, N2=20)
+    full = ic.simulate(plant, ctrl, ref, steps=60, record_states=True)
+    ctrl.reset()
+    ys, rs = full.y, full.r
+    for k in range(30):
+        ctrl.step(ys[k], rs[k])
+    twin = NEPSAC(model=plant, N2=20)
+    twin.set_state(ctrl.get_state())
+    us = [twin.step(ys[k], rs[k])[0] for k in range(30, 60)]
+    np.testing.assert_array_equal(us, full.u[30:, 0])
+
+
+def test_ipopt_form_solves_the_same_problem():
+    plant = ic.plants.make("rnn-converging", seed=1)
+    ref = ic.targets.steps([0.5, -0.5], 30)
+    a = ic.simulate(plant, NEPSAC(model=plant, N2=25, tol=1e-9), ref, steps=60)
+    ipopt = IpoptNMPC(model=plant, N2=25)
+    b = ic.simulate(plant, ipopt, ref, steps=60)
+    assert a.finished and b.finished and ipopt.report()["failures"] == 0
+    np.testing.assert_allclose(a.u, b.u, atol=1e-4)
+
+
+@pytest.mark.parametrize("name", ["rnn-converging", "rnn-oscillatory", "rnn-diverging",
+                                  "rnn-delayed", "linear-oscillator", "heating-tank"])
+def test_runs_on_every_registered_plant(name):
+    if name not in ic.plants.names():
+        pytest.skip(f"{name} not registered yet")
+    plant = ic.plants.make(name, seed=1)
+    ref = ic.targets.heating_tank_profile() if name == "heating-tank" else ic.targets.sine()
+    ctrl = NEPSAC(model=plant, N2=dead_time(plant) + 25)
+    run = ic.simulate(plant, ctrl, ref, steps=120, record=["solver_ok", "iterations"])
+    assert run.finished
+    assert ctrl.report()["failures"] == 0
+    assert np.all(run.signals["iterations"] >= 1)
