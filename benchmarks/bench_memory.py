@@ -1,0 +1,63 @@
+"""Peak memory of a long ``simulate`` run, against the 300 MB limit, and what python-control
+would store for the same run.
+
+``simulate`` stores ``y``, ``u``, ``r`` (and chosen signals) per tick, never the controller's
+state, so a 50 000-tick delayed-IDRNN run (the paper's ``rnn-delayed``, ``delay=50``) needs
+little beyond the controller itself.  ``input_output_response`` of the learning form stores the
+whole state at every tick (every RLS matrix), which the second line prints for comparison:
+that is why long runs belong to ``simulate``.
+
+Measured: the peak of Python and numpy allocations during the run (``tracemalloc``), and the
+process's peak resident memory (``resource``, which includes the interpreter and the imported
+libraries).  Printed as ratios to the limit: below 1 passes.
+
+Run: ``python benchmarks/bench_memory.py [--ticks 50000] [--delay 50]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import time
+import tracemalloc
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.controllers.base import state_floats
+
+LIMIT_MB = 300.0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ticks", type=int, default=50_000)
+    ap.add_argument("--delay", type=int, default=50)
+    args = ap.parse_args(argv)
+
+    plant = ic.plants.make("rnn-delayed", seed=1)
+    ctrl = ic.IDRNN(seed=0, delay=args.delay)
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=args.ticks,
+                      record=("prediction",))
+    seconds = time.perf_counter() - t0
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    rss_mb = rss / (1e6 if sys.platform == "darwin" else 1e3)  # bytes on macOS, kB on Linux
+    peak_mb = peak / 1e6
+    per_tick_kb = state_floats(ctrl) * 8 / 1e3
+    print(f"simulate: {args.ticks} ticks of IDRNN(delay={args.delay}) on rnn-delayed, "
+          f"status {run.status}, {seconds:.1f} s")
+    print(f"  peak allocations during the run (tracemalloc): {peak_mb:.1f} MB, "
+          f"ratio to {LIMIT_MB:.0f} MB: {peak_mb / LIMIT_MB:.3f}")
+    print(f"  peak resident memory of the process (resource): {rss_mb:.1f} MB, "
+          f"ratio to {LIMIT_MB:.0f} MB: {rss_mb / LIMIT_MB:.3f}")
+    print(f"input_output_response of the learning form would store {per_tick_kb:.0f} kB a tick "
+          f"({state_floats(ctrl)} floats): {per_tick_kb * args.ticks / 1e6:.1f} GB for this run "
+          f"(ratio to {LIMIT_MB:.0f} MB: {per_tick_kb * args.ticks / 1e3 / LIMIT_MB:.0f})")
+    return 0 if max(peak_mb, rss_mb) < LIMIT_MB else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,143 @@
+"""The IDRNN learns to control a plant inside a python-control interconnection, then is analysed.
+
+Teaching example (run by ``tests/test_examples.py``)::
+
+    python docs/examples/idrnn_interconnection.py OUT_DIR
+
+1. The loop: the random network ``rnn-oscillatory`` (the paper's Fig. 3 plant), a first-order
+   sensor filter (``1 / (s + 1)``, one tick's time constant, sampled with
+   ``control.sample_system``), a step input disturbance
+   (:func:`ideomotor_ctrl.interconnect.step_signal`) and the IDRNN, all python-control blocks
+   joined by :func:`ideomotor_ctrl.closed_loop`.  The IDRNN sees only the filtered
+   measurement and learns online, inside ``control.input_output_response``.
+2. Memory: the learning form's state holds the RLS matrices (about 160 kB a tick with
+   ``n_r = 100``), so the response is computed in chunks, each starting from the state the last
+   one reached (a long run would use ``ic.simulate``).
+   The disturbance comes after a long calm, when the loop tracks closely.  With the default
+   ``mu_a = 1e-10`` the motor RLS matrix ``P_a`` then grows like ``lambda_a^-k`` (little new
+   excitation, forgetting 0.9), and the disturbance triggers a huge motor update: the loop is
+   lost (estimator wind-up; set ``MU_A = 1e-10`` to see it).  ``mu_a = 1e-2`` bounds ``P_a``
+   by ``1 / mu_a`` (Algorithm 1, line 1) and the IDRNN rejects the disturbance.
+3. Analysis: the learned controller is frozen (learning off, state = network activity only),
+   linearised with ``control.linearize`` around the mean of the trajectory it reached, and the
+   poles of the frozen controller and of the linearised frozen closed loop are printed and
+   plotted (``OUT_DIR/idrnn_interconnection.png``).  The mean of a periodic trajectory is no
+   equilibrium: the poles describe the frozen loop's local dynamics there, a modulus a little
+   above 1 says that, without learning, this operating point would slowly drift away.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import control
+import numpy as np
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.interconnect import reference_input, step_signal
+
+STEPS, CHUNK, DISTURBANCE_AT, DISTURBANCE = 3000, 500, 2000, 0.2
+MU_A = 1e-2  # non-fading regularisation of the motor RLS (default 1e-10): see the docstring
+
+
+def run_chunked(loop, T, R):
+    """``input_output_response`` in chunks of CHUNK ticks; keeps only outputs and the states
+    of the last chunk (the learning form stores every RLS matrix at every tick)."""
+    x, outputs = loop.x0, []
+    for start in range(0, len(T), CHUNK):
+        stop = min(start + CHUNK, len(T))
+        # one more tick than kept: its state is where the next chunk starts
+        t = np.arange(start, stop + 1) * (T[1] - T[0])
+        r = R[:, list(range(start, stop)) + [stop - 1]]
+        resp = control.input_output_response(loop, t, r, X0=x)
+        outputs.append(np.asarray(resp.outputs)[:, :-1])
+        x, last_states = resp.states[:, -1], resp.states[:, :-1]
+    return np.hstack(outputs), x, last_states
+
+
+def main(out_dir: Path) -> dict:
+    plant = ic.plants.make("rnn-oscillatory", seed=3)
+    ctrl = ic.IDRNN(seed=0, mu_a=MU_A)
+    sensor = control.ss(control.sample_system(control.tf([1.0], [1.0, 1.0]), 1.0))
+    disturbance = step_signal([DISTURBANCE], at=DISTURBANCE_AT)
+    # extra loop output: the filtered measurement the controller sees
+    loop = ic.closed_loop(plant, ctrl, sensor=sensor, disturbance=disturbance,
+                          outlist=["sensor.y[0]"], outputs=["y[0]", "u[0]", "y_meas[0]"])
+    sizes = ", ".join(f"{k} {v.stop - v.start}" for k, v in loop.state_slices.items())
+    print(f"loop: inputs {loop.input_labels}, outputs {loop.output_labels}, "
+          f"{loop.nstates} states ({sizes})")
+
+    reference = ic.targets.sine(period=100)
+    T, R = reference_input(loop, reference, STEPS)
+    Y, x_end, states = run_chunked(loop, T, R)
+    y, u, y_meas, r = Y[0], Y[1], Y[2], R[0]
+
+    def mae(a, b, signal=y_meas):
+        return float(np.mean(np.abs(signal[a:b] - r[a:b])))
+
+    before, after = mae(DISTURBANCE_AT - 500, DISTURBANCE_AT), mae(STEPS - 500, STEPS)
+    print(f"MAE |y_meas - r| (what the IDRNN controls): ticks 0-500 {mae(0, 500):.4f}, "
+          f"before the disturbance {before:.4f}, last 500 ticks (disturbance on) {after:.4f}")
+    print(f"MAE |y - r| of the plant's own output, last 500 ticks: "
+          f"{mae(STEPS - 500, STEPS, y):.4f} (the filter's lag)")
+
+    # --- freeze the learned controller and linearise around the reached trajectory's mean ---
+    cs = loop.state_slices["controller"]
+    ctrl.state.copy_from(x_end[cs])
+    frozen_sys = ctrl.to_iosystem(form="frozen", name="frozen")
+    n_act = frozen_sys.nstates  # v_r, v_p, v_a: the first entries of the learning state too
+    assert frozen_sys.state_labels == ctrl.to_iosystem().state_labels[:n_act]
+    x_mean = states[cs][:n_act].mean(axis=1)
+    ss_ = loop.state_slices["sensor"]
+    u_op = [float(y_meas[-CHUNK:].mean()), float(r[-CHUNK:].mean())]  # what it saw
+    lin_ctrl = control.linearize(frozen_sys, x_mean, u_op)
+    p_ctrl = np.linalg.eigvals(lin_ctrl.A)
+
+    frozen_loop = ic.closed_loop(plant, ctrl, sensor=sensor, form="frozen")
+    x_loop = np.concatenate([states[loop.state_slices["plant"]].mean(axis=1), x_mean,
+                             states[ss_].mean(axis=1)])
+    lin_loop = control.linearize(frozen_loop, x_loop, [float(r[-CHUNK:].mean())])
+    p_loop = np.linalg.eigvals(lin_loop.A)
+    top = np.sort(np.abs(p_ctrl))[::-1][:5]
+    print(f"frozen controller: {len(p_ctrl)} poles, largest moduli {np.round(top, 4)}")
+    print(f"frozen closed loop: {len(p_loop)} poles, spectral radius "
+          f"{np.abs(p_loop).max():.4f} ({'stable' if np.abs(p_loop).max() < 1 else 'unstable'}"
+          " around the operating point)")
+
+    # --- figure ------------------------------------------------------------------------
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [2, 1]})
+    ax1.plot(T, r, "k--", lw=1, label="r")
+    ax1.plot(T, y, lw=1, label="y (plant)")
+    ax1.plot(T, y_meas, lw=0.8, label="y_meas (filtered)")
+    ax1.plot(T, u, lw=0.6, alpha=0.6, label="u")
+    ax1.axvline(DISTURBANCE_AT, color="grey", lw=0.8)
+    ax1.set(xlabel="tick", title="IDRNN learning inside control.interconnect",
+            ylim=(-3, 3))
+    ax1.legend(loc="upper right", fontsize=8)
+    circle = np.exp(1j * np.linspace(0, 2 * np.pi, 200))
+    ax2.plot(circle.real, circle.imag, "k", lw=0.6)
+    ax2.plot(p_ctrl.real, p_ctrl.imag, "x", ms=4, label="frozen controller")
+    ax2.plot(p_loop.real, p_loop.imag, "o", mfc="none", ms=4, label="frozen closed loop")
+    ax2.set(aspect="equal", title="poles (linearised at the mean)", xlabel="Re", ylabel="Im")
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path = out_dir / "idrnn_interconnection.png"
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    print(f"figure: {path}")
+    return {"mae_start": mae(0, 500), "mae_before": before, "mae_after": after,
+            "poles_controller": p_ctrl, "poles_loop": p_loop}
+
+
+if __name__ == "__main__":
+    out = main(Path(sys.argv[1] if len(sys.argv) > 1 else "out"))
+    # what the example teaches, checked: it learned, and kept control under the disturbance
+    assert out["mae_before"] < 0.5 * out["mae_start"], out
+    assert out["mae_after"] < 0.5 * out["mae_start"], out
