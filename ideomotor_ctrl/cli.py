@@ -17,6 +17,7 @@ import sys
 COMMAND_MODULES = [
     "ideomotor_ctrl.experiments",  # reproduce: the paper's experiments
     "ideomotor_ctrl.compare.commands",  # compare, list, run: comparisons (the main job)
+    "ideomotor_ctrl.tuning",  # tune: the IDRNN on tuning seeds
 ]
 
 

@@ -56,6 +56,13 @@ from .presets import PRESETS
 MOTOR_TARGETS = ("derivation", "printed")
 
 
+def _smallest_gain(M: np.ndarray) -> float:
+    """Smallest singular value of ``M`` (``|m|`` for one action and one output)."""
+    if M.size == 1:
+        return abs(float(M[0, 0]))
+    return float(np.linalg.svd(M, compute_uv=False).min())
+
+
 class IDRNN(IOSystemMixin):
     """Ideomotor recurrent neural network controller (paper, Algorithms 2 and 3).
 
@@ -109,6 +116,33 @@ class IDRNN(IOSystemMixin):
         ``eps >= 0`` in the damped inverse ``M' (M M' + eps I)^-1`` (0: the pseudo-inverse).
     preview : int, optional
         Ticks of reference preview asked of ``simulate`` (``None``: ``delay``).
+    explore_amplitude, explore_ticks : float, int
+        After the warm-up, AR(1) noise (the babbling's coefficient) of stationary std
+        ``explore_amplitude``, decaying linearly to 0 over ``explore_ticks``, is added to the
+        action: the perception keeps being excited while motor learning starts (0: off).
+    motor_gate : float
+        ``g >= 0``: motor learning (lines 8-9) is skipped on ticks where the smallest singular
+        value of ``M`` is below ``g`` (0: never).  Where ``M`` crosses zero its inverse spikes
+        and the motor target is a clipped extreme (PAPER-NOTES item 12); the gate keeps such
+        targets out of ``W_ar``.
+    horizon : int
+        With ``delay=0``: ``h >= 1`` runs Algorithm 3 with ``delta = h`` (its future read-out
+        ``W_fr`` predicts ``y[k + h]``; the motor target asks that of the action, with the
+        reference previewed ``h`` ticks); 0 (default) runs Algorithm 2.  Algorithm 2 inverts
+        the plant one tick ahead, so a draw with a small one-step gain ``|c'b|`` needs huge
+        actions; over ``h`` ticks the gain is the plant's ``h``-step response, mostly larger.
+        Ignored when ``delay > 0``.  ``lookahead`` is the ``delta`` in use.
+    regularize_every : int
+        ``K >= 1``: line 1 of Algorithm 1 (``P <- P - mu P^2``, O(n_r^3)) is carried out every
+        ``K``-th tick with ``K mu`` and skipped in between (``mu = 0``: the O(n_r^2) rank-one
+        update alone).  To first order in ``mu`` the same regularisation per ``K`` ticks; with
+        the default's ``mu = 1e-10`` the term only bounds ``P`` in directions the data do not
+        excite, and ``K = 10`` made runs several times faster with the same errors
+        (``comparisons/quality``).
+    diagnostics : int
+        0 (default): off.  ``N >= 1``: :meth:`signals` also gives the motor gain, the raw
+        action, traces and conditioning of ``P`` (the exact condition number every ``N``
+        ticks), for ``simulate(..., record=...)``.
     learn : bool
         False gives the frozen form: weights fixed, state = network activity only.
 
@@ -168,7 +202,15 @@ class IDRNN(IOSystemMixin):
         self.babble_coefficient = check_real("babble_coefficient", p["babble_coefficient"],
                                              low=0.0, high=1.0, high_open=True)
         self.inverse_damping = check_real("inverse_damping", p["inverse_damping"], low=0.0)
-        preview = self.delay if p["preview"] is None else p["preview"]
+        self.horizon = check_int("horizon", p["horizon"], low=0)
+        self.lookahead = self.delay or self.horizon
+        self.explore_amplitude = check_real("explore_amplitude", p["explore_amplitude"],
+                                            low=0.0)
+        self.explore_ticks = check_int("explore_ticks", p["explore_ticks"], low=0)
+        self.motor_gate = check_real("motor_gate", p["motor_gate"], low=0.0)
+        self.regularize_every = check_int("regularize_every", p["regularize_every"], low=1)
+        self.diagnostics = check_int("diagnostics", p["diagnostics"], low=0)
+        preview = self.lookahead if p["preview"] is None else p["preview"]
         self.preview = check_int("preview", preview, low=0)
         self.params = {k: getattr(self, k) if hasattr(self, k) else p[k] for k in p}
 
@@ -181,14 +223,16 @@ class IDRNN(IOSystemMixin):
         self.W_rp = self.reservoir.W_in[:, : self.n_y]
         self.W_ra = np.ascontiguousarray(self.reservoir.W_in[:, self.n_y :])
         q = self.controlled.size
-        self._readout0 = rng.normal(0.0, self.pr_init_std, (q if self.delay else self.n_y,
+        self._readout0 = rng.normal(0.0, self.pr_init_std, (q if self.lookahead else self.n_y,
                                                             self.n_r))
         self._babble = self._babble_sequence(rng)
+        self._explore = self._explore_sequence(rng)
         self.state = StateVector(self._layout())
         self._work = rls.RLSWorkspace(self.n_r)
         self._h = np.empty(self.n_r)
         self._v_new = np.empty(self.n_r)
         self._signals: dict[str, np.ndarray] = {}
+        self._cond = math.nan
         self.signal_units = {"prediction": "y", "perception": "y", "future": "y",
                              "motor_target": "u"}
         self.reset()
@@ -198,13 +242,13 @@ class IDRNN(IOSystemMixin):
         n, q = self.n_r, self.controlled.size
         layout = {"v_r": (n,), "v_p": (self.n_y,), "v_a": (self.n_u,)}
         weights = {"W_pr": (self.n_y, n), "W_ar": (self.n_u, n)}
-        if self.delay:
+        if self.lookahead:
             weights["W_fr"] = (q, n)
         if not self.learn:
             return layout
         layout |= {"tick": ()} | weights | {"P_p": (n, n), "P_a": (n, n)}
-        if self.delay:
-            layout |= {"P_f": (n, n), "history": (self.delay + 1, n)}
+        if self.lookahead:
+            layout |= {"P_f": (n, n), "history": (self.lookahead + 1, n)}
         return layout
 
     def _babble_sequence(self, rng) -> np.ndarray:
@@ -218,17 +262,31 @@ class IDRNN(IOSystemMixin):
             seq[k] = prev
         return np.clip(seq, self.u_min, self.u_max)
 
+    def _explore_sequence(self, rng) -> np.ndarray:
+        """AR(1) exploration after the warm-up, amplitude decaying linearly to 0 (drawn once;
+        nothing is drawn when off, so the other draws do not change)."""
+        n = self.explore_ticks if self.explore_amplitude > 0 else 0
+        if n == 0:
+            return np.zeros((0, self.n_u))
+        c = self.babble_coefficient
+        w = rng.normal(0.0, math.sqrt(1.0 - c * c), (n, self.n_u))
+        seq, prev = np.empty_like(w), rng.normal(0.0, 1.0, self.n_u)
+        for k in range(n):
+            prev = c * prev + w[k]
+            seq[k] = prev
+        return seq * (self.explore_amplitude * (1.0 - np.arange(n) / n))[:, None]
+
     def reset(self) -> None:
         """Back to the initial state of Algorithm 2 (3): activity 0, ``W_ar`` 0, ``P = eta I``."""
         s = self.state
         s.flat[...] = 0.0
         if not self.learn:
             return
-        if self.delay:
+        if self.lookahead:
             s.W_fr[...] = self._readout0
         else:
             s.W_pr[...] = self._readout0
-        for name in ("P_p", "P_a") + (("P_f",) if self.delay else ()):
+        for name in ("P_p", "P_a") + (("P_f",) if self.lookahead else ()):
             np.fill_diagonal(getattr(s, name), self.eta)
 
     # --- the algorithm ----------------------------------------------------------------------
@@ -244,7 +302,7 @@ class IDRNN(IOSystemMixin):
     def _readout(self) -> np.ndarray:
         """The read-out whose output motor learning drives to ``r``: ``W_pr|`` or ``W_fr``."""
         w = self._weights
-        return w.W_fr if self.delay else w.W_pr[self.controlled]
+        return w.W_fr if self.lookahead else w.W_pr[self.controlled]
 
     def _motor(self, r: np.ndarray):
         """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)).
@@ -258,13 +316,23 @@ class IDRNN(IOSystemMixin):
             return h, None, None
         W = self._readout()
         M = W @ self.W_ra
+        if self.motor_gate and _smallest_gain(M) < self.motor_gate:
+            return h, None, None
         base = W @ self.reservoir.advance(s.v_r, h, out=self._v_new)
         resid = r - base
         if self.motor_target == "derivation":
             resid /= self.reservoir.tau
         target = np.clip(self._inverse(M) @ resid, self.u_min, self.u_max)
-        return h, target, rls.gain(s.P_a, s.v_r, self.mu_a, self.lambda_a, self.regularizer,
+        return h, target, rls.gain(s.P_a, s.v_r, self._mu(self.mu_a), self.lambda_a,
+                                   self.regularizer,
                                    self._work)
+
+    def _mu(self, mu: float) -> float:
+        """This tick's regularisation: ``mu * K`` every ``K = regularize_every`` ticks, else 0."""
+        K = self.regularize_every
+        if K == 1:
+            return mu
+        return mu * K if self.tick % K == 0 else 0.0
 
     def _inverse(self, M: np.ndarray) -> np.ndarray:
         """``M^+`` (or the damped inverse ``M' (M M' + eps I)^-1``) of the ``q x n_a`` matrix."""
@@ -281,7 +349,14 @@ class IDRNN(IOSystemMixin):
         """Line 16: ``v_a = W_ar v_r`` clipped (the babbling during the warm-up)."""
         if self.learn and tick < self.warmup:
             return self._babble[tick].copy()
-        return np.clip(W_ar @ v_r_new, self.u_min, self.u_max)
+        return np.clip(W_ar @ v_r_new + self._explore_at(tick), self.u_min, self.u_max)
+
+    def _explore_at(self, tick: int):
+        """The exploration added to the action after the warm-up (0 when off or over)."""
+        k = tick - self.warmup
+        if not self.learn or not 0 <= k < self._explore.shape[0]:
+            return 0.0
+        return self._explore[k]
 
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` would return for ``(y, r)``, without changing the state.
@@ -298,7 +373,7 @@ class IDRNN(IOSystemMixin):
         if target is None:
             return self._action(v_new, W_ar, tick)
         err = target - W_ar @ s.v_r
-        u = W_ar @ v_new + err * (float(k.g @ v_new) / k.denom)
+        u = W_ar @ v_new + err * (float(k.g @ v_new) / k.denom) + self._explore_at(tick)
         return np.clip(u, self.u_min, self.u_max)
 
     def step(self, y, r) -> np.ndarray:
@@ -318,7 +393,8 @@ class IDRNN(IOSystemMixin):
         h, target, k = self._motor(r)
         try:
             if target is not None:  # lines 8-9
-                rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self.mu_a, lam=self.lambda_a,
+                rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a),
+                             lam=self.lambda_a,
                              regularizer=self.regularizer, symmetrize=self.symmetrize,
                              work=self._work, precomputed=k)
             h += self.W_ra @ s.v_a  # line 11, with the previous action
@@ -326,15 +402,16 @@ class IDRNN(IOSystemMixin):
             W = self._weights
             prediction = W.W_pr @ s.v_r
             if self.learn:  # line 13 [14-15]
-                rls.rls_step(s.P_p, s.W_pr, y, s.v_r, mu=self.mu_p, lam=self.lambda_p,
+                rls.rls_step(s.P_p, s.W_pr, y, s.v_r, mu=self._mu(self.mu_p), lam=self.lambda_p,
                              regularizer=self.regularizer, symmetrize=self.symmetrize,
                              work=self._work)
-                if self.delay:
-                    slot = tick % (self.delay + 1)
+                if self.lookahead:
+                    slot = tick % (self.lookahead + 1)
                     s.history[slot] = s.v_r
-                    if tick >= self.delay:
-                        past = s.history[(tick + 1) % (self.delay + 1)]
-                        rls.rls_step(s.P_f, s.W_fr, y[self.controlled], past, mu=self.mu_f,
+                    if tick >= self.lookahead:
+                        past = s.history[(tick + 1) % (self.lookahead + 1)]
+                        rls.rls_step(s.P_f, s.W_fr, y[self.controlled], past,
+                                     mu=self._mu(self.mu_f),
                                      lam=self.lambda_f, regularizer=self.regularizer,
                                      symmetrize=self.symmetrize, work=self._work)
         except rls.NumericalFault as exc:
@@ -346,17 +423,52 @@ class IDRNN(IOSystemMixin):
         if self.learn:
             s.set("tick", tick + 1)
         self._signals = {"prediction": prediction, "perception": s.v_p}
-        if self.delay:
+        if self.lookahead:
             self._signals["future"] = W.W_fr @ s.v_r  # [18]
         if target is not None:
             self._signals["motor_target"] = target
+        if self.diagnostics:
+            self._diagnose(tick)
         return s.v_a.copy()
+
+    def _diagnose(self, tick: int) -> None:
+        """The opt-in diagnostic signals of the tick just run (:meth:`signals`)."""
+        s, W = self.state, self._weights
+        sig = self._signals
+        sig["motor_gain"] = self.motor_gain().ravel()
+        sig["action_raw"] = W.W_ar @ s.v_r
+        if not self.learn:
+            return
+        d = np.diagonal(s.P_a)
+        sig["p_a_trace"] = np.array([d.sum()])
+        sig["p_a_diag_ratio"] = np.array([d.max() / d.min() if d.min() > 0 else math.inf])
+        if tick % self.diagnostics == 0:
+            self._cond = float(np.linalg.cond(s.P_a))
+        sig["p_a_cond"] = np.array([self._cond])
+        sig["p_p_trace"] = np.array([s.P_p.trace()])
 
     # --- inspection, checkpoints, frozen form -----------------------------------------------
     def signals(self) -> dict[str, np.ndarray]:
         """Internal signals of the last tick: ``prediction`` (``W_pr v_r`` before learning on
         ``y[k]``), ``perception`` (``v_p``), ``future`` (``W_fr v_r``, the delayed form's
-        prediction of ``y[k + delay]``) and ``motor_target`` (after the warm-up)."""
+        prediction of ``y[k + delay]``) and ``motor_target`` (after the warm-up).
+
+        With ``diagnostics=N > 0`` also: ``motor_gain`` (``M``, flattened, as
+        :meth:`motor_gain`), ``action_raw`` (``W_ar v_r`` before the action limits),
+        ``p_a_trace`` and ``p_p_trace`` (traces of ``P_a``, ``P_p``), ``p_a_diag_ratio``
+        (largest over smallest diagonal entry of ``P_a``, a cheap conditioning indicator) and
+        ``p_a_cond`` (the exact 2-norm condition number of ``P_a``, O(n_r^3), recomputed every
+        ``N`` ticks and held in between).  Off by default so the hot loop stays lean.
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> run = ic.simulate(ic.plants.make("rnn-converging", seed=1),
+        ...                   IDRNN(seed=0, warmup=20, diagnostics=50), 0.5, steps=60,
+        ...                   record=("motor_gain", "p_a_cond"))
+        >>> run.signals["motor_gain"].shape, bool(run.signals["p_a_cond"][-1] >= 1.0)
+        ((60, 1), True)
+        """
         return self._signals
 
     def motor_gain(self) -> np.ndarray:

@@ -54,6 +54,12 @@ COMMON = {
     "inverse_damping": 0.0,
     "babble_amplitude": 1.0,
     "babble_coefficient": 0.9,
+    "diagnostics": 0,
+    "regularize_every": 1,
+    "horizon": 0,
+    "explore_amplitude": 0.0,
+    "explore_ticks": 0,
+    "motor_gate": 0.0,
 }
 
 PAPER_LITERAL = COMMON | {

@@ -1,0 +1,210 @@
+"""Controller quality (issue 3): the default IDRNN against the bars, and an ablation table.
+
+``ideomotor-ctrl reproduce quality`` writes under ``out / "quality"``:
+
+- ``bars.md``: the default preset on the test seeds of every plant of the paper's experiments
+  (:data:`~ideomotor_ctrl.experiments.paper_random.CASES`), each bar of issue 3 and where it
+  stands, plus the same on the tuning seeds (tuned-vs-test: how much of the tuning result
+  carries over to draws tuning never saw);
+- ``ablation.md``: each remedy of the default switched off (or a candidate switched on), one
+  at a time, on the first ``ABLATION_SEEDS`` test seeds;
+- ``runs.csv``: every run (variant, plant, seed, status, error).  Runs already in it with the
+  same variant settings are not run again, so the experiment can be grown in pieces.
+
+Test seeds are ``0 .. seeds - 1`` (default 100); the tuning seeds
+(:data:`~ideomotor_ctrl.tuning.TUNING_SEEDS`, 1000 onward) are disjoint, which is checked.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+from ..controllers.presets import DEFAULT
+from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
+from .paper_random import CASES, summarise
+
+ABLATION_SEEDS = 30
+TUNING_REPORT_SEEDS = 20
+
+#: (label, overrides of the default preset, what it tests).
+VARIANTS = [
+    ("default", {}, "the default preset"),
+    ("regularize_every=1", {"regularize_every": 1}, "line 1 of Algorithm 1 every tick"),
+    ("horizon=0", {"horizon": 0}, "Algorithm 2 for the undelayed plants (no look-ahead)"),
+    ("no warm-up", {"warmup": 0}, "motor learning from tick 0, no babbling"),
+    ("no action limits", {"u_min": -math.inf, "u_max": math.inf},
+     "actions and motor target unclipped"),
+    ("paper mu", {"mu_a": 1e-3, "mu_p": 1e-6}, "the paper's non-fading regularisation"),
+    ("sigma=1.5", {"sigma": 1.5}, "the paper's reservoir std (with 1/sqrt(n_r))"),
+    ("mu_f=mu_p", {"mu_f": None}, "future read-out regularised as the perception"),
+    ("+ explore", {"explore_amplitude": 0.3, "explore_ticks": 1000},
+     "decaying exploration noise after the warm-up"),
+    ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where |M| < 0.05"),
+]
+
+#: Issue 3's bars: plant -> (median at most, fraction < 0.01 at least, fraction < 0.05 at
+#: least); none diverged for every plant.
+BARS = {
+    "rnn-converging": (0.0006, 0.9, None),
+    "rnn-oscillatory": (0.0046, 0.9, None),
+    "rnn-diverging": (0.0017, 0.9, None),
+    "linear-oscillator": (None, None, 0.9),
+    "rnn-delayed": (None, None, 0.7),
+}
+
+
+def _overrides(label: str) -> dict:
+    return dict(next((v[1] for v in VARIANTS if v[0] == label), {"unknown variant": label}))
+
+
+def _key(row: dict) -> tuple:
+    return (row["controller"], row["plant"], int(row["seed"]))
+
+
+def _load(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        r["seed"], r["end_tick"] = int(r["seed"]), int(r["end_tick"])
+        r["mae_last100"] = float(r["mae_last100"])
+    return rows
+
+
+def _settings(over: dict) -> str:
+    if "unknown variant" in over:
+        return ""
+    return spec_for(over).settings
+
+
+def _default_settings() -> str:
+    return spec_for(DEFAULT).settings
+
+
+def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> list[dict]:
+    """Run what ``plan`` (variant label, seeds) needs and is not yet in ``runs.csv``."""
+    path = out / "runs.csv"
+    rows = _load(path)
+    default_settings = _default_settings()
+    # A row is reusable only when its variant (and the default under it) is unchanged.
+    rows = [r for r in rows if r.get("settings") == _settings(_overrides(r["controller"]))
+            and r.get("default") == default_settings] if rows else []
+    have = {_key(r) for r in rows}
+    for label, seeds in plan:
+        over = _overrides(label)
+        spec = spec_for(over, label)
+        for case in cases:
+            todo = [s for s in seeds if (label, case.plant, s) not in have]
+            if not todo:
+                continue
+            new = evaluate([case], [spec], todo, jobs)
+            for r in new:
+                r["settings"], r["default"] = _settings(over), default_settings
+            rows += new
+            have |= {_key(r) for r in new}
+            _write_rows(path, rows)
+    return rows
+
+
+def _write_rows(path: Path, rows: list[dict]) -> None:
+    fields = ["controller", "plant", "seed", "status", "end_tick", "mae_last100", "settings",
+              "default"]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(sorted(rows, key=lambda r: (r["controller"], r["plant"], r["seed"])))
+
+
+def _cell(s: dict) -> str:
+    med = "-" if not math.isfinite(s["median"]) else f"{s['median']:.2g}"
+    return f"{med} / {s['below_0.01']:.2f} / {s['below_0.05']:.2f} / {s['diverged']:.2f}"
+
+
+def _group(rows, label, plant, seeds):
+    seeds = set(seeds)
+    return [r for r in rows if r["controller"] == label and r["plant"] == plant
+            and r["seed"] in seeds]
+
+
+def bar_status(plant: str, s: dict) -> tuple[str, bool]:
+    """The bar of ``plant`` and whether summary ``s`` meets it."""
+    med, f01, f05 = BARS[plant]
+    parts, ok = [], s["diverged"] == 0.0
+    if med is not None:
+        parts.append(f"median <= {med:g}")
+        ok &= s["median"] <= med
+    if f01 is not None:
+        parts.append(f"< 0.01 on >= {f01:.0%}")
+        ok &= s["below_0.01"] >= f01
+    if f05 is not None:
+        parts.append(f"< 0.05 on >= {f05:.0%}")
+        ok &= s["below_0.05"] >= f05
+    return ", ".join(parts + ["none diverged"]), bool(ok)
+
+
+def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False) -> list[Path]:
+    """Run (what is missing of) the experiment and write its tables; returns the paths."""
+    from dataclasses import replace
+
+    seeds = (2 if quick else 100) if seeds is None else seeds
+    if seeds < 1:
+        raise ValueError(f"seeds={seeds} must be >= 1")
+    test = list(range(seeds))
+    tuning = list(TUNING_SEEDS[: 1 if quick else TUNING_REPORT_SEEDS])
+    check_disjoint(tuning, test)
+    ablation = test[: min(seeds, 1 if quick else ABLATION_SEEDS)]
+    cases = [replace(c, steps=300) for c in CASES] if quick else CASES
+    out = Path(out) / ("quality-quick" if quick else "quality")
+    out.mkdir(parents=True, exist_ok=True)
+    plan = [("default", test), ("default", tuning)] + [(v[0], ablation) for v in VARIANTS[1:]]
+    rows = collect(out, plan, cases, jobs)
+    cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
+    written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
+               _write_ablation(out / "ablation.md", rows, cases, ablation, cmd)]
+    return written
+
+
+def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
+    lines = [
+        "# The default IDRNN against the bars of issue 3",
+        "",
+        f"Generated by `{cmd}`; do not edit by hand. Test seeds 0-{test[-1]} (never used for "
+        f"tuning), tuning seeds {tuning[0]}-{tuning[-1]}. Cells: median error / fraction of "
+        "seeds < 0.01 / < 0.05 / diverged; error = mean |y - r| over the last 100 ticks "
+        "(3000-tick runs, 6000 for `rnn-delayed`), as `reproduce random-networks`.",
+        "",
+        f"Default preset: {_default_settings()}.",
+        "",
+        "| plant | test seeds | test | bar | bar met | tuning seeds | tuning |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in cases:
+        g = _group(rows, "default", c.plant, test)
+        gt = _group(rows, "default", c.plant, tuning)
+        s = summarise(g)
+        bar, ok = bar_status(c.plant, s)
+        lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
+                     f"| {len(gt)} | {_cell(summarise(gt)) if gt else '-'} |")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _write_ablation(path, rows, cases, seeds, cmd) -> Path:
+    lines = [
+        "# Ablation: each remedy of the default IDRNN off (or a candidate on), one at a time",
+        "",
+        f"Generated by `{cmd}`; do not edit by hand. Test seeds 0-{seeds[-1]}. Cells: median "
+        "error / fraction < 0.01 / < 0.05 / diverged.",
+        "",
+        "| variant | what | " + " | ".join(c.plant for c in cases) + " |",
+        "|---|---|" + "---|" * len(cases),
+    ]
+    for label, _, what in VARIANTS:
+        cells = [_cell(summarise(g)) if (g := _group(rows, label, c.plant, seeds)) else "-"
+                 for c in cases]
+        lines.append(f"| {label} | {what} | " + " | ".join(cells) + " |")
+    path.write_text("\n".join(lines) + "\n")
+    return path

@@ -1,0 +1,106 @@
+"""Issue 3: the IDRNN's diagnostics and remedies, and the quality experiment's bookkeeping."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.controllers.idrnn import IDRNN
+from ideomotor_ctrl.experiments import quality
+from ideomotor_ctrl.experiments.paper_random import CASES
+
+
+def drive(c, ticks, seed=0):
+    rng = np.random.default_rng(seed)
+    return [c.step(rng.normal(size=c.n_y), rng.normal(size=c.controlled.size))
+            for _ in range(ticks)]
+
+
+def test_diagnostics_record_motor_gain_and_conditioning():
+    plant = ic.plants.make("rnn-converging", seed=1)
+    c = IDRNN(seed=0, warmup=20, diagnostics=7)
+    run = ic.simulate(plant, c, 0.5, steps=50, record=("motor_gain", "p_a_cond", "p_a_trace",
+                                                       "p_a_diag_ratio", "action_raw"))
+    np.testing.assert_allclose(run.signals["motor_gain"][-1], c.motor_gain().ravel())
+    # the exact condition number is refreshed at ticks 0, 7, ..., 49 and held in between
+    assert run.signals["p_a_cond"][-1, 0] == pytest.approx(np.linalg.cond(c.state.P_a))
+    assert run.signals["p_a_cond"][47, 0] == run.signals["p_a_cond"][43, 0]
+    assert run.signals["p_a_trace"][-1, 0] == pytest.approx(np.trace(c.state.P_a))
+    assert run.signals["p_a_diag_ratio"][-1, 0] >= 1.0
+    assert "motor_gain" not in IDRNN(seed=0).signals()  # off by default
+
+
+def test_horizon_is_algorithm_3_with_that_delay():
+    a = IDRNN(seed=3, horizon=4, warmup=10)
+    b = IDRNN(seed=3, delay=4, warmup=10)
+    assert a.lookahead == 4 and a.preview == 4 and a.delay == 0
+    np.testing.assert_array_equal(drive(a, 40), drive(b, 40))
+    assert IDRNN(seed=3, delay=6, horizon=4).lookahead == 6
+
+
+def test_regularize_every_applies_k_mu_on_every_kth_tick():
+    """K = 1 is the plain step; with K = 3, ticks 1 and 2 are the plain rank-one update."""
+    a = IDRNN(seed=1, warmup=0, mu_a=1e-3, mu_p=1e-3, regularize_every=3)
+    b = IDRNN(seed=1, warmup=0, mu_a=3e-3, mu_p=3e-3)
+    c = IDRNN(seed=1, warmup=0, mu_a=0.0, mu_p=0.0)
+    ua, ub = drive(a, 1), drive(b, 1)  # tick 0: 3 mu
+    np.testing.assert_allclose(ua, ub, rtol=1e-12)
+    np.testing.assert_allclose(a.state.P_p, b.state.P_p, rtol=1e-12)
+    c.set_state(a.get_state())
+    np.testing.assert_array_equal(drive(a, 2, seed=5), drive(c, 2, seed=5))  # ticks 1, 2
+    np.testing.assert_array_equal(a.state.P_a, c.state.P_a)
+
+
+def test_exploration_decays_and_output_stays_the_pure_action():
+    c = IDRNN(seed=2, warmup=5, explore_amplitude=0.5, explore_ticks=20, motor_gate=1e-3,
+              horizon=2)
+    assert c._explore.shape == (20, 1) and np.all(np.abs(c._explore[-1]) < 0.5 * 0.1)
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        y, r = rng.normal(size=1), rng.normal(size=1)
+        before = c.get_state()
+        u = c.output(y, r)
+        np.testing.assert_array_equal(c.get_state(), before)
+        np.testing.assert_allclose(c.step(y, r), u, rtol=1e-10, atol=1e-12)
+    # off: no draw, so the other draws (babbling) do not change
+    np.testing.assert_array_equal(IDRNN(seed=2, warmup=5)._babble,
+                                  IDRNN(seed=2, warmup=5, explore_ticks=20)._babble)
+
+
+def test_motor_gate_keeps_motor_learning_off_below_the_gain():
+    c = IDRNN(seed=0, warmup=0, motor_gate=1e9)
+    drive(c, 20)
+    assert not c.state.W_ar.any()
+    for name, bad in [("motor_gate", -1.0), ("explore_ticks", -1), ("regularize_every", 0),
+                      ("horizon", -2), ("diagnostics", -1)]:
+        with pytest.raises(ValueError, match=name):
+            IDRNN(**{name: bad})
+
+
+def test_bar_status():
+    s = {"median": 4e-4, "below_0.01": 0.95, "below_0.05": 1.0, "diverged": 0.0}
+    assert quality.bar_status("rnn-converging", s)[1]
+    assert not quality.bar_status("rnn-converging", s | {"median": 1e-3})[1]
+    assert not quality.bar_status("rnn-converging", s | {"diverged": 0.01})[1]
+    assert not quality.bar_status("rnn-delayed", s | {"below_0.05": 0.6})[1]
+    assert set(quality.BARS) == {c.plant for c in CASES}
+
+
+def test_collect_reuses_runs_already_written(tmp_path, monkeypatch):
+    calls = []
+    real = quality.evaluate
+
+    def counting(cases, specs, seeds, jobs):
+        calls.append((specs[0].label, list(seeds)))
+        return real(cases, specs, seeds, 1)
+
+    monkeypatch.setattr(quality, "evaluate", counting)
+    case = replace(CASES[0], steps=60)
+    plan = [("default", [0, 1]), ("no warm-up", [0])]
+    rows = quality.collect(tmp_path, plan, [case], jobs=1)
+    assert len(rows) == 3 and len(calls) == 2
+    rows2 = quality.collect(tmp_path, plan + [("default", [2])], [case], jobs=1)
+    assert calls[-1] == ("default", [2]) and len(rows2) == 4
+    again = [r for r in rows2 if r["controller"] == "default" and r["seed"] == 0][0]
+    assert again["mae_last100"] == pytest.approx(rows[0]["mae_last100"])
