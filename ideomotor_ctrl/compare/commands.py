@@ -23,7 +23,6 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
-import sys
 from pathlib import Path
 
 import tomllib
@@ -98,7 +97,13 @@ def _compare(args: argparse.Namespace) -> int:
     executor = args.executor or ("dask" if args.scheduler else
                                  "serial" if args.jobs == 1 else "process")
     out = args.out or Path("comparisons") / scenario.name
-    command = "ideomotor-ctrl compare " + " ".join(shlex.quote(a) for a in sys.argv[2:])
+    parts = ["ideomotor-ctrl", "compare"] + ([args.scenario] if args.scenario else [])
+    for flag, value in [("--seeds", args.seeds), ("--jobs", args.jobs if args.jobs != 1 else None),
+                        ("--executor", args.executor), ("--scheduler", args.scheduler),
+                        ("--out", args.out)]:
+        if value is not None:
+            parts += [flag, str(value)]
+    command = " ".join(shlex.quote(a) for a in parts)
     res = run_scenario(scenario, out, executor=executor, jobs=args.jobs,
                        scheduler=args.scheduler, overwrite=args.overwrite, progress=None,
                        report=not args.no_report, command=command.strip())

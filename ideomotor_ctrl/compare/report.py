@@ -124,7 +124,7 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def _stride(n: int, points: int = 2500) -> int:
+def _stride(n: int, points: int = 2000) -> int:
     return max(1, n // points)
 
 
