@@ -6,6 +6,8 @@ red, reference ``r`` green; the IDRNN's perception orange and future prediction 
 
 from __future__ import annotations
 
+import numpy as np
+
 COLOURS = {"x": "0.7", "y": "tab:blue", "u": "tab:red", "r": "tab:green",
            "perception": "tab:orange", "future": "tab:cyan", "prediction": "tab:purple"}
 
@@ -50,7 +52,7 @@ def plot_run(run, ax=None, *, states: bool = True, signals=(), title: str | None
         ax.plot(k, run.x[sl, : min(run.x.shape[1], 10)], color=COLOURS["x"], lw=0.6)
     ax.plot(k, run.u[sl, 0], color=COLOURS["u"], lw=0.7, label="u (action)")
     for name in signals:
-        if name in run.signals:
+        if name in run.signals and not np.isnan(run.signals[name]).all():
             ax.plot(k, run.signals[name][sl, 0], color=COLOURS.get(name, "k"), lw=0.8,
                     label=name)
     ax.plot(k, run.r[sl, 0], color=COLOURS["r"], lw=1.0, ls="--", label="r (target)")

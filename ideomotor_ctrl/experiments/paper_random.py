@@ -99,8 +99,13 @@ def run_one(case: PlantCase, spec: ControllerSpec, seed: int, *, record: bool = 
 
 
 def _job(args):
+    """One run with one BLAS thread: the products are small and the workers run in parallel
+    (OpenBLAS's threads are many times slower on a loaded 2-core machine)."""
+    from threadpoolctl import threadpool_limits
+
     case, spec_idx, seed = args  # specs by index: their factories need not pickle
-    return run_one(case, CONTROLLER_SPECS[spec_idx], seed)
+    with threadpool_limits(limits=1):
+        return run_one(case, CONTROLLER_SPECS[spec_idx], seed)
 
 
 def summarise(rows: list[dict]) -> dict:
@@ -133,11 +138,14 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     jobs_list = [(c, j, s) for c in cases for j, spec in
                  enumerate(CONTROLLER_SPECS) if spec.plants is None or c.plant in spec.plants
                  for s in range(seeds)]
+    from tqdm import tqdm
+
+    progress = dict(total=len(jobs_list), desc="random-networks", unit="run", mininterval=5)
     if jobs > 1:
         with ProcessPoolExecutor(jobs) as pool:
-            rows = list(pool.map(_job, jobs_list, chunksize=4))
+            rows = list(tqdm(pool.map(_job, jobs_list, chunksize=2), **progress))
     else:
-        rows = [_job(a) for a in jobs_list]
+        rows = [_job(a) for a in tqdm(jobs_list, **progress)]
     written = [_write_csv(out / "random-networks-runs.csv", rows)]
     table = []
     for case in cases:
