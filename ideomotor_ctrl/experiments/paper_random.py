@@ -78,11 +78,30 @@ def _idrnn(preset: str):
     return factory
 
 
+def _pid_relay(case: PlantCase, plant, seed):
+    """PID tuned on each plant draw by a relay experiment (Ziegler-Nichols rule)."""
+    from ..controllers.pid_tuning import relay_autotune
+
+    return relay_autotune(plant, rule="ziegler-nichols").pid()
+
+
+def _nepsac(case: PlantCase, plant, seed):
+    """NEPSAC with the plant as model; the same reference preview as the IDRNN (its delay)."""
+    from ..controllers.nmpc import NEPSAC, dead_time
+
+    return NEPSAC(model=plant, N2=dead_time(plant) + 30, Nu=3, lam=0.01, preview=case.delay)
+
+
 CONTROLLER_SPECS: list[ControllerSpec] = [
     ControllerSpec("IDRNN default", _idrnn("default"),
                    "preset default; delay and lambda_f per plant (paper)"),
     ControllerSpec("IDRNN paper-literal", _idrnn("paper-literal"),
                    "Algorithms 2/3 as printed; paper's eta per plant"),
+    ControllerSpec("PID relay", _pid_relay,
+                   "relay experiment on each draw (d=0.2, r0=0), Ziegler-Nichols gains"),
+    ControllerSpec("NEPSAC", _nepsac,
+                   "model = the plant; N1 = dead time, N2 = dead time + 30, Nu = 3, lam = 0.01, "
+                   "preview = the IDRNN's delay"),
 ]
 
 
