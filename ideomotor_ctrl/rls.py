@@ -132,7 +132,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
 
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
              lam: float, regularizer: str = "first-order", symmetrize: bool = True,
-             work: RLSWorkspace | None = None, precomputed: Gain | None = None) -> None:
+             work: RLSWorkspace | None = None, precomputed: Gain | None = None,
+             reset_to: float | None = None) -> bool:
     """One regularised RLS step (Algorithm 1), in place on ``P`` (``n x n``) and ``W``
     (``m x n``, or ``n`` for one output).
 
@@ -156,6 +157,17 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         Scratch buffers, to allocate nothing.
     precomputed : Gain, optional
         :func:`gain` of this very ``(P, y, mu, lam, regularizer)``, when the caller has it.
+    reset_to : float, optional
+        Covariance resetting (a classic of adaptive control: Goodwin and Sin, 1984): when ``P``
+        is found indefinite along ``y`` (``y' P1 y < 0``, impossible in exact arithmetic; it
+        happens in float64 when ``P``'s condition number reaches ~1e8, e.g. when a saturated
+        reservoir stops exciting most directions while a tiny ``mu`` lets ``P`` grow toward
+        ``(1 - lambda) / mu``), restart from ``P = reset_to I`` instead of raising.
+
+    Returns
+    -------
+    bool
+        True when ``P`` was reset at this step.
 
     Raises
     ------
@@ -166,6 +178,11 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     if work is None:
         work = RLSWorkspace(P.shape[0])
     g, denom, form = precomputed or gain(P, y, mu, lam, regularizer, work)
+    was_reset = reset_to is not None and not (denom >= lam and math.isfinite(denom))
+    if was_reset:
+        P[...] = 0.0
+        P.flat[:: P.shape[0] + 1] = reset_to
+        g, denom, form = gain(P, y, mu, lam, regularizer, work)
     err = x - np.dot(W, y)
     # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
     if not (denom > 0.0 and math.isfinite(denom)):
@@ -199,6 +216,7 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         W += float(err) * k
     else:
         blas.dger(1.0, k, err, a=W.T, overwrite_a=True)
+    return was_reset
 
 
 def lms_step(W: np.ndarray, x: np.ndarray, y: np.ndarray, rate: float) -> None:

@@ -121,3 +121,16 @@ def test_lms_converges_to_least_squares():
         y = rng.normal(size=3)
         rls.lms_step(W, w_true @ y, y, rate=0.05)
     np.testing.assert_allclose(W, w_true, atol=1e-6)
+
+
+def test_covariance_reset_replaces_an_indefinite_P():
+    P = np.diag([1.0, -1.0, 1.0])  # indefinite along e_1: y'Py = -1
+    W = np.zeros((1, 3))
+    y = np.array([0.0, 1.0, 0.0])
+    with pytest.raises(rls.NumericalFault):
+        rls.rls_step(P.copy(), W.copy(), np.array([1.0]), y * 2, mu=0.0, lam=0.9)
+    assert rls.rls_step(P, W, np.array([1.0]), y, mu=0.0, lam=0.9, reset_to=2.0)
+    expect_P, expect_W = 2.0 * np.eye(3), np.zeros((1, 3))
+    assert not rls.rls_step(expect_P, expect_W, np.array([1.0]), y, mu=0.0, lam=0.9)
+    np.testing.assert_array_equal(P, expect_P)
+    np.testing.assert_array_equal(W, expect_W)
