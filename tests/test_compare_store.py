@@ -116,3 +116,15 @@ def test_temporary_files_are_ignored_and_cleaned(tmp_path):
     run_scenario(sc, out, report=False)
     assert not list((out / "runs").glob(".*"))
     assert len(store.keys()) == 4
+
+
+def test_cli_seeds_runs_the_first_seeds_only(tmp_path, capsys):
+    from ideomotor_ctrl.cli import main
+
+    path = tiny(tmp_path, steps=40, seeds=3, n_r=10)
+    out = tmp_path / "out"
+    assert main(["compare", str(path), "--out", str(out), "--seeds", "1", "--no-report"]) == 0
+    assert "4 runs done, 0 already stored" in capsys.readouterr().out
+    assert all(k.endswith("seed0000") for k in ResultStore(out).keys())
+    assert main(["compare", str(path), "--out", str(out), "--seeds", "9"]) == 2
+    assert "--seeds=9 must be in [1, 3]" in capsys.readouterr().err

@@ -93,7 +93,9 @@ def _compare(args: argparse.Namespace) -> int:
         if not 1 <= args.seeds <= len(scenario.seeds):
             raise ValueError(f"--seeds={args.seeds} must be in [1, {len(scenario.seeds)}] "
                              f"(the scenario's seeds)")
-        scenario = replace(scenario, seeds=scenario.seeds[: args.seeds])
+        seeds = scenario.seeds[: args.seeds]
+        typical = scenario.typical_seed if scenario.typical_seed in seeds else None
+        scenario = replace(scenario, seeds=seeds, typical_seed=typical)
     executor = args.executor or ("dask" if args.scheduler else
                                  "serial" if args.jobs == 1 else "process")
     out = args.out or Path("comparisons") / scenario.name
