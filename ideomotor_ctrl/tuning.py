@@ -239,7 +239,9 @@ def tune(cases: Sequence[PlantCase], *, space: dict | None = None, trials: int =
         Trial(base | sample(space, rng)) for _ in range(trials)]
     if not pool:
         raise ValueError("nothing to tune: trials=0 and include_base=False")
-    rungs = max(1, math.ceil(math.log(max(len(pool), 1), reduction)) + 1)
+    # Enough rungs to cut the pool down to one, but no rung without new seeds.
+    rungs = 1 + min(math.ceil(math.log(len(pool), reduction) - 1e-9),
+                    int(math.log(len(seeds), reduction) + 1e-9))
     alive = pool
     for i in range(rungs):
         n_seeds = len(seeds) if i == rungs - 1 else max(

@@ -28,7 +28,7 @@ def manual_tick(c, y, r):
 
 
 def test_one_tick_matches_algorithm_2_by_hand():
-    c = IDRNN(seed=1, warmup=0)
+    c = IDRNN(seed=1, warmup=0, regularize_every=1)  # line 1 on every tick, as printed
     rng = np.random.default_rng(0)
     for _ in range(30):  # leave the trivial initial state
         c.step(rng.normal(size=1), rng.normal(size=1))

@@ -42,8 +42,8 @@ def test_horizon_is_algorithm_3_with_that_delay():
 def test_regularize_every_applies_k_mu_on_every_kth_tick():
     """K = 1 is the plain step; with K = 3, ticks 1 and 2 are the plain rank-one update."""
     a = IDRNN(seed=1, warmup=0, mu_a=1e-3, mu_p=1e-3, regularize_every=3)
-    b = IDRNN(seed=1, warmup=0, mu_a=3e-3, mu_p=3e-3)
-    c = IDRNN(seed=1, warmup=0, mu_a=0.0, mu_p=0.0)
+    b = IDRNN(seed=1, warmup=0, mu_a=3e-3, mu_p=3e-3, regularize_every=1)
+    c = IDRNN(seed=1, warmup=0, mu_a=0.0, mu_p=0.0, regularize_every=1)
     ua, ub = drive(a, 1), drive(b, 1)  # tick 0: 3 mu
     np.testing.assert_allclose(ua, ub, rtol=1e-12)
     np.testing.assert_allclose(a.state.P_p, b.state.P_p, rtol=1e-12)
@@ -104,3 +104,11 @@ def test_collect_reuses_runs_already_written(tmp_path, monkeypatch):
     assert calls[-1] == ("default", [2]) and len(rows2) == 4
     again = [r for r in rows2 if r["controller"] == "default" and r["seed"] == 0][0]
     assert again["mae_last100"] == pytest.approx(rows[0]["mae_last100"])
+
+
+def test_a_fault_in_the_motor_gain_is_a_controller_fault():
+    c = IDRNN(seed=0, warmup=0, regularizer="exact", mu_a=1.0, regularize_every=1)
+    drive(c, 3)
+    c.state.P_a[...] = -np.eye(c.n_r)  # I + mu P singular: LAPACK posv fails in the gain
+    with pytest.raises(ic.controllers.ControllerFault, match="tick 3"):
+        c.step(np.zeros(1), np.zeros(1))

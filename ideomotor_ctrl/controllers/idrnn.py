@@ -390,8 +390,8 @@ class IDRNN(IOSystemMixin):
         if not (np.isfinite(y).all() and np.isfinite(r).all()):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {self.tick}")
         s, tick = self.state, self.tick
-        h, target, k = self._motor(r)
         try:
+            h, target, k = self._motor(r)  # the exact regulariser's gain can fault here too
             if target is not None:  # lines 8-9
                 rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a),
                              lam=self.lambda_a,
@@ -437,6 +437,7 @@ class IDRNN(IOSystemMixin):
         sig = self._signals
         sig["motor_gain"] = self.motor_gain().ravel()
         sig["action_raw"] = W.W_ar @ s.v_r
+        sig.setdefault("motor_target", np.full(self.n_u, math.nan))  # NaN while learning is off
         if not self.learn:
             return
         d = np.diagonal(s.P_a)

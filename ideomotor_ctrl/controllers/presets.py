@@ -96,6 +96,7 @@ DEFAULT = COMMON | {
     "u_max": 10.0,
     "warmup": 500,
     "preview": None,  # = delay
+    "regularize_every": 10,
 }
 
 PRESETS = {"default": DEFAULT, "paper-literal": PAPER_LITERAL}

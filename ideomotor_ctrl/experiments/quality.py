@@ -25,21 +25,21 @@ from ..controllers.presets import DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
 from .paper_random import CASES, summarise
 
-ABLATION_SEEDS = 30
-TUNING_REPORT_SEEDS = 20
+ABLATION_SEEDS = 12
+TUNING_REPORT_SEEDS = 12
 
 #: (label, overrides of the default preset, what it tests).
 VARIANTS = [
     ("default", {}, "the default preset"),
     ("regularize_every=1", {"regularize_every": 1}, "line 1 of Algorithm 1 every tick"),
-    ("horizon=0", {"horizon": 0}, "Algorithm 2 for the undelayed plants (no look-ahead)"),
+    ("+ horizon 2", {"horizon": 2}, "Algorithm 3 with delta = 2 for the undelayed plants"),
     ("no warm-up", {"warmup": 0}, "motor learning from tick 0, no babbling"),
     ("no action limits", {"u_min": -math.inf, "u_max": math.inf},
      "actions and motor target unclipped"),
     ("paper mu", {"mu_a": 1e-3, "mu_p": 1e-6}, "the paper's non-fading regularisation"),
     ("sigma=1.5", {"sigma": 1.5}, "the paper's reservoir std (with 1/sqrt(n_r))"),
     ("mu_f=mu_p", {"mu_f": None}, "future read-out regularised as the perception"),
-    ("+ explore", {"explore_amplitude": 0.3, "explore_ticks": 1000},
+    ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
     ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where |M| < 0.05"),
 ]
@@ -159,7 +159,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     cases = [replace(c, steps=300) for c in CASES] if quick else CASES
     out = Path(out) / ("quality-quick" if quick else "quality")
     out.mkdir(parents=True, exist_ok=True)
-    plan = [("default", test), ("default", tuning)] + [(v[0], ablation) for v in VARIANTS[1:]]
+    plan = [("default", test)] + [(v[0], ablation) for v in VARIANTS[1:]] + [("default", tuning)]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
