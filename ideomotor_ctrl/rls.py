@@ -45,7 +45,7 @@ Examples
 >>> P, W = np.eye(2), np.zeros((1, 2))
 >>> ws = RLSWorkspace(2)
 >>> for x, y in [([1.0], [1.0, 0.0]), ([2.0], [0.0, 1.0])] * 50:
-...     rls_step(P, W, np.array(x), np.array(y), mu=0.0, lam=1.0, work=ws)
+...     _ = rls_step(P, W, np.array(x), np.array(y), mu=0.0, lam=1.0, work=ws)
 >>> np.round(W, 2)
 array([[0.98, 1.96]])
 """
