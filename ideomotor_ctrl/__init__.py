@@ -13,7 +13,7 @@ Examples
 """
 
 from . import metrics, plants, rls, targets
-from .controllers import IDRNN, PID
+from .controllers import DRA, IDRNN, PID
 from .controllers.base import Controller, ControllerFault
 from .interconnect import closed_loop
 from .simulate import SimulationResult, simulate
@@ -30,6 +30,7 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'ideomotor_ctrl' has no attribute {name!r}")
 
 __all__ = [
+    "DRA",
     "IDRNN",
     "NEPSAC",
     "PID",

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from .base import Controller, ControllerFault
+from .dra import DRA
 from .idrnn import IDRNN
 from .pid import PID
 
@@ -55,6 +56,17 @@ register("idrnn-paper-literal",
          "ideomotor RNN exactly as printed (fails: see PAPER-NOTES)")
 
 
+def _dra(seed=None, plant=None, **params):
+    """The DRA; given a plant, with the plant's action limits (:meth:`DRA.for_plant`)."""
+    if plant is None:
+        return DRA(seed=seed, **params)
+    return DRA.for_plant(plant, seed=seed, **params)
+
+
+register("dra", _dra,
+         "double reservoir architecture (Waegeman et al. 2012), delta=20, lambda=0.9999, mu=1e-6")
+
+
 def _pid_relay(seed=None, plant=None, rule="ziegler-nichols", **params):
     """A PID tuned on ``plant`` by a relay experiment (:func:`.pid_tuning.relay_autotune`)."""
     from .pid_tuning import relay_autotune
@@ -89,5 +101,5 @@ register("nepsac", _nmpc("NEPSAC"),
 register("nmpc-ipopt", _nmpc("IpoptNMPC"),
          "the NEPSAC problem solved by Ipopt (multiple shooting, warm-started): slow reference")
 
-__all__ = ["IDRNN", "PID", "Controller", "ControllerFault", "describe", "factory", "make",
+__all__ = ["DRA", "IDRNN", "PID", "Controller", "ControllerFault", "describe", "factory", "make",
            "names", "register"]
