@@ -63,6 +63,7 @@ class ControllerSpec:
     factory: Callable  # (case, plant, seed) -> controller
     settings: str = ""
     plants: tuple[str, ...] | None = None  # None: every case
+    max_seeds: int | None = None  # a costly controller runs on the first seeds only
     extra: dict = field(default_factory=dict)
 
 
@@ -101,7 +102,7 @@ CONTROLLER_SPECS: list[ControllerSpec] = [
                    "relay experiment on each draw (d=0.2, r0=0), Ziegler-Nichols gains"),
     ControllerSpec("NEPSAC", _nepsac,
                    "model = the plant; N1 = dead time, N2 = dead time + 30, Nu = 3, lam = 0.01, "
-                   "preview = the IDRNN's delay"),
+                   "preview = the IDRNN's delay; first 10 seeds (1-4 ms a tick)", max_seeds=10),
 ]
 
 
@@ -156,7 +157,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     out.mkdir(parents=True, exist_ok=True)
     jobs_list = [(c, j, s) for c in cases for j, spec in
                  enumerate(CONTROLLER_SPECS) if spec.plants is None or c.plant in spec.plants
-                 for s in range(seeds)]
+                 for s in range(min(seeds, spec.max_seeds or seeds))]
     from tqdm import tqdm
 
     progress = dict(total=len(jobs_list), desc="random-networks", unit="run", mininterval=5)
