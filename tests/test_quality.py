@@ -112,3 +112,14 @@ def test_a_fault_in_the_motor_gain_is_a_controller_fault():
     c.state.P_a[...] = -np.eye(c.n_r)  # I + mu P singular: LAPACK posv fails in the gain
     with pytest.raises(ic.controllers.ControllerFault, match="tick 3"):
         c.step(np.zeros(1), np.zeros(1))
+
+
+def test_diagnose_reports_the_draw_and_the_run(tmp_path):
+    case = replace(CASES[0], steps=600)
+    d = quality.diagnose((case, 1000))
+    plant = ic.plants.make(case.plant, seed=ic.seeding.seed_streams(1000)[0])
+    assert d["cb"] == pytest.approx(abs(float((plant.C @ plant.B)[0, 0])))
+    assert d["regime"] in ("converging", "oscillatory", "diverging")
+    assert 0.0 <= d["at_limit"] <= 1.0 and d["u_max"] <= 10.0 and d["m_min"] >= 0.0
+    text = quality._write_diagnosis(tmp_path / "d.md", [d], "cmd").read_text()
+    assert "| rnn-converging | 1000 |" in text
