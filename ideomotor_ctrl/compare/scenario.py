@@ -66,6 +66,7 @@ ideomotor_ctrl.compare.scenario.ScenarioError: b: [scenario].steps: -1 must be a
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib
 import inspect
@@ -184,6 +185,7 @@ class Scenario:
                         "metrics": p.metrics,
                         "record": list(c.record),
                         "imports": list(self.imports),
+                        "code": code_hash(),
                     }
                     task["config_hash"] = config_hash(task)
                     out.append(task)
@@ -193,6 +195,18 @@ class Scenario:
     def fingerprint(self) -> str:
         """Hash of every run's configuration (changes when any run would change)."""
         return hashlib.sha256("".join(t["config_hash"] for t in self.tasks()).encode()).hexdigest()
+
+
+@functools.lru_cache(maxsize=1)
+def code_hash() -> str:
+    """Hash of the package's Python sources: a stored run is reused only if the same code made
+    it (a changed preset default, say, changes the numbers without changing the scenario)."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
 
 
 def config_hash(task: dict) -> str:

@@ -13,7 +13,8 @@ either the whole file or none, so a process killed at any instant leaves only fi
 at worst, a temporary file that :meth:`ResultStore.open` deletes.  A run counts as done when its
 file exists and records the same configuration hash as the task (an edited scenario re-runs
 exactly the runs whose configuration changed).  One file per run also means no run can be
-stored twice.
+stored twice.  The configuration includes a hash of the package's sources
+(:func:`~ideomotor_ctrl.compare.scenario.code_hash`), so runs made by other code are redone.
 
 Examples
 --------
