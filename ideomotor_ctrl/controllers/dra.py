@@ -180,11 +180,13 @@ class DRA(IOSystemMixin):
 
     @classmethod
     def for_plant(cls, plant, **params) -> DRA:
-        """A DRA whose action limits are ``plant``'s, in the plant's normalised units."""
+        """A DRA sized for ``plant`` whose action limits are the plant's, in the plant's
+        normalised units (the defaults, +-10, where the plant has none)."""
         lo = plant.scaling.normalise_u(plant.u_min)
         hi = plant.scaling.normalise_u(plant.u_max)
-        params.setdefault("u_min", np.minimum(lo, hi))
-        params.setdefault("u_max", np.maximum(lo, hi))
+        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+        params.setdefault("u_min", np.where(np.isfinite(lo), lo, DEFAULTS["u_min"]))
+        params.setdefault("u_max", np.where(np.isfinite(hi), hi, DEFAULTS["u_max"]))
         return cls(n_y=plant.n_y, n_u=plant.n_u, **params)
 
     # --- set-up -----------------------------------------------------------------------------
