@@ -143,3 +143,47 @@ def test_other_parameters_change_the_facts():
 def test_bad_parameters_name_themselves(kw, match):
     with pytest.raises(ValueError, match=match):
         HeatingTank(**kw)
+
+
+# --- the paper's comparison (ideomotor_ctrl/experiments/heating_tank.py) ----------------------
+def test_best_constant_flow_is_the_level_plants_md_quotes():
+    from ideomotor_ctrl.experiments import heating_tank as exp
+
+    assert exp.best_constant_flow_index() == pytest.approx(3.24, abs=0.005)
+
+
+def test_experiment_runs_and_reports(tmp_path):
+    from threadpoolctl import threadpool_limits
+
+    from ideomotor_ctrl.experiments import heating_tank as exp
+
+    rows = [s for s in exp.specs() if s.kind != "registry"]
+    with threadpool_limits(limits=1):
+        results = [exp.run_one(s, 0, steps=1000, init_ticks=300) for s in rows]
+    dra = [r for r in results if r["label"] == "DRA"]
+    assert all(r["status"] == "finished" for r in results)
+    assert set(dra[0]["index"]) == set(exp.read_ticks(1000)) == {920, 1000}
+    assert np.isfinite(dra[0]["curve"]).all() and dra[0]["index_final"] < 3.0
+    init = next(r for r in results if r["label"] == "IDRNN from DRA")
+    assert init["start"] == 300 and set(init["fit_error"]) == {"W_pr", "W_ar", "W_fr"}
+    paths = exp.write_report(tmp_path, rows, results, command="test", steps=1000)
+    names = {p.name for p in paths}
+    assert {"paper-experiment.md", "paper-experiment.csv", "paper-index.png",
+            "paper-trajectories.png", "paper-initialisation.png"} <= names
+    text = (tmp_path / "paper-experiment.md").read_text()
+    assert "DRA faster" in text and "| DRA | 1 |" in text
+
+
+def test_the_finding_is_read_from_the_numbers():
+    from ideomotor_ctrl.experiments import heating_tank as exp
+
+    def results(dra, idrnn, rnd):
+        return [{"label": label, "index": dict(zip(exp.READ_AT, v, strict=True))}
+                for label, v in (("DRA", dra), ("IDRNN from DRA", idrnn),
+                                 ("IDRNN random", rnd))]
+
+    paper = exp.finding(results((0.5, 0.45, 0.6), (1.0, 0.7, 0.65), (3, 3, 3)))
+    assert paper.startswith("The paper's finding holds") and "does not hold" not in paper
+    other = exp.finding(results((0.5, 0.5, 0.5), (3.0, 3.1, 3.0), (2, 2, 2)))
+    assert other.startswith("The paper's finding does not hold")
+    assert '"DRA faster" holds' in other and '"DRA slowly deteriorates" does not hold' in other

@@ -12,6 +12,7 @@ from pathlib import Path
 
 EXPERIMENTS = {
     "random-networks": "ideomotor_ctrl.experiments.paper_random",
+    "heating-tank": "ideomotor_ctrl.experiments.heating_tank",
     "quality": "ideomotor_ctrl.experiments.quality",
 }
 
