@@ -93,6 +93,15 @@ def _nepsac(case: PlantCase, plant, seed):
     return NEPSAC(model=plant, N2=dead_time(plant) + 30, Nu=3, lam=0.01, preview=case.delay)
 
 
+def _dra(case: PlantCase, plant, seed):
+    """The DRA with settings screened on 10 seeds of the three instantaneous networks (delta 2,
+    lambda 0.99, read-out on [v, inputs, 1]); delta = the IDRNN's delay on the delayed plants."""
+    from ..controllers.dra import DRA
+
+    return DRA.for_plant(plant, seed=seed, delay=max(2, case.delay), lam=0.99,
+                         readout_inputs=True, readout_bias=True)
+
+
 CONTROLLER_SPECS: list[ControllerSpec] = [
     ControllerSpec("IDRNN default", _idrnn("default"),
                    "preset default; delay and lambda_f per plant (paper)"),
@@ -103,6 +112,9 @@ CONTROLLER_SPECS: list[ControllerSpec] = [
     ControllerSpec("NEPSAC", _nepsac,
                    "model = the plant; N1 = dead time, N2 = dead time + 30, Nu = 3, lam = 0.01, "
                    "preview = the IDRNN's delay; first 10 seeds (1-4 ms a tick)", max_seeds=10),
+    ControllerSpec("DRA", _dra,
+                   "delta = 2, or the IDRNN's delay (20, 55) on the delayed plants; lambda = "
+                   "0.99, mu = 1e-6, read-out on [v, inputs, 1]; reservoir the IDRNN's"),
 ]
 
 
