@@ -65,6 +65,7 @@ CURVE_EVERY = 100
 PAPER = {"lambda_p": 0.9999, "lambda_a": 0.9999, "lambda_f": 0.9999,
          "mu_p": 1e-6, "mu_a": 1e-6, "mu_f": 1e-6}
 P_A_RESET = 0.002
+RIDGE, WASHOUT = 1e-4, 100  # the initialisation's fits (ours: the paper gives none)
 BASELINES = {  # registry name -> (label, parameters, colour); included when registered
     "pid-relay": ("PID (relay-tuned)", {}, "tab:gray"),
     "nepsac": ("NEPSAC", {"N2": 80, "Nu": 3}, "tab:purple"),
@@ -91,9 +92,9 @@ def specs() -> list[Spec]:
         Spec("DRA", "dra", f"delta={DELTA}, lambda=0.9999, mu=1e-6 (the paper's); reservoir "
              "and eta the IDRNN's default preset; limits the plant's", "tab:blue"),
         Spec("IDRNN from DRA", "idrnn-from-dra",
-             f"initialised from the first {INIT_TICKS} ticks of the DRA row's run (ridge 1e-4, "
-             f"washout 100), P_a reset to {P_A_RESET} I; then Algorithm 3, delay={DELTA}, "
-             f"{paper}, warm-up 0; default preset otherwise", "tab:red"),
+             f"initialised from the first {INIT_TICKS} ticks of the DRA row's run (ridge "
+             f"{RIDGE:g}, washout {WASHOUT}), P_a reset to {P_A_RESET} I; then Algorithm 3, "
+             f"delay={DELTA}, {paper}, warm-up 0; default preset otherwise", "tab:red"),
         Spec("IDRNN random", "idrnn-random",
              f"the same IDRNN draw without initialisation: delay={DELTA}, {paper}; default "
              "preset otherwise (warm-up 500 ticks of babbling)", "tab:orange"),
@@ -138,7 +139,7 @@ def run_one(spec: Spec, seed: int, steps: int = STEPS, init_ticks: int = INIT_TI
         ctrl = _idrnn(streams[2], warmup=0)
         teacher = DRA.for_plant(plant, seed=streams[1], delay=DELTA)
         init = initialise_from(teacher, plant, _reference_for(DELTA, 0, init_ticks), ctrl,
-                               ticks=init_ticks, p_a=P_A_RESET)
+                               ticks=init_ticks, p_a=P_A_RESET, ridge=RIDGE, washout=WASHOUT)
         start, x0 = init_ticks, init.x_end
         extra = {"fit_error": init.fit_error, "teacher_y": init.recording.y[-500:, 0],
                  "teacher_u": init.recording.u[-500:, 0]}
@@ -239,34 +240,53 @@ def _median(results: list[dict], label: str, t: int) -> float:
 
 
 def finding(results: list[dict], steps: int = STEPS) -> str:
-    """Whether the paper's finding holds, stated from the medians (one sentence per claim)."""
+    """Whether the paper's finding holds, claim by claim, stated from the medians.
+
+    The paper's claims and how they are read here (the thresholds of 4 and 5 are ours):
+
+    1. "the DRA converges faster": DRA below the initialised IDRNN at the first reading;
+    2. "its performance slowly deteriorates": DRA higher at the last reading than at the second;
+    3. "the IDRNN converged more slowly but its performance improves with time": initialised
+       IDRNN lower at each reading than at the one before;
+    4. "eventually [...] similar to the best case for the DRA, although a bit worse": the
+       initialised IDRNN's last reading within 1.5 times the DRA's best reading;
+    5. "the IDRNN failed to control the system when it is randomly initialized": the random
+       IDRNN's last reading above twice the DRA's best reading.
+    """
     t1, t2, t3 = read_ticks(steps)
     dra = [_median(results, "DRA", t) for t in (t1, t2, t3)]
     idr = [_median(results, "IDRNN from DRA", t) for t in (t1, t2, t3)]
     rnd = _median(results, "IDRNN random", t3)
-    floor = best_constant_flow_index()
+    best = min(dra)
 
     def f(v):
         return f"{v:.2f}"
 
-    def says(ok):
-        return "holds" if ok else "does not hold"
-
-    faster = dra[0] < idr[0]
-    worse = dra[2] > dra[1]
-    improves = idr[2] < idr[1] < idr[0]
-    fails = rnd > 2 * dra[2]  # ours: "fails" = more than twice the DRA's final index
-    head = "The paper's finding holds" if faster and worse and improves else (
-        "The paper's finding does not hold as a whole")
-    return (
-        f"{head} here (medians over the seeds, degC). \"DRA faster\" {says(faster)}: at tick "
-        f"{t1} the DRA's index is {f(dra[0])} against {f(idr[0])} for the IDRNN initialised "
-        f"from it. \"DRA slowly deteriorates\" {says(worse)}: {f(dra[1])} at tick {t2}, "
-        f"{f(dra[2])} at tick {t3}. \"IDRNN slower but keeps improving\" {says(improves)}: "
-        f"{f(idr[0])}, {f(idr[1])}, {f(idr[2])} at ticks {t1}, {t2}, {t3}. \"The randomly "
-        f"initialised IDRNN fails\" (read: ends above twice the DRA's index) {says(fails)}: "
-        f"{f(rnd)} at tick {t3}, against {f(dra[2])} for the DRA and {f(floor)} for the best "
-        "constant flow (no control).")
+    claims = [
+        ("DRA faster", dra[0] < idr[0],
+         f"at tick {t1} the DRA's index is {f(dra[0])} against {f(idr[0])} for the IDRNN "
+         "initialised from it"),
+        ("DRA slowly deteriorates", dra[2] > dra[1],
+         f"{f(dra[1])} at tick {t2}, {f(dra[2])} at tick {t3}"),
+        ("IDRNN slower but keeps improving", idr[2] < idr[1] < idr[0],
+         f"{f(idr[0])}, {f(idr[1])}, {f(idr[2])} at ticks {t1}, {t2}, {t3}"),
+        ("IDRNN eventually close to the DRA's best, a bit worse", idr[2] <= 1.5 * best,
+         f"{f(idr[2])} at tick {t3} against the DRA's best reading {f(best)} (read: within "
+         "1.5 times)"),
+        ("randomly initialised IDRNN fails", rnd > 2 * best,
+         f"{f(rnd)} at tick {t3} (read: above twice the DRA's best reading, {f(2 * best)}; "
+         f"no control: {f(best_constant_flow_index())})"),
+    ]
+    held = [name for name, ok, _ in claims if ok]
+    if len(held) == len(claims):
+        head = "The paper's finding holds here"
+    elif held:
+        head = f"The paper's finding holds only in part here ({len(held)} of {len(claims)} claims)"
+    else:
+        head = "The paper's finding does not hold here"
+    body = " ".join(f"\"{name}\" {'holds' if ok else 'does not hold'}: {why}."
+                    for name, ok, why in claims)
+    return f"{head} (medians over the seeds, degC). {body}"
 
 
 def write_report(out: Path, rows: list[Spec], results: list[dict], *, command: str,
