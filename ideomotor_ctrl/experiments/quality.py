@@ -80,13 +80,20 @@ def _load(path: Path) -> list[dict]:
 
 
 def _settings(over: dict) -> str:
+    """A short fingerprint of a variant's settings, stored with each run."""
     if "unknown variant" in over:
         return ""
-    return spec_for(over).settings
+    return _fingerprint(spec_for(over).settings)
+
+
+def _fingerprint(text: str) -> str:
+    import hashlib
+
+    return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
 def _default_settings() -> str:
-    return spec_for(DEFAULT).settings
+    return _fingerprint(spec_for(DEFAULT).settings)
 
 
 def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> list[dict]:
@@ -257,7 +264,7 @@ def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
         "seeds < 0.01 / < 0.05 / diverged; error = mean |y - r| over the last 100 ticks "
         "(3000-tick runs, 6000 for `rnn-delayed`), as `reproduce random-networks`.",
         "",
-        f"Default preset: {_default_settings()}.",
+        f"Default preset: {spec_for(DEFAULT).settings}.",
         "",
         "| plant | test seeds | test | bar | bar met | tuning seeds | tuning |",
         "|---|---|---|---|---|---|---|",
