@@ -5,7 +5,9 @@ subcommand joins by adding its module to :data:`COMMAND_MODULES`.
 
 Examples
 --------
->>> main(["--help"])  # doctest: +SKIP
+>>> parser = build_parser()
+>>> parser.parse_args(["reproduce", "--quick"]).experiment
+'random-networks'
 """
 
 from __future__ import annotations
