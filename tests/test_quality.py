@@ -123,3 +123,21 @@ def test_diagnose_reports_the_draw_and_the_run(tmp_path):
     assert 0.0 <= d["at_limit"] <= 1.0 and d["u_max"] <= 10.0 and d["m_min"] >= 0.0
     text = quality._write_diagnosis(tmp_path / "d.md", [d], "cmd").read_text()
     assert "| rnn-converging | 1000 |" in text
+
+
+def test_p_reset_turns_a_lost_definiteness_into_a_reset():
+    c = IDRNN(seed=0, warmup=0, p_reset=True, regularize_every=1)
+    drive(c, 3)
+    c.state.P_a[...] = -1e6 * np.eye(c.n_r)  # y'Py < -lambda: the denominator is negative
+    c.state.P_p[...] = -1e6 * np.eye(c.n_r)
+    W_ar = c.state.W_ar.copy()
+    u = c.output(np.zeros(1), np.zeros(1))
+    np.testing.assert_allclose(c.step(np.zeros(1), np.zeros(1)), u)
+    assert c.p_resets == 2
+    np.testing.assert_array_equal(c.state.W_ar, W_ar)
+    np.testing.assert_array_equal(c.state.P_a, c.eta * np.eye(c.n_r))
+    off = IDRNN(seed=0, warmup=0, regularize_every=1)
+    drive(off, 3)
+    off.state.P_p[...] = -1e6 * np.eye(off.n_r)
+    with pytest.raises(ic.controllers.ControllerFault):
+        off.step(np.zeros(1), np.zeros(1))

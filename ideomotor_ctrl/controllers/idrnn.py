@@ -36,6 +36,15 @@ runs one pass of the algorithm's main loop and returns ``u[k]``, which drives th
 ``r`` it is given: with ``preview = delay`` (the default), ``simulate`` gives it
 ``r[k + delay]`` and ``y`` tracks ``r`` without lag.
 
+Why runs fail (issue 3; ``ideomotor-ctrl reproduce quality`` writes the evidence under
+``comparisons/quality/``): on the tuning seeds of the random regimes the failing draws were
+not those with a small one-step gain ``|c'b|`` (0.60 against a median of 0.71 for the draws
+that tracked, several of which had 0.45 to 0.53), ``M`` never changed sign after the warm-up
+and the actions were not at their limits: the failing draws settle on a steady error floor
+of 0.01 to 0.07 with small actions (``diagnosis.md``).  The delayed form fails differently on
+``rnn-delayed``: its error depends strongly on the future read-out's regularisation ``mu_f``
+(``ablation.md``).  The diagnostics that show this are the ``diagnostics`` option.
+
 The readings of the paper's ambiguities and the remedies are options; the two presets and the
 measurements behind the default are in :mod:`ideomotor_ctrl.controllers.presets`.
 """
@@ -125,6 +134,15 @@ class IDRNN(IOSystemMixin):
         value of ``M`` is below ``g`` (0: never).  Where ``M`` crosses zero its inverse spikes
         and the motor target is a clipped extreme (PAPER-NOTES item 12); the gate keeps such
         targets out of ``W_ar``.
+    p_reset : bool
+        False (default): an RLS step that would make ``P`` indefinite (denominator
+        ``lambda + y'Py <= 0``, a failed Cholesky) raises :class:`ControllerFault`.  True: that
+        ``P`` is reset to ``eta I`` and the step skipped (``W`` kept; ``p_resets`` counts them),
+        the classical RLS safeguard.  Measured on the one run of the default that ended early
+        on 100 ``rnn-diverging`` test seeds (seed 44, ``comparisons/quality/runs.csv``): a
+        negative RLS denominator at tick 2119 (at 2795 with ``regularize_every=1``); with
+        ``p_reset`` it finishes after 4 resets but with an error near 1e3, so the draw is not
+        controlled either way and the default keeps the fault (an honest "diverged").
     horizon : int
         With ``delay=0``: ``h >= 1`` runs Algorithm 3 with ``delta = h`` (its future read-out
         ``W_fr`` predicts ``y[k + h]``; the motor target asks that of the action, with the
@@ -208,6 +226,8 @@ class IDRNN(IOSystemMixin):
                                             low=0.0)
         self.explore_ticks = check_int("explore_ticks", p["explore_ticks"], low=0)
         self.motor_gate = check_real("motor_gate", p["motor_gate"], low=0.0)
+        self.p_reset = bool(p["p_reset"])
+        self.p_resets = 0
         self.regularize_every = check_int("regularize_every", p["regularize_every"], low=1)
         self.diagnostics = check_int("diagnostics", p["diagnostics"], low=0)
         preview = self.lookahead if p["preview"] is None else p["preview"]
@@ -323,9 +343,34 @@ class IDRNN(IOSystemMixin):
         if self.motor_target == "derivation":
             resid /= self.reservoir.tau
         target = np.clip(self._inverse(M) @ resid, self.u_min, self.u_max)
-        return h, target, rls.gain(s.P_a, s.v_r, self._mu(self.mu_a), self.lambda_a,
-                                   self.regularizer,
-                                   self._work)
+        try:
+            k = rls.gain(s.P_a, s.v_r, self._mu(self.mu_a), self.lambda_a, self.regularizer,
+                         self._work)
+        except rls.NumericalFault:
+            if not self.p_reset:
+                raise
+            return h, None, "reset"
+        if self.p_reset and not (k.denom > 0.0 and math.isfinite(k.denom)):
+            return h, None, "reset"  # P_a lost definiteness: no motor step, P_a reset
+        return h, target, k
+
+    def _reset_p(self, name: str) -> None:
+        """``P <- eta I`` (the ``p_reset`` remedy); counted in ``p_resets``."""
+        P = getattr(self.state, name)
+        P[...] = 0.0
+        np.fill_diagonal(P, self.eta)
+        self.p_resets += 1
+
+    def _guarded(self, P, W, x, v, mu, lam, name) -> None:
+        """One RLS step of the perception or future read-out; with ``p_reset`` a step that
+        would lose definiteness resets ``P`` instead (``W`` is kept)."""
+        try:
+            rls.rls_step(P, W, x, v, mu=self._mu(mu), lam=lam, regularizer=self.regularizer,
+                         symmetrize=self.symmetrize, work=self._work)
+        except rls.NumericalFault:
+            if not self.p_reset:
+                raise
+            self._reset_p(name)
 
     def _mu(self, mu: float) -> float:
         """This tick's regularisation: ``mu * K`` every ``K = regularize_every`` ticks, else 0."""
@@ -392,6 +437,8 @@ class IDRNN(IOSystemMixin):
         s, tick = self.state, self.tick
         try:
             h, target, k = self._motor(r)  # the exact regulariser's gain can fault here too
+            if isinstance(k, str):
+                self._reset_p("P_a")
             if target is not None:  # lines 8-9
                 rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a),
                              lam=self.lambda_a,
@@ -402,18 +449,14 @@ class IDRNN(IOSystemMixin):
             W = self._weights
             prediction = W.W_pr @ s.v_r
             if self.learn:  # line 13 [14-15]
-                rls.rls_step(s.P_p, s.W_pr, y, s.v_r, mu=self._mu(self.mu_p), lam=self.lambda_p,
-                             regularizer=self.regularizer, symmetrize=self.symmetrize,
-                             work=self._work)
+                self._guarded(s.P_p, s.W_pr, y, s.v_r, self.mu_p, self.lambda_p, "P_p")
                 if self.lookahead:
                     slot = tick % (self.lookahead + 1)
                     s.history[slot] = s.v_r
                     if tick >= self.lookahead:
                         past = s.history[(tick + 1) % (self.lookahead + 1)]
-                        rls.rls_step(s.P_f, s.W_fr, y[self.controlled], past,
-                                     mu=self._mu(self.mu_f),
-                                     lam=self.lambda_f, regularizer=self.regularizer,
-                                     symmetrize=self.symmetrize, work=self._work)
+                        self._guarded(s.P_f, s.W_fr, y[self.controlled], past, self.mu_f,
+                                      self.lambda_f, "P_f")
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
         np.dot(W.W_pr, s.v_r, out=s.v_p)  # line 15 [17]

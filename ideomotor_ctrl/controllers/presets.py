@@ -81,6 +81,7 @@ COMMON = {
     "explore_amplitude": 0.0,
     "explore_ticks": 0,
     "motor_gate": 0.0,
+    "p_reset": False,
 }
 
 PAPER_LITERAL = COMMON | {

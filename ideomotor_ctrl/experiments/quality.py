@@ -47,6 +47,8 @@ VARIANTS = [
     ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
     ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where |M| < 0.05"),
+    ("+ delayed candidate", {"mu_f": 1e-2, "lambda_f": 0.995, "lambda_a": 0.95},
+     "best of `ideomotor-ctrl tune rnn-delayed` on tuning seeds 1000-1008 (one set for all)"),
 ]
 
 #: Issue 3's bars: plant -> (median at most, fraction < 0.01 at least, fraction < 0.05 at
@@ -92,8 +94,14 @@ def _fingerprint(text: str) -> str:
     return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
+#: Options added after runs were stored, at their off value: a run does not depend on them,
+#: so they stay out of the default's fingerprint and the stored runs stay valid.
+OFF_OPTIONS = {"p_reset": False}
+
+
 def _default_settings() -> str:
-    return _fingerprint(spec_for(DEFAULT).settings)
+    return _fingerprint(spec_for({k: v for k, v in DEFAULT.items()
+                                  if k not in OFF_OPTIONS or v != OFF_OPTIONS[k]}).settings)
 
 
 def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> list[dict]:
