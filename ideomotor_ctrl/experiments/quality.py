@@ -51,6 +51,11 @@ VARIANTS = [
      "best of `ideomotor-ctrl tune rnn-delayed` on tuning seeds 1000-1008 (one set for all)"),
 ]
 
+#: A candidate reported on every test seed of the plants it is meant for (not the default:
+#: it was found late, on 9 tuning seeds of rnn-delayed only).
+CANDIDATE = "+ delayed candidate"
+CANDIDATE_PLANTS = ("linear-oscillator", "rnn-delayed")
+
 #: Issue 3's bars: plant -> (median at most, fraction < 0.01 at least, fraction < 0.05 at
 #: least); none diverged for every plant.
 BARS = {
@@ -113,10 +118,12 @@ def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> l
     rows = [r for r in rows if r.get("settings") == _settings(_overrides(r["controller"]))
             and r.get("default") == default_settings] if rows else []
     have = {_key(r) for r in rows}
-    for label, seeds in plan:
+    for label, seeds, *only in plan:
         over = _overrides(label)
         spec = spec_for(over, label)
         for case in cases:
+            if only and case.plant not in only[0]:
+                continue
             todo = [s for s in seeds if (label, case.plant, s) not in have]
             if not todo:
                 continue
@@ -179,7 +186,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     cases = [replace(c, steps=300) for c in CASES] if quick else CASES
     out = Path(out) / ("quality-quick" if quick else "quality")
     out.mkdir(parents=True, exist_ok=True)
-    plan = [("default", test)] + [(v[0], ablation) for v in VARIANTS[1:]] + [("default", tuning)]
+    plan = [("default", test)] + [(v[0], ablation) for v in VARIANTS[1:]] + [
+        ("default", tuning), (CANDIDATE, test, CANDIDATE_PLANTS)]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
@@ -284,6 +292,20 @@ def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
         bar, ok = bar_status(c.plant, s)
         lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
                      f"| {len(gt)} | {_cell(summarise(gt)) if gt else '-'} |")
+    over = _overrides(CANDIDATE)
+    cand = [(c, _group(rows, CANDIDATE, c.plant, test)) for c in cases
+            if c.plant in CANDIDATE_PLANTS]
+    if any(g for _, g in cand):
+        lines += ["", f"Candidate not adopted ({CANDIDATE}: "
+                  + ", ".join(f"{k}={v:g}" for k, v in over.items())
+                  + "; chosen on tuning seeds 1000-1008 of rnn-delayed, see ablation.md for the "
+                  "other plants), on the same test seeds:", "",
+                  "| plant | test seeds | test | bar met |", "|---|---|---|---|"]
+        for c, g in cand:
+            if g:
+                s = summarise(g)
+                lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | "
+                             f"{'yes' if bar_status(c.plant, s)[1] else 'NO'} |")
     path.write_text("\n".join(lines) + "\n")
     return path
 
