@@ -60,6 +60,11 @@ default stayed; ``horizon=2`` (Algorithm 3 with a short delay for the undelayed 
 for draws with a small one-step gain ``|c'b|``) lost on its first rung (0.03 to 0.1 error, or
 diverged with ``mu_f = 1e-10``).
 
+``ideomotor-ctrl tune rnn-delayed --trials 8 --seeds 1000-1008`` over mu_f {1e-4 .. 1e-1},
+lambda_f {0.99, 0.995, 0.999}, lambda_a {0.9, 0.95} chose mu_f 1e-2, lambda_f 0.995, lambda_a
+0.95; on the 100 test seeds it did not carry over (``bars.md``, candidate rows), so it was not
+adopted.
+
 Did not help alone (PAPER-NOTES study): action-rate limits, lambda_a 0.8 to 0.99, lambda_p
 0.999 or scheduled, initial W_pr std 0.3 or 3, eta 0.1 or 10, alpha 0.9; a damped inverse of M
 biased the motor target.
