@@ -185,7 +185,7 @@ def test_the_finding_is_read_from_the_numbers():
     paper = exp.finding(results((0.5, 0.45, 0.6), (1.0, 0.7, 0.6), (3, 3, 3)))
     assert paper.startswith("The paper's finding holds here") and "does not hold" not in paper
     part = exp.finding(results((0.5, 0.5, 0.5), (3.0, 3.1, 3.0), (2, 2, 2)))
-    assert part.startswith("The paper's finding holds only in part here (2 of 5 claims)")
+    assert part.startswith("The paper's finding holds only in part here, 2 of 5 claims")
     assert '"DRA faster" holds' in part and '"DRA slowly deteriorates" does not hold' in part
     none = exp.finding(results((3.0, 0.5, 0.4), (1.0, 0.9, 1.0), (0.5, 0.5, 0.5)))
     assert none.startswith("The paper's finding does not hold here")

@@ -281,7 +281,7 @@ def finding(results: list[dict], steps: int = STEPS) -> str:
     if len(held) == len(claims):
         head = "The paper's finding holds here"
     elif held:
-        head = f"The paper's finding holds only in part here ({len(held)} of {len(claims)} claims)"
+        head = f"The paper's finding holds only in part here, {len(held)} of {len(claims)} claims"
     else:
         head = "The paper's finding does not hold here"
     body = " ".join(f"\"{name}\" {'holds' if ok else 'does not hold'}: {why}."
