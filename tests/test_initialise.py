@@ -93,3 +93,17 @@ def test_bad_use_is_explained():
         initialise_from(teacher, plant, ref, ic.IDRNN(seed=0, warmup=0, delay=20), ticks=110)
     with pytest.raises(ValueError, match="ridge=0"):
         initialise_from(teacher, plant, ref, ic.IDRNN(seed=0, warmup=0), ridge=0)
+
+
+def test_forcing_noise_is_seeded_and_zero_noise_is_exact_forcing():
+    idrnn = ic.IDRNN(seed=0, warmup=0)
+    rng = np.random.default_rng(1)
+    y, u = rng.normal(size=(50, 1)), rng.normal(size=(50, 1))
+    exact = teacher_forced_states(idrnn, y, u)
+    v = np.zeros(idrnn.n_r)
+    for k in range(3):  # equation (1) with the previous tick's recorded signals
+        v = idrnn.reservoir.step(v, np.r_[y[k - 1], u[k - 1]] if k else np.zeros(2))
+    np.testing.assert_allclose(exact[2], v, rtol=1e-14)
+    a = teacher_forced_states(idrnn, y, u, noise=0.1, seed=5)
+    assert np.array_equal(a, teacher_forced_states(idrnn, y, u, noise=0.1, seed=5))
+    assert not np.allclose(a, exact)
