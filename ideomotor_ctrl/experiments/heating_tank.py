@@ -34,7 +34,6 @@ thread each.
 
 from __future__ import annotations
 
-import csv
 import inspect
 import json
 import math
@@ -54,6 +53,7 @@ from ..metrics import sliding_l1
 from ..seeding import seed_streams
 from ..simulate import simulate
 from ..targets import heating_tank_profile
+from .paper_random import _write_csv
 
 DELTA = 20
 STEPS = 50_000
@@ -216,14 +216,6 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     command = "ideomotor-ctrl reproduce heating-tank" + (" --quick" if quick else "") + (
         f" --seeds {seeds}" if seeds != SEEDS else "")
     return write_report(out, rows, results, command=command, steps=steps)
-
-
-def _write_csv(path: Path, rows: list[dict]) -> Path:
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    return path
 
 
 # --- the report -----------------------------------------------------------------------------
