@@ -5,6 +5,11 @@ The floor is the time of the same number of ``n_r x n_r`` BLAS products as one t
 Algorithm 3), measured in the same process, interleaved with the controller's ticks so that a
 noisy shared machine affects both alike.  The printed ratio is what counts, not the seconds.
 
+Both sides run with one BLAS thread (``threadpoolctl``): at 100 x 100 OpenBLAS's threads only
+contend for a shared 2-core machine.  The default preset applies line 1 every
+``regularize_every`` ticks; the floor counts the products of the exact algorithm (one ``P^2`` per
+RLS matrix every tick), so a ratio below 1 is possible and means the default does less work.
+
 Run: ``python benchmarks/bench_idrnn.py [--ticks 3000] [--repeats 5]``
 """
 
@@ -55,10 +60,17 @@ def main(argv=None) -> None:
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args(argv)
     cases = [
-        ("IDRNN (Algorithm 2)", lambda: ic.IDRNN(seed=0, warmup=0), "rnn-converging", 2),
+        ("IDRNN (Algorithm 2), default", lambda: ic.IDRNN(seed=0, warmup=0), "rnn-converging", 2),
+        ("IDRNN (Algorithm 2), line 1 every tick",
+         lambda: ic.IDRNN(seed=0, warmup=0, regularize_every=1), "rnn-converging", 2),
         ("delayed IDRNN (Algorithm 3, delay 20)", lambda: ic.IDRNN(seed=0, delay=20, warmup=0),
          "linear-oscillator", 3),
+        ("delayed IDRNN, line 1 every tick",
+         lambda: ic.IDRNN(seed=0, delay=20, warmup=0, regularize_every=1), "linear-oscillator", 3),
     ]
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(limits=1)
     print(f"{'controller':40s} {'tick [us]':>10s} {'floor [us]':>11s} {'ratio':>6s}")
     for label, make, plant_name, products in cases:
         ratios, ticks_us, floors_us = [], [], []

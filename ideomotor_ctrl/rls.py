@@ -190,18 +190,21 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     if not math.isfinite(float(np.sum(err))):
         raise NumericalFault(f"RLS prediction error is not finite: {err!r}")
     # Lines 1-2 into the scratch matrix, checked before they replace P.  The factors 1/lambda
-    # (line 2) and 1/2 (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.
+    # (line 2) and 1/2 (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only
+    # line 1 can break P's exact symmetry (GEMM and the Cholesky solve round (i, j) and (j, i)
+    # differently); the downdate written as -h h' with h = sqrt(scale / denom) g keeps it,
+    # since h_i h_j == h_j h_i in IEEE arithmetic, so a tick without line 1 needs no pass.
     sq = work.square
-    half = 0.5 if symmetrize else 1.0
-    scale = half / lam
+    symmetrize = symmetrize and form != "none"
+    scale = (0.5 if symmetrize else 1.0) / lam
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM (P.T: Fortran view)
         sq[...] = P
         blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
     else:
-        sq[...] = _exact(P, mu, P) if form == "exact" else P
-        sq *= scale
+        np.multiply(_exact(P, mu, P) if form == "exact" else P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
-    blas.dger(-scale / denom, g, g, a=sq.T, overwrite_a=True)
+    h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
+    blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
     # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace suffices.
     if not math.isfinite(sq.trace()):
         raise NumericalFault("RLS inverse correlation matrix would become non-finite")

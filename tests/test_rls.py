@@ -103,14 +103,15 @@ def test_non_finite_target_writes_nothing():
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.floats(0.5, 1.0), st.floats(1e-3, 1e3), st.integers(0, 10_000))
-def test_symmetrized_P_is_exactly_symmetric(lam, eta, seed):
+@given(st.floats(0.5, 1.0), st.floats(1e-3, 1e3), st.integers(0, 10_000),
+       st.sampled_from([0.0, 1e-4]))
+def test_symmetrized_P_is_exactly_symmetric(lam, eta, seed, mu):
     rng = np.random.default_rng(seed)
     P, W = eta * np.eye(5), np.zeros((1, 5))
-    for _ in range(20):
-        rls.rls_step(P, W, rng.normal(size=1), rng.normal(size=5), mu=1e-4, lam=lam,
-                     regularizer="safe")
-    assert np.array_equal(P, P.T)
+    for k in range(20):
+        rls.rls_step(P, W, rng.normal(size=1), rng.normal(size=5), mu=mu * (k % 3 == 0),
+                     lam=lam, regularizer="safe")
+        assert np.array_equal(P, P.T)
 
 
 def test_lms_converges_to_least_squares():
