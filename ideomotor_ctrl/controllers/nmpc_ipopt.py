@@ -82,22 +82,26 @@ class IpoptNMPC(NEPSAC):
                     {"print_level": 0, "sb": "yes", "max_iter": self.ipopt_max_iter,
                      "tol": self.tol, "warm_start_init_point": "yes"})
         self._opti_fn = opti.to_function("nmpc_ipopt", [x0, target, u_prev, U, X], [U, X])
-        self._X = None
 
-    def reset(self) -> None:
-        """As :meth:`NEPSAC.reset`, and forget the previous state trajectory (warm start)."""
-        super().reset()
-        self._X = None
+    def _state_guess(self, x, U) -> np.ndarray:
+        """Warm start of the shooting states: the model's rollout from ``x`` under the warm-start
+        moves ``U``.  A function of the explicit state only (no trajectory kept aside), so that
+        python-control's copies of the controller and a resumed checkpoint solve the same
+        problem from the same guess."""
+        nu = self.n_u
+        X = np.empty((self.n_x, self.N2 + 1))
+        X[:, 0] = x
+        for j in range(self.N2):
+            i = min(j, self.Nu - 1)
+            X[:, j + 1] = np.asarray(self.F(X[:, j], U[i * nu:(i + 1) * nu])).ravel()
+        return X
 
     def _optimise(self, x, U, target, u_prev):
-        nu, N2, Nu = self.n_u, self.N2, self.Nu
-        if self._X is None or self._X.shape != (self.n_x, N2 + 1):
-            X0 = np.tile(x[:, None], (1, N2 + 1))
-        else:  # shift the previous trajectory by one tick
-            X0 = np.hstack([x[:, None], self._X[:, 2:], self._X[:, -1:]])
+        nu, Nu = self.n_u, self.Nu
+        X0 = self._state_guess(np.asarray(x, dtype=float), np.asarray(U, dtype=float))
         tgt = target.reshape(-1, self.n_y).T
         try:
-            Us, Xs = self._opti_fn(x, tgt, u_prev, U.reshape(Nu, nu).T, X0)
+            Us, _ = self._opti_fn(x, tgt, u_prev, U.reshape(Nu, nu).T, X0)
         except RuntimeError:
             return U, False, 0, False
         stats = self._opti_fn.stats()
@@ -106,5 +110,4 @@ class IpoptNMPC(NEPSAC):
         Us = Us.full().T.ravel()
         if not ok or not np.isfinite(Us).all():
             return U, False, iters, False
-        self._X = Xs.full()
         return Us, True, iters, True
