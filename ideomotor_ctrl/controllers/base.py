@@ -110,6 +110,27 @@ class IOSystemMixin:
         return controller_iosystem(self, **kwargs)
 
 
+class StatefulController(IOSystemMixin):
+    """Base of the package's controllers: checkpoints of the explicit ``state``
+    (a :class:`~ideomotor_ctrl.state.StateVector`) and :meth:`to_iosystem`.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> ctrl = ic.PID(kp=1.0)
+    >>> saved = ctrl.get_state()
+    >>> ctrl.set_state(saved)
+    """
+
+    def get_state(self) -> np.ndarray:
+        """A copy of the whole state (a checkpoint)."""
+        return self.state.flat.copy()
+
+    def set_state(self, flat) -> None:
+        """Resume from :meth:`get_state`'s vector, bit for bit."""
+        self.state.copy_from(flat)
+
+
 def _check_form(form: str) -> None:
     if form not in FORMS:
         raise ValueError(f"form={form!r} is not allowed: choose one of {list(FORMS)}")

@@ -59,7 +59,7 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault, IOSystemMixin
+from .base import ControllerFault, StatefulController
 from .presets import DEFAULT as _IDRNN
 
 DEFAULTS = {
@@ -87,7 +87,7 @@ DEFAULTS = {
 """Default parameters: the paper's heating-tank ``delay``, ``lam``, ``mu``; the rest the IDRNN's."""
 
 
-class DRA(IOSystemMixin):
+class DRA(StatefulController):
     """Double reservoir architecture controller (Waegeman et al. 2012; PLANTS.md section 4).
 
     Parameters
@@ -311,14 +311,6 @@ class DRA(IOSystemMixin):
         the estimate of ``u[k - delta]``) and ``learned_action`` (the applied ``u[k - delta]``
         it was trained on; NaN before ``k = delta``)."""
         return self._signals
-
-    def get_state(self) -> np.ndarray:
-        """A copy of the whole state (a checkpoint)."""
-        return self.state.flat.copy()
-
-    def set_state(self, flat) -> None:
-        """Resume from :meth:`get_state`'s vector, bit for bit."""
-        self.state.copy_from(flat)
 
     def frozen(self) -> DRA:
         """A learning-off copy with the current read-out and control reservoir (state ``v_c``).

@@ -59,7 +59,7 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault, IOSystemMixin
+from .base import ControllerFault, StatefulController
 from .presets import PRESETS
 
 MOTOR_TARGETS = ("derivation", "printed")
@@ -72,7 +72,7 @@ def _smallest_gain(M: np.ndarray) -> float:
     return float(np.linalg.svd(M, compute_uv=False).min())
 
 
-class IDRNN(IOSystemMixin):
+class IDRNN(StatefulController):
     """Ideomotor recurrent neural network controller (paper, Algorithms 2 and 3).
 
     Every parameter defaults to the chosen ``preset``; any given value overrides it.
@@ -518,14 +518,6 @@ class IDRNN(IOSystemMixin):
     def motor_gain(self) -> np.ndarray:
         """``M = W W_ra``, the network's estimate of the action's effect on its prediction."""
         return self._readout() @ self.W_ra
-
-    def get_state(self) -> np.ndarray:
-        """A copy of the whole state (a checkpoint)."""
-        return self.state.flat.copy()
-
-    def set_state(self, flat) -> None:
-        """Resume from :meth:`get_state`'s vector, bit for bit."""
-        self.state.copy_from(flat)
 
     def frozen(self) -> IDRNN:
         """A learning-off copy with the current weights and activity (state: ``v_r, v_p, v_a``).

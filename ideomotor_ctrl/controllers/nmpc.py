@@ -59,7 +59,7 @@ import numpy as np
 from ..plants.casadi_form import casadi_functions
 from ..state import StateVector
 from ..validation import check_choice, check_int, check_real
-from .base import ControllerFault
+from .base import ControllerFault, StatefulController
 
 QP_SOLVERS = ("daqp", "qrqp", "osqp", "qpoases", "proxqp")
 
@@ -100,7 +100,7 @@ def _check_casadi_form(model, F, H) -> None:
                             f"written against ops)")
 
 
-class NEPSAC:
+class NEPSAC(StatefulController):
     """NEPSAC-like NMPC with the plant's equations as prediction model.
 
     Parameters
@@ -283,14 +283,6 @@ class NEPSAC:
         s.U[...] = self.u0
         self._cache.clear()
         self._signals: dict[str, np.ndarray] = {}
-
-    def get_state(self) -> np.ndarray:
-        """A copy of the whole state (a checkpoint)."""
-        return self.state.flat.copy()
-
-    def set_state(self, flat) -> None:
-        """Resume from :meth:`get_state`'s vector, bit for bit."""
-        self.state.copy_from(flat)
 
     def frozen(self):
         """NEPSAC does not learn: itself (its state is the model state and the plan)."""

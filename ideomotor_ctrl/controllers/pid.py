@@ -38,12 +38,12 @@ import numpy as np
 
 from ..state import StateVector
 from ..validation import check_choice, check_real
-from .base import ControllerFault
+from .base import ControllerFault, StatefulController
 
 ANTI_WINDUP = ("back-calculation", "conditional", "none")
 
 
-class PID:
+class PID(StatefulController):
     """Discrete parallel-form PID with filtered derivative on the measurement.
 
     Parameters
@@ -189,14 +189,6 @@ class PID:
         """The last tick's terms ``p``, ``i``, ``d`` (PID units), unsaturated output ``v`` and
         ``saturated`` (1 when the output limit was active)."""
         return self._signals
-
-    def get_state(self) -> np.ndarray:
-        """A copy of the whole state (a checkpoint)."""
-        return self.state.flat.copy()
-
-    def set_state(self, flat) -> None:
-        """Resume from :meth:`get_state`'s vector, bit for bit."""
-        self.state.copy_from(flat)
 
     def frozen(self) -> PID:
         """The PID does not learn: a copy with the same parameters and state."""
