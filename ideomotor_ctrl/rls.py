@@ -75,11 +75,13 @@ class RLSWorkspace:
 
 
 class Gain(NamedTuple):
-    """Line 3's gain ``k = g / denom`` (``g = P1 y``), and the form of line 1 it was made with."""
+    """Line 3's gain ``k = g / denom`` (``g = P1 y``), the form of line 1 it was made with, and
+    for the exact form the Cholesky factor of ``I + mu P`` (shared with line 1)."""
 
     g: np.ndarray
     denom: float
     form: str
+    factor: np.ndarray | None = None
 
 
 def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
@@ -87,13 +89,21 @@ def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
     return float(np.abs(P, out=work).sum(axis=1).max())
 
 
-def _exact(P: np.ndarray, mu: float, rhs: np.ndarray) -> np.ndarray:
-    """``(I + mu P)^-1 rhs`` by Cholesky (LAPACK ``posv``); ``P`` symmetric positive definite."""
+def cholesky_of_regularizer(P: np.ndarray, mu: float) -> np.ndarray:
+    """The Cholesky factor of ``I + mu P`` (LAPACK ``potrf``), for the exact form of line 1."""
     a = P * mu
     a.flat[:: P.shape[0] + 1] += 1.0
-    _, x, info = lapack.dposv(a, rhs)
+    c, info = lapack.dpotrf(a, lower=False, clean=False, overwrite_a=True)
     if info != 0:
-        raise NumericalFault(f"I + mu P is not positive definite (LAPACK posv info={info})")
+        raise NumericalFault(f"I + mu P is not positive definite (LAPACK potrf info={info})")
+    return c
+
+
+def _exact(factor: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``(I + mu P)^-1 rhs`` from the factor of :func:`cholesky_of_regularizer`."""
+    x, info = lapack.dpotrs(factor, rhs, lower=False)
+    if info != 0:
+        raise NumericalFault(f"LAPACK potrs failed (info={info})")
     return x
 
 
@@ -123,11 +133,13 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
     """
     form = line1_form(P, mu, regularizer, None if work is None else work.square)
     g = np.dot(P, y, out=None if work is None else work.g)
+    factor = None
     if form == "exact":
-        g[:] = _exact(P, mu, g)
+        factor = cholesky_of_regularizer(P, mu)
+        g[:] = _exact(factor, g)
     elif form == "first-order":
         g -= mu * np.dot(P, g, out=None if work is None else work.pg)
-    return Gain(g, lam + float(np.dot(y, g)), form)
+    return Gain(g, lam + float(np.dot(y, g)), form, factor)
 
 
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
@@ -177,12 +189,12 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     """
     if work is None:
         work = RLSWorkspace(P.shape[0])
-    g, denom, form = precomputed or gain(P, y, mu, lam, regularizer, work)
+    g, denom, form, factor = precomputed or gain(P, y, mu, lam, regularizer, work)
     was_reset = reset_to is not None and not (denom >= lam and math.isfinite(denom))
     if was_reset:
         P[...] = 0.0
         P.flat[:: P.shape[0] + 1] = reset_to
-        g, denom, form = gain(P, y, mu, lam, regularizer, work)
+        g, denom, form, factor = gain(P, y, mu, lam, regularizer, work)
     err = x - np.dot(W, y)
     # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
     if not (denom > 0.0 and math.isfinite(denom)):
@@ -197,11 +209,18 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     sq = work.square
     symmetrize = symmetrize and form != "none"
     scale = (0.5 if symmetrize else 1.0) / lam
+    if form == "none" and scale * P.trace() < 1e300:
+        # No line 1: scale and downdate P in place.  P is positive semi-definite with a finite
+        # trace far from overflow and h is finite (denom was checked), so the result is finite.
+        P *= scale
+        h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
+        blas.dger(-1.0, h, h, a=P.T, overwrite_a=True)
+        return _update_weights(W, err, g, denom, was_reset)
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM (P.T: Fortran view)
         sq[...] = P
         blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
     else:
-        np.multiply(_exact(P, mu, P) if form == "exact" else P, scale, out=sq)
+        np.multiply(_exact(factor, P) if form == "exact" else P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
     h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
     blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
@@ -212,7 +231,11 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         np.add(sq, sq.T, out=P)
     else:
         P[...] = sq
-    # Line 3 with k = P_new y = g / denom.
+    return _update_weights(W, err, g, denom, was_reset)
+
+
+def _update_weights(W: np.ndarray, err, g: np.ndarray, denom: float, was_reset: bool) -> bool:
+    """Line 3 with ``k = P_new y = g / denom`` (``g`` is scaled in place)."""
     k = g
     k *= 1.0 / denom
     if W.ndim == 1:

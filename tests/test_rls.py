@@ -88,7 +88,7 @@ def test_gain_is_pure_and_matches_the_step():
     W = rng.normal(size=(2, 8))
     y, x = rng.normal(size=8), rng.normal(size=2)
     P_before = P.copy()
-    g, denom, _ = rls.gain(P, y, 1e-3, 0.9)
+    g, denom, *_ = rls.gain(P, y, 1e-3, 0.9)
     assert np.array_equal(P, P_before)
     expect = W + np.outer(x - W @ y, g / denom)
     rls.rls_step(P, W, x, y, mu=1e-3, lam=0.9)

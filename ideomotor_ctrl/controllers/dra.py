@@ -262,7 +262,7 @@ class DRA(StatefulController):
         if self.learn and tick >= self.delay:
             inputs = self._inputs_of(self._delayed_y(y, tick), y)
             phi_t = self._features(res.step(s.v_t, inputs), inputs, self._phi)
-            g, denom, _ = rls.gain(s.P, phi_t, self.mu, self.lam, self.regularizer, self._work)
+            g, denom, *_ = rls.gain(s.P, phi_t, self.mu, self.lam, self.regularizer, self._work)
             err = s.u_past[tick % self.delay] - s.W @ phi_t
             u += err * (float(g @ phi_c) / denom)
         return self._emit(u, tick)

@@ -342,7 +342,7 @@ class IDRNN(StatefulController):
         resid = r - base
         if self.motor_target == "derivation":
             resid /= self.reservoir.tau
-        target = np.clip(self._inverse(M) @ resid, self.u_min, self.u_max)
+        target = self._limit(self._inverse(M) @ resid)
         try:
             k = rls.gain(s.P_a, s.v_r, self._mu(self.mu_a), self.lambda_a, self.regularizer,
                          self._work)
@@ -379,6 +379,11 @@ class IDRNN(StatefulController):
             return mu
         return mu * K if self.tick % K == 0 else 0.0
 
+    def _limit(self, u: np.ndarray) -> np.ndarray:
+        """``u`` clipped to ``[u_min, u_max]`` in place (``np.clip`` costs 3x more per call)."""
+        np.maximum(u, self.u_min, out=u)
+        return np.minimum(u, self.u_max, out=u)
+
     def _inverse(self, M: np.ndarray) -> np.ndarray:
         """``M^+`` (or the damped inverse ``M' (M M' + eps I)^-1``) of the ``q x n_a`` matrix."""
         eps = self.inverse_damping
@@ -394,7 +399,7 @@ class IDRNN(StatefulController):
         """Line 16: ``v_a = W_ar v_r`` clipped (the babbling during the warm-up)."""
         if self.learn and tick < self.warmup:
             return self._babble[tick].copy()
-        return np.clip(W_ar @ v_r_new + self._explore_at(tick), self.u_min, self.u_max)
+        return self._limit(W_ar @ v_r_new + self._explore_at(tick))
 
     def _explore_at(self, tick: int):
         """The exploration added to the action after the warm-up (0 when off or over)."""
@@ -419,7 +424,7 @@ class IDRNN(StatefulController):
             return self._action(v_new, W_ar, tick)
         err = target - W_ar @ s.v_r
         u = W_ar @ v_new + err * (float(k.g @ v_new) / k.denom) + self._explore_at(tick)
-        return np.clip(u, self.u_min, self.u_max)
+        return self._limit(u)
 
     def step(self, y, r) -> np.ndarray:
         """One pass of Algorithm 2 (3) with stimuli ``y[k]`` and target ``r``; returns ``u[k]``.
