@@ -87,3 +87,21 @@ def test_scaling_round_trip():
     np.testing.assert_allclose(s.normalise_u(s.physical_u([0.3])), [0.3])
     with pytest.raises(ValueError, match="y_scale"):
         ic.plants.Scaling([0.0], [0.0], [0.0], [1.0])
+
+
+def test_casadi_form_equals_numpy_or_refuses():
+    from ideomotor_ctrl.plants.casadi_form import casadi_functions
+
+    for name in ic.plants.names():
+        p = ic.plants.make(name, seed=2)
+        F, H = casadi_functions(p)
+        x, u = p.x0 + 0.1, np.clip(p.scaling.u_offset + 0.3, p.u_min, p.u_max)
+        np.testing.assert_allclose(np.array(F(x, u)).ravel(), p.update(x, u), rtol=1e-12,
+                                   atol=1e-12)
+
+    class FloatsOnly(LinearOscillator):
+        def _dynamics(self, x, u, ops):
+            return np.array([float(np.tanh(x[0])), float(x[1])]) + 0 * u
+
+    with pytest.raises(TypeError, match="no CasADi form"):
+        casadi_functions(FloatsOnly())

@@ -86,20 +86,6 @@ def dead_time(model, horizon: int = 400) -> int:
                      f"{horizon} ticks")
 
 
-def _check_casadi_form(model, F, H) -> None:
-    """The CasADi form must give the numpy form's numbers (a plant that converts symbols to
-    floats evaluates to NaN on CasADi symbols instead of failing)."""
-    x0 = np.asarray(model.x0, dtype=float)
-    u = np.clip(model.scaling.u_offset, model.u_min, model.u_max)
-    pairs = [(F(x0, u).full().ravel(), np.asarray(model.update(x0, u), dtype=float).ravel()),
-             (H(x0).full().ravel(), np.asarray(model.output(x0), dtype=float).ravel())]
-    for cas, num in pairs:
-        if cas.shape != num.shape or not np.allclose(cas, num, rtol=1e-9, atol=1e-9):
-            raise TypeError(f"NEPSAC needs a model with a CasADi form: plant {model.name!r} "
-                            f"evaluates differently on CasADi symbols (its equations are not "
-                            f"written against ops)")
-
-
 class NEPSAC(StatefulController):
     """NEPSAC-like NMPC with the plant's equations as prediction model.
 
@@ -165,7 +151,6 @@ class NEPSAC(StatefulController):
             self.F, self.H = casadi_functions(model)
         except TypeError as exc:
             raise TypeError(f"NEPSAC needs a model with a CasADi form: {exc}") from exc
-        _check_casadi_form(model, self.F, self.H)
         self.model = model
         self.n_x, self.n_u, self.n_y = model.n_x, model.n_u, model.n_y
         self.n_r = self.n_y

@@ -22,6 +22,7 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import casadi as ca
+import numpy as np
 
 
 def _concat(parts):
@@ -75,4 +76,18 @@ def casadi_functions(plant, symbol=ca.SX) -> tuple[ca.Function, ca.Function]:
                         f"evaluated on CasADi symbols ({exc})") from exc
     F = ca.Function("F", [x, u], [x_next], ["x", "u"], ["x_next"])
     H = ca.Function("H", [x], [y], ["x"], ["y"])
+    _check_against_numpy(plant, F, H)
     return F, H
+
+
+def _check_against_numpy(plant, F, H) -> None:
+    """The CasADi form must give the numpy form's numbers at the plant's initial state: a plant
+    that converts symbols to floats evaluates to NaN on CasADi symbols instead of failing."""
+    x0 = np.asarray(plant.x0, dtype=float)
+    u = np.clip(plant.scaling.u_offset, plant.u_min, plant.u_max)
+    pairs = [(F(x0, u).full().ravel(), np.asarray(plant.update(x0, u), dtype=float).ravel()),
+             (H(x0).full().ravel(), np.asarray(plant.output(x0), dtype=float).ravel())]
+    for cas, num in pairs:
+        if cas.shape != num.shape or not np.allclose(cas, num, rtol=1e-9, atol=1e-9):
+            raise TypeError(f"plant {plant.name!r} has no CasADi form: its equations evaluate "
+                            "differently on CasADi symbols (they are not written against ops)")
