@@ -6,48 +6,18 @@ controllers by these names, so a new controller joins by registering here.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
+from ..registry import Registry
 from .base import Controller, ControllerFault
 from .dra import DRA
 from .idrnn import IDRNN
 from .pid import PID
 
-_REGISTRY: dict[str, tuple[Callable, str]] = {}
-
-
-def register(name: str, factory: Callable, description: str = "") -> None:
-    """Add a controller factory under ``name``."""
-    _REGISTRY[name] = (factory, description)
-
-
-def names() -> list[str]:
-    """Names of the registered controllers."""
-    return list(_REGISTRY)
-
-
-def describe(name: str) -> str:
-    """One-line description of a registered controller."""
-    return _REGISTRY[_known(name)][1]
-
-
-def factory(name: str) -> Callable:
-    """The factory registered under ``name`` (to inspect which keywords it accepts)."""
-    return _REGISTRY[_known(name)][0]
-
-
-def _known(name: str) -> str:
-    if name not in _REGISTRY:
-        raise ValueError(f"controller {name!r} is unknown: choose one of {sorted(_REGISTRY)}")
-    return name
-
-
-def make(name: str, seed=None, **params):
-    """Make the registered controller ``name``."""
-    if name not in _REGISTRY:
-        raise ValueError(f"controller {name!r} is unknown: choose one of {sorted(_REGISTRY)}")
-    return _REGISTRY[name][0](seed=seed, **params)
-
+_CONTROLLERS = Registry("controller")
+register = _CONTROLLERS.register
+names = _CONTROLLERS.names
+describe = _CONTROLLERS.describe
+factory = _CONTROLLERS.factory
+make = _CONTROLLERS.make
 
 register("idrnn", lambda seed=None, **p: IDRNN(seed=seed, **p),
          "ideomotor RNN, Algorithm 2 (Algorithm 3 with delay > 0), default preset")

@@ -11,42 +11,19 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
+from ..registry import Registry
 from .base import InputDelay, Plant, Scaling
 from .from_iosystem import IOSystemPlant, discretize, from_iosystem
 from .heating_tank import HeatingTank
 from .oscillator import LinearOscillator
 from .random_rnn import RandomRNN, delayed_rnn, regime
 
-_REGISTRY: dict[str, tuple[Callable[..., Plant], str]] = {}
-
-
-def register(name: str, factory: Callable[..., Plant], description: str = "") -> None:
-    """Add a plant factory ``factory(seed=..., **params)`` under ``name``."""
-    _REGISTRY[name] = (factory, description)
-
-
-def names() -> list[str]:
-    """Names of the registered plants."""
-    return list(_REGISTRY)
-
-
-def describe(name: str) -> str:
-    """One-line description of a registered plant."""
-    return _REGISTRY[_known(name)][1]
-
-
-def _known(name: str) -> str:
-    if name not in _REGISTRY:
-        raise ValueError(f"plant {name!r} is unknown: choose one of {sorted(_REGISTRY)}")
-    return name
-
-
-def make(name: str, seed=None, **params) -> Plant:
-    """Make the registered plant ``name`` with the given seed and parameters."""
-    factory = _REGISTRY[_known(name)][0]
-    return factory(seed=seed, **params)
+_PLANTS = Registry("plant")
+register = _PLANTS.register
+names = _PLANTS.names
+describe = _PLANTS.describe
+factory = _PLANTS.factory
+make = _PLANTS.make
 
 
 def _rnn(leak: float, tau: float, name: str):
