@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from contract_helpers import assert_output_is_the_pure_action_of_step
 from threadpoolctl import threadpool_limits
 
 import ideomotor_ctrl as ic
@@ -81,13 +82,7 @@ def test_for_plant_uses_the_plants_normalised_limits():
                                 {"noise_std": 0.3, "noise_ticks": 20}])
 def test_output_predicts_step_without_changing_state(kw):
     c = DRA(seed=2, delay=5, **kw)
-    rng = np.random.default_rng(1)
-    for _ in range(40):
-        y, r = rng.normal(size=1), rng.normal(size=1)
-        before = c.get_state()
-        u_pred = c.output(y, r)
-        assert np.array_equal(before, c.get_state())
-        np.testing.assert_allclose(c.step(y, r), u_pred, rtol=1e-9, atol=1e-12)
+    assert_output_is_the_pure_action_of_step(c, ticks=40)
 
 
 def test_checkpoint_resume_and_reset_are_bit_for_bit():

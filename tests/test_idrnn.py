@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from contract_helpers import assert_output_is_the_pure_action_of_step
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
@@ -44,13 +45,7 @@ def test_one_tick_matches_algorithm_2_by_hand():
 @pytest.mark.parametrize("delay", [0, 7])
 def test_output_predicts_step_without_changing_state(delay):
     c = IDRNN(seed=2, delay=delay, warmup=20)
-    rng = np.random.default_rng(1)
-    for _ in range(60):
-        y, r = rng.normal(size=1), rng.normal(size=1)
-        before = c.get_state()
-        u_pred = c.output(y, r)
-        assert np.array_equal(before, c.get_state())
-        np.testing.assert_allclose(c.step(y, r), u_pred, rtol=1e-9, atol=1e-12)
+    assert_output_is_the_pure_action_of_step(c, ticks=60)
 
 
 def test_checkpoint_resume_is_bit_for_bit():

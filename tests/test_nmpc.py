@@ -245,11 +245,8 @@ def test_ipopt_form_solves_the_same_problem():
     np.testing.assert_allclose(a.u, b.u, atol=1e-4)
 
 
-@pytest.mark.parametrize("name", ["rnn-converging", "rnn-oscillatory", "rnn-diverging",
-                                  "rnn-delayed", "linear-oscillator", "heating-tank"])
+@pytest.mark.parametrize("name", ic.plants.names())
 def test_runs_on_every_registered_plant(name):
-    if name not in ic.plants.names():
-        pytest.skip(f"{name} not registered yet")
     plant = ic.plants.make(name, seed=1)
     ref = ic.targets.heating_tank_profile() if name == "heating-tank" else ic.targets.sine()
     ctrl = NEPSAC(model=plant, N2=dead_time(plant) + 25)

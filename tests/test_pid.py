@@ -162,11 +162,8 @@ def test_optimized_tuning_improves_on_relay():
     assert opt.kp >= 0 and opt.ki >= 0 and opt.kd >= 0
 
 
-@pytest.mark.parametrize("name", ["rnn-converging", "rnn-oscillatory", "rnn-diverging",
-                                  "rnn-delayed", "linear-oscillator", "heating-tank"])
+@pytest.mark.parametrize("name", ic.plants.names())
 def test_relay_pid_runs_on_every_registered_plant(name):
-    if name not in ic.plants.names():
-        pytest.skip(f"{name} not registered yet")
     plant = ic.plants.make(name, seed=1)
     t = relay_autotune(plant)
     assert t.method.startswith("relay:")
