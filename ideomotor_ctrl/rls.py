@@ -131,7 +131,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
 
     ``g`` is a workspace buffer when ``work`` is given.
     """
-    form = line1_form(P, mu, regularizer, None if work is None else work.square)
+    form = "none" if mu == 0.0 else line1_form(P, mu, regularizer,
+                                               None if work is None else work.square)
     g = np.dot(P, y, out=None if work is None else work.g)
     factor = None
     if form == "exact":
@@ -199,30 +200,29 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
     if not (denom > 0.0 and math.isfinite(denom)):
         raise NumericalFault(f"RLS denominator lambda + y'Py = {denom!r} (must be finite > 0)")
-    if not math.isfinite(float(np.sum(err))):
+    if not math.isfinite(err.sum()):
         raise NumericalFault(f"RLS prediction error is not finite: {err!r}")
-    # Lines 1-2 into the scratch matrix, checked before they replace P.  The factors 1/lambda
-    # (line 2) and 1/2 (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only
-    # line 1 can break P's exact symmetry (GEMM and the Cholesky solve round (i, j) and (j, i)
-    # differently); the downdate written as -h h' with h = sqrt(scale / denom) g keeps it,
-    # since h_i h_j == h_j h_i in IEEE arithmetic, so a tick without line 1 needs no pass.
-    sq = work.square
+    # Lines 1-2, checked before they replace P.  The factors 1/lambda (line 2) and 1/2
+    # (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only line 1 can break
+    # P's exact symmetry (GEMM and the Cholesky solve round (i, j) and (j, i) differently); the
+    # downdate written as -h h' with h = sqrt(scale / denom) g keeps it, since h_i h_j ==
+    # h_j h_i in IEEE arithmetic, so a tick without line 1 needs no pass.
     symmetrize = symmetrize and form != "none"
     scale = (0.5 if symmetrize else 1.0) / lam
+    h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
     if form == "none" and scale * P.trace() < 1e300:
-        # No line 1: scale and downdate P in place.  P is positive semi-definite with a finite
-        # trace far from overflow and h is finite (denom was checked), so the result is finite.
-        P *= scale
-        h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
-        blas.dger(-1.0, h, h, a=P.T, overwrite_a=True)
+        # No line 1: P <- scale P - h h' in place, one GEMM of inner dimension 1 (P.T: the
+        # Fortran view).  P is positive semi-definite with a finite trace far from overflow and
+        # h is finite (denom was checked), so the result is finite.
+        blas.dgemm(-1.0, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
         return _update_weights(W, err, g, denom, was_reset)
-    if form == "first-order":  # S = scale (P - mu P P), one fused GEMM (P.T: Fortran view)
+    sq = work.square
+    if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
         sq[...] = P
         blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
     else:
         np.multiply(_exact(factor, P) if form == "exact" else P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
-    h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
     blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
     # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace suffices.
     if not math.isfinite(sq.trace()):
@@ -235,13 +235,11 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
 
 
 def _update_weights(W: np.ndarray, err, g: np.ndarray, denom: float, was_reset: bool) -> bool:
-    """Line 3 with ``k = P_new y = g / denom`` (``g`` is scaled in place)."""
-    k = g
-    k *= 1.0 / denom
+    """Line 3 with ``k = P_new y = g / denom`` (the ``1 / denom`` folded into the update)."""
     if W.ndim == 1:
-        W += float(err) * k
+        W += (float(err) / denom) * g
     else:
-        blas.dger(1.0, k, err, a=W.T, overwrite_a=True)
+        blas.dger(1.0 / denom, g, err, a=W.T, overwrite_a=True)
     return was_reset
 
 
