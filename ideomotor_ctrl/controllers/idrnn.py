@@ -324,28 +324,27 @@ class IDRNN(StatefulController):
         w = self._weights
         return w.W_fr if self.lookahead else w.W_pr[self.controlled]
 
-    def _motor(self, r: np.ndarray):
-        """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)).
+    def _motor(self, r: np.ndarray, tick: int):
+        """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)) at ``tick``.
 
         Returns the drive ``W_rr s(v_r) + W_rp v_p``, the motor target, and the RLS gain
         (:class:`~ideomotor_ctrl.rls.Gain`); both ``None`` when motor learning is off.
         """
         s = self.state
         h = self.reservoir.drive(s.v_r, s.v_p, self.W_rp, out=self._h)
-        if not self.learn or self.tick < self.warmup:
+        if not self.learn or tick < self.warmup:
             return h, None, None
         W = self._readout()
-        M = W @ self.W_ra
+        M = np.dot(W, self.W_ra)
         if self.motor_gate and _smallest_gain(M) < self.motor_gate:
             return h, None, None
-        base = W @ self.reservoir.advance(s.v_r, h, out=self._v_new)
-        resid = r - base
+        resid = r - np.dot(W, self.reservoir.advance(s.v_r, h, out=self._v_new))
         if self.motor_target == "derivation":
             resid /= self.reservoir.tau
-        target = self._limit(self._inverse(M) @ resid)
+        target = self._limit(np.dot(self._inverse(M), resid))
         try:
-            k = rls.gain(s.P_a, s.v_r, self._mu(self.mu_a), self.lambda_a, self.regularizer,
-                         self._work)
+            k = rls.gain(s.P_a, s.v_r, self._mu(self.mu_a, tick), self.lambda_a,
+                         self.regularizer, self._work)
         except rls.NumericalFault:
             if not self.p_reset:
                 raise
@@ -362,22 +361,23 @@ class IDRNN(StatefulController):
         self.p_resets += 1
 
     def _guarded(self, P, W, x, v, mu, lam, name) -> None:
-        """One RLS step of the perception or future read-out; with ``p_reset`` a step that
-        would lose definiteness resets ``P`` instead (``W`` is kept)."""
+        """One RLS step of the perception or future read-out with this tick's ``mu``; with
+        ``p_reset`` a step that would lose definiteness resets ``P`` instead (``W`` is kept)."""
         try:
-            rls.rls_step(P, W, x, v, mu=self._mu(mu), lam=lam, regularizer=self.regularizer,
+            rls.rls_step(P, W, x, v, mu=mu, lam=lam, regularizer=self.regularizer,
                          symmetrize=self.symmetrize, work=self._work)
         except rls.NumericalFault:
             if not self.p_reset:
                 raise
             self._reset_p(name)
 
-    def _mu(self, mu: float) -> float:
-        """This tick's regularisation: ``mu * K`` every ``K = regularize_every`` ticks, else 0."""
+    def _mu(self, mu: float, tick: int) -> float:
+        """The regularisation at ``tick``: ``mu * K`` every ``K = regularize_every`` ticks,
+        else 0."""
         K = self.regularize_every
         if K == 1:
             return mu
-        return mu * K if self.tick % K == 0 else 0.0
+        return mu * K if tick % K == 0 else 0.0
 
     def _limit(self, u: np.ndarray) -> np.ndarray:
         """``u`` clipped to ``[u_min, u_max]`` in place (``np.clip`` costs 3x more per call)."""
@@ -395,11 +395,18 @@ class IDRNN(StatefulController):
             return M.T @ np.linalg.inv(M @ M.T + eps * np.eye(M.shape[0]))
         return np.linalg.pinv(M)
 
-    def _action(self, v_r_new: np.ndarray, W_ar: np.ndarray, tick: int) -> np.ndarray:
-        """Line 16: ``v_a = W_ar v_r`` clipped (the babbling during the warm-up)."""
+    def _action(self, v_r_new: np.ndarray, W_ar: np.ndarray, tick: int,
+                out: np.ndarray | None = None) -> np.ndarray:
+        """Line 16: ``v_a = W_ar v_r`` clipped (the babbling during the warm-up), into ``out``
+        (a new array when ``None``)."""
+        if out is None:
+            out = np.empty(self.n_u)
         if self.learn and tick < self.warmup:
-            return self._babble[tick].copy()
-        return self._limit(W_ar @ v_r_new + self._explore_at(tick))
+            out[...] = self._babble[tick]
+            return out
+        np.dot(W_ar, v_r_new, out=out)
+        out += self._explore_at(tick)
+        return self._limit(out)
 
     def _explore_at(self, tick: int):
         """The exploration added to the action after the warm-up (0 when off or over)."""
@@ -416,14 +423,16 @@ class IDRNN(StatefulController):
         """
         s = self.state
         r = np.asarray(r, dtype=float)
-        h, target, k = self._motor(r)
-        v_new = self.reservoir.advance(s.v_r, h + self.W_ra @ s.v_a)
-        W_ar = self._weights.W_ar
         tick = self.tick
+        h, target, k = self._motor(r, tick)
+        v_new = self.reservoir.advance(s.v_r, h + np.dot(self.W_ra, s.v_a))
+        W_ar = self._weights.W_ar
         if target is None:
             return self._action(v_new, W_ar, tick)
-        err = target - W_ar @ s.v_r
-        u = W_ar @ v_new + err * (float(k.g @ v_new) / k.denom) + self._explore_at(tick)
+        err = target - np.dot(W_ar, s.v_r)
+        u = np.dot(W_ar, v_new)
+        u += err * (float(np.dot(k.g, v_new)) / k.denom)
+        u += self._explore_at(tick)
         return self._limit(u)
 
     def step(self, y, r) -> np.ndarray:
@@ -437,42 +446,44 @@ class IDRNN(StatefulController):
         """
         y = np.asarray(y, dtype=float).reshape(self.n_y)
         r = np.asarray(r, dtype=float).reshape(self.controlled.size)
-        if not (np.isfinite(y).all() and np.isfinite(r).all()):
-            raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {self.tick}")
         s, tick = self.state, self.tick
+        # A finite sum of squares proves every entry finite (the entrywise test only if not).
+        if not math.isfinite(np.dot(y, y) + np.dot(r, r)) and not (
+                np.isfinite(y).all() and np.isfinite(r).all()):
+            raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
+        learn, lookahead = self.learn, self.lookahead
         try:
-            h, target, k = self._motor(r)  # the exact regulariser's gain can fault here too
+            h, target, k = self._motor(r, tick)  # the exact regulariser's gain can fault here too
             if isinstance(k, str):
                 self._reset_p("P_a")
             if target is not None:  # lines 8-9
-                rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a),
-                             lam=self.lambda_a,
-                             regularizer=self.regularizer, symmetrize=self.symmetrize,
-                             work=self._work, precomputed=k)
-            h += self.W_ra @ s.v_a  # line 11, with the previous action
+                rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a, tick),
+                             lam=self.lambda_a, regularizer=self.regularizer,
+                             symmetrize=self.symmetrize, work=self._work, precomputed=k)
+            h += np.dot(self.W_ra, s.v_a)  # line 11, with the previous action
             self.reservoir.advance(s.v_r, h, out=s.v_r)
             W = self._weights
-            prediction = W.W_pr @ s.v_r
-            if self.learn:  # line 13 [14-15]
-                self._guarded(s.P_p, s.W_pr, y, s.v_r, self.mu_p, self.lambda_p, "P_p")
-                if self.lookahead:
-                    slot = tick % (self.lookahead + 1)
-                    s.history[slot] = s.v_r
-                    if tick >= self.lookahead:
-                        past = s.history[(tick + 1) % (self.lookahead + 1)]
-                        self._guarded(s.P_f, s.W_fr, y[self.controlled], past, self.mu_f,
-                                      self.lambda_f, "P_f")
+            prediction = np.dot(W.W_pr, s.v_r)
+            if learn:  # line 13 [14-15]
+                self._guarded(s.P_p, s.W_pr, y, s.v_r, self._mu(self.mu_p, tick),
+                              self.lambda_p, "P_p")
+                if lookahead:
+                    s.history[tick % (lookahead + 1)] = s.v_r
+                    if tick >= lookahead:
+                        past = s.history[(tick + 1) % (lookahead + 1)]
+                        self._guarded(s.P_f, s.W_fr, y[self.controlled], past,
+                                      self._mu(self.mu_f, tick), self.lambda_f, "P_f")
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
-        np.dot(W.W_pr, s.v_r, out=s.v_p)  # line 15 [17]
-        s.v_p *= 1.0 - self.alpha
-        s.v_p += self.alpha * y
-        s.v_a[...] = self._action(s.v_r, W.W_ar, tick)  # line 16 [19]
-        if self.learn:
-            s.set("tick", tick + 1)
-        self._signals = {"prediction": prediction, "perception": s.v_p}
-        if self.lookahead:
-            self._signals["future"] = W.W_fr @ s.v_r  # [18]
+        v_p = np.dot(W.W_pr, s.v_r, out=s.v_p)  # line 15 [17]
+        v_p *= 1.0 - self.alpha
+        v_p += self.alpha * y
+        self._action(s.v_r, W.W_ar, tick, out=s.v_a)  # line 16 [19]
+        if learn:
+            s.tick[()] = tick + 1
+        self._signals = {"prediction": prediction, "perception": v_p}
+        if lookahead:
+            self._signals["future"] = np.dot(W.W_fr, s.v_r)  # [18]
         if target is not None:
             self._signals["motor_target"] = target
         if self.diagnostics:
