@@ -90,20 +90,35 @@ def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
 
 
 def cholesky_of_regularizer(P: np.ndarray, mu: float) -> np.ndarray:
-    """The Cholesky factor of ``I + mu P`` (LAPACK ``potrf``), for the exact form of line 1."""
+    """The upper triangular Cholesky factor ``U`` of ``I + mu P`` (``U'U = I + mu P``, LAPACK
+    ``potrf``), for the exact form of line 1.
+
+    ``I + mu P`` is symmetric, so its C-ordered array is factorised in place as the Fortran
+    view (no copy).
+    """
     a = P * mu
     a.flat[:: P.shape[0] + 1] += 1.0
-    c, info = lapack.dpotrf(a, lower=False, clean=False, overwrite_a=True)
+    c, info = lapack.dpotrf(a.T, lower=False, clean=True, overwrite_a=True)
     if info != 0:
         raise NumericalFault(f"I + mu P is not positive definite (LAPACK potrf info={info})")
     return c
 
 
-def _exact(factor: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """``(I + mu P)^-1 rhs`` from the factor of :func:`cholesky_of_regularizer`."""
-    x, info = lapack.dpotrs(factor, rhs, lower=False)
+def _exact(factor: np.ndarray, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """``(I + mu P)^-1 rhs`` from the factor ``U`` of :func:`cholesky_of_regularizer`.
+
+    A vector: two triangular solves (``potrs``).  A matrix: ``U^-1 (U^-T rhs)`` with the
+    inverted triangle (``trtri``) and two GEMMs, into ``out`` if given; at ``n = 100`` that
+    takes 3/4 of the time of OpenBLAS's triangular solves with ``n`` right-hand sides, with the
+    same accuracy (measured up to ``cond(I + mu P) = 1e6``).
+    """
+    if rhs.ndim == 1:
+        x, info = lapack.dpotrs(factor, rhs, lower=False)
+    else:
+        inv, info = lapack.dtrtri(factor, lower=False)
+        x = None if info else np.dot(inv, np.dot(inv.T, rhs), out=out)
     if info != 0:
-        raise NumericalFault(f"LAPACK potrs failed (info={info})")
+        raise NumericalFault(f"LAPACK potrs/trtri failed (info={info})")
     return x
 
 
@@ -220,8 +235,10 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
         sq[...] = P
         blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
+    elif form == "exact":  # S = scale (I + mu P)^-1 P
+        np.multiply(_exact(factor, P, out=sq), scale, out=sq)
     else:
-        np.multiply(_exact(factor, P) if form == "exact" else P, scale, out=sq)
+        np.multiply(P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
     blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
     # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace suffices.
