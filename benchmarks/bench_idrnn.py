@@ -24,7 +24,8 @@ import ideomotor_ctrl as ic
 
 
 def time_controller(ctrl, plant, ticks: int) -> float:
-    """Median over blocks of the per-tick time of ``ctrl.step`` in a closed loop (seconds)."""
+    """Median over blocks of the per-tick time of a closed loop, ``ctrl.step`` and the plant's
+    ``output`` and ``update`` (seconds; the plant's share is 6 to 9 us of it)."""
     ref = ic.targets.sine(period=100)(np.arange(ticks + ctrl.preview))
     x = plant.x0.copy()
     per_block, block = [], 100

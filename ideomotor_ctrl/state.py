@@ -25,8 +25,9 @@ class StateVector:
     Parameters
     ----------
     layout : dict of str to tuple
-        Name and shape of each part, in order.  A shape ``()`` is a scalar, read and written as
-        ``s.view(name)[()]``; use :meth:`get` and :meth:`set` for convenience.
+        Name and shape of each part, in order.  Each part is the attribute of its name (a
+        view into :attr:`flat`); a shape ``()`` is a scalar, read and written as
+        ``s.name[()]`` (in a hot loop) or with :meth:`get` and :meth:`set`.
     """
 
     def __init__(self, layout: dict[str, tuple[int, ...]]):
