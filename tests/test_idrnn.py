@@ -113,12 +113,13 @@ def test_frozen_form_is_small_and_learns_nothing():
     np.testing.assert_array_equal(f._weights.W_ar, c.state.W_ar)
 
 
-def test_non_finite_measurement_writes_nothing():
+@pytest.mark.parametrize("y,r", [(np.nan, 0.0), (0.1, np.inf)])
+def test_non_finite_measurement_writes_nothing(y, r):
     c = IDRNN(seed=0)
     c.step(np.array([0.1]), np.array([0.0]))
     before = c.get_state()
     with pytest.raises(ic.ControllerFault, match="non-finite"):
-        c.step(np.array([np.nan]), np.array([0.0]))
+        c.step(np.array([y]), np.array([r]))
     assert np.array_equal(before, c.get_state())
 
 

@@ -447,9 +447,7 @@ class IDRNN(StatefulController):
         y = np.asarray(y, dtype=float).reshape(self.n_y)
         r = np.asarray(r, dtype=float).reshape(self.controlled.size)
         s, tick = self.state, self.tick
-        # A finite sum of squares proves every entry finite (the entrywise test only if not).
-        if not math.isfinite(np.dot(y, y) + np.dot(r, r)) and not (
-                np.isfinite(y).all() and np.isfinite(r).all()):
+        if not (np.isfinite(y).all() and np.isfinite(r).all()):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         learn, lookahead = self.learn, self.lookahead
         try:
