@@ -18,8 +18,9 @@ def manual_tick(c, y, r):
     sv = np.tanh(v_r + c.reservoir.bias)
     W = W_pr[c.controlled]
     M = W @ c.W_ra
-    ym = np.linalg.pinv(M) @ (r - (1 - l_tau) * W @ v_r - tau * W @ c.W_rr @ sv
-                              - tau * W @ c.W_rp @ v_p) / tau
+    base = (1 - l_tau) * W @ v_r + tau * W @ c.W_rr @ sv + tau * W @ c.W_rp @ v_p
+    yhat = base + tau * M @ v_a  # the prediction of y with the action applied
+    ym = np.linalg.pinv(M) @ (r - base - c.innovation * (y[c.controlled] - yhat)) / tau
     ym = np.clip(ym, c.u_min, c.u_max)
     rls.rls_step(P_a, W_ar, ym, v_r, mu=c.mu_a, lam=c.lambda_a, regularizer=c.regularizer)
     v_r = (1 - l_tau) * v_r + tau * (c.W_rp @ v_p + c.W_rr @ sv + c.W_ra @ v_a)
@@ -40,6 +41,27 @@ def test_one_tick_matches_algorithm_2_by_hand():
     np.testing.assert_allclose(c.state.v_r, v_r, rtol=1e-12)
     np.testing.assert_allclose(c.state.W_ar, W_ar, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(c.state.W_pr, W_pr, rtol=1e-10, atol=1e-12)
+
+
+def test_full_innovation_target_is_the_applied_action_corrected_by_the_observed_error():
+    # innovation = 1: line 8 needs the read-out only for the gain M (IDRNN docstring)
+    plant = ic.plants.make("rnn-converging", seed=1)
+    c = IDRNN(seed=1, warmup=20, innovation=1.0, u_min=-np.inf, u_max=np.inf)  # no clipping
+    x, r = plant.x0, np.array([0.2])
+    for _ in range(40):
+        x = plant.update(x, c.step(plant.output(x), r))
+    y = plant.output(x)
+    expected = c.state.v_a + np.linalg.pinv(c.motor_gain()) @ (r - y) / c.reservoir.tau
+    c.step(y, r)
+    np.testing.assert_allclose(c.signals()["motor_target"], expected, rtol=1e-9)
+
+
+def test_default_action_limits_follow_the_algorithm():
+    assert IDRNN(seed=0).u_max.tolist() == [100.0]
+    assert IDRNN(seed=0, delay=3).u_min.tolist() == [-10.0]
+    assert IDRNN(seed=0, u_max=2.0).u_max.tolist() == [2.0]
+    with pytest.raises(ValueError, match="innovation"):
+        IDRNN(innovation=1.5)
 
 
 @pytest.mark.parametrize("delay", [0, 7])

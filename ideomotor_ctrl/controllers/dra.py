@@ -60,6 +60,7 @@ from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController
+from .presets import BY_ALGORITHM
 from .presets import DEFAULT as _IDRNN
 
 DEFAULTS = {
@@ -69,7 +70,7 @@ DEFAULTS = {
     "n_r": _IDRNN["n_r"],
     "sigma": _IDRNN["sigma"],
     "reservoir_scale": _IDRNN["reservoir_scale"],
-    "input_std": _IDRNN["kappa"],
+    "input_std": BY_ALGORITHM["delayed"]["kappa"],  # the delayed IDRNN's
     "leak": _IDRNN["leak"],
     "tau": _IDRNN["tau"],
     "bias": _IDRNN["bias"],
@@ -77,8 +78,8 @@ DEFAULTS = {
     "regularizer": _IDRNN["regularizer"],
     "symmetrize": _IDRNN["symmetrize"],
     "readout_init_std": _IDRNN["pr_init_std"],
-    "u_min": _IDRNN["u_min"],
-    "u_max": _IDRNN["u_max"],
+    "u_min": BY_ALGORITHM["delayed"]["u_min"],
+    "u_max": BY_ALGORITHM["delayed"]["u_max"],
     "noise_std": 0.0,
     "noise_ticks": 0,
     "readout_inputs": False,

@@ -21,7 +21,8 @@ runs one pass of the algorithm's main loop and returns ``u[k]``, which drives th
 - line 8 [8]: motor target ``y_m = M^+ (r - W ((1 - l tau) v_r + tau (W_rr s(v_r) + W_rp v_p)))``
   divided by ``tau`` (the derivation after equation (4); Algorithm 2 as printed omits it,
   ``motor_target="printed"``), with ``M = W W_ra`` and ``W`` the controlled rows of ``W_pr``
-  [``W_fr``];
+  [``W_fr``]; with ``innovation = beta > 0`` (Algorithm 2 only) ``r`` is replaced by
+  ``r - beta (y[k] - W v_r[k])``, the perception's one-step prediction error fed back;
 - line 9 [9]: ``P_a, W_ar <- RLS_STEP(P_a, W_ar, y_m, v_r, mu_a, lambda_a)``;
 - line 11 [11]: ``v_r <- (1 - l tau) v_r + tau W_r (v_p, s(v_r), v_a)``, with the action of the
   previous tick (not recomputed after motor learning: PAPER-NOTES item 5);
@@ -60,7 +61,7 @@ from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController
-from .presets import PRESETS
+from .presets import PRESETS, by_algorithm
 
 MOTOR_TARGETS = ("derivation", "printed")
 
@@ -93,7 +94,8 @@ class IDRNN(StatefulController):
         Reservoir size.
     sigma, kappa, gamma : float
         Stds of ``W_rr``, ``W_rp``, ``W_ra`` (``W_rr``'s divided by ``sqrt(n_r)`` when
-        ``reservoir_scale="sqrt_n"``).
+        ``reservoir_scale="sqrt_n"``).  ``kappa=None`` (the default preset): 0.3 for Algorithm 2,
+        0.1 for Algorithm 3 (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).
     leak, tau, bias : float
         ``l``, ``tau`` and the offset of ``s(x) = tanh(x + bias)``.
     alpha : float
@@ -115,8 +117,20 @@ class IDRNN(StatefulController):
     pr_init_std : float
         Std of the initial ``W_pr`` (Algorithm 2) or ``W_fr`` (Algorithm 3); ``N(0, *)`` in the
         paper.
-    u_min, u_max : float or array_like
-        Action limits (normalised units); the motor target is clipped to them too.
+    u_min, u_max : float or array_like, optional
+        Action limits (normalised units); the motor target is clipped to them too.  ``None``
+        (the default preset): ``-100, 100`` for Algorithm 2 and ``-10, 10`` for Algorithm 3
+        (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`, with the measurements).
+    innovation : float
+        ``beta`` in ``[0, 1]``, Algorithm 2 only (ignored by Algorithm 3): the motor target of
+        line 8 aims at ``r - beta (y[k] - yhat[k])`` instead of ``r``, where ``y[k] - yhat[k]``
+        is the perception's error on the tick's measurement (``yhat[k] = W v_r[k]``, the
+        prediction made with the action actually applied).  With ``beta = 1`` the target is
+        the applied action plus ``M^+ (r - y[k]) / tau``: it relies on the read-out only for the
+        gain ``M``, not for the rest of the prediction.  This is the disturbance estimate of
+        internal-model control and of NEPSAC's ``n[k]`` (the model's error, assumed to persist
+        one tick), so a model error the RLS has not yet learned is corrected by feedback.
+        0: line 8 as printed.
     warmup : int
         Ticks of motor learning off with AR(1) babbling actions.
     babble_amplitude, babble_coefficient : float
@@ -181,7 +195,8 @@ class IDRNN(StatefulController):
         if unknown:
             raise TypeError(f"IDRNN got unknown parameters {sorted(unknown)}: "
                             f"allowed {sorted(PRESETS[preset])}")
-        p = PRESETS[preset] | params
+        horizon = check_int("horizon", (PRESETS[preset] | params)["horizon"], low=0)
+        p = by_algorithm(PRESETS[preset] | params, delayed=bool(delay or horizon))
         self.preset = preset
         self.seed = seed
         self.learn = bool(learn)
@@ -211,17 +226,18 @@ class IDRNN(StatefulController):
         self.regularizer = check_choice("regularizer", p["regularizer"], rls.REGULARIZERS)
         self.symmetrize = bool(p["symmetrize"])
         self.pr_init_std = check_real("pr_init_std", p["pr_init_std"], low=0.0)
+        self.horizon = horizon
+        self.lookahead = self.delay or self.horizon
         self.u_min = check_array("u_min", np.broadcast_to(p["u_min"], (self.n_u,)), allow_inf=True)
         self.u_max = check_array("u_max", np.broadcast_to(p["u_max"], (self.n_u,)), allow_inf=True)
         if np.any(self.u_min >= self.u_max):
             raise ValueError(f"u_min={self.u_min} must be below u_max={self.u_max}")
+        self.innovation = check_real("innovation", p["innovation"], low=0.0, high=1.0)
         self.warmup = check_int("warmup", p["warmup"], low=0)
         self.babble_amplitude = check_real("babble_amplitude", p["babble_amplitude"], low=0.0)
         self.babble_coefficient = check_real("babble_coefficient", p["babble_coefficient"],
                                              low=0.0, high=1.0, high_open=True)
         self.inverse_damping = check_real("inverse_damping", p["inverse_damping"], low=0.0)
-        self.horizon = check_int("horizon", p["horizon"], low=0)
-        self.lookahead = self.delay or self.horizon
         self.explore_amplitude = check_real("explore_amplitude", p["explore_amplitude"],
                                             low=0.0)
         self.explore_ticks = check_int("explore_ticks", p["explore_ticks"], low=0)
@@ -324,8 +340,9 @@ class IDRNN(StatefulController):
         w = self._weights
         return w.W_fr if self.lookahead else w.W_pr[self.controlled]
 
-    def _motor(self, r: np.ndarray, tick: int):
-        """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)) at ``tick``.
+    def _motor(self, y: np.ndarray, r: np.ndarray, tick: int):
+        """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)) at ``tick``, with the
+        measurement ``y[k]`` for the ``innovation`` feedback.
 
         Returns the drive ``W_rr s(v_r) + W_rp v_p``, the motor target, and the RLS gain
         (:class:`~ideomotor_ctrl.rls.Gain`); both ``None`` when motor learning is off.
@@ -338,7 +355,11 @@ class IDRNN(StatefulController):
         M = np.dot(W, self.W_ra)
         if self.motor_gate and _smallest_gain(M) < self.motor_gate:
             return h, None, None
-        resid = r - np.dot(W, self.reservoir.advance(s.v_r, h, out=self._v_new))
+        base = np.dot(W, self.reservoir.advance(s.v_r, h, out=self._v_new))
+        resid = r - base
+        if self.innovation and not self.lookahead:  # r - beta (y[k] - yhat[k])
+            yhat = base + self.reservoir.tau * np.dot(M, s.v_a)
+            resid -= self.innovation * (y[self.controlled] - yhat)
         if self.motor_target == "derivation":
             resid /= self.reservoir.tau
         target = self._limit(np.dot(self._inverse(M), resid))
@@ -422,9 +443,10 @@ class IDRNN(StatefulController):
         through the RLS gain alone (DESIGN.md); python-control's output function calls this.
         """
         s = self.state
+        y = np.asarray(y, dtype=float).reshape(self.n_y)
         r = np.asarray(r, dtype=float)
         tick = self.tick
-        h, target, k = self._motor(r, tick)
+        h, target, k = self._motor(y, r, tick)
         v_new = self.reservoir.advance(s.v_r, h + np.dot(self.W_ra, s.v_a))
         W_ar = self._weights.W_ar
         if target is None:
@@ -451,7 +473,7 @@ class IDRNN(StatefulController):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         learn, lookahead = self.learn, self.lookahead
         try:
-            h, target, k = self._motor(r, tick)  # the exact regulariser's gain can fault here too
+            h, target, k = self._motor(y, r, tick)  # the exact gain can fault here too
             if isinstance(k, str):
                 self._reset_p("P_a")
             if target is not None:  # lines 8-9

@@ -94,6 +94,7 @@ COMMON = {
     "explore_ticks": 0,
     "motor_gate": 0.0,
     "p_reset": False,
+    "innovation": 0.0,
 }
 
 PAPER_LITERAL = COMMON | {
@@ -126,11 +127,32 @@ DEFAULT = COMMON | {
     "mu_a": 1e-10,
     "mu_f": 1e-3,
     "lambda_f": None,  # lambda_p
-    "u_min": -10.0,
-    "u_max": 10.0,
+    "kappa": None,  # BY_ALGORITHM
+    "u_min": None,
+    "u_max": None,
+    "innovation": 0.5,
     "warmup": 500,
     "preview": None,  # = delay
     "regularize_every": 10,
 }
 
 PRESETS = {"default": DEFAULT, "paper-literal": PAPER_LITERAL}
+
+#: The values a ``None`` of a preset takes, by algorithm (Algorithm 3 also when ``horizon > 0``).
+BY_ALGORITHM = {
+    "instantaneous": {"kappa": 0.3, "u_min": -100.0, "u_max": 100.0},
+    "delayed": {"kappa": 0.1, "u_min": -10.0, "u_max": 10.0},
+}
+
+
+def by_algorithm(params: dict, *, delayed: bool) -> dict:
+    """``params`` with each ``None`` of :data:`BY_ALGORITHM`'s keys replaced by the value for
+    Algorithm 3 (``delayed``) or Algorithm 2.
+
+    Examples
+    --------
+    >>> by_algorithm(DEFAULT, delayed=True)["u_max"], by_algorithm(DEFAULT, delayed=False)["kappa"]
+    (10.0, 0.3)
+    """
+    values = BY_ALGORITHM["delayed" if delayed else "instantaneous"]
+    return params | {k: v for k, v in values.items() if params.get(k) is None}
