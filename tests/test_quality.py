@@ -141,3 +141,23 @@ def test_p_reset_turns_a_lost_definiteness_into_a_reset():
     off.state.P_p[...] = -1e6 * np.eye(off.n_r)
     with pytest.raises(ic.controllers.ControllerFault):
         off.step(np.zeros(1), np.zeros(1))
+
+
+def test_oracle_inverse_tracks_a_draw_exactly_unless_the_limit_binds():
+    plant = ic.plants.make("rnn-converging", seed=3)
+    _, _, free = quality.oracle_inverse(plant, 300, u_limit=1e6)
+    assert free < 1e-9
+    _, u, tight = quality.oracle_inverse(plant, 300, u_limit=1e-3)
+    assert tight > 0.1 and np.abs(u).max() <= 1e-3
+
+
+def test_predictability_separates_a_deterministic_signal_from_noise():
+    rng = np.random.default_rng(0)
+    u = rng.normal(size=2000)
+    linear, nonlinear = np.zeros(2000), np.zeros(2000)
+    for k in range(1, 2000):  # functions of y[k-1], u[k-1]: predictable
+        linear[k] = 0.8 * linear[k - 1] + 0.5 * u[k - 1]
+        nonlinear[k] = 0.8 * nonlinear[k - 1] + np.tanh(u[k - 1])
+    noise = quality.predictability(rng.normal(size=2000), u)  # white noise: not
+    assert quality.predictability(linear, u) < 1e-6
+    assert noise > 0.5 and quality.predictability(nonlinear, u) < 0.2 * noise

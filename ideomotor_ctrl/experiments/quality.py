@@ -10,7 +10,11 @@
   at a time, on the first ``ABLATION_SEEDS`` test seeds;
 - ``diagnosis.md``: why runs fail, on tuning seeds of the random regimes: each draw's one-step
   gain ``|c'b|``, free-run regime, error, largest action, ticks at the action limit, sign
-  changes of the motor gain ``M`` after the warm-up (:meth:`IDRNN.signals` diagnostics);
+  changes of the motor gain ``M`` after the warm-up (:meth:`IDRNN.signals` diagnostics), and
+  two facts of the draw that no controller setting changes: the error of the exact one-step
+  inverse with the plant's full state and the same action limit (:func:`oracle_inverse`: can
+  a one-step inverse track this draw at all?) and how predictable the draw's output is from
+  its own input-output history (:func:`predictability`);
 - ``runs.csv``: every run (variant, plant, seed, status, error).  Runs already in it with the
   same variant settings are not run again, so the experiment can be grown in pieces.
 
@@ -30,8 +34,9 @@ from ..controllers.presets import DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
 from .paper_random import CASES, summarise
 
-ABLATION_SEEDS = 12
+ABLATION_SEEDS = 30
 TUNING_REPORT_SEEDS = 12
+DIAGNOSIS_SEEDS = 40
 
 #: (label, overrides of the default preset, what it tests).
 VARIANTS = [
@@ -39,6 +44,9 @@ VARIANTS = [
     ("regularize_every=1", {"regularize_every": 1}, "line 1 of Algorithm 1 every tick"),
     ("+ horizon 2", {"horizon": 2}, "Algorithm 3 with delta = 2 for the undelayed plants"),
     ("no warm-up", {"warmup": 0}, "motor learning from tick 0, no babbling"),
+    ("no innovation", {"innovation": 0.0}, "line 8 aims at r itself (Algorithm 2)"),
+    ("kappa=0.1", {"kappa": 0.1}, "the paper's input std for Algorithm 2 too"),
+    ("limits 10", {"u_min": -10.0, "u_max": 10.0}, "|u| <= 10 for Algorithm 2 too"),
     ("no action limits", {"u_min": -math.inf, "u_max": math.inf},
      "actions and motor target unclipped"),
     ("paper mu", {"mu_a": 1e-3, "mu_p": 1e-6}, "the paper's non-fading regularisation"),
@@ -192,7 +200,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd)]
-    diag = [diagnose_args(c, s) for c in cases[:3] for s in tuning]
+    diag_seeds = TUNING_SEEDS[: 1 if quick else DIAGNOSIS_SEEDS]
+    diag = [diagnose_args(c, s) for c in cases[:3] for s in diag_seeds]
     written.append(_write_diagnosis(out / "diagnosis.md", _map(diagnose, diag, jobs), cmd))
     return written
 
@@ -208,6 +217,52 @@ def _map(fn, args, jobs):
 
 def diagnose_args(case, seed):
     return case, seed
+
+
+def oracle_inverse(plant, steps: int, u_limit: float, *, noise: float = 0.0, seed=0):
+    """The exact one-step inverse with the plant's full state: ``u[k]`` makes ``y[k + 1]``
+    equal ``r[k + 1]`` (the paper's sine), clipped to ``+-u_limit``, plus optional white noise
+    of std ``noise`` (to excite the plant for :func:`predictability`).
+
+    What the instantaneous IDRNN learns to be, with nothing to learn: where this fails, no
+    one-step inverse can track the draw within the limits.  For plants whose update is affine
+    in one action (the random networks), the gain is ``y(update(x, 1)) - y(update(x, 0))``.
+
+    Returns ``(y, u, error)``: the signals and the mean ``|y - r|`` over the last 100 ticks
+    (``inf`` if the state left the floats).
+    """
+    rng = np.random.default_rng(seed)
+    r = np.sin(2 * np.pi * np.arange(steps + 1) / 100)
+    x, Y, U = plant.x0.copy(), np.empty(steps), np.empty(steps)
+    one, zero = np.ones(1), np.zeros(1)
+    for k in range(steps):
+        Y[k] = plant.output(x)[0]
+        y0 = plant.output(plant.update(x, zero))[0]
+        gain = plant.output(plant.update(x, one))[0] - y0
+        u = (r[k + 1] - y0) / gain if gain else 0.0
+        U[k] = min(max(u, -u_limit), u_limit) + noise * rng.normal()
+        x = plant.update(x, U[k : k + 1])
+        if not np.isfinite(x).all():
+            return Y[:k], U[:k], math.inf
+    return Y, U, float(np.mean(np.abs(Y[-100:] - r[steps - 100 : steps])))
+
+
+def predictability(y, u, *, lags: int = 6, features: int = 300, seed=0) -> float:
+    """How well ``y[k]`` can be predicted from its own past: held-out mean absolute error of a
+    ridge regression on the last ``lags`` values of ``y`` and ``u`` and ``features`` random
+    ``tanh`` features of them (fitted on the first 60 %, judged on the rest).
+
+    A property of the draw and its excitation, not of any controller: the IDRNN's perception
+    is such a predictor (a random nonlinear expansion of the history, a linear read-out).
+    """
+    rng = np.random.default_rng(seed)
+    X = np.array([np.r_[y[k - lags : k][::-1], u[k - lags : k][::-1]]
+                  for k in range(lags, len(y))])
+    X = np.hstack([X, np.tanh(X @ rng.normal(0.0, 0.5, (X.shape[1], features)))])
+    target, n = y[lags:], int(0.6 * (len(y) - lags))
+    A = X[:n]
+    w = np.linalg.solve(A.T @ A + 1e-6 * np.eye(A.shape[1]), A.T @ target[:n])
+    return float(np.mean(np.abs(X[n:] @ w - target[n:])))
 
 
 def diagnose(args) -> dict:
@@ -231,7 +286,11 @@ def diagnose(args) -> dict:
     w = ctrl.warmup
     M = run.signals["motor_gain"][w:, 0]
     u = np.abs(run.u[w:, 0])
-    return {"plant": case.plant, "seed": seed, "cb": float(abs((plant.C @ plant.B)[0, 0])),
+    fresh = plant_registry.make(case.plant, seed=plant_seed)
+    _, _, oracle = oracle_inverse(fresh, case.steps, float(ctrl.u_max[0]))
+    y_id, u_id, _ = oracle_inverse(fresh, 4000, float(ctrl.u_max[0]), noise=0.1)
+    return {"oracle": oracle, "predictability": predictability(y_id, u_id),
+            "plant": case.plant, "seed": seed, "cb": float(abs((plant.C @ plant.B)[0, 0])),
             "regime": regime(plant_registry.make(case.plant, seed=plant_seed)),
             "error": run.mae(last=100), "status": run.status, "u_max": float(u.max()),
             "at_limit": float(np.mean(u >= 0.999 * ctrl.u_max[0])),
@@ -246,29 +305,51 @@ def _write_diagnosis(path, diags, cmd) -> Path:
         f"Generated by `{cmd}`; do not edit by hand. |c'b|: the draw's one-step gain (the "
         "instantaneous IDRNN inverts the plant one tick ahead). Regime: the draw's free run "
         "(`plants.random_rnn.regime`). After the warm-up: the largest |u|, the fraction of "
-        "ticks at the action limit, sign changes of M = W_pr W_ra and its smallest |M|.",
+        "ticks at the action limit, sign changes of M = W_pr W_ra and its smallest |M|. "
+        "Oracle: the error of the exact one-step inverse with the full state and the same "
+        "action limit (`oracle_inverse`). Predictability: held-out error of predicting y[k] "
+        "from 6 lags of y and u and 300 random tanh features of them, on the oracle's "
+        "trajectory with noise 0.1 on u (`predictability`).",
         "",
         "| plant | seed | error | status | abs(c'b) | regime | max abs(u) | at limit | "
-        "M sign changes | min abs(M) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "M sign changes | min abs(M) | oracle | predictability |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for d in sorted(diags, key=lambda d: (d["plant"], -d["error"])):
         lines.append(f"| {d['plant']} | {d['seed']} | {d['error']:.2g} | {d['status']} | "
                      f"{d['cb']:.2f} | {d['regime']} | {d['u_max']:.2g} | {d['at_limit']:.2f} "
-                     f"| {d['m_sign_changes']} | {d['m_min']:.2g} |")
+                     f"| {d['m_sign_changes']} | {d['m_min']:.2g} | {d['oracle']:.2g} | "
+                     f"{d['predictability']:.2g} |")
     ok = [d for d in diags if d["error"] < 0.01]
     bad = [d for d in diags if not d["error"] < 0.01]
     for name, group in (("below 0.01", ok), ("at or above 0.01", bad)):
         if group:
             lines.append("")
             lines.append(f"Runs {name}: {len(group)}; median abs(c'b) "
-                         f"{float(np.median([d['cb'] for d in group])):.2f}; oscillating or "
+                         f"{_median(group, 'cb'):.2f}; oscillating or "
                          f"diverging free run: {sum(d['regime'] != 'converging' for d in group)}"
                          f"; at the action limit on > 1 % of ticks: "
                          f"{sum(d['at_limit'] > 0.01 for d in group)}; M changed sign: "
-                         f"{sum(d['m_sign_changes'] > 0 for d in group)}.")
+                         f"{sum(d['m_sign_changes'] > 0 for d in group)}; oracle above 0.01: "
+                         f"{sum(not d['oracle'] < 0.01 for d in group)}; median "
+                         f"predictability {_median(group, 'predictability'):.2g}.")
+    lines += ["", "Failures by predictability of the draw (quartiles over all runs above, from the "
+              "most to the least predictable): "
+              + ", ".join(f"{q}: {f}/{n} failed" for q, f, n in _by_quartile(diags)) + "."]
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _median(group, key) -> float:
+    return float(np.median([d[key] for d in group]))
+
+
+def _by_quartile(diags) -> list[tuple[str, int, int]]:
+    """(quartile label, failures at or above 0.01, runs) by the draws' predictability."""
+    order = sorted(diags, key=lambda d: d["predictability"])
+    parts = np.array_split(np.arange(len(order)), 4)
+    return [(f"Q{i + 1}", sum(not order[j]["error"] < 0.01 for j in idx), len(idx))
+            for i, idx in enumerate(parts) if len(idx)]
 
 
 def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
