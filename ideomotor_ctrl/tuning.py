@@ -42,7 +42,7 @@ from .controllers.idrnn import IDRNN
 from .controllers.presets import PRESETS
 from .experiments.paper_random import CASES, ControllerSpec, PlantCase, run_one, summarise
 
-TUNING_SEEDS = range(1000, 1050)
+TUNING_SEEDS = range(1000, 1100)
 TEST_SEEDS = range(0, 100)
 
 

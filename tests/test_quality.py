@@ -161,3 +161,13 @@ def test_predictability_separates_a_deterministic_signal_from_noise():
     noise = quality.predictability(rng.normal(size=2000), u)  # white noise: not
     assert quality.predictability(linear, u) < 1e-6
     assert noise > 0.5 and quality.predictability(nonlinear, u) < 0.2 * noise
+
+
+def test_quick_experiment_writes_every_table(tmp_path):
+    written = quality.run(tmp_path, seeds=1, jobs=1, quick=True)
+    names = {p.name for p in written}
+    assert names == {"runs.csv", "bars.md", "ablation.md", "selection.md", "diagnosis.md"}
+    selection = (tmp_path / "quality-quick" / "selection.md").read_text()
+    for label, *_ in quality.SELECTION:
+        assert f"| {label} |" in selection
+    assert "Failures by predictability" in (tmp_path / "quality-quick" / "diagnosis.md").read_text()
