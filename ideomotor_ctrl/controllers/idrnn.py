@@ -38,13 +38,15 @@ runs one pass of the algorithm's main loop and returns ``u[k]``, which drives th
 ``r[k + delay]`` and ``y`` tracks ``r`` without lag.
 
 Why runs fail (issue 3; ``ideomotor-ctrl reproduce quality`` writes the evidence under
-``comparisons/quality/``): on the tuning seeds of the random regimes the failing draws were
-not those with a small one-step gain ``|c'b|`` (0.60 against a median of 0.71 for the draws
-that tracked, several of which had 0.45 to 0.53), ``M`` never changed sign after the warm-up
-and the actions were not at their limits: the failing draws settle on a steady error floor
-of 0.01 to 0.07 with small actions (``diagnosis.md``).  The delayed form fails differently on
-``rnn-delayed``: its error depends strongly on the future read-out's regularisation ``mu_f``
-(``ablation.md``).  The diagnostics that show this are the ``diagnostics`` option.
+``comparisons/quality/``): Algorithm 2 is a learned one-step inverse, and its tracking error is
+its perception's prediction error.  The draws of the random networks it fails on are mostly
+those whose output is least predictable from its own input-output history, a property of the
+draw (``diagnosis.md``: the exact one-step inverse with the full state tracks them); a few
+draws have a one-step gain ``|c'b|`` so small that even the exact inverse needs ``|u|`` near
+100.  Failing runs settle on a steady error of 0.01 to 0.1 with small actions; ``M`` does not
+change sign after the warm-up.  The delayed form fails differently on ``rnn-delayed``: its
+error depends strongly on the future read-out's regularisation ``mu_f`` (``ablation.md``).
+The diagnostics that show this are the ``diagnostics`` option.
 
 The readings of the paper's ambiguities and the remedies are options; the two presets and the
 measurements behind the default are in :mod:`ideomotor_ctrl.controllers.presets`.
