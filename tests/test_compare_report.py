@@ -115,3 +115,13 @@ def test_list_and_run_commands(tmp_path, capsys):
     assert (tmp_path / "rnn-converging--idrnn--seed0002.npz").exists()
     assert main(["run", "rnn-nope", "idrnn", "--out", str(tmp_path)]) == 2
     assert "choose one of" in capsys.readouterr().err
+
+
+def test_report_names_scenario_files_without_this_machines_absolute_paths(tmp_path, monkeypatch):
+    from ideomotor_ctrl.compare.report import _shown
+    from ideomotor_ctrl.compare.scenario import find
+
+    assert _shown(str(find(None))) == "embedded ideomotor_ctrl/scenarios/default.toml"
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "comparisons").mkdir()
+    assert _shown(str(tmp_path / "comparisons" / "x.toml")) == "comparisons/x.toml"
