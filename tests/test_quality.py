@@ -171,3 +171,8 @@ def test_quick_experiment_writes_every_table(tmp_path):
     for label, *_ in quality.SELECTION:
         assert f"| {label} |" in selection
     assert "Failures by predictability" in (tmp_path / "quality-quick" / "diagnosis.md").read_text()
+
+
+def test_table_labels_cannot_break_a_markdown_row():
+    for label, _, what, *_ in quality.VARIANTS + quality.SELECTION:
+        assert "|" not in label + what, label

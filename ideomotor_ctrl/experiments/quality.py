@@ -49,7 +49,7 @@ VARIANTS = [
     ("no warm-up", {"warmup": 0}, "motor learning from tick 0, no babbling"),
     ("no innovation", {"innovation": 0.0}, "line 8 aims at r itself (Algorithm 2)"),
     ("kappa=0.1", {"kappa": 0.1}, "the paper's input std for Algorithm 2 too"),
-    ("limits 10", {"u_min": -10.0, "u_max": 10.0}, "|u| <= 10 for Algorithm 2 too"),
+    ("limits 10", {"u_min": -10.0, "u_max": 10.0}, "abs(u) <= 10 for Algorithm 2 too"),
     ("no action limits", {"u_min": -math.inf, "u_max": math.inf},
      "actions and motor target unclipped"),
     ("paper mu", {"mu_a": 1e-3, "mu_p": 1e-6}, "the paper's non-fading regularisation"),
@@ -57,7 +57,7 @@ VARIANTS = [
     ("mu_f=mu_p", {"mu_f": None}, "future read-out regularised as the perception"),
     ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
-    ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where |M| < 0.05"),
+    ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where abs(M) < 0.05"),
     ("+ delayed candidate", {"mu_f": 1e-2, "lambda_f": 0.995, "lambda_a": 0.95},
      "best of `ideomotor-ctrl tune rnn-delayed` on tuning seeds 1000-1008 (one set for all)"),
 ]
