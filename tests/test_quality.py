@@ -170,9 +170,17 @@ def test_quick_experiment_writes_every_table(tmp_path):
     selection = (tmp_path / "quality-quick" / "selection.md").read_text()
     for label, *_ in quality.SELECTION:
         assert f"| {label} |" in selection
-    assert "Failures by predictability" in (tmp_path / "quality-quick" / "diagnosis.md").read_text()
+    diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
+    assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
 
 
 def test_table_labels_cannot_break_a_markdown_row():
     for label, _, what, *_ in quality.VARIANTS + quality.SELECTION:
         assert "|" not in label + what, label
+
+
+def test_small_gain_seeds_are_tuning_side_draws_with_a_tiny_one_step_gain():
+    seeds = quality.small_gain_seeds(seeds=range(1000, 1400))
+    assert seeds and min(seeds) >= 1000  # never a test seed
+    plants = [ic.plants.make("rnn-diverging", seed=ic.seeding.seed_streams(s)[0]) for s in seeds]
+    assert all(abs(float((p.C @ p.B)[0, 0])) < quality.SMALL_GAIN for p in plants)

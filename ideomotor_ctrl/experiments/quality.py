@@ -93,7 +93,23 @@ SELECTION = [
     ("delayed: abs(u) <= 100", {"u_min": -100.0, "u_max": 100.0},
      "Algorithm 3 with Algorithm 2's limit", DELAYED),
 ]
-SELECTION_SEEDS = {"random": 100, "delayed": 30}  # first tuning seeds, per plant group
+SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plant group
+
+#: Draws with a tiny one-step gain: the seeds in this range (all >= 1000, so never test seeds)
+#: whose ``rnn-diverging`` draw has ``|c'b| <`` :data:`SMALL_GAIN`.
+SMALL_GAIN, SMALL_GAIN_SEEDS = 0.03, range(1000, 3000)
+
+
+def small_gain_seeds(plant: str = "rnn-diverging", seeds=SMALL_GAIN_SEEDS) -> list[int]:
+    """The seeds of ``seeds`` whose draw of ``plant`` has ``|c'b| < SMALL_GAIN``."""
+    from .. import plants as plant_registry
+    from ..seeding import seed_streams
+
+    def gain(s):
+        p = plant_registry.make(plant, seed=seed_streams(s)[0])
+        return abs(float((p.C @ p.B)[0, 0]))
+
+    return [s for s in seeds if gain(s) < SMALL_GAIN]
 
 
 def _overrides(label: str) -> dict:
@@ -225,6 +241,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         for label, _, _, plants in SELECTION
         for group, members in (("random", RANDOM), ("delayed", DELAYED))
         if set(plants) & set(members)]
+    small = small_gain_seeds(seeds=SMALL_GAIN_SEEDS[:60] if quick else SMALL_GAIN_SEEDS)
+    plan += [("default", small, ["rnn-diverging"]), ("limits 10", small, ["rnn-diverging"])]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
@@ -232,8 +250,43 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
                _write_selection(out / "selection.md", rows, cases, picked, cmd)]
     diag_seeds = TUNING_SEEDS[: 1 if quick else DIAGNOSIS_SEEDS]
     diag = [diagnose_args(c, s) for c in cases[:3] for s in diag_seeds]
-    written.append(_write_diagnosis(out / "diagnosis.md", _map(diagnose, diag, jobs), cmd))
+    diagnosis = _write_diagnosis(out / "diagnosis.md", _map(diagnose, diag, jobs), cmd)
+    small_case = next(c for c in cases if c.plant == "rnn-diverging")
+    oracles = _map(small_gain_oracle, [(small_case, s) for s in small], jobs)
+    with open(diagnosis, "a") as f:
+        f.write(_small_gain_section(rows, small, oracles))
+    written.append(diagnosis)
     return written
+
+
+def small_gain_oracle(args) -> tuple[float, float]:
+    """The exact one-step inverse's error on a draw with ``|u| <= 10`` and ``<= 100``."""
+    from .. import plants as plant_registry
+    from ..seeding import seed_streams
+
+    case, seed = args
+    return tuple(oracle_inverse(plant_registry.make(case.plant, seed=seed_streams(seed)[0]),
+                                case.steps, limit)[2] for limit in (10.0, 100.0))
+
+
+def _small_gain_section(rows, seeds, oracles) -> str:
+    def err(label, s):
+        r = next(r for r in rows if (r["controller"], r["plant"], r["seed"])
+                 == (label, "rnn-diverging", s))
+        return f"{r['mae_last100']:.2g}" + ("" if r["status"] == "finished" else
+                                             f" ({r['status']})")
+
+    lines = ["", f"## Draws with a tiny one-step gain (rnn-diverging, abs(c'b) < {SMALL_GAIN})",
+             "", f"Every seed {SMALL_GAIN_SEEDS.start}-{SMALL_GAIN_SEEDS.stop - 1} whose "
+             "rnn-diverging draw has a one-step gain this small (about 1 % of draws): the exact "
+             "one-step inverse with the full state (`oracle_inverse`) and the default IDRNN, "
+             "with actions limited to 10 and to 100 (the default of Algorithm 2).", "",
+             "| seed | oracle, abs(u) <= 10 | oracle, abs(u) <= 100 | IDRNN, limits 10 | "
+             "IDRNN default (100) |", "|---|---|---|---|---|"]
+    for s, (o10, o100) in zip(seeds, oracles, strict=True):
+        lines.append(f"| {s} | {o10:.2g} | {o100:.2g} | {err('limits 10', s)} | "
+                     f"{err('default', s)} |")
+    return "\n".join(lines) + "\n"
 
 
 def _map(fn, args, jobs):
