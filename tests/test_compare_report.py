@@ -125,3 +125,6 @@ def test_report_names_scenario_files_without_this_machines_absolute_paths(tmp_pa
     monkeypatch.chdir(tmp_path)
     (tmp_path / "comparisons").mkdir()
     assert _shown(str(tmp_path / "comparisons" / "x.toml")) == "comparisons/x.toml"
+    package_side = find(None).parents[2] / "comparisons" / "x.toml"  # beside an editable install
+    monkeypatch.chdir(package_side.parents[1])
+    assert _shown(str(package_side)) == "comparisons/x.toml"

@@ -393,9 +393,10 @@ def _shown(source: str) -> str:
     committed report must not carry this machine's absolute paths)."""
     path = Path(source).resolve()
     package = Path(__file__).resolve().parents[1]
-    for base, prefix in ((package.parent, "embedded "), (Path.cwd().resolve(), "")):
-        if path.is_relative_to(base):
-            return prefix + path.relative_to(base).as_posix()
+    if path.is_relative_to(package):
+        return "embedded " + path.relative_to(package.parent).as_posix()
+    if path.is_relative_to(Path.cwd().resolve()):
+        return path.relative_to(Path.cwd().resolve()).as_posix()
     return source
 
 
