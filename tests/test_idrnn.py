@@ -56,10 +56,10 @@ def test_full_innovation_target_is_the_applied_action_corrected_by_the_observed_
     np.testing.assert_allclose(c.signals()["motor_target"], expected, rtol=1e-9)
 
 
-def test_default_action_limits_follow_the_algorithm():
-    assert IDRNN(seed=0).u_max.tolist() == [100.0]
-    assert IDRNN(seed=0, delay=3).u_min.tolist() == [-10.0]
-    assert IDRNN(seed=0, u_max=2.0).u_max.tolist() == [2.0]
+def test_default_input_std_follows_the_algorithm():
+    assert IDRNN(seed=0).kappa == 0.3
+    assert IDRNN(seed=0, delay=3).kappa == IDRNN(seed=0, horizon=2).kappa == 0.1
+    assert IDRNN(seed=0, kappa=0.2).kappa == 0.2
     with pytest.raises(ValueError, match="innovation"):
         IDRNN(innovation=1.5)
 

@@ -168,8 +168,9 @@ def test_quick_experiment_writes_every_table(tmp_path):
     names = {p.name for p in written}
     assert names == {"runs.csv", "bars.md", "ablation.md", "selection.md", "diagnosis.md"}
     selection = (tmp_path / "quality-quick" / "selection.md").read_text()
-    for label, *_ in quality.SELECTION:
+    for label, *_ in quality.SELECTION + quality.ROBUSTNESS:
         assert f"| {label} |" in selection
+    assert "## Robustness" in selection
     diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
 

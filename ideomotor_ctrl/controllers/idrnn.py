@@ -43,9 +43,10 @@ its perception's prediction error.  The draws of the random networks it fails on
 those whose output is least predictable from its own input-output history, a property of the
 draw (``diagnosis.md``: the exact one-step inverse with the full state tracks them); a few
 draws have a one-step gain ``|c'b|`` so small that even the exact inverse needs ``|u|`` near
-100.  Failing runs settle on a steady error of 0.01 to 0.1 with small actions; ``M`` does not
-change sign after the warm-up.  The delayed form fails differently on ``rnn-delayed``: its
-error depends strongly on the future read-out's regularisation ``mu_f`` (``ablation.md``).
+100, beyond the default's limits.  Failing runs settle on a steady error of 0.01 to 0.1 with
+small actions; ``M`` does not change sign after the warm-up.  The delayed form fails
+differently on ``rnn-delayed``: its error depends strongly on the future read-out's
+regularisation ``mu_f`` (``ablation.md``).
 The diagnostics that show this are the ``diagnostics`` option.
 
 The readings of the paper's ambiguities and the remedies are options; the two presets and the
@@ -119,10 +120,8 @@ class IDRNN(StatefulController):
     pr_init_std : float
         Std of the initial ``W_pr`` (Algorithm 2) or ``W_fr`` (Algorithm 3); ``N(0, *)`` in the
         paper.
-    u_min, u_max : float or array_like, optional
-        Action limits (normalised units); the motor target is clipped to them too.  ``None``
-        (the default preset): ``-100, 100`` for Algorithm 2 and ``-10, 10`` for Algorithm 3
-        (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`, with the measurements).
+    u_min, u_max : float or array_like
+        Action limits (normalised units); the motor target is clipped to them too.
     innovation : float
         ``beta`` in ``[0, 1]``, Algorithm 2 only (ignored by Algorithm 3): the motor target of
         line 8 aims at ``r - beta (y[k] - yhat[k])`` instead of ``r``, where ``y[k] - yhat[k]``

@@ -49,7 +49,8 @@ VARIANTS = [
     ("no warm-up", {"warmup": 0}, "motor learning from tick 0, no babbling"),
     ("no innovation", {"innovation": 0.0}, "line 8 aims at r itself (Algorithm 2)"),
     ("kappa=0.1", {"kappa": 0.1}, "the paper's input std for Algorithm 2 too"),
-    ("limits 10", {"u_min": -10.0, "u_max": 10.0}, "abs(u) <= 10 for Algorithm 2 too"),
+    ("limits 100", {"u_min": -100.0, "u_max": 100.0},
+     "abs(u) <= 100 (the tiny-gain remedy, not adopted)"),
     ("no action limits", {"u_min": -math.inf, "u_max": math.inf},
      "actions and motor target unclipped"),
     ("paper mu", {"mu_a": 1e-3, "mu_p": 1e-6}, "the paper's non-fading regularisation"),
@@ -80,19 +81,24 @@ BARS = {
 
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above; the last is the default.
-PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "u_min": -10.0, "u_max": 10.0}
+PREVIOUS = {"innovation": 0.0, "kappa": 0.1}
+LIMIT_100 = {"u_min": -100.0, "u_max": 100.0}
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
 DELAYED = ("linear-oscillator", "rnn-delayed")
 SELECTION = [
-    ("previous default", PREVIOUS, "innovation 0, kappa 0.1, abs(u) <= 10", RANDOM),
+    ("previous default", PREVIOUS, "innovation 0, kappa 0.1", RANDOM),
     ("+ innovation 0.5", PREVIOUS | {"innovation": 0.5}, "line 8 aims at r - 0.5 (y - yhat)",
      RANDOM),
-    ("+ abs(u) <= 100", {"kappa": 0.1}, "Algorithm 2's action limit 100", RANDOM),
     ("+ kappa 0.3 (default)", {}, "Algorithm 2's input std 0.3: the default", RANDOM + DELAYED),
+    ("+ abs(u) <= 100", LIMIT_100, "not adopted: see the robustness table", RANDOM + DELAYED),
     ("delayed: kappa 0.3", {"kappa": 0.3}, "Algorithm 3 with Algorithm 2's kappa", DELAYED),
-    ("delayed: abs(u) <= 100", {"u_min": -100.0, "u_max": 100.0},
-     "Algorithm 3 with Algorithm 2's limit", DELAYED),
 ]
+
+#: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
+#: the first ``ROBUSTNESS_SEEDS`` tuning seeds of rnn-oscillatory.
+ROBUSTNESS = [("default", {}), ("+ abs(u) <= 100", LIMIT_100),
+              ("no innovation", {"innovation": 0.0})]
+ROBUSTNESS_SEEDS, SENSOR_POLE, DISTURBANCE, DISTURBANCE_AT = 20, math.exp(-1.0), 0.2, 2000
 SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plant group
 
 #: Draws with a tiny one-step gain: the seeds in this range (all >= 1000, so never test seeds)
@@ -242,12 +248,15 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         for group, members in (("random", RANDOM), ("delayed", DELAYED))
         if set(plants) & set(members)]
     small = small_gain_seeds(seeds=SMALL_GAIN_SEEDS[:60] if quick else SMALL_GAIN_SEEDS)
-    plan += [("default", small, ["rnn-diverging"]), ("limits 10", small, ["rnn-diverging"])]
+    plan += [("default", small, ["rnn-diverging"]), ("limits 100", small, ["rnn-diverging"])]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
+    robust_seeds = list(TUNING_SEEDS[: 1 if quick else ROBUSTNESS_SEEDS])
+    robust = _map(lagged_disturbance, [(label, over, s, quick) for label, over in ROBUSTNESS
+                                       for s in robust_seeds], jobs)
     written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
-               _write_selection(out / "selection.md", rows, cases, picked, cmd)]
+               _write_selection(out / "selection.md", rows, cases, picked, cmd, robust)]
     diag_seeds = TUNING_SEEDS[: 1 if quick else DIAGNOSIS_SEEDS]
     diag = [diagnose_args(c, s) for c in cases[:3] for s in diag_seeds]
     diagnosis = _write_diagnosis(out / "diagnosis.md", _map(diagnose, diag, jobs), cmd)
@@ -280,12 +289,12 @@ def _small_gain_section(rows, seeds, oracles) -> str:
              "", f"Every seed {SMALL_GAIN_SEEDS.start}-{SMALL_GAIN_SEEDS.stop - 1} whose "
              "rnn-diverging draw has a one-step gain this small (about 1 % of draws): the exact "
              "one-step inverse with the full state (`oracle_inverse`) and the default IDRNN, "
-             "with actions limited to 10 and to 100 (the default of Algorithm 2).", "",
-             "| seed | oracle, abs(u) <= 10 | oracle, abs(u) <= 100 | IDRNN, limits 10 | "
-             "IDRNN default (100) |", "|---|---|---|---|---|"]
+             "with actions limited to 10 (the default) and to 100.", "",
+             "| seed | oracle, abs(u) <= 10 | oracle, abs(u) <= 100 | IDRNN default (10) | "
+             "IDRNN, limits 100 |", "|---|---|---|---|---|"]
     for s, (o10, o100) in zip(seeds, oracles, strict=True):
-        lines.append(f"| {s} | {o10:.2g} | {o100:.2g} | {err('limits 10', s)} | "
-                     f"{err('default', s)} |")
+        lines.append(f"| {s} | {o10:.2g} | {o100:.2g} | {err('default', s)} | "
+                     f"{err('limits 100', s)} |")
     return "\n".join(lines) + "\n"
 
 
@@ -474,7 +483,46 @@ def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
     return path
 
 
-def _write_selection(path, rows, cases, picked, cmd) -> Path:
+def lagged_disturbance(args) -> dict:
+    """One rnn-oscillatory run behind a lagging sensor with a step input disturbance.
+
+    The IDRNN sees ``y_m[k+1] = p y_m[k] + (1 - p) y[k+1]`` (``p = SENSOR_POLE``: the sensor
+    ``1 / (s + 1)`` sampled at the tick) and tracks the paper's sine with it; from tick
+    ``DISTURBANCE_AT`` on, ``DISTURBANCE`` is added to the action at the plant's input (the
+    teaching example ``docs/examples/idrnn_interconnection.py`` in plain numpy).  Returns the
+    mean ``|y_m - r|`` over the 500 ticks before the disturbance and the last 500.
+    """
+    from threadpoolctl import threadpool_limits
+
+    from .. import plants as plant_registry
+    from ..controllers.base import ControllerFault
+    from ..seeding import seed_streams
+    from ..tuning import IDRNNFactory
+
+    label, over, seed, quick = args
+    steps, at = (1200, 700) if quick else (3000, DISTURBANCE_AT)
+    plant_seed, ctrl_seed = seed_streams(seed)
+    plant = plant_registry.make("rnn-oscillatory", seed=plant_seed)
+    ctrl = IDRNNFactory(tuple(over.items()))(CASES[1], plant, ctrl_seed)
+    x = plant.x0.copy()
+    y_m, errors = plant.output(x)[0], np.full(steps, math.inf)
+    with threadpool_limits(limits=1):
+        for k in range(steps):
+            r = math.sin(2 * math.pi * k / 100)
+            errors[k] = abs(y_m - r)
+            try:
+                u = ctrl.step([y_m], [r])
+            except ControllerFault:
+                break
+            x = plant.update(x, u + (DISTURBANCE if k >= at else 0.0))
+            y_m = SENSOR_POLE * y_m + (1.0 - SENSOR_POLE) * plant.output(x)[0]
+            if not abs(y_m) < 1e6:
+                break
+    return {"label": label, "seed": seed, "before": float(errors[at - 500 : at].mean()),
+            "after": float(errors[-500:].mean())}
+
+
+def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
     lines = [
         "# How the default was chosen: one remedy at a time, on tuning seeds only",
         "",
@@ -495,6 +543,20 @@ def _write_selection(path, rows, cases, picked, cmd) -> Path:
             g = _group(rows, label, c.plant, seeds)
             cells.append(_cell(summarise(g)) if g else "-")
         lines.append(f"| {label} | {what} | " + " | ".join(cells) + " |")
+    seeds = sorted({d["seed"] for d in robust})
+    lines += ["", "## Robustness: a lagging sensor and a step disturbance", "",
+              f"rnn-oscillatory, tuning seeds {seeds[0]}-{seeds[-1]}, the IDRNN fed the output "
+              f"through the sensor 1/(s + 1) sampled at the tick (pole {SENSOR_POLE:.3f}), a "
+              f"step {DISTURBANCE:g} added to the action from tick {DISTURBANCE_AT} "
+              "(`lagged_disturbance`). Cells: fraction of seeds with mean |y_m - r| < 0.05 "
+              "over the 500 ticks before the disturbance / over the last 500 (median of the "
+              "latter).", "", "| candidate | before | after (median) |", "|---|---|---|"]
+    for label, _ in ROBUSTNESS:
+        g = [d for d in robust if d["label"] == label]
+        before = np.mean([d["before"] < 0.05 for d in g])
+        after = np.mean([d["after"] < 0.05 for d in g])
+        lines.append(f"| {label} | {before:.2f} | {after:.2f} "
+                     f"({float(np.median([d['after'] for d in g])):.2g}) |")
     path.write_text("\n".join(lines) + "\n")
     return path
 
