@@ -17,7 +17,11 @@ Teaching example (run by ``tests/test_examples.py``)::
    ``mu_a = 1e-10`` the motor RLS matrix ``P_a`` then grows like ``lambda_a^-k`` (little new
    excitation, forgetting 0.9), and the disturbance triggers a huge motor update: the loop is
    lost (estimator wind-up; set ``MU_A = 1e-10`` to see it).  ``mu_a = 1e-2`` bounds ``P_a``
-   by ``1 / mu_a`` (Algorithm 1, line 1) and the IDRNN rejects the disturbance.
+   by ``1 / mu_a`` (Algorithm 1, line 1) and the IDRNN rejects the disturbance.  On this
+   draw the default's innovation feedback (line 8 aims at ``r - 0.5 (y - yhat)``) loses the
+   loop too, the lagging sensor's prediction error feeding the motor target; ``innovation=0``
+   keeps it.  Over 20 draws behind the same sensor the innovation helps more often than it
+   hurts (``comparisons/quality/selection.md``, robustness): one draw is one draw.
 3. Analysis: the learned controller is frozen (learning off, state = network activity only),
    linearised with ``control.linearize`` around the mean of the trajectory it reached, and the
    poles of the frozen controller and of the linearised frozen closed loop are printed and
@@ -39,6 +43,7 @@ from ideomotor_ctrl.interconnect import reference_input, step_signal
 
 STEPS, CHUNK, DISTURBANCE_AT, DISTURBANCE = 3000, 500, 2000, 0.2
 MU_A = 1e-2  # non-fading regularisation of the motor RLS (default 1e-10): see the docstring
+INNOVATION = 0.0  # the default's 0.5 loses this draw's loop after the disturbance: docstring
 
 
 def run_chunked(loop, T, R):
@@ -58,7 +63,7 @@ def run_chunked(loop, T, R):
 
 def main(out_dir: Path) -> dict:
     plant = ic.plants.make("rnn-oscillatory", seed=3)
-    ctrl = ic.IDRNN(seed=0, mu_a=MU_A)
+    ctrl = ic.IDRNN(seed=0, mu_a=MU_A, innovation=INNOVATION)
     sensor = control.ss(control.sample_system(control.tf([1.0], [1.0, 1.0]), 1.0))
     disturbance = step_signal([DISTURBANCE], at=DISTURBANCE_AT)
     # extra loop output: the filtered measurement the controller sees
