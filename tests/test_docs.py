@@ -22,3 +22,20 @@ def test_docs_build(tmp_path):
     html = (tmp_path / "html" / "index.html").read_text()
     assert "ideomotor-ctrl" in html
     assert (tmp_path / "html" / "generated" / "ideomotor_ctrl.IDRNN.html").exists()
+
+
+def test_guide_code_runs():
+    # the guide's code blocks, in order, as a reader would paste them
+    import re
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    text = (ROOT / "docs" / "guide.rst").read_text()
+    blocks = re.findall(r"\.\. code-block:: python\n\n((?:   .*\n|\n)+)", text)
+    assert len(blocks) >= 2
+    namespace: dict = {}
+    for block in blocks:
+        exec(compile("\n".join(line[3:] for line in block.splitlines()), "guide.rst", "exec"),
+             namespace)
+    assert namespace["run"].status == "finished" and namespace["error"] < 1e-6
