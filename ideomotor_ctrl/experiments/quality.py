@@ -92,6 +92,8 @@ SELECTION = [
     ("+ kappa 0.3 (default)", {}, "Algorithm 2's input std 0.3: the default", RANDOM + DELAYED),
     ("+ abs(u) <= 100", LIMIT_100, "not adopted: see the robustness table", RANDOM + DELAYED),
     ("delayed: kappa 0.3", {"kappa": 0.3}, "Algorithm 3 with Algorithm 2's kappa", DELAYED),
+    ("delayed: sigma 0.8", {"sigma": 0.8}, "found last, not adopted yet: a calmer reservoir",
+     DELAYED),
 ]
 
 #: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
