@@ -108,13 +108,19 @@ SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plan
 SMALL_GAIN, SMALL_GAIN_SEEDS = 0.03, range(1000, 3000)
 
 
-def small_gain_seeds(plant: str = "rnn-diverging", seeds=SMALL_GAIN_SEEDS) -> list[int]:
-    """The seeds of ``seeds`` whose draw of ``plant`` has ``|c'b| < SMALL_GAIN``."""
+def draw(plant: str, seed: int):
+    """The plant ``plant`` as seed ``seed`` draws it in every experiment (its plant stream)."""
     from .. import plants as plant_registry
     from ..seeding import seed_streams
 
+    return plant_registry.make(plant, seed=seed_streams(seed)[0])
+
+
+def small_gain_seeds(plant: str = "rnn-diverging", seeds=SMALL_GAIN_SEEDS) -> list[int]:
+    """The seeds of ``seeds`` whose draw of ``plant`` has ``|c'b| < SMALL_GAIN``."""
+
     def gain(s):
-        p = plant_registry.make(plant, seed=seed_streams(s)[0])
+        p = draw(plant, s)
         return abs(float((p.C @ p.B)[0, 0]))
 
     return [s for s in seeds if gain(s) < SMALL_GAIN]
@@ -272,12 +278,9 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
 
 def small_gain_oracle(args) -> tuple[float, float]:
     """The exact one-step inverse's error on a draw with ``|u| <= 10`` and ``<= 100``."""
-    from .. import plants as plant_registry
-    from ..seeding import seed_streams
-
     case, seed = args
-    return tuple(oracle_inverse(plant_registry.make(case.plant, seed=seed_streams(seed)[0]),
-                                case.steps, limit)[2] for limit in (10.0, 100.0))
+    return tuple(oracle_inverse(draw(case.plant, seed), case.steps, limit)[2]
+                 for limit in (10.0, 100.0))
 
 
 def _small_gain_section(rows, seeds, oracles) -> str:
@@ -380,12 +383,12 @@ def diagnose(args) -> dict:
     w = ctrl.warmup
     M = run.signals["motor_gain"][w:, 0]
     u = np.abs(run.u[w:, 0])
-    fresh = plant_registry.make(case.plant, seed=plant_seed)
+    fresh = draw(case.plant, seed)
     _, _, oracle = oracle_inverse(fresh, case.steps, float(ctrl.u_max[0]))
     y_id, u_id, _ = oracle_inverse(fresh, 4000, float(ctrl.u_max[0]), noise=0.1)
     return {"oracle": oracle, "predictability": predictability(y_id, u_id),
             "plant": case.plant, "seed": seed, "cb": float(abs((plant.C @ plant.B)[0, 0])),
-            "regime": regime(plant_registry.make(case.plant, seed=plant_seed)),
+            "regime": regime(draw(case.plant, seed)),
             "error": run.mae(last=100), "status": run.status, "u_max": float(u.max()),
             "at_limit": float(np.mean(u >= 0.999 * ctrl.u_max[0])),
             "m_sign_changes": int(np.sum(np.diff(np.sign(M)) != 0)),
