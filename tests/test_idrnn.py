@@ -60,6 +60,7 @@ def test_default_input_std_follows_the_algorithm():
     assert IDRNN(seed=0).kappa == 0.3
     assert IDRNN(seed=0, delay=3).kappa == IDRNN(seed=0, horizon=2).kappa == 0.1
     assert IDRNN(seed=0, kappa=0.2).kappa == 0.2
+    assert IDRNN(seed=0).sigma == 1.0 and IDRNN(seed=0, delay=3).sigma == 0.8
     with pytest.raises(ValueError, match="innovation"):
         IDRNN(innovation=1.5)
 

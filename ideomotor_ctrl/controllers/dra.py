@@ -68,7 +68,7 @@ DEFAULTS = {
     "lam": 0.9999,
     "mu": 1e-6,
     "n_r": _IDRNN["n_r"],
-    "sigma": _IDRNN["sigma"],
+    "sigma": BY_ALGORITHM["instantaneous"]["sigma"],  # 1.0, as screened
     "reservoir_scale": _IDRNN["reservoir_scale"],
     "input_std": BY_ALGORITHM["delayed"]["kappa"],  # the delayed IDRNN's
     "leak": _IDRNN["leak"],

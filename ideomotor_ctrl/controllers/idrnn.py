@@ -97,8 +97,8 @@ class IDRNN(StatefulController):
         Reservoir size.
     sigma, kappa, gamma : float
         Stds of ``W_rr``, ``W_rp``, ``W_ra`` (``W_rr``'s divided by ``sqrt(n_r)`` when
-        ``reservoir_scale="sqrt_n"``).  ``kappa=None`` (the default preset): 0.3 for Algorithm 2,
-        0.1 for Algorithm 3 (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).
+        ``reservoir_scale="sqrt_n"``).  ``None`` (the default preset's ``kappa`` and ``sigma``):
+        the value for Algorithm 2 or 3 (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).
     leak, tau, bias : float
         ``l``, ``tau`` and the offset of ``s(x) = tanh(x + bias)``.
     alpha : float

@@ -89,10 +89,12 @@ SELECTION = [
     ("previous default", PREVIOUS, "innovation 0, kappa 0.1", RANDOM),
     ("+ innovation 0.5", PREVIOUS | {"innovation": 0.5}, "line 8 aims at r - 0.5 (y - yhat)",
      RANDOM),
-    ("+ kappa 0.3 (default)", {}, "Algorithm 2's input std 0.3: the default", RANDOM + DELAYED),
-    ("+ abs(u) <= 100", LIMIT_100, "not adopted: see the robustness table", RANDOM + DELAYED),
-    ("delayed: kappa 0.3", {"kappa": 0.3}, "Algorithm 3 with Algorithm 2's kappa", DELAYED),
-    ("delayed: sigma 0.8", {"sigma": 0.8}, "found last, not adopted yet: a calmer reservoir",
+    ("+ kappa 0.3", {"sigma": 1.0}, "Algorithm 2's input std 0.3", RANDOM + DELAYED),
+    ("+ abs(u) <= 100", LIMIT_100 | {"sigma": 1.0}, "not adopted: see the robustness table",
+     RANDOM + DELAYED),
+    ("delayed: kappa 0.3", {"kappa": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's kappa",
+     DELAYED),
+    ("delayed: sigma 0.8 (default)", {}, "Algorithm 3's reservoir std 0.8: the default",
      DELAYED),
 ]
 
