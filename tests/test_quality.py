@@ -8,7 +8,7 @@ import pytest
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn import IDRNN
 from ideomotor_ctrl.experiments import quality
-from ideomotor_ctrl.experiments.paper_random import CASES
+from ideomotor_ctrl.experiments.paper_random import CASES, summarise
 
 
 def drive(c, ticks, seed=0):
@@ -107,7 +107,8 @@ def test_collect_reuses_runs_already_written(tmp_path, monkeypatch):
 
 
 def test_a_fault_in_the_motor_gain_is_a_controller_fault():
-    c = IDRNN(seed=0, warmup=0, regularizer="exact", mu_a=1.0, regularize_every=1)
+    c = IDRNN(seed=0, warmup=0, regularizer="exact", mu_a=1.0, regularize_every=1,
+              p_reset=False)
     drive(c, 3)
     c.state.P_a[...] = -np.eye(c.n_r)  # I + mu P singular: LAPACK posv fails in the gain
     with pytest.raises(ic.controllers.ControllerFault, match="tick 3"):
@@ -125,8 +126,8 @@ def test_diagnose_reports_the_draw_and_the_run(tmp_path):
     assert "| rnn-converging | 1000 |" in text
 
 
-def test_p_reset_turns_a_lost_definiteness_into_a_reset():
-    c = IDRNN(seed=0, warmup=0, p_reset=True, regularize_every=1)
+def test_the_default_turns_a_lost_definiteness_into_a_reset():
+    c = IDRNN(seed=0, warmup=0, regularize_every=1)
     drive(c, 3)
     c.state.P_a[...] = -1e6 * np.eye(c.n_r)  # y'Py < -lambda: the denominator is negative
     c.state.P_p[...] = -1e6 * np.eye(c.n_r)
@@ -136,7 +137,7 @@ def test_p_reset_turns_a_lost_definiteness_into_a_reset():
     assert c.p_resets == 2
     np.testing.assert_array_equal(c.state.W_ar, W_ar)
     np.testing.assert_array_equal(c.state.P_a, c.eta * np.eye(c.n_r))
-    off = IDRNN(seed=0, warmup=0, regularize_every=1)
+    off = IDRNN(seed=0, warmup=0, regularize_every=1, p_reset=False)
     drive(off, 3)
     off.state.P_p[...] = -1e6 * np.eye(off.n_r)
     with pytest.raises(ic.controllers.ControllerFault):
@@ -185,3 +186,11 @@ def test_small_gain_seeds_are_tuning_side_draws_with_a_tiny_one_step_gain():
     assert seeds and min(seeds) >= 1000  # never a test seed
     plants = [ic.plants.make("rnn-diverging", seed=ic.seeding.seed_streams(s)[0]) for s in seeds]
     assert all(abs(float((p.C @ p.B)[0, 0])) < quality.SMALL_GAIN for p in plants)
+
+
+def test_a_runaway_output_counts_as_diverged_in_the_tables():
+    rows = [{"status": "finished", "mae_last100": e} for e in (1e-3, 0.5, 1048.0)]
+    rows.append({"status": "controller-fault", "mae_last100": float("inf")})
+    s = summarise(rows)
+    assert s["diverged"] == 0.5 and s["below_0.01"] == 0.25
+    assert summarise(rows[:2])["diverged"] == 0.0  # a bounded failure is not a divergence

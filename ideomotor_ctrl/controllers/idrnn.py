@@ -150,14 +150,17 @@ class IDRNN(StatefulController):
         and the motor target is a clipped extreme (PAPER-NOTES item 12); the gate keeps such
         targets out of ``W_ar``.
     p_reset : bool
-        False (default): an RLS step that would make ``P`` indefinite (denominator
-        ``lambda + y'Py <= 0``, a failed Cholesky) raises :class:`ControllerFault`.  True: that
-        ``P`` is reset to ``eta I`` and the step skipped (``W`` kept; ``p_resets`` counts them),
-        the classical RLS safeguard.  Measured on the one run of the default that ended early
-        on 100 ``rnn-diverging`` test seeds (seed 44, ``comparisons/quality/runs.csv``): a
-        negative RLS denominator at tick 2119 (at 2795 with ``regularize_every=1``); with
-        ``p_reset`` it finishes after 4 resets but with an error near 1e3, so the draw is not
-        controlled either way and the default keeps the fault (an honest "diverged").
+        True (default): an RLS step that would make ``P`` indefinite (denominator
+        ``lambda + y'Py <= 0``, a failed Cholesky) resets that ``P`` to ``eta I`` and skips the
+        step (``W`` kept; ``p_resets`` counts them), the classical RLS safeguard (covariance
+        resetting, Goodwin and Sin 1984).  False: such a step raises :class:`ControllerFault`.
+        It happens where ``mu`` is tiny and a saturated reservoir stops exciting most
+        directions, so ``P`` grows toward ``(1 - lambda) / mu`` until float64 loses its
+        definiteness; a run without it is identical either way.  Measured on the one run that
+        ended early on 100 ``rnn-diverging`` test seeds with ``False`` (seed 44, a one-step
+        gain ``c'b = 0.0088``): a negative denominator at tick 1541; with the reset it runs to
+        the end, but its output runs away (error near 1e3), as the exact one-step inverse's
+        does within ``|u| <= 10``: the tables count such a run as diverged (error above 10).
     horizon : int
         With ``delay=0``: ``h >= 1`` runs Algorithm 3 with ``delta = h`` (its future read-out
         ``W_fr`` predicts ``y[k + h]``; the motor target asks that of the action, with the

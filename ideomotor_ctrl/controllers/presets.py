@@ -61,8 +61,11 @@ eta                      1 (1; 1e-4 and 1e4    one value for all plants did as w
                          for the delayed)
 preview                  delay (0)             the delayed form predicts y[k + delay]: fed
                                                r[k + delay], y tracks r without lag
+p_reset                  True (False)          a step that would make an RLS matrix P
+                                               indefinite resets it to eta I instead of
+                                               ending the run (the classical safeguard)
 horizon, explore_*,      off                   measured, not better (below, ablation.md);
-motor_gate, p_reset,                           options of
+motor_gate,                                    options of
 diagnostics                                    :class:`~ideomotor_ctrl.controllers.idrnn.IDRNN`
 =======================  ====================  ================================================
 
@@ -150,6 +153,7 @@ DEFAULT = COMMON | {
     "warmup": 500,
     "preview": None,  # = delay
     "regularize_every": 10,
+    "p_reset": True,
 }
 
 PRESETS = {"default": DEFAULT, "paper-literal": PAPER_LITERAL}

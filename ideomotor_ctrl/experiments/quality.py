@@ -35,7 +35,7 @@ import numpy as np
 
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
-from .paper_random import CASES, summarise
+from .paper_random import CASES, RUNAWAY, summarise
 
 ABLATION_SEEDS = 30
 TUNING_REPORT_SEEDS = 12
@@ -161,14 +161,9 @@ def _fingerprint(text: str) -> str:
     return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
-#: Options added after runs were stored, at their off value: a run does not depend on them,
-#: so they stay out of the default's fingerprint and the stored runs stay valid.
-OFF_OPTIONS = {"p_reset": False}
-
-
 def _default_settings() -> str:
-    return _fingerprint(spec_for({k: v for k, v in DEFAULT.items()
-                                  if k not in OFF_OPTIONS or v != OFF_OPTIONS[k]}).settings)
+    """The default's fingerprint: its values and those its ``None`` entries take."""
+    return _fingerprint(f"{spec_for(DEFAULT).settings}; {BY_ALGORITHM}")
 
 
 def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> list[dict]:
@@ -460,7 +455,8 @@ def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
         f"Test seeds 0-{test[-1]} (never used for "
         f"tuning), tuning seeds {tuning[0]}-{tuning[-1]}. Cells: median error / fraction of "
         "seeds < 0.01 / < 0.05 / diverged; error = mean |y - r| over the last 100 ticks "
-        "(3000-tick runs, 6000 for `rnn-delayed`), as `reproduce random-networks`.") + [
+        "(3000-tick runs, 6000 for `rnn-delayed`); diverged = ended early or an error above "
+        f"{RUNAWAY:g} (the output ran away), as `reproduce random-networks`.") + [
         f"Default preset: {spec_for(DEFAULT).settings} (None: the value of Algorithm 2 or 3, "
         f"presets.BY_ALGORITHM = {BY_ALGORITHM}).",
         "",
