@@ -38,9 +38,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .controllers.idrnn import IDRNN
 from .controllers.presets import PRESETS
-from .experiments.paper_random import CASES, ControllerSpec, PlantCase, run_one, summarise
+from .experiments.paper_random import (
+    CASES,
+    ControllerSpec,
+    IDRNNFactory,
+    PlantCase,
+    run_one,
+    summarise,
+)
 
 TUNING_SEEDS = range(1000, 1100)
 TEST_SEEDS = range(0, 100)
@@ -113,24 +119,6 @@ def check_disjoint(tuning: Iterable[int], test: Iterable[int]) -> None:
 
 
 # --- evaluation -----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class IDRNNFactory:
-    """A picklable IDRNN factory for :func:`run_one`: the preset, ``params`` and the case's
-    plant-specific settings (``delay``, ``lambda_f``; the paper's ``eta`` for paper-literal)."""
-
-    params: tuple = ()
-    preset: str = "default"
-
-    def __call__(self, case: PlantCase, plant, seed) -> IDRNN:
-        kw = {"delay": case.delay}
-        if case.lambda_f is not None:
-            kw["lambda_f"] = case.lambda_f
-        if self.preset == "paper-literal":
-            kw["eta"] = case.paper_eta
-        kw |= dict(self.params)
-        return IDRNN(preset=self.preset, seed=seed, **kw)
-
-
 def spec_for(params: dict, label: str = "trial", preset: str = "default") -> ControllerSpec:
     """A :class:`ControllerSpec` of the IDRNN with ``params`` over ``preset``."""
     unknown = set(params) - set(PRESETS[preset])

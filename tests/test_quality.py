@@ -7,7 +7,7 @@ import pytest
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn import IDRNN
-from ideomotor_ctrl.experiments import quality
+from ideomotor_ctrl.experiments import oracles, quality
 from ideomotor_ctrl.experiments.paper_random import CASES, summarise
 
 
@@ -146,9 +146,9 @@ def test_the_default_turns_a_lost_definiteness_into_a_reset():
 
 def test_oracle_inverse_tracks_a_draw_exactly_unless_the_limit_binds():
     plant = ic.plants.make("rnn-converging", seed=3)
-    _, _, free = quality.oracle_inverse(plant, 300, u_limit=1e6)
+    _, _, free = oracles.oracle_inverse(plant, 300, u_limit=1e6)
     assert free < 1e-9
-    _, u, tight = quality.oracle_inverse(plant, 300, u_limit=1e-3)
+    _, u, tight = oracles.oracle_inverse(plant, 300, u_limit=1e-3)
     assert tight > 0.1 and np.abs(u).max() <= 1e-3
 
 
@@ -159,9 +159,9 @@ def test_predictability_separates_a_deterministic_signal_from_noise():
     for k in range(1, 2000):  # functions of y[k-1], u[k-1]: predictable
         linear[k] = 0.8 * linear[k - 1] + 0.5 * u[k - 1]
         nonlinear[k] = 0.8 * nonlinear[k - 1] + np.tanh(u[k - 1])
-    noise = quality.predictability(rng.normal(size=2000), u)  # white noise: not
-    assert quality.predictability(linear, u) < 1e-6
-    assert noise > 0.5 and quality.predictability(nonlinear, u) < 0.2 * noise
+    noise = oracles.predictability(rng.normal(size=2000), u)  # white noise: not
+    assert oracles.predictability(linear, u) < 1e-6
+    assert noise > 0.5 and oracles.predictability(nonlinear, u) < 0.2 * noise
 
 
 def test_quick_experiment_writes_every_table(tmp_path):
@@ -174,6 +174,7 @@ def test_quick_experiment_writes_every_table(tmp_path):
     assert "## Robustness" in selection
     diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
+    assert "## The delayed IDRNN on rnn-delayed" in diagnosis
 
 
 def test_table_labels_cannot_break_a_markdown_row():
@@ -194,3 +195,18 @@ def test_a_runaway_output_counts_as_diverged_in_the_tables():
     s = summarise(rows)
     assert s["diverged"] == 0.5 and s["below_0.01"] == 0.25
     assert summarise(rows[:2])["diverged"] == 0.0  # a bounded failure is not a divergence
+
+
+def test_oracle_inverse_sees_through_an_input_delay():
+    plant = ic.plants.make("rnn-delayed", seed=3)
+    _, _, one_step = oracles.oracle_inverse(plant, 300, u_limit=1e6)  # u reaches y 51 ticks on
+    _, u, through = oracles.oracle_inverse(plant, 300, u_limit=1e6, ahead=plant.delay + 1)
+    assert through < 1e-9 < one_step and np.abs(u).max() < 10.0
+
+
+def test_predictability_ahead_needs_the_lags_that_reach_it():
+    rng = np.random.default_rng(0)
+    u = rng.normal(size=1500)
+    y = np.r_[np.zeros(10), u[:-10]]  # y[k] = u[k - 10]: known 10 ticks ahead from u's lags
+    assert oracles.predictability(y, u, ahead=5, u_lags=12, features=20) < 1e-6
+    assert oracles.predictability(y, u, ahead=15, u_lags=12, features=20) > 0.5

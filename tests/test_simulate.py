@@ -114,3 +114,11 @@ def test_targets():
     assert arr.shape == (5, 1)
     with pytest.raises(ValueError, match="period"):
         ic.targets.sine(period=0)
+
+
+def test_the_motor_target_is_recorded_across_the_warm_up_as_nan():
+    run = ic.simulate(ic.plants.make("rnn-converging", seed=1), ic.IDRNN(seed=0, warmup=20),
+                      ic.targets.sine(), steps=40, record=["motor_target"])
+    target = run.signals["motor_target"]
+    assert target.shape == (40, 1)
+    assert np.isnan(target[:20]).all() and np.isfinite(target[20:]).all()

@@ -44,9 +44,13 @@ those whose output is least predictable from its own input-output history, a pro
 draw (``diagnosis.md``: the exact one-step inverse with the full state tracks them); a few
 draws have a one-step gain ``|c'b|`` so small that even the exact inverse needs ``|u|`` near
 100, beyond the default's limits.  Failing runs settle on a steady error of 0.01 to 0.1 with
-small actions; ``M`` does not change sign after the warm-up.  The delayed form fails
-differently on ``rnn-delayed``: its error depends strongly on the future read-out's
-regularisation ``mu_f`` (``ablation.md``).
+small actions; ``M`` does not change sign after the warm-up.  The delayed form's tracking
+error is its future read-out's error in the same way, but it fails differently on
+``rnn-delayed``: the exact inverse through the dead time tracks every draw with small actions
+and the failing draws are no harder to predict 55 ticks ahead than the others; in the failing
+runs ``M = W_fr W_ra`` keeps wandering, the future read-out chasing a loop that never settles
+(``diagnosis.md``, last section), and the error depends strongly on ``mu_f``
+(``ablation.md``).
 The diagnostics that show this are the ``diagnostics`` option.
 
 The readings of the paper's ambiguities and the remedies are options; the two presets and the
@@ -508,8 +512,9 @@ class IDRNN(StatefulController):
         self._signals = {"prediction": prediction, "perception": v_p}
         if lookahead:
             self._signals["future"] = np.dot(W.W_fr, s.v_r)  # [18]
-        if target is not None:
-            self._signals["motor_target"] = target
+        # NaN while motor learning is off (warm-up, gate, reset), so a record keeps its shape
+        self._signals["motor_target"] = (np.full(self.n_u, math.nan) if target is None
+                                         else target)
         if self.diagnostics:
             self._diagnose(tick)
         return s.v_a.copy()
@@ -520,7 +525,6 @@ class IDRNN(StatefulController):
         sig = self._signals
         sig["motor_gain"] = self.motor_gain().ravel()
         sig["action_raw"] = W.W_ar @ s.v_r
-        sig.setdefault("motor_target", np.full(self.n_u, math.nan))  # NaN while learning is off
         if not self.learn:
             return
         d = np.diagonal(s.P_a)
@@ -535,7 +539,8 @@ class IDRNN(StatefulController):
     def signals(self) -> dict[str, np.ndarray]:
         """Internal signals of the last tick: ``prediction`` (``W_pr v_r`` before learning on
         ``y[k]``), ``perception`` (``v_p``), ``future`` (``W_fr v_r``, the delayed form's
-        prediction of ``y[k + delay]``) and ``motor_target`` (after the warm-up).
+        prediction of ``y[k + delay]``) and ``motor_target`` (NaN while motor learning is off:
+        warm-up, gate, reset).
 
         With ``diagnostics=N > 0`` also: ``motor_gain`` (``M``, flattened, as
         :meth:`motor_gain`), ``action_raw`` (``W_ar v_r`` before the action limits),

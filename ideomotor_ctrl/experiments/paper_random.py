@@ -70,16 +70,22 @@ class ControllerSpec:
     extra: dict = field(default_factory=dict)
 
 
-def _idrnn(preset: str):
-    def factory(case: PlantCase, plant, seed):
+@dataclass(frozen=True)
+class IDRNNFactory:
+    """A picklable IDRNN factory for :func:`run_one`: the preset, ``params`` and the case's
+    plant-specific settings (``delay``, ``lambda_f``; the paper's ``eta`` for paper-literal)."""
+
+    params: tuple = ()
+    preset: str = "default"
+
+    def __call__(self, case: PlantCase, plant, seed) -> IDRNN:
         kw = {"delay": case.delay}
         if case.lambda_f is not None:
             kw["lambda_f"] = case.lambda_f
-        if preset == "paper-literal":
+        if self.preset == "paper-literal":
             kw["eta"] = case.paper_eta
-        return IDRNN(preset=preset, seed=seed, **kw)
-
-    return factory
+        kw |= dict(self.params)
+        return IDRNN(preset=self.preset, seed=seed, **kw)
 
 
 def _pid_relay(case: PlantCase, plant, seed):
@@ -106,9 +112,9 @@ def _dra(case: PlantCase, plant, seed):
 
 
 CONTROLLER_SPECS: list[ControllerSpec] = [
-    ControllerSpec("IDRNN default", _idrnn("default"),
+    ControllerSpec("IDRNN default", IDRNNFactory(),
                    "preset default; delay and lambda_f per plant (paper)"),
-    ControllerSpec("IDRNN paper-literal", _idrnn("paper-literal"),
+    ControllerSpec("IDRNN paper-literal", IDRNNFactory(preset="paper-literal"),
                    "Algorithms 2/3 as printed; paper's eta per plant"),
     ControllerSpec("PID relay", _pid_relay,
                    "relay experiment on each draw (d=0.2, r0=0), Ziegler-Nichols gains"),

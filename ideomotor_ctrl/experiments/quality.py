@@ -35,6 +35,7 @@ import numpy as np
 
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
+from .oracles import nepsac_error, oracle_inverse, predictability
 from .paper_random import CASES, RUNAWAY, summarise
 
 ABLATION_SEEDS = 30
@@ -55,6 +56,8 @@ VARIANTS = [
      "actions and motor target unclipped"),
     ("paper mu", {"mu_a": 1e-3, "mu_p": 1e-6}, "the paper's non-fading regularisation"),
     ("sigma=1.5", {"sigma": 1.5}, "the paper's reservoir std (with 1/sqrt(n_r))"),
+    ("sigma=1", {"sigma": 1.0}, "Algorithm 2's reservoir std for Algorithm 3 too"),
+    ("no P reset", {"p_reset": False}, "a step that would make P indefinite ends the run"),
     ("mu_f=mu_p", {"mu_f": None}, "future read-out regularised as the perception"),
     ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
@@ -96,6 +99,8 @@ SELECTION = [
      DELAYED),
     ("delayed: sigma 0.8 (default)", {}, "Algorithm 3's reservoir std 0.8: the default",
      DELAYED),
+    ("delayed: sigma 0.7", {"sigma": 0.7}, "a calmer reservoir still", DELAYED),
+    ("delayed: sigma 0.9", {"sigma": 0.9}, "between 0.8 and 1", DELAYED),
 ]
 
 #: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
@@ -263,12 +268,18 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
                _write_selection(out / "selection.md", rows, cases, picked, cmd, robust)]
     diag_seeds = TUNING_SEEDS[: 1 if quick else DIAGNOSIS_SEEDS]
-    diag = [diagnose_args(c, s) for c in cases[:3] for s in diag_seeds]
+    diag = [(c, s) for c in cases[:3] for s in diag_seeds]
     diagnosis = _write_diagnosis(out / "diagnosis.md", _map(diagnose, diag, jobs), cmd)
     small_case = next(c for c in cases if c.plant == "rnn-diverging")
     oracles = _map(small_gain_oracle, [(small_case, s) for s in small], jobs)
+    small_test = small_gain_seeds(seeds=test)
+    nepsac = _map(small_gain_nepsac, [(small_case, s) for s in small_test], jobs)
+    delayed_case = next(c for c in cases if c.plant == "rnn-delayed")
+    delayed = _map(diagnose_delayed, [(delayed_case, s) for s in diag_seeds], jobs)
     with open(diagnosis, "a") as f:
         f.write(_small_gain_section(rows, small, oracles))
+        f.write(_small_gain_test_section(rows, small_test, nepsac))
+        f.write(_delayed_section(delayed))
     written.append(diagnosis)
     return written
 
@@ -278,6 +289,62 @@ def small_gain_oracle(args) -> tuple[float, float]:
     case, seed = args
     return tuple(oracle_inverse(draw(case.plant, seed), case.steps, limit)[2]
                  for limit in (10.0, 100.0))
+
+
+def small_gain_nepsac(args) -> tuple:
+    """NEPSAC with the true model on a draw: ``(error, max |u|)`` within ``|u| <= 10`` and
+    unconstrained (:func:`~ideomotor_ctrl.experiments.oracles.nepsac_error`)."""
+    case, seed = args
+    return tuple(nepsac_error(draw(case.plant, seed), case.steps, limit)
+                 for limit in (10.0, None))
+
+
+def _small_gain_test_section(rows, seeds, nepsac) -> str:
+    """The test draws with a tiny one-step gain: the IDRNN and NEPSAC knowing the plant."""
+    lines = ["", "Test seeds with a tiny one-step gain, the draws that decide "
+             "'none diverged' for rnn-diverging: the default IDRNN against NEPSAC with the true "
+             "model (`oracles.nepsac_error`; N2 = 31, Nu = 3), within abs(u) <= 10 and "
+             "unconstrained (error, largest abs(u)).", "",
+             "| seed | abs(c'b) | IDRNN default | NEPSAC, abs(u) <= 10 | NEPSAC, unconstrained |",
+             "|---|---|---|---|---|"]
+    for s, ((e10, u10), (e_free, u_free)) in zip(seeds, nepsac, strict=True):
+        r = next(r for r in rows if (r["controller"], r["plant"], r["seed"])
+                 == ("default", "rnn-diverging", s))
+        lines.append(f"| {s} | {_one_step_gain(draw('rnn-diverging', s)):.4f} | "
+                     f"{r['mae_last100']:.2g} ({r['status']}) | {e10:.2g} ({u10:.3g}) | "
+                     f"{e_free:.2g} ({u_free:.3g}) |")
+    if not seeds:
+        lines.append("| none | | | | |")
+    return "\n".join(lines) + "\n"
+
+
+def _delayed_section(diags) -> str:
+    """Why the delayed IDRNN fails on rnn-delayed (:func:`diagnose_delayed`)."""
+    lines = ["", "## The delayed IDRNN on rnn-delayed", "",
+             f"Tuning seeds {diags[0]['seed']}-{diags[-1]['seed']} (6000 ticks, delay 55, "
+             f"dead time 50). Future error: mean abs(W_fr v_r[k] - y[k + 55]) over the last "
+             f"{DELAYED_TAIL} ticks. M spread: std(M) / abs(mean M) of M = W_fr W_ra over "
+             "them. Oracle: the exact inverse through the dead time with the full state "
+             "(`oracle_inverse`, ahead = 51). Predictability: held-out error of predicting "
+             "y 55 ticks ahead from 55 lags of y and u and 300 random tanh features, on that "
+             "oracle's trajectory with noise 0.1 on u.", "",
+             "| seed | error | status | future error | M spread | regime | abs(c'b) | oracle "
+             "(max abs(u)) | predictability |", "|---|---|---|---|---|---|---|---|---|"]
+    for d in sorted(diags, key=lambda d: -d["error"]):
+        lines.append(f"| {d['seed']} | {d['error']:.2g} | {d['status']} | "
+                     f"{d['future_error']:.2g} | {d['m_spread']:.2g} | {d['regime']} | "
+                     f"{d['cb']:.2f} | {d['oracle']:.2g} ({d['oracle_u']:.2g}) | "
+                     f"{d['predictability']:.2g} |")
+    for name, group in (("below 0.05", [d for d in diags if d["error"] < 0.05]),
+                        ("at or above 0.05", [d for d in diags if not d["error"] < 0.05])):
+        if group:
+            lines += ["", f"Runs {name}: {len(group)}; median error {_median(group, 'error'):.2g}"
+                      f", median future error {_median(group, 'future_error'):.2g}; median M "
+                      f"spread {_median(group, 'm_spread'):.2g}; oracle above 0.01: "
+                      f"{sum(not d['oracle'] < 0.01 for d in group)}; median predictability "
+                      f"{_median(group, 'predictability'):.2g}; oscillating free run: "
+                      f"{sum(d['regime'] != 'converging' for d in group)}."]
+    return "\n".join(lines) + "\n"
 
 
 def _small_gain_section(rows, seeds, oracles) -> str:
@@ -309,87 +376,81 @@ def _map(fn, args, jobs):
     return [fn(a) for a in args]
 
 
-def diagnose_args(case, seed):
-    return case, seed
+def _diagnosed_run(case, seed, record):
+    """The default IDRNN's run of ``case`` on ``seed`` with diagnostics and ``record``ed
+    signals; returns the controller, the run and a fresh copy of the draw."""
+    from threadpoolctl import threadpool_limits
+
+    from ..seeding import seed_streams
+    from ..simulate import simulate
+    from ..targets import sine
+    from .paper_random import IDRNNFactory
+
+    plant = draw(case.plant, seed)
+    ctrl = IDRNNFactory((("diagnostics", 10**9),))(case, plant, seed_streams(seed)[1])
+    with threadpool_limits(limits=1):
+        run = simulate(plant, ctrl, sine(period=100), case.steps, record=record)
+    return ctrl, run, draw(case.plant, seed)
 
 
-def oracle_inverse(plant, steps: int, u_limit: float, *, noise: float = 0.0, seed=0):
-    """The exact one-step inverse with the plant's full state: ``u[k]`` makes ``y[k + 1]``
-    equal ``r[k + 1]`` (the paper's sine), clipped to ``+-u_limit``, plus optional white noise
-    of std ``noise`` (to excite the plant for :func:`predictability`).
-
-    What the instantaneous IDRNN learns to be, with nothing to learn: where this fails, no
-    one-step inverse can track the draw within the limits.  For plants whose update is affine
-    in one action (the random networks), the gain is ``y(update(x, 1)) - y(update(x, 0))``.
-
-    Returns ``(y, u, error)``: the signals and the mean ``|y - r|`` over the last 100 ticks
-    (``inf`` if the state left the floats).
-    """
-    rng = np.random.default_rng(seed)
-    r = np.sin(2 * np.pi * np.arange(steps + 1) / 100)
-    x, Y, U = plant.x0.copy(), np.empty(steps), np.empty(steps)
-    one, zero = np.ones(1), np.zeros(1)
-    for k in range(steps):
-        Y[k] = plant.output(x)[0]
-        y0 = plant.output(plant.update(x, zero))[0]
-        gain = plant.output(plant.update(x, one))[0] - y0
-        u = (r[k + 1] - y0) / gain if gain else 0.0
-        U[k] = min(max(u, -u_limit), u_limit) + noise * rng.normal()
-        x = plant.update(x, U[k : k + 1])
-        if not np.isfinite(x).all():
-            return Y[:k], U[:k], math.inf
-    return Y, U, float(np.mean(np.abs(Y[-100:] - r[steps - 100 : steps])))
-
-
-def predictability(y, u, *, lags: int = 6, features: int = 300, seed=0) -> float:
-    """How well ``y[k]`` can be predicted from its own past: held-out mean absolute error of a
-    ridge regression on the last ``lags`` values of ``y`` and ``u`` and ``features`` random
-    ``tanh`` features of them (fitted on the first 60 %, judged on the rest).
-
-    A property of the draw and its excitation, not of any controller: the IDRNN's perception
-    is such a predictor (a random nonlinear expansion of the history, a linear read-out).
-    """
-    rng = np.random.default_rng(seed)
-    X = np.array([np.r_[y[k - lags : k][::-1], u[k - lags : k][::-1]]
-                  for k in range(lags, len(y))])
-    X = np.hstack([X, np.tanh(X @ rng.normal(0.0, 0.5, (X.shape[1], features)))])
-    target, n = y[lags:], int(0.6 * (len(y) - lags))
-    A = X[:n]
-    w = np.linalg.solve(A.T @ A + 1e-6 * np.eye(A.shape[1]), A.T @ target[:n])
-    return float(np.mean(np.abs(X[n:] @ w - target[n:])))
+def _one_step_gain(plant) -> float:
+    return float(abs((plant.C @ plant.B)[0, 0]))
 
 
 def diagnose(args) -> dict:
     """One run of the default with diagnostics; the facts of its draw and of its failure."""
-    from threadpoolctl import threadpool_limits
-
-    from .. import plants as plant_registry
     from ..plants.random_rnn import regime
-    from ..seeding import seed_streams
-    from ..simulate import simulate
-    from ..targets import sine
-    from ..tuning import IDRNNFactory
 
     case, seed = args
-    plant_seed, ctrl_seed = seed_streams(seed)
-    plant = plant_registry.make(case.plant, seed=plant_seed)
-    ctrl = IDRNNFactory((("diagnostics", 10**9),))(case, plant, ctrl_seed)
-    with threadpool_limits(limits=1):
-        run = simulate(plant, ctrl, sine(period=100), case.steps,
-                       record=("motor_gain", "action_raw"))
+    ctrl, run, fresh = _diagnosed_run(case, seed, ("motor_gain", "action_raw"))
     w = ctrl.warmup
     M = run.signals["motor_gain"][w:, 0]
     u = np.abs(run.u[w:, 0])
-    fresh = draw(case.plant, seed)
-    _, _, oracle = oracle_inverse(fresh, case.steps, float(ctrl.u_max[0]))
-    y_id, u_id, _ = oracle_inverse(fresh, 4000, float(ctrl.u_max[0]), noise=0.1)
+    limit = float(ctrl.u_max[0])
+    _, _, oracle = oracle_inverse(fresh, case.steps, limit)
+    y_id, u_id, _ = oracle_inverse(fresh, 4000, limit, noise=0.1)
     return {"oracle": oracle, "predictability": predictability(y_id, u_id),
-            "plant": case.plant, "seed": seed, "cb": float(abs((plant.C @ plant.B)[0, 0])),
-            "regime": regime(draw(case.plant, seed)),
+            "plant": case.plant, "seed": seed, "cb": _one_step_gain(fresh),
+            "regime": regime(fresh),
             "error": run.mae(last=100), "status": run.status, "u_max": float(u.max()),
-            "at_limit": float(np.mean(u >= 0.999 * ctrl.u_max[0])),
+            "at_limit": float(np.mean(u >= 0.999 * limit)),
             "m_sign_changes": int(np.sum(np.diff(np.sign(M)) != 0)),
             "m_min": float(np.abs(M).min())}
+
+
+#: The ticks at the end of a delayed run that :func:`diagnose_delayed` looks at.
+DELAYED_TAIL = 1000
+
+
+def diagnose_delayed(args) -> dict:
+    """One run of the default delayed IDRNN with diagnostics, and the facts of its draw.
+
+    Over the last :data:`DELAYED_TAIL` ticks: the future read-out's error (``W_fr v_r[k]``
+    against the ``y[k + delay]`` it predicts) and the spread of the motor gain
+    ``M = W_fr W_ra`` (its std over its mean's magnitude: near 0 when the loop has settled).
+    Of the draw: the exact inverse through the input delay (:func:`oracle_inverse` with
+    ``ahead`` = dead time + 1) and how predictable ``y`` is ``delay`` ticks ahead
+    (:func:`predictability` on that oracle's trajectory with noise 0.1 on ``u``).
+    """
+    from ..plants.random_rnn import regime
+
+    case, seed = args
+    ctrl, run, fresh = _diagnosed_run(case, seed, ("motor_gain", "future"))
+    d = ctrl.delay
+    tail, finished = min(DELAYED_TAIL, case.steps - d), run.end_tick == case.steps
+    y, future = run.y[:, 0], run.signals["future"][:, 0]
+    M = run.signals["motor_gain"][-tail:, 0]
+    limit, ahead = float(ctrl.u_max[0]), fresh.delay + 1
+    _, u_oracle, oracle = oracle_inverse(fresh, case.steps, limit, ahead=ahead)
+    y_id, u_id, _ = oracle_inverse(fresh, min(4000, case.steps), limit, noise=0.1, ahead=ahead)
+    return {"plant": case.plant, "seed": seed, "error": run.mae(last=100),
+            "status": run.status, "cb": _one_step_gain(fresh.inner),
+            "regime": regime(fresh.inner),
+            "future_error": float(np.mean(np.abs(future[-tail - d : -d] - y[-tail:])))
+            if finished else math.inf,
+            "m_spread": float(M.std() / abs(M.mean())) if finished else math.inf,
+            "oracle": oracle, "oracle_u": float(np.abs(u_oracle).max()),
+            "predictability": predictability(y_id, u_id, ahead=d, u_lags=d)}
 
 
 def _header(title: str, cmd: str, text: str) -> list[str]:
@@ -502,7 +563,7 @@ def lagged_disturbance(args) -> dict:
     from .. import plants as plant_registry
     from ..controllers.base import ControllerFault
     from ..seeding import seed_streams
-    from ..tuning import IDRNNFactory
+    from .paper_random import IDRNNFactory
 
     label, over, seed, quick = args
     steps, at = (1200, 700) if quick else (3000, DISTURBANCE_AT)

@@ -1,0 +1,112 @@
+"""What any controller could do with a draw: facts of the plant, not of a controller setting.
+
+- :func:`oracle_inverse`: the exact inverse with the plant's full state, one tick ahead or,
+  behind an input delay, the first tick the action reaches (a Smith predictor with the true
+  model).  Where it fails within the action limit, no one-step inverse can track the draw.
+- :func:`predictability`: how well the output can be predicted from its own input-output
+  history by a random-feature ridge regression, the kind of predictor the IDRNN's read-outs
+  are.
+- :func:`nepsac_error`: the error of NEPSAC with the plant itself as its model, within an
+  action limit: a multi-step controller that knows everything.
+
+``comparisons/quality/diagnosis.md`` (``ideomotor-ctrl reproduce quality``) puts them beside
+the IDRNN's runs.
+
+Examples
+--------
+>>> import ideomotor_ctrl as ic
+>>> plant = ic.plants.make("rnn-converging", seed=3)
+>>> _, _, error = oracle_inverse(plant, 300, u_limit=1e6)
+>>> error < 1e-9
+True
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def oracle_inverse(plant, steps: int, u_limit: float, *, noise: float = 0.0, seed=0,
+                   ahead: int = 1):
+    """The exact inverse with the plant's full state: ``u[k]`` makes ``y[k + ahead]`` equal
+    ``r[k + ahead]`` (the paper's sine), clipped to ``+-u_limit``, plus optional white noise
+    of std ``noise`` (to excite the plant for :func:`predictability`).
+
+    With ``ahead = 1`` it is what the instantaneous IDRNN learns to be, with nothing to learn:
+    where this fails, no one-step inverse can track the draw within the limits.  With an input
+    delay ``d``, ``ahead = d + 1`` is the first output ``u[k]`` moves, the inputs already on
+    their way are the plant's own (its state holds them), and later inputs are taken as 0
+    (they reach the output after ``y[k + ahead]``): a Smith predictor with the true model.
+    For plants whose update is affine in the action entering it (the random networks), the
+    gain is the difference of the outputs with ``u[k] = 1`` and ``0``.
+
+    Returns ``(y, u, error)``: the signals and the mean ``|y - r|`` over the last 100 ticks
+    (``inf`` if the state left the floats).
+    """
+    rng = np.random.default_rng(seed)
+    r = np.sin(2 * np.pi * np.arange(steps + ahead) / 100)
+    x, Y, U = plant.x0.copy(), np.empty(steps), np.empty(steps)
+    one, zero = np.ones(1), np.zeros(1)
+
+    def reached(u):  # y[k + ahead] with u[k] = u and the later inputs 0
+        z = plant.update(x, u)
+        for _ in range(ahead - 1):
+            z = plant.update(z, zero)
+        return plant.output(z)[0]
+
+    for k in range(steps):
+        Y[k] = plant.output(x)[0]
+        y0 = reached(zero)
+        gain = reached(one) - y0
+        u = (r[k + ahead] - y0) / gain if gain else 0.0
+        U[k] = min(max(u, -u_limit), u_limit) + noise * rng.normal()
+        x = plant.update(x, U[k : k + 1])
+        if not np.isfinite(x).all():
+            return Y[:k], U[:k], math.inf
+    return Y, U, float(np.mean(np.abs(Y[-100:] - r[steps - 100 : steps])))
+
+
+def predictability(y, u, *, lags: int = 6, features: int = 300, seed=0, ahead: int = 1,
+                   u_lags: int | None = None) -> float:
+    """How well ``y`` can be predicted from its own past: held-out mean absolute error of a
+    ridge regression of ``y[k + ahead - 1]`` on the last ``lags`` values of ``y`` and
+    ``u_lags`` (default ``lags``) of ``u`` before ``k`` and ``features`` random ``tanh``
+    features of them (fitted on the first 60 %, judged on the rest).
+
+    A property of the draw and its excitation, not of any controller: the IDRNN's perception
+    is such a predictor (a random nonlinear expansion of the history, a linear read-out), and
+    the delayed IDRNN's future read-out one with ``ahead = delay + 1``.
+    """
+    rng = np.random.default_rng(seed)
+    u_lags = lags if u_lags is None else u_lags
+    first = max(lags, u_lags)
+    ks = range(first, len(y) - ahead + 1)
+    X = np.array([np.r_[y[k - lags : k][::-1], u[k - u_lags : k][::-1]] for k in ks])
+    X = np.hstack([X, np.tanh(X @ rng.normal(0.0, 0.5, (X.shape[1], features)))])
+    target, n = y[first + ahead - 1 :], int(0.6 * len(ks))
+    A = X[:n]
+    w = np.linalg.solve(A.T @ A + 1e-6 * np.eye(A.shape[1]), A.T @ target[:n])
+    return float(np.mean(np.abs(X[n:] @ w - target[n:])))
+
+
+def nepsac_error(plant, steps: int, u_limit: float | None, *, horizon: int = 30) -> tuple:
+    """NEPSAC with ``plant`` as its model (``N2 = dead time + horizon``, ``Nu = 3``,
+    ``lam = 0.01``, as in ``reproduce random-networks``) on the paper's sine, with
+    ``|u| <= u_limit`` (``None``: unconstrained).
+
+    Returns ``(error, largest |u|)``: the mean ``|y - r|`` over the last 100 ticks (``inf``
+    if the run did not finish) and the largest action it used.
+    """
+    from threadpoolctl import threadpool_limits
+
+    from ..controllers.nmpc import NEPSAC, dead_time
+    from ..simulate import simulate
+    from ..targets import sine
+
+    lo, hi = (None, None) if u_limit is None else (-u_limit, u_limit)
+    ctrl = NEPSAC(model=plant, N2=dead_time(plant) + horizon, Nu=3, lam=0.01, u_min=lo, u_max=hi)
+    with threadpool_limits(limits=1):
+        run = simulate(plant, ctrl, sine(period=100), steps)
+    return run.mae(last=100), float(np.abs(run.u).max())
