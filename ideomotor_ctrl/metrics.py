@@ -1,6 +1,6 @@
 """Tracking metrics of a run: MAE over a window, the paper's sliding L1 index, IAE, ISE, control
-effort, time to converge.  Numpy only; every function takes arrays of shape ``(ticks, n)`` or
-``(ticks,)``.
+effort, time to converge, whether the output is running away.  Numpy only; every function
+takes arrays of shape ``(ticks, n)`` or ``(ticks,)``.
 
 Where the paper says "L1 error over the last 100 time steps" it does not say whether it means a
 sum or a mean (PAPER-NOTES item 9); the package reports the mean absolute error and says so.
@@ -81,3 +81,29 @@ def time_to_converge(y, r, *, tol: float, window: int = 100, delay: int = 0) -> 
         return None
     above = np.nonzero(idx >= tol)[0]
     return int(above[-1] + 1) if above.size else 0
+
+
+def running_away(y, r, *, window: int = 250, windows: int = 4, factor: float = 10.0) -> bool:
+    """Whether the output is running away at the end of the run: over each of the last
+    ``windows`` windows of ``window`` ticks, the largest ``|y|`` exceeds ``factor`` times the
+    reference's largest ``|r|`` and grows from one window to the next.
+
+    A loop whose output grows without bound (as on an integrating plant whose actions cannot
+    hold it) is caught long before ``|y|`` reaches a fixed divergence threshold; a burst that
+    has peaked and is recovering is not (it does not grow to the end), and neither is a loop
+    stuck in a bounded limit cycle (it does not grow).  ``False`` for a run shorter than
+    ``window * windows`` ticks.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> k = np.arange(3000.0)
+    >>> running_away(0.5 * k, np.sin(k)), running_away(np.sin(k), np.sin(k))
+    (True, False)
+    """
+    y = np.abs(np.asarray(y, dtype=float)).reshape(len(y), -1).max(axis=1)
+    if len(y) < window * windows:
+        return False
+    peaks = y[len(y) - window * windows :].reshape(windows, window).max(axis=1)
+    bound = factor * float(np.abs(np.asarray(r, dtype=float)).max())
+    return bool(np.all(peaks > bound) and np.all(np.diff(peaks) > 0.0))

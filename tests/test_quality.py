@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import ideomotor_ctrl as ic
+from ideomotor_ctrl import metrics
 from ideomotor_ctrl.controllers.idrnn import IDRNN
 from ideomotor_ctrl.experiments import oracles, quality
 from ideomotor_ctrl.experiments.paper_random import CASES, summarise
@@ -190,11 +191,22 @@ def test_small_gain_seeds_are_tuning_side_draws_with_a_tiny_one_step_gain():
 
 
 def test_a_runaway_output_counts_as_diverged_in_the_tables():
-    rows = [{"status": "finished", "mae_last100": e} for e in (1e-3, 0.5, 1048.0)]
-    rows.append({"status": "controller-fault", "mae_last100": float("inf")})
+    rows = [{"status": "finished", "mae_last100": e, "ran_away": e > 100} for e in (1e-3, 20.0,
+                                                                                  1048.0)]
+    rows.append({"status": "controller-fault", "mae_last100": float("inf"), "ran_away": False})
     s = summarise(rows)
     assert s["diverged"] == 0.5 and s["below_0.01"] == 0.25
     assert summarise(rows[:2])["diverged"] == 0.0  # a bounded failure is not a divergence
+
+
+def test_running_away_tells_a_runaway_from_a_burst_and_a_limit_cycle():
+    k = np.arange(3000.0)
+    r = np.sin(2 * np.pi * k / 100)
+    assert metrics.running_away(0.4 * k, r)  # linear growth, as rnn-diverging seed 44
+    burst = np.where((k > 2250) & (k < 2800), 250.0 * np.sin(np.pi * (k - 2250) / 550), r)
+    assert not metrics.running_away(burst, r)  # peaked and recovering
+    assert not metrics.running_away(100.0 * r, r)  # bounded, however large
+    assert not metrics.running_away(0.4 * k[:900], r[:900])  # too short to tell
 
 
 def test_oracle_inverse_sees_through_an_input_delay():

@@ -164,7 +164,8 @@ class IDRNN(StatefulController):
         ended early on 100 ``rnn-diverging`` test seeds with ``False`` (seed 44, a one-step
         gain ``c'b = 0.0088``): a negative denominator at tick 1541; with the reset it runs to
         the end, but its output runs away (error near 1e3), as the exact one-step inverse's
-        does within ``|u| <= 10``: the tables count such a run as diverged (error above 10).
+        does within ``|u| <= 10``: the tables count such a run as diverged
+        (:func:`~ideomotor_ctrl.metrics.running_away`).
     horizon : int
         With ``delay=0``: ``h >= 1`` runs Algorithm 3 with ``delta = h`` (its future read-out
         ``W_fr`` predicts ``y[k + h]``; the motor target asks that of the action, with the

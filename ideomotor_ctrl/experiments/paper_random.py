@@ -6,10 +6,11 @@ and the controller from separate streams (:func:`ideomotor_ctrl.seeding.seed_str
 error of a run is the mean ``|y - r|`` over its last 100 ticks (the paper's "L1 error over the
 last 100 time steps", sum or mean unsaid: PAPER-NOTES item 9).  A run that did not finish
 (diverged, invalid measurement, controller fault) counts as diverged and its error as
-infinite; so does a finished run whose error exceeds :data:`RUNAWAY` (ten times the target's
-amplitude: holding ``y`` at 0 scores ``2 / pi``), whose output ran away without reaching the
-simulation's ``|y| > 1e6`` (on ``rnn-diverging`` a runaway grows about linearly, so 3000
-ticks never reach it).  The delayed IDRNN is given the reference ``delay`` ticks ahead (its
+infinite; so does a finished run whose output is running away at its end
+(:func:`ideomotor_ctrl.metrics.running_away`: growing over each of the last four 250-tick
+windows beyond ten times the target's amplitude), as on an integrating plant the actions cannot
+hold, which grows about linearly and so never reaches the simulation's ``|y| > 1e6`` in 3000
+ticks.  The delayed IDRNN is given the reference ``delay`` ticks ahead (its
 ``preview``), so its error is the plain ``|y[k] - r[k]|``: the "delay alignment" the table names.
 
 Other controllers join the table by appending a :class:`ControllerSpec` to
@@ -29,6 +30,7 @@ import numpy as np
 
 from .. import plants as plant_registry
 from ..controllers.idrnn import IDRNN
+from ..metrics import running_away
 from ..seeding import seed_streams
 from ..simulate import simulate
 from ..targets import sine
@@ -135,7 +137,8 @@ def run_one(case: PlantCase, spec: ControllerSpec, seed: int, *, record: bool = 
     run = simulate(plant, ctrl, sine(period=100), case.steps, record_states=record,
                    record=("perception", "future") if record else ())
     summary = {"plant": case.plant, "controller": spec.label, "seed": seed,
-               "status": run.status, "end_tick": run.end_tick, "mae_last100": run.mae(last=100)}
+               "status": run.status, "end_tick": run.end_tick, "mae_last100": run.mae(last=100),
+               "ran_away": run.finished and running_away(run.y, run.r)}
     return (summary, run) if record else summary
 
 
@@ -149,15 +152,11 @@ def _job(args):
         return run_one(case, CONTROLLER_SPECS[spec_idx], seed)
 
 
-#: A finished run with an error above this (ten times the unit target's amplitude) diverged.
-RUNAWAY = 10.0
-
-
 def summarise(rows: list[dict]) -> dict:
     """Median, 90th percentile, success fractions and divergence fraction of a row group
-    (diverged: not finished, or an error above :data:`RUNAWAY`)."""
+    (diverged: not finished, or running away at the end)."""
     err = np.array([r["mae_last100"] for r in rows], dtype=float)
-    finished = np.array([r["status"] == "finished" for r in rows]) & (err <= RUNAWAY)
+    finished = np.array([r["status"] == "finished" and not r["ran_away"] for r in rows])
     return {
         "seeds": len(rows),
         "median": float(np.median(err)),
@@ -225,8 +224,9 @@ def _write_markdown(path: Path, table: list[dict], seeds: int, quick: bool) -> P
         "Error: mean |y[k] - r[k]| over the last 100 ticks (3000-tick runs, 6000 for "
         "`rnn-delayed`), target sin(2 pi k / 100). A seed draws both the plant and the network "
         "(separate streams). Diverged: the run ended early (|y| > 1e6, non-finite measurement "
-        "or controller fault; its error counts as infinite) or its output ran away (finished "
-        f"with an error above {RUNAWAY:g}, ten times the target's amplitude). The delayed "
+        "or controller fault; its error counts as infinite) or its output was running away at "
+        "the end (over each of the last four 250-tick windows, max |y| above 10 and growing; "
+        "a burst that recovers does not count). The delayed "
         "IDRNN is fed r[k + delay] (its preview), so y[k] is compared with r[k] without lag. "
         "Paper: its single hand-picked draw per plant (mean assumed, PAPER-NOTES item 9).",
         "",

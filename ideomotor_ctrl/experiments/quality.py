@@ -36,7 +36,7 @@ import numpy as np
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
 from .oracles import nepsac_error, oracle_inverse, predictability
-from .paper_random import CASES, RUNAWAY, summarise
+from .paper_random import CASES, run_one, summarise
 
 ABLATION_SEEDS = 30
 TUNING_REPORT_SEEDS = 12
@@ -150,6 +150,7 @@ def _load(path: Path) -> list[dict]:
     for r in rows:
         r["seed"], r["end_tick"] = int(r["seed"]), int(r["end_tick"])
         r["mae_last100"] = float(r["mae_last100"])
+        r["ran_away"] = r.get("ran_away") == "True"
     return rows
 
 
@@ -199,8 +200,8 @@ def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> l
 
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
-    fields = ["controller", "plant", "seed", "status", "end_tick", "mae_last100", "settings",
-              "default"]
+    fields = ["controller", "plant", "seed", "status", "end_tick", "mae_last100", "ran_away",
+              "settings", "default"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
@@ -276,7 +277,11 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     nepsac = _map(small_gain_nepsac, [(small_case, s) for s in small_test], jobs)
     delayed_case = next(c for c in cases if c.plant == "rnn-delayed")
     delayed = _map(diagnose_delayed, [(delayed_case, s) for s in diag_seeds], jobs)
+    failing = [(replace(c, steps=2 * c.steps), s) for c in cases[:3] for s in test
+               if not _row(rows, "default", c.plant, s)["mae_last100"] < 0.05]
+    longer = _map(run_longer, failing, jobs)
     with open(diagnosis, "a") as f:
+        f.write(_longer_section(rows, failing, longer))
         f.write(_small_gain_section(rows, small, oracles))
         f.write(_small_gain_test_section(rows, small_test, nepsac))
         f.write(_delayed_section(delayed))
@@ -289,6 +294,38 @@ def small_gain_oracle(args) -> tuple[float, float]:
     case, seed = args
     return tuple(oracle_inverse(draw(case.plant, seed), case.steps, limit)[2]
                  for limit in (10.0, 100.0))
+
+
+def _row(rows, label, plant, seed) -> dict:
+    return next(r for r in rows if (r["controller"], r["plant"], r["seed"]) == (label, plant, seed))
+
+
+def _outcome(r: dict) -> str:
+    """A run's error, and how it ended when that is not a plain finish."""
+    how = "ran away" if r["ran_away"] else r["status"]
+    return f"{r['mae_last100']:.2g}" + ("" if how == "finished" else f" ({how})")
+
+
+def run_longer(args) -> dict:
+    """The default IDRNN's run of ``case`` (lengthened by the caller) on ``seed``."""
+    from threadpoolctl import threadpool_limits
+
+    case, seed = args
+    with threadpool_limits(limits=1):
+        return run_one(case, spec_for({}, "default"), seed)
+
+
+def _longer_section(rows, failing, longer) -> str:
+    """The failing test draws of the random regimes, run on to twice the length."""
+    lines = ["", "## Failing test draws of the random regimes, run on", "",
+             "Every test seed of the three random regimes whose default run ends at or above "
+             "0.05, run again to twice its length: a burst (the output leaves the target and "
+             "comes back) looks like a failure at the end of a short run.", "",
+             "| plant | seed | error | error, twice as long |", "|---|---|---|---|"]
+    for (case, seed), r in zip(failing, longer, strict=True):
+        first = _row(rows, "default", case.plant, seed)
+        lines.append(f"| {case.plant} | {seed} | {_outcome(first)} | {_outcome(r)} |")
+    return "\n".join(lines) + "\n"
 
 
 def small_gain_nepsac(args) -> tuple:
@@ -308,10 +345,9 @@ def _small_gain_test_section(rows, seeds, nepsac) -> str:
              "| seed | abs(c'b) | IDRNN default | NEPSAC, abs(u) <= 10 | NEPSAC, unconstrained |",
              "|---|---|---|---|---|"]
     for s, ((e10, u10), (e_free, u_free)) in zip(seeds, nepsac, strict=True):
-        r = next(r for r in rows if (r["controller"], r["plant"], r["seed"])
-                 == ("default", "rnn-diverging", s))
+        r = _row(rows, "default", "rnn-diverging", s)
         lines.append(f"| {s} | {_one_step_gain(draw('rnn-diverging', s)):.4f} | "
-                     f"{r['mae_last100']:.2g} ({r['status']}) | {e10:.2g} ({u10:.3g}) | "
+                     f"{_outcome(r)} | {e10:.2g} ({u10:.3g}) | "
                      f"{e_free:.2g} ({u_free:.3g}) |")
     if not seeds:
         lines.append("| none | | | | |")
@@ -349,10 +385,7 @@ def _delayed_section(diags) -> str:
 
 def _small_gain_section(rows, seeds, oracles) -> str:
     def err(label, s):
-        r = next(r for r in rows if (r["controller"], r["plant"], r["seed"])
-                 == (label, "rnn-diverging", s))
-        return f"{r['mae_last100']:.2g}" + ("" if r["status"] == "finished" else
-                                             f" ({r['status']})")
+        return _outcome(_row(rows, label, "rnn-diverging", s))
 
     lines = ["", f"## Draws with a tiny one-step gain (rnn-diverging, abs(c'b) < {SMALL_GAIN})",
              "", f"Every seed {SMALL_GAIN_SEEDS.start}-{SMALL_GAIN_SEEDS.stop - 1} whose "
@@ -516,8 +549,8 @@ def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
         f"Test seeds 0-{test[-1]} (never used for "
         f"tuning), tuning seeds {tuning[0]}-{tuning[-1]}. Cells: median error / fraction of "
         "seeds < 0.01 / < 0.05 / diverged; error = mean |y - r| over the last 100 ticks "
-        "(3000-tick runs, 6000 for `rnn-delayed`); diverged = ended early or an error above "
-        f"{RUNAWAY:g} (the output ran away), as `reproduce random-networks`.") + [
+        "(3000-tick runs, 6000 for `rnn-delayed`); diverged = ended early or running away at "
+        "the end (`metrics.running_away`), as `reproduce random-networks`.") + [
         f"Default preset: {spec_for(DEFAULT).settings} (None: the value of Algorithm 2 or 3, "
         f"presets.BY_ALGORITHM = {BY_ALGORITHM}).",
         "",
