@@ -43,14 +43,17 @@ its perception's prediction error.  The draws of the random networks it fails on
 those whose output is least predictable from its own input-output history, a property of the
 draw (``diagnosis.md``: the exact one-step inverse with the full state tracks them); a few
 draws have a one-step gain ``|c'b|`` so small that even the exact inverse needs ``|u|`` near
-100, beyond the default's limits.  Failing runs settle on a steady error of 0.01 to 0.1 with
-small actions; ``M`` does not change sign after the warm-up.  The delayed form's tracking
-error is its future read-out's error in the same way, but it fails differently on
-``rnn-delayed``: the exact inverse through the dead time tracks every draw with small actions
-and the failing draws are no harder to predict 55 ticks ahead than the others; in the failing
-runs ``M = W_fr W_ra`` keeps wandering, the future read-out chasing a loop that never settles
-(``diagnosis.md``, last section), and the error depends strongly on ``mu_f``
-(``ablation.md``).
+100, beyond the default's limits.  Most failing runs settle on a steady error of 0.01 to 0.1
+with small actions; ``M`` does not change sign after the warm-up.  On ``rnn-diverging`` a few
+burst instead: the plant integrates, its hidden state drifts while ``y`` tracks, and when a
+component crosses the knee of ``tanh`` the plant changes under the learned model; the output
+leaves the target for a few hundred ticks and comes back (``diagnosis.md``, the failing draws
+run on).  The delayed form's tracking error is its future read-out's error in the same way,
+but it fails differently on ``rnn-delayed``: the exact inverse through the dead time tracks
+every draw within the same action limits and the failing draws are no harder to predict 55
+ticks ahead than the others; in the failing runs ``M = W_fr W_ra`` keeps wandering, the
+future read-out chasing a loop that never settles (``diagnosis.md``, last section), and the
+error depends strongly on ``mu_f`` (``ablation.md``).
 The diagnostics that show this are the ``diagnostics`` option.
 
 The readings of the paper's ambiguities and the remedies are options; the two presets and the
