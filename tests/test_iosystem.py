@@ -252,7 +252,8 @@ def test_from_iosystem_plant_matches_python_control():
     from ideomotor_ctrl.plants.casadi_form import casadi_functions
 
     F, _ = casadi_functions(plant)  # linear systems keep a CasADi form
-    np.testing.assert_allclose(np.ravel(F(plant.x0, U[:, 0])), plant.update(plant.x0, U[:, 0]))
+    np.testing.assert_allclose(F(plant.x0, U[:, 0]).full().ravel(),
+                               plant.update(plant.x0, U[:, 0]))
 
 
 def test_discretize_rk4_against_exact_sampling():

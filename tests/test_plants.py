@@ -1,5 +1,7 @@
 """The paper's plants: equations, registry, delay wrapper, limits, bad input."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -101,7 +103,7 @@ def test_casadi_form_equals_numpy_or_refuses():
 
     class FloatsOnly(LinearOscillator):
         def _dynamics(self, x, u, ops):
-            return np.array([float(np.tanh(x[0])), float(x[1])]) + 0 * u
+            return np.array([math.tanh(float(x[0])), float(x[1])]) + 0 * u
 
     with pytest.raises(TypeError, match="no CasADi form"):
         casadi_functions(FloatsOnly())
