@@ -163,11 +163,11 @@ class IDRNN(StatefulController):
         resetting, Goodwin and Sin 1984).  False: such a step raises :class:`ControllerFault`.
         It happens where ``mu`` is tiny and a saturated reservoir stops exciting most
         directions, so ``P`` grows toward ``(1 - lambda) / mu`` until float64 loses its
-        definiteness; a run without it is identical either way.  Measured on the one run that
-        ended early on 100 ``rnn-diverging`` test seeds with ``False`` (seed 44, a one-step
-        gain ``c'b = 0.0088``): a negative denominator at tick 1541; with the reset it runs to
-        the end, but its output runs away (error near 1e3), as the exact one-step inverse's
-        does within ``|u| <= 10``: the tables count such a run as diverged
+        definiteness; a run that never gets there is the same either way.  Measured on the
+        one run that ended early on 100 ``rnn-diverging`` test seeds with ``False`` (seed 44, a
+        one-step gain ``c'b = 0.0088``): a negative denominator at tick 1541; with the reset it
+        runs to the end, but its output runs away (error near 1e3), as the exact one-step
+        inverse's does within ``|u| <= 10``: the tables count such a run as diverged
         (:func:`~ideomotor_ctrl.metrics.running_away`).
     horizon : int
         With ``delay=0``: ``h >= 1`` runs Algorithm 3 with ``delta = h`` (its future read-out
