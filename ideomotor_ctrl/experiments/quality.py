@@ -411,7 +411,7 @@ def _map(fn, args, jobs):
 
 def _diagnosed_run(case, seed, record):
     """The default IDRNN's run of ``case`` on ``seed`` with diagnostics and ``record``ed
-    signals; returns the controller, the run and a fresh copy of the draw."""
+    signals; returns the controller, the run and the draw (plants keep no state of a run)."""
     from threadpoolctl import threadpool_limits
 
     from ..seeding import seed_streams
@@ -423,7 +423,7 @@ def _diagnosed_run(case, seed, record):
     ctrl = IDRNNFactory((("diagnostics", 10**9),))(case, plant, seed_streams(seed)[1])
     with threadpool_limits(limits=1):
         run = simulate(plant, ctrl, sine(period=100), case.steps, record=record)
-    return ctrl, run, draw(case.plant, seed)
+    return ctrl, run, plant
 
 
 def _one_step_gain(plant) -> float:
@@ -435,16 +435,16 @@ def diagnose(args) -> dict:
     from ..plants.random_rnn import regime
 
     case, seed = args
-    ctrl, run, fresh = _diagnosed_run(case, seed, ("motor_gain", "action_raw"))
+    ctrl, run, plant = _diagnosed_run(case, seed, ("motor_gain", "action_raw"))
     w = ctrl.warmup
     M = run.signals["motor_gain"][w:, 0]
     u = np.abs(run.u[w:, 0])
     limit = float(ctrl.u_max[0])
-    _, _, oracle = oracle_inverse(fresh, case.steps, limit)
-    y_id, u_id, _ = oracle_inverse(fresh, 4000, limit, noise=0.1)
+    _, _, oracle = oracle_inverse(plant, case.steps, limit)
+    y_id, u_id, _ = oracle_inverse(plant, 4000, limit, noise=0.1)
     return {"oracle": oracle, "predictability": predictability(y_id, u_id),
-            "plant": case.plant, "seed": seed, "cb": _one_step_gain(fresh),
-            "regime": regime(fresh),
+            "plant": case.plant, "seed": seed, "cb": _one_step_gain(plant),
+            "regime": regime(plant),
             "error": run.mae(last=100), "status": run.status, "u_max": float(u.max()),
             "at_limit": float(np.mean(u >= 0.999 * limit)),
             "m_sign_changes": int(np.sum(np.diff(np.sign(M)) != 0)),
@@ -468,17 +468,17 @@ def diagnose_delayed(args) -> dict:
     from ..plants.random_rnn import regime
 
     case, seed = args
-    ctrl, run, fresh = _diagnosed_run(case, seed, ("motor_gain", "future"))
+    ctrl, run, plant = _diagnosed_run(case, seed, ("motor_gain", "future"))
     d = ctrl.delay
     tail, finished = min(DELAYED_TAIL, case.steps - d), run.end_tick == case.steps
     y, future = run.y[:, 0], run.signals["future"][:, 0]
     M = run.signals["motor_gain"][-tail:, 0]
-    limit, ahead = float(ctrl.u_max[0]), fresh.delay + 1
-    _, u_oracle, oracle = oracle_inverse(fresh, case.steps, limit, ahead=ahead)
-    y_id, u_id, _ = oracle_inverse(fresh, min(4000, case.steps), limit, noise=0.1, ahead=ahead)
+    limit, ahead = float(ctrl.u_max[0]), plant.delay + 1
+    _, u_oracle, oracle = oracle_inverse(plant, case.steps, limit, ahead=ahead)
+    y_id, u_id, _ = oracle_inverse(plant, min(4000, case.steps), limit, noise=0.1, ahead=ahead)
     return {"plant": case.plant, "seed": seed, "error": run.mae(last=100),
-            "status": run.status, "cb": _one_step_gain(fresh.inner),
-            "regime": regime(fresh.inner),
+            "status": run.status, "cb": _one_step_gain(plant.inner),
+            "regime": regime(plant.inner),
             "future_error": float(np.mean(np.abs(future[-tail - d : -d] - y[-tail:])))
             if finished else math.inf,
             "m_spread": float(M.std() / abs(M.mean())) if finished else math.inf,
