@@ -59,6 +59,7 @@ import numpy as np
 from scipy.linalg import blas, lapack
 
 REGULARIZERS = ("first-order", "safe", "exact")
+FORGETTINGS = ("exponential", "directional")
 
 
 class NumericalFault(ArithmeticError):
@@ -161,7 +162,7 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
              lam: float, regularizer: str = "first-order", symmetrize: bool = True,
              work: RLSWorkspace | None = None, precomputed: Gain | None = None,
-             reset_to: float | None = None) -> bool:
+             reset_to: float | None = None, forgetting: str = "exponential") -> bool:
     """One regularised RLS step (Algorithm 1), in place on ``P`` (``n x n``) and ``W``
     (``m x n``, or ``n`` for one output).
 
@@ -191,6 +192,16 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         happens in float64 when ``P``'s condition number reaches ~1e8, e.g. when a saturated
         reservoir stops exciting most directions while a tiny ``mu`` lets ``P`` grow toward
         ``(1 - lambda) / mu``), restart from ``P = reset_to I`` instead of raising.
+    forgetting : {"exponential", "directional"}
+        ``"exponential"``: line 2 as printed, all past information discounted by ``lambda``
+        every step.  ``"directional"`` (Bittanti, Bolzern and Campi, 1990): only the
+        information along this step's ``y`` is discounted, ``P^-1 <- P^-1 + (1 - (1 - lambda)
+        / r) y y'`` with ``r = y' P1 y``; so line 2 becomes ``P <- P1 - (1 - (1 - lambda) / r)
+        g g' / (lambda + r)``.  The gain of line 3, and so the weights of this step, are the
+        same as with exponential forgetting; what differs is that ``P`` no longer grows by
+        ``1 / lambda`` a step in the directions the observations do not excite (estimator
+        wind-up), which in a closed loop that stops exciting most of them makes ``P``'s
+        largest eigenvalue climb toward ``1 / mu``.
 
     Returns
     -------
@@ -223,13 +234,15 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     # downdate written as -h h' with h = sqrt(scale / denom) g keeps it, since h_i h_j ==
     # h_j h_i in IEEE arithmetic, so a tick without line 1 needs no pass.
     symmetrize = symmetrize and form != "none"
-    scale = (0.5 if symmetrize else 1.0) / lam
-    h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
+    scale, sign = _line2_factors(lam, denom, forgetting)
+    scale *= 0.5 if symmetrize else 1.0
+    h = np.multiply(g, math.sqrt(abs(sign) * scale / denom), out=work.pg)
+    sign = math.copysign(1.0, sign)
     if form == "none" and scale * P.trace() < 1e300:
         # No line 1: P <- scale P - h h' in place, one GEMM of inner dimension 1 (P.T: the
         # Fortran view).  P is positive semi-definite with a finite trace far from overflow and
         # h is finite (denom was checked), so the result is finite.
-        blas.dgemm(-1.0, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
+        blas.dgemm(-sign, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
         return _update_weights(W, err, g, denom, was_reset)
     sq = work.square
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
@@ -240,7 +253,7 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     else:
         np.multiply(P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
-    blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
+    blas.dger(-sign, h, h, a=sq.T, overwrite_a=True)
     # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace suffices.
     if not math.isfinite(sq.trace()):
         raise NumericalFault("RLS inverse correlation matrix would become non-finite")
@@ -249,6 +262,21 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     else:
         P[...] = sq
     return _update_weights(W, err, g, denom, was_reset)
+
+
+def _line2_factors(lam: float, denom: float, forgetting: str) -> tuple[float, float]:
+    """Line 2 as ``P <- scale (P1 - d g g' / denom)``: ``(scale, d)`` for the forgetting.
+
+    Exponential: ``(1 / lambda, 1)``.  Directional: ``(1, 1 - (1 - lambda) / r)``
+    with ``r = y' P1 y = denom - lambda`` (``d = 1`` when ``r = 0``: then ``g = 0``), which can
+    be negative; ``P`` stays positive definite since ``1 + d r = lambda + r > 0``.
+    """
+    if forgetting == "exponential":
+        return 1.0 / lam, 1.0
+    if forgetting != "directional":
+        raise ValueError(f"forgetting={forgetting!r} is not allowed: one of {FORGETTINGS}")
+    r = denom - lam
+    return 1.0, (1.0 - (1.0 - lam) / r) if r > 0.0 else 1.0
 
 
 def _update_weights(W: np.ndarray, err, g: np.ndarray, denom: float, was_reset: bool) -> bool:

@@ -151,6 +151,7 @@ def test_non_finite_measurement_writes_nothing(y, r):
     ({"mu_p": -1.0}, "mu_p=-1.0"), ({"alpha": 2.0}, "alpha=2.0"), ({"n_r": 0}, "n_r=0"),
     ({"delay": -1}, "delay=-1"), ({"eta": 0.0}, "eta=0.0"), ({"sigma": float("nan")}, "sigma"),
     ({"regularizer": "magic"}, "regularizer='magic'"), ({"preset": "best"}, "preset='best'"),
+    ({"forgetting": "none"}, "forgetting='none'"),
     ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"controlled": [3]}, "controlled"),
 ])
 def test_bad_parameters_name_the_parameter(kw, match):

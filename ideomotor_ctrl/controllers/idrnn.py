@@ -104,7 +104,7 @@ class IDRNN(StatefulController):
         Reservoir size.
     sigma, kappa, gamma : float
         Stds of ``W_rr``, ``W_rp``, ``W_ra`` (``W_rr``'s divided by ``sqrt(n_r)`` when
-        ``reservoir_scale="sqrt_n"``).  ``None`` (the default preset's ``kappa`` and ``sigma``):
+        ``reservoir_scale="sqrt_n"``).  ``None`` (the default preset's three):
         the value for Algorithm 2 or 3 (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).
     leak, tau, bias : float
         ``l``, ``tau`` and the offset of ``s(x) = tanh(x + bias)``.
@@ -122,6 +122,12 @@ class IDRNN(StatefulController):
         PAPER-NOTES item 2.
     regularizer : {"safe", "first-order", "exact"}
         Line 1 of Algorithm 1 (:mod:`ideomotor_ctrl.rls`).
+    forgetting : {"exponential", "directional"}
+        Line 2 of Algorithm 1 for the three RLS read-outs (:func:`~ideomotor_ctrl.rls.rls_step`):
+        the paper's exponential forgetting, or directional forgetting, which stops ``P``
+        winding up in the directions the closed loop no longer excites (on rnn-diverging it
+        does, to 1e8 before a burst).  Measured worse (ablation.md): the local model must
+        forget stale information in every direction.
     symmetrize : bool
         Keep ``P`` symmetric (PAPER-NOTES item 3).
     pr_init_std : float
@@ -236,6 +242,7 @@ class IDRNN(StatefulController):
         self.reservoir_scale = check_choice("reservoir_scale", p["reservoir_scale"], SCALES)
         self.motor_target = check_choice("motor_target", p["motor_target"], MOTOR_TARGETS)
         self.regularizer = check_choice("regularizer", p["regularizer"], rls.REGULARIZERS)
+        self.forgetting = check_choice("forgetting", p["forgetting"], rls.FORGETTINGS)
         self.symmetrize = bool(p["symmetrize"])
         self.pr_init_std = check_real("pr_init_std", p["pr_init_std"], low=0.0)
         self.horizon = horizon
@@ -398,7 +405,8 @@ class IDRNN(StatefulController):
         ``p_reset`` a step that would lose definiteness resets ``P`` instead (``W`` is kept)."""
         try:
             rls.rls_step(P, W, x, v, mu=mu, lam=lam, regularizer=self.regularizer,
-                         symmetrize=self.symmetrize, work=self._work)
+                         symmetrize=self.symmetrize, work=self._work,
+                         forgetting=self.forgetting)
         except rls.NumericalFault:
             if not self.p_reset:
                 raise
@@ -491,7 +499,8 @@ class IDRNN(StatefulController):
             if target is not None:  # lines 8-9
                 rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a, tick),
                              lam=self.lambda_a, regularizer=self.regularizer,
-                             symmetrize=self.symmetrize, work=self._work, precomputed=k)
+                             symmetrize=self.symmetrize, work=self._work, precomputed=k,
+                             forgetting=self.forgetting)
             h += np.dot(self.W_ra, s.v_a)  # line 11, with the previous action
             self.reservoir.advance(s.v_r, h, out=s.v_r)
             W = self._weights

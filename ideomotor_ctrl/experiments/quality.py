@@ -50,6 +50,7 @@ VARIANTS = [
     ("no warm-up", {"warmup": 0}, "motor learning from tick 0, no babbling"),
     ("no innovation", {"innovation": 0.0}, "line 8 aims at r itself (Algorithm 2)"),
     ("kappa=0.1", {"kappa": 0.1}, "the paper's input std for Algorithm 2 too"),
+    ("gamma=0.1", {"gamma": 0.1}, "the paper's action std for Algorithm 2 too"),
     ("limits 100", {"u_min": -100.0, "u_max": 100.0},
      "abs(u) <= 100 (the tiny-gain remedy, not adopted)"),
     ("no action limits", {"u_min": -math.inf, "u_max": math.inf},
@@ -62,6 +63,8 @@ VARIANTS = [
     ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
     ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where abs(M) < 0.05"),
+    ("+ directional forgetting", {"forgetting": "directional"},
+     "RLS forgets only along the observation (no estimator wind-up)"),
     ("+ delayed candidate", {"mu_f": 1e-2, "lambda_f": 0.995, "lambda_a": 0.95},
      "best of `ideomotor-ctrl tune rnn-delayed` on tuning seeds 1000-1008 (one set for all)"),
 ]
@@ -84,7 +87,7 @@ BARS = {
 
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above; the last is the default.
-PREVIOUS = {"innovation": 0.0, "kappa": 0.1}
+PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1}
 LIMIT_100 = {"u_min": -100.0, "u_max": 100.0}
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
 DELAYED = ("linear-oscillator", "rnn-delayed")
@@ -92,10 +95,14 @@ SELECTION = [
     ("previous default", PREVIOUS, "innovation 0, kappa 0.1", RANDOM),
     ("+ innovation 0.5", PREVIOUS | {"innovation": 0.5}, "line 8 aims at r - 0.5 (y - yhat)",
      RANDOM),
-    ("+ kappa 0.3", {"sigma": 1.0}, "Algorithm 2's input std 0.3", RANDOM + DELAYED),
-    ("+ abs(u) <= 100", LIMIT_100 | {"sigma": 1.0}, "not adopted: see the robustness table",
+    ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1}, "Algorithm 2's input std 0.3",
      RANDOM + DELAYED),
+    ("+ abs(u) <= 100", LIMIT_100 | {"sigma": 1.0, "gamma": 0.1},
+     "not adopted: see the robustness table", RANDOM + DELAYED),
+    ("+ gamma 0.3", {"sigma": 1.0}, "Algorithm 2's action std 0.3 (W_ra)", RANDOM),
     ("delayed: kappa 0.3", {"kappa": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's kappa",
+     DELAYED),
+    ("delayed: gamma 0.3", {"gamma": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's gamma",
      DELAYED),
     ("delayed: sigma 0.8 (default)", {}, "Algorithm 3's reservoir std 0.8: the default",
      DELAYED),
@@ -106,7 +113,7 @@ SELECTION = [
 #: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
 #: the first ``ROBUSTNESS_SEEDS`` tuning seeds of rnn-oscillatory.
 ROBUSTNESS = [("default", {}), ("+ abs(u) <= 100", LIMIT_100),
-              ("no innovation", {"innovation": 0.0})]
+              ("no innovation", {"innovation": 0.0}), ("gamma 0.1", {"gamma": 0.1})]
 ROBUSTNESS_SEEDS, SENSOR_POLE, DISTURBANCE, DISTURBANCE_AT = 20, math.exp(-1.0), 0.2, 2000
 SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plant group
 
