@@ -16,8 +16,9 @@ Teaching example (run by ``tests/test_examples.py``)::
    The disturbance comes after a long calm, when the loop tracks closely.  With the default
    ``mu_a = 1e-10`` the motor RLS matrix ``P_a`` then grows like ``lambda_a^-k`` (little new
    excitation, forgetting 0.9), and the disturbance triggers a huge motor update: the loop is
-   lost (estimator wind-up; set ``MU_A = 1e-10`` to see it).  ``mu_a = 1e-2`` bounds ``P_a``
-   by ``1 / mu_a`` (Algorithm 1, line 1) and the IDRNN rejects the disturbance.  On this
+   lost (estimator wind-up; set ``MU_A = 1e-10`` to see it).  ``mu_a = 0.1`` bounds ``P_a``
+   by ``1 / mu_a`` (Algorithm 1, line 1) and the IDRNN rejects the disturbance (with the
+   default's ``gamma = 0.3`` it takes 0.1; 1e-2 was enough with ``gamma = 0.1``).  On this
    draw the default's innovation feedback (line 8 aims at ``r - 0.5 (y - yhat)``) loses the
    loop too, the lagging sensor's prediction error feeding the motor target; ``innovation=0``
    keeps it.  Over 20 draws behind the same sensor the innovation helps more often than it
@@ -42,7 +43,7 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl.interconnect import reference_input, step_signal
 
 STEPS, CHUNK, DISTURBANCE_AT, DISTURBANCE = 3000, 500, 2000, 0.2
-MU_A = 1e-2  # non-fading regularisation of the motor RLS (default 1e-10): see the docstring
+MU_A = 1e-1  # non-fading regularisation of the motor RLS (default 1e-10): see the docstring
 INNOVATION = 0.0  # the default's 0.5 loses this draw's loop after the disturbance: docstring
 
 
