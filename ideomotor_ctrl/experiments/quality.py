@@ -113,7 +113,9 @@ SELECTION = [
 #: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
 #: the first ``ROBUSTNESS_SEEDS`` tuning seeds of rnn-oscillatory.
 ROBUSTNESS = [("default", {}), ("+ abs(u) <= 100", LIMIT_100),
-              ("no innovation", {"innovation": 0.0}), ("gamma 0.1", {"gamma": 0.1})]
+              ("no innovation", {"innovation": 0.0}), ("gamma 0.1", {"gamma": 0.1}),
+              ("delayed IDRNN, delay 2", {"delay": 2}),
+              ("delayed IDRNN, delay 2, abs(u) <= 100", {"delay": 2} | LIMIT_100)]
 ROBUSTNESS_SEEDS, SENSOR_POLE, DISTURBANCE, DISTURBANCE_AT = 20, math.exp(-1.0), 0.2, 2000
 SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plant group
 
@@ -593,7 +595,8 @@ def lagged_disturbance(args) -> dict:
     """One rnn-oscillatory run behind a lagging sensor with a step input disturbance.
 
     The IDRNN sees ``y_m[k+1] = p y_m[k] + (1 - p) y[k+1]`` (``p = SENSOR_POLE``: the sensor
-    ``1 / (s + 1)`` sampled at the tick) and tracks the paper's sine with it; from tick
+    ``1 / (s + 1)`` sampled at the tick) and tracks the paper's sine with it (fed ``preview``
+    ticks ahead, as ``simulate`` does: the delayed form's ``delay``); from tick
     ``DISTURBANCE_AT`` on, ``DISTURBANCE`` is added to the action at the plant's input (the
     teaching example ``docs/examples/idrnn_interconnection.py`` in plain numpy).  Returns the
     mean ``|y_m - r|`` over the 500 ticks before the disturbance and the last 500.
@@ -614,10 +617,9 @@ def lagged_disturbance(args) -> dict:
     y_m, errors = plant.output(x)[0], np.full(steps, math.inf)
     with threadpool_limits(limits=1):
         for k in range(steps):
-            r = math.sin(2 * math.pi * k / 100)
-            errors[k] = abs(y_m - r)
+            errors[k] = abs(y_m - math.sin(2 * math.pi * k / 100))
             try:
-                u = ctrl.step([y_m], [r])
+                u = ctrl.step([y_m], [math.sin(2 * math.pi * (k + ctrl.preview) / 100)])
             except ControllerFault:
                 break
             x = plant.update(x, u + (DISTURBANCE if k >= at else 0.0))
@@ -652,7 +654,11 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
               f"rnn-oscillatory, tuning seeds {seeds[0]}-{seeds[-1]}, the IDRNN fed the output "
               f"through the sensor 1/(s + 1) sampled at the tick (pole {SENSOR_POLE:.3f}), a "
               f"step {DISTURBANCE:g} added to the action from tick {DISTURBANCE_AT} "
-              "(`lagged_disturbance`). Cells: fraction of seeds with mean |y_m - r| < 0.05 "
+              "(`lagged_disturbance`). The sensor delays the action's effect by a tick, which "
+              "Algorithm 2's one-step inverse does not model (its tiny apparent one-step gain "
+              "asks for large actions, which the limit cuts); the delayed rows are Algorithm 3 "
+              "with delay 2, the form meant for such loops. "
+              "Cells: fraction of seeds with mean |y_m - r| < 0.05 "
               "over the 500 ticks before the disturbance / over the last 500 (median of the "
               "latter).", "", "| candidate | before | after (median) |", "|---|---|---|"]
     for label, _ in ROBUSTNESS:
