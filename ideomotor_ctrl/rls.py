@@ -231,15 +231,15 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     # Lines 1-2, checked before they replace P.  The factors 1/lambda (line 2) and 1/2
     # (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only line 1 can break
     # P's exact symmetry (GEMM and the Cholesky solve round (i, j) and (j, i) differently); the
-    # downdate written as -h h' with h = sqrt(scale / denom) g keeps it, since h_i h_j ==
+    # downdate written as -+h h' with h = sqrt(scale |d| / denom) g keeps it, since h_i h_j ==
     # h_j h_i in IEEE arithmetic, so a tick without line 1 needs no pass.
     symmetrize = symmetrize and form != "none"
-    scale, sign = _line2_factors(lam, denom, forgetting)
+    scale, d = _line2_factors(lam, denom, forgetting)
     scale *= 0.5 if symmetrize else 1.0
-    h = np.multiply(g, math.sqrt(abs(sign) * scale / denom), out=work.pg)
-    sign = math.copysign(1.0, sign)
+    h = np.multiply(g, math.sqrt(scale * abs(d) / denom), out=work.pg)
+    sign = math.copysign(1.0, d)
     if form == "none" and scale * P.trace() < 1e300:
-        # No line 1: P <- scale P - h h' in place, one GEMM of inner dimension 1 (P.T: the
+        # No line 1: P <- scale P -+ h h' in place, one GEMM of inner dimension 1 (P.T: the
         # Fortran view).  P is positive semi-definite with a finite trace far from overflow and
         # h is finite (denom was checked), so the result is finite.
         blas.dgemm(-sign, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)

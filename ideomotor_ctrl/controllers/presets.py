@@ -80,9 +80,9 @@ horizon {0, 2}, lambda_a {0.8, 0.9, 0.95}, lambda_p {0.99, 0.995}, exploration a
 {0, 0.2}, sigma {0.9, 1.0}, mu_f {1e-3, 1e-10}): the survivor (lambda_a 0.95, exploration 0.2)
 reached 0.92 / 0.83 / 1.00 of the 12 tuning seeds below 0.01 on the three random regimes, the
 same fractions as the default of the time (this default: ``bars.md``, tuning column), so the
-simpler default stayed; ``horizon=2`` (Algorithm 3 with a short delay for the undelayed plants, meant
-for draws with a small one-step gain ``|c'b|``) lost on its first rung (0.03 to 0.1 error, or
-diverged with ``mu_f = 1e-10``).
+simpler default stayed; ``horizon=2`` (Algorithm 3 with a short delay for the undelayed
+plants, meant for draws with a small one-step gain ``|c'b|``) lost on its first rung (0.03 to
+0.1 error, or diverged with ``mu_f = 1e-10``).
 
 ``ideomotor-ctrl tune rnn-delayed --trials 8 --seeds 1000-1008`` over mu_f {1e-4 .. 1e-1},
 lambda_f {0.99, 0.995, 0.999}, lambda_a {0.9, 0.95} chose mu_f 1e-2, lambda_f 0.995, lambda_a
