@@ -86,7 +86,8 @@ BARS = {
 
 
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
-#: default, what, plants).  Each row adds one remedy to the row above; the last is the default.
+#: default, what, plants).  Each row adds one remedy to the row above (the ``delayed:`` rows to
+#: Algorithm 3 as in "+ kappa 0.3"); "+ gamma 0.3" and "delayed: sigma 0.8" are the default.
 PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1}
 LIMIT_100 = {"u_min": -100.0, "u_max": 100.0}
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
@@ -97,9 +98,10 @@ SELECTION = [
      RANDOM),
     ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1}, "Algorithm 2's input std 0.3",
      RANDOM + DELAYED),
-    ("+ abs(u) <= 100", LIMIT_100 | {"sigma": 1.0, "gamma": 0.1},
-     "not adopted: see the robustness table", RANDOM + DELAYED),
-    ("+ gamma 0.3", {"sigma": 1.0}, "Algorithm 2's action std 0.3 (W_ra)", RANDOM),
+    ("+ gamma 0.3", {"sigma": 1.0}, "Algorithm 2's action std 0.3 (W_ra): the default",
+     RANDOM),
+    ("+ abs(u) <= 100", LIMIT_100, "on the default; not adopted: see the robustness table",
+     RANDOM + DELAYED),
     ("delayed: kappa 0.3", {"kappa": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's kappa",
      DELAYED),
     ("delayed: gamma 0.3", {"gamma": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's gamma",
@@ -637,7 +639,8 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         f"{picked['random'][0]}-{picked['random'][-1]} for the three random regimes, "
         f"{picked['delayed'][0]}-{picked['delayed'][-1]} for the delayed plants (disjoint from "
         "the test seeds of bars.md and ablation.md). Each row adds one change to the row "
-        "above; the delayed rows change the default of Algorithm 3. Cells: median error / "
+        "above, but '+ abs(u) <= 100' widens the default's limits (both algorithms) and the "
+        "delayed rows change the default of Algorithm 3. Cells: median error / "
         "fraction < 0.01 / < 0.05 / diverged.") + [
         "| step | what | " + " | ".join(c.plant for c in cases) + " |",
         "|---|---|" + "---|" * len(cases),
