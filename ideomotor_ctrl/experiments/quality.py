@@ -136,12 +136,7 @@ def draw(plant: str, seed: int):
 
 def small_gain_seeds(plant: str = "rnn-diverging", seeds=SMALL_GAIN_SEEDS) -> list[int]:
     """The seeds of ``seeds`` whose draw of ``plant`` has ``|c'b| < SMALL_GAIN``."""
-
-    def gain(s):
-        p = draw(plant, s)
-        return abs(float((p.C @ p.B)[0, 0]))
-
-    return [s for s in seeds if gain(s) < SMALL_GAIN]
+    return [s for s in seeds if _one_step_gain(draw(plant, s)) < SMALL_GAIN]
 
 
 def _overrides(label: str) -> dict:
@@ -605,16 +600,14 @@ def lagged_disturbance(args) -> dict:
     """
     from threadpoolctl import threadpool_limits
 
-    from .. import plants as plant_registry
     from ..controllers.base import ControllerFault
     from ..seeding import seed_streams
     from .paper_random import IDRNNFactory
 
     label, over, seed, quick = args
     steps, at = (1200, 700) if quick else (3000, DISTURBANCE_AT)
-    plant_seed, ctrl_seed = seed_streams(seed)
-    plant = plant_registry.make("rnn-oscillatory", seed=plant_seed)
-    ctrl = IDRNNFactory(tuple(over.items()))(CASES[1], plant, ctrl_seed)
+    plant = draw("rnn-oscillatory", seed)
+    ctrl = IDRNNFactory(tuple(over.items()))(CASES[1], plant, seed_streams(seed)[1])
     x = plant.x0.copy()
     y_m, errors = plant.output(x)[0], np.full(steps, math.inf)
     with threadpool_limits(limits=1):
