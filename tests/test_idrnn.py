@@ -14,6 +14,7 @@ def manual_tick(c, y, r):
     s = c.state
     v_r, v_p, v_a = s.v_r.copy(), s.v_p.copy(), s.v_a.copy()
     P_a, W_ar, P_p, W_pr = s.P_a.copy(), s.W_ar.copy(), s.P_p.copy(), s.W_pr.copy()
+    lo, hi = c.action_range  # the range in use on this tick
     l_tau, tau = c.reservoir.leak * c.reservoir.tau, c.reservoir.tau
     sv = np.tanh(v_r + c.reservoir.bias)
     W = W_pr[c.controlled]
@@ -21,12 +22,12 @@ def manual_tick(c, y, r):
     base = (1 - l_tau) * W @ v_r + tau * W @ c.W_rr @ sv + tau * W @ c.W_rp @ v_p
     yhat = base + tau * M @ v_a  # the prediction of y with the action applied
     ym = np.linalg.pinv(M) @ (r - base - c.innovation * (y[c.controlled] - yhat)) / tau
-    ym = np.clip(ym, c.u_min, c.u_max)  # the motor target: the range only
+    ym = np.clip(ym, lo, hi)  # the motor target: the range only
     rls.rls_step(P_a, W_ar, ym, v_r, mu=c.mu_a, lam=c.lambda_a, regularizer=c.regularizer)
     v_r = (1 - l_tau) * v_r + tau * (c.W_rp @ v_p + c.W_rr @ sv + c.W_ra @ v_a)
     rls.rls_step(P_p, W_pr, y, v_r, mu=c.mu_p, lam=c.lambda_p, regularizer=c.regularizer)
     v_p = (1 - c.alpha) * W_pr @ v_r + c.alpha * y
-    u = np.clip(np.clip(W_ar @ v_r, v_a - c.du_max, v_a + c.du_max), c.u_min, c.u_max)
+    u = np.clip(np.clip(W_ar @ v_r, v_a - c.du_max, v_a + c.du_max), lo, hi)
     return u, v_r, W_ar, W_pr
 
 
@@ -49,7 +50,7 @@ def test_one_tick_matches_algorithm_2_by_hand(du_max):
 def test_full_innovation_target_is_the_applied_action_corrected_by_the_observed_error():
     # innovation = 1: line 8 needs the read-out only for the gain M (IDRNN docstring)
     plant = ic.plants.make("rnn-converging", seed=1)
-    c = IDRNN(seed=1, warmup=20, innovation=1.0, u_min=-np.inf, u_max=np.inf)  # no clipping
+    c = IDRNN(seed=1, warmup=20, innovation=1.0, u_start=np.inf)  # no clipping
     x, r = plant.x0, np.array([0.2])
     for _ in range(40):
         x = plant.update(x, c.step(plant.output(x), r))
@@ -170,10 +171,70 @@ def test_non_finite_measurement_writes_nothing(y, r):
     ({"forgetting": "none"}, "forgetting='none'"),
     ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"controlled": [3]}, "controlled"),
     ({"du_max": 0.0}, "du_max"), ({"du_max": -1.0}, "du_max"), ({"du_max": float("nan")}, "du_max"),
+    ({"u_start": 0.0}, "u_start"), ({"u_start": float("nan")}, "u_start"),
+    ({"widen_after": -1}, "widen_after=-1"),
 ])
 def test_bad_parameters_name_the_parameter(kw, match):
     with pytest.raises(ValueError, match=match):
         IDRNN(**kw)
+
+
+def test_a_limit_held_widen_after_ticks_doubles_its_distance_from_the_centre():
+    # hard limits [-3, 5]: centre 1, start range 1 +- 1
+    c = IDRNN(seed=0, u_min=-3.0, u_max=5.0, u_start=1.0, widen_after=3)
+    assert [a.tolist() for a in c.action_range] == [[0.0], [2.0]]
+    at_high, at_low = np.array([2.0]), np.array([0.0])
+    for u in (at_high, at_high, at_low, at_high, at_high):  # the other limit held in between
+        c._widen(u)
+    assert c.action_range[1].tolist() == [2.0]
+    c._widen(at_high)  # the third tick at the high limit since the low one was held
+    assert [a.tolist() for a in c.action_range] == [[0.0], [3.0]]
+    for _ in range(3):
+        c._widen(np.array([3.0]))
+    assert c.action_range[1].tolist() == [5.0]  # 1 + 2 (3 - 1) = 5: the actuator's limit
+    for _ in range(9):
+        c._widen(np.array([5.0]))
+    assert [a.tolist() for a in c.action_range] == [[0.0], [5.0]]  # never beyond it
+    c.reset()
+    assert [a.tolist() for a in c.action_range] == [[0.0], [2.0]]
+
+
+def test_widening_range_tracks_a_tiny_gain_draw_the_fixed_range_cannot():
+    # tuning draw 1463 of rnn-diverging, |c'b| < 0.03 (diagnosis.md): the exact one-step
+    # inverse needs |u| far above 10; the range widens where the action holds its limit
+    from ideomotor_ctrl.metrics import running_away
+    from ideomotor_ctrl.seeding import seed_streams
+
+    plant_seed, ctrl_seed = seed_streams(1463)
+    plant = ic.plants.make("rnn-diverging", seed=plant_seed)
+    runs = {}
+    for widen_after in (0, 50):
+        c = IDRNN(seed=ctrl_seed, widen_after=widen_after)
+        runs[widen_after] = ic.simulate(plant, c, ic.targets.sine(period=100), 3000)
+        runs[widen_after].high = c.action_range[1][0]
+    fixed, widening = runs[0], runs[50]
+    assert fixed.high == 10.0 and running_away(fixed.y, fixed.r)
+    assert widening.high > 10.0 and widening.status == "finished"
+    assert widening.mae(last=100) < 0.01
+
+
+def test_range_in_use_is_state_checkpointed_and_kept_by_the_frozen_form():
+    c = IDRNN(seed=0, u_start=1.0, widen_after=2, warmup=0)
+    for _ in range(4):  # at the low limit: -1 widens to -2 after 2 ticks, then to -4
+        c._widen(c.action_range[0])
+    assert c.action_range[0].tolist() == [-4.0]
+    twin = IDRNN(seed=0, u_start=1.0, widen_after=2, warmup=0)
+    twin.set_state(c.get_state())
+    assert twin.action_range[0].tolist() == [-4.0]
+    assert [a.tolist() for a in c.frozen().action_range] == [[-4.0], [1.0]]
+
+
+def test_for_plant_keeps_the_plant_limits_in_its_normalised_units():
+    tank = ic.plants.make("heating-tank")
+    c = ic.controllers.make("idrnn", seed=0, plant=tank, delay=20)
+    assert [a.tolist() for a in c.action_range] == [[-1.0], [1.0]]
+    assert not c._widening  # the plant's range is narrower than u_start: nothing to widen
+    assert ic.controllers.make("idrnn", seed=0).action_range[1].tolist() == [10.0]
 
 
 def test_unknown_parameter_lists_the_allowed_ones():

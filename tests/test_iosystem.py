@@ -102,7 +102,8 @@ def test_controller_system_signals_state_and_purity():
 def test_memory_per_tick_is_the_state_size():
     ctrl = ic.IDRNN(seed=0, delay=20)
     n, d = ctrl.n_r, ctrl.delay
-    expected = 3 * n * n + (d + 5) * n + 3  # v_r, W_pr, W_ar, W_fr, history; v_p, v_a, tick
+    # v_r, W_pr, W_ar, W_fr, history; v_p, v_a, tick; the action range and its hold counts
+    expected = 3 * n * n + (d + 5) * n + 3 + 4
     assert state_floats(ctrl) == expected == ctrl.to_iosystem().nstates
     assert state_floats(ctrl, "frozen") == n + 2
 

@@ -19,21 +19,24 @@ describe = _CONTROLLERS.describe
 factory = _CONTROLLERS.factory
 make = _CONTROLLERS.make
 
-register("idrnn", lambda seed=None, **p: IDRNN(seed=seed, **p),
+
+def _for_plant(cls, **fixed):
+    """A factory of ``cls``; given a plant, sized for it and with its action limits
+    (``cls.for_plant``)."""
+    def factory(seed=None, plant=None, **params):
+        if plant is None:
+            return cls(seed=seed, **fixed, **params)
+        return cls.for_plant(plant, seed=seed, **fixed, **params)
+
+    factory.__doc__ = f"{cls.__name__}; given a plant, with the plant's action limits."
+    return factory
+
+
+register("idrnn", _for_plant(IDRNN),
          "ideomotor RNN, Algorithm 2 (Algorithm 3 with delay > 0), default preset")
-register("idrnn-paper-literal",
-         lambda seed=None, **p: IDRNN(seed=seed, preset="paper-literal", **p),
+register("idrnn-paper-literal", _for_plant(IDRNN, preset="paper-literal"),
          "ideomotor RNN exactly as printed (fails: see PAPER-NOTES)")
-
-
-def _dra(seed=None, plant=None, **params):
-    """The DRA; given a plant, with the plant's action limits (:meth:`DRA.for_plant`)."""
-    if plant is None:
-        return DRA(seed=seed, **params)
-    return DRA.for_plant(plant, seed=seed, **params)
-
-
-register("dra", _dra,
+register("dra", _for_plant(DRA),
          "double reservoir architecture (Waegeman et al. 2012), delta=20, lambda=0.9999, mu=1e-6")
 
 

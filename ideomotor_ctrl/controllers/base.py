@@ -56,6 +56,21 @@ class ControllerFault(RuntimeError):
     """A controller could not produce a finite action; its learned state was left finite."""
 
 
+def normalised_limits(plant) -> tuple[np.ndarray, np.ndarray]:
+    """The plant's input limits in its normalised units, ``(low, high)`` (infinite where the
+    plant has none): the limits a controller that sees normalised signals must keep to.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [a.tolist() for a in normalised_limits(ic.plants.make("heating-tank"))]
+    [[-1.0], [1.0]]
+    """
+    lo = plant.scaling.normalise_u(plant.u_min)
+    hi = plant.scaling.normalise_u(plant.u_max)
+    return np.minimum(lo, hi), np.maximum(lo, hi)
+
+
 def signal_counts(ctrl) -> tuple[int, int, int]:
     """``(n_y, n_ref, n_u)`` of a controller: measured outputs, reference channels, actions.
 
@@ -86,16 +101,17 @@ def state_floats(ctrl, form: str = "learning") -> int:
     The learning form's state holds every learned weight and RLS matrix: for the IDRNN
     ``2 n_r^2 + (n_y + n_u + 1) n_r + n_y + n_u + 1`` floats (Algorithm 2), plus
     ``n_r^2 + (q + delay + 1) n_r`` for Algorithm 3 (``P_f``, ``W_fr`` and the ``delay + 1``
-    reservoir states it learns from).  The frozen form stores the activity only.
+    reservoir states it learns from), and ``4 n_u`` for a widening action range (``u_start``,
+    ``widen_after``).  The frozen form stores the activity only.
 
     Examples
     --------
     >>> import ideomotor_ctrl as ic
     >>> ctrl = ic.IDRNN(seed=0)          # n_r = 100: about 160 kB a tick in python-control
     >>> state_floats(ctrl), state_floats(ctrl) * 8 / 1e3, state_floats(ctrl, "frozen")
-    (20303, 162.424, 102)
+    (20307, 162.456, 102)
     >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3
-    260.024
+    260.056
     """
     _check_form(form)
     target = ctrl.frozen() if form == "frozen" else ctrl
@@ -232,7 +248,7 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     >>> ctrl = ic.IDRNN(seed=0, warmup=10)
     >>> sys = ctrl.to_iosystem(name="idrnn")
     >>> sys.input_labels, sys.output_labels, sys.nstates
-    (['y[0]', 'r[0]'], ['u[0]'], 20303)
+    (['y[0]', 'r[0]'], ['u[0]'], 20307)
     >>> x1 = sys.dynamics(0, sys.x0, [0.1, 0.5])     # runs ctrl's own step on a copy
     >>> bool(np.array_equal(x1, sys.x0)), ctrl.tick  # ctrl itself is unchanged
     (False, 0)

@@ -59,7 +59,7 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault, StatefulController
+from .base import ControllerFault, StatefulController, normalised_limits
 from .presets import BY_ALGORITHM
 from .presets import DEFAULT as _IDRNN
 
@@ -78,8 +78,8 @@ DEFAULTS = {
     "regularizer": _IDRNN["regularizer"],
     "symmetrize": _IDRNN["symmetrize"],
     "readout_init_std": _IDRNN["pr_init_std"],
-    "u_min": _IDRNN["u_min"],
-    "u_max": _IDRNN["u_max"],
+    "u_min": -_IDRNN["u_start"],  # the IDRNN's starting range, fixed
+    "u_max": _IDRNN["u_start"],
     "noise_std": 0.0,
     "noise_ticks": 0,
     "readout_inputs": False,
@@ -183,9 +183,7 @@ class DRA(StatefulController):
     def for_plant(cls, plant, **params) -> DRA:
         """A DRA sized for ``plant`` whose action limits are the plant's, in the plant's
         normalised units (the defaults, +-10, where the plant has none)."""
-        lo = plant.scaling.normalise_u(plant.u_min)
-        hi = plant.scaling.normalise_u(plant.u_max)
-        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+        lo, hi = normalised_limits(plant)
         params.setdefault("u_min", np.where(np.isfinite(lo), lo, DEFAULTS["u_min"]))
         params.setdefault("u_max", np.where(np.isfinite(hi), hi, DEFAULTS["u_max"]))
         return cls(n_y=plant.n_y, n_u=plant.n_u, **params)

@@ -31,8 +31,9 @@ runs one pass of the algorithm's main loop and returns ``u[k]``, which drives th
   ``k < delay``: no observation exists yet);
 - line 15 [17]: ``v_p <- (1 - alpha) W_pr v_r + alpha y``;
 - [18]: ``v_f <- W_fr v_r`` (printed ``W_f v_f``, a typo: PAPER-NOTES item 11);
-- line 16 [19]: ``v_a <- W_ar v_r``, clipped to ``[u_min, u_max]`` (the motor target too)
-  and to ``du_max`` of the previous action.
+- line 16 [19]: ``v_a <- W_ar v_r``, clipped to the action range (the motor target too) and to
+  ``du_max`` of the previous action; the range starts at ``u_start`` about the centre and
+  widens, up to ``[u_min, u_max]``, where the action holds one of its limits (``widen_after``).
 
 ``W_fr v_r[k]`` predicts ``y[k + delay]``, so the delayed form makes ``y[k + delay]`` follow the
 ``r`` it is given: with ``preview = delay`` (the default), ``simulate`` gives it
@@ -44,7 +45,8 @@ its perception's prediction error.  The draws of the random networks it fails on
 those whose output is least predictable from its own input-output history, a property of the
 draw (``diagnosis.md``: the exact one-step inverse with the full state tracks them); a few
 draws have a one-step gain ``|c'b|`` so small that even the exact inverse needs ``|u|`` near
-100, beyond the default's limits.  Most failing runs settle on a steady error of 0.01 to 0.1
+100, beyond the default's starting range (``u_start``), which therefore widens where the
+action holds a limit (``widen_after``).  Most failing runs settle on a steady error of 0.01 to 0.1
 with small actions; ``M`` does not change sign after the warm-up.  On ``rnn-diverging`` a few
 burst instead: the plant integrates, its hidden state drifts while ``y`` tracks, and when a
 component crosses the knee of ``tanh`` the plant changes under the learned model; the output
@@ -71,10 +73,11 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault, StatefulController
+from .base import ControllerFault, StatefulController, normalised_limits
 from .presets import PRESETS, by_algorithm
 
 MOTOR_TARGETS = ("derivation", "printed")
+WIDEN_FACTOR = 2.0  # a widened limit doubles its distance from the range's centre (widen_after)
 
 
 def _smallest_gain(M: np.ndarray) -> float:
@@ -135,7 +138,26 @@ class IDRNN(StatefulController):
         Std of the initial ``W_pr`` (Algorithm 2) or ``W_fr`` (Algorithm 3); ``N(0, *)`` in the
         paper.
     u_min, u_max : float or array_like
-        Action limits (normalised units); the motor target is clipped to them too.
+        The actuator's limits (normalised units): the action and the motor target never leave
+        them (default none; :meth:`for_plant` takes a plant's).
+    u_start : float or array_like
+        ``> 0``: the action range starts at ``c +- u_start`` within ``[u_min, u_max]``, ``c``
+        the centre of ``[u_min, u_max]`` (0 where a limit is infinite); ``inf``: ``[u_min,
+        u_max]`` from the start.  A cautious range for a plant the controller knows nothing
+        of: the default's is 10, which bounds the bursts of Algorithm 2 behind a lagging
+        sensor (its actions then alternate between the limits; with ``|u| <= 100`` they do
+        not recover from a step disturbance, ``selection.md``, robustness).
+    widen_after : int
+        ``N >= 0``: once the action has held one limit of the range for ``N`` ticks (after the
+        warm-up) since it last held the other one, or since that limit last widened, the
+        limit doubles its distance from ``c``, up to ``u_min`` or ``u_max``; 0: the range
+        stays.  A draw with a tiny one-step gain ``|c'b|`` needs actions near 100, and its
+        action sits at one limit while the output runs away (``diagnosis.md``, tiny one-step
+        gain: the exact inverse fails within 10 and tracks within 100); the bursts behind a
+        lag alternate between both limits and never widen the range.  ``N = 50`` in the
+        default: no runaway on the 22 tiny-gain tuning draws, against 10 with the range fixed
+        at 10 and 2 with it fixed at 100 (``diagnosis.md``).  :attr:`action_range` is the
+        range in use.
     du_max : float or array_like
         Rate limit ``|u[k] - u[k-1]| <= du_max`` (normalised units per tick, ``> 0``; ``inf``:
         none), an actuator's slew limit, on the action only: the motor target of line 8 is
@@ -261,6 +283,17 @@ class IDRNN(StatefulController):
         self.u_max = check_array("u_max", np.broadcast_to(p["u_max"], (self.n_u,)), allow_inf=True)
         if np.any(self.u_min >= self.u_max):
             raise ValueError(f"u_min={self.u_min} must be below u_max={self.u_max}")
+        self.u_start = check_array("u_start", np.broadcast_to(p["u_start"], (self.n_u,)),
+                                   allow_inf=True)
+        if np.any(self.u_start <= 0.0):
+            raise ValueError(f"u_start={self.u_start} must be > 0 (inf: start at [u_min, u_max])")
+        self.widen_after = check_int("widen_after", p["widen_after"], low=0)
+        finite = np.isfinite(self.u_min) & np.isfinite(self.u_max)
+        self._centre = 0.5 * (np.where(finite, self.u_min, 0.0) + np.where(finite, self.u_max, 0.0))
+        self._start = (np.maximum(self._centre - self.u_start, self.u_min),
+                       np.minimum(self._centre + self.u_start, self.u_max))
+        narrower = bool(np.any((self._start[0] > self.u_min) | (self._start[1] < self.u_max)))
+        self._widening = self.learn and self.widen_after > 0 and narrower
         self.du_max = check_array("du_max", np.broadcast_to(p["du_max"], (self.n_u,)),
                                   allow_inf=True)
         if np.any(self.du_max <= 0.0):
@@ -307,6 +340,23 @@ class IDRNN(StatefulController):
                              "motor_target": "u"}
         self.reset()
 
+    @classmethod
+    def for_plant(cls, plant, **params) -> IDRNN:
+        """An IDRNN sized for ``plant`` whose actuator limits ``u_min``, ``u_max`` are the
+        plant's, in the plant's normalised units (none where the plant has none).
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> ctrl = IDRNN.for_plant(ic.plants.make("heating-tank"), delay=20, seed=0)
+        >>> [a.tolist() for a in ctrl.action_range]
+        [[-1.0], [1.0]]
+        """
+        lo, hi = normalised_limits(plant)
+        params.setdefault("u_min", lo)
+        params.setdefault("u_max", hi)
+        return cls(n_y=plant.n_y, n_u=plant.n_u, **params)
+
     # --- set-up -----------------------------------------------------------------------------
     def _layout(self) -> dict[str, tuple[int, ...]]:
         n, q = self.n_r, self.controlled.size
@@ -319,6 +369,8 @@ class IDRNN(StatefulController):
         layout |= {"tick": ()} | weights | {"P_p": (n, n), "P_a": (n, n)}
         if self.lookahead:
             layout |= {"P_f": (n, n), "history": (self.lookahead + 1, n)}
+        if self._widening:  # the range in use, and ticks held at each limit
+            layout |= {"u_low": (self.n_u,), "u_high": (self.n_u,), "u_held": (2, self.n_u)}
         return layout
 
     def _babble_sequence(self, rng) -> np.ndarray:
@@ -330,7 +382,7 @@ class IDRNN(StatefulController):
         for k in range(self.warmup):
             prev = c * prev + w[k]
             seq[k] = prev
-        return np.clip(seq, self.u_min, self.u_max)
+        return np.clip(seq, self._start[0], self._start[1])
 
     def _explore_sequence(self, rng) -> np.ndarray:
         """AR(1) exploration after the warm-up, amplitude decaying linearly to 0 (drawn once;
@@ -358,6 +410,8 @@ class IDRNN(StatefulController):
             s.W_pr[...] = self._readout0
         for name in ("P_p", "P_a") + (("P_f",) if self.lookahead else ()):
             np.fill_diagonal(getattr(s, name), self.eta)
+        if self._widening:
+            s.u_low[...], s.u_high[...] = self._start
 
     # --- the algorithm ----------------------------------------------------------------------
     @property
@@ -435,15 +489,50 @@ class IDRNN(StatefulController):
             return mu
         return mu * K if tick % K == 0 else 0.0
 
+    @property
+    def action_range(self) -> tuple[np.ndarray, np.ndarray]:
+        """The action range in use, ``(low, high)`` (copies): ``u_start`` about the centre,
+        widened where the action held a limit (``widen_after``), within ``[u_min, u_max]``.
+
+        Examples
+        --------
+        >>> [a.tolist() for a in IDRNN(seed=0).action_range]
+        [[-10.0], [10.0]]
+        """
+        lo, hi = (self.state.u_low, self.state.u_high) if self._widening else self._start
+        return lo.copy(), hi.copy()
+
     def _limit(self, u: np.ndarray, previous: np.ndarray | None = None) -> np.ndarray:
         """``u`` clipped in place to ``previous +- du_max`` (the action of the previous tick,
-        for an action; skipped without a rate limit), then to ``[u_min, u_max]`` (``np.clip``
+        for an action; skipped without a rate limit), then to the action range (``np.clip``
         costs 3x more per call)."""
         if previous is not None and self._rate_limited:
             np.maximum(u, previous - self.du_max, out=u)
             np.minimum(u, previous + self.du_max, out=u)
-        np.maximum(u, self.u_min, out=u)
-        return np.minimum(u, self.u_max, out=u)
+        lo, hi = (self.state.u_low, self.state.u_high) if self._widening else self._start
+        np.maximum(u, lo, out=u)
+        return np.minimum(u, hi, out=u)
+
+    def _widen(self, u: np.ndarray) -> None:
+        """Count the ticks the action ``u`` holds each limit of the range, and widen a limit
+        held ``widen_after`` ticks since the other was last held (``u_start``,
+        ``widen_after``).  A loop over the actions: a handful of them, and a float each."""
+        s = self.state
+        for i in range(self.n_u):
+            if u[i] >= s.u_high[i]:
+                side, limit, bound = 1, s.u_high, self.u_max[i]
+            elif u[i] <= s.u_low[i]:
+                side, limit, bound = 0, s.u_low, self.u_min[i]
+            else:
+                continue
+            held = s.u_held[:, i]
+            held[1 - side] = 0.0
+            held[side] += 1.0
+            if held[side] >= self.widen_after:
+                c = self._centre[i]
+                wider = c + WIDEN_FACTOR * (limit[i] - c)
+                limit[i] = min(wider, bound) if side else max(wider, bound)
+                held[side] = 0.0
 
     def _inverse(self, M: np.ndarray) -> np.ndarray:
         """``M^+`` (or the damped inverse ``M' (M M' + eps I)^-1``) of the ``q x n_a`` matrix."""
@@ -541,6 +630,8 @@ class IDRNN(StatefulController):
         v_p *= 1.0 - self.alpha
         v_p += self.alpha * y
         self._action(s.v_r, W.W_ar, tick, out=s.v_a)  # line 16 [19]
+        if self._widening and tick >= self.warmup:
+            self._widen(s.v_a)
         if learn:
             s.tick[()] = tick + 1
         self._signals = {"prediction": prediction, "perception": v_p}
@@ -609,6 +700,8 @@ class IDRNN(StatefulController):
         """
         params = {k: v for k, v in self.params.items() if k in PRESETS[self.preset]}
         params["preview"] = self.preview
+        params["u_min"], params["u_max"] = self.action_range  # the range in use, fixed
+        params["u_start"] = math.inf
         twin = IDRNN(delay=self.delay, preset=self.preset, seed=self.seed, n_y=self.n_y,
                      n_u=self.n_u, controlled=self.controlled.tolist(), learn=False, **params)
         twin._frozen_weights = StateVector(

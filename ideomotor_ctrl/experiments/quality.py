@@ -51,10 +51,10 @@ VARIANTS = [
     ("no innovation", {"innovation": 0.0}, "line 8 aims at r itself (Algorithm 2)"),
     ("kappa=0.1", {"kappa": 0.1}, "the paper's input std for Algorithm 2 too"),
     ("gamma=0.1", {"gamma": 0.1}, "the paper's action std for Algorithm 2 too"),
-    ("limits 100", {"u_min": -100.0, "u_max": 100.0},
-     "abs(u) <= 100 (the tiny-gain remedy, not adopted)"),
-    ("no action limits", {"u_min": -math.inf, "u_max": math.inf},
-     "actions and motor target unclipped"),
+    ("no widening", {"widen_after": 0}, "the action range stays at abs(u) <= 10"),
+    ("limits 100", {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf},
+     "abs(u) <= 100 from the start, no widening"),
+    ("no action limits", {"u_start": math.inf}, "actions and motor target unclipped"),
     ("paper mu", {"mu_a": 1e-3, "mu_p": 1e-6}, "the paper's non-fading regularisation"),
     ("sigma=1.5", {"sigma": 1.5}, "the paper's reservoir std (with 1/sqrt(n_r))"),
     ("sigma=1", {"sigma": 1.0}, "Algorithm 2's reservoir std for Algorithm 3 too"),
@@ -88,20 +88,22 @@ BARS = {
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above (the ``delayed:`` rows to
 #: Algorithm 3 as in "+ kappa 0.3"); "+ gamma 0.3" and "delayed: sigma 0.8" are the default.
-PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1}
-LIMIT_100 = {"u_min": -100.0, "u_max": 100.0}
+FIXED_10 = {"widen_after": 0}  # the action range stays at abs(u) <= 10
+PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10
+LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf}
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
 DELAYED = ("linear-oscillator", "rnn-delayed")
 SELECTION = [
     ("previous default", PREVIOUS, "innovation 0, kappa 0.1", RANDOM),
     ("+ innovation 0.5", PREVIOUS | {"innovation": 0.5}, "line 8 aims at r - 0.5 (y - yhat)",
      RANDOM),
-    ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1}, "Algorithm 2's input std 0.3",
+    ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1} | FIXED_10, "Algorithm 2's input std 0.3",
      RANDOM + DELAYED),
-    ("+ gamma 0.3", {"sigma": 1.0}, "Algorithm 2's action std 0.3 (W_ra): the default",
-     RANDOM),
-    ("+ abs(u) <= 100", LIMIT_100, "on the default; not adopted: see the robustness table",
-     RANDOM + DELAYED),
+    ("+ gamma 0.3", {"sigma": 1.0} | FIXED_10, "Algorithm 2's action std 0.3 (W_ra)", RANDOM),
+    ("+ widening range", {"sigma": 1.0}, "abs(u) <= 10 to start, a limit held 50 ticks "
+     "doubles (widen_after): the default", RANDOM),
+    ("+ abs(u) <= 100", LIMIT_100, "the range fixed at 100 from the start, in place of the "
+     "widening one (both algorithms); not adopted: see the robustness table", RANDOM + DELAYED),
     ("+ abs(u) <= 100, du_max 5", LIMIT_100 | {"du_max": 5.0},
      "the wide range rate-limited (robust behind the lag, below); Algorithm 2", RANDOM),
     ("delayed: kappa 0.3", {"kappa": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's kappa",
@@ -119,7 +121,7 @@ SELECTION = [
 
 #: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
 #: the first ``ROBUSTNESS_SEEDS`` tuning seeds of rnn-oscillatory.
-ROBUSTNESS = [("default", {}), ("+ abs(u) <= 100", LIMIT_100),
+ROBUSTNESS = [("default", {}), ("no widening", FIXED_10), ("+ abs(u) <= 100", LIMIT_100),
               ("no innovation", {"innovation": 0.0}), ("gamma 0.1", {"gamma": 0.1}),
               ("delayed IDRNN, delay 2", {"delay": 2}),
               ("delayed IDRNN, delay 2, abs(u) <= 100", {"delay": 2} | LIMIT_100),
@@ -130,6 +132,9 @@ SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plan
 #: Draws with a tiny one-step gain: the seeds in this range (all >= 1000, so never test seeds)
 #: whose ``rnn-diverging`` draw has ``|c'b| <`` :data:`SMALL_GAIN`.
 SMALL_GAIN, SMALL_GAIN_SEEDS = 0.03, range(1000, 3000)
+#: The IDRNN rows of the tiny-gain table: label (of VARIANTS) -> what.
+SMALL_GAIN_ROWS = {"default": "default (widening)", "no widening": "range fixed at 10",
+                   "limits 100": "range fixed at 100"}
 
 
 def draw(plant: str, seed: int):
@@ -271,7 +276,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         for group, members in (("random", RANDOM), ("delayed", DELAYED))
         if set(plants) & set(members)]
     small = small_gain_seeds(seeds=SMALL_GAIN_SEEDS[:60] if quick else SMALL_GAIN_SEEDS)
-    plan += [("default", small, ["rnn-diverging"]), ("limits 100", small, ["rnn-diverging"])]
+    plan += [(label, small, ["rnn-diverging"]) for label in SMALL_GAIN_ROWS]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     robust_seeds = list(TUNING_SEEDS[: 1 if quick else ROBUSTNESS_SEEDS])
@@ -402,13 +407,21 @@ def _small_gain_section(rows, seeds, oracles) -> str:
     lines = ["", f"## Draws with a tiny one-step gain (rnn-diverging, abs(c'b) < {SMALL_GAIN})",
              "", f"Every seed {SMALL_GAIN_SEEDS.start}-{SMALL_GAIN_SEEDS.stop - 1} whose "
              "rnn-diverging draw has a one-step gain this small (about 1 % of draws): the exact "
-             "one-step inverse with the full state (`oracle_inverse`) and the default IDRNN, "
-             "with actions limited to 10 (the default) and to 100.", "",
-             "| seed | oracle, abs(u) <= 10 | oracle, abs(u) <= 100 | IDRNN default (10) | "
-             "IDRNN, limits 100 |", "|---|---|---|---|---|"]
+             "one-step inverse with the full state (`oracle_inverse`) with actions limited to "
+             "10 and to 100, and the IDRNN: the default (abs(u) <= 10 to start, widening "
+             "where the action holds a limit), its range fixed at 10 (`widen_after=0`) and "
+             "fixed at 100 from the start.", "",
+             "| seed | oracle, abs(u) <= 10 | oracle, abs(u) <= 100 | "
+             + " | ".join(f"IDRNN, {what}" for what in SMALL_GAIN_ROWS.values()) + " |",
+             "|---|---|---|" + "---|" * len(SMALL_GAIN_ROWS)]
     for s, (o10, o100) in zip(seeds, oracles, strict=True):
-        lines.append(f"| {s} | {o10:.2g} | {o100:.2g} | {err('default', s)} | "
-                     f"{err('limits 100', s)} |")
+        lines.append(f"| {s} | {o10:.2g} | {o100:.2g} | "
+                     + " | ".join(err(label, s) for label in SMALL_GAIN_ROWS) + " |")
+    if seeds:
+        summary = {what: summarise([_row(rows, label, "rnn-diverging", s) for s in seeds])
+                   for label, what in SMALL_GAIN_ROWS.items()}
+        lines += ["", "Over these draws (median / < 0.01 / < 0.05 / diverged): " + "; ".join(
+            f"{what} {_cell(s)}" for what, s in summary.items()) + "."]
     return "\n".join(lines) + "\n"
 
 
@@ -451,7 +464,7 @@ def diagnose(args) -> dict:
     w = ctrl.warmup
     M = run.signals["motor_gain"][w:, 0]
     u = np.abs(run.u[w:, 0])
-    limit = float(ctrl.u_max[0])
+    limit = float(ctrl.u_start[0])  # the range the IDRNN starts with
     _, _, oracle = oracle_inverse(plant, case.steps, limit)
     y_id, u_id, _ = oracle_inverse(plant, 4000, limit, noise=0.1)
     return {"oracle": oracle, "predictability": predictability(y_id, u_id),
@@ -485,7 +498,7 @@ def diagnose_delayed(args) -> dict:
     tail, finished = min(DELAYED_TAIL, case.steps - d), run.end_tick == case.steps
     y, future = run.y[:, 0], run.signals["future"][:, 0]
     M = run.signals["motor_gain"][-tail:, 0]
-    limit, ahead = float(ctrl.u_max[0]), plant.delay + 1
+    limit, ahead = float(ctrl.u_start[0]), plant.delay + 1
     _, u_oracle, oracle = oracle_inverse(plant, case.steps, limit, ahead=ahead)
     y_id, u_id, _ = oracle_inverse(plant, min(4000, case.steps), limit, noise=0.1, ahead=ahead)
     return {"plant": case.plant, "seed": seed, "error": run.mae(last=100),
@@ -639,7 +652,8 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         f"{picked['delayed'][0]}-{picked['delayed'][-1]} for the delayed plants (disjoint from "
         "the test seeds of bars.md and ablation.md). Each row adds one change to the row "
         "above, but the abs(u) <= 100 rows change the default's limits (the first for both "
-        "algorithms) and the delayed rows change the default of Algorithm 3. Cells: median "
+        "algorithms; the rows above '+ widening range' keep the range at 10, as the default of "
+        "their time did) and the delayed rows change the default of Algorithm 3. Cells: median "
         "error / "
         "fraction < 0.01 / < 0.05 / diverged.") + [
         "| step | what | " + " | ".join(c.plant for c in cases) + " |",
