@@ -421,7 +421,7 @@ def _small_gain_section(rows, seeds, oracles) -> str:
         summary = {what: summarise([_row(rows, label, "rnn-diverging", s) for s in seeds])
                    for label, what in SMALL_GAIN_ROWS.items()}
         lines += ["", "Over these draws (median / < 0.01 / < 0.05 / diverged): " + "; ".join(
-            f"{what} {_cell(s)}" for what, s in summary.items()) + "."]
+            f"{what}: {_cell(s)}" for what, s in summary.items()) + "."]
     return "\n".join(lines) + "\n"
 
 
