@@ -132,6 +132,8 @@ class Plant:
         self.u_max = check_array("u_max", hi, (n_u,), allow_inf=True)
         if np.any(self.u_min > self.u_max):
             raise ValueError(f"u_min={self.u_min} exceeds u_max={self.u_max}: need u_min <= u_max")
+        self.u_min.flags.writeable = self.u_max.flags.writeable = False  # _limited stays true
+        self._limited = bool(np.isfinite(self.u_min).any() or np.isfinite(self.u_max).any())
         self.scaling = scaling if scaling is not None else Scaling.identity(n_y, n_u)
         self.state_names = state_names or [f"x[{i}]" for i in range(n_x)]
         self.input_names = input_names or [f"u[{i}]" for i in range(n_u)]
@@ -162,7 +164,7 @@ class Plant:
 
     def saturate(self, u, ops=NUMPY):
         """Clip ``u`` to the input limits."""
-        if np.all(np.isinf(self.u_min)) and np.all(np.isinf(self.u_max)):
+        if not self._limited:  # checked once: two numpy reductions a tick cost more than the plant
             return u
         return ops.clip(u, self.u_min, self.u_max)
 
