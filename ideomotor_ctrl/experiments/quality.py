@@ -87,7 +87,8 @@ BARS = {
 
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above (the ``delayed:`` rows to
-#: Algorithm 3 as in "+ kappa 0.3"); "+ gamma 0.3" and "delayed: sigma 0.8" are the default.
+#: Algorithm 3 as in "+ kappa 0.3"); "+ widening range" and "delayed: sigma 0.8" are the
+#: default (the rows above "+ widening range" keep the range at 10, as the default of their time).
 FIXED_10 = {"widen_after": 0}  # the action range stays at abs(u) <= 10
 PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10
 LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf}
