@@ -207,15 +207,12 @@ def test_widening_range_tracks_a_tiny_gain_draw_the_fixed_range_cannot():
 
     plant_seed, ctrl_seed = seed_streams(1463)
     plant = ic.plants.make("rnn-diverging", seed=plant_seed)
-    runs = {}
-    for widen_after in (0, 50):
-        c = IDRNN(seed=ctrl_seed, widen_after=widen_after)
-        runs[widen_after] = ic.simulate(plant, c, ic.targets.sine(period=100), 3000)
-        runs[widen_after].high = c.action_range[1][0]
-    fixed, widening = runs[0], runs[50]
-    assert fixed.high == 10.0 and running_away(fixed.y, fixed.r)
-    assert widening.high > 10.0 and widening.status == "finished"
-    assert widening.mae(last=100) < 0.01
+    fixed, widening = (IDRNN(seed=ctrl_seed, widen_after=n) for n in (0, 50))
+    run_fixed, run_widening = (ic.simulate(plant, c, ic.targets.sine(period=100), 3000)
+                               for c in (fixed, widening))
+    assert fixed.action_range[1][0] == 10.0 and running_away(run_fixed.y, run_fixed.r)
+    assert widening.action_range[1][0] > 10.0 and run_widening.status == "finished"
+    assert run_widening.mae(last=100) < 0.01
 
 
 def test_range_in_use_is_state_checkpointed_and_kept_by_the_frozen_form():

@@ -161,7 +161,7 @@ class IDRNN(StatefulController):
     du_max : float or array_like
         Rate limit ``|u[k] - u[k-1]| <= du_max`` (normalised units per tick, ``> 0``; ``inf``:
         none), an actuator's slew limit, on the action only: the motor target of line 8 is
-        clipped to ``[u_min, u_max]`` alone (clipping it to ``u[k-1] +- du_max`` as well lost
+        clipped to the action range alone (clipping it to ``u[k-1] +- du_max`` as well lost
         most of the robustness below).  The babbling of the warm-up is not limited.  Behind a
         lagging sensor a wide range lets Algorithm 2's actions alternate between the limits;
         the rate limit stops that (``selection.md``, robustness).  Not in the default: with
@@ -499,8 +499,12 @@ class IDRNN(StatefulController):
         >>> [a.tolist() for a in IDRNN(seed=0).action_range]
         [[-10.0], [10.0]]
         """
-        lo, hi = (self.state.u_low, self.state.u_high) if self._widening else self._start
+        lo, hi = self._bounds()
         return lo.copy(), hi.copy()
+
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The action range in use (views: the state's when it widens)."""
+        return (self.state.u_low, self.state.u_high) if self._widening else self._start
 
     def _limit(self, u: np.ndarray, previous: np.ndarray | None = None) -> np.ndarray:
         """``u`` clipped in place to ``previous +- du_max`` (the action of the previous tick,
@@ -509,7 +513,7 @@ class IDRNN(StatefulController):
         if previous is not None and self._rate_limited:
             np.maximum(u, previous - self.du_max, out=u)
             np.minimum(u, previous + self.du_max, out=u)
-        lo, hi = (self.state.u_low, self.state.u_high) if self._widening else self._start
+        lo, hi = self._bounds()
         np.maximum(u, lo, out=u)
         return np.minimum(u, hi, out=u)
 
