@@ -22,13 +22,17 @@ def test_diagnostics_record_motor_gain_and_conditioning():
     plant = ic.plants.make("rnn-converging", seed=1)
     c = IDRNN(seed=0, warmup=20, diagnostics=7)
     run = ic.simulate(plant, c, 0.5, steps=50, record=("motor_gain", "p_a_cond", "p_a_trace",
-                                                       "p_a_diag_ratio", "action_raw"))
+                                                       "p_a_diag_ratio", "action_raw",
+                                                       "action_range", "reservoir"))
     np.testing.assert_allclose(run.signals["motor_gain"][-1], c.motor_gain().ravel())
     # the exact condition number is refreshed at ticks 0, 7, ..., 49 and held in between
     assert run.signals["p_a_cond"][-1, 0] == pytest.approx(np.linalg.cond(c.state.P_a))
     assert run.signals["p_a_cond"][47, 0] == run.signals["p_a_cond"][43, 0]
     assert run.signals["p_a_trace"][-1, 0] == pytest.approx(np.trace(c.state.P_a))
     assert run.signals["p_a_diag_ratio"][-1, 0] >= 1.0
+    np.testing.assert_array_equal(run.signals["reservoir"][-1], c.state.v_r)
+    np.testing.assert_array_equal(run.signals["action_range"][-1], np.concatenate(c.action_range))
+    assert np.all(np.abs(run.signals["action_raw"][-1]) > 0.0)  # W_ar v_r, learned from tick 20
     assert "motor_gain" not in IDRNN(seed=0).signals()  # off by default
 
 
@@ -168,18 +172,23 @@ def test_predictability_separates_a_deterministic_signal_from_noise():
 def test_quick_experiment_writes_every_table(tmp_path):
     written = quality.run(tmp_path, seeds=1, jobs=1, quick=True)
     names = {p.name for p in written}
-    assert names == {"runs.csv", "bars.md", "ablation.md", "selection.md", "diagnosis.md"}
+    assert names == {"runs.csv", "bars.md", "ablation.md", "selection.md", "diagnosis.md",
+                     "attempts.md"}
+    attempts = (tmp_path / "quality-quick" / "attempts.md").read_text()
+    for label, _, _, plant in quality.ATTEMPTS:
+        assert f"| {label.removeprefix('tried: ')} |" in attempts and f"## {plant}" in attempts
+    assert "| - |" not in attempts  # every row ran
     selection = (tmp_path / "quality-quick" / "selection.md").read_text()
     for label, *_ in quality.SELECTION + quality.ROBUSTNESS:
         assert f"| {label} |" in selection
     assert "## Robustness" in selection
     diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
-    assert "## The delayed IDRNN on rnn-delayed" in diagnosis
+    assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis
 
 
 def test_table_labels_cannot_break_a_markdown_row():
-    for label, _, what, *_ in quality.VARIANTS + quality.SELECTION:
+    for label, _, what, *_ in quality.VARIANTS + quality.SELECTION + quality.ATTEMPTS:
         assert "|" not in label + what, label
 
 
@@ -222,3 +231,15 @@ def test_predictability_ahead_needs_the_lags_that_reach_it():
     y = np.r_[np.zeros(10), u[:-10]]  # y[k] = u[k - 10]: known 10 ticks ahead from u's lags
     assert oracles.predictability(y, u, ahead=5, u_lags=12, features=20) < 1e-6
     assert oracles.predictability(y, u, ahead=15, u_lags=12, features=20) > 0.5
+
+
+def test_hindsight_fit_of_the_delayed_run_reads_the_reservoir_delay_ticks_before():
+    """y[k + d] is a linear function of v_r[k] here, so the fit is exact; shifted, it is not."""
+    rng = np.random.default_rng(0)
+    d, n = 5, 400
+    reservoir, u = rng.normal(size=(n, 3)), rng.normal(size=n)
+    y = np.zeros(n)
+    y[d:] = reservoir[:-d] @ [1.0, -2.0, 0.5]
+    fit = quality._hindsight(reservoir, u, y, d, tail=300)
+    assert fit["hindsight"] < 1e-6 and fit["hindsight_lags"] < 1e-6
+    assert quality._hindsight(reservoir, u, np.roll(y, 1), d, tail=300)["hindsight"] > 0.1

@@ -223,8 +223,9 @@ class IDRNN(StatefulController):
         (``comparisons/quality``).
     diagnostics : int
         0 (default): off.  ``N >= 1``: :meth:`signals` also gives the motor gain, the raw
-        action, traces and conditioning of ``P`` (the exact condition number every ``N``
-        ticks), for ``simulate(..., record=...)``.
+        action, the action range in use, the reservoir state, traces and conditioning of
+        ``P`` (the exact condition number every ``N`` ticks), for
+        ``simulate(..., record=...)``.
     learn : bool
         False gives the frozen form: weights fixed, state = network activity only.
 
@@ -654,6 +655,8 @@ class IDRNN(StatefulController):
         sig = self._signals
         sig["motor_gain"] = self.motor_gain().ravel()
         sig["action_raw"] = W.W_ar @ s.v_r
+        sig["action_range"] = np.concatenate(self._bounds())
+        sig["reservoir"] = s.v_r.copy()
         if not self.learn:
             return
         d = np.diagonal(s.P_a)
@@ -673,6 +676,9 @@ class IDRNN(StatefulController):
 
         With ``diagnostics=N > 0`` also: ``motor_gain`` (``M``, flattened, as
         :meth:`motor_gain`), ``action_raw`` (``W_ar v_r`` before the action limits),
+        ``action_range`` (the range in use, low then high: :attr:`action_range`),
+        ``reservoir`` (``v_r`` after the tick, whose read-outs give this tick's action and
+        predictions),
         ``p_a_trace`` and ``p_p_trace`` (traces of ``P_a``, ``P_p``), ``p_a_diag_ratio``
         (largest over smallest diagonal entry of ``P_a``, a cheap conditioning indicator) and
         ``p_a_cond`` (the exact 2-norm condition number of ``P_a``, O(n_r^3), recomputed every

@@ -86,9 +86,31 @@ def predictability(y, u, *, lags: int = 6, features: int = 300, seed=0, ahead: i
     X = np.array([np.r_[y[k - lags : k][::-1], u[k - u_lags : k][::-1]] for k in ks])
     X = np.hstack([X, np.tanh(X @ rng.normal(0.0, 0.5, (X.shape[1], features)))])
     target, n = y[first + ahead - 1 :], int(0.6 * len(ks))
-    A = X[:n]
-    w = np.linalg.solve(A.T @ A + 1e-6 * np.eye(A.shape[1]), A.T @ target[:n])
+    w = _ridge(X[:n], target[:n])
     return float(np.mean(np.abs(X[n:] @ w - target[n:])))
+
+
+def hindsight_error(X, target) -> float:
+    """The best a linear read-out of the features ``X`` (rows: ticks) could have done on
+    ``target`` over the same ticks, knowing them: the in-sample mean absolute error of a
+    ridge regression with a constant.
+
+    Where even this is large, the signal was not predictable from those features on that
+    stretch, whatever a learning rule does.
+
+    Examples
+    --------
+    >>> t = np.arange(200.0)
+    >>> bool(hindsight_error(np.c_[np.sin(t)], 2 * np.sin(t) + 1) < 1e-5)
+    True
+    """
+    X = np.c_[np.ones(len(X)), X]
+    return float(np.mean(np.abs(X @ _ridge(X, target) - target)))
+
+
+def _ridge(A, b, lam: float = 1e-6):
+    """The ridge regression weights of ``b`` on ``A`` with penalty ``lam``."""
+    return np.linalg.solve(A.T @ A + lam * np.eye(A.shape[1]), A.T @ b)
 
 
 def nepsac_error(plant, steps: int, u_limit: float | None, *, horizon: int = 30) -> tuple:

@@ -14,10 +14,14 @@
   two facts of the draw that no controller setting changes: the error of the exact one-step
   inverse with the plant's full state and the same action limit (:func:`oracle_inverse`: can
   a one-step inverse track this draw at all?) and how predictable the draw's output is from
-  its own input-output history (:func:`predictability`);
+  its own input-output history (:func:`predictability`); for the delayed IDRNN on
+  ``rnn-delayed`` also how well the best linear read-out could have predicted its own run in
+  hindsight (:func:`~.oracles.hindsight_error`);
 - ``selection.md``: how the default was chosen, on tuning seeds only: the previous default
   and each remedy added to it in turn (:data:`SELECTION`), and for the delayed form the
   values it did not take;
+- ``attempts.md``: what else was tried on the bars the default misses (:data:`ATTEMPTS`),
+  one change at a time on the same tuning seeds, none adopted;
 - ``runs.csv``: every run (variant, plant, seed, status, error).  Runs already in it with the
   same variant settings are not run again, so the experiment can be grown in pieces.
 
@@ -35,7 +39,7 @@ import numpy as np
 
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
-from .oracles import nepsac_error, oracle_inverse, predictability
+from .oracles import hindsight_error, nepsac_error, oracle_inverse, predictability
 from .paper_random import CASES, run_one, summarise
 
 ABLATION_SEEDS = 30
@@ -120,6 +124,45 @@ SELECTION = [
     ("delayed: du_max 0.5", {"du_max": 0.5}, "the same, half the rate", DELAYED),
 ]
 
+#: What else was tried on the two bars the default misses (attempts.md), on the tuning seeds
+#: of the selection: (label, overrides of the default, what, plant).  None was adopted.
+ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what in [
+    ("lambda_f 0.995", {"lambda_f": 0.995}, "the future read-out forgets 2x slower"),
+    ("lambda_f 0.999", {"lambda_f": 0.999}, "10x slower"),
+    ("lambda_f 0.999, mu_f 1e-4", {"lambda_f": 0.999, "mu_f": 1e-4}, "and less regularised"),
+    ("mu_f 1e-2", {"mu_f": 1e-2}, "the future read-out regularised 10x more"),
+    ("mu_f 3e-4", {"mu_f": 3e-4}, "about 3x less"),
+    ("lambda_a 0.97", {"lambda_a": 0.97}, "motor learning forgets slower"),
+    ("gamma 0.2", {"gamma": 0.2}, "the actions weigh more in the reservoir"),
+    ("eta 1e4", {"eta": 1e4}, "the paper's initial P for rnn-delayed"),
+    ("eta 10", {"eta": 10.0}, "between"),
+    ("initial W_fr std 0.3", {"pr_init_std": 0.3}, "a smaller initial future read-out"),
+    ("warm-up 1500", {"warmup": 1500}, "3x longer babbling"),
+    ("babbling 0.3", {"babble_amplitude": 0.3}, "babbling within the plant's tracking range"),
+    ("exploration 0.1", {"explore_amplitude": 0.1, "explore_ticks": 5500},
+     "decaying exploration noise over the run (persistent excitation)"),
+    ("n_r 200", {"n_r": 200}, "a reservoir twice the size (more memory)"),
+    ("leak 0.85", {"leak": 0.85}, "a longer reservoir memory"),
+    ("tau 0.05", {"tau": 0.05}, "a slower reservoir"),
+    ("tau 0.2", {"tau": 0.2}, "a faster one"),
+    ("damped inverse 10", {"inverse_damping": 10.0}, "M' / (M'^2 + 10) for M^+"),
+    ("u_start 3", {"u_start": 3.0}, "a smaller starting range (widening as the default)"),
+]] + [(f"tried: {label}", over, what, "rnn-oscillatory") for label, over, what in [
+    ("kappa 0.5", {"kappa": 0.5}, "the stimuli weigh more still"),
+    ("gamma 0.5", {"gamma": 0.5}, "the actions weigh more still"),
+    ("innovation 0.3", {"innovation": 0.3}, "less of the model error fed back"),
+    ("innovation 1", {"innovation": 1.0}, "all of it"),
+    ("alpha 0.3", {"alpha": 0.3}, "the perception leans on the prediction"),
+    ("alpha 0.8", {"alpha": 0.8}, "on the measurement"),
+    ("tau 0.05", {"tau": 0.05}, "a slower reservoir"),
+    ("tau 0.2", {"tau": 0.2}, "a faster one"),
+    ("lambda_p 0.995", {"lambda_p": 0.995}, "the perception forgets slower"),
+    ("lambda_p 0.98", {"lambda_p": 0.98}, "faster"),
+    ("lambda_a 0.95", {"lambda_a": 0.95}, "motor learning forgets slower"),
+    ("n_r 150", {"n_r": 150}, "a larger reservoir"),
+    ("bias 0.1", {"bias": 0.1}, "a larger reservoir bias"),
+]]
+
 #: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
 #: the first ``ROBUSTNESS_SEEDS`` tuning seeds of rnn-oscillatory.
 ROBUSTNESS = [("default", {}), ("no widening", FIXED_10), ("+ abs(u) <= 100", LIMIT_100),
@@ -152,7 +195,7 @@ def small_gain_seeds(plant: str = "rnn-diverging", seeds=SMALL_GAIN_SEEDS) -> li
 
 
 def _overrides(label: str) -> dict:
-    rows = [v[:2] for v in VARIANTS] + [v[:2] for v in SELECTION]
+    rows = [v[:2] for v in VARIANTS + SELECTION + ATTEMPTS]
     return dict(next((o for name, o in rows if name == label), {"unknown variant": label}))
 
 
@@ -276,6 +319,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         for label, _, _, plants in SELECTION
         for group, members in (("random", RANDOM), ("delayed", DELAYED))
         if set(plants) & set(members)]
+    plan += [(label, picked[_group_of(plant)], [plant]) for label, _, _, plant
+             in [("default", {}, "", p) for p in _ATTEMPTED] + ATTEMPTS]
     small = small_gain_seeds(seeds=SMALL_GAIN_SEEDS[:60] if quick else SMALL_GAIN_SEEDS)
     plan += [(label, small, ["rnn-diverging"]) for label in SMALL_GAIN_ROWS]
     rows = collect(out, plan, cases, jobs)
@@ -285,7 +330,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
                                        for s in robust_seeds], jobs)
     written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
-               _write_selection(out / "selection.md", rows, cases, picked, cmd, robust)]
+               _write_selection(out / "selection.md", rows, cases, picked, cmd, robust),
+               _write_attempts(out / "attempts.md", rows, picked, cmd)]
     diag_seeds = TUNING_SEEDS[: 1 if quick else DIAGNOSIS_SEEDS]
     diag = [(c, s) for c in cases[:3] for s in diag_seeds]
     diagnosis = _write_diagnosis(out / "diagnosis.md", _map(diagnose, diag, jobs), cmd)
@@ -381,12 +427,18 @@ def _delayed_section(diags) -> str:
              "them. Oracle: the exact inverse through the dead time with the full state "
              "(`oracle_inverse`, ahead = 51). Predictability: held-out error of predicting "
              "y 55 ticks ahead from 55 lags of y and u and 300 random tanh features, on that "
-             "oracle's trajectory with noise 0.1 on u.", "",
-             "| seed | error | status | future error | M spread | regime | abs(c'b) | oracle "
-             "(max abs(u)) | predictability |", "|---|---|---|---|---|---|---|---|---|"]
+             "oracle's trajectory with noise 0.1 on u. Hindsight: the in-sample error of the "
+             "best linear read-out of y[k + 55] over the same last ticks of the run itself, "
+             "fitted knowing them (`hindsight_error`), from v_r[k] alone and with the last 55 "
+             f"actions and {HINDSIGHT_Y_LAGS} outputs up to k as well (the dead-time pipeline "
+             "the reservoir must otherwise remember).", "",
+             "| seed | error | status | future error | M spread | hindsight | hindsight + lags "
+             "| regime | abs(c'b) | oracle (max abs(u)) | predictability |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in sorted(diags, key=lambda d: -d["error"]):
         lines.append(f"| {d['seed']} | {d['error']:.2g} | {d['status']} | "
-                     f"{d['future_error']:.2g} | {d['m_spread']:.2g} | {d['regime']} | "
+                     f"{d['future_error']:.2g} | {d['m_spread']:.2g} | {d['hindsight']:.2g} | "
+                     f"{d['hindsight_lags']:.2g} | {d['regime']} | "
                      f"{d['cb']:.2f} | {d['oracle']:.2g} ({d['oracle_u']:.2g}) | "
                      f"{d['predictability']:.2g} |")
     for name, group in (("below 0.05", [d for d in diags if d["error"] < 0.05]),
@@ -394,7 +446,9 @@ def _delayed_section(diags) -> str:
         if group:
             lines += ["", f"Runs {name}: {len(group)}; median error {_median(group, 'error'):.2g}"
                       f", median future error {_median(group, 'future_error'):.2g}; median M "
-                      f"spread {_median(group, 'm_spread'):.2g}; oracle above 0.01: "
+                      f"spread {_median(group, 'm_spread'):.2g}; median hindsight "
+                      f"{_median(group, 'hindsight'):.2g}, with the lags "
+                      f"{_median(group, 'hindsight_lags'):.2g}; oracle above 0.01: "
                       f"{sum(not d['oracle'] < 0.01 for d in group)}; median predictability "
                       f"{_median(group, 'predictability'):.2g}; oscillating free run: "
                       f"{sum(d['regime'] != 'converging' for d in group)}."]
@@ -461,18 +515,20 @@ def diagnose(args) -> dict:
     from ..plants.random_rnn import regime
 
     case, seed = args
-    ctrl, run, plant = _diagnosed_run(case, seed, ("motor_gain", "action_raw"))
+    ctrl, run, plant = _diagnosed_run(case, seed, ("motor_gain", "action_range"))
     w = ctrl.warmup
     M = run.signals["motor_gain"][w:, 0]
-    u = np.abs(run.u[w:, 0])
+    u, (low, high) = run.u[w:, 0], run.signals["action_range"][w:].T
     limit = float(ctrl.u_start[0])  # the range the IDRNN starts with
     _, _, oracle = oracle_inverse(plant, case.steps, limit)
     y_id, u_id, _ = oracle_inverse(plant, 4000, limit, noise=0.1)
     return {"oracle": oracle, "predictability": predictability(y_id, u_id),
             "plant": case.plant, "seed": seed, "cb": _one_step_gain(plant),
             "regime": regime(plant),
-            "error": run.mae(last=100), "status": run.status, "u_max": float(u.max()),
-            "at_limit": float(np.mean(u >= 0.999 * limit)),
+            "error": run.mae(last=100), "status": run.status, "u_max": float(np.abs(u).max()),
+            "at_limit": float(np.mean((u >= high - 1e-3 * np.abs(high))
+                                      | (u <= low + 1e-3 * np.abs(low)))),
+            "widened": bool(high[-1] > high[0] or low[-1] < low[0]),
             "m_sign_changes": int(np.sum(np.diff(np.sign(M)) != 0)),
             "m_min": float(np.abs(M).min())}
 
@@ -494,10 +550,11 @@ def diagnose_delayed(args) -> dict:
     from ..plants.random_rnn import regime
 
     case, seed = args
-    ctrl, run, plant = _diagnosed_run(case, seed, ("motor_gain", "future"))
+    ctrl, run, plant = _diagnosed_run(case, seed, ("motor_gain", "future", "reservoir"))
     d = ctrl.delay
-    tail, finished = min(DELAYED_TAIL, case.steps - d), run.end_tick == case.steps
-    y, future = run.y[:, 0], run.signals["future"][:, 0]
+    tail = min(DELAYED_TAIL, case.steps - d - d)  # room for d lags of u before the tail
+    finished = run.end_tick == case.steps
+    y, u, future = run.y[:, 0], run.u[:, 0], run.signals["future"][:, 0]
     M = run.signals["motor_gain"][-tail:, 0]
     limit, ahead = float(ctrl.u_start[0]), plant.delay + 1
     _, u_oracle, oracle = oracle_inverse(plant, case.steps, limit, ahead=ahead)
@@ -508,8 +565,29 @@ def diagnose_delayed(args) -> dict:
             "future_error": float(np.mean(np.abs(future[-tail - d : -d] - y[-tail:])))
             if finished else math.inf,
             "m_spread": float(M.std() / abs(M.mean())) if finished else math.inf,
+            **(_hindsight(run.signals["reservoir"], u, y, d, tail) if finished
+               else {"hindsight": math.inf, "hindsight_lags": math.inf}),
             "oracle": oracle, "oracle_u": float(np.abs(u_oracle).max()),
             "predictability": predictability(y_id, u_id, ahead=d, u_lags=d)}
+
+
+#: The output lags the hindsight fit of :func:`diagnose_delayed` adds (and ``delay`` of ``u``).
+HINDSIGHT_Y_LAGS = 20
+
+
+def _hindsight(reservoir, u, y, d: int, tail: int) -> dict:
+    """How well ``y[k + d]`` over the last ``tail`` ticks could have been predicted, knowing
+    it (:func:`~.oracles.hindsight_error`): from the reservoir state ``v_r[k]`` (what
+    ``W_fr`` reads), and from it with the last ``d`` actions and ``HINDSIGHT_Y_LAGS``
+    outputs up to ``k`` (the dead-time pipeline the reservoir must otherwise remember)."""
+    from numpy.lib.stride_tricks import sliding_window_view as windows
+
+    ks = np.arange(len(y) - d - tail, len(y) - d)
+    X, target = reservoir[ks], y[ks + d]
+    lags = np.hstack([windows(u, d)[ks - d + 1], windows(y, HINDSIGHT_Y_LAGS)
+                      [ks - HINDSIGHT_Y_LAGS + 1]])
+    return {"hindsight": hindsight_error(X, target),
+            "hindsight_lags": hindsight_error(np.hstack([X, lags]), target)}
 
 
 def _header(title: str, cmd: str, text: str) -> list[str]:
@@ -523,11 +601,12 @@ def _write_diagnosis(path, diags, cmd) -> Path:
         "|c'b|: the draw's one-step gain (the "
         "instantaneous IDRNN inverts the plant one tick ahead). Regime: the draw's free run "
         "(`plants.random_rnn.regime`). After the warm-up: the largest |u|, the fraction of "
-        "ticks at the action limit, sign changes of M = W_pr W_ra and its smallest |M|. "
-        "Oracle: the error of the exact one-step inverse with the full state and the same "
-        "action limit (`oracle_inverse`). Predictability: held-out error of predicting y[k] "
-        "from 6 lags of y and u and 300 random tanh features of them, on the oracle's "
-        "trajectory with noise 0.1 on u (`predictability`).") + [
+        "ticks at a limit of the action range in use (abs(u) <= 10 to start, widened where "
+        "the action held a limit), sign changes of M = W_pr W_ra and its smallest |M|. "
+        "Oracle: the error of the exact one-step inverse with the full state and the "
+        "starting action limit, 10 (`oracle_inverse`). Predictability: held-out error of "
+        "predicting y[k] from 6 lags of y and u and 300 random tanh features of them, on "
+        "the oracle's trajectory with noise 0.1 on u (`predictability`).") + [
         "| plant | seed | error | status | abs(c'b) | regime | max abs(u) | at limit | "
         "M sign changes | min abs(M) | oracle | predictability |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
@@ -546,7 +625,8 @@ def _write_diagnosis(path, diags, cmd) -> Path:
                          f"{_median(group, 'cb'):.2f}; oscillating or "
                          f"diverging free run: {sum(d['regime'] != 'converging' for d in group)}"
                          f"; at the action limit on > 1 % of ticks: "
-                         f"{sum(d['at_limit'] > 0.01 for d in group)}; M changed sign: "
+                         f"{sum(d['at_limit'] > 0.01 for d in group)}; range widened: "
+                         f"{sum(d['widened'] for d in group)}; M changed sign: "
                          f"{sum(d['m_sign_changes'] > 0 for d in group)}; oracle above 0.01: "
                          f"{sum(not d['oracle'] < 0.01 for d in group)}; median "
                          f"predictability {_median(group, 'predictability'):.2g}.")
@@ -687,6 +767,35 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         lines.append(f"| {label} | {before:.2f} | {after:.2f} "
                      f"({float(np.median([d['after'] for d in g])):.2g}) |")
     path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+_ATTEMPTED = list(dict.fromkeys(a[3] for a in ATTEMPTS))  # the plants, in order
+
+
+def _group_of(plant: str) -> str:
+    """The selection's seed group of ``plant`` (:data:`SELECTION_SEEDS`)."""
+    return "random" if plant in RANDOM else "delayed"
+
+
+def _write_attempts(path, rows, picked, cmd) -> Path:
+    lines = _header(
+        "What else was tried on the bars the default misses: tuning seeds, none adopted", cmd,
+        "Each row changes one thing of the default (all else as the default) on the tuning "
+        "seeds of selection.md; the bar's column first, as in bars.md. The delayed IDRNN's "
+        "failures are a property of its loop, not of one setting: diagnosis.md, last "
+        "section. Cells: median error / fraction < 0.01 / < 0.05 / diverged.")
+    for plant in _ATTEMPTED:
+        seeds = picked[_group_of(plant)]
+        lines += [f"## {plant}, tuning seeds {seeds[0]}-{seeds[-1]}", "",
+                  "| change | what | result |", "|---|---|---|"]
+        for label, what in [("default", "the default preset")] + [
+                (a[0], a[2]) for a in ATTEMPTS if a[3] == plant]:
+            g = _group(rows, label, plant, seeds)
+            lines.append(f"| {label.removeprefix('tried: ')} | {what} | "
+                         f"{_cell(summarise(g)) if g else '-'} |")
+        lines.append("")
+    path.write_text("\n".join(lines))
     return path
 
 
