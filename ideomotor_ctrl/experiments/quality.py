@@ -431,12 +431,12 @@ def _delayed_section(diags) -> str:
              "best linear read-out of y[k + 55] over the same last ticks of the run itself, "
              "fitted knowing them (`hindsight_error`), from v_r[k] alone and with the last 55 "
              f"actions and {HINDSIGHT_Y_LAGS} outputs up to k as well (the dead-time pipeline "
-             "the reservoir must otherwise remember).", "",
-             "| seed | error | status | future error | M spread | hindsight | hindsight + lags "
-             "| regime | abs(c'b) | oracle (max abs(u)) | predictability |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "the reservoir must otherwise remember). " + _OTHERS_TEXT, "",
+             "| seed | error | other reservoirs | status | future error | M spread | hindsight "
+             "| hindsight + lags | regime | abs(c'b) | oracle (max abs(u)) | predictability |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in sorted(diags, key=lambda d: -d["error"]):
-        lines.append(f"| {d['seed']} | {d['error']:.2g} | {d['status']} | "
+        lines.append(f"| {d['seed']} | {d['error']:.2g} | {_others(d)} | {d['status']} | "
                      f"{d['future_error']:.2g} | {d['m_spread']:.2g} | {d['hindsight']:.2g} | "
                      f"{d['hindsight_lags']:.2g} | {d['regime']} | "
                      f"{d['cb']:.2f} | {d['oracle']:.2g} ({d['oracle_u']:.2g}) | "
@@ -451,7 +451,8 @@ def _delayed_section(diags) -> str:
                       f"{_median(group, 'hindsight_lags'):.2g}; oracle above 0.01: "
                       f"{sum(not d['oracle'] < 0.01 for d in group)}; median predictability "
                       f"{_median(group, 'predictability'):.2g}; oscillating free run: "
-                      f"{sum(d['regime'] != 'converging' for d in group)}."]
+                      f"{sum(d['regime'] != 'converging' for d in group)}; "
+                      + _agreeing(group, 0.05) + "."]
     return "\n".join(lines) + "\n"
 
 
@@ -489,9 +490,11 @@ def _map(fn, args, jobs):
     return [fn(a) for a in args]
 
 
-def _diagnosed_run(case, seed, record):
+def _diagnosed_run(case, seed, record, reservoir_seed: int | None = None):
     """The default IDRNN's run of ``case`` on ``seed`` with diagnostics and ``record``ed
-    signals; returns the controller, the run and the draw (plants keep no state of a run)."""
+    signals; returns the controller, the run and the draw (plants keep no state of a run).
+    ``reservoir_seed``: the controller's stream of that seed instead (another draw of the
+    IDRNN's fixed weights on the same plant draw)."""
     from threadpoolctl import threadpool_limits
 
     from ..seeding import seed_streams
@@ -500,10 +503,23 @@ def _diagnosed_run(case, seed, record):
     from .paper_random import IDRNNFactory
 
     plant = draw(case.plant, seed)
-    ctrl = IDRNNFactory((("diagnostics", 10**9),))(case, plant, seed_streams(seed)[1])
+    stream = seed_streams(seed if reservoir_seed is None else reservoir_seed)[1]
+    ctrl = IDRNNFactory((("diagnostics", 10**9),))(case, plant, stream)
     with threadpool_limits(limits=1):
         run = simulate(plant, ctrl, sine(period=100), case.steps, record=record)
     return ctrl, run, plant
+
+
+#: Other reservoirs on the same draw: the IDRNN's weights drawn from the controller stream of
+#: ``seed + offset`` (tuning side: the diagnosis seeds are >= 1000).
+OTHER_RESERVOIRS = (500, 1000)
+
+
+def _other_reservoirs(case, seed) -> list[float]:
+    """The default's errors on the draw of ``seed`` with the other reservoirs
+    (:data:`OTHER_RESERVOIRS`): does a failure follow the plant or the network?"""
+    return [_diagnosed_run(case, seed, (), seed + off)[1].mae(last=100)
+            for off in OTHER_RESERVOIRS]
 
 
 def _one_step_gain(plant) -> float:
@@ -529,6 +545,7 @@ def diagnose(args) -> dict:
             "at_limit": float(np.mean((u >= high - 1e-3 * np.abs(high))
                                       | (u <= low + 1e-3 * np.abs(low)))),
             "widened": bool(high[-1] > high[0] or low[-1] < low[0]),
+            "others": _other_reservoirs(case, seed),
             "m_sign_changes": int(np.sum(np.diff(np.sign(M)) != 0)),
             "m_min": float(np.abs(M).min())}
 
@@ -567,6 +584,7 @@ def diagnose_delayed(args) -> dict:
             "m_spread": float(M.std() / abs(M.mean())) if finished else math.inf,
             **(_hindsight(run.signals["reservoir"], u, y, d, tail) if finished
                else {"hindsight": math.inf, "hindsight_lags": math.inf}),
+            "others": _other_reservoirs(case, seed),
             "oracle": oracle, "oracle_u": float(np.abs(u_oracle).max()),
             "predictability": predictability(y_id, u_id, ahead=d, u_lags=d)}
 
@@ -606,16 +624,16 @@ def _write_diagnosis(path, diags, cmd) -> Path:
         "Oracle: the error of the exact one-step inverse with the full state and the "
         "starting action limit, 10 (`oracle_inverse`). Predictability: held-out error of "
         "predicting y[k] from 6 lags of y and u and 300 random tanh features of them, on "
-        "the oracle's trajectory with noise 0.1 on u (`predictability`).") + [
-        "| plant | seed | error | status | abs(c'b) | regime | max abs(u) | at limit | "
-        "M sign changes | min abs(M) | oracle | predictability |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "the oracle's trajectory with noise 0.1 on u (`predictability`). " + _OTHERS_TEXT) + [
+        "| plant | seed | error | other reservoirs | status | abs(c'b) | regime | max abs(u) "
+        "| at limit | M sign changes | min abs(M) | oracle | predictability |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for d in sorted(diags, key=lambda d: (d["plant"], -d["error"])):
-        lines.append(f"| {d['plant']} | {d['seed']} | {d['error']:.2g} | {d['status']} | "
-                     f"{d['cb']:.2f} | {d['regime']} | {d['u_max']:.2g} | {d['at_limit']:.2f} "
-                     f"| {d['m_sign_changes']} | {d['m_min']:.2g} | {d['oracle']:.2g} | "
-                     f"{d['predictability']:.2g} |")
+        lines.append(f"| {d['plant']} | {d['seed']} | {d['error']:.2g} | {_others(d)} | "
+                     f"{d['status']} | {d['cb']:.2f} | {d['regime']} | {d['u_max']:.2g} | "
+                     f"{d['at_limit']:.2f} | {d['m_sign_changes']} | {d['m_min']:.2g} | "
+                     f"{d['oracle']:.2g} | {d['predictability']:.2g} |")
     ok = [d for d in diags if d["error"] < 0.01]
     bad = [d for d in diags if not d["error"] < 0.01]
     for name, group in (("below 0.01", ok), ("at or above 0.01", bad)):
@@ -629,12 +647,29 @@ def _write_diagnosis(path, diags, cmd) -> Path:
                          f"{sum(d['widened'] for d in group)}; M changed sign: "
                          f"{sum(d['m_sign_changes'] > 0 for d in group)}; oracle above 0.01: "
                          f"{sum(not d['oracle'] < 0.01 for d in group)}; median "
-                         f"predictability {_median(group, 'predictability'):.2g}.")
+                         f"predictability {_median(group, 'predictability'):.2g}; "
+                         + _agreeing(group, 0.01) + ".")
     lines += ["", "Failures by predictability of the draw (quartiles over all runs above, from the "
               "most to the least predictable): "
               + ", ".join(f"{q}: {f}/{n} failed" for q, f, n in _by_quartile(diags)) + "."]
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+_OTHERS_TEXT = ("Other reservoirs: the error with the IDRNN's fixed weights drawn from the "
+                "controller streams of seed + " + " and seed + ".join(map(str, OTHER_RESERVOIRS))
+                + ", on the same plant draw (`_other_reservoirs`).")
+
+
+def _others(d) -> str:
+    return ", ".join(f"{e:.2g}" for e in d["others"])
+
+
+def _agreeing(group, bar: float) -> str:
+    """How many runs of ``group`` the other reservoirs put on the same side of ``bar``."""
+    same = sum(all((e < bar) == (d["error"] < bar) for e in d["others"]) for d in group)
+    return (f"the {len(OTHER_RESERVOIRS)} other reservoirs on the same side of {bar:g}: "
+            f"{same}")
 
 
 def _median(group, key) -> float:
