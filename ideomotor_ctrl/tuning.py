@@ -130,7 +130,9 @@ def spec_for(params: dict, label: str = "trial", preset: str = "default") -> Con
                                              for k, v in sorted(params.items())) or preset)
 
 
-def _job(args):
+def run_job(args) -> dict:
+    """:func:`~ideomotor_ctrl.experiments.paper_random.run_one` of ``(case, spec, seed)`` with
+    one BLAS thread (worker processes run in parallel), for a process pool's ``map``."""
     from threadpoolctl import threadpool_limits
 
     case, spec, seed = args
@@ -145,8 +147,8 @@ def evaluate(cases: Sequence[PlantCase], specs: Sequence[ControllerSpec], seeds:
     work = [(c, s, seed) for s in specs for c in cases for seed in seeds]
     if jobs > 1 and len(work) > 1:
         with ProcessPoolExecutor(jobs) as pool:
-            return list(pool.map(_job, work, chunksize=1))
-    return [_job(a) for a in work]
+            return list(pool.map(run_job, work, chunksize=1))
+    return [run_job(a) for a in work]
 
 
 def score(rows: Sequence[dict]) -> float:

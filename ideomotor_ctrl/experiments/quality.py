@@ -38,9 +38,9 @@ from pathlib import Path
 import numpy as np
 
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
-from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, spec_for
+from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, run_job, spec_for
 from .oracles import hindsight_error, nepsac_error, oracle_inverse, predictability
-from .paper_random import CASES, run_one, summarise
+from .paper_random import CASES, summarise
 
 ABLATION_SEEDS = 30
 TUNING_REPORT_SEEDS = 12
@@ -343,7 +343,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     delayed = _map(diagnose_delayed, [(delayed_case, s) for s in diag_seeds], jobs)
     failing = [(replace(c, steps=2 * c.steps), s) for c in cases[:3] for s in test
                if not _row(rows, "default", c.plant, s)["mae_last100"] < 0.05]
-    longer = _map(run_longer, failing, jobs)
+    longer = _map(run_job, [(c, spec_for({}, "default"), s) for c, s in failing], jobs)
     with open(diagnosis, "a") as f:
         f.write(_longer_section(rows, failing, longer))
         f.write(_small_gain_section(rows, small, oracles))
@@ -368,15 +368,6 @@ def _outcome(r: dict) -> str:
     """A run's error, and how it ended when that is not a plain finish."""
     how = "ran away" if r["ran_away"] else r["status"]
     return f"{r['mae_last100']:.2g}" + ("" if how == "finished" else f" ({how})")
-
-
-def run_longer(args) -> dict:
-    """The default IDRNN's run of ``case`` (lengthened by the caller) on ``seed``."""
-    from threadpoolctl import threadpool_limits
-
-    case, seed = args
-    with threadpool_limits(limits=1):
-        return run_one(case, spec_for({}, "default"), seed)
 
 
 def _longer_section(rows, failing, longer) -> str:
