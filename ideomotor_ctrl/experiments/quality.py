@@ -319,8 +319,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         for label, _, _, plants in SELECTION
         for group, members in (("random", RANDOM), ("delayed", DELAYED))
         if set(plants) & set(members)]
-    plan += [(label, picked[_group_of(plant)], [plant]) for label, _, _, plant
-             in [("default", {}, "", p) for p in _ATTEMPTED] + ATTEMPTS]
+    plan += [(label, picked[_group_of(plant)], [plant]) for label, plant
+             in [("default", p) for p in _ATTEMPTED] + [(a[0], a[3]) for a in ATTEMPTS]]
     small = small_gain_seeds(seeds=SMALL_GAIN_SEEDS[:60] if quick else SMALL_GAIN_SEEDS)
     plan += [(label, small, ["rnn-diverging"]) for label in SMALL_GAIN_ROWS]
     rows = collect(out, plan, cases, jobs)
@@ -769,7 +769,7 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
     for label, _, what, _ in SELECTION:
         cells = []
         for c in cases:
-            seeds = picked["random" if c.plant in RANDOM else "delayed"]
+            seeds = picked[_group_of(c.plant)]
             g = _group(rows, label, c.plant, seeds)
             cells.append(_cell(summarise(g)) if g else "-")
         lines.append(f"| {label} | {what} | " + " | ".join(cells) + " |")
@@ -808,9 +808,9 @@ def _write_attempts(path, rows, picked, cmd) -> Path:
     lines = _header(
         "What else was tried on the bars the default misses: tuning seeds, none adopted", cmd,
         "Each row changes one thing of the default (all else as the default) on the tuning "
-        "seeds of selection.md; the bar's column first, as in bars.md. The delayed IDRNN's "
-        "failures are a property of its loop, not of one setting: diagnosis.md, last "
-        "section. Cells: median error / fraction < 0.01 / < 0.05 / diverged.")
+        "seeds of selection.md. The failures follow the plant draw, not one setting, and a "
+        "failing delayed run is unpredictable 55 ticks ahead even in hindsight: diagnosis.md. "
+        "Cells: median error / fraction < 0.01 / < 0.05 / diverged.")
     for plant in _ATTEMPTED:
         seeds = picked[_group_of(plant)]
         lines += [f"## {plant}, tuning seeds {seeds[0]}-{seeds[-1]}", "",
