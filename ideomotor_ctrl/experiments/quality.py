@@ -553,7 +553,10 @@ def diagnose_delayed(args) -> dict:
     ``M = W_fr W_ra`` (its std over its mean's magnitude: near 0 when the loop has settled).
     Of the draw: the exact inverse through the input delay (:func:`oracle_inverse` with
     ``ahead`` = dead time + 1) and how predictable ``y`` is ``delay`` ticks ahead
-    (:func:`predictability` on that oracle's trajectory with noise 0.1 on ``u``).
+    (:func:`predictability` on that oracle's trajectory with noise 0.1 on ``u``).  Also the
+    hindsight fit of the run's own future (:func:`_hindsight`) and the errors with other
+    reservoirs (:func:`_other_reservoirs`); the tail's facts are ``inf`` for a run that
+    ended early.
     """
     from ..plants.random_rnn import regime
 
@@ -563,18 +566,19 @@ def diagnose_delayed(args) -> dict:
     tail = min(DELAYED_TAIL, case.steps - d - d)  # room for d lags of u before the tail
     finished = run.end_tick == case.steps
     y, u, future = run.y[:, 0], run.u[:, 0], run.signals["future"][:, 0]
-    M = run.signals["motor_gain"][-tail:, 0]
+    tail_facts = dict.fromkeys(("future_error", "m_spread", "hindsight", "hindsight_lags"),
+                               math.inf)
+    if finished:
+        M = run.signals["motor_gain"][-tail:, 0]
+        tail_facts = {"future_error": float(np.mean(np.abs(future[-tail - d : -d] - y[-tail:]))),
+                      "m_spread": float(M.std() / abs(M.mean())),
+                      **_hindsight(run.signals["reservoir"], u, y, d, tail)}
     limit, ahead = float(ctrl.u_start[0]), plant.delay + 1
     _, u_oracle, oracle = oracle_inverse(plant, case.steps, limit, ahead=ahead)
     y_id, u_id, _ = oracle_inverse(plant, min(4000, case.steps), limit, noise=0.1, ahead=ahead)
     return {"plant": case.plant, "seed": seed, "error": run.mae(last=100),
             "status": run.status, "cb": _one_step_gain(plant.inner),
-            "regime": regime(plant.inner),
-            "future_error": float(np.mean(np.abs(future[-tail - d : -d] - y[-tail:])))
-            if finished else math.inf,
-            "m_spread": float(M.std() / abs(M.mean())) if finished else math.inf,
-            **(_hindsight(run.signals["reservoir"], u, y, d, tail) if finished
-               else {"hindsight": math.inf, "hindsight_lags": math.inf}),
+            "regime": regime(plant.inner), **tail_facts,
             "others": _other_reservoirs(case, seed),
             "oracle": oracle, "oracle_u": float(np.abs(u_oracle).max()),
             "predictability": predictability(y_id, u_id, ahead=d, u_lags=d)}
