@@ -185,6 +185,7 @@ def test_quick_experiment_writes_every_table(tmp_path):
     diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
     assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis
+    assert "| dead-time growth |" in diagnosis and "by dead-time growth" in diagnosis
 
 
 def test_table_labels_cannot_break_a_markdown_row():
@@ -223,6 +224,23 @@ def test_oracle_inverse_sees_through_an_input_delay():
     _, _, one_step = oracles.oracle_inverse(plant, 300, u_limit=1e6)  # u reaches y 51 ticks on
     _, u, through = oracles.oracle_inverse(plant, 300, u_limit=1e6, ahead=plant.delay + 1)
     assert through < 1e-9 < one_step and np.abs(u).max() < 10.0
+
+
+def test_dead_time_growth_of_a_linear_plant_is_the_norm_of_its_matrix_over_the_dead_time():
+    inner = ic.plants.make("linear-oscillator")
+    A = np.eye(2) + 0.1 * np.array([[-0.05, -1.0], [1.0, -0.05]])  # PLANTS.md, section 2
+    delayed = ic.plants.InputDelay(inner, 4)  # an action reaches y 5 ticks on
+    growth = oracles.dead_time_growth(delayed, steps=300, tail=50)
+    assert growth == pytest.approx(np.linalg.norm(np.linalg.matrix_power(A, 5), 2), rel=1e-6)
+    assert oracles.dead_time_growth(inner, steps=300, tail=50) == pytest.approx(
+        np.linalg.norm(A, 2), rel=1e-6)  # no dead time: one tick
+
+
+def test_dead_time_growth_tells_a_shrinking_draw_from_a_growing_one():
+    shrinking = ic.plants.make("rnn-delayed", seed=1)
+    growing = ic.plants.make("rnn-delayed", seed=4)
+    assert oracles.dead_time_growth(shrinking, steps=400, tail=100) < 0.5
+    assert oracles.dead_time_growth(growing, steps=400, tail=100) > 1.0
 
 
 def test_predictability_ahead_needs_the_lags_that_reach_it():

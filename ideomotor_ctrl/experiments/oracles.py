@@ -6,6 +6,8 @@
 - :func:`predictability`: how well the output can be predicted from its own input-output
   history by a random-feature ridge regression, the kind of predictor the IDRNN's read-outs
   are.
+- :func:`dead_time_growth`: how much a state error grows over the dead time on the path that
+  tracks the target; above 1, a prediction through the dead time must beat that growth.
 - :func:`nepsac_error`: the error of NEPSAC with the plant itself as its model, within an
   action limit: a multi-step controller that knows everything.
 
@@ -45,9 +47,16 @@ def oracle_inverse(plant, steps: int, u_limit: float, *, noise: float = 0.0, see
     Returns ``(y, u, error)``: the signals and the mean ``|y - r|`` over the last 100 ticks
     (``inf`` if the state left the floats).
     """
+    Y, U, _, error = _oracle_path(plant, steps, u_limit, noise=noise, seed=seed, ahead=ahead)
+    return Y, U, error
+
+
+def _oracle_path(plant, steps, u_limit, *, noise=0.0, seed=0, ahead=1):
+    """:func:`oracle_inverse`'s run, with its states: ``(y, u, x, error)``."""
     rng = np.random.default_rng(seed)
     r = np.sin(2 * np.pi * np.arange(steps + ahead) / 100)
     x, Y, U = plant.x0.copy(), np.empty(steps), np.empty(steps)
+    X = np.empty((steps, x.size))
     one, zero = np.ones(1), np.zeros(1)
 
     def reached(u):  # y[k + ahead] with u[k] = u and the later inputs 0
@@ -57,15 +66,62 @@ def oracle_inverse(plant, steps: int, u_limit: float, *, noise: float = 0.0, see
         return plant.output(z)[0]
 
     for k in range(steps):
-        Y[k] = plant.output(x)[0]
+        X[k], Y[k] = x, plant.output(x)[0]
         y0 = reached(zero)
         gain = reached(one) - y0
         u = (r[k + ahead] - y0) / gain if gain else 0.0
         U[k] = min(max(u, -u_limit), u_limit) + noise * rng.normal()
         x = plant.update(x, U[k : k + 1])
         if not np.isfinite(x).all():
-            return Y[:k], U[:k], math.inf
-    return Y, U, float(np.mean(np.abs(Y[-100:] - r[steps - 100 : steps])))
+            return Y[:k], U[:k], X[:k], math.inf
+    return Y, U, X, float(np.mean(np.abs(Y[-100:] - r[steps - 100 : steps])))
+
+
+def dead_time_growth(plant, steps: int = 2000, u_limit: float = 10.0, *, tail: int = 500,
+                     every: int = 5) -> float:
+    """How much a state error grows while an action is on its way to the output, on the path
+    that tracks the paper's sine: the 2-norm of the product of the state Jacobians over the
+    dead time + 1 ticks, along the exact inverse's run through the dead time
+    (:func:`oracle_inverse`, ``ahead`` = dead time + 1, ``|u| <= u_limit``), the median over
+    its last ``tail`` ticks (every ``every``-th tick).
+
+    A property of the draw and the target, not of a controller: above 1, an error in the
+    prediction of the state grows before the action that corrects it can act, so a controller
+    that predicts through the dead time from a learned model (the delayed IDRNN's future
+    read-out) must be that much more accurate than the error it may leave.  For an
+    :class:`~ideomotor_ctrl.plants.base.InputDelay` plant the Jacobian is that of its inner
+    plant's state (the actions on their way are only shifted); central differences of
+    ``plant.update``, so any plant will do.  ``inf`` if the exact inverse's run did not finish.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> shrinks = ic.plants.make("rnn-delayed", seed=1)  # an error shrinks 7-fold
+    >>> round(dead_time_growth(shrinks, steps=400, tail=100), 2)
+    0.13
+    >>> round(dead_time_growth(ic.plants.make("rnn-delayed", seed=4), steps=400, tail=100), 1)
+    1.4
+    """
+    span = getattr(plant, "delay", 0) + 1
+    n = getattr(plant, "inner", plant).n_x
+    _, U, X, error = _oracle_path(plant, steps, u_limit, ahead=span)
+    if not math.isfinite(error):
+        return math.inf
+    eye, h = np.eye(X.shape[1]), 1e-6
+
+    def jacobian(k):  # d x_inner[k + 1] / d x_inner[k]
+        u = U[k : k + 1]
+        return np.column_stack([(plant.update(X[k] + h * e, u)[:n]
+                                 - plant.update(X[k] - h * e, u)[:n]) / (2 * h)
+                                for e in eye[:n]])
+
+    growth = []
+    for start in range(steps - tail - span, steps - span, every):
+        P = np.eye(n)
+        for k in range(start, start + span):
+            P = jacobian(k) @ P
+        growth.append(np.linalg.norm(P, 2))
+    return float(np.median(growth))
 
 
 def predictability(y, u, *, lags: int = 6, features: int = 300, seed=0, ahead: int = 1,

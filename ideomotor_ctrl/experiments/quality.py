@@ -16,7 +16,9 @@
   a one-step inverse track this draw at all?) and how predictable the draw's output is from
   its own input-output history (:func:`predictability`); for the delayed IDRNN on
   ``rnn-delayed`` also how well the best linear read-out could have predicted its own run in
-  hindsight (:func:`~.oracles.hindsight_error`);
+  hindsight (:func:`~.oracles.hindsight_error`), and, on the test draws, how much a state
+  error grows over the dead time on the path that tracks the target
+  (:func:`~.oracles.dead_time_growth`) beside the default's error;
 - ``selection.md``: how the default was chosen, on tuning seeds only: the previous default
   and each remedy added to it in turn (:data:`SELECTION`), and for the delayed form the
   values it did not take;
@@ -39,7 +41,7 @@ import numpy as np
 
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, run_job, spec_for
-from .oracles import hindsight_error, nepsac_error, oracle_inverse, predictability
+from .oracles import dead_time_growth, hindsight_error, nepsac_error, oracle_inverse, predictability
 from .paper_random import CASES, summarise
 
 ABLATION_SEEDS = 30
@@ -341,6 +343,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     nepsac = _map(small_gain_nepsac, [(small_case, s) for s in small_test], jobs)
     delayed_case = next(c for c in cases if c.plant == "rnn-delayed")
     delayed = _map(diagnose_delayed, [(delayed_case, s) for s in diag_seeds], jobs)
+    growth = _map(delayed_growth, [(delayed_case, s) for s in test], jobs)
     failing = [(replace(c, steps=2 * c.steps), s) for c in cases[:3] for s in test
                if not _row(rows, "default", c.plant, s)["mae_last100"] < 0.05]
     longer = _map(run_job, [(c, spec_for({}, "default"), s) for c, s in failing], jobs)
@@ -349,6 +352,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         f.write(_small_gain_section(rows, small, oracles))
         f.write(_small_gain_test_section(rows, small_test, nepsac))
         f.write(_delayed_section(delayed))
+        f.write(_growth_section(rows, delayed_case, test, growth))
     written.append(diagnosis)
     return written
 
@@ -422,16 +426,18 @@ def _delayed_section(diags) -> str:
              "best linear read-out of y[k + 55] over the same last ticks of the run itself, "
              "fitted knowing them (`hindsight_error`), from v_r[k] alone and with the last 55 "
              f"actions and {HINDSIGHT_Y_LAGS} outputs up to k as well (the dead-time pipeline "
-             "the reservoir must otherwise remember). " + _OTHERS_TEXT, "",
+             "the reservoir must otherwise remember). " + _OTHERS_TEXT + " " + _GROWTH_TEXT,
+             "",
              "| seed | error | other reservoirs | status | future error | M spread | hindsight "
-             "| hindsight + lags | regime | abs(c'b) | oracle (max abs(u)) | predictability |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| hindsight + lags | regime | abs(c'b) | oracle (max abs(u)) | predictability "
+             "| dead-time growth |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in sorted(diags, key=lambda d: -d["error"]):
         lines.append(f"| {d['seed']} | {d['error']:.2g} | {_others(d)} | {d['status']} | "
                      f"{d['future_error']:.2g} | {d['m_spread']:.2g} | {d['hindsight']:.2g} | "
                      f"{d['hindsight_lags']:.2g} | {d['regime']} | "
                      f"{d['cb']:.2f} | {d['oracle']:.2g} ({d['oracle_u']:.2g}) | "
-                     f"{d['predictability']:.2g} |")
+                     f"{d['predictability']:.2g} | {d['growth']:.2g} |")
     for name, group in (("below 0.05", [d for d in diags if d["error"] < 0.05]),
                         ("at or above 0.05", [d for d in diags if not d["error"] < 0.05])):
         if group:
@@ -441,11 +447,44 @@ def _delayed_section(diags) -> str:
                       f"{_median(group, 'hindsight'):.2g}, with the lags "
                       f"{_median(group, 'hindsight_lags'):.2g}; oracle above 0.01: "
                       f"{sum(not d['oracle'] < 0.01 for d in group)}; median predictability "
-                      f"{_median(group, 'predictability'):.2g}; oscillating free run: "
+                      f"{_median(group, 'predictability'):.2g}; median dead-time growth "
+                      f"{_median(group, 'growth'):.2g}, above 1: "
+                      f"{sum(not d['growth'] <= 1 for d in group)}; oscillating free run: "
                       f"{sum(d['regime'] != 'converging' for d in group)}; "
                       + _agreeing(group, 0.05) + "."]
     return "\n".join(lines) + "\n"
 
+
+_GROWTH_TEXT = ("Dead-time growth: the 2-norm of the product of the plant's state Jacobians "
+                "over the 51 ticks an action takes to reach the output, along the exact "
+                "inverse's tracking run within abs(u) <= 10, the median over its last 500 of "
+                "2000 ticks (`dead_time_growth`): above 1, an error in the predicted state "
+                "grows before the action that corrects it arrives.")
+
+
+def _growth_section(rows, case, seeds, growth) -> str:
+    """The default's error on the test draws of rnn-delayed, by their dead-time growth."""
+    lines = ["", f"### The test draws of {case.plant} by dead-time growth", "",
+             f"The default's runs on test seeds {seeds[0]}-{seeds[-1]} (`bars.md`), in fifths by "
+             "the draw's dead-time growth. " + _GROWTH_TEXT, "",
+             "| dead-time growth | draws | below 0.05 | median error |", "|---|---|---|---|"]
+    order = sorted(zip(growth, seeds, strict=True))
+    errors = [_row(rows, "default", case.plant, s)["mae_last100"] for _, s in order]  # as bars
+    for idx in np.array_split(np.arange(len(order)), 5):
+        if len(idx):
+            e = [errors[i] for i in idx]
+            lines.append(f"| {order[idx[0]][0]:.2g} - {order[idx[-1]][0]:.2g} | {len(idx)} | "
+                         f"{np.mean(np.array(e) < 0.05):.2f} | {np.median(e):.2g} |")
+    grows = [g > 1 for g, _ in order]  # inf (the oracle did not finish) counts as growing
+    tracked = [e < 0.05 for e in errors]
+    n_up = sum(grows)
+    up = sum(t for t, g in zip(tracked, grows, strict=True) if g)
+    down = sum(t for t, g in zip(tracked, grows, strict=True) if not g)
+    lines += ["", f"Growth at most 1: {len(order) - n_up} draws, {down} below 0.05; above 1: "
+              f"{n_up} draws, {up} below 0.05. Were every draw with growth at most 1 tracked, "
+              f"and no more of the others, {(len(order) - n_up + up) / len(order):.2f} of the "
+              f"draws would be below 0.05 (the bar: {BARS[case.plant][2]:.2f})."]
+    return "\n".join(lines) + "\n"
 
 def _small_gain_section(rows, seeds, oracles) -> str:
     def err(label, s):
@@ -554,9 +593,10 @@ def diagnose_delayed(args) -> dict:
     Of the draw: the exact inverse through the input delay (:func:`oracle_inverse` with
     ``ahead`` = dead time + 1) and how predictable ``y`` is ``delay`` ticks ahead
     (:func:`predictability` on that oracle's trajectory with noise 0.1 on ``u``).  Also the
-    hindsight fit of the run's own future (:func:`_hindsight`) and the errors with other
-    reservoirs (:func:`_other_reservoirs`); the tail's facts are ``inf`` for a run that
-    ended early.
+    hindsight fit of the run's own future (:func:`_hindsight`), the errors with other
+    reservoirs (:func:`_other_reservoirs`) and the draw's error growth over the dead time
+    (:func:`~.oracles.dead_time_growth`); the tail's facts are ``inf`` for a run that ended
+    early.
     """
     from ..plants.random_rnn import regime
 
@@ -581,7 +621,14 @@ def diagnose_delayed(args) -> dict:
             "regime": regime(plant.inner), **tail_facts,
             "others": _other_reservoirs(case, seed),
             "oracle": oracle, "oracle_u": float(np.abs(u_oracle).max()),
-            "predictability": predictability(y_id, u_id, ahead=d, u_lags=d)}
+            "predictability": predictability(y_id, u_id, ahead=d, u_lags=d),
+            "growth": dead_time_growth(plant, u_limit=limit)}
+
+
+def delayed_growth(args) -> float:
+    """:func:`~.oracles.dead_time_growth` of a draw, within the default's starting range."""
+    case, seed = args
+    return dead_time_growth(draw(case.plant, seed), u_limit=DEFAULT["u_start"])
 
 
 #: The output lags the hindsight fit of :func:`diagnose_delayed` adds (and ``delay`` of ``u``).
