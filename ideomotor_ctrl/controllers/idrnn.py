@@ -55,12 +55,17 @@ run on).  The delayed form's tracking error is its future read-out's error in th
 but it fails differently on ``rnn-delayed``: the exact inverse through the dead time tracks
 every draw within the same action limits and the failing draws are no harder to predict 55
 ticks ahead than the others; in the failing runs ``M = W_fr W_ra`` keeps wandering, the
-future read-out chasing a loop that never settles (``diagnosis.md``, last section), and the
-error depends strongly on ``mu_f`` (``ablation.md``).  The failures follow the plant draw
+future read-out chasing a loop that never settles (``diagnosis.md``, the delayed section),
+and the error depends strongly on ``mu_f`` (``ablation.md``).  The failures follow the plant draw
 (other reservoirs fail on the same draws), and in a failing run not even the best linear
 read-out fitted in hindsight predicts ``y`` 55 ticks ahead from the run's reservoir states,
 with or without the dead-time pipeline of actions: the loop has left the regime where the
-output follows the target, and no setting tried brought it back (``attempts.md``).
+output follows the target, and no setting tried brought it back (``attempts.md``).  Which
+draws those are is mostly the plant's and the target's doing: on about two in five draws,
+along the exact inverse's tracking run, a state error grows while an action is on its way
+to the output (:func:`~ideomotor_ctrl.experiments.oracles.dead_time_growth` above 1), and
+the delayed IDRNN, predicting through the dead time from what it has learned, tracks few of
+them (``diagnosis.md``, the test draws by dead-time growth).
 The diagnostics that show this are the ``diagnostics`` option.
 
 The readings of the paper's ambiguities and the remedies are options; the two presets and the

@@ -486,6 +486,7 @@ def _growth_section(rows, case, seeds, growth) -> str:
               f"draws would be below 0.05 (the bar: {BARS[case.plant][2]:.2f})."]
     return "\n".join(lines) + "\n"
 
+
 def _small_gain_section(rows, seeds, oracles) -> str:
     def err(label, s):
         return _outcome(_row(rows, label, "rnn-diverging", s))
@@ -860,7 +861,8 @@ def _write_attempts(path, rows, picked, cmd) -> Path:
         "What else was tried on the bars the default misses: tuning seeds, none adopted", cmd,
         "Each row changes one thing of the default (all else as the default) on the tuning "
         "seeds of selection.md. The failures follow the plant draw, not one setting, and a "
-        "failing delayed run is unpredictable 55 ticks ahead even in hindsight: diagnosis.md. "
+        "failing delayed run is unpredictable 55 ticks ahead even in hindsight; the delayed "
+        "draws that grow a state error over the dead time are rarely tracked: diagnosis.md. "
         "Cells: median error / fraction < 0.01 / < 0.05 / diverged.")
     for plant in _ATTEMPTED:
         seeds = picked[_group_of(plant)]
