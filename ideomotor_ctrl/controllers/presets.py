@@ -108,7 +108,7 @@ adopted.
 Did not help alone (PAPER-NOTES study): action-rate limits, lambda_a 0.8 to 0.99, lambda_p
 0.999 or scheduled, initial W_pr std 0.3 or 3, eta 0.1 or 10, alpha 0.9; a damped inverse of M
 biased the motor target.  On the two bars the default misses (rnn-oscillatory below 0.01,
-rnn-delayed below 0.05), 32 more single changes on tuning seeds, none better beyond the
+rnn-delayed below 0.05), forty more single changes on tuning seeds, none better beyond the
 seeds' spread: ``comparisons/quality/attempts.md``.
 """
 

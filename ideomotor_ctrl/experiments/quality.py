@@ -149,6 +149,8 @@ ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what
     ("tau 0.2", {"tau": 0.2}, "a faster one"),
     ("damped inverse 10", {"inverse_damping": 10.0}, "M' / (M'^2 + 10) for M^+"),
     ("u_start 3", {"u_start": 3.0}, "a smaller starting range (widening as the default)"),
+    ("kappa 0", {"kappa": 0.0}, "no stimuli in the reservoir: y reaches the loop through "
+     "learning alone"),
 ]] + [(f"tried: {label}", over, what, "rnn-oscillatory") for label, over, what in [
     ("kappa 0.5", {"kappa": 0.5}, "the stimuli weigh more still"),
     ("gamma 0.5", {"gamma": 0.5}, "the actions weigh more still"),
@@ -163,6 +165,13 @@ ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what
     ("lambda_a 0.95", {"lambda_a": 0.95}, "motor learning forgets slower"),
     ("n_r 150", {"n_r": 150}, "a larger reservoir"),
     ("bias 0.1", {"bias": 0.1}, "a larger reservoir bias"),
+    ("sigma 1.2", {"sigma": 1.2}, "a more chaotic reservoir"),
+    ("leak 0.85", {"leak": 0.85}, "a longer reservoir memory"),
+    ("eta 10", {"eta": 10.0}, "a larger initial P"),
+    ("eta 0.1", {"eta": 0.1}, "a smaller one"),
+    ("babbling 0.3", {"babble_amplitude": 0.3}, "smaller babbling in the warm-up"),
+    ("babbling 3", {"babble_amplitude": 3.0}, "larger babbling"),
+    ("initial W_pr std 3", {"pr_init_std": 3.0}, "a larger initial perception read-out"),
 ]]
 
 #: Robustness of the candidates (selection.md): a lagging sensor and a step disturbance on
