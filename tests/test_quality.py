@@ -186,6 +186,8 @@ def test_quick_experiment_writes_every_table(tmp_path):
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
     assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis
     assert "| dead-time growth |" in diagnosis and "by dead-time growth" in diagnosis
+    bars = (tmp_path / "quality-quick" / "bars.md").read_text()
+    assert "Where a bar is missed" in bars and "`oracles.dead_time_growth` above 1" in bars
 
 
 def test_table_labels_cannot_break_a_markdown_row():

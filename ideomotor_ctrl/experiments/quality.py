@@ -339,7 +339,11 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     robust_seeds = list(TUNING_SEEDS[: 1 if quick else ROBUSTNESS_SEEDS])
     robust = _map(lagged_disturbance, [(label, over, s, quick) for label, over in ROBUSTNESS
                                        for s in robust_seeds], jobs)
-    written = [out / "runs.csv", _write_bars(out / "bars.md", rows, cases, test, tuning, cmd),
+    delayed_case = next(c for c in cases if c.plant == "rnn-delayed")
+    growth = _map(delayed_growth, [(delayed_case, s) for s in test], jobs)
+    bound = _shrinking_bound(rows, delayed_case, test, growth)
+    written = [out / "runs.csv",
+               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, bound),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
                _write_selection(out / "selection.md", rows, cases, picked, cmd, robust),
                _write_attempts(out / "attempts.md", rows, picked, cmd)]
@@ -350,9 +354,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     oracles = _map(small_gain_oracle, [(small_case, s) for s in small], jobs)
     small_test = small_gain_seeds(seeds=test)
     nepsac = _map(small_gain_nepsac, [(small_case, s) for s in small_test], jobs)
-    delayed_case = next(c for c in cases if c.plant == "rnn-delayed")
     delayed = _map(diagnose_delayed, [(delayed_case, s) for s in diag_seeds], jobs)
-    growth = _map(delayed_growth, [(delayed_case, s) for s in test], jobs)
     failing = [(replace(c, steps=2 * c.steps), s) for c in cases[:3] for s in test
                if not _row(rows, "default", c.plant, s)["mae_last100"] < 0.05]
     longer = _map(run_job, [(c, spec_for({}, "default"), s) for c, s in failing], jobs)
@@ -361,7 +363,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         f.write(_small_gain_section(rows, small, oracles))
         f.write(_small_gain_test_section(rows, small_test, nepsac))
         f.write(_delayed_section(delayed))
-        f.write(_growth_section(rows, delayed_case, test, growth))
+        f.write(_growth_section(rows, delayed_case, test, growth, bound))
     written.append(diagnosis)
     return written
 
@@ -471,7 +473,20 @@ _GROWTH_TEXT = ("Dead-time growth: the 2-norm of the product of the plant's stat
                 "grows before the action that corrects it arrives.")
 
 
-def _growth_section(rows, case, seeds, growth) -> str:
+def _shrinking_bound(rows, case, seeds, growth) -> dict:
+    """The default's test runs of ``case`` split by dead-time growth (at most 1 or above): the
+    draws and those below 0.05 on each side, and the fraction below 0.05 were every draw with
+    growth at most 1 tracked and no more of the others."""
+    tracked = [_row(rows, "default", case.plant, s)["mae_last100"] < 0.05 for s in seeds]  # as bars
+    grows = [g > 1 for g in growth]  # inf (the oracle did not finish) counts as growing
+    up = sum(t for t, g in zip(tracked, grows, strict=True) if g)
+    n_up = sum(grows)
+    return {"shrinking": len(seeds) - n_up, "shrinking_tracked": sum(tracked) - up,
+            "growing": n_up, "growing_tracked": up,
+            "bound": (len(seeds) - n_up + up) / len(seeds)}
+
+
+def _growth_section(rows, case, seeds, growth, bound) -> str:
     """The default's error on the test draws of rnn-delayed, by their dead-time growth."""
     lines = ["", f"### The test draws of {case.plant} by dead-time growth", "",
              f"The default's runs on test seeds {seeds[0]}-{seeds[-1]} (`bars.md`), in fifths by "
@@ -484,15 +499,12 @@ def _growth_section(rows, case, seeds, growth) -> str:
             e = [errors[i] for i in idx]
             lines.append(f"| {order[idx[0]][0]:.2g} - {order[idx[-1]][0]:.2g} | {len(idx)} | "
                          f"{np.mean(np.array(e) < 0.05):.2f} | {np.median(e):.2g} |")
-    grows = [g > 1 for g, _ in order]  # inf (the oracle did not finish) counts as growing
-    tracked = [e < 0.05 for e in errors]
-    n_up = sum(grows)
-    up = sum(t for t, g in zip(tracked, grows, strict=True) if g)
-    down = sum(t for t, g in zip(tracked, grows, strict=True) if not g)
-    lines += ["", f"Growth at most 1: {len(order) - n_up} draws, {down} below 0.05; above 1: "
-              f"{n_up} draws, {up} below 0.05. Were every draw with growth at most 1 tracked, "
-              f"and no more of the others, {(len(order) - n_up + up) / len(order):.2f} of the "
-              f"draws would be below 0.05 (the bar: {BARS[case.plant][2]:.2f})."]
+    b = bound
+    lines += ["", f"Growth at most 1: {b['shrinking']} draws, {b['shrinking_tracked']} below "
+              f"0.05; above 1: {b['growing']} draws, {b['growing_tracked']} below 0.05. Were "
+              f"every draw with growth at most 1 tracked, and no more of the others, "
+              f"{b['bound']:.2f} of the draws would be below 0.05 (the bar: "
+              f"{BARS[case.plant][2]:.2f})."]
     return "\n".join(lines) + "\n"
 
 
@@ -736,7 +748,7 @@ def _by_quartile(diags) -> list[tuple[str, int, int]]:
             for i, idx in enumerate(parts) if len(idx)]
 
 
-def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
+def _write_bars(path, rows, cases, test, tuning, cmd, bound) -> Path:
     lines = _header(
         "The default IDRNN against the bars of issue 3", cmd,
         f"Test seeds 0-{test[-1]} (never used for "
@@ -757,6 +769,12 @@ def _write_bars(path, rows, cases, test, tuning, cmd) -> Path:
         bar, ok = bar_status(c.plant, s)
         lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
                      f"| {len(gt)} | {_cell(summarise(gt)) if gt else '-'} |")
+    lines += ["", "Where a bar is missed: what else was tried, one change at a time, is in "
+              "attempts.md, and why runs fail in diagnosis.md. On rnn-delayed, "
+              f"{bound['growing']} of the {len(test)} test draws grow a state error over the "
+              f"dead time (`oracles.dead_time_growth` above 1) and {bound['growing_tracked']} of "
+              f"them are below 0.05; were all the others tracked, {bound['bound']:.2f} of the test "
+              "draws would be (diagnosis.md, the test draws by dead-time growth)."]
     over = _overrides(CANDIDATE)
     cand = [(c, _group(rows, CANDIDATE, c.plant, test)) for c in cases
             if c.plant in CANDIDATE_PLANTS]
