@@ -115,11 +115,13 @@ def dead_time_growth(plant, steps: int = 2000, u_limit: float = 10.0, *, tail: i
                                  - plant.update(X[k] - h * e, u)[:n]) / (2 * h)
                                 for e in eye[:n]])
 
+    first = steps - tail - span
+    J = [jacobian(k) for k in range(first, steps - 1)]  # once each: the windows overlap
     growth = []
-    for start in range(steps - tail - span, steps - span, every):
+    for start in range(0, tail, every):
         P = np.eye(n)
-        for k in range(start, start + span):
-            P = jacobian(k) @ P
+        for Jk in J[start : start + span]:
+            P = Jk @ P
         growth.append(np.linalg.norm(P, 2))
     return float(np.median(growth))
 
