@@ -186,8 +186,11 @@ def test_quick_experiment_writes_every_table(tmp_path):
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
     assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis
     assert "| dead-time growth |" in diagnosis and "by dead-time growth" in diagnosis
+    share = diagnosis.split("## The draws of the random regimes by off-target share")[1]
+    assert share.index("| rnn-converging | 0-0 |") < share.index("| rnn-oscillatory | 1000-1000 |")
     bars = (tmp_path / "quality-quick" / "bars.md").read_text()
     assert "Where a bar is missed" in bars and "`oracles.dead_time_growth` above 1" in bars
+    assert "`oracles.off_target_share` above 0.1" in bars
 
 
 def test_table_labels_cannot_break_a_markdown_row():
@@ -243,6 +246,34 @@ def test_dead_time_growth_tells_a_shrinking_draw_from_a_growing_one():
     growing = ic.plants.make("rnn-delayed", seed=4)
     assert oracles.dead_time_growth(shrinking, steps=400, tail=100) < 0.5
     assert oracles.dead_time_growth(growing, steps=400, tail=100) > 1.0
+
+
+def _with_hidden_rotation(amplitude: float, period: float = 37.0):
+    """y[k+1] = u[k] + z1[k], z a rotation of ``period`` ticks the action cannot touch: the
+    exact inverse u[k] = r[k+1] - z1[k] must cancel it."""
+    import control
+
+    c, s = np.cos(2 * np.pi / period), np.sin(2 * np.pi / period)
+    A = [[0.0, 1.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+    sys = control.ss(A, [[1.0], [0.0], [0.0]], [[1.0, 0.0, 0.0]], 0, dt=True)
+    return ic.plants.from_iosystem(sys, x0=[0.0, amplitude, 0.0])
+
+
+def test_off_target_share_is_the_power_of_the_motion_the_action_must_cancel():
+    # the action: the target's sine (power 1/2) and the rotation (amplitude^2 / 2)
+    assert oracles.off_target_share(_with_hidden_rotation(0.0)) < 1e-12
+    for a in (0.5, 1.0, 2.0):
+        assert oracles.off_target_share(_with_hidden_rotation(a)) == pytest.approx(
+            a**2 / (1 + a**2), abs=0.01)
+
+
+def test_off_target_share_tells_the_draws_apart_and_is_inf_where_the_inverse_fails():
+    assert oracles.off_target_share(ic.plants.make("rnn-oscillatory", seed=1)) < 1e-3
+    assert oracles.off_target_share(ic.plants.make("rnn-oscillatory", seed=4)) > 0.5
+    # the linear oscillator's one-step inverse runs away (the paper uses the delayed IDRNN)
+    assert oracles.off_target_share(ic.plants.make("linear-oscillator")) == np.inf
+    with pytest.raises(ValueError, match="tail=400"):
+        oracles.off_target_share(ic.plants.make("rnn-oscillatory"), steps=300, tail=400)
 
 
 def test_predictability_ahead_needs_the_lags_that_reach_it():

@@ -8,6 +8,9 @@
   are.
 - :func:`dead_time_growth`: how much a state error grows over the dead time on the path that
   tracks the target; above 1, a prediction through the dead time must beat that growth.
+- :func:`off_target_share`: how much of the exact inverse's action is not a sine at the
+  target's period; a large share is motion of the plant's own that the action must cancel
+  while the output, held on the target, does not show it.
 - :func:`nepsac_error`: the error of NEPSAC with the plant itself as its model, within an
   action limit: a multi-step controller that knows everything.
 
@@ -124,6 +127,45 @@ def dead_time_growth(plant, steps: int = 2000, u_limit: float = 10.0, *, tail: i
             P = Jk @ P
         growth.append(np.linalg.norm(P, 2))
     return float(np.median(growth))
+
+
+def off_target_share(plant, steps: int = 3000, u_limit: float = 10.0, *, tail: int = 1000,
+                     period: int = 100) -> float:
+    """The share of the exact inverse's action that is not a sine at the target's period: the
+    variance of the action over the last ``tail`` ticks of :func:`oracle_inverse`'s run (one
+    tick ahead, ``|u| <= u_limit``) left after a least-squares fit of a constant and a sine
+    and cosine of period ``period`` (the paper's target), over its variance.
+
+    A property of the draw and the target, not of a controller.  The exact inverse holds the
+    output on the target, so what the plant does beyond it (its zero dynamics) shows in the
+    action alone: near 0, tracking needs a sine like the target's; near 1, an action that
+    cancels a motion of the plant's own, often at a period of its own, which the output does
+    not show when tracking is exact.  A learner that sees the output must then infer that
+    motion from its own past actions.  ``inf`` where the exact inverse itself misses the
+    target by 0.01 or more within the limit (or its run did not finish): no action in the
+    limit tracks the draw, whatever its shape.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> sine = ic.plants.make("rnn-oscillatory", seed=1)  # tracking needs a sine
+    >>> float(off_target_share(sine)) < 1e-3
+    True
+    >>> round(off_target_share(ic.plants.make("rnn-oscillatory", seed=4)), 2)  # a motion of its own
+    0.94
+    """
+    if tail > steps:
+        raise ValueError(f"tail={tail} must be at most steps={steps}")
+    _, U, error = oracle_inverse(plant, steps, u_limit)
+    if not error < 0.01:
+        return math.inf
+    k = np.arange(steps - tail, steps)
+    u = U[k]
+    phase = 2 * np.pi * k / period
+    A = np.column_stack([np.ones(tail), np.sin(phase), np.cos(phase)])
+    rest = u - A @ np.linalg.lstsq(A, u, rcond=None)[0]
+    total = float(np.var(u))
+    return float(np.var(rest)) / total if total > 0.0 else 0.0
 
 
 def predictability(y, u, *, lags: int = 6, features: int = 300, seed=0, ahead: int = 1,

@@ -18,7 +18,9 @@
   ``rnn-delayed`` also how well the best linear read-out could have predicted its own run in
   hindsight (:func:`~.oracles.hindsight_error`), and, on the test draws, how much a state
   error grows over the dead time on the path that tracks the target
-  (:func:`~.oracles.dead_time_growth`) beside the default's error;
+  (:func:`~.oracles.dead_time_growth`) beside the default's error; for the random regimes,
+  on the test draws, how much of the exact inverse's action is not a sine at the target's
+  period (:func:`~.oracles.off_target_share`) beside the default's error;
 - ``selection.md``: how the default was chosen, on tuning seeds only: the previous default
   and each remedy added to it in turn (:data:`SELECTION`), and for the delayed form the
   values it did not take;
@@ -41,7 +43,14 @@ import numpy as np
 
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, run_job, spec_for
-from .oracles import dead_time_growth, hindsight_error, nepsac_error, oracle_inverse, predictability
+from .oracles import (
+    dead_time_growth,
+    hindsight_error,
+    nepsac_error,
+    off_target_share,
+    oracle_inverse,
+    predictability,
+)
 from .paper_random import CASES, summarise
 
 ABLATION_SEEDS = 30
@@ -79,6 +88,11 @@ VARIANTS = [
 #: it was found late, on 9 tuning seeds of rnn-delayed only).
 CANDIDATE = "+ delayed candidate"
 CANDIDATE_PLANTS = ("linear-oscillator", "rnn-delayed")
+
+#: The off-target share (:func:`~.oracles.off_target_share`) above which a draw's exact
+#: tracking action is more than a tenth unlike the target's sine; chosen on tuning seeds
+#: 1000-1099 of rnn-oscillatory, where every draw at or under it was below 0.01.
+OFF_TARGET = 0.1
 
 #: Issue 3's bars: plant -> (median at most, fraction < 0.01 at least, fraction < 0.05 at
 #: least); none diverged for every plant.
@@ -341,9 +355,15 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
                                        for s in robust_seeds], jobs)
     delayed_case = next(c for c in cases if c.plant == "rnn-delayed")
     growth = _map(delayed_growth, [(delayed_case, s) for s in test], jobs)
-    bound = _shrinking_bound(rows, delayed_case, test, growth)
+    growth_split = _split(rows, delayed_case, test, growth, 1.0, 0.05)
+    oscillatory = next(c for c in cases if c.plant == "rnn-oscillatory")
+    drawn = [(c, test) for c in cases[:3]] + [(oscillatory, picked["random"])]
+    flat = iter(_map(draw_share, [(c, s) for c, seeds in drawn for s in seeds], jobs))
+    share_entries = [(c, seeds, [next(flat) for _ in seeds]) for c, seeds in drawn]
+    share = next(_split(rows, c, seeds, v, OFF_TARGET, 0.01)  # the bar rnn-oscillatory misses
+                 for c, seeds, v in share_entries if c is oscillatory and seeds is test)
     written = [out / "runs.csv",
-               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, bound),
+               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
                _write_selection(out / "selection.md", rows, cases, picked, cmd, robust),
                _write_attempts(out / "attempts.md", rows, picked, cmd)]
@@ -362,8 +382,9 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         f.write(_longer_section(rows, failing, longer))
         f.write(_small_gain_section(rows, small, oracles))
         f.write(_small_gain_test_section(rows, small_test, nepsac))
+        f.write(_share_section(rows, share_entries))
         f.write(_delayed_section(delayed))
-        f.write(_growth_section(rows, delayed_case, test, growth, bound))
+        f.write(_growth_section(rows, delayed_case, test, growth, growth_split))
     written.append(diagnosis)
     return written
 
@@ -473,38 +494,76 @@ _GROWTH_TEXT = ("Dead-time growth: the 2-norm of the product of the plant's stat
                 "grows before the action that corrects it arrives.")
 
 
-def _shrinking_bound(rows, case, seeds, growth) -> dict:
-    """The default's test runs of ``case`` split by dead-time growth (at most 1 or above): the
-    draws and those below 0.05 on each side, and the fraction below 0.05 were every draw with
-    growth at most 1 tracked and no more of the others."""
-    tracked = [_row(rows, "default", case.plant, s)["mae_last100"] < 0.05 for s in seeds]  # as bars
-    grows = [g > 1 for g in growth]  # inf (the oracle did not finish) counts as growing
-    up = sum(t for t, g in zip(tracked, grows, strict=True) if g)
-    n_up = sum(grows)
-    return {"shrinking": len(seeds) - n_up, "shrinking_tracked": sum(tracked) - up,
-            "growing": n_up, "growing_tracked": up,
-            "bound": (len(seeds) - n_up + up) / len(seeds)}
+def _split(rows, case, seeds, values, threshold: float, below: float) -> dict:
+    """The default's test runs of ``case`` split by a fact of each draw (``values``, one a
+    seed; ``inf`` counts as above) at ``threshold``: the draws and those below ``below`` on
+    each side, and the fraction below it were every draw at or under the threshold tracked
+    and no more of the others."""
+    tracked = [_row(rows, "default", case.plant, s)["mae_last100"] < below  # as bars
+               for s in seeds]
+    over = [not v <= threshold for v in values]
+    up = sum(t for t, o in zip(tracked, over, strict=True) if o)
+    n_up = sum(over)
+    return {"under": len(seeds) - n_up, "under_tracked": sum(tracked) - up,
+            "over": n_up, "over_tracked": up, "bound": (len(seeds) - n_up + up) / len(seeds)}
 
 
-def _growth_section(rows, case, seeds, growth, bound) -> str:
+def _fifths(rows, case, seeds, values, below: float) -> list[tuple[float, float, list[float]]]:
+    """The default's errors on the test draws of ``case`` in fifths by ``values``: (lowest
+    value, highest value, the errors) for each fifth."""
+    order = sorted(zip(values, seeds, strict=True))
+    errors = [_row(rows, "default", case.plant, s)["mae_last100"] for _, s in order]  # as bars
+    return [(order[idx[0]][0], order[idx[-1]][0], [errors[i] for i in idx])
+            for idx in np.array_split(np.arange(len(order)), 5) if len(idx)]
+
+
+def _growth_section(rows, case, seeds, growth, split) -> str:
     """The default's error on the test draws of rnn-delayed, by their dead-time growth."""
     lines = ["", f"### The test draws of {case.plant} by dead-time growth", "",
              f"The default's runs on test seeds {seeds[0]}-{seeds[-1]} (`bars.md`), in fifths by "
              "the draw's dead-time growth. " + _GROWTH_TEXT, "",
              "| dead-time growth | draws | below 0.05 | median error |", "|---|---|---|---|"]
-    order = sorted(zip(growth, seeds, strict=True))
-    errors = [_row(rows, "default", case.plant, s)["mae_last100"] for _, s in order]  # as bars
-    for idx in np.array_split(np.arange(len(order)), 5):
-        if len(idx):
-            e = [errors[i] for i in idx]
-            lines.append(f"| {order[idx[0]][0]:.2g} - {order[idx[-1]][0]:.2g} | {len(idx)} | "
-                         f"{np.mean(np.array(e) < 0.05):.2f} | {np.median(e):.2g} |")
-    b = bound
-    lines += ["", f"Growth at most 1: {b['shrinking']} draws, {b['shrinking_tracked']} below "
-              f"0.05; above 1: {b['growing']} draws, {b['growing_tracked']} below 0.05. Were "
+    for lo, hi, e in _fifths(rows, case, seeds, growth, 0.05):
+        lines.append(f"| {lo:.2g} - {hi:.2g} | {len(e)} | {np.mean(np.array(e) < 0.05):.2f} | "
+                     f"{np.median(e):.2g} |")
+    b = split
+    lines += ["", f"Growth at most 1: {b['under']} draws, {b['under_tracked']} below "
+              f"0.05; above 1: {b['over']} draws, {b['over_tracked']} below 0.05. Were "
               f"every draw with growth at most 1 tracked, and no more of the others, "
               f"{b['bound']:.2f} of the draws would be below 0.05 (the bar: "
               f"{BARS[case.plant][2]:.2f})."]
+    return "\n".join(lines) + "\n"
+
+
+_SHARE_TEXT = ("Off-target share: the share of the exact one-step inverse's action (with the "
+               "full state, within abs(u) <= 10, `oracle_inverse`) over its last 1000 of 3000 "
+               "ticks that is not a sine at the target's period, the variance left after a "
+               "least-squares fit of a constant and that sine (`off_target_share`; inf where "
+               "the exact inverse itself misses by 0.01 or more). The exact inverse holds the "
+               "output on the target, so what the plant does beyond it shows in the action "
+               "alone: above the threshold, tracking needs an action that cancels a motion of "
+               "the plant's own, which the output does not show when tracking is exact.")
+
+
+def _share_section(rows, entries) -> str:
+    """The default's error on draws of the random regimes by their off-target share
+    (:func:`~.oracles.off_target_share`) against :data:`OFF_TARGET`: ``entries`` are
+    ``(case, seeds, shares)``, the test draws of each regime and the tuning draws the
+    threshold was chosen on."""
+    th = f"{OFF_TARGET:g}"
+    lines = ["", "## The draws of the random regimes by off-target share", "",
+             f"The default's runs by the draw's off-target share, split at {th} (chosen on "
+             "tuning seeds of rnn-oscillatory, the last row) and in fifths. " + _SHARE_TEXT, "",
+             f"| plant | seeds | share at most {th}: draws, below 0.01 | above {th}: draws, "
+             "below 0.01 | below 0.01 by fifths of the share (their ranges) | were all at "
+             f"most {th} tracked, below 0.01 | bar |", "|---|---|---|---|---|---|---|"]
+    for c, seeds, shares in entries:
+        b = _split(rows, c, seeds, shares, OFF_TARGET, 0.01)
+        fifths = ", ".join(f"{np.mean(np.array(e) < 0.01):.2f} ({lo:.2g} - {hi:.2g})"
+                           for lo, hi, e in _fifths(rows, c, seeds, shares, 0.01))
+        lines.append(f"| {c.plant} | {seeds[0]}-{seeds[-1]} | {b['under']}, "
+                     f"{b['under_tracked']} | {b['over']}, {b['over_tracked']} | {fifths} | "
+                     f"{b['bound']:.2f} | {BARS[c.plant][1]:.2f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -647,6 +706,12 @@ def diagnose_delayed(args) -> dict:
             "growth": dead_time_growth(plant, u_limit=limit)}
 
 
+def draw_share(args) -> float:
+    """:func:`~.oracles.off_target_share` of a draw, within the default's starting range."""
+    case, seed = args
+    return off_target_share(draw(case.plant, seed), u_limit=DEFAULT["u_start"])
+
+
 def delayed_growth(args) -> float:
     """:func:`~.oracles.dead_time_growth` of a draw, within the default's starting range."""
     case, seed = args
@@ -748,7 +813,7 @@ def _by_quartile(diags) -> list[tuple[str, int, int]]:
             for i, idx in enumerate(parts) if len(idx)]
 
 
-def _write_bars(path, rows, cases, test, tuning, cmd, bound) -> Path:
+def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
     lines = _header(
         "The default IDRNN against the bars of issue 3", cmd,
         f"Test seeds 0-{test[-1]} (never used for "
@@ -770,11 +835,18 @@ def _write_bars(path, rows, cases, test, tuning, cmd, bound) -> Path:
         lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
                      f"| {len(gt)} | {_cell(summarise(gt)) if gt else '-'} |")
     lines += ["", "Where a bar is missed: what else was tried, one change at a time, is in "
-              "attempts.md, and why runs fail in diagnosis.md. On rnn-delayed, "
-              f"{bound['growing']} of the {len(test)} test draws grow a state error over the "
-              f"dead time (`oracles.dead_time_growth` above 1) and {bound['growing_tracked']} of "
-              f"them are below 0.05; were all the others tracked, {bound['bound']:.2f} of the test "
-              "draws would be (diagnosis.md, the test draws by dead-time growth)."]
+              "attempts.md, and why runs fail in diagnosis.md. On rnn-oscillatory, "
+              f"{share['over']} of the {len(test)} test draws are tracked exactly only by an "
+              "action that is largely not a sine at the target's period "
+              f"(`oracles.off_target_share` above {OFF_TARGET:g}) and {share['over_tracked']} of "
+              f"them are below 0.01, against {share['under_tracked']} of the other "
+              f"{share['under']}; were all the others tracked, {share['bound']:.2f} of the test "
+              "draws would be (diagnosis.md, the draws of the random regimes by "
+              "off-target share). On rnn-delayed, "
+              f"{growth['over']} of the {len(test)} test draws grow a state error over the "
+              f"dead time (`oracles.dead_time_growth` above 1) and {growth['over_tracked']} of "
+              f"them are below 0.05; were all the others tracked, {growth['bound']:.2f} of the "
+              "test draws would be (diagnosis.md, the test draws by dead-time growth)."]
     over = _overrides(CANDIDATE)
     cand = [(c, _group(rows, CANDIDATE, c.plant, test)) for c in cases
             if c.plant in CANDIDATE_PLANTS]
