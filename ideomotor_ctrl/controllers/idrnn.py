@@ -44,9 +44,10 @@ Why runs fail (issue 3; ``ideomotor-ctrl reproduce quality`` writes the evidence
 its perception's prediction error.  The draws of the random networks it fails on are mostly
 those whose output is least predictable from its own input-output history, a property of the
 draw (``diagnosis.md``: the exact one-step inverse with the full state tracks them), and
-mostly those the exact inverse tracks only with an action largely unlike the target's sine
-(:func:`~ideomotor_ctrl.experiments.oracles.off_target_share` above 0.1): a motion of the
-plant's own that the action must cancel and the output, held on the target, hides; a few
+mostly those the exact inverse tracks only with an action more than a tenth unlike the
+target's sine (:func:`~ideomotor_ctrl.experiments.oracles.off_target_share` above 0.1): a
+motion of the plant's own that the action must cancel and the output, held on the target,
+hides; a few
 draws have a one-step gain ``|c'b|`` so small that even the exact inverse needs ``|u|`` near
 100, beyond the default's starting range (``u_start``), which therefore widens where the
 action holds a limit (``widen_after``).  Most failing runs settle on a steady error of 0.01 to 0.1

@@ -89,8 +89,8 @@ VARIANTS = [
 CANDIDATE = "+ delayed candidate"
 CANDIDATE_PLANTS = ("linear-oscillator", "rnn-delayed")
 
-#: The off-target share (:func:`~.oracles.off_target_share`) above which a draw's exact
-#: tracking action is more than a tenth unlike the target's sine; chosen on tuning seeds
+#: The off-target share (:func:`~.oracles.off_target_share`) above which more than a tenth of
+#: the variance of a draw's exact tracking action is not the target's sine; chosen on tuning seeds
 #: 1000-1099 of rnn-oscillatory, where every draw at or under it was below 0.01.
 OFF_TARGET = 0.1
 
@@ -495,8 +495,8 @@ _GROWTH_TEXT = ("Dead-time growth: the 2-norm of the product of the plant's stat
 
 
 def _split(rows, case, seeds, values, threshold: float, below: float) -> dict:
-    """The default's test runs of ``case`` split by a fact of each draw (``values``, one a
-    seed; ``inf`` counts as above) at ``threshold``: the draws and those below ``below`` on
+    """The default's runs of ``case`` on ``seeds`` split by a fact of each draw (``values``,
+    one a seed; ``inf`` counts as above) at ``threshold``: the draws and those below ``below`` on
     each side, and the fraction below it were every draw at or under the threshold tracked
     and no more of the others."""
     tracked = [_row(rows, "default", case.plant, s)["mae_last100"] < below  # as bars
@@ -508,9 +508,9 @@ def _split(rows, case, seeds, values, threshold: float, below: float) -> dict:
             "over": n_up, "over_tracked": up, "bound": (len(seeds) - n_up + up) / len(seeds)}
 
 
-def _fifths(rows, case, seeds, values, below: float) -> list[tuple[float, float, list[float]]]:
-    """The default's errors on the test draws of ``case`` in fifths by ``values``: (lowest
-    value, highest value, the errors) for each fifth."""
+def _fifths(rows, case, seeds, values) -> list[tuple[float, float, list[float]]]:
+    """The default's errors on ``case``'s draws ``seeds`` in fifths by ``values`` (one a seed):
+    (lowest value, highest value, the errors) for each fifth."""
     order = sorted(zip(values, seeds, strict=True))
     errors = [_row(rows, "default", case.plant, s)["mae_last100"] for _, s in order]  # as bars
     return [(order[idx[0]][0], order[idx[-1]][0], [errors[i] for i in idx])
@@ -523,7 +523,7 @@ def _growth_section(rows, case, seeds, growth, split) -> str:
              f"The default's runs on test seeds {seeds[0]}-{seeds[-1]} (`bars.md`), in fifths by "
              "the draw's dead-time growth. " + _GROWTH_TEXT, "",
              "| dead-time growth | draws | below 0.05 | median error |", "|---|---|---|---|"]
-    for lo, hi, e in _fifths(rows, case, seeds, growth, 0.05):
+    for lo, hi, e in _fifths(rows, case, seeds, growth):
         lines.append(f"| {lo:.2g} - {hi:.2g} | {len(e)} | {np.mean(np.array(e) < 0.05):.2f} | "
                      f"{np.median(e):.2g} |")
     b = split
@@ -560,7 +560,7 @@ def _share_section(rows, entries) -> str:
     for c, seeds, shares in entries:
         b = _split(rows, c, seeds, shares, OFF_TARGET, 0.01)
         fifths = ", ".join(f"{np.mean(np.array(e) < 0.01):.2f} ({lo:.2g} - {hi:.2g})"
-                           for lo, hi, e in _fifths(rows, c, seeds, shares, 0.01))
+                           for lo, hi, e in _fifths(rows, c, seeds, shares))
         lines.append(f"| {c.plant} | {seeds[0]}-{seeds[-1]} | {b['under']}, "
                      f"{b['under_tracked']} | {b['over']}, {b['over_tracked']} | {fifths} | "
                      f"{b['bound']:.2f} | {BARS[c.plant][1]:.2f} |")
@@ -837,7 +837,8 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
     lines += ["", "Where a bar is missed: what else was tried, one change at a time, is in "
               "attempts.md, and why runs fail in diagnosis.md. On rnn-oscillatory, "
               f"{share['over']} of the {len(test)} test draws are tracked exactly only by an "
-              "action that is largely not a sine at the target's period "
+              f"action of which more than {OFF_TARGET:.0%} (of its variance) is not a sine at "
+              "the target's period "
               f"(`oracles.off_target_share` above {OFF_TARGET:g}) and {share['over_tracked']} of "
               f"them are below 0.01, against {share['under_tracked']} of the other "
               f"{share['under']}; were all the others tracked, {share['bound']:.2f} of the test "
