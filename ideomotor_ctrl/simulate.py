@@ -37,7 +37,8 @@ class SimulationResult:
     Attributes
     ----------
     y, u, r : ndarray, shape (ticks, n)
-        Measurements, applied actions and the reference at each tick run, physical units.
+        Measurements, applied actions and the reference at each tick run, physical units; a
+        reference may cover only the first outputs (the metrics compare those).
     x : ndarray or None
         Plant states (``record_states=True``).
     signals : dict of str to ndarray
@@ -69,15 +70,20 @@ class SimulationResult:
         return self.status == "finished"
 
     # --- metrics ----------------------------------------------------------------------------
+    @property
+    def tracked(self) -> np.ndarray:
+        """The measurements the reference is for: the first ``r.shape[1]`` outputs."""
+        return self.y[:, : self.r.shape[1]]
+
     def mae(self, *, last: int | None = None, start: int = 0, delay: int = 0) -> float:
         """Mean absolute error ``|r[k] - y[k + delay]|`` (``inf`` if the run did not finish)."""
         if not self.finished:
             return float("inf")
-        return metrics.mae(self.y, self.r, last=last, start=start, delay=delay)
+        return metrics.mae(self.tracked, self.r, last=last, start=start, delay=delay)
 
     def sliding_l1(self, *, window: int = 900, delay: int = 0) -> np.ndarray:
         """The paper's sliding index over the ticks run (:func:`metrics.sliding_l1`)."""
-        return metrics.sliding_l1(self.y, self.r, window=window, delay=delay)
+        return metrics.sliding_l1(self.tracked, self.r, window=window, delay=delay)
 
     def metrics(self, *, last: int = 100) -> dict[str, float]:
         """The standard metrics: MAE over the last ``last`` ticks, IAE, ISE, control effort."""
@@ -85,8 +91,8 @@ class SimulationResult:
         inf = float("inf")
         out = {
             "mae_last": self.mae(last=last),
-            "iae": metrics.iae(self.y, self.r) if ok else inf,
-            "ise": metrics.ise(self.y, self.r) if ok else inf,
+            "iae": metrics.iae(self.tracked, self.r) if ok else inf,
+            "ise": metrics.ise(self.tracked, self.r) if ok else inf,
         }
         effort = metrics.control_effort(self.u) if len(self.u) else {}
         out |= {f"u_{k}": v for k, v in effort.items()}

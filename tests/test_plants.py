@@ -1,4 +1,4 @@
-"""The paper's plants: equations, registry, delay wrapper, limits, bad input."""
+"""The paper's plants: equations, registry, delay and state wrappers, limits, bad input."""
 
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.plants import InputDelay, LinearOscillator, RandomRNN
+from ideomotor_ctrl.plants import InputDelay, LinearOscillator, RandomRNN, StateOutput
 
 
 def test_registry_lists_the_paper_plants():
@@ -53,6 +53,21 @@ def test_input_delay_shifts_the_input(delay):
         x = p.update(x, [u[k]])
         xb = base.update(xb, [u[k - delay] if k >= delay else 0.0])
     np.testing.assert_allclose(ys, ybs, rtol=1e-14)
+
+
+def test_state_output_measures_the_state_beside_the_output():
+    from ideomotor_ctrl.plants.casadi_form import casadi_functions
+
+    base = ic.plants.make("heating-tank")  # scaled, limited
+    p = StateOutput(base)
+    x, u = base.x0 + 0.1, base.u_min + 0.3
+    np.testing.assert_array_equal(p.update(x, u), base.update(x, u))
+    np.testing.assert_array_equal(p.output(x), np.concatenate([base.output(x), x]))
+    assert p.n_y == base.n_y + base.n_x and p.output_names[base.n_y:] == base.state_names
+    np.testing.assert_array_equal(p.scaling.y_scale[: base.n_y], base.scaling.y_scale)
+    np.testing.assert_array_equal(p.u_max, base.u_max)
+    _, H = casadi_functions(p)
+    np.testing.assert_allclose(np.array(H(x)).ravel(), p.output(x), rtol=1e-12)
 
 
 def test_rnn_delayed_is_delayed_by_50():

@@ -191,6 +191,7 @@ def test_quick_experiment_writes_every_table(tmp_path):
     bars = (tmp_path / "quality-quick" / "bars.md").read_text()
     assert "Where a bar is missed" in bars and "`oracles.dead_time_growth` above 1" in bars
     assert "`oracles.off_target_share` above 0.1" in bars
+    assert "the default given the plant's full state" in share  # tuning seed 1000 is above
 
 
 def test_table_labels_cannot_break_a_markdown_row():

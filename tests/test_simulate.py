@@ -34,6 +34,15 @@ def test_tick_convention_and_user_controller():
         x = plant.update(x, u)
 
 
+def test_a_reference_for_the_first_outputs_is_measured_on_them():
+    plant = ic.plants.StateOutput(ic.plants.make("linear-oscillator"))  # y, then the state
+    ctrl = ic.IDRNN(seed=0, n_y=plant.n_y, controlled=[0])
+    run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=300)
+    assert run.r.shape == (300, 1) and run.tracked.shape == (300, 1)
+    assert run.mae(last=100) == metrics.mae(run.y[:, :1], run.r, last=100)
+    assert run.metrics()["iae"] == metrics.iae(run.y[:, :1], run.r)
+
+
 def test_preview_gives_the_reference_ahead():
     ref = np.arange(20.0)
     ctrl = Echo(preview=3)

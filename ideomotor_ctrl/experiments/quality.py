@@ -362,6 +362,9 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     share_entries = [(c, seeds, [next(flat) for _ in seeds]) for c, seeds in drawn]
     share = next(_split(rows, c, seeds, v, OFF_TARGET, 0.01)  # the bar rnn-oscillatory misses
                  for c, seeds, v in share_entries if c is oscillatory and seeds is test)
+    tuned = share_entries[-1]  # rnn-oscillatory's tuning draws, where OFF_TARGET was chosen
+    above = [s for s, v in zip(tuned[1], tuned[2], strict=True) if not v <= OFF_TARGET]
+    full_state = _map(full_state_error, [(oscillatory, s) for s in above], jobs)
     written = [out / "runs.csv",
                _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
@@ -382,7 +385,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         f.write(_longer_section(rows, failing, longer))
         f.write(_small_gain_section(rows, small, oracles))
         f.write(_small_gain_test_section(rows, small_test, nepsac))
-        f.write(_share_section(rows, share_entries))
+        f.write(_share_section(rows, share_entries, oscillatory, above, full_state))
         f.write(_delayed_section(delayed))
         f.write(_growth_section(rows, delayed_case, test, growth, growth_split))
     written.append(diagnosis)
@@ -545,11 +548,12 @@ _SHARE_TEXT = ("Off-target share: the share of the exact one-step inverse's acti
                "the plant's own, which the output does not show when tracking is exact.")
 
 
-def _share_section(rows, entries) -> str:
+def _share_section(rows, entries, case, above, full_state) -> str:
     """The default's error on draws of the random regimes by their off-target share
     (:func:`~.oracles.off_target_share`) against :data:`OFF_TARGET`: ``entries`` are
     ``(case, seeds, shares)``, the test draws of each regime and the tuning draws the
-    threshold was chosen on."""
+    threshold was chosen on; and on those tuning draws above it (``above``), the default
+    given the plant's full state (``full_state``, :func:`full_state_error`)."""
     th = f"{OFF_TARGET:g}"
     lines = ["", "## The draws of the random regimes by off-target share", "",
              f"The default's runs by the draw's off-target share, split at {th} (chosen on "
@@ -564,6 +568,13 @@ def _share_section(rows, entries) -> str:
         lines.append(f"| {c.plant} | {seeds[0]}-{seeds[-1]} | {b['under']}, "
                      f"{b['under_tracked']} | {b['over']}, {b['over_tracked']} | {fifths} | "
                      f"{b['bound']:.2f} | {BARS[c.plant][1]:.2f} |")
+    if above:
+        alone = sum(_row(rows, "default", case.plant, s)["mae_last100"] < 0.01 for s in above)
+        seen = sum(e < 0.01 for e in full_state)
+        lines += ["", f"Whether seeing the motion would do: on the {len(above)} tuning "
+                  f"draws of {case.plant} above {th}, the default given the plant's full state "
+                  "besides its output (`plants.StateOutput`, the output alone controlled) is "
+                  f"below 0.01 on {seen}, against {alone} with the output alone."]
     return "\n".join(lines) + "\n"
 
 
@@ -710,6 +721,29 @@ def draw_share(args) -> float:
     """:func:`~.oracles.off_target_share` of a draw, within the default's starting range."""
     case, seed = args
     return off_target_share(draw(case.plant, seed), u_limit=DEFAULT["u_start"])
+
+
+def full_state_error(args) -> float:
+    """The default IDRNN on a draw given the plant's full state besides its output
+    (:class:`~ideomotor_ctrl.plants.StateOutput`, the output alone controlled): the error as
+    in ``bars.md``, ``inf`` for a run that did not finish or runs away."""
+    from threadpoolctl import threadpool_limits
+
+    from ..controllers.idrnn import IDRNN
+    from ..metrics import running_away
+    from ..plants import StateOutput
+    from ..seeding import seed_streams
+    from ..simulate import simulate
+    from ..targets import sine
+
+    case, seed = args
+    plant = StateOutput(draw(case.plant, seed))
+    with threadpool_limits(limits=1):
+        ctrl = IDRNN.for_plant(plant, seed=seed_streams(seed)[1], controlled=[0])
+        run = simulate(plant, ctrl, sine(period=100), case.steps)
+    if not run.finished or running_away(run.tracked, run.r):
+        return math.inf
+    return run.mae(last=100)
 
 
 def delayed_growth(args) -> float:

@@ -12,7 +12,7 @@ True
 from __future__ import annotations
 
 from ..registry import Registry
-from .base import InputDelay, Plant, Scaling
+from .base import InputDelay, Plant, Scaling, StateOutput
 from .from_iosystem import IOSystemPlant, discretize, from_iosystem
 from .heating_tank import HeatingTank
 from .oscillator import LinearOscillator
@@ -58,6 +58,7 @@ __all__ = [
     "Plant",
     "RandomRNN",
     "Scaling",
+    "StateOutput",
     "delayed_rnn",
     "describe",
     "make",

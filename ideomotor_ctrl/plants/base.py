@@ -246,3 +246,45 @@ class InputDelay(Plant):
 
     def _measure(self, x, ops):
         return self.inner.output(x[: self.inner.n_x], ops)
+
+
+class StateOutput(Plant):
+    """Measure any plant's full state besides its outputs: ``y = [h(x), x]``.
+
+    For diagnosis and teaching: what a controller does when it sees everything (give it
+    ``controlled`` = the indices of the plant's own outputs, ``range(plant.n_y)``).  The
+    dynamics, limits and the outputs' scaling are the wrapped plant's; the states are measured
+    as they are.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> p = ic.plants.StateOutput(ic.plants.make("rnn-converging", seed=0))
+    >>> p.n_y, p.output_names[:3]
+    (6, ['y[0]', 'x[0]', 'x[1]'])
+    """
+
+    def __init__(self, plant: Plant, *, name: str | None = None):
+        self.inner = plant
+        s = plant.scaling
+        self._setup(
+            name=name or f"{plant.name}+state",
+            x0=plant.x0,
+            n_u=plant.n_u,
+            n_y=plant.n_y + plant.n_x,
+            dt=plant.dt,
+            u_min=plant.u_min,
+            u_max=plant.u_max,
+            scaling=Scaling(y_offset=np.concatenate([s.y_offset, np.zeros(plant.n_x)]),
+                            y_scale=np.concatenate([s.y_scale, np.ones(plant.n_x)]),
+                            u_offset=s.u_offset, u_scale=s.u_scale),
+            state_names=plant.state_names,
+            input_names=plant.input_names,
+            output_names=plant.output_names + plant.state_names,
+        )
+
+    def _dynamics(self, x, u, ops):
+        return self.inner.update(x, u, ops)
+
+    def _measure(self, x, ops):
+        return ops.concat([self.inner.output(x, ops), x])
