@@ -138,7 +138,7 @@ def run_one(case: PlantCase, spec: ControllerSpec, seed: int, *, record: bool = 
                    record=("perception", "future") if record else ())
     summary = {"plant": case.plant, "controller": spec.label, "seed": seed,
                "status": run.status, "end_tick": run.end_tick, "mae_last100": run.mae(last=100),
-               "ran_away": run.finished and running_away(run.y, run.r)}
+               "ran_away": run.finished and running_away(run.tracked, run.r)}
     return (summary, run) if record else summary
 
 
