@@ -68,6 +68,9 @@ def test_state_output_measures_the_state_beside_the_output():
     np.testing.assert_array_equal(p.u_max, base.u_max)
     _, H = casadi_functions(p)
     np.testing.assert_allclose(np.array(H(x)).ravel(), p.output(x), rtol=1e-12)
+    assert p.to_iosystem().noutputs == p.n_y  # python-control's form too
+    p.x0[0] += 1.0
+    assert base.x0[0] != p.x0[0]  # its own initial state
 
 
 def test_rnn_delayed_is_delayed_by_50():

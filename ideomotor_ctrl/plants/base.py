@@ -269,7 +269,7 @@ class StateOutput(Plant):
         s = plant.scaling
         self._setup(
             name=name or f"{plant.name}+state",
-            x0=plant.x0,
+            x0=plant.x0.copy(),
             n_u=plant.n_u,
             n_y=plant.n_y + plant.n_x,
             dt=plant.dt,
