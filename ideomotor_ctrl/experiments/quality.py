@@ -355,12 +355,12 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
                                        for s in robust_seeds], jobs)
     delayed_case = next(c for c in cases if c.plant == "rnn-delayed")
     growth = _map(delayed_growth, [(delayed_case, s) for s in test], jobs)
-    growth_split = _split(rows, delayed_case, test, growth, 1.0, 0.05)
+    growth_split = _split(_errors(rows, delayed_case, test), growth, 1.0, 0.05)
     oscillatory = next(c for c in cases if c.plant == "rnn-oscillatory")
     drawn = [(c, test) for c in cases[:3]] + [(oscillatory, picked["random"])]
     flat = iter(_map(draw_share, [(c, s) for c, seeds in drawn for s in seeds], jobs))
     share_entries = [(c, seeds, [next(flat) for _ in seeds]) for c, seeds in drawn]
-    share = next(_split(rows, c, seeds, v, OFF_TARGET, 0.01)  # the bar rnn-oscillatory misses
+    share = next(_split(_errors(rows, c, seeds), v, OFF_TARGET, 0.01)  # the bar it misses
                  for c, seeds, v in share_entries if c is oscillatory and seeds is test)
     tuned = share_entries[-1]  # rnn-oscillatory's tuning draws, where OFF_TARGET was chosen
     above = [s for s, v in zip(tuned[1], tuned[2], strict=True) if not v <= OFF_TARGET]
@@ -497,26 +497,28 @@ _GROWTH_TEXT = ("Dead-time growth: the 2-norm of the product of the plant's stat
                 "grows before the action that corrects it arrives.")
 
 
-def _split(rows, case, seeds, values, threshold: float, below: float) -> dict:
-    """The default's runs of ``case`` on ``seeds`` split by a fact of each draw (``values``,
-    one a seed; ``inf`` counts as above) at ``threshold``: the draws and those below ``below`` on
-    each side, and the fraction below it were every draw at or under the threshold tracked
-    and no more of the others."""
-    tracked = [_row(rows, "default", case.plant, s)["mae_last100"] < below  # as bars
-               for s in seeds]
+def _errors(rows, case, seeds) -> list[float]:
+    """The default's errors on ``case``'s draws ``seeds``, as ``bars.md`` counts them."""
+    return [_row(rows, "default", case.plant, s)["mae_last100"] for s in seeds]
+
+
+def _split(errors, values, threshold: float, below: float) -> dict:
+    """Runs split by a fact of each draw (``values``, one an error; ``inf`` counts as above)
+    at ``threshold``: the draws and those below ``below`` on each side, and the fraction
+    below it were every draw at or under the threshold tracked and no more of the others."""
+    tracked = [e < below for e in errors]
     over = [not v <= threshold for v in values]
     up = sum(t for t, o in zip(tracked, over, strict=True) if o)
     n_up = sum(over)
-    return {"under": len(seeds) - n_up, "under_tracked": sum(tracked) - up,
-            "over": n_up, "over_tracked": up, "bound": (len(seeds) - n_up + up) / len(seeds)}
+    return {"under": len(errors) - n_up, "under_tracked": sum(tracked) - up,
+            "over": n_up, "over_tracked": up, "bound": (len(errors) - n_up + up) / len(errors)}
 
 
-def _fifths(rows, case, seeds, values) -> list[tuple[float, float, list[float]]]:
-    """The default's errors on ``case``'s draws ``seeds`` in fifths by ``values`` (one a seed):
-    (lowest value, highest value, the errors) for each fifth."""
-    order = sorted(zip(values, seeds, strict=True))
-    errors = [_row(rows, "default", case.plant, s)["mae_last100"] for _, s in order]  # as bars
-    return [(order[idx[0]][0], order[idx[-1]][0], [errors[i] for i in idx])
+def _fifths(errors, values) -> list[tuple[float, float, list[float]]]:
+    """Errors in fifths by ``values`` (one an error; ties keep the errors' order): (lowest
+    value, highest value, the errors) for each fifth."""
+    order = sorted(zip(values, errors, strict=True), key=lambda pair: pair[0])
+    return [(order[idx[0]][0], order[idx[-1]][0], [order[i][1] for i in idx])
             for idx in np.array_split(np.arange(len(order)), 5) if len(idx)]
 
 
@@ -526,7 +528,7 @@ def _growth_section(rows, case, seeds, growth, split) -> str:
              f"The default's runs on test seeds {seeds[0]}-{seeds[-1]} (`bars.md`), in fifths by "
              "the draw's dead-time growth. " + _GROWTH_TEXT, "",
              "| dead-time growth | draws | below 0.05 | median error |", "|---|---|---|---|"]
-    for lo, hi, e in _fifths(rows, case, seeds, growth):
+    for lo, hi, e in _fifths(_errors(rows, case, seeds), growth):
         lines.append(f"| {lo:.2g} - {hi:.2g} | {len(e)} | {np.mean(np.array(e) < 0.05):.2f} | "
                      f"{np.median(e):.2g} |")
     b = split
@@ -562,14 +564,15 @@ def _share_section(rows, entries, case, above, full_state) -> str:
              "below 0.01 | below 0.01 by fifths of the share (their ranges) | were all at "
              f"most {th} tracked, below 0.01 | bar |", "|---|---|---|---|---|---|---|"]
     for c, seeds, shares in entries:
-        b = _split(rows, c, seeds, shares, OFF_TARGET, 0.01)
+        errors = _errors(rows, c, seeds)
+        b = _split(errors, shares, OFF_TARGET, 0.01)
         fifths = ", ".join(f"{np.mean(np.array(e) < 0.01):.2f} ({lo:.2g} - {hi:.2g})"
-                           for lo, hi, e in _fifths(rows, c, seeds, shares))
+                           for lo, hi, e in _fifths(errors, shares))
         lines.append(f"| {c.plant} | {seeds[0]}-{seeds[-1]} | {b['under']}, "
                      f"{b['under_tracked']} | {b['over']}, {b['over_tracked']} | {fifths} | "
                      f"{b['bound']:.2f} | {BARS[c.plant][1]:.2f} |")
     if above:
-        alone = sum(_row(rows, "default", case.plant, s)["mae_last100"] < 0.01 for s in above)
+        alone = sum(e < 0.01 for e in _errors(rows, case, above))
         seen = sum(e < 0.01 for e in full_state)
         lines += ["", f"Whether seeing the motion would do: on the {len(above)} tuning "
                   f"draws of {case.plant} above {th}, the default given the plant's full state "
@@ -612,21 +615,29 @@ def _map(fn, args, jobs):
     return [fn(a) for a in args]
 
 
-def _diagnosed_run(case, seed, record, reservoir_seed: int | None = None):
+def _diagnosed_run(case, seed, record, reservoir_seed: int | None = None, *,
+                   full_state: bool = False):
     """The default IDRNN's run of ``case`` on ``seed`` with diagnostics and ``record``ed
     signals; returns the controller, the run and the draw (plants keep no state of a run).
     ``reservoir_seed``: the controller's stream of that seed instead (another draw of the
-    IDRNN's fixed weights on the same plant draw)."""
+    IDRNN's fixed weights on the same plant draw).  ``full_state``: the draw's state measured
+    beside its output (:class:`~ideomotor_ctrl.plants.StateOutput`), the output alone
+    controlled."""
     from threadpoolctl import threadpool_limits
 
+    from ..plants import StateOutput
     from ..seeding import seed_streams
     from ..simulate import simulate
     from ..targets import sine
     from .paper_random import IDRNNFactory
 
     plant = draw(case.plant, seed)
+    params = (("diagnostics", 10**9),)
+    if full_state:
+        plant = StateOutput(plant)
+        params += (("n_y", plant.n_y), ("controlled", (0,)))
     stream = seed_streams(seed if reservoir_seed is None else reservoir_seed)[1]
-    ctrl = IDRNNFactory((("diagnostics", 10**9),))(case, plant, stream)
+    ctrl = IDRNNFactory(params)(case, plant, stream)
     with threadpool_limits(limits=1):
         run = simulate(plant, ctrl, sine(period=100), case.steps, record=record)
     return ctrl, run, plant
@@ -727,20 +738,10 @@ def full_state_error(args) -> float:
     """The default IDRNN on a draw given the plant's full state besides its output
     (:class:`~ideomotor_ctrl.plants.StateOutput`, the output alone controlled): the error as
     in ``bars.md``, ``inf`` for a run that did not finish or runs away."""
-    from threadpoolctl import threadpool_limits
-
-    from ..controllers.idrnn import IDRNN
     from ..metrics import running_away
-    from ..plants import StateOutput
-    from ..seeding import seed_streams
-    from ..simulate import simulate
-    from ..targets import sine
 
     case, seed = args
-    plant = StateOutput(draw(case.plant, seed))
-    with threadpool_limits(limits=1):
-        ctrl = IDRNN.for_plant(plant, seed=seed_streams(seed)[1], controlled=[0])
-        run = simulate(plant, ctrl, sine(period=100), case.steps)
+    _, run, _ = _diagnosed_run(case, seed, (), full_state=True)
     if not run.finished or running_away(run.tracked, run.r):
         return math.inf
     return run.mae(last=100)
