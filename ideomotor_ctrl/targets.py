@@ -147,6 +147,9 @@ def as_array(reference, steps: int, n_r: int | None = None) -> np.ndarray:
         out = arr[:steps]
     if n_r is not None and out.shape[1] != n_r:
         raise ValueError(f"reference has {out.shape[1]} channels: the controller expects {n_r}")
-    if not np.isfinite(out).all():
-        raise ValueError("reference has non-finite values")
+    bad = np.flatnonzero(~np.isfinite(out).all(axis=1))
+    if bad.size:
+        k = int(bad[0])
+        raise ValueError(f"reference is {out[k].tolist()} at tick {k} ({bad.size} ticks are "
+                         "not finite): allowed finite numbers")
     return out

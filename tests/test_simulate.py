@@ -125,6 +125,13 @@ def test_targets():
         ic.targets.sine(period=0)
 
 
+def test_a_non_finite_reference_is_refused_with_its_first_tick_and_value():
+    ref = np.zeros(6)
+    ref[[3, 5]] = [np.nan, np.inf]
+    with pytest.raises(ValueError, match=r"reference is \[nan\] at tick 3 \(2 ticks"):
+        ic.targets.as_array(ref, 6)
+
+
 def test_the_motor_target_is_recorded_across_the_warm_up_as_nan():
     run = ic.simulate(ic.plants.make("rnn-converging", seed=1), ic.IDRNN(seed=0, warmup=20),
                       ic.targets.sine(), steps=40, record=["motor_target"])
