@@ -1,4 +1,5 @@
-"""The Sphinx site builds (the examples are run by tests/test_examples.py, skipped here)."""
+"""The Sphinx site builds, and the guide's and the README's code runs as pasted (the examples
+are run by tests/test_examples.py, skipped here)."""
 
 import os
 import subprocess
@@ -39,3 +40,18 @@ def test_guide_code_runs():
         exec(compile("\n".join(line[3:] for line in block.splitlines()), "guide.rst", "exec"),
              namespace)
     assert namespace["run"].status == "finished" and namespace["error"] < 1e-6
+
+
+def test_readme_code_runs():
+    # the README's python blocks, in order, as a reader would paste them
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert len(blocks) >= 2
+    namespace: dict = {}
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), namespace)
+    assert namespace["run"].status == "finished" and namespace["run"].mae(last=100) < 1e-3
+    assert namespace["resp"].outputs.shape[-1] == 1000
+    assert namespace["user_run"].mae(last=100) < 1e-3
