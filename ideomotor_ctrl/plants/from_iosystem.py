@@ -13,6 +13,13 @@ scale 1 (fixed seed); any change of the output beyond ``1e-12`` relative means i
 ``u``.  The probe can miss a dependence that vanishes near ``x0`` and ``|u| <= 3``; an output
 function that does not read ``u`` is never refused.
 
+Which IDRNN.  A sampled continuous-time system of relative degree two or more moves its output
+mostly a tick or more after the action (its first Markov parameter ``C B`` is small), which
+Algorithm 2's one-step inverse does not model: give it the delayed form, ``IDRNN(delay=d)``
+with ``d`` the ticks the action takes to show.  The README's sampled second-order lag is one:
+on the paper's sine within ``|u| <= 1`` it is tracked with ``delay=2`` and not by Algorithm 2
+(``tests/test_docs.py`` runs both).
+
 Time.  A :class:`~ideomotor_ctrl.plants.base.Plant` has no clock, so the system's functions are
 called with ``t = 0``: the system must be time invariant.  Linear systems keep their matrices,
 so their CasADi form (:mod:`~ideomotor_ctrl.plants.casadi_form`) exists; a nonlinear system's
