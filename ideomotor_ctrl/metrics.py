@@ -1,6 +1,6 @@
-"""Tracking metrics of a run: MAE over a window, the paper's sliding L1 index, IAE, ISE, control
-effort, time to converge, whether the output is running away.  Numpy only; every function
-takes arrays of shape ``(ticks, n)`` or ``(ticks,)``.
+"""Tracking metrics of a run: MAE over a window, the paper's sliding L1 index, the worst window
+(a burst), IAE, ISE, control effort, time to converge, whether the output is running away.
+Numpy only; every function takes arrays of shape ``(ticks, n)`` or ``(ticks,)``.
 
 Where the paper says "L1 error over the last 100 time steps" it does not say whether it means a
 sum or a mean (PAPER-NOTES item 9); the package reports the mean absolute error and says so.
@@ -54,6 +54,25 @@ def sliding_l1(y, r, *, window: int = 900, delay: int = 0) -> np.ndarray:
         return np.zeros(0)
     c = np.concatenate([[0.0], np.cumsum(e)])
     return (c[window:] - c[:-window]) / window
+
+
+def worst_window(y, r, *, window: int = 100, start: int = 0, delay: int = 0) -> float:
+    """The largest mean ``|r[k] - y[k + delay]|`` over ``window`` consecutive ticks beginning at
+    ``start`` or later: a burst that the error at the end of a run does not show.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> e = np.zeros(12)
+    >>> e[6:8] = 3.0  # a burst of two ticks
+    >>> worst_window(e, np.zeros(12), window=4, start=2), worst_window(e, 0 * e, window=4, start=8)
+    (1.5, 0.0)
+    """
+    idx = sliding_l1(y, r, window=window, delay=delay)[start:]
+    if idx.size == 0:
+        raise ValueError(f"worst_window: no window of {window} ticks begins at start={start} "
+                         "or later: the run is too short")
+    return float(idx.max())
 
 
 def iae(y, r, *, dt: float = 1.0) -> float:

@@ -85,6 +85,14 @@ class SimulationResult:
         """The paper's sliding index over the ticks run (:func:`metrics.sliding_l1`)."""
         return metrics.sliding_l1(self.tracked, self.r, window=window, delay=delay)
 
+    def worst_window(self, *, window: int = 100, start: int = 0, delay: int = 0) -> float:
+        """The largest ``window``-tick mean error from ``start`` on (:func:`metrics.worst_window`;
+        ``inf`` if the run did not finish)."""
+        if not self.finished:
+            return float("inf")
+        return metrics.worst_window(self.tracked, self.r, window=window, start=start,
+                                    delay=delay)
+
     def metrics(self, *, last: int = 100) -> dict[str, float]:
         """The standard metrics: MAE over the last ``last`` ticks, IAE, ISE, control effort."""
         ok = self.finished

@@ -1,5 +1,6 @@
 """Issue 3: the IDRNN's diagnostics and remedies, and the quality experiment's bookkeeping."""
 
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -192,6 +193,19 @@ def test_quick_experiment_writes_every_table(tmp_path):
     assert "Where a bar is missed" in bars and "`oracles.dead_time_growth` above 1" in bars
     assert "`oracles.off_target_share` above 0.1" in bars
     assert "the default given the plant's full state" in share  # tuning seed 1000 is above
+    assert "| burst |" in bars and len(re.findall(r"\| \d+ of \d+ \|", bars)) == 5
+
+
+def test_a_burst_is_counted_among_the_runs_that_end_below_the_bar_only():
+    case = next(c for c in quality.CASES if c.plant == "linear-oscillator")  # threshold 0.05
+    rows = [{"controller": "default", "plant": case.plant, "seed": s, "mae_last100": e}
+            for s, e in enumerate([0.01, 0.01, 0.01, 0.2])]
+    worst = [0.4, 0.6, float("inf"), 9.0]  # the last run ends above: not counted
+    assert quality._bursts(rows, case, range(4), worst) == "2 of 3"
+    starts = {c.plant: quality.burst_start(c) for c in quality.CASES}
+    assert starts == {"rnn-converging": 1000, "rnn-oscillatory": 1000, "rnn-diverging": 1000,
+                      "linear-oscillator": 1000, "rnn-delayed": 4000}
+    assert quality.burst_start(replace(case, steps=600)) == 200  # the quick run's
 
 
 def test_table_labels_cannot_break_a_markdown_row():

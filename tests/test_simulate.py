@@ -2,6 +2,9 @@
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import metrics
@@ -107,6 +110,26 @@ def test_metrics_oracles():
     e = np.r_[np.ones(50), np.zeros(100)]
     assert metrics.time_to_converge(e, np.zeros(150), tol=0.01, window=10) == 50
     assert metrics.time_to_converge(np.ones(50), np.zeros(50), tol=0.01, window=10) is None
+
+
+@given(e=arrays(np.float64, st.integers(3, 40), elements=st.floats(-5, 5)),
+       window=st.integers(1, 3), start=st.integers(0, 2))
+def test_the_worst_window_is_the_largest_window_mean_from_start_on(e, window, start):
+    means = [np.abs(e[k : k + window]).mean() for k in range(start, len(e) - window + 1)]
+    if not means:
+        with pytest.raises(ValueError, match="too short"):
+            metrics.worst_window(e, np.zeros_like(e), window=window, start=start)
+        return
+    assert metrics.worst_window(e, np.zeros_like(e), window=window, start=start) == (
+        pytest.approx(max(means)))
+
+
+def test_the_worst_window_refuses_a_run_too_short_and_is_inf_for_a_failed_run():
+    with pytest.raises(ValueError, match="start=3"):
+        metrics.worst_window(np.zeros(5), np.zeros(5), window=3, start=3)
+    plant = ic.plants.make("rnn-converging", seed=1)
+    run = ic.simulate(plant, ic.IDRNN(seed=0), 0.5, steps=40, divergence=0.1)
+    assert run.status == "diverged" and run.worst_window(window=5) == float("inf")
 
 
 def test_targets():

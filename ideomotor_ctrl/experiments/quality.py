@@ -105,6 +105,28 @@ BARS = {
 }
 
 
+#: A test run that ends below its bar's threshold (0.01, or 0.05 where the bar has no 0.01) burst
+#: when its error averaged over ``BURST_WINDOW`` ticks, anywhere from tick ``BURST_FROM`` on, was
+#: above ``BURST_FACTOR`` times that threshold.  ``BURST_FROM``: past the warm-up (500 ticks) and
+#: the first convergence; for ``rnn-delayed`` the tick after which the paper's run has converged
+#: (its Fig. 6: about 4000), since before it the delayed runs are still converging.
+BURST_WINDOW, BURST_FACTOR = 100, 10.0
+BURST_FROM = {"rnn-delayed": 4000}
+BURST_FROM_OTHERS = 1000
+
+
+def burst_start(case) -> int:
+    """The first tick of :func:`default_burst`'s windows for ``case`` (:data:`BURST_FROM`; a
+    third of a run too short for it, as the quick run's)."""
+    start = BURST_FROM.get(case.plant, BURST_FROM_OTHERS)
+    return start if start <= case.steps - BURST_WINDOW else case.steps // 3
+
+
+def bar_threshold(plant: str) -> float:
+    """The error below which ``plant``'s bar counts a run as tracked."""
+    return 0.01 if BARS[plant][1] is not None else 0.05
+
+
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above (the ``delayed:`` rows to
 #: Algorithm 3 as in "+ kappa 0.3"); "+ widening range" and "delayed: sigma 0.8" are the
@@ -365,8 +387,11 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     tuned = share_entries[-1]  # rnn-oscillatory's tuning draws, where OFF_TARGET was chosen
     above = [s for s, v in zip(tuned[1], tuned[2], strict=True) if not v <= OFF_TARGET]
     full_state = _map(full_state_error, [(oscillatory, s) for s in above], jobs)
+    flat = iter(_map(default_burst, [(c, s) for c in cases for s in test], jobs))
+    bursts = {c.plant: _bursts(rows, c, test, [next(flat) for _ in test]) for c in cases}
     written = [out / "runs.csv",
-               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share),
+               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share,
+                           bursts),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
                _write_selection(out / "selection.md", rows, cases, picked, cmd, robust),
                _write_attempts(out / "attempts.md", rows, picked, cmd)]
@@ -747,6 +772,23 @@ def full_state_error(args) -> float:
     return run.mae(last=100)
 
 
+def default_burst(args) -> float:
+    """The default's worst mean error over :data:`BURST_WINDOW` ticks on a draw, from
+    :func:`burst_start` on (:meth:`~ideomotor_ctrl.simulate.SimulationResult.worst_window`;
+    ``inf`` for a run that did not finish)."""
+    case, seed = args
+    _, run, _ = _diagnosed_run(case, seed, ())
+    return run.worst_window(window=BURST_WINDOW, start=burst_start(case))
+
+
+def _bursts(rows, case, seeds, worst) -> str:
+    """``bars.md``'s burst cell of ``case``: of the runs ending below the bar's threshold, how
+    many burst (:data:`BURST_FACTOR`)."""
+    t = bar_threshold(case.plant)
+    ended = [w for e, w in zip(_errors(rows, case, seeds), worst, strict=True) if e < t]
+    return f"{sum(w > BURST_FACTOR * t for w in ended)} of {len(ended)}"
+
+
 def delayed_growth(args) -> float:
     """:func:`~.oracles.dead_time_growth` of a draw, within the default's starting range."""
     case, seed = args
@@ -848,19 +890,25 @@ def _by_quartile(diags) -> list[tuple[str, int, int]]:
             for i, idx in enumerate(parts) if len(idx)]
 
 
-def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
+def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, bursts) -> Path:
     lines = _header(
         "The default IDRNN against the bars of issue 3", cmd,
         f"Test seeds 0-{test[-1]} (never used for "
         f"tuning), tuning seeds {tuning[0]}-{tuning[-1]}. Cells: median error / fraction of "
         "seeds < 0.01 / < 0.05 / diverged; error = mean |y - r| over the last 100 ticks "
         "(3000-tick runs, 6000 for `rnn-delayed`); diverged = ended early or running away at "
-        "the end (`metrics.running_away`), as `reproduce random-networks`.") + [
+        "the end (`metrics.running_away`), as `reproduce random-networks`. Burst: of the "
+        "test runs that end below the bar's threshold (0.01, or 0.05 where the bar has no "
+        f"0.01), how many had a mean error above {BURST_FACTOR:g} times it over some "
+        f"{BURST_WINDOW} ticks from tick {BURST_FROM_OTHERS} on (`metrics.worst_window`; "
+        + ", ".join(f"from {t} for `{p}`" for p, t in BURST_FROM.items())
+        + ", where the paper's run converges after about 4000 ticks): the error at the end "
+        "does not show it.") + [
         f"Default preset: {spec_for(DEFAULT).settings} (None: the value of Algorithm 2 or 3, "
         f"presets.BY_ALGORITHM = {BY_ALGORITHM}).",
         "",
-        "| plant | test seeds | test | bar | bar met | tuning seeds | tuning |",
-        "|---|---|---|---|---|---|---|",
+        "| plant | test seeds | test | bar | bar met | burst | tuning seeds | tuning |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for c in cases:
         g = _group(rows, "default", c.plant, test)
@@ -868,7 +916,7 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
         s = summarise(g)
         bar, ok = bar_status(c.plant, s)
         lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
-                     f"| {len(gt)} | {_cell(summarise(gt)) if gt else '-'} |")
+                     f"| {bursts[c.plant]} | {len(gt)} | {_cell(summarise(gt)) if gt else '-'} |")
     lines += ["", "Where a bar is missed: what else was tried, one change at a time, is in "
               "attempts.md, and why runs fail in diagnosis.md. On rnn-oscillatory, "
               f"{share['over']} of the {len(test)} test draws are tracked exactly only by an "
