@@ -128,3 +128,22 @@ def test_report_names_scenario_files_without_this_machines_absolute_paths(tmp_pa
     package_side = find(None).parents[2] / "comparisons" / "x.toml"  # beside an editable install
     monkeypatch.chdir(package_side.parents[1])
     assert _shown(str(package_side)) == "comparisons/x.toml"
+
+
+def test_the_burst_column_counts_the_runs_ending_tracked_that_burst(tmp_path):
+    path = tmp_path / "settled.toml"
+    path.write_text('[scenario]\nname = "settled"\nsteps = 400\nseeds = 3\n'
+                    '[metrics]\nlast = 50\nsettle = 150\nburst_factor = 2\nsuccess = [0.05]\n'
+                    '[[plants]]\nname = "rnn-converging"\n'
+                    '[[controllers]]\nname = "idrnn"\nparams = { n_r = 20, warmup = 20 }\n')
+    out = tmp_path / "out"
+    run_scenario(load(path), out, command="pytest")
+    runs = list(csv.DictReader(open(out / "runs.csv")))
+    ended = [float(r["mae_last"]) < 0.05 for r in runs]
+    burst = [e and float(r["worst_window"]) > 2 * 0.05 for e, r in zip(ended, runs, strict=True)]
+    assert 0 < sum(burst) < sum(ended)  # both kinds among the runs ending tracked
+    (row,) = csv.DictReader(open(out / "summary.csv"))
+    assert (row["burst"], row["burst_of"]) == (str(sum(burst)), str(sum(ended)))
+    md = (out / "report.md").read_text()
+    assert "| failed | burst |" in md and f"| {sum(burst)} of {sum(ended)} |" in md
+    assert "over some 50 ticks from tick 150 on was above 2 x 0.05" in md

@@ -89,8 +89,24 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
                    "q3": _quantile(vals, 75)}
             for thr in p.metrics["success"]:
                 row[f"frac<{thr:g}"] = float(np.mean(vals < thr))
+            row["burst"], row["burst_of"] = _bursts(p, c, metas, vals)
             out.append(row)
     return out
+
+
+def _bursts(p, c, metas, vals) -> tuple[int | str, int | str]:
+    """Of the runs whose primary metric ends below the first success threshold ``t``, how
+    many had a ``worst_window`` above ``burst_factor * t``, and how many such runs there are
+    (``"-"`` for both where ``settle`` is off or no threshold is given)."""
+    m = p.metrics
+    if not m["settle"] or not m["success"]:
+        return "-", "-"
+    t = m["success"][0]
+    worst = np.array([x["metrics"]["worst_window"] for x in metas
+                      if x["task"]["plant"]["label"] == p.label
+                      and x["task"]["controller"]["label"] == c.label], dtype=float)
+    ended = vals < t
+    return int(np.sum(ended & (worst > m["burst_factor"] * t))), int(np.sum(ended))
 
 
 def _quantile(vals: np.ndarray, q: float) -> float:
@@ -326,13 +342,26 @@ def _write(path: Path, text: str) -> Path:
 
 def _summary_cells(r: dict) -> list[str]:
     fr = [f"{v:.2f}" for k, v in r.items() if k.startswith("frac<")]
+    burst = [f"{r['burst']} of {r['burst_of']}"] if r["burst"] != "-" else []
     return [r["controller"], str(r["runs"]), _fmt(r["median"]),
-            f"{_fmt(r['q1'])} – {_fmt(r['q3'])}", *fr, f"{r['failed']:.2f}"]
+            f"{_fmt(r['q1'])} – {_fmt(r['q3'])}", *fr, f"{r['failed']:.2f}", *burst]
 
 
 def _summary_header(rows: list[dict]) -> list[str]:
     fr = [k for k in rows[0] if k.startswith("frac<")] if rows else []
-    return ["controller", "runs", "median", "quartiles", *fr, "failed"]
+    burst = ["burst"] if rows and rows[0]["burst"] != "-" else []
+    return ["controller", "runs", "median", "quartiles", *fr, "failed", *burst]
+
+
+def _burst_text(p) -> str:
+    """What the burst column counts, for a plant's meta line ("" where ``settle`` is off)."""
+    m = p.metrics
+    if not m["settle"] or not m["success"]:
+        return ""
+    t = m["success"][0]
+    return (f"; burst: of the runs ending below {t:g}, those whose mean error over some "
+            f"{m['last']} ticks from tick {m['settle']} on was above {m['burst_factor']:g} x "
+            f"{t:g} (worst_window)")
 
 
 def _paper_text(p) -> str:
@@ -359,7 +388,8 @@ def _plant_html(p, figs, rows, seed, cols) -> str:
     return (f'<section><h2>{e(p.label)}</h2><p class="meta">plant <code>{e(p.name)}</code> '
             f"{e(json.dumps(p.params))}, {p.steps} ticks, reference {e(json.dumps(p.reference))},"
             f" metric <code>{e(p.metrics['primary'])}</code> "
-            f"(last={p.metrics['last']}, delay={p.metrics['delay']}); typical seed {seed}</p>"
+            f"(last={p.metrics['last']}, delay={p.metrics['delay']}){e(_burst_text(p))}; "
+            f"typical seed {seed}</p>"
             f'<div class="paper">{e(_paper_text(p))}</div>{table}'
             f'<div class="figs">{imgs}</div></section>')
 
@@ -369,7 +399,8 @@ def _plant_md(p, figs, rows, seed) -> str:
     lines = [f"## {p.label}", "",
              f"Plant `{p.name}` {json.dumps(p.params)}, {p.steps} ticks, reference "
              f"`{json.dumps(p.reference)}`, metric `{p.metrics['primary']}` (last="
-             f"{p.metrics['last']}, delay={p.metrics['delay']}); typical seed {seed}.", "",
+             f"{p.metrics['last']}, delay={p.metrics['delay']}){_burst_text(p)}; typical seed "
+             f"{seed}.", "",
              _paper_text(p), ""]
     if rows:
         lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]

@@ -131,6 +131,9 @@ def compute_metrics(res, m: Mapping) -> dict[str, float]:
             tick = (metrics.time_to_converge(res.y, res.r, tol=m["tolerance"], window=m["window"],
                                              delay=m["delay"]) if res.finished else None)
             out["converge_tick"] = inf if tick is None else float(tick)
+    if m["settle"] > 0:
+        out["worst_window"] = res.worst_window(window=m["last"], start=m["settle"],
+                                               delay=m["delay"])
     return {k: float(v) for k, v in out.items()}
 
 

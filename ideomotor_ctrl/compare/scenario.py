@@ -20,6 +20,9 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
     delay = 0
     window = 0        # > 0: the paper's sliding index over `window` ticks (index_final, index_min)
     tolerance = 0.05  # > 0: converge_tick, first tick from which the window error stays below
+    settle = 1000     # > 0: worst_window, the worst `last`-tick mean error from this tick on; the
+    burst_factor = 10 # report counts the runs ending below success[0] whose worst_window was
+                      # above burst_factor times it (a burst the error at the end hides)
     primary = "mae_last"
     success = [0.01, 0.05]
 
@@ -89,8 +92,8 @@ REFERENCES = {
     "piecewise": targets.piecewise_linear,
     "heating-tank": targets.heating_tank_profile,
 }
-METRICS_DEFAULT = {"last": 100, "delay": 0, "window": 0, "tolerance": 0.0,
-                   "primary": "mae_last", "success": [0.01, 0.05]}
+METRICS_DEFAULT = {"last": 100, "delay": 0, "window": 0, "tolerance": 0.0, "settle": 0,
+                   "burst_factor": 10.0, "primary": "mae_last", "success": [0.01, 0.05]}
 BASE_METRICS = ("mae_last", "iae", "ise", "u_mean_square", "u_mean_abs_change")
 _LABEL = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 _SCENARIO_KEYS = {"name", "description", "steps", "seeds", "first_seed", "reference", "imports",
@@ -111,6 +114,8 @@ def metric_names(metrics: dict) -> list[str]:
         names += ["index_final", "index_min"]
         if metrics.get("tolerance", 0) > 0:
             names.append("converge_tick")
+    if metrics.get("settle", 0) > 0:
+        names.append("worst_window")
     return names
 
 
@@ -274,6 +279,12 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             if "reference" in entry else reference,
             metrics=v.metrics(v.table(entry, "metrics", where), f"{where}.metrics", metrics),
             paper=v.table(entry, "paper", where)))
+        p = plant_specs[-1]
+        room = p.steps - p.metrics["last"] - p.metrics["delay"]  # the last window's start
+        if p.metrics["settle"] and p.metrics["settle"] > room:
+            v.fail(f"{where}.metrics.settle", f"{p.metrics['settle']} leaves no window of "
+                   f"last={p.metrics['last']} ticks (delay {p.metrics['delay']}) in a "
+                   f"{p.steps}-tick run: allowed 0 (off) to {max(room, 0)}")
     v.unique([p.label for p in plant_specs], "[[plants]]")
     plant_labels = [p.label for p in plant_specs]
 
@@ -505,12 +516,13 @@ class _Validator:
     def metrics(self, table: dict, where: str, base: dict) -> dict:
         self.keys(table, set(METRICS_DEFAULT), where)
         m = dict(base) | table
-        for key in ("last", "delay", "window"):
+        for key in ("last", "delay", "window", "settle"):
             self.integer(m, key, where, 0, low=1 if key == "last" else 0)
-        tol = m["tolerance"]
-        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not tol >= 0:
-            self.fail(f"{where}.tolerance", f"{tol!r} must be a number >= 0")
-        m["tolerance"] = float(tol)
+        for key, low in (("tolerance", 0.0), ("burst_factor", 1.0)):
+            x = m[key]
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or not x >= low:
+                self.fail(f"{where}.{key}", f"{x!r} must be a number >= {low:g}")
+            m[key] = float(x)
         if m["primary"] not in metric_names(m):
             self.fail(f"{where}.primary", f"{m['primary']!r} is not computed: choose one of "
                                           f"{metric_names(m)}")
