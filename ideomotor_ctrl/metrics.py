@@ -75,6 +75,20 @@ def worst_window(y, r, *, window: int = 100, start: int = 0, delay: int = 0) -> 
     return float(idx.max())
 
 
+def count_bursts(errors, worst, *, threshold: float, factor: float = 10.0) -> tuple[int, int]:
+    """Of the runs whose final ``errors`` are below ``threshold``, how many have a ``worst``
+    window (:func:`worst_window`) above ``factor * threshold``, and how many such runs there are.
+
+    Examples
+    --------
+    >>> count_bursts([0.001, 0.002, 0.5], [0.5, 0.02, 0.9], threshold=0.01)
+    (1, 2)
+    """
+    ended = np.asarray(errors, dtype=float) < threshold
+    burst = ended & (np.asarray(worst, dtype=float) > factor * threshold)
+    return int(burst.sum()), int(ended.sum())
+
+
 def iae(y, r, *, dt: float = 1.0) -> float:
     """Integral of the absolute error, ``dt * sum |r - y|``."""
     return float(dt * np.abs(_err(y, r)).sum())

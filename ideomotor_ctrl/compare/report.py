@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import metrics
 from .scenario import Scenario, metric_names
 from .store import ResultStore
 
@@ -78,9 +79,9 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
     for p in scenario.plants:
         primary = p.metrics["primary"]
         for c in scenario.controllers:
-            vals = np.array([m["metrics"][primary] for m in metas
-                             if m["task"]["plant"]["label"] == p.label
-                             and m["task"]["controller"]["label"] == c.label], dtype=float)
+            group = [m for m in metas if m["task"]["plant"]["label"] == p.label
+                     and m["task"]["controller"]["label"] == c.label]
+            vals = np.array([m["metrics"][primary] for m in group], dtype=float)
             if not c.runs_on(p.label) or vals.size == 0:
                 continue
             row = {"plant": p.label, "controller": c.label, "metric": primary, "runs": vals.size,
@@ -89,24 +90,21 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
                    "q3": _quantile(vals, 75)}
             for thr in p.metrics["success"]:
                 row[f"frac<{thr:g}"] = float(np.mean(vals < thr))
-            row["burst"], row["burst_of"] = _bursts(p, c, metas, vals)
+            row["burst"], row["burst_of"] = _bursts(p, group, vals)
             out.append(row)
     return out
 
 
-def _bursts(p, c, metas, vals) -> tuple[int | str, int | str]:
-    """Of the runs whose primary metric ends below the first success threshold ``t``, how
-    many had a ``worst_window`` above ``burst_factor * t``, and how many such runs there are
-    (``"-"`` for both where ``settle`` is off or no threshold is given)."""
+def _bursts(p, group, vals) -> tuple[int | str, int | str]:
+    """Of the runs ``group`` (primary metric ``vals``) ending below the first success threshold
+    ``t``, how many had a ``worst_window`` above ``burst_factor * t``, and how many such runs
+    there are (:func:`~ideomotor_ctrl.metrics.count_bursts`; ``"-"`` for both where
+    ``settle`` is off or no threshold is given)."""
     m = p.metrics
     if not m["settle"] or not m["success"]:
         return "-", "-"
-    t = m["success"][0]
-    worst = np.array([x["metrics"]["worst_window"] for x in metas
-                      if x["task"]["plant"]["label"] == p.label
-                      and x["task"]["controller"]["label"] == c.label], dtype=float)
-    ended = vals < t
-    return int(np.sum(ended & (worst > m["burst_factor"] * t))), int(np.sum(ended))
+    worst = [x["metrics"]["worst_window"] for x in group]
+    return metrics.count_bursts(vals, worst, threshold=m["success"][0], factor=m["burst_factor"])
 
 
 def _quantile(vals: np.ndarray, q: float) -> float:

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
+from ..metrics import count_bursts
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, run_job, spec_for
 from .oracles import (
     dead_time_growth,
@@ -784,9 +785,9 @@ def default_burst(args) -> float:
 def _bursts(rows, case, seeds, worst) -> str:
     """``bars.md``'s burst cell of ``case``: of the runs ending below the bar's threshold, how
     many burst (:data:`BURST_FACTOR`)."""
-    t = bar_threshold(case.plant)
-    ended = [w for e, w in zip(_errors(rows, case, seeds), worst, strict=True) if e < t]
-    return f"{sum(w > BURST_FACTOR * t for w in ended)} of {len(ended)}"
+    burst, ended = count_bursts(_errors(rows, case, seeds), worst,
+                                threshold=bar_threshold(case.plant), factor=BURST_FACTOR)
+    return f"{burst} of {ended}"
 
 
 def delayed_growth(args) -> float:
