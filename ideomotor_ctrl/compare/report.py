@@ -95,16 +95,22 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
     return out
 
 
+def _burst_threshold(m: dict) -> float | None:
+    """The final error below which a run counts for the burst column (the first success
+    threshold), ``None`` where the column is off (``settle`` 0, or no threshold)."""
+    return m["success"][0] if m["settle"] and m["success"] else None
+
+
 def _bursts(p, group, vals) -> tuple[int | str, int | str]:
-    """Of the runs ``group`` (primary metric ``vals``) ending below the first success threshold
+    """Of the runs ``group`` (primary metric ``vals``) ending below :func:`_burst_threshold`
     ``t``, how many had a ``worst_window`` above ``burst_factor * t``, and how many such runs
-    there are (:func:`~ideomotor_ctrl.metrics.count_bursts`; ``"-"`` for both where
-    ``settle`` is off or no threshold is given)."""
-    m = p.metrics
-    if not m["settle"] or not m["success"]:
+    there are (:func:`~ideomotor_ctrl.metrics.count_bursts`; ``"-"`` for both where the
+    column is off)."""
+    t = _burst_threshold(p.metrics)
+    if t is None:
         return "-", "-"
     worst = [x["metrics"]["worst_window"] for x in group]
-    return metrics.count_bursts(vals, worst, threshold=m["success"][0], factor=m["burst_factor"])
+    return metrics.count_bursts(vals, worst, threshold=t, factor=p.metrics["burst_factor"])
 
 
 def _quantile(vals: np.ndarray, q: float) -> float:
@@ -353,10 +359,9 @@ def _summary_header(rows: list[dict]) -> list[str]:
 
 def _burst_text(p) -> str:
     """What the burst column counts, for a plant's meta line ("" where ``settle`` is off)."""
-    m = p.metrics
-    if not m["settle"] or not m["success"]:
+    m, t = p.metrics, _burst_threshold(p.metrics)
+    if t is None:
         return ""
-    t = m["success"][0]
     return (f"; burst: of the runs ending below {t:g}, those whose mean error over some "
             f"{m['last']} ticks from tick {m['settle']} on was above {m['burst_factor']:g} x "
             f"{t:g} (worst_window)")
