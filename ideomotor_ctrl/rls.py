@@ -162,7 +162,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
              lam: float, regularizer: str = "first-order", symmetrize: bool = True,
              work: RLSWorkspace | None = None, precomputed: Gain | None = None,
-             reset_to: float | None = None, forgetting: str = "exponential") -> bool:
+             reset_to: float | None = None, forgetting: str = "exponential",
+             trace_max: float = math.inf) -> bool:
     """One regularised RLS step (Algorithm 1), in place on ``P`` (``n x n``) and ``W``
     (``m x n``, or ``n`` for one output).
 
@@ -243,6 +244,7 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         # Fortran view).  P is positive semi-definite with a finite trace far from overflow and
         # h is finite (denom was checked), so the result is finite.
         blas.dgemm(-sign, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
+        _bound_trace(P, trace_max)
         return _update_weights(W, err, g, denom, was_reset)
     sq = work.square
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
@@ -261,7 +263,15 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         np.add(sq, sq.T, out=P)
     else:
         P[...] = sq
+    _bound_trace(P, trace_max)
     return _update_weights(W, err, g, denom, was_reset)
+
+
+def _bound_trace(P: np.ndarray, trace_max: float) -> None:
+    """``P <- P trace_max / trace(P)`` where ``trace(P) > trace_max`` (O(n) to test)."""
+    t = P.trace()
+    if t > trace_max:
+        P *= trace_max / t
 
 
 def _line2_factors(lam: float, denom: float, forgetting: str) -> tuple[float, float]:

@@ -28,14 +28,16 @@ def check_real(
     high: float = math.inf,
     low_open: bool = False,
     high_open: bool = False,
+    allow_inf: bool = False,
 ) -> float:
-    """Return ``value`` as a float if it is a finite real inside the given interval."""
+    """Return ``value`` as a float if it is a finite real (or, with ``allow_inf``, an
+    infinite one) inside the given interval."""
     try:
         v = float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name}={value!r} is not a real number") from None
-    if isinstance(value, bool) or not math.isfinite(v):
-        raise ValueError(f"{name}={value!r} is not a finite real number")
+    if isinstance(value, bool) or math.isnan(v) or (math.isinf(v) and not allow_inf):
+        raise ValueError(f"{name}={value!r} is not a {'' if allow_inf else 'finite '}real number")
     bad_low = v <= low if low_open else v < low
     bad_high = v >= high if high_open else v > high
     if bad_low or bad_high:

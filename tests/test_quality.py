@@ -10,7 +10,7 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl import metrics
 from ideomotor_ctrl.controllers.idrnn import IDRNN
 from ideomotor_ctrl.experiments import oracles, quality
-from ideomotor_ctrl.experiments.paper_random import CASES, summarise
+from ideomotor_ctrl.experiments.paper_random import CASES, burst_window, summarise
 
 
 def drive(c, ticks, seed=0):
@@ -197,15 +197,19 @@ def test_quick_experiment_writes_every_table(tmp_path):
 
 
 def test_a_burst_is_counted_among_the_runs_that_end_below_the_bar_only():
-    case = next(c for c in quality.CASES if c.plant == "linear-oscillator")  # threshold 0.05
-    rows = [{"controller": "default", "plant": case.plant, "seed": s, "mae_last100": e}
-            for s, e in enumerate([0.01, 0.01, 0.01, 0.2])]
-    worst = [0.4, 0.6, float("inf"), 9.0]  # the last run ends above: not counted
-    assert quality._bursts(rows, case, range(4), worst) == "2 of 3"
-    starts = {c.plant: quality.burst_start(c) for c in quality.CASES}
-    assert starts == {"rnn-converging": 1000, "rnn-oscillatory": 1000, "rnn-diverging": 1000,
-                      "linear-oscillator": 1000, "rnn-delayed": 4000}
-    assert quality.burst_start(replace(case, steps=600)) == 200  # the quick run's
+    plant = "linear-oscillator"  # threshold 0.05
+    rows = [{"controller": "default", "plant": plant, "seed": s, "mae_last100": e,
+             "worst_window": w, "status": "finished", "ran_away": False}
+            for s, (e, w) in enumerate([(0.01, 0.4), (0.01, 0.6), (0.01, float("inf")),
+                                        (0.2, 9.0)])]  # the last run ends above: not counted
+    assert quality._burst_count(rows, plant) == (2, 3)
+    assert quality._summary(rows, plant)["burst"] == 0.5
+    windows = {c.plant: burst_window(c) for c in CASES}
+    assert windows == {"rnn-converging": (1000, 100), "rnn-oscillatory": (1000, 100),
+                       "rnn-diverging": (1000, 100), "linear-oscillator": (1000, 100),
+                       "rnn-delayed": (4000, 100)}
+    assert burst_window(replace(CASES[0], steps=600)) == (200, 100)  # the quick run's
+    assert burst_window(replace(CASES[0], steps=60)) == (20, 40)  # a run shorter than a window
 
 
 def test_table_labels_cannot_break_a_markdown_row():

@@ -23,7 +23,8 @@ runs one pass of the algorithm's main loop and returns ``u[k]``, which drives th
   ``motor_target="printed"``), with ``M = W W_ra`` and ``W`` the controlled rows of ``W_pr``
   [``W_fr``]; with ``innovation = beta > 0`` (Algorithm 2 only) ``r`` is replaced by
   ``r - beta (y[k] - W v_r[k])``, the perception's one-step prediction error fed back;
-- line 9 [9]: ``P_a, W_ar <- RLS_STEP(P_a, W_ar, y_m, v_r, mu_a, lambda_a)``;
+- line 9 [9]: ``P_a, W_ar <- RLS_STEP(P_a, W_ar, y_m, v_r, mu_a, lambda_a)``, then ``P_a``
+  scaled down to the trace ``p_a_trace_max`` where it is above (not in the paper);
 - line 11 [11]: ``v_r <- (1 - l tau) v_r + tau W_r (v_p, s(v_r), v_a)``, with the action of the
   previous tick (not recomputed after motor learning: PAPER-NOTES item 5);
 - line 13 [14]: ``P_p, W_pr <- RLS_STEP(P_p, W_pr, y, v_r, mu_p, lambda_p)``;
@@ -133,6 +134,16 @@ class IDRNN(StatefulController):
         Forgetting factors in ``(0, 1]`` (``lambda_f=None``: ``lambda_p``).
     mu_p, mu_a, mu_f : float
         Non-fading regularisation, ``>= 0`` (``mu_f=None``: ``mu_p``).
+    p_a_trace_max : float
+        ``> 0`` (``inf``: off): after each motor-learning step (line 9) a ``P_a`` whose trace
+        exceeds it is scaled down to it (bounded-gain RLS, ``trace_max`` of
+        :func:`~ideomotor_ctrl.rls.rls_step`).  With ``lambda_a = 0.9`` and a tiny ``mu_a``
+        ``P_a`` winds up to a trace near ``n_r (1 - lambda_a) / mu_a`` (1e11 in the default)
+        while the loop tracks and excites few directions; the first excitation along one of
+        them then moves ``W_ar`` far, and the action bursts to its limits for a hundred ticks
+        or more before the run recovers.  The default's 1e10 removed those bursts on the
+        tuning draws of rnn-converging and rnn-oscillatory and kept the fraction tracked
+        (``selection.md``); the diagnostic signal ``p_a_trace`` shows it at work.
     reservoir_scale : {"sqrt_n", "literal"}
         PAPER-NOTES item 1.
     motor_target : {"derivation", "printed"}
@@ -285,6 +296,8 @@ class IDRNN(StatefulController):
         self.mu_p = check_real("mu_p", p["mu_p"], low=0.0)
         self.mu_a = check_real("mu_a", p["mu_a"], low=0.0)
         self.mu_f = check_real("mu_f", self.mu_p if p["mu_f"] is None else p["mu_f"], low=0.0)
+        self.p_a_trace_max = check_real("p_a_trace_max", p["p_a_trace_max"], low=0.0,
+                                        low_open=True, allow_inf=True)
         self.reservoir_scale = check_choice("reservoir_scale", p["reservoir_scale"], SCALES)
         self.motor_target = check_choice("motor_target", p["motor_target"], MOTOR_TARGETS)
         self.regularizer = check_choice("regularizer", p["regularizer"], rls.REGULARIZERS)
@@ -628,7 +641,7 @@ class IDRNN(StatefulController):
                 rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a, tick),
                              lam=self.lambda_a, regularizer=self.regularizer,
                              symmetrize=self.symmetrize, work=self._work, precomputed=k,
-                             forgetting=self.forgetting)
+                             forgetting=self.forgetting, trace_max=self.p_a_trace_max)
             h += np.dot(self.W_ra, s.v_a)  # line 11, with the previous action
             self.reservoir.advance(s.v_r, h, out=s.v_r)
             W = self._weights

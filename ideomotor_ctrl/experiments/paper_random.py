@@ -47,6 +47,7 @@ class PlantCase:
     paper_eta: float = 1.0
     paper_figure: float | None = None
     paper_note: str = ""
+    burst_from: int = 1000  # the first tick of the burst windows (:func:`burst_start`)
 
 
 CASES = [
@@ -56,8 +57,29 @@ CASES = [
     PlantCase("linear-oscillator", 3000, delay=20, lambda_f=0.995, paper_eta=1e-4,
               paper_note="Fig. 5 (no figure given)"),
     PlantCase("rnn-delayed", 6000, delay=55, paper_eta=1e4,
-              paper_note="Fig. 6: converges after about 4000 ticks"),
+              paper_note="Fig. 6: converges after about 4000 ticks", burst_from=4000),
 ]
+
+#: A run's ``worst_window``: its largest mean error over ``BURST_WINDOW`` ticks from the case's
+#: ``burst_from`` on, past the warm-up (500 ticks) and the first convergence (for
+#: ``rnn-delayed`` past the paper's, about 4000 ticks), so a burst that recovers shows.
+BURST_WINDOW = 100
+
+
+def burst_window(case: PlantCase) -> tuple[int, int]:
+    """``(start, window)`` of the ``worst_window`` of ``case``'s runs: :data:`BURST_WINDOW`
+    ticks from ``case.burst_from`` on; a run too short for it takes its last two thirds (the
+    quick run's 600 ticks: from tick 200), in windows no longer than those.
+
+    Examples
+    --------
+    >>> burst_window(CASES[-1]), burst_window(replace(CASES[0], steps=600))
+    ((4000, 100), (200, 100))
+    """
+    start = case.burst_from
+    if start > case.steps - BURST_WINDOW:
+        start = case.steps // 3
+    return start, min(BURST_WINDOW, case.steps - start)
 
 
 @dataclass(frozen=True)
@@ -136,9 +158,11 @@ def run_one(case: PlantCase, spec: ControllerSpec, seed: int, *, record: bool = 
     ctrl = spec.factory(case, plant, ctrl_seed)
     run = simulate(plant, ctrl, sine(period=100), case.steps, record_states=record,
                    record=("perception", "future") if record else ())
+    start, window = burst_window(case)
     summary = {"plant": case.plant, "controller": spec.label, "seed": seed,
                "status": run.status, "end_tick": run.end_tick, "mae_last100": run.mae(last=100),
-               "ran_away": run.finished and running_away(run.tracked, run.r)}
+               "ran_away": run.finished and running_away(run.tracked, run.r),
+               "worst_window": run.worst_window(window=window, start=start)}
     return (summary, run) if record else summary
 
 

@@ -52,11 +52,13 @@ from .oracles import (
     oracle_inverse,
     predictability,
 )
-from .paper_random import CASES, summarise
+from .paper_random import BURST_WINDOW, CASES, summarise
 
 ABLATION_SEEDS = 30
 TUNING_REPORT_SEEDS = 12
 DIAGNOSIS_SEEDS = 40
+
+UNBOUNDED = {"p_a_trace_max": math.inf}  # motor learning's P_a winds up freely
 
 #: (label, overrides of the default preset, what it tests).
 VARIANTS = [
@@ -79,6 +81,8 @@ VARIANTS = [
     ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
     ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where abs(M) < 0.05"),
+    ("no P_a trace cap", UNBOUNDED, "motor learning's P_a unbounded (it winds up to a trace "
+     "near 1e11)"),
     ("+ directional forgetting", {"forgetting": "directional"},
      "RLS forgets only along the observation (no estimator wind-up)"),
     ("+ delayed candidate", {"mu_f": 1e-2, "lambda_f": 0.995, "lambda_a": 0.95},
@@ -106,21 +110,11 @@ BARS = {
 }
 
 
-#: A test run that ends below its bar's threshold (0.01, or 0.05 where the bar has no 0.01) burst
-#: when its error averaged over ``BURST_WINDOW`` ticks, anywhere from tick ``BURST_FROM`` on, was
-#: above ``BURST_FACTOR`` times that threshold.  ``BURST_FROM``: past the warm-up (500 ticks) and
-#: the first convergence; for ``rnn-delayed`` the tick after which the paper's run has converged
-#: (its Fig. 6: about 4000), since before it the delayed runs are still converging.
-BURST_WINDOW, BURST_FACTOR = 100, 10.0
-BURST_FROM = {"rnn-delayed": 4000}
-BURST_FROM_OTHERS = 1000
-
-
-def burst_start(case) -> int:
-    """The first tick of :func:`default_burst`'s windows for ``case`` (:data:`BURST_FROM`; a
-    third of a run too short for it, as the quick run's)."""
-    start = BURST_FROM.get(case.plant, BURST_FROM_OTHERS)
-    return start if start <= case.steps - BURST_WINDOW else case.steps // 3
+#: A run that ends below its bar's threshold (0.01, or 0.05 where the bar has no 0.01) burst
+#: when its ``worst_window`` (the largest mean error over ``BURST_WINDOW`` ticks from the case's
+#: ``burst_from`` on: :func:`~.paper_random.run_one`) was above ``BURST_FACTOR`` times that
+#: threshold.
+BURST_FACTOR = 10.0
 
 
 def bar_threshold(plant: str) -> float:
@@ -130,32 +124,38 @@ def bar_threshold(plant: str) -> float:
 
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above (the ``delayed:`` rows to
-#: Algorithm 3 as in "+ kappa 0.3"); "+ widening range" and "delayed: sigma 0.8" are the
-#: default (the rows above "+ widening range" keep the range at 10, as the default of their time).
+#: Algorithm 3 as in "+ kappa 0.3"); "+ P_a trace cap" and "delayed: sigma 0.8" are the
+#: default (the rows above "+ widening range" keep the range at 10, and the rows above the trace
+#: cap leave ``P_a`` unbounded, as the defaults of their time did).
 FIXED_10 = {"widen_after": 0}  # the action range stays at abs(u) <= 10
-PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10
-LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf}
+PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10 | UNBOUNDED
+LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf} | UNBOUNDED
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
 DELAYED = ("linear-oscillator", "rnn-delayed")
 SELECTION = [
     ("previous default", PREVIOUS, "innovation 0, kappa 0.1", RANDOM),
     ("+ innovation 0.5", PREVIOUS | {"innovation": 0.5}, "line 8 aims at r - 0.5 (y - yhat)",
      RANDOM),
-    ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1} | FIXED_10, "Algorithm 2's input std 0.3",
-     RANDOM + DELAYED),
-    ("+ gamma 0.3", {"sigma": 1.0} | FIXED_10, "Algorithm 2's action std 0.3 (W_ra)", RANDOM),
-    ("+ widening range", {"sigma": 1.0}, "abs(u) <= 10 to start, a limit held 50 ticks "
-     "doubles (widen_after): the default", RANDOM),
+    ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1} | FIXED_10 | UNBOUNDED,
+     "Algorithm 2's input std 0.3", RANDOM + DELAYED),
+    ("+ gamma 0.3", {"sigma": 1.0} | FIXED_10 | UNBOUNDED, "Algorithm 2's action std 0.3 (W_ra)",
+     RANDOM),
+    ("+ widening range", {"sigma": 1.0} | UNBOUNDED, "abs(u) <= 10 to start, a limit held 50 "
+     "ticks doubles (widen_after)", RANDOM),
     ("+ abs(u) <= 100", LIMIT_100, "the range fixed at 100 from the start, in place of the "
      "widening one (both algorithms); not adopted: see the robustness table", RANDOM + DELAYED),
     ("+ abs(u) <= 100, du_max 5", LIMIT_100 | {"du_max": 5.0},
      "the wide range rate-limited (robust behind the lag, below); Algorithm 2", RANDOM),
+    ("+ P_a trace cap", {}, "added to '+ widening range': motor learning's P_a scaled down to "
+     "trace 1e10 where it winds up beyond (p_a_trace_max), against bursts: the default",
+     RANDOM + DELAYED),
     ("delayed: kappa 0.3", {"kappa": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's kappa",
      DELAYED),
     ("delayed: gamma 0.3", {"gamma": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's gamma",
      DELAYED),
     ("delayed: sigma 0.8 (default)", {}, "Algorithm 3's reservoir std 0.8: the default",
      DELAYED),
+    ("delayed: no trace cap", UNBOUNDED, "Algorithm 3 with P_a unbounded", DELAYED),
     ("delayed: sigma 0.7", {"sigma": 0.7}, "a calmer reservoir still", DELAYED),
     ("delayed: sigma 0.9", {"sigma": 0.9}, "between 0.8 and 1", DELAYED),
     ("delayed: du_max 1", {"du_max": 1.0},
@@ -260,6 +260,7 @@ def _load(path: Path) -> list[dict]:
         r["seed"], r["end_tick"] = int(r["seed"]), int(r["end_tick"])
         r["mae_last100"] = float(r["mae_last100"])
         r["ran_away"] = r.get("ran_away") == "True"
+        r["worst_window"] = float(r.get("worst_window") or "nan")  # nan: a row of before
     return rows
 
 
@@ -288,7 +289,8 @@ def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> l
     default_settings = _default_settings()
     # A row is reusable only when its variant (and the default under it) is unchanged.
     rows = [r for r in rows if r.get("settings") == _settings(_overrides(r["controller"]))
-            and r.get("default") == default_settings] if rows else []
+            and r.get("default") == default_settings
+            and not math.isnan(r["worst_window"])] if rows else []
     have = {_key(r) for r in rows}
     for label, seeds, *only in plan:
         over = _overrides(label)
@@ -310,7 +312,7 @@ def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> l
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
     fields = ["controller", "plant", "seed", "status", "end_tick", "mae_last100", "ran_away",
-              "settings", "default"]
+              "worst_window", "settings", "default"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
@@ -319,7 +321,33 @@ def _write_rows(path: Path, rows: list[dict]) -> None:
 
 def _cell(s: dict) -> str:
     med = "-" if not math.isfinite(s["median"]) else f"{s['median']:.2g}"
-    return f"{med} / {s['below_0.01']:.2f} / {s['below_0.05']:.2f} / {s['diverged']:.2f}"
+    return (f"{med} / {s['below_0.01']:.2f} / {s['below_0.05']:.2f} / {s['diverged']:.2f} / "
+            f"{s['burst']:.2f}")
+
+
+#: What a cell of :func:`_cell` shows, for the tables' headers.
+BURST_TEXT = (f"a mean error above {BURST_FACTOR:g} times it over some {BURST_WINDOW} ticks "
+              f"from tick {CASES[0].burst_from} on (`metrics.worst_window`; "
+              + ", ".join(f"from {c.burst_from} for `{c.plant}`" for c in CASES
+                          if c.burst_from != CASES[0].burst_from)
+              + ", where the paper's run converges after about 4000 ticks)")
+CELL_TEXT = ("Cells: median error / fraction < 0.01 / < 0.05 / diverged / burst (the fraction of "
+             "seeds that end below the bar's threshold, 0.01 or 0.05, and had " + BURST_TEXT
+             + ").")
+
+
+def _summary(group: list[dict], plant: str) -> dict:
+    """:func:`~.paper_random.summarise` of a row group of ``plant`` with ``burst``: the
+    fraction of its runs that end below the bar's threshold after a burst."""
+    burst, _ = _burst_count(group, plant)
+    return summarise(group) | {"burst": burst / len(group)}
+
+
+def _burst_count(group: list[dict], plant: str) -> tuple[int, int]:
+    """Of a row group's runs that end below ``plant``'s bar threshold, how many burst, and how
+    many there are (:func:`~ideomotor_ctrl.metrics.count_bursts`)."""
+    return count_bursts([r["mae_last100"] for r in group], [r["worst_window"] for r in group],
+                        threshold=bar_threshold(plant), factor=BURST_FACTOR)
 
 
 def _group(rows, label, plant, seeds):
@@ -388,11 +416,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     tuned = share_entries[-1]  # rnn-oscillatory's tuning draws, where OFF_TARGET was chosen
     above = [s for s, v in zip(tuned[1], tuned[2], strict=True) if not v <= OFF_TARGET]
     full_state = _map(full_state_error, [(oscillatory, s) for s in above], jobs)
-    flat = iter(_map(default_burst, [(c, s) for c in cases for s in test], jobs))
-    bursts = {c.plant: _bursts(rows, c, test, [next(flat) for _ in test]) for c in cases}
     written = [out / "runs.csv",
-               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share,
-                           bursts),
+               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
                _write_selection(out / "selection.md", rows, cases, picked, cmd, robust),
                _write_attempts(out / "attempts.md", rows, picked, cmd)]
@@ -625,9 +650,11 @@ def _small_gain_section(rows, seeds, oracles) -> str:
         lines.append(f"| {s} | {o10:.2g} | {o100:.2g} | "
                      + " | ".join(err(label, s) for label in SMALL_GAIN_ROWS) + " |")
     if seeds:
-        summary = {what: summarise([_row(rows, label, "rnn-diverging", s) for s in seeds])
+        summary = {what: _summary([_row(rows, label, "rnn-diverging", s) for s in seeds],
+                                  "rnn-diverging")
                    for label, what in SMALL_GAIN_ROWS.items()}
-        lines += ["", "Over these draws (median / < 0.01 / < 0.05 / diverged): " + "; ".join(
+        lines += ["", "Over these draws (median / < 0.01 / < 0.05 / diverged / burst): "
+                  + "; ".join(
             f"{what}: {_cell(s)}" for what, s in summary.items()) + "."]
     return "\n".join(lines) + "\n"
 
@@ -773,23 +800,6 @@ def full_state_error(args) -> float:
     return run.mae(last=100)
 
 
-def default_burst(args) -> float:
-    """The default's worst mean error over :data:`BURST_WINDOW` ticks on a draw, from
-    :func:`burst_start` on (:meth:`~ideomotor_ctrl.simulate.SimulationResult.worst_window`;
-    ``inf`` for a run that did not finish)."""
-    case, seed = args
-    _, run, _ = _diagnosed_run(case, seed, ())
-    return run.worst_window(window=BURST_WINDOW, start=burst_start(case))
-
-
-def _bursts(rows, case, seeds, worst) -> str:
-    """``bars.md``'s burst cell of ``case``: of the runs ending below the bar's threshold, how
-    many burst (:data:`BURST_FACTOR`)."""
-    burst, ended = count_bursts(_errors(rows, case, seeds), worst,
-                                threshold=bar_threshold(case.plant), factor=BURST_FACTOR)
-    return f"{burst} of {ended}"
-
-
 def delayed_growth(args) -> float:
     """:func:`~.oracles.dead_time_growth` of a draw, within the default's starting range."""
     case, seed = args
@@ -891,7 +901,7 @@ def _by_quartile(diags) -> list[tuple[str, int, int]]:
             for i, idx in enumerate(parts) if len(idx)]
 
 
-def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, bursts) -> Path:
+def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
     lines = _header(
         "The default IDRNN against the bars of issue 3", cmd,
         f"Test seeds 0-{test[-1]} (never used for "
@@ -900,11 +910,7 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, bursts) -> 
         "(3000-tick runs, 6000 for `rnn-delayed`); diverged = ended early or running away at "
         "the end (`metrics.running_away`), as `reproduce random-networks`. Burst: of the "
         "test runs that end below the bar's threshold (0.01, or 0.05 where the bar has no "
-        f"0.01), how many had a mean error above {BURST_FACTOR:g} times it over some "
-        f"{BURST_WINDOW} ticks from tick {BURST_FROM_OTHERS} on (`metrics.worst_window`; "
-        + ", ".join(f"from {t} for `{p}`" for p, t in BURST_FROM.items())
-        + ", where the paper's run converges after about 4000 ticks): the error at the end "
-        "does not show it.") + [
+        "0.01), how many had " + BURST_TEXT + ": the error at the end does not show it.") + [
         f"Default preset: {spec_for(DEFAULT).settings} (None: the value of Algorithm 2 or 3, "
         f"presets.BY_ALGORITHM = {BY_ALGORITHM}).",
         "",
@@ -914,10 +920,11 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, bursts) -> 
     for c in cases:
         g = _group(rows, "default", c.plant, test)
         gt = _group(rows, "default", c.plant, tuning)
-        s = summarise(g)
+        s = _summary(g, c.plant)
         bar, ok = bar_status(c.plant, s)
+        burst = "{} of {}".format(*_burst_count(g, c.plant))
         lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
-                     f"| {bursts[c.plant]} | {len(gt)} | {_cell(summarise(gt)) if gt else '-'} |")
+                     f"| {burst} | {len(gt)} | {_cell(_summary(gt, c.plant)) if gt else '-'} |")
     lines += ["", "Where a bar is missed: what else was tried, one change at a time, is in "
               "attempts.md, and why runs fail in diagnosis.md. On rnn-oscillatory, "
               f"{share['over']} of the {len(test)} test draws are tracked exactly only by an "
@@ -943,7 +950,7 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, bursts) -> 
                   "| plant | test seeds | test | bar met |", "|---|---|---|---|"]
         for c, g in cand:
             if g:
-                s = summarise(g)
+                s = _summary(g, c.plant)
                 lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | "
                              f"{'yes' if bar_status(c.plant, s)[1] else 'NO'} |")
     path.write_text("\n".join(lines) + "\n")
@@ -996,9 +1003,8 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         "the test seeds of bars.md and ablation.md). Each row adds one change to the row "
         "above, but the abs(u) <= 100 rows change the default's limits (the first for both "
         "algorithms; the rows above '+ widening range' keep the range at 10, as the default of "
-        "their time did) and the delayed rows change the default of Algorithm 3. Cells: median "
-        "error / "
-        "fraction < 0.01 / < 0.05 / diverged.") + [
+        "their time did) and the delayed rows change the default of Algorithm 3. "
+        + CELL_TEXT) + [
         "| step | what | " + " | ".join(c.plant for c in cases) + " |",
         "|---|---|" + "---|" * len(cases),
     ]
@@ -1007,7 +1013,7 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         for c in cases:
             seeds = picked[_group_of(c.plant)]
             g = _group(rows, label, c.plant, seeds)
-            cells.append(_cell(summarise(g)) if g else "-")
+            cells.append(_cell(_summary(g, c.plant)) if g else "-")
         lines.append(f"| {label} | {what} | " + " | ".join(cells) + " |")
     seeds = sorted({d["seed"] for d in robust})
     lines += ["", "## Robustness: a lagging sensor and a step disturbance", "",
@@ -1047,7 +1053,7 @@ def _write_attempts(path, rows, picked, cmd) -> Path:
         "seeds of selection.md. The failures follow the plant draw, not one setting, and a "
         "failing delayed run is unpredictable 55 ticks ahead even in hindsight; the delayed "
         "draws that grow a state error over the dead time are rarely tracked: diagnosis.md. "
-        "Cells: median error / fraction < 0.01 / < 0.05 / diverged.")
+        + CELL_TEXT)
     for plant in _ATTEMPTED:
         seeds = picked[_group_of(plant)]
         lines += [f"## {plant}, tuning seeds {seeds[0]}-{seeds[-1]}", "",
@@ -1056,7 +1062,7 @@ def _write_attempts(path, rows, picked, cmd) -> Path:
                 (a[0], a[2]) for a in ATTEMPTS if a[3] == plant]:
             g = _group(rows, label, plant, seeds)
             lines.append(f"| {label.removeprefix('tried: ')} | {what} | "
-                         f"{_cell(summarise(g)) if g else '-'} |")
+                         f"{_cell(_summary(g, plant)) if g else '-'} |")
         lines.append("")
     path.write_text("\n".join(lines))
     return path
@@ -1065,13 +1071,13 @@ def _write_attempts(path, rows, picked, cmd) -> Path:
 def _write_ablation(path, rows, cases, seeds, cmd) -> Path:
     lines = _header(
         "Ablation: each remedy of the default IDRNN off (or a candidate on), one at a time", cmd,
-        f"Test seeds 0-{seeds[-1]}. Cells: median "
-        "error / fraction < 0.01 / < 0.05 / diverged.") + [
+        f"Test seeds 0-{seeds[-1]}. " + CELL_TEXT) + [
         "| variant | what | " + " | ".join(c.plant for c in cases) + " |",
         "|---|---|" + "---|" * len(cases),
     ]
     for label, _, what in VARIANTS:
-        cells = [_cell(summarise(g)) if (g := _group(rows, label, c.plant, seeds)) else "-"
+        cells = [_cell(_summary(g, c.plant)) if (g := _group(rows, label, c.plant, seeds))
+                 else "-"
                  for c in cases]
         lines.append(f"| {label} | {what} | " + " | ".join(cells) + " |")
     path.write_text("\n".join(lines) + "\n")
