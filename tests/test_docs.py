@@ -55,7 +55,8 @@ def test_readme_code_runs():
     assert namespace["run"].status == "finished" and namespace["run"].mae(last=100) < 1e-3
     assert namespace["resp"].outputs.shape[-1] == 1000
     assert namespace["user_run"].mae(last=100) < 0.01
-    ic, user_plant = namespace["ic"], namespace["user_plant"]  # why delay=2 (from_iosystem)
-    instantaneous = ic.IDRNN.for_plant(user_plant, seed=0)
-    run = ic.simulate(user_plant, instantaneous, ic.targets.sine(period=100), steps=3000)
-    assert run.mae(last=100) > 0.01
+    ic, user_plant = namespace["ic"], namespace["user_plant"]  # from_iosystem's "Which IDRNN"
+    for kw, tracked in [({"delay": 2}, True), ({"p_a_trace_max": float("inf")}, False)]:
+        ctrl = ic.IDRNN.for_plant(user_plant, seed=0, **kw)
+        run = ic.simulate(user_plant, ctrl, ic.targets.sine(period=100), steps=3000)
+        assert (run.mae(last=100) < 0.01) == tracked, kw

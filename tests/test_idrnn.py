@@ -173,6 +173,8 @@ def test_non_finite_measurement_writes_nothing(y, r):
     ({"du_max": 0.0}, "du_max"), ({"du_max": -1.0}, "du_max"), ({"du_max": float("nan")}, "du_max"),
     ({"u_start": 0.0}, "u_start"), ({"u_start": float("nan")}, "u_start"),
     ({"widen_after": -1}, "widen_after=-1"),
+    ({"p_a_trace_max": 0.0}, "p_a_trace_max=0.0 is out of range"),
+    ({"p_a_trace_max": float("nan")}, "p_a_trace_max=nan is not a real number"),
 ])
 def test_bad_parameters_name_the_parameter(kw, match):
     with pytest.raises(ValueError, match=match):
@@ -237,3 +239,16 @@ def test_for_plant_keeps_the_plant_limits_in_its_normalised_units():
 def test_unknown_parameter_lists_the_allowed_ones():
     with pytest.raises(TypeError, match="lambda_p"):
         IDRNN(lamda_p=0.9)
+
+
+def test_p_a_trace_max_bounds_motor_learning_s_P_a():
+    plant = ic.plants.make("rnn-oscillatory", seed=3)
+    c = IDRNN(seed=0, warmup=50, p_a_trace_max=1e4, diagnostics=1)
+    run = ic.simulate(plant, c, ic.targets.sine(period=100), 400, record=("p_a_trace",))
+    trace = run.signals["p_a_trace"].ravel()
+    assert trace.max() <= 1e4 * (1 + 1e-12) and trace.max() > 0.99e4  # it winds up to the cap
+    free = IDRNN(seed=0, warmup=50, p_a_trace_max=float("inf"), diagnostics=1)
+    run = ic.simulate(plant, free, ic.targets.sine(period=100), 400, record=("p_a_trace",))
+    assert run.signals["p_a_trace"].max() > 1e6  # unbounded it winds up beyond
+    assert IDRNN(seed=0).p_a_trace_max == 1e10
+    assert IDRNN(seed=0, preset="paper-literal").p_a_trace_max == float("inf")

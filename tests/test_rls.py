@@ -170,3 +170,30 @@ def test_directional_forgetting_does_not_wind_up_unexcited_directions():
     assert np.linalg.eigvalsh(P_e).max() > 1e10  # 0.9^-300: exponential forgetting winds up
     with pytest.raises(ValueError, match="forgetting='none'"):
         rls.rls_step(P_d, W, np.array([1.0]), y, mu=0.0, lam=0.9, forgetting="none")
+
+
+def test_trace_max_scales_a_wound_up_P_down_and_leaves_the_step_s_weights():
+    rng = np.random.default_rng(9)
+    n = 10
+    basis = rng.normal(size=(n, 2))  # data in 2 directions of 10: exponential forgetting winds up
+    P_b, P_e = np.eye(n), np.eye(n)
+    W_b, W_e = np.zeros((1, n)), np.zeros((1, n))
+    for t in range(200):
+        y = basis @ rng.normal(size=2)
+        x = np.array([y.sum()])
+        mu = 1e-6 if t % 10 == 0 else 0.0  # both forms of line 1's branch
+        P_before = P_b.copy()
+        rls.rls_step(P_e, W_e, x, y, mu=mu, lam=0.9, regularizer="safe")
+        W_step = W_b.copy()
+        rls.rls_step(P_before, W_step, x, y, mu=mu, lam=0.9, regularizer="safe")  # unbounded
+        rls.rls_step(P_b, W_b, x, y, mu=mu, lam=0.9, regularizer="safe", trace_max=1e3)
+        np.testing.assert_array_equal(W_b, W_step)  # this step's weights: the unbounded step's
+        t_free = P_before.trace()
+        if t_free > 1e3:
+            np.testing.assert_allclose(P_b, P_before * (1e3 / t_free), rtol=1e-12)
+        else:
+            np.testing.assert_array_equal(P_b, P_before)
+        assert P_b.trace() <= 1e3 * (1 + 1e-12)
+        assert np.linalg.eigvalsh(P_b).min() > 0
+    assert P_e.trace() > 1e5  # unbounded, it wound up toward 8 (1 - lambda) / mu
+    np.testing.assert_allclose(W_b @ basis, np.ones((1, n)) @ basis, rtol=1e-4)  # still learns

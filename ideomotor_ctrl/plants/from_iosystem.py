@@ -14,11 +14,13 @@ scale 1 (fixed seed); any change of the output beyond ``1e-12`` relative means i
 function that does not read ``u`` is never refused.
 
 Which IDRNN.  A sampled continuous-time system of relative degree two or more moves its output
-mostly a tick or more after the action (its first Markov parameter ``C B`` is small), which
-Algorithm 2's one-step inverse does not model: give it the delayed form, ``IDRNN(delay=d)``
-with ``d`` the ticks the action takes to show.  The README's sampled second-order lag is one:
-on the paper's sine within ``|u| <= 1`` it is tracked with ``delay=2`` and not by Algorithm 2
-(``tests/test_docs.py`` runs both).
+mostly a tick or more after the action: its one-step gain (the first Markov parameter ``C B``)
+is small, and Algorithm 2's one-step inverse asks for large corrections of it.  With motor
+learning's ``P_a`` bounded (the default's ``p_a_trace_max``) Algorithm 2 copes: the README's
+sampled second-order lag is tracked on the paper's sine within ``|u| <= 1`` by the default and
+by the delayed form ``IDRNN(delay=2)``, and missed by Algorithm 2 with ``P_a`` unbounded
+(``tests/test_docs.py`` runs all three).  Where the action shows only ``d`` ticks on (a dead
+time), give it the delayed form, ``IDRNN(delay=d)``.
 
 Time.  A :class:`~ideomotor_ctrl.plants.base.Plant` has no clock, so the system's functions are
 called with ``t = 0``: the system must be time invariant.  Linear systems keep their matrices,
