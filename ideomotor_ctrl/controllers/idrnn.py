@@ -142,8 +142,9 @@ class IDRNN(StatefulController):
         while the loop tracks and excites few directions; the first excitation along one of
         them then moves ``W_ar`` far, and the action bursts to its limits for a hundred ticks
         or more before the run recovers.  The default's 1e10 removed those bursts on the
-        tuning draws of rnn-converging and rnn-oscillatory and kept the fraction tracked
-        (``selection.md``); the diagnostic signal ``p_a_trace`` shows it at work.
+        tuning draws of rnn-converging and rnn-oscillatory, for one draw fewer below 0.01 on
+        each, and left the delayed plants within their spread (``selection.md``, the trace
+        cap rows); the diagnostic signal ``p_a_trace`` shows it at work.
     reservoir_scale : {"sqrt_n", "literal"}
         PAPER-NOTES item 1.
     motor_target : {"derivation", "printed"}
@@ -179,7 +180,7 @@ class IDRNN(StatefulController):
         action sits at one limit while the output runs away (``diagnosis.md``, tiny one-step
         gain: the exact inverse fails within 10 and tracks within 100); the bursts behind a
         lag alternate between both limits and never widen the range.  ``N = 50`` in the
-        default: no runaway on the 22 tiny-gain tuning draws, against 10 with the range fixed
+        default: no runaway on the 22 tiny-gain tuning draws, against 11 with the range fixed
         at 10 and 2 with it fixed at 100 (``diagnosis.md``).  :attr:`action_range` is the
         range in use.
     du_max : float or array_like

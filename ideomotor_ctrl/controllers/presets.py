@@ -61,7 +61,7 @@ u_start                  10 (inf)              actions and motor target clipped 
                                                rnn-diverging runs away
 widen_after              50 (0)                a limit the action held 50 ticks (not the
                                                other) doubles: on the 22 tuning draws with a
-                                               tiny one-step gain none runs away, against 10
+                                               tiny one-step gain none runs away, against 11
                                                with the range fixed at 10 (diagnosis.md);
                                                behind the lag it never widens
 du_max                   inf (none)            option: a rate limit on the actions; on
@@ -88,10 +88,10 @@ p_reset                  True (False)          a step that would make an RLS mat
                                                ending the run (the classical safeguard)
 p_a_trace_max            1e10 (none)           motor learning's P_a scaled down to this
                                                trace where it winds up beyond (near 1e11
-                                               unbounded): no bursts on the tuning draws of
-                                               rnn-converging and rnn-oscillatory, against
-                                               7 and 8 of 100, the fractions tracked kept
-                                               (selection.md)
+                                               unbounded): on the tuning draws the bursts
+                                               of rnn-converging and rnn-oscillatory went
+                                               from 0.07 and 0.08 to 0, for one draw fewer
+                                               below 0.01 on each (selection.md)
 horizon, explore_*,      off                   measured, not better (below, ablation.md);
 motor_gate, forgetting                         options of
 diagnostics                                    :class:`~ideomotor_ctrl.controllers.idrnn.IDRNN`

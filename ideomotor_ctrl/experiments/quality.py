@@ -129,7 +129,7 @@ def bar_threshold(plant: str) -> float:
 #: cap leave ``P_a`` unbounded, as the defaults of their time did).
 FIXED_10 = {"widen_after": 0}  # the action range stays at abs(u) <= 10
 PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10 | UNBOUNDED
-LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf} | UNBOUNDED
+LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf}
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
 DELAYED = ("linear-oscillator", "rnn-delayed")
 SELECTION = [
@@ -142,9 +142,10 @@ SELECTION = [
      RANDOM),
     ("+ widening range", {"sigma": 1.0} | UNBOUNDED, "abs(u) <= 10 to start, a limit held 50 "
      "ticks doubles (widen_after)", RANDOM),
-    ("+ abs(u) <= 100", LIMIT_100, "the range fixed at 100 from the start, in place of the "
-     "widening one (both algorithms); not adopted: see the robustness table", RANDOM + DELAYED),
-    ("+ abs(u) <= 100, du_max 5", LIMIT_100 | {"du_max": 5.0},
+    ("+ abs(u) <= 100", LIMIT_100 | UNBOUNDED, "the range fixed at 100 from the start, in "
+     "place of the widening one (both algorithms); not adopted: see the robustness table",
+     RANDOM + DELAYED),
+    ("+ abs(u) <= 100, du_max 5", LIMIT_100 | UNBOUNDED | {"du_max": 5.0},
      "the wide range rate-limited (robust behind the lag, below); Algorithm 2", RANDOM),
     ("+ P_a trace cap", {}, "added to '+ widening range': motor learning's P_a scaled down to "
      "trace 1e10 where it winds up beyond (p_a_trace_max), against bursts: the default",
@@ -901,12 +902,21 @@ def _by_quartile(diags) -> list[tuple[str, int, int]]:
             for i, idx in enumerate(parts) if len(idx)]
 
 
+def _bound_text(split: dict) -> str:
+    """What tracking every draw on the easy side of a :func:`_split` would give."""
+    if split["under_tracked"] == split["under"]:
+        return (f"every one of the others is tracked ({split['bound']:.2f} of the test draws "
+                "in all), so what the bar lacks must come from the draws above it")
+    return f"were all the others tracked, {split['bound']:.2f} of the test draws would be"
+
+
 def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
     lines = _header(
         "The default IDRNN against the bars of issue 3", cmd,
         f"Test seeds 0-{test[-1]} (never used for "
         f"tuning), tuning seeds {tuning[0]}-{tuning[-1]}. Cells: median error / fraction of "
-        "seeds < 0.01 / < 0.05 / diverged; error = mean |y - r| over the last 100 ticks "
+        "seeds < 0.01 / < 0.05 / diverged / burst (the burst column's count as a fraction of "
+        "the seeds); error = mean |y - r| over the last 100 ticks "
         "(3000-tick runs, 6000 for `rnn-delayed`); diverged = ended early or running away at "
         "the end (`metrics.running_away`), as `reproduce random-networks`. Burst: of the "
         "test runs that end below the bar's threshold (0.01, or 0.05 where the bar has no "
@@ -932,13 +942,12 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
               "the target's period "
               f"(`oracles.off_target_share` above {OFF_TARGET:g}) and {share['over_tracked']} of "
               f"them are below 0.01, against {share['under_tracked']} of the other "
-              f"{share['under']}; were all the others tracked, {share['bound']:.2f} of the test "
-              "draws would be (diagnosis.md, the draws of the random regimes by "
-              "off-target share). On rnn-delayed, "
+              f"{share['under']}; " + _bound_text(share) + " (diagnosis.md, the draws of the "
+              "random regimes by off-target share). On rnn-delayed, "
               f"{growth['over']} of the {len(test)} test draws grow a state error over the "
               f"dead time (`oracles.dead_time_growth` above 1) and {growth['over_tracked']} of "
-              f"them are below 0.05; were all the others tracked, {growth['bound']:.2f} of the "
-              "test draws would be (diagnosis.md, the test draws by dead-time growth)."]
+              f"them are below 0.05; " + _bound_text(growth)
+              + " (diagnosis.md, the test draws by dead-time growth)."]
     over = _overrides(CANDIDATE)
     cand = [(c, _group(rows, CANDIDATE, c.plant, test)) for c in cases
             if c.plant in CANDIDATE_PLANTS]
@@ -1002,8 +1011,9 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         f"{picked['delayed'][0]}-{picked['delayed'][-1]} for the delayed plants (disjoint from "
         "the test seeds of bars.md and ablation.md). Each row adds one change to the row "
         "above, but the abs(u) <= 100 rows change the default's limits (the first for both "
-        "algorithms; the rows above '+ widening range' keep the range at 10, as the default of "
-        "their time did) and the delayed rows change the default of Algorithm 3. "
+        "algorithms; the rows above '+ widening range' keep the range at 10, and the rows above "
+        "'+ P_a trace cap' leave P_a unbounded, as the defaults of their time did) and the "
+        "delayed rows change the default of Algorithm 3. "
         + CELL_TEXT) + [
         "| step | what | " + " | ".join(c.plant for c in cases) + " |",
         "|---|---|" + "---|" * len(cases),
