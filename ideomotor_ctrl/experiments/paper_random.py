@@ -12,6 +12,8 @@ windows beyond ten times the target's amplitude), as on an integrating plant the
 hold, which grows about linearly and so never reaches the simulation's ``|y| > 1e6`` in 3000
 ticks.  The delayed IDRNN is given the reference ``delay`` ticks ahead (its
 ``preview``), so its error is the plain ``|y[k] - r[k]|``: the "delay alignment" the table names.
+Each run also records its ``worst_window`` (:func:`burst_window`), the largest 100-tick mean
+error after the first convergence, which shows a burst that the error at the end does not.
 
 Other controllers join the table by appending a :class:`ControllerSpec` to
 :data:`CONTROLLER_SPECS` (a factory of the case, the plant and the seed).
@@ -47,7 +49,7 @@ class PlantCase:
     paper_eta: float = 1.0
     paper_figure: float | None = None
     paper_note: str = ""
-    burst_from: int = 1000  # the first tick of the burst windows (:func:`burst_start`)
+    burst_from: int = 1000  # the first tick of the burst windows (:func:`burst_window`)
 
 
 CASES = [

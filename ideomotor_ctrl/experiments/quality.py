@@ -261,7 +261,8 @@ def _load(path: Path) -> list[dict]:
         r["seed"], r["end_tick"] = int(r["seed"]), int(r["end_tick"])
         r["mae_last100"] = float(r["mae_last100"])
         r["ran_away"] = r.get("ran_away") == "True"
-        r["worst_window"] = float(r.get("worst_window") or "nan")  # nan: a row of before
+        # nan: a row written before runs stored worst_window; collect runs it again
+        r["worst_window"] = float(r.get("worst_window") or "nan")
     return rows
 
 
@@ -326,7 +327,7 @@ def _cell(s: dict) -> str:
             f"{s['burst']:.2f}")
 
 
-#: What a cell of :func:`_cell` shows, for the tables' headers.
+#: What a burst is, and what a cell of :func:`_cell` shows, for the tables' headers.
 BURST_TEXT = (f"a mean error above {BURST_FACTOR:g} times it over some {BURST_WINDOW} ticks "
               f"from tick {CASES[0].burst_from} on (`metrics.worst_window`; "
               + ", ".join(f"from {c.burst_from} for `{c.plant}`" for c in CASES
