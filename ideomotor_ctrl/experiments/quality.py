@@ -59,6 +59,7 @@ TUNING_REPORT_SEEDS = 12
 DIAGNOSIS_SEEDS = 40
 
 UNBOUNDED = {"p_a_trace_max": math.inf}  # motor learning's P_a winds up freely
+PAPER_TAU = {"tau": 0.1}  # the paper's reservoir time step, a slower reservoir
 
 #: (label, overrides of the default preset, what it tests).
 VARIANTS = [
@@ -81,6 +82,7 @@ VARIANTS = [
     ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
     ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where abs(M) < 0.05"),
+    ("tau=0.1", PAPER_TAU, "the paper's reservoir time step (a slower reservoir)"),
     ("no P_a trace cap", UNBOUNDED, "motor learning's P_a unbounded (it winds up to a trace "
      "near 1e11)"),
     ("+ directional forgetting", {"forgetting": "directional"},
@@ -124,11 +126,13 @@ def bar_threshold(plant: str) -> float:
 
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above (the ``delayed:`` rows to
-#: Algorithm 3 as in "+ kappa 0.3"); "+ P_a trace cap" and "delayed: sigma 0.8" are the
-#: default (the rows above "+ widening range" keep the range at 10, and the rows above the trace
-#: cap leave ``P_a`` unbounded, as the defaults of their time did).
+#: Algorithm 3 as in "+ kappa 0.3"); "+ tau 0.15" and "delayed: sigma 0.8" are the
+#: default (the rows above "+ widening range" keep the range at 10, the rows above the trace
+#: cap leave ``P_a`` unbounded and the rows above "+ tau 0.15" keep the paper's tau, as the
+#: defaults of their time did).
 FIXED_10 = {"widen_after": 0}  # the action range stays at abs(u) <= 10
-PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10 | UNBOUNDED
+BEFORE_CAP = UNBOUNDED | PAPER_TAU  # the defaults of the rows above the trace cap
+PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10 | BEFORE_CAP
 LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf}
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
 DELAYED = ("linear-oscillator", "rnn-delayed")
@@ -136,19 +140,21 @@ SELECTION = [
     ("previous default", PREVIOUS, "innovation 0, kappa 0.1", RANDOM),
     ("+ innovation 0.5", PREVIOUS | {"innovation": 0.5}, "line 8 aims at r - 0.5 (y - yhat)",
      RANDOM),
-    ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1} | FIXED_10 | UNBOUNDED,
+    ("+ kappa 0.3", {"sigma": 1.0, "gamma": 0.1} | FIXED_10 | BEFORE_CAP,
      "Algorithm 2's input std 0.3", RANDOM + DELAYED),
-    ("+ gamma 0.3", {"sigma": 1.0} | FIXED_10 | UNBOUNDED, "Algorithm 2's action std 0.3 (W_ra)",
+    ("+ gamma 0.3", {"sigma": 1.0} | FIXED_10 | BEFORE_CAP, "Algorithm 2's action std 0.3 (W_ra)",
      RANDOM),
-    ("+ widening range", {"sigma": 1.0} | UNBOUNDED, "abs(u) <= 10 to start, a limit held 50 "
+    ("+ widening range", {"sigma": 1.0} | BEFORE_CAP, "abs(u) <= 10 to start, a limit held 50 "
      "ticks doubles (widen_after)", RANDOM),
-    ("+ abs(u) <= 100", LIMIT_100 | UNBOUNDED, "the range fixed at 100 from the start, in "
+    ("+ abs(u) <= 100", LIMIT_100 | BEFORE_CAP, "the range fixed at 100 from the start, in "
      "place of the widening one (both algorithms); not adopted: see the robustness table",
      RANDOM + DELAYED),
-    ("+ abs(u) <= 100, du_max 5", LIMIT_100 | UNBOUNDED | {"du_max": 5.0},
+    ("+ abs(u) <= 100, du_max 5", LIMIT_100 | BEFORE_CAP | {"du_max": 5.0},
      "the wide range rate-limited (robust behind the lag, below); Algorithm 2", RANDOM),
-    ("+ P_a trace cap", {}, "added to '+ widening range': motor learning's P_a scaled down to "
-     "trace 1e10 where it winds up beyond (p_a_trace_max), against bursts: the default",
+    ("+ P_a trace cap", PAPER_TAU, "added to '+ widening range': motor learning's P_a scaled "
+     "down to trace 1e10 where it winds up beyond (p_a_trace_max), against bursts",
+     RANDOM + DELAYED),
+    ("+ tau 0.15", {}, "a faster reservoir (the paper's tau is 0.1): the default",
      RANDOM + DELAYED),
     ("delayed: kappa 0.3", {"kappa": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's kappa",
      DELAYED),
@@ -157,6 +163,7 @@ SELECTION = [
     ("delayed: sigma 0.8 (default)", {}, "Algorithm 3's reservoir std 0.8: the default",
      DELAYED),
     ("delayed: no trace cap", UNBOUNDED, "Algorithm 3 with P_a unbounded", DELAYED),
+    ("delayed: tau 0.1", PAPER_TAU, "Algorithm 3 with the paper's tau", DELAYED),
     ("delayed: sigma 0.7", {"sigma": 0.7}, "a calmer reservoir still", DELAYED),
     ("delayed: sigma 0.9", {"sigma": 0.9}, "between 0.8 and 1", DELAYED),
     ("delayed: du_max 1", {"du_max": 1.0},
@@ -1012,8 +1019,9 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         f"{picked['delayed'][0]}-{picked['delayed'][-1]} for the delayed plants (disjoint from "
         "the test seeds of bars.md and ablation.md). Each row adds one change to the row "
         "above, but the abs(u) <= 100 rows change the default's limits (the first for both "
-        "algorithms; the rows above '+ widening range' keep the range at 10, and the rows above "
-        "'+ P_a trace cap' leave P_a unbounded, as the defaults of their time did) and the "
+        "algorithms; the rows above '+ widening range' keep the range at 10, the rows above "
+        "'+ P_a trace cap' leave P_a unbounded and the rows above '+ tau 0.15' keep the "
+        "paper's tau 0.1, as the defaults of their time did) and the "
         "delayed rows change the default of Algorithm 3. "
         + CELL_TEXT) + [
         "| step | what | " + " | ".join(c.plant for c in cases) + " |",
