@@ -56,7 +56,9 @@ def test_readme_code_runs():
     assert namespace["resp"].outputs.shape[-1] == 1000
     assert namespace["user_run"].mae(last=100) < 0.01
     ic, user_plant = namespace["ic"], namespace["user_plant"]  # from_iosystem's "Which IDRNN"
-    for kw, tracked in [({"delay": 2}, True), ({"p_a_trace_max": float("inf")}, False)]:
-        ctrl = ic.IDRNN.for_plant(user_plant, seed=0, **kw)
-        run = ic.simulate(user_plant, ctrl, ic.targets.sine(period=100), steps=3000)
-        assert (run.mae(last=100) < 0.01) == tracked, kw
+    wide = ic.plants.from_iosystem(namespace["lag"], u_min=-3, u_max=3)
+    for plant, kw, tracked in [(user_plant, {}, False), (user_plant, {"tau": 0.1}, True),
+                               (wide, {"tau": 0.1}, False)]:
+        ctrl = ic.IDRNN.for_plant(plant, seed=0, **kw)
+        run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=3000)
+        assert (run.mae(last=100) < 0.01) == tracked, (plant.u_max, kw)

@@ -190,10 +190,18 @@ def test_quick_experiment_writes_every_table(tmp_path):
     share = diagnosis.split("## The draws of the random regimes by off-target share")[1]
     assert share.index("| rnn-converging | 0-0 |") < share.index("| rnn-oscillatory | 1000-1000 |")
     bars = (tmp_path / "quality-quick" / "bars.md").read_text()
-    assert "Where a bar is missed" in bars and "`oracles.dead_time_growth` above 1" in bars
+    assert "What else was tried" in bars and "`oracles.dead_time_growth` above 1" in bars
     assert "`oracles.off_target_share` above 0.1" in bars
     assert "the default given the plant's full state" in share  # tuning seed 1000 is above
     assert "| burst |" in bars and len(re.findall(r"\| \d+ of \d+ \|", bars)) == 5
+
+
+def test_the_bound_says_what_the_bar_lacks_only_where_the_bar_is_missed():
+    split = {"under": 76, "under_tracked": 76, "bound": 0.88}
+    assert "what the bar lacks" in quality._bound_text(split, 0.9)
+    met = quality._bound_text(split | {"bound": 0.93}, 0.9)
+    assert "0.93 of the test draws" in met and "lacks" not in met
+    assert "would be" in quality._bound_text(split | {"under_tracked": 70}, 0.9)
 
 
 def test_a_burst_is_counted_among_the_runs_that_end_below_the_bar_only():

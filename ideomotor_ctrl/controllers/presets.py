@@ -92,12 +92,16 @@ p_a_trace_max            1e10 (none)           motor learning's P_a scaled down 
                                                of rnn-converging and rnn-oscillatory went
                                                from 0.07 and 0.08 to 0, for one draw fewer
                                                below 0.01 on each (selection.md)
-tau                      0.15 (0.1)            a faster reservoir: on tuning seeds 1000-1299
-                                               of the random regimes .90 / .95 / .95 below
-                                               0.01 to .92 / .97 / .96 (oscillatory /
-                                               converging / diverging), on rnn-delayed
-                                               1000-1069 .40 to .49 below 0.05; 0.2 did as
-                                               well but burst more on rnn-diverging
+tau                      0.15 (0.1)            a faster reservoir: on the tuning seeds
+                                               below 0.01 .94 / .89 / .92 to .96 / .92 / .93
+                                               (converging / oscillatory / diverging), and
+                                               rnn-delayed .40 to .49 below 0.05, at a cost
+                                               on linear-oscillator, .94 to .86 below 0.01
+                                               (1.00 below 0.05 both; selection.md); 0.2 did as
+                                               well (attempts.md).  Algorithm 2 on a
+                                               relative-degree-two lag depends on it
+                                               (``plants.from_iosystem``: use the delayed
+                                               form there)
 horizon, explore_*,      off                   measured, not better (below, ablation.md);
 motor_gate, forgetting                         options of
 diagnostics                                    :class:`~ideomotor_ctrl.controllers.idrnn.IDRNN`
@@ -120,9 +124,9 @@ adopted.
 
 Did not help alone (PAPER-NOTES study): action-rate limits, lambda_a 0.8 to 0.99, lambda_p
 0.999 or scheduled, initial W_pr std 0.3 or 3, eta 0.1 or 10, alpha 0.9; a damped inverse of M
-biased the motor target.  On the two bars the default misses (rnn-oscillatory below 0.01,
-rnn-delayed below 0.05), forty more single changes on tuning seeds, none better beyond the
-seeds' spread: ``comparisons/quality/attempts.md``.
+biased the motor target.  On the two bars the default missed (rnn-oscillatory below 0.01,
+before tau 0.15, and rnn-delayed below 0.05), forty more single changes on tuning seeds, none
+better beyond the seeds' spread: ``comparisons/quality/attempts.md``.
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@
 - ``selection.md``: how the default was chosen, on tuning seeds only: the previous default
   and each remedy added to it in turn (:data:`SELECTION`), and for the delayed form the
   values it did not take;
-- ``attempts.md``: what else was tried on the bars the default misses (:data:`ATTEMPTS`),
+- ``attempts.md``: what else was tried on the bars the default missed (:data:`ATTEMPTS`),
   one change at a time on the same tuning seeds, none adopted;
 - ``runs.csv``: every run (variant, plant, seed, status, error).  Runs already in it with the
   same variant settings are not run again, so the experiment can be grown in pieces.
@@ -171,8 +171,9 @@ SELECTION = [
     ("delayed: du_max 0.5", {"du_max": 0.5}, "the same, half the rate", DELAYED),
 ]
 
-#: What else was tried on the two bars the default misses (attempts.md), on the tuning seeds
-#: of the selection: (label, overrides of the default, what, plant).  None was adopted.
+#: What else was tried on the two bars the default missed (attempts.md; rnn-oscillatory's
+#: before tau 0.15), on the tuning seeds of the selection: (label, overrides of the default,
+#: what, plant).  None was adopted.
 ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what in [
     ("lambda_f 0.995", {"lambda_f": 0.995}, "the future read-out forgets 2x slower"),
     ("lambda_f 0.999", {"lambda_f": 0.999}, "10x slower"),
@@ -910,11 +911,13 @@ def _by_quartile(diags) -> list[tuple[str, int, int]]:
             for i, idx in enumerate(parts) if len(idx)]
 
 
-def _bound_text(split: dict) -> str:
-    """What tracking every draw on the easy side of a :func:`_split` would give."""
+def _bound_text(split: dict, bar: float) -> str:
+    """What tracking every draw on the easy side of a :func:`_split` would give, against the
+    fraction ``bar`` the bar asks for."""
     if split["under_tracked"] == split["under"]:
+        lacks = ", so what the bar lacks must come from the draws above it"
         return (f"every one of the others is tracked ({split['bound']:.2f} of the test draws "
-                "in all), so what the bar lacks must come from the draws above it")
+                f"in all){lacks if split['bound'] < bar else ''}")
     return f"were all the others tracked, {split['bound']:.2f} of the test draws would be"
 
 
@@ -943,18 +946,19 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
         burst = "{} of {}".format(*_burst_count(g, c.plant))
         lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
                      f"| {burst} | {len(gt)} | {_cell(_summary(gt, c.plant)) if gt else '-'} |")
-    lines += ["", "Where a bar is missed: what else was tried, one change at a time, is in "
-              "attempts.md, and why runs fail in diagnosis.md. On rnn-oscillatory, "
+    lines += ["", "What else was tried on the bars the default missed, one change at a time, "
+              "is in attempts.md, and why runs fail in diagnosis.md. On rnn-oscillatory, "
               f"{share['over']} of the {len(test)} test draws are tracked exactly only by an "
               f"action of which more than {OFF_TARGET:.0%} (of its variance) is not a sine at "
               "the target's period "
               f"(`oracles.off_target_share` above {OFF_TARGET:g}) and {share['over_tracked']} of "
               f"them are below 0.01, against {share['under_tracked']} of the other "
-              f"{share['under']}; " + _bound_text(share) + " (diagnosis.md, the draws of the "
+              f"{share['under']}; " + _bound_text(share, BARS["rnn-oscillatory"][1])
+              + " (diagnosis.md, the draws of the "
               "random regimes by off-target share). On rnn-delayed, "
               f"{growth['over']} of the {len(test)} test draws grow a state error over the "
               f"dead time (`oracles.dead_time_growth` above 1) and {growth['over_tracked']} of "
-              f"them are below 0.05; " + _bound_text(growth)
+              f"them are below 0.05; " + _bound_text(growth, BARS["rnn-delayed"][2])
               + " (diagnosis.md, the test draws by dead-time growth)."]
     over = _overrides(CANDIDATE)
     cand = [(c, _group(rows, CANDIDATE, c.plant, test)) for c in cases
@@ -1067,7 +1071,7 @@ def _group_of(plant: str) -> str:
 
 def _write_attempts(path, rows, picked, cmd) -> Path:
     lines = _header(
-        "What else was tried on the bars the default misses: tuning seeds, none adopted", cmd,
+        "What else was tried on the bars the default missed: tuning seeds, none adopted", cmd,
         "Each row changes one thing of the default (all else as the default) on the tuning "
         "seeds of selection.md. The failures follow the plant draw, not one setting, and a "
         "failing delayed run is unpredictable 55 ticks ahead even in hindsight; the delayed "

@@ -15,12 +15,12 @@ function that does not read ``u`` is never refused.
 
 Which IDRNN.  A sampled continuous-time system of relative degree two or more moves its output
 mostly a tick or more after the action: its one-step gain (the first Markov parameter ``C B``)
-is small, and Algorithm 2's one-step inverse asks for large corrections of it.  With motor
-learning's ``P_a`` bounded (the default's ``p_a_trace_max``) Algorithm 2 copes: the README's
-sampled second-order lag is tracked on the paper's sine within ``|u| <= 1`` by the default and
-by the delayed form ``IDRNN(delay=2)``, and missed by Algorithm 2 with ``P_a`` unbounded
-(``tests/test_docs.py`` runs all three).  Where the action shows only ``d`` ticks on (a dead
-time), give it the delayed form, ``IDRNN(delay=d)``.
+is small, and Algorithm 2's one-step inverse asks for large corrections of it.  Give it the
+delayed form, ``IDRNN(delay=d)``: the README's sampled second-order lag is tracked on the
+paper's sine by ``IDRNN(delay=2)`` and missed by the default Algorithm 2.  Algorithm 2 with the
+paper's slower reservoir (``tau=0.1``) tracks that lag within ``|u| <= 1`` but not within
+``|u| <= 3``: do not rely on it (``tests/test_docs.py`` runs each of these).  Where the action
+shows only ``d`` ticks on (a dead time), the delayed form is the one meant for it too.
 
 Time.  A :class:`~ideomotor_ctrl.plants.base.Plant` has no clock, so the system's functions are
 called with ``t = 0``: the system must be time invariant.  Linear systems keep their matrices,
