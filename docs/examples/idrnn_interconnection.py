@@ -10,19 +10,16 @@ Teaching example (run by ``tests/test_examples.py``)::
    (:func:`ideomotor_ctrl.interconnect.step_signal`) and the IDRNN, all python-control blocks
    joined by :func:`ideomotor_ctrl.closed_loop`.  The IDRNN sees only the filtered
    measurement and learns online, inside ``control.input_output_response``.
-2. Memory: the learning form's state holds the RLS matrices (about 160 kB a tick with
-   ``n_r = 100``), so the response is computed in chunks, each starting from the state the last
-   one reached (a long run would use ``ic.simulate``).
-   The disturbance comes after a long calm, when the loop tracks closely.  With the default
-   ``mu_a = 1e-10`` the motor RLS matrix ``P_a`` then grows like ``lambda_a^-k`` (little new
-   excitation, forgetting 0.9), and the disturbance triggers a huge motor update: the loop is
-   lost (estimator wind-up; set ``MU_A = 1e-10`` to see it).  ``mu_a = 0.1`` bounds ``P_a``
-   by ``1 / mu_a`` (Algorithm 1, line 1) and the IDRNN rejects the disturbance (with the
-   default's ``gamma = 0.3`` it takes 0.1; 1e-2 was enough with ``gamma = 0.1``).  On this
-   draw the default's innovation feedback (line 8 aims at ``r - 0.5 (y - yhat)``) loses the
-   loop too, the lagging sensor's prediction error feeding the motor target; ``innovation=0``
-   keeps it.  Over 20 draws behind the same sensor the innovation helps more often than it
-   hurts (``comparisons/quality/selection.md``, robustness): one draw is one draw.
+2. Which IDRNN: the sampled sensor answers ``y[k]`` only at ``k + 1`` (``sample_system``
+   holds its input over the tick), so an action moves the measurement two ticks on.  The
+   delayed form with ``delay = 2`` (Algorithm 3) is the one meant for such a loop: with the
+   default preset otherwise, it learns the loop and keeps it under the disturbance.  Algorithm
+   2's one-step inverse (set ``DELAY = 0`` to see it) loses this draw's loop while it learns,
+   before the disturbance comes (``plants.from_iosystem``, "Which IDRNN", says the same of a
+   sampled lag of relative degree two).
+   Memory: the learning form's state holds the RLS matrices (about 250 kB a tick, the
+   30 707 states the first printed line counts), so the response is computed in chunks, each
+   starting from the state the last one reached (a long run would use ``ic.simulate``).
 3. Analysis: the learned controller is frozen (learning off, state = network activity only),
    linearised with ``control.linearize`` around the mean of the trajectory it reached, and the
    poles of the frozen controller and of the linearised frozen closed loop are printed and
@@ -43,8 +40,7 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl.interconnect import reference_input, step_signal
 
 STEPS, CHUNK, DISTURBANCE_AT, DISTURBANCE = 3000, 500, 2000, 0.2
-MU_A = 1e-1  # non-fading regularisation of the motor RLS (default 1e-10): see the docstring
-INNOVATION = 0.0  # the default's 0.5 loses this draw's loop after the disturbance: docstring
+DELAY = 2  # the sensor adds a tick: the delayed form (0 is Algorithm 2): see the docstring
 
 
 def run_chunked(loop, T, R):
@@ -64,7 +60,7 @@ def run_chunked(loop, T, R):
 
 def main(out_dir: Path) -> dict:
     plant = ic.plants.make("rnn-oscillatory", seed=3)
-    ctrl = ic.IDRNN(seed=0, mu_a=MU_A, innovation=INNOVATION)
+    ctrl = ic.IDRNN(seed=0, delay=DELAY)
     sensor = control.ss(control.sample_system(control.tf([1.0], [1.0, 1.0]), 1.0))
     disturbance = step_signal([DISTURBANCE], at=DISTURBANCE_AT)
     # extra loop output: the filtered measurement the controller sees
@@ -75,9 +71,10 @@ def main(out_dir: Path) -> dict:
           f"{loop.nstates} states ({sizes})")
 
     reference = ic.targets.sine(period=100)
-    T, R = reference_input(loop, reference, STEPS)
+    T, R = reference_input(loop, reference, STEPS)  # r[k + preview] at tick k, fed to the loop
     Y, x_end, states = run_chunked(loop, T, R)
-    y, u, y_meas, r = Y[0], Y[1], Y[2], R[0]
+    y, u, y_meas = Y
+    r = reference_input(None, reference, STEPS)[1][0]  # r[k]: what y[k] should be
 
     def mae(a, b, signal=y_meas):
         return float(np.mean(np.abs(signal[a:b] - r[a:b])))
@@ -96,14 +93,15 @@ def main(out_dir: Path) -> dict:
     assert frozen_sys.state_labels == ctrl.to_iosystem().state_labels[:n_act]
     x_mean = states[cs][:n_act].mean(axis=1)
     ss_ = loop.state_slices["sensor"]
-    u_op = [float(y_meas[-CHUNK:].mean()), float(r[-CHUNK:].mean())]  # what it saw
+    seen = float(R[0, -CHUNK:].mean())  # the reference it was fed
+    u_op = [float(y_meas[-CHUNK:].mean()), seen]
     lin_ctrl = control.linearize(frozen_sys, x_mean, u_op)
     p_ctrl = np.linalg.eigvals(lin_ctrl.A)
 
     frozen_loop = ic.closed_loop(plant, ctrl, sensor=sensor, form="frozen")
     x_loop = np.concatenate([states[loop.state_slices["plant"]].mean(axis=1), x_mean,
                              states[ss_].mean(axis=1)])
-    lin_loop = control.linearize(frozen_loop, x_loop, [float(r[-CHUNK:].mean())])
+    lin_loop = control.linearize(frozen_loop, x_loop, [seen])
     p_loop = np.linalg.eigvals(lin_loop.A)
     top = np.sort(np.abs(p_ctrl))[::-1][:5]
     print(f"frozen controller: {len(p_ctrl)} poles, largest moduli {np.round(top, 4)}")

@@ -985,7 +985,8 @@ def lagged_disturbance(args) -> dict:
     ``1 / (s + 1)`` sampled at the tick) and tracks the paper's sine with it (fed ``preview``
     ticks ahead, as ``simulate`` does: the delayed form's ``delay``); from tick
     ``DISTURBANCE_AT`` on, ``DISTURBANCE`` is added to the action at the plant's input (the
-    teaching example ``docs/examples/idrnn_interconnection.py`` in plain numpy).  Returns the
+    loop of the teaching example ``docs/examples/idrnn_interconnection.py`` in plain numpy, but
+    its sampled sensor answers a tick later still, ``y_m[k+1]`` from ``y[k]``).  Returns the
     mean ``|y_m - r|`` over the 500 ticks before the disturbance and the last 500.
     """
     from threadpoolctl import threadpool_limits
