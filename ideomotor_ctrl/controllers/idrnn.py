@@ -180,7 +180,7 @@ class IDRNN(StatefulController):
         action sits at one limit while the output runs away (``diagnosis.md``, tiny one-step
         gain: the exact inverse fails within 10 and tracks within 100); the bursts behind a
         lag alternate between both limits and never widen the range.  ``N = 50`` in the
-        default: no runaway on the 22 tiny-gain tuning draws, against 11 with the range fixed
+        default: no runaway on the 22 tiny-gain tuning draws, against 10 with the range fixed
         at 10 and 2 with it fixed at 100 (``diagnosis.md``).  :attr:`action_range` is the
         range in use.
     du_max : float or array_like

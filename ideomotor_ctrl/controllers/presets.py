@@ -61,7 +61,7 @@ u_start                  10 (inf)              actions and motor target clipped 
                                                rnn-diverging runs away
 widen_after              50 (0)                a limit the action held 50 ticks (not the
                                                other) doubles: on the 22 tuning draws with a
-                                               tiny one-step gain none runs away, against 11
+                                               tiny one-step gain none runs away, against 10
                                                with the range fixed at 10 (diagnosis.md);
                                                behind the lag it never widens
 du_max                   inf (none)            option: a rate limit on the actions; on
