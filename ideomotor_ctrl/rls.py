@@ -268,7 +268,10 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
 
 
 def _bound_trace(P: np.ndarray, trace_max: float) -> None:
-    """``P <- P trace_max / trace(P)`` where ``trace(P) > trace_max`` (O(n) to test)."""
+    """``P <- P trace_max / trace(P)`` where ``trace(P) > trace_max`` (O(n) to test; nothing
+    for the unbounded steps, ``trace_max = inf``: the perception's and the future read-out's)."""
+    if trace_max == math.inf:
+        return
     t = P.trace()
     if t > trace_max:
         P *= trace_max / t
