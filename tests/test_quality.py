@@ -112,6 +112,32 @@ def test_collect_reuses_runs_already_written(tmp_path, monkeypatch):
     assert again["mae_last100"] == pytest.approx(rows[0]["mae_last100"])
 
 
+def test_collect_reuses_a_run_under_another_label_with_the_same_parameters(tmp_path,
+                                                                            monkeypatch):
+    calls = []
+    real = quality.evaluate
+
+    def counting(cases, specs, seeds, jobs):
+        calls.append((specs[0].label, cases[0].plant, list(seeds)))
+        return real(cases, specs, seeds, 1)
+
+    monkeypatch.setattr(quality, "evaluate", counting)
+    instantaneous = replace(CASES[0], steps=60)
+    delayed = replace(next(c for c in CASES if c.plant == "linear-oscillator"), steps=60)
+    # tau 0.15 is Algorithm 2's own value, not Algorithm 3's
+    plan = [("default", [0]), ("+ tau 0.15", [0])]
+    rows = quality.collect(tmp_path, plan, [instantaneous, delayed], jobs=1)
+    assert calls == [("default", "rnn-converging", [0]), ("default", "linear-oscillator", [0]),
+                     ("+ tau 0.15", "linear-oscillator", [0])]
+    same = {r["controller"]: r for r in rows if r["plant"] == "rnn-converging"}
+    assert same["+ tau 0.15"]["mae_last100"] == same["default"]["mae_last100"]
+    assert same["+ tau 0.15"]["settings"] == same["default"]["settings"]
+    other = {r["controller"]: r["settings"] for r in rows if r["plant"] == "linear-oscillator"}
+    assert other["+ tau 0.15"] != other["default"]
+    text = (tmp_path / "runs.csv").read_text()
+    assert text.count("\n") == 5  # a header and one row per label, plant and seed
+
+
 def test_a_fault_in_the_motor_gain_is_a_controller_fault():
     c = IDRNN(seed=0, warmup=0, regularizer="exact", mu_a=1.0, regularize_every=1,
               p_reset=False)

@@ -34,7 +34,11 @@ inverse model learns nothing.  A small exploration noise (``noise_std`` during t
 Parameters that the source does not give are the IDRNN's ("The parameters for the DRA are
 identical to that of the IDRNN", paper): reservoir size, scalings, leak, bias, ``eta``, the RLS
 readings, taken from the IDRNN's default preset (:mod:`~ideomotor_ctrl.controllers.presets`);
-both input groups use the IDRNN's input std ``kappa``.  ``delta``, ``lam`` and ``mu`` default to
+both input groups use the IDRNN's input std ``kappa``.  Where the IDRNN's value follows its
+algorithm (``presets.BY_ALGORITHM``), the DRA takes Algorithm 3's ``kappa`` and Algorithm 2's
+``sigma`` (screened) and ``tau`` (0.15: on the heating tank its median index was 1.57 against
+2.44 at the paper's 0.1: ``comparisons/heating-tank/summary.csv`` at commits abd840c and
+905fc5a).  ``delta``, ``lam`` and ``mu`` default to
 the paper's heating-tank values (20, 0.9999, 1e-6).  PLANTS.md's measurements with these
 values: the DRA controls the tank quickly, then slowly deteriorates (mu = 1e-6 lets ``P`` grow
 toward ``(1 - lambda) / mu`` and the read-out with it); ``mu = 1e-3`` removed that.
@@ -72,7 +76,7 @@ DEFAULTS = {
     "reservoir_scale": _IDRNN["reservoir_scale"],
     "input_std": BY_ALGORITHM["delayed"]["kappa"],  # the delayed IDRNN's
     "leak": _IDRNN["leak"],
-    "tau": _IDRNN["tau"],
+    "tau": BY_ALGORITHM["instantaneous"]["tau"],  # 0.15, as sigma
     "bias": _IDRNN["bias"],
     "eta": _IDRNN["eta"],
     "regularizer": _IDRNN["regularizer"],

@@ -88,7 +88,7 @@ from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController, normalised_limits
-from .presets import PRESETS, by_algorithm
+from .presets import PRESETS, resolve
 
 MOTOR_TARGETS = ("derivation", "printed")
 WIDEN_FACTOR = 2.0  # a widened limit doubles its distance from the range's centre (widen_after)
@@ -122,8 +122,9 @@ class IDRNN(StatefulController):
         Reservoir size.
     sigma, kappa, gamma : float
         Stds of ``W_rr``, ``W_rp``, ``W_ra`` (``W_rr``'s divided by ``sqrt(n_r)`` when
-        ``reservoir_scale="sqrt_n"``).  ``None`` (the default preset's three):
-        the value for Algorithm 2 or 3 (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).
+        ``reservoir_scale="sqrt_n"``).  ``None`` (the default preset's three, and its
+        ``tau``): the value for Algorithm 2 or 3
+        (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).
     leak, tau, bias : float
         ``l``, ``tau`` and the offset of ``s(x) = tanh(x + bias)``.
     alpha : float
@@ -272,7 +273,7 @@ class IDRNN(StatefulController):
             raise TypeError(f"IDRNN got unknown parameters {sorted(unknown)}: "
                             f"allowed {sorted(PRESETS[preset])}")
         horizon = check_int("horizon", (PRESETS[preset] | params)["horizon"], low=0)
-        p = by_algorithm(PRESETS[preset] | params, delayed=bool(delay or horizon))
+        p = resolve(params, delay=delay, preset=preset)
         self.preset = preset
         self.seed = seed
         self.learn = bool(learn)

@@ -203,14 +203,14 @@ DEFAULT = COMMON | {
     "regularize_every": 10,
     "p_reset": True,
     "p_a_trace_max": 1e10,
-    "tau": 0.15,
+    "tau": None,  # BY_ALGORITHM
 }
 
 PRESETS = {"default": DEFAULT, "paper-literal": PAPER_LITERAL}
 
 #: The values a ``None`` of a preset takes, by algorithm (Algorithm 3 also when ``horizon > 0``).
-BY_ALGORITHM = {"instantaneous": {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0},
-                "delayed": {"kappa": 0.1, "gamma": 0.1, "sigma": 0.8}}
+BY_ALGORITHM = {"instantaneous": {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0, "tau": 0.15},
+                "delayed": {"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1}}
 
 
 def by_algorithm(params: dict, *, delayed: bool) -> dict:
@@ -224,3 +224,17 @@ def by_algorithm(params: dict, *, delayed: bool) -> dict:
     """
     values = BY_ALGORITHM["delayed" if delayed else "instantaneous"]
     return params | {k: v for k, v in values.items() if params.get(k) is None}
+
+
+def resolve(params: dict, *, delay: int = 0, preset: str = "default") -> dict:
+    """Every parameter an IDRNN of ``preset`` with ``params`` and ``delay`` runs with: the
+    preset updated by ``params``, each ``None`` of :data:`BY_ALGORITHM` filled for its
+    algorithm (Algorithm 3 where ``delay`` or ``horizon`` is positive).
+
+    Examples
+    --------
+    >>> resolve({}, delay=20)["tau"], resolve({})["tau"], resolve({"horizon": 2})["tau"]
+    (0.1, 0.15, 0.1)
+    """
+    p = PRESETS[preset] | params
+    return by_algorithm(p, delayed=bool(delay or p["horizon"]))

@@ -32,6 +32,7 @@ import numpy as np
 
 from .. import plants as plant_registry
 from ..controllers.idrnn import IDRNN
+from ..controllers.presets import resolve
 from ..metrics import running_away
 from ..seeding import seed_streams
 from ..simulate import simulate
@@ -105,13 +106,22 @@ class IDRNNFactory:
     preset: str = "default"
 
     def __call__(self, case: PlantCase, plant, seed) -> IDRNN:
+        return IDRNN(preset=self.preset, seed=seed, **self._params(case))
+
+    def _params(self, case: PlantCase) -> dict:
         kw = {"delay": case.delay}
         if case.lambda_f is not None:
             kw["lambda_f"] = case.lambda_f
         if self.preset == "paper-literal":
             kw["eta"] = case.paper_eta
-        kw |= dict(self.params)
-        return IDRNN(preset=self.preset, seed=seed, **kw)
+        return kw | dict(self.params)
+
+    def resolved(self, case: PlantCase) -> dict:
+        """Every parameter the IDRNN of ``case`` runs with (:func:`~.presets.resolve`)."""
+        kw = self._params(case)
+        delay = kw.pop("delay")
+        return {"preset": self.preset, "delay": delay} | resolve(kw, delay=delay,
+                                                                  preset=self.preset)
 
 
 def _pid_relay(case: PlantCase, plant, seed):

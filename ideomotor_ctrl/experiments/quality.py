@@ -26,8 +26,10 @@
   values it did not take;
 - ``attempts.md``: what else was tried on the bars the default missed (:data:`ATTEMPTS`),
   one change at a time on the same tuning seeds, none adopted;
-- ``runs.csv``: every run (variant, plant, seed, status, error).  Runs already in it with the
-  same variant settings are not run again, so the experiment can be grown in pieces.
+- ``runs.csv``: every run (variant, plant, seed, status, error, and ``settings``, a
+  fingerprint of every parameter it ran with).  A run already in it with the same parameters,
+  plant and seed is not run again under any label (:func:`collect`), so the experiment can be
+  grown in pieces and a change to the default reruns only what it changes.
 
 Test seeds are ``0 .. seeds - 1`` (default 100); the tuning seeds
 (:data:`~ideomotor_ctrl.tuning.TUNING_SEEDS`, 1000 onward) are disjoint, which is checked.
@@ -52,7 +54,7 @@ from .oracles import (
     oracle_inverse,
     predictability,
 )
-from .paper_random import BURST_WINDOW, CASES, summarise
+from .paper_random import BURST_WINDOW, CASES, burst_window, summarise
 
 ABLATION_SEEDS = 30
 TUNING_REPORT_SEEDS = 12
@@ -60,6 +62,7 @@ DIAGNOSIS_SEEDS = 40
 
 UNBOUNDED = {"p_a_trace_max": math.inf}  # motor learning's P_a winds up freely
 PAPER_TAU = {"tau": 0.1}  # the paper's reservoir time step, a slower reservoir
+FAST_TAU = {"tau": 0.15}  # Algorithm 2's
 
 #: (label, overrides of the default preset, what it tests).
 VARIANTS = [
@@ -82,7 +85,9 @@ VARIANTS = [
     ("+ explore", {"explore_amplitude": 0.2, "explore_ticks": 1500},
      "decaying exploration noise after the warm-up"),
     ("+ motor gate", {"motor_gate": 0.05}, "motor learning skipped where abs(M) < 0.05"),
-    ("tau=0.1", PAPER_TAU, "the paper's reservoir time step (a slower reservoir)"),
+    ("tau=0.1", PAPER_TAU, "the paper's reservoir time step (a slower reservoir) for "
+     "Algorithm 2 too"),
+    ("tau=0.15", FAST_TAU, "Algorithm 2's faster reservoir for Algorithm 3 too"),
     ("no P_a trace cap", UNBOUNDED, "motor learning's P_a unbounded (it winds up to a trace "
      "near 1e11)"),
     ("+ directional forgetting", {"forgetting": "directional"},
@@ -126,7 +131,7 @@ def bar_threshold(plant: str) -> float:
 
 #: The selection of the default on tuning seeds (``SELECTION_SEEDS``): (label, overrides of the
 #: default, what, plants).  Each row adds one remedy to the row above (the ``delayed:`` rows to
-#: Algorithm 3 as in "+ kappa 0.3"); "+ tau 0.15" and "delayed: sigma 0.8" are the
+#: Algorithm 3 as in "+ kappa 0.3"); "+ tau by algorithm" and "delayed: sigma 0.8" are the
 #: default (the rows above "+ widening range" keep the range at 10, the rows above the trace
 #: cap leave ``P_a`` unbounded and the rows above "+ tau 0.15" keep the paper's tau, as the
 #: defaults of their time did).
@@ -154,8 +159,10 @@ SELECTION = [
     ("+ P_a trace cap", PAPER_TAU, "added to '+ widening range': motor learning's P_a scaled "
      "down to trace 1e10 where it winds up beyond (p_a_trace_max), against bursts",
      RANDOM + DELAYED),
-    ("+ tau 0.15", {}, "a faster reservoir (the paper's tau is 0.1): the default",
+    ("+ tau 0.15", FAST_TAU, "a faster reservoir (the paper's tau is 0.1), both algorithms",
      RANDOM + DELAYED),
+    ("+ tau by algorithm", {}, "Algorithm 3 back on the paper's tau 0.1, Algorithm 2 on 0.15: "
+     "the default", RANDOM + DELAYED),
     ("delayed: kappa 0.3", {"kappa": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's kappa",
      DELAYED),
     ("delayed: gamma 0.3", {"gamma": 0.3, "sigma": 1.0}, "Algorithm 3 with Algorithm 2's gamma",
@@ -163,7 +170,6 @@ SELECTION = [
     ("delayed: sigma 0.8 (default)", {}, "Algorithm 3's reservoir std 0.8: the default",
      DELAYED),
     ("delayed: no trace cap", UNBOUNDED, "Algorithm 3 with P_a unbounded", DELAYED),
-    ("delayed: tau 0.1", PAPER_TAU, "Algorithm 3 with the paper's tau", DELAYED),
     ("delayed: sigma 0.7", {"sigma": 0.7}, "a calmer reservoir still", DELAYED),
     ("delayed: sigma 0.9", {"sigma": 0.9}, "between 0.8 and 1", DELAYED),
     ("delayed: du_max 1", {"du_max": 1.0},
@@ -172,7 +178,7 @@ SELECTION = [
 ]
 
 #: What else was tried on the two bars the default missed (attempts.md; rnn-oscillatory's
-#: before tau 0.15), on the tuning seeds of the selection: (label, overrides of the default,
+#: missed before tau 0.15), on the tuning seeds of the selection: (label, overrides of the default,
 #: what, plant).  None was adopted.
 ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what in [
     ("lambda_f 0.995", {"lambda_f": 0.995}, "the future read-out forgets 2x slower"),
@@ -274,55 +280,52 @@ def _load(path: Path) -> list[dict]:
     return rows
 
 
-def _settings(over: dict) -> str:
-    """A short fingerprint of a variant's settings, stored with each run."""
-    if "unknown variant" in over:
-        return ""
-    return _fingerprint(spec_for(over).settings)
-
-
-def _fingerprint(text: str) -> str:
+def _run_key(spec, case) -> str:
+    """What a run of ``spec`` on ``case`` depends on besides its seed, as a short fingerprint:
+    every parameter its IDRNN runs with (the variant over the default, the case's own, the
+    values of its algorithm) and the case's length and burst window."""
     import hashlib
 
-    return hashlib.sha1(text.encode()).hexdigest()[:12]
-
-
-def _default_settings() -> str:
-    """The default's fingerprint: its values and those its ``None`` entries take."""
-    return _fingerprint(f"{spec_for(DEFAULT).settings}; {BY_ALGORITHM}")
+    text = repr(sorted(spec.factory.resolved(case).items())) + repr(burst_window(case))
+    return hashlib.sha1(f"{case.plant} {case.steps} {text}".encode()).hexdigest()[:12]
 
 
 def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> list[dict]:
-    """Run what ``plan`` (variant label, seeds) needs and is not yet in ``runs.csv``."""
+    """Run what ``plan`` (variant label, seeds, optionally the plants) needs and is not yet in
+    ``runs.csv``; its rows, one per label, plant and seed.
+
+    A stored run is reused wherever a label runs with the same parameters on the same case and
+    seed (:func:`_run_key`), whatever label it was stored under: a change to the default
+    reruns only the rows of the algorithm it changes, and a variant that leaves a plant's
+    parameters as they are (``kappa=0.1`` on Algorithm 3, whose value it is) runs nothing."""
     path = out / "runs.csv"
-    rows = _load(path)
-    default_settings = _default_settings()
-    # A row is reusable only when its variant (and the default under it) is unchanged.
-    rows = [r for r in rows if r.get("settings") == _settings(_overrides(r["controller"]))
-            and r.get("default") == default_settings
-            and not math.isnan(r["worst_window"])] if rows else []
-    have = {_key(r) for r in rows}
+    loaded = [r for r in _load(path) if not math.isnan(r["worst_window"])]
+    stored = {(r["settings"], r["plant"], r["seed"]): r for r in loaded}
+    labelled = {_key(r): r for r in loaded}  # written back until the plan relabels them
+    planned: list[tuple] = []
     for label, seeds, *only in plan:
-        over = _overrides(label)
-        spec = spec_for(over, label)
+        spec = spec_for(_overrides(label), label)
         for case in cases:
             if only and case.plant not in only[0]:
                 continue
-            todo = [s for s in seeds if (label, case.plant, s) not in have]
-            if not todo:
-                continue
-            new = evaluate([case], [spec], todo, jobs)
-            for r in new:
-                r["settings"], r["default"] = _settings(over), default_settings
-            rows += new
-            have |= {_key(r) for r in new}
-            _write_rows(path, rows)
+            key = _run_key(spec, case)
+            todo = [s for s in seeds if (key, case.plant, s) not in stored]
+            for r in evaluate([case], [spec], todo, jobs) if todo else []:
+                stored[(key, case.plant, r["seed"])] = r | {"settings": key}
+            for s in seeds:
+                labelled[(label, case.plant, s)] = (stored[(key, case.plant, s)]
+                                                    | {"controller": label})
+                planned.append((label, case.plant, s))
+            if todo:
+                _write_rows(path, list(labelled.values()))
+    rows = [labelled[k] for k in dict.fromkeys(planned)]
+    _write_rows(path, rows)
     return rows
 
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
     fields = ["controller", "plant", "seed", "status", "end_tick", "mae_last100", "ran_away",
-              "worst_window", "settings", "default"]
+              "worst_window", "settings"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
