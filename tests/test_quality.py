@@ -219,7 +219,13 @@ def test_quick_experiment_writes_every_table(tmp_path):
     assert "What else was tried" in bars and "`oracles.dead_time_growth` above 1" in bars
     assert "`oracles.off_target_share` above 0.1" in bars
     assert "the default given the plant's full state" in share  # tuning seed 1000 is above
-    assert "| burst |" in bars and len(re.findall(r"\| \d+ of \d+ \|", bars)) == 5
+    main, _, roundoff = bars.partition("## Round-off")
+    assert "| burst |" in main and len(re.findall(r"\| \d+ of \d+ \|", main)) == 5
+    if quality.other_kernel():  # OpenBLAS: every default test run again with another kernel
+        assert all(f"| {c.plant} | " in roundoff for c in CASES), roundoff
+        assert "by kernel: " + quality.blas_kernel() in roundoff
+    else:
+        assert "Round-off: not measured" in main
 
 
 def test_the_bound_says_what_the_bar_lacks_only_where_the_bar_is_missed():

@@ -26,10 +26,12 @@
   values it did not take;
 - ``attempts.md``: what else was tried on the bars the default missed (:data:`ATTEMPTS`),
   one change at a time on the same tuning seeds, none adopted;
-- ``runs.csv``: every run (variant, plant, seed, status, error, and ``settings``, a
-  fingerprint of every parameter it ran with).  A run already in it with the same parameters,
-  plant and seed is not run again under any label (:func:`collect`), so the experiment can be
-  grown in pieces and a change to the default reruns only what it changes.
+- ``runs.csv``: every run (variant, plant, seed, status, error, ``settings``, a fingerprint
+  of every parameter it ran with, and ``blas``, the BLAS kernel it ran with).  How much the
+  kernel changes: ``bars.md``'s round-off section (:mod:`.roundoff`).  A run already in it
+  with the same parameters, plant and seed is not run again under any label
+  (:func:`collect`), so the experiment can be grown in pieces and a change to the default
+  reruns only what it changes.
 
 Test seeds are ``0 .. seeds - 1`` (default 100); the tuning seeds
 (:data:`~ideomotor_ctrl.tuning.TUNING_SEEDS`, 1000 onward) are disjoint, which is checked.
@@ -55,6 +57,7 @@ from .oracles import (
     predictability,
 )
 from .paper_random import BURST_WINDOW, CASES, burst_window, summarise
+from .roundoff import blas_kernel, other_kernel, run_with_kernel
 
 ABLATION_SEEDS = 30
 TUNING_REPORT_SEEDS = 12
@@ -277,6 +280,7 @@ def _load(path: Path) -> list[dict]:
         r["ran_away"] = r.get("ran_away") == "True"
         # nan: a row written before runs stored worst_window; collect runs it again
         r["worst_window"] = float(r.get("worst_window") or "nan")
+        r["blas"] = r.get("blas") or ""  # the BLAS kernel it ran with; "" before it was kept
     return rows
 
 
@@ -297,11 +301,14 @@ def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> l
     A stored run is reused wherever a label runs with the same parameters on the same case and
     seed (:func:`_run_key`), whatever label it was stored under: a change to the default
     reruns only the rows of the algorithm it changes, and a variant that leaves a plant's
-    parameters as they are (``kappa=0.1`` on Algorithm 3, whose value it is) runs nothing."""
+    parameters as they are (``kappa=0.1`` on Algorithm 3, whose value it is) runs nothing.
+    A run made with another BLAS kernel (another CPU) is reused too; each row keeps its kernel
+    (``blas``), and bars.md's round-off section measures what a kernel changes."""
     path = out / "runs.csv"
     loaded = [r for r in _load(path) if not math.isnan(r["worst_window"])]
     stored = {(r["settings"], r["plant"], r["seed"]): r for r in loaded}
     labelled = {_key(r): r for r in loaded}  # written back until the plan relabels them
+    kernel = blas_kernel() or "not OpenBLAS"
     planned: list[tuple] = []
     for label, seeds, *only in plan:
         spec = spec_for(_overrides(label), label)
@@ -311,7 +318,7 @@ def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> l
             key = _run_key(spec, case)
             todo = [s for s in seeds if (key, case.plant, s) not in stored]
             for r in evaluate([case], [spec], todo, jobs) if todo else []:
-                stored[(key, case.plant, r["seed"])] = r | {"settings": key}
+                stored[(key, case.plant, r["seed"])] = r | {"settings": key, "blas": kernel}
             for s in seeds:
                 labelled[(label, case.plant, s)] = (stored[(key, case.plant, s)]
                                                     | {"controller": label})
@@ -325,7 +332,7 @@ def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> l
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
     fields = ["controller", "plant", "seed", "status", "end_tick", "mae_last100", "ran_away",
-              "worst_window", "settings"]
+              "worst_window", "settings", "blas"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
@@ -429,8 +436,12 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     tuned = share_entries[-1]  # rnn-oscillatory's tuning draws, where OFF_TARGET was chosen
     above = [s for s, v in zip(tuned[1], tuned[2], strict=True) if not v <= OFF_TARGET]
     full_state = _map(full_state_error, [(oscillatory, s) for s in above], jobs)
+    other = other_kernel()
+    again = other and run_with_kernel(run_job, [(c, spec_for({}, "default"), s) for c in cases
+                                                for s in test], other, jobs)
     written = [out / "runs.csv",
-               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share),
+               _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share,
+                           (other, again)),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
                _write_selection(out / "selection.md", rows, cases, picked, cmd, robust),
                _write_attempts(out / "attempts.md", rows, picked, cmd)]
@@ -924,7 +935,7 @@ def _bound_text(split: dict, bar: float) -> str:
     return f"were all the others tracked, {split['bound']:.2f} of the test draws would be"
 
 
-def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
+def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, roundoff) -> Path:
     lines = _header(
         "The default IDRNN against the bars of issue 3", cmd,
         f"Test seeds 0-{test[-1]} (never used for "
@@ -977,8 +988,41 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share) -> Path:
                 s = _summary(g, c.plant)
                 lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | "
                              f"{'yes' if bar_status(c.plant, s)[1] else 'NO'} |")
-    path.write_text("\n".join(lines) + "\n")
+    path.write_text("\n".join(lines + _roundoff_section(rows, cases, test, *roundoff)) + "\n")
     return path
+
+
+def _roundoff_section(rows, cases, test, other: str | None, again: list | None) -> list[str]:
+    """bars.md's round-off section: the default's stored test runs against ``again``, the same
+    runs (cases by test seeds) with the BLAS kernel ``other`` (:mod:`.roundoff`)."""
+    from collections import Counter
+
+    stored = {c.plant: sorted(_group(rows, "default", c.plant, test), key=lambda r: r["seed"])
+              for c in cases}
+    kernels = Counter(r["blas"] or "unrecorded" for g in stored.values() for r in g)
+    used = ", ".join(f"{k} {n}" for k, n in sorted(kernels.items()))
+    if not again:
+        return ["", "Round-off: not measured, numpy's BLAS takes no other kernel here "
+                f"(`experiments.roundoff`). The runs above by BLAS kernel: {used}."]
+    lines = ["", "## Round-off", "",
+             f"The default's test runs again with OpenBLAS's {other} kernel in place of the "
+             f"one each run above used (by kernel: {used}; `experiments.roundoff`): the last "
+             "bits of every product differ, as on another CPU. On the other side: the draws "
+             "that end below the bar's threshold with one kernel and not with the other; "
+             "relative difference: of the error, the median over the draws.", "",
+             f"| plant | below the threshold | with {other} | on the other side | "
+             f"relative difference | bar met with {other} |", "|---|---|---|---|---|---|"]
+    flat = iter(again)
+    for c in cases:
+        mine, th = [next(flat) for _ in test], bar_threshold(c.plant)
+        a = np.array([r["mae_last100"] for r in stored[c.plant]], dtype=float)
+        b = np.array([r["mae_last100"] for r in mine], dtype=float)
+        both = np.isfinite(a) & np.isfinite(b) & (a > 0)
+        rel = np.median(np.abs(a - b)[both] / a[both]) if both.any() else math.nan
+        lines.append(f"| {c.plant} | {int(np.sum(a < th))} of {len(a)} | {int(np.sum(b < th))} "
+                     f"| {int(np.sum((a < th) != (b < th)))} | {rel:.1g} | "
+                     f"{'yes' if bar_status(c.plant, _summary(mine, c.plant))[1] else 'NO'} |")
+    return lines
 
 
 def lagged_disturbance(args) -> dict:
