@@ -57,8 +57,10 @@ def test_readme_code_runs():
     assert namespace["user_run"].mae(last=100) < 0.01
     ic, user_plant = namespace["ic"], namespace["user_plant"]  # from_iosystem's "Which IDRNN"
     wide = ic.plants.from_iosystem(namespace["lag"], u_min=-3, u_max=3)
-    for plant, kw, tracked in [(user_plant, {}, False), (user_plant, {"tau": 0.1}, True),
-                               (wide, {"tau": 0.1}, False)]:
-        ctrl = ic.IDRNN.for_plant(plant, seed=0, **kw)
-        run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=3000)
-        assert (run.mae(last=100) < 0.01) == tracked, (plant.u_max, kw)
+    # per seed these depend on round-off (the BLAS kernel, its threads): count 10 seeds
+    for plant, kw, low, high in [(user_plant, {}, 0, 3), (user_plant, {"tau": 0.1}, 8, 10),
+                                 (wide, {"tau": 0.1}, 0, 3)]:
+        errors = [ic.simulate(plant, ic.IDRNN.for_plant(plant, seed=s, **kw),
+                              ic.targets.sine(period=100), steps=3000).mae(last=100)
+                  for s in range(10)]
+        assert low <= sum(e < 0.01 for e in errors) <= high, (plant.u_max, kw, errors)

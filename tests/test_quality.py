@@ -208,7 +208,7 @@ def test_quick_experiment_writes_every_table(tmp_path):
     selection = (tmp_path / "quality-quick" / "selection.md").read_text()
     for label, *_ in quality.SELECTION + quality.ROBUSTNESS:
         assert f"| {label} |" in selection
-    assert "## Robustness" in selection
+    assert "## Robustness" in selection and "## Algorithm 3's tau on more tuning seeds" in selection
     diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
     assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis

@@ -238,6 +238,9 @@ ROBUSTNESS = [("default", {}), ("no widening", FIXED_10), ("+ abs(u) <= 100", LI
               ("+ abs(u) <= 100, du_max 5", LIMIT_100 | {"du_max": 5.0})]
 ROBUSTNESS_SEEDS, SENSOR_POLE, DISTURBANCE, DISTURBANCE_AT = 20, math.exp(-1.0), 0.2, 2000
 SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plant group
+#: Algorithm 3's tau, the two selection rows that differ in it only there, on more tuning seeds
+#: than the selection's 70 (all >= 1000, never test seeds): selection.md's last section.
+TAU_CHECK_ROWS, TAU_CHECK_SEEDS = ("+ tau 0.15", "+ tau by algorithm"), range(1070, 1270)
 
 #: Draws with a tiny one-step gain: the seeds in this range (all >= 1000, so never test seeds)
 #: whose ``rnn-diverging`` draw has ``|c'b| <`` :data:`SMALL_GAIN`.
@@ -419,6 +422,9 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
              in [("default", p) for p in _ATTEMPTED] + [(a[0], a[3]) for a in ATTEMPTS]]
     small = small_gain_seeds(seeds=SMALL_GAIN_SEEDS[:60] if quick else SMALL_GAIN_SEEDS)
     plan += [(label, small, ["rnn-diverging"]) for label in SMALL_GAIN_ROWS]
+    more = list(TAU_CHECK_SEEDS[: 1 if quick else None])
+    check_disjoint(more, test)
+    plan += [(label, more, list(DELAYED)) for label in TAU_CHECK_ROWS]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     robust_seeds = list(TUNING_SEEDS[: 1 if quick else ROBUSTNESS_SEEDS])
@@ -443,7 +449,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
                _write_bars(out / "bars.md", rows, cases, test, tuning, cmd, growth_split, share,
                            (other, again)),
                _write_ablation(out / "ablation.md", rows, cases, ablation, cmd),
-               _write_selection(out / "selection.md", rows, cases, picked, cmd, robust),
+               _write_selection(out / "selection.md", rows, cases, picked, cmd, robust, more),
                _write_attempts(out / "attempts.md", rows, picked, cmd)]
     diag_seeds = TUNING_SEEDS[: 1 if quick else DIAGNOSIS_SEEDS]
     diag = [(c, s) for c in cases[:3] for s in diag_seeds]
@@ -1063,7 +1069,7 @@ def lagged_disturbance(args) -> dict:
             "after": float(errors[-500:].mean())}
 
 
-def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
+def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
     lines = _header(
         "How the default was chosen: one remedy at a time, on tuning seeds only", cmd,
         "Tuning seeds "
@@ -1105,6 +1111,27 @@ def _write_selection(path, rows, cases, picked, cmd, robust) -> Path:
         after = np.mean([d["after"] < 0.05 for d in g])
         lines.append(f"| {label} | {before:.2f} | {after:.2f} "
                      f"({float(np.median([d['after'] for d in g])):.2g}) |")
+    delayed = [c for c in cases if c.plant in DELAYED]
+    lines += ["", "## Algorithm 3's tau on more tuning seeds", "",
+              f"The two rows above that differ only in Algorithm 3's tau (0.15 and 0.1), on "
+              f"tuning seeds {more[0]}-{more[-1]}, the selection's last 70 of them new; paired: "
+              "the draws below the bar's threshold (0.05) with one row and not the other.", "",
+              "| step | " + " | ".join(c.plant for c in delayed) + " |",
+              "|---|" + "---|" * len(delayed)]
+    groups = {(label, c.plant): sorted(_group(rows, label, c.plant, more),
+                                       key=lambda r: r["seed"])
+              for label in TAU_CHECK_ROWS for c in delayed}
+    for label in TAU_CHECK_ROWS:
+        lines.append(f"| {label} | " + " | ".join(_cell(_summary(groups[label, c.plant], c.plant))
+                                                 for c in delayed) + " |")
+    paired = []
+    for c in delayed:
+        a, b = ([r["mae_last100"] < bar_threshold(c.plant) for r in groups[label, c.plant]]
+                for label in TAU_CHECK_ROWS)
+        paired.append(f"{sum(x and not y for x, y in zip(a, b, strict=True))} / "
+                      f"{sum(y and not x for x, y in zip(a, b, strict=True))}")
+    lines.append(f"| below with {TAU_CHECK_ROWS[0]} only / with {TAU_CHECK_ROWS[1]} only | "
+                 + " | ".join(paired) + " |")
     path.write_text("\n".join(lines) + "\n")
     return path
 

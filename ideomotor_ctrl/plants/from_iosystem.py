@@ -18,8 +18,9 @@ mostly a tick or more after the action: its one-step gain (the first Markov para
 is small, and Algorithm 2's one-step inverse asks for large corrections of it.  Give it the
 delayed form, ``IDRNN(delay=d)``: the README's sampled second-order lag is tracked on the
 paper's sine by ``IDRNN(delay=2)`` and missed by the default Algorithm 2.  Algorithm 2 with the
-paper's slower reservoir (``tau=0.1``) tracks that lag within ``|u| <= 1`` but not within
-``|u| <= 3``: do not rely on it (``tests/test_docs.py`` runs each of these).  Where the action
+paper's slower reservoir (``tau=0.1``) tracks that lag within ``|u| <= 1`` on most controller
+seeds but within ``|u| <= 3`` on few: do not rely on it (``tests/test_docs.py`` counts each of
+these over 10 seeds; one seed's outcome can turn on round-off).  Where the action
 shows only ``d`` ticks on (a dead time), the delayed form is the one meant for it too.
 
 Time.  A :class:`~ideomotor_ctrl.plants.base.Plant` has no clock, so the system's functions are
