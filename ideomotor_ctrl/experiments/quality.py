@@ -1114,7 +1114,7 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
     delayed = [c for c in cases if c.plant in DELAYED]
     lines += ["", "## Algorithm 3's tau on more tuning seeds", "",
               f"The two rows above that differ only in Algorithm 3's tau (0.15 and 0.1), on "
-              f"tuning seeds {more[0]}-{more[-1]}, the selection's last 70 of them new; paired: "
+              f"tuning seeds {more[0]}-{more[-1]} (past the selection's); paired: "
               "the draws below the bar's threshold (0.05) with one row and not the other.", "",
               "| step | " + " | ".join(c.plant for c in delayed) + " |",
               "|---|" + "---|" * len(delayed)]
