@@ -97,17 +97,16 @@ tau                      None (0.1): 0.15 for  Algorithm 2's reservoir faster: o
                          Algorithm 2, 0.1 for  seeds below 0.01 .94 / .89 / .92 to .96 / .92
                          Algorithm 3           / .93 (converging / oscillatory / diverging;
                                                0.2 did as well, attempts.md).  Algorithm 3
-                                               keeps the paper's: at 0.15 linear-oscillator
-                                               went from .94 to .86 below 0.01 (1.00 below
-                                               0.05 both) and rnn-delayed from .40 to .49
-                                               below 0.05 on the 70 selection seeds, but on
-                                               200 more tuning seeds 81 against 83 (scratch,
-                                               session 13's note on issue 3), within
-                                               the spread (selection.md, '+ tau 0.15' and
-                                               '+ tau by algorithm').  Algorithm 2 on a
-                                               relative-degree-two lag depends on it
-                                               (``plants.from_iosystem``: use the delayed
-                                               form there)
+                                               keeps the paper's: linear-oscillator below
+                                               0.01 .86 at 0.15, .94 at 0.1 (1.00 below 0.05
+                                               both); rnn-delayed below 0.05 .49 and .40 on
+                                               the selection's 70 seeds, .39 and .42 on 200
+                                               more (7 draws tracked at 0.15 only, 14 at 0.1
+                                               only: selection.md, '+ tau 0.15', '+ tau by
+                                               algorithm' and its last section).  Algorithm
+                                               2 on a relative-degree-two lag depends on its
+                                               tau (``plants.from_iosystem``: use the
+                                               delayed form there)
 horizon, explore_*,      off                   measured, not better (below, ablation.md);
 motor_gate, forgetting                         options of
 diagnostics                                    :class:`~ideomotor_ctrl.controllers.idrnn.IDRNN`
