@@ -62,7 +62,7 @@ every draw within the same action limits and the failing draws are no harder to 
 ticks ahead than the others; in the failing runs ``M = W_fr W_ra`` keeps wandering, the
 future read-out chasing a loop that never settles (``diagnosis.md``, the delayed section),
 and the error depends strongly on ``mu_f`` (``ablation.md``).  The failures follow the plant draw
-(other reservoirs fail on the same draws), and in a failing run not even the best linear
+(other reservoirs mostly fail on the same draws), and in a failing run not even the best linear
 read-out fitted in hindsight predicts ``y`` 55 ticks ahead from the run's reservoir states,
 with or without the dead-time pipeline of actions: the loop has left the regime where the
 output follows the target, and no setting tried brought it back (``attempts.md``).  Which

@@ -5,7 +5,8 @@
 - ``bars.md``: the default preset on the test seeds of every plant of the paper's experiments
   (:data:`~ideomotor_ctrl.experiments.paper_random.CASES`), each bar of issue 3 and where it
   stands, plus the same on the tuning seeds (tuned-vs-test: how much of the tuning result
-  carries over to draws tuning never saw);
+  carries over to draws tuning never saw), and the same test runs again under another BLAS
+  kernel (round-off: :mod:`.roundoff`);
 - ``ablation.md``: each remedy of the default switched off (or a candidate switched on), one
   at a time, on the first ``ABLATION_SEEDS`` test seeds;
 - ``diagnosis.md``: why runs fail, on tuning seeds of the random regimes: each draw's one-step
@@ -22,8 +23,8 @@
   on the test draws, how much of the exact inverse's action is not a sine at the target's
   period (:func:`~.oracles.off_target_share`) beside the default's error;
 - ``selection.md``: how the default was chosen, on tuning seeds only: the previous default
-  and each remedy added to it in turn (:data:`SELECTION`), and for the delayed form the
-  values it did not take;
+  and each remedy added to it in turn (:data:`SELECTION`), for the delayed form the values
+  it did not take, and Algorithm 3's tau on 200 more tuning seeds (:data:`TAU_CHECK_SEEDS`);
 - ``attempts.md``: what else was tried on the bars the default missed (:data:`ATTEMPTS`),
   one change at a time on the same tuning seeds, none adopted;
 - ``runs.csv``: every run (variant, plant, seed, status, error, ``settings``, a fingerprint
