@@ -375,9 +375,18 @@ def _burst_count(group: list[dict], plant: str) -> tuple[int, int]:
 
 
 def _group(rows, label, plant, seeds):
+    """The rows of ``label`` on ``plant`` for ``seeds``, in seed order."""
     seeds = set(seeds)
-    return [r for r in rows if r["controller"] == label and r["plant"] == plant
-            and r["seed"] in seeds]
+    return sorted((r for r in rows if r["controller"] == label and r["plant"] == plant
+                   and r["seed"] in seeds), key=lambda r: r["seed"])
+
+
+def _only_below(first, second, threshold: float) -> tuple[int, int]:
+    """Of two row groups of the same seeds in the same order, how many draws end below
+    ``threshold`` in ``first`` only, and how many in ``second`` only."""
+    a, b = ([r["mae_last100"] < threshold for r in g] for g in (first, second))
+    return (sum(x and not y for x, y in zip(a, b, strict=True)),
+            sum(y and not x for x, y in zip(a, b, strict=True)))
 
 
 def bar_status(plant: str, s: dict) -> tuple[str, bool]:
@@ -1004,8 +1013,7 @@ def _roundoff_section(rows, cases, test, other: str | None, again: list | None) 
     runs (cases by test seeds) with the BLAS kernel ``other`` (:mod:`.roundoff`)."""
     from collections import Counter
 
-    stored = {c.plant: sorted(_group(rows, "default", c.plant, test), key=lambda r: r["seed"])
-              for c in cases}
+    stored = {c.plant: _group(rows, "default", c.plant, test) for c in cases}
     kernels = Counter(r["blas"] or "unrecorded" for g in stored.values() for r in g)
     used = ", ".join(f"{k} {n}" for k, n in sorted(kernels.items()))
     if not again:
@@ -1027,7 +1035,7 @@ def _roundoff_section(rows, cases, test, other: str | None, again: list | None) 
         both = np.isfinite(a) & np.isfinite(b) & (a > 0)
         rel = np.median(np.abs(a - b)[both] / a[both]) if both.any() else math.nan
         lines.append(f"| {c.plant} | {int(np.sum(a < th))} of {len(a)} | {int(np.sum(b < th))} "
-                     f"| {int(np.sum((a < th) != (b < th)))} | {rel:.1g} | "
+                     f"| {sum(_only_below(stored[c.plant], mine, th))} | {rel:.1g} | "
                      f"{'yes' if bar_status(c.plant, _summary(mine, c.plant))[1] else 'NO'} |")
     return lines
 
@@ -1119,18 +1127,13 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
               "the draws below the bar's threshold (0.05) with one row and not the other.", "",
               "| step | " + " | ".join(c.plant for c in delayed) + " |",
               "|---|" + "---|" * len(delayed)]
-    groups = {(label, c.plant): sorted(_group(rows, label, c.plant, more),
-                                       key=lambda r: r["seed"])
+    groups = {(label, c.plant): _group(rows, label, c.plant, more)
               for label in TAU_CHECK_ROWS for c in delayed}
     for label in TAU_CHECK_ROWS:
         lines.append(f"| {label} | " + " | ".join(_cell(_summary(groups[label, c.plant], c.plant))
                                                  for c in delayed) + " |")
-    paired = []
-    for c in delayed:
-        a, b = ([r["mae_last100"] < bar_threshold(c.plant) for r in groups[label, c.plant]]
-                for label in TAU_CHECK_ROWS)
-        paired.append(f"{sum(x and not y for x, y in zip(a, b, strict=True))} / "
-                      f"{sum(y and not x for x, y in zip(a, b, strict=True))}")
+    paired = ["{} / {}".format(*_only_below(*(groups[label, c.plant] for label in TAU_CHECK_ROWS),
+                                            bar_threshold(c.plant))) for c in delayed]
     lines.append(f"| below with {TAU_CHECK_ROWS[0]} only / with {TAU_CHECK_ROWS[1]} only | "
                  + " | ".join(paired) + " |")
     path.write_text("\n".join(lines) + "\n")
