@@ -102,6 +102,15 @@ def test_non_finite_target_writes_nothing():
     assert np.array_equal(P, np.eye(3)) and np.array_equal(W, np.ones((1, 3)))
 
 
+def test_overflowing_P_is_a_numerical_fault_that_writes_nothing():
+    # P near overflow: line 1's first-order form P y - mu P (P y) overflows.  The step ends
+    # in the fault and warns nothing (pytest turns the package's RuntimeWarnings into errors).
+    P, W = 1e200 * np.eye(3), np.ones((1, 3))
+    with pytest.raises(rls.NumericalFault, match="denominator"):
+        rls.rls_step(P, W, np.ones(1), np.ones(3), mu=1e-6, lam=1.0, regularizer="first-order")
+    assert np.array_equal(P, 1e200 * np.eye(3)) and np.array_equal(W, np.ones((1, 3)))
+
+
 @settings(max_examples=30, deadline=None)
 @given(st.floats(0.5, 1.0), st.floats(1e-3, 1e3), st.integers(0, 10_000),
        st.sampled_from([0.0, 1e-4]))
