@@ -208,7 +208,11 @@ def test_quick_experiment_writes_every_table(tmp_path):
     selection = (tmp_path / "quality-quick" / "selection.md").read_text()
     for label, *_ in quality.SELECTION + quality.ROBUSTNESS:
         assert f"| {label} |" in selection
-    assert "## Robustness" in selection and "## Algorithm 3's tau on more tuning seeds" in selection
+    assert "## Robustness" in selection
+    more = selection.split("## The delayed rows closest to the default, on more tuning seeds")[1]
+    for label in quality.MORE_SEEDS_ROWS:  # each with its pairs against the default
+        assert re.search(rf"\| {re.escape(label.removeprefix('tried: '))} \|.* \d+ / \d+ \|", more)
+    assert "| + tau by algorithm (the default) |" in more
     diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
     assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis

@@ -24,7 +24,8 @@
   period (:func:`~.oracles.off_target_share`) beside the default's error;
 - ``selection.md``: how the default was chosen, on tuning seeds only: the previous default
   and each remedy added to it in turn (:data:`SELECTION`), for the delayed form the values
-  it did not take, and Algorithm 3's tau on 200 more tuning seeds (:data:`TAU_CHECK_SEEDS`);
+  it did not take, and the delayed rows of this table and of attempts.md that came closest to
+  the default again on 200 more tuning seeds (:data:`MORE_SEEDS`);
 - ``attempts.md``: what else was tried on the bars the default missed (:data:`ATTEMPTS`),
   one change at a time on the same tuning seeds, none adopted;
 - ``runs.csv``: every run (variant, plant, seed, status, error, ``settings``, a fingerprint
@@ -58,6 +59,7 @@ from .oracles import (
     predictability,
 )
 from .paper_random import BURST_WINDOW, CASES, burst_window, summarise
+from .provenance import fingerprint
 from .roundoff import blas_kernel, other_kernel, run_with_kernel
 
 ABLATION_SEEDS = 30
@@ -207,6 +209,7 @@ ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what
     ("u_start 3", {"u_start": 3.0}, "a smaller starting range (widening as the default)"),
     ("kappa 0", {"kappa": 0.0}, "no stimuli in the reservoir: y reaches the loop through "
      "learning alone"),
+    ("gamma 0.2, mu_f 3e-4", {"gamma": 0.2, "mu_f": 3e-4}, "the two best rows above together"),
 ]] + [(f"tried: {label}", over, what, "rnn-oscillatory") for label, over, what in [
     ("kappa 0.5", {"kappa": 0.5}, "the stimuli weigh more still"),
     ("gamma 0.5", {"gamma": 0.5}, "the actions weigh more still"),
@@ -239,9 +242,13 @@ ROBUSTNESS = [("default", {}), ("no widening", FIXED_10), ("+ abs(u) <= 100", LI
               ("+ abs(u) <= 100, du_max 5", LIMIT_100 | {"du_max": 5.0})]
 ROBUSTNESS_SEEDS, SENSOR_POLE, DISTURBANCE, DISTURBANCE_AT = 20, math.exp(-1.0), 0.2, 2000
 SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plant group
-#: Algorithm 3's tau, the two selection rows that differ in it only there, on more tuning seeds
-#: than the selection's 70 (all >= 1000, never test seeds): selection.md's last section.
-TAU_CHECK_ROWS, TAU_CHECK_SEEDS = ("+ tau 0.15", "+ tau by algorithm"), range(1070, 1270)
+#: The delayed rows of selection.md and attempts.md that came within a few draws of the default
+#: or beat it on the 70 delayed tuning seeds, where a few draws are noise, again on more tuning
+#: seeds (all >= 1000, never test seeds), each paired with the default (:data:`DEFAULT_ROW`):
+#: selection.md's last section.
+MORE_SEEDS_ROWS = ("+ tau 0.15", "delayed: sigma 0.7", "tried: lambda_f 0.995",
+                   "tried: mu_f 3e-4", "tried: gamma 0.2", "tried: gamma 0.2, mu_f 3e-4")
+DEFAULT_ROW, MORE_SEEDS = "+ tau by algorithm", range(1070, 1270)
 
 #: Draws with a tiny one-step gain: the seeds in this range (all >= 1000, so never test seeds)
 #: whose ``rnn-diverging`` draw has ``|c'b| <`` :data:`SMALL_GAIN`.
@@ -292,10 +299,8 @@ def _run_key(spec, case) -> str:
     """What a run of ``spec`` on ``case`` depends on besides its seed, as a short fingerprint:
     every parameter its IDRNN runs with (the variant over the default, the case's own, the
     values of its algorithm) and the case's length and burst window."""
-    import hashlib
-
-    text = repr(sorted(spec.factory.resolved(case).items())) + repr(burst_window(case))
-    return hashlib.sha1(f"{case.plant} {case.steps} {text}".encode()).hexdigest()[:12]
+    return fingerprint(f"{case.plant} {case.steps} ", sorted(spec.factory.resolved(case).items()),
+                       burst_window(case))
 
 
 def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> list[dict]:
@@ -432,9 +437,9 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
              in [("default", p) for p in _ATTEMPTED] + [(a[0], a[3]) for a in ATTEMPTS]]
     small = small_gain_seeds(seeds=SMALL_GAIN_SEEDS[:60] if quick else SMALL_GAIN_SEEDS)
     plan += [(label, small, ["rnn-diverging"]) for label in SMALL_GAIN_ROWS]
-    more = list(TAU_CHECK_SEEDS[: 1 if quick else None])
+    more = list(MORE_SEEDS[: 1 if quick else None])
     check_disjoint(more, test)
-    plan += [(label, more, list(DELAYED)) for label in TAU_CHECK_ROWS]
+    plan += [(label, more, list(DELAYED)) for label in (DEFAULT_ROW,) + MORE_SEEDS_ROWS]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     robust_seeds = list(TUNING_SEEDS[: 1 if quick else ROBUSTNESS_SEEDS])
@@ -1121,21 +1126,22 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
         lines.append(f"| {label} | {before:.2f} | {after:.2f} "
                      f"({float(np.median([d['after'] for d in g])):.2g}) |")
     delayed = [c for c in cases if c.plant in DELAYED]
-    lines += ["", "## Algorithm 3's tau on more tuning seeds", "",
-              f"The two rows above that differ only in Algorithm 3's tau (0.15 and 0.1), on "
-              f"tuning seeds {more[0]}-{more[-1]} (past the selection's); paired: "
-              "the draws below the bar's threshold (0.05) with one row and not the other.", "",
-              "| step | " + " | ".join(c.plant for c in delayed) + " |",
-              "|---|" + "---|" * len(delayed)]
-    groups = {(label, c.plant): _group(rows, label, c.plant, more)
-              for label in TAU_CHECK_ROWS for c in delayed}
-    for label in TAU_CHECK_ROWS:
-        lines.append(f"| {label} | " + " | ".join(_cell(_summary(groups[label, c.plant], c.plant))
-                                                 for c in delayed) + " |")
-    paired = ["{} / {}".format(*_only_below(*(groups[label, c.plant] for label in TAU_CHECK_ROWS),
-                                            bar_threshold(c.plant))) for c in delayed]
-    lines.append(f"| below with {TAU_CHECK_ROWS[0]} only / with {TAU_CHECK_ROWS[1]} only | "
-                 + " | ".join(paired) + " |")
+    lines += ["", "## The delayed rows closest to the default, on more tuning seeds", "",
+              "The rows above and of attempts.md that came within a few draws of the default "
+              f"(or beat it) on the {len(picked['delayed'])} delayed tuning seeds, again on "
+              f"tuning seeds {more[0]}-{more[-1]} (past the selection's); paired: the draws "
+              "below the bar's threshold with the row and not the default, and with the "
+              "default and not the row.", "",
+              "| row | " + " | ".join(f"{c.plant} | paired" for c in delayed) + " |",
+              "|---|" + "---|---|" * len(delayed)]
+    for label in (DEFAULT_ROW,) + MORE_SEEDS_ROWS:
+        cells = []
+        for c in delayed:
+            g, default = (_group(rows, name, c.plant, more) for name in (label, DEFAULT_ROW))
+            cells += [_cell(_summary(g, c.plant)), "-" if label == DEFAULT_ROW else
+                      "{} / {}".format(*_only_below(g, default, bar_threshold(c.plant)))]
+        name = label.removeprefix("tried: ") + (" (the default)" if label == DEFAULT_ROW else "")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
     path.write_text("\n".join(lines) + "\n")
     return path
 
