@@ -53,7 +53,9 @@ from ..metrics import sliding_l1
 from ..seeding import seed_streams
 from ..simulate import simulate
 from ..targets import heating_tank_profile
+from . import provenance
 from .paper_random import _write_csv
+from .provenance import fingerprint, settings
 
 DELTA = 20
 STEPS = 50_000
@@ -125,30 +127,50 @@ def _idrnn(seed, **extra) -> IDRNN:
     return IDRNN(seed=seed, delay=DELTA, u_min=-1.0, u_max=1.0, **(PAPER | extra))
 
 
-def run_one(spec: Spec, seed: int, steps: int = STEPS, init_ticks: int = INIT_TICKS) -> dict:
-    """One run: its summary, its index curve and trajectory excerpts (physical units)."""
-    t0 = time.process_time()
+def setup(spec: Spec, seed: int, steps: int = STEPS, init_ticks: int = INIT_TICKS) -> tuple:
+    """The plant, the controller of a run of ``spec`` (before any initialisation) and the
+    fingerprint of what the run is made with (:mod:`.provenance`: the row, the run's length
+    and the controller's ``params``)."""
     plant = plant_registry.make("heating-tank")
     streams = seed_streams(seed, 3)
-    start, x0, extra = 0, None, {}
     if spec.kind == "dra":
         ctrl = DRA.for_plant(plant, seed=streams[1], delay=DELTA)
-    elif spec.kind == "idrnn-random":
-        ctrl = _idrnn(streams[2])
-    elif spec.kind == "idrnn-from-dra":
-        ctrl = _idrnn(streams[2], warmup=0)
-        teacher = DRA.for_plant(plant, seed=streams[1], delay=DELTA)
-        init = initialise_from(teacher, plant, _reference_for(DELTA, 0, init_ticks), ctrl,
-                               ticks=init_ticks, p_a=P_A_RESET, ridge=RIDGE, washout=WASHOUT)
-        start, x0 = init_ticks, init.x_end
-        extra = {"fit_error": init.fit_error, "teacher_y": init.recording.y[-500:, 0],
-                 "teacher_u": init.recording.u[-500:, 0]}
+    elif spec.kind in ("idrnn-random", "idrnn-from-dra"):
+        ctrl = _idrnn(streams[2], **({"warmup": 0} if spec.kind == "idrnn-from-dra" else {}))
     else:
         factory = controller_registry.factory(spec.name)
         kw = dict(spec.params)
         if "plant" in inspect.signature(factory).parameters:
             kw["plant"] = plant
         ctrl = factory(seed=streams[1], **kw)
+    context = f"{spec.label} {steps} {init_ticks if spec.kind == 'idrnn-from-dra' else 0} "
+    return plant, ctrl, fingerprint(context, settings(ctrl.params))
+
+
+def stale(runs: list[dict], steps: int = STEPS) -> list[str]:
+    """The rows of stored ``runs`` (``paper-experiment-runs.csv``) whose first seed's
+    fingerprint is not the one the code makes now: a table made with other parameters."""
+    by_label = {s.label: s for s in specs()}
+
+    def made_with(r):
+        spec = by_label.get(r["controller"])
+        return None if spec is None else setup(spec, int(r["seed"]), steps)[2]
+
+    return provenance.stale(runs, lambda r: r["controller"], made_with)
+
+
+def run_one(spec: Spec, seed: int, steps: int = STEPS, init_ticks: int = INIT_TICKS) -> dict:
+    """One run: its summary, its index curve and trajectory excerpts (physical units)."""
+    t0 = time.process_time()
+    plant, ctrl, made_with = setup(spec, seed, steps, init_ticks)
+    start, x0, extra = 0, None, {}
+    if spec.kind == "idrnn-from-dra":
+        teacher = DRA.for_plant(plant, seed=seed_streams(seed, 3)[1], delay=DELTA)
+        init = initialise_from(teacher, plant, _reference_for(DELTA, 0, init_ticks), ctrl,
+                               ticks=init_ticks, p_a=P_A_RESET, ridge=RIDGE, washout=WASHOUT)
+        start, x0 = init_ticks, init.x_end
+        extra = {"fit_error": init.fit_error, "teacher_y": init.recording.y[-500:, 0],
+                 "teacher_u": init.recording.u[-500:, 0]}
     preview = int(getattr(ctrl, "preview", 0) or 0)
     run = simulate(plant, ctrl, _reference_for(preview, start, steps), steps, x0=x0)
     z = heating_tank_profile()(np.arange(start, start + steps))
@@ -164,7 +186,7 @@ def run_one(spec: Spec, seed: int, steps: int = STEPS, init_ticks: int = INIT_TI
         "curve_ticks": ticks, "curve": index[ticks - DELTA - WINDOW],
         "excerpts": {t: _excerpt(run, z, t) for t in read_ticks(steps) if t <= n},
         "head_y": run.y[:1000, 0], "head_u": run.u[:1000, 0], "head_z": z[:1000, 0],
-        "settings": _settings(ctrl),
+        "settings": _settings(ctrl), "fingerprint": made_with,
     }
     result["index_final"] = float(index[-1])
     return result | extra
@@ -288,6 +310,7 @@ def write_report(out: Path, rows: list[Spec], results: list[dict], *, command: s
     runs = [{"controller": r["label"], "seed": r["seed"], "status": r["status"],
              "end_tick": r["end_tick"]} | {f"index_{t}": r["index"].get(t) for t in read}
             | {"cpu_s": round(r["cpu_s"], 1), "settings": r["settings"],
+               "fingerprint": r["fingerprint"],
                "fit_error": json.dumps(r.get("fit_error", {})), "message": r["message"]}
             for r in results]
     table = []

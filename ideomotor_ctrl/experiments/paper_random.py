@@ -37,6 +37,8 @@ from ..metrics import running_away
 from ..seeding import seed_streams
 from ..simulate import simulate
 from ..targets import sine
+from . import provenance
+from .provenance import fingerprint, settings
 
 
 @dataclass(frozen=True)
@@ -163,18 +165,39 @@ CONTROLLER_SPECS: list[ControllerSpec] = [
 ]
 
 
-def run_one(case: PlantCase, spec: ControllerSpec, seed: int, *, record: bool = False):
-    """One run of the experiment; returns its summary (and the run when ``record``)."""
+def setup(case: PlantCase, spec: ControllerSpec, seed: int) -> tuple:
+    """The plant draw and the controller of one run, and the fingerprint of what the run is
+    made with (:mod:`.provenance`: the case and the controller's ``params``)."""
     plant_seed, ctrl_seed = seed_streams(seed)
     plant = plant_registry.make(case.plant, seed=plant_seed)
     ctrl = spec.factory(case, plant, ctrl_seed)
+    return plant, ctrl, fingerprint(f"{case.plant} {case.steps} ", settings(ctrl.params))
+
+
+def stale(rows: list[dict]) -> list[tuple[str, str]]:
+    """The (plant, controller) groups of stored ``rows`` whose first seed's fingerprint is not
+    the one the code makes now: a table made with other parameters."""
+    cases, specs = {c.plant: c for c in CASES}, {s.label: s for s in CONTROLLER_SPECS}
+
+    def made_with(r):
+        if r["plant"] in cases and r["controller"] in specs:
+            return setup(cases[r["plant"]], specs[r["controller"]], int(r["seed"]))[2]
+        return None
+
+    return provenance.stale(rows, lambda r: (r["plant"], r["controller"]), made_with)
+
+
+def run_one(case: PlantCase, spec: ControllerSpec, seed: int, *, record: bool = False):
+    """One run of the experiment; returns its summary (and the run when ``record``)."""
+    plant, ctrl, made_with = setup(case, spec, seed)
     run = simulate(plant, ctrl, sine(period=100), case.steps, record_states=record,
                    record=("perception", "future") if record else ())
     start, window = burst_window(case)
     summary = {"plant": case.plant, "controller": spec.label, "seed": seed,
                "status": run.status, "end_tick": run.end_tick, "mae_last100": run.mae(last=100),
                "ran_away": run.finished and running_away(run.tracked, run.r),
-               "worst_window": run.worst_window(window=window, start=start)}
+               "worst_window": run.worst_window(window=window, start=start),
+               "fingerprint": made_with}
     return (summary, run) if record else summary
 
 
