@@ -249,6 +249,9 @@ SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plan
 MORE_SEEDS_ROWS = ("+ tau 0.15", "delayed: sigma 0.7", "tried: lambda_f 0.995",
                    "tried: mu_f 3e-4", "tried: gamma 0.2", "tried: gamma 0.2, mu_f 3e-4")
 DEFAULT_ROW, MORE_SEEDS = "+ tau by algorithm", range(1070, 1270)
+#: Where the pairs of that section are counted: below 0.01 on linear-oscillator, whose draws
+#: nearly all end below its bar's 0.05 (the selection chose its tau on 0.01), else the bar's.
+PAIRED_AT = {"linear-oscillator": 0.01}
 
 #: Draws with a tiny one-step gain: the seeds in this range (all >= 1000, so never test seeds)
 #: whose ``rnn-diverging`` draw has ``|c'b| <`` :data:`SMALL_GAIN`.
@@ -1130,8 +1133,10 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
               "The rows above and of attempts.md that came within a few draws of the default "
               f"(or beat it) on the {len(picked['delayed'])} delayed tuning seeds, again on "
               f"tuning seeds {more[0]}-{more[-1]} (past the selection's); paired: the draws "
-              "below the bar's threshold with the row and not the default, and with the "
-              "default and not the row.", "",
+              "below a threshold with the row and not the default, and with the default and "
+              "not the row; the threshold is "
+              + ", ".join(f"{v:g} on {p}" for p, v in PAIRED_AT.items())
+              + " and the bar's elsewhere.", "",
               "| row | " + " | ".join(f"{c.plant} | paired" for c in delayed) + " |",
               "|---|" + "---|---|" * len(delayed)]
     for label in (DEFAULT_ROW,) + MORE_SEEDS_ROWS:
@@ -1139,7 +1144,8 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
         for c in delayed:
             g, default = (_group(rows, name, c.plant, more) for name in (label, DEFAULT_ROW))
             cells += [_cell(_summary(g, c.plant)), "-" if label == DEFAULT_ROW else
-                      "{} / {}".format(*_only_below(g, default, bar_threshold(c.plant)))]
+                      "{} / {}".format(*_only_below(g, default, PAIRED_AT.get(
+                          c.plant, bar_threshold(c.plant))))]
         name = label.removeprefix("tried: ") + (" (the default)" if label == DEFAULT_ROW else "")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     path.write_text("\n".join(lines) + "\n")
