@@ -149,17 +149,18 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
     """
     form = "none" if mu == 0.0 else line1_form(P, mu, regularizer,
                                                None if work is None else work.square)
-    # A P near overflow makes g non-finite, and so denom (y is finite): rls_step raises
-    # NumericalFault on it, so numpy's warning would only repeat the fault.
-    with np.errstate(over="ignore", invalid="ignore"):
-        g = np.dot(P, y, out=None if work is None else work.g)
-        factor = None
-        if form == "exact":
-            factor = cholesky_of_regularizer(P, mu)
-            g[:] = _exact(factor, g)
-        elif form == "first-order":
+    g = np.dot(P, y, out=None if work is None else work.g)
+    factor = None
+    if form == "exact":
+        factor = cholesky_of_regularizer(P, mu)
+        g[:] = _exact(factor, g)
+    elif form == "first-order":
+        # A P near overflow makes g non-finite here, and so denom (y is finite): rls_step
+        # raises NumericalFault on it, so numpy's warning would only repeat the fault.  (Only
+        # on this branch, a tick in regularize_every: errstate costs about 2 us a call.)
+        with np.errstate(over="ignore", invalid="ignore"):
             g -= mu * np.dot(P, g, out=None if work is None else work.pg)
-        return Gain(g, lam + float(np.dot(y, g)), form, factor)
+    return Gain(g, lam + float(np.dot(y, g)), form, factor)
 
 
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
