@@ -7,14 +7,12 @@ the committed files and rebuild controllers only: nothing here runs a simulation
 
 import csv
 import json
-from collections import defaultdict
 from pathlib import Path
 
 import pytest
 
 from ideomotor_ctrl.compare import scenario
 from ideomotor_ctrl.experiments import heating_tank, paper_random, quality
-from ideomotor_ctrl.tuning import spec_for
 
 ROOT = Path(__file__).resolve().parents[1] / "comparisons"
 COMPARES = sorted(p.parent.name for p in ROOT.glob("*/scenario.json"))
@@ -40,15 +38,11 @@ def test_committed_compare_was_made_by_this_code(name):
 
 
 def test_committed_quality_runs_were_made_with_the_parameters_of_now():
-    made = defaultdict(set)
-    for r in _rows(ROOT / "quality" / "runs.csv"):
-        made[r["controller"], r["plant"]].add(r["settings"])
-    cases = {c.plant: c for c in paper_random.CASES}
-    stale = [k for k, keys in made.items()
-             if keys != {quality._run_key(spec_for(quality._overrides(k[0]), k[0]), cases[k[1]])}]
-    assert len(made) > 100
-    assert not stale, ("comparisons/quality is stale for these (variant, plant): "
-                       f"{stale[:5]}...; run `ideomotor-ctrl reproduce quality --seeds 100`")
+    rows = _rows(ROOT / "quality" / "runs.csv")
+    assert len({(r["controller"], r["plant"]) for r in rows}) > 100
+    stale = quality.stale(rows)
+    assert not stale, (f"comparisons/quality is stale for (variant, plant) {stale[:5]}: run "
+                       "`ideomotor-ctrl reproduce quality --seeds 100`")
 
 
 def test_committed_random_networks_runs_were_made_with_the_parameters_of_now():
@@ -73,3 +67,6 @@ def test_a_changed_default_makes_a_stored_run_stale(monkeypatch):
 
     monkeypatch.setitem(presets.BY_ALGORITHM["instantaneous"], "tau", 0.2)
     assert paper_random.stale([row]) == [(case.plant, spec.label)]
+    assert quality.stale([{"controller": "default", "plant": case.plant, "settings": "x"},
+                          {"controller": "gone", "plant": case.plant}]) == [
+        ("default", case.plant), ("gone", case.plant)]

@@ -48,11 +48,12 @@ def _plain(v):
 
 
 def stale(rows: Iterable[dict], group: Callable[[dict], Hashable],
-          made_with: Callable[[dict], str | None]) -> list:
-    """The groups (``group(row)``) of stored ``rows`` whose first row's ``fingerprint`` is not
-    ``made_with(row)``, the fingerprint the code makes now for that row (``None`` for a row the
-    code no longer makes): the groups of a table made with other parameters."""
+          made_with: Callable[[dict], str | None], column: str = "fingerprint") -> list:
+    """The groups (``group(row)``) of stored ``rows`` whose first row's fingerprint (its
+    ``column``) is not ``made_with(row)``, the fingerprint the code makes now for that row
+    (``None`` for a row the code no longer makes): the groups of a table made with other
+    parameters."""
     first: dict = {}
     for r in rows:
         first.setdefault(group(r), r)
-    return [k for k, r in first.items() if made_with(r) != r.get("fingerprint")]
+    return [k for k, r in first.items() if (now := made_with(r)) is None or now != r.get(column)]

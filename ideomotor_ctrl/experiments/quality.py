@@ -50,6 +50,7 @@ import numpy as np
 from ..controllers.presets import BY_ALGORITHM, DEFAULT
 from ..metrics import count_bursts
 from ..tuning import TUNING_SEEDS, check_disjoint, evaluate, run_job, spec_for
+from . import provenance
 from .oracles import (
     dead_time_growth,
     hindsight_error,
@@ -304,6 +305,20 @@ def _run_key(spec, case) -> str:
     values of its algorithm) and the case's length and burst window."""
     return fingerprint(f"{case.plant} {case.steps} ", sorted(spec.factory.resolved(case).items()),
                        burst_window(case))
+
+
+def stale(rows: list[dict]) -> list[tuple[str, str]]:
+    """The (variant, plant) groups of stored ``runs.csv`` rows whose ``settings`` is not the
+    run key the code makes now (:func:`_run_key`): runs made with other parameters."""
+    cases, labels = {c.plant: c for c in CASES}, {v[0] for v in VARIANTS + SELECTION + ATTEMPTS}
+
+    def made_with(r):
+        label, case = r["controller"], cases.get(r["plant"])
+        known = case is not None and label in labels
+        return _run_key(spec_for(_overrides(label), label), case) if known else None
+
+    return provenance.stale(rows, lambda r: (r["controller"], r["plant"]), made_with,
+                            column="settings")
 
 
 def collect(out: Path, plan: list[tuple[str, list[int]]], cases, jobs: int) -> list[dict]:
