@@ -120,11 +120,12 @@ def check_disjoint(tuning: Iterable[int], test: Iterable[int]) -> None:
 
 # --- evaluation -----------------------------------------------------------------------------
 def spec_for(params: dict, label: str = "trial", preset: str = "default") -> ControllerSpec:
-    """A :class:`ControllerSpec` of the IDRNN with ``params`` over ``preset``."""
-    unknown = set(params) - set(PRESETS[preset])
+    """A :class:`ControllerSpec` of the IDRNN with ``params`` over ``preset``; ``delay`` among
+    them replaces the case's (Algorithm 3's horizon, a setting of the plant's dead time)."""
+    allowed = sorted(set(PRESETS[preset]) | {"delay"})
+    unknown = set(params) - set(allowed)
     if unknown:
-        raise ValueError(f"unknown IDRNN parameters {sorted(unknown)}: allowed "
-                         f"{sorted(PRESETS[preset])}")
+        raise ValueError(f"unknown IDRNN parameters {sorted(unknown)}: allowed {allowed}")
     return ControllerSpec(label, IDRNNFactory(tuple(sorted(params.items())), preset),
                           settings=", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                              for k, v in sorted(params.items())) or preset)

@@ -211,6 +211,8 @@ ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what
     ("kappa 0", {"kappa": 0.0}, "no stimuli in the reservoir: y reaches the loop through "
      "learning alone"),
     ("gamma 0.2, mu_f 3e-4", {"gamma": 0.2, "mu_f": 3e-4}, "the two best rows above together"),
+    ("delay 51", {"delay": 51}, "the delay at the dead time + 1, the shortest horizon an action "
+     "reaches, in place of the paper's 55: a setting of the plant, not of the default"),
 ]] + [(f"tried: {label}", over, what, "rnn-oscillatory") for label, over, what in [
     ("kappa 0.5", {"kappa": 0.5}, "the stimuli weigh more still"),
     ("gamma 0.5", {"gamma": 0.5}, "the actions weigh more still"),
@@ -248,7 +250,8 @@ SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plan
 #: seeds (all >= 1000, never test seeds), each paired with the default (:data:`DEFAULT_ROW`):
 #: selection.md's last section.
 MORE_SEEDS_ROWS = ("+ tau 0.15", "delayed: sigma 0.7", "tried: lambda_f 0.995",
-                   "tried: mu_f 3e-4", "tried: gamma 0.2", "tried: gamma 0.2, mu_f 3e-4")
+                   "tried: mu_f 3e-4", "tried: gamma 0.2", "tried: gamma 0.2, mu_f 3e-4",
+                   "tried: delay 51")
 DEFAULT_ROW, MORE_SEEDS = "+ tau by algorithm", range(1070, 1270)
 #: Where the pairs of that section are counted: below 0.01 on linear-oscillator, whose draws
 #: nearly all end below its bar's 0.05 (the selection chose its tau on 0.01), else the bar's.
@@ -268,6 +271,14 @@ def draw(plant: str, seed: int):
     from ..seeding import seed_streams
 
     return plant_registry.make(plant, seed=seed_streams(seed)[0])
+
+
+def _more_seeds_plants(label: str) -> list[str]:
+    """The plants a row of selection.md's more-seeds section runs on: both delayed plants, but
+    a row that sets the delay only on the plant whose dead time it is written for."""
+    if "delay" not in _overrides(label):
+        return list(DELAYED)
+    return [a[3] for a in ATTEMPTS if a[0] == label]
 
 
 def small_gain_seeds(plant: str = "rnn-diverging", seeds=SMALL_GAIN_SEEDS) -> list[int]:
@@ -457,7 +468,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     plan += [(label, small, ["rnn-diverging"]) for label in SMALL_GAIN_ROWS]
     more = list(MORE_SEEDS[: 1 if quick else None])
     check_disjoint(more, test)
-    plan += [(label, more, list(DELAYED)) for label in (DEFAULT_ROW,) + MORE_SEEDS_ROWS]
+    plan += [(label, more, _more_seeds_plants(label)) for label in (DEFAULT_ROW,) + MORE_SEEDS_ROWS]
     rows = collect(out, plan, cases, jobs)
     cmd = "ideomotor-ctrl reproduce quality" + (" --quick" if quick else f" --seeds {seeds}")
     robust_seeds = list(TUNING_SEEDS[: 1 if quick else ROBUSTNESS_SEEDS])
@@ -1158,6 +1169,9 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
         cells = []
         for c in delayed:
             g, default = (_group(rows, name, c.plant, more) for name in (label, DEFAULT_ROW))
+            if not g:  # a row written for the other plant
+                cells += ["-", "-"]
+                continue
             cells += [_cell(_summary(g, c.plant)), "-" if label == DEFAULT_ROW else
                       "{} / {}".format(*_only_below(g, default, PAIRED_AT.get(
                           c.plant, bar_threshold(c.plant))))]
