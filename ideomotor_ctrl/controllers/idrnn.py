@@ -110,9 +110,10 @@ class IDRNN(StatefulController):
     ----------
     delay : int
         ``delta`` of Algorithm 3; 0 gives Algorithm 2 (instantaneous).  The horizon the future
-        read-out predicts: at least the plant's dead time + 1, the first tick an action
-        reaches.  A margin costs: on ``rnn-delayed`` (dead time 50) the paper's 55 left 0.42
-        of 200 tuning draws below 0.05, 51 left 0.47 (``selection.md``, the last section).
+        read-out predicts: at least the plant's dead time + 1, the first tick at which an
+        action shows in the output.  A margin costs: on ``rnn-delayed`` (dead time 50) the
+        paper's 55 left 0.42 of 200 tuning draws below 0.05, 51 left 0.47 (``selection.md``,
+        the last section).
     preset : {"default", "paper-literal"}
         Parameter set (:mod:`~ideomotor_ctrl.controllers.presets`).
     seed : int, SeedSequence or Generator, optional
