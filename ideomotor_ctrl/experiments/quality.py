@@ -286,9 +286,14 @@ def small_gain_seeds(plant: str = "rnn-diverging", seeds=SMALL_GAIN_SEEDS) -> li
     return [s for s in seeds if _one_step_gain(draw(plant, s)) < SMALL_GAIN]
 
 
+#: Every labelled row's overrides of the default (a label written for two plants, the same).
+_OVERRIDES: dict[str, dict] = {}
+for _v in VARIANTS + SELECTION + ATTEMPTS:
+    _OVERRIDES.setdefault(_v[0], _v[1])
+
+
 def _overrides(label: str) -> dict:
-    rows = [v[:2] for v in VARIANTS + SELECTION + ATTEMPTS]
-    return dict(next((o for name, o in rows if name == label), {"unknown variant": label}))
+    return dict(_OVERRIDES.get(label, {"unknown variant": label}))
 
 
 def _key(row: dict) -> tuple:
@@ -321,11 +326,11 @@ def _run_key(spec, case) -> str:
 def stale(rows: list[dict]) -> list[tuple[str, str]]:
     """The (variant, plant) groups of stored ``runs.csv`` rows whose ``settings`` is not the
     run key the code makes now (:func:`_run_key`): runs made with other parameters."""
-    cases, labels = {c.plant: c for c in CASES}, {v[0] for v in VARIANTS + SELECTION + ATTEMPTS}
+    cases = {c.plant: c for c in CASES}
 
     def made_with(r):
         label, case = r["controller"], cases.get(r["plant"])
-        known = case is not None and label in labels
+        known = case is not None and label in _OVERRIDES
         return _run_key(spec_for(_overrides(label), label), case) if known else None
 
     return provenance.stale(rows, lambda r: (r["controller"], r["plant"]), made_with,
