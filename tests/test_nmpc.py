@@ -40,7 +40,8 @@ def _linear_problem(plant, x, N1, N2, Nu):
 
 
 def _quadratic(plant, x, y, r, u_prev, N1, N2, Nu, lam):
-    """The criterion of the direct formulation in U: 0.5 U'HU + f'U."""
+    """The criterion of the direct formulation in U: 0.5 U'HU + f'U (``r``: one reference, or
+    one per predicted output ``N1 .. N2``)."""
     free, G = _linear_problem(plant, x, N1, N2, Nu)
     n = y - plant.output(x)[0]
     e = r - n - free
@@ -73,6 +74,31 @@ def test_linear_unconstrained_is_closed_form_in_one_iteration():
     np.testing.assert_allclose(ctrl.state.U.ravel(), U_star, rtol=1e-7, atol=1e-9)
     sig = ctrl.signals()
     assert sig["iterations"][0] == 1 and sig["converged"][0] == 1 and sig["solver_ok"][0] == 1
+
+
+def test_look_ahead_aims_each_output_at_its_own_reference():
+    plant = LinearOscillator()
+    c = CASE
+    ctrl = NEPSAC(model=plant, N1=c["N1"], N2=c["N2"], Nu=c["Nu"], lam=c["lam"],
+                  look_ahead=True)
+    assert ctrl.preview == c["N2"] and ctrl.params["look_ahead"]
+    _prime(ctrl, c["x"], c["u_prev"], [5.0, -3.0, 1.0])
+    given = np.sin(0.3 * np.arange(c["N2"] + 1))  # r[k .. k + N2]: all but the last given before
+    ctrl.state.r_ahead[...] = given[:-1, None]
+    u = ctrl.step([c["y"]], [given[-1]])[0]
+    H, f = _quadratic(plant, c["x"], c["y"], given[c["N1"]:], c["u_prev"], c["N1"], c["N2"],
+                      c["Nu"], c["lam"])
+    assert u == pytest.approx(np.linalg.solve(H, -f)[0], rel=1e-7, abs=1e-9)
+    np.testing.assert_array_equal(ctrl.state.r_ahead[:, 0], given[1:])
+
+
+def test_look_ahead_tracks_a_sine_the_held_reference_lags():
+    plant = ic.plants.make("rnn-converging", seed=1)
+    errors = {}
+    for ahead, ctrl in [(True, NEPSAC.for_tracking(plant, horizon=10)),
+                        (False, NEPSAC(model=plant, N2=11, Nu=3))]:  # held, set-point form
+        errors[ahead] = ic.simulate(plant, ctrl, ic.targets.sine(), steps=300).mae(last=100)
+    assert errors[True] < 1e-5 < 0.01 < errors[False]
 
 
 def _box_qp(H, f, lo, hi):
@@ -162,6 +188,7 @@ def test_offset_free_heating_tank_with_power_mismatch():
     ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"Nu": 0}, "Nu"), ({"N2": 5, "Nu": 6}, "Nu"),
     ({"lam": -1.0}, "lam"), ({"tol": 0.0}, "tol"), ({"qp_solver": "magic"}, "qp_solver"),
     ({"du_max": 0.0}, "du_max"), ({"N1": 10, "N2": 5}, "N1"), ({"preview": -1}, "preview"),
+    ({"preview": 3, "look_ahead": True}, "preview=3 with look_ahead"),
 ])
 def test_bad_parameters_are_named(kwargs, word):
     with pytest.raises(ValueError, match=word):
@@ -191,9 +218,10 @@ def test_plant_without_casadi_form_is_an_error():
         NEPSAC(model=object())
 
 
-def test_output_solves_once_per_tick_and_is_pure():
+@pytest.mark.parametrize("look_ahead", [False, True])
+def test_output_solves_once_per_tick_and_is_pure(look_ahead):
     plant = ic.plants.make("rnn-oscillatory", seed=1)
-    ctrl = NEPSAC(model=plant, N2=20)
+    ctrl = NEPSAC(model=plant, N2=20, look_ahead=look_ahead)
     calls = []
     inner = ctrl._optimise
     ctrl._optimise = lambda *a: calls.append(1) or inner(*a)
@@ -220,16 +248,17 @@ def test_solver_failure_falls_back_to_previous_input():
     assert ctrl.report()["failures"] == 1 and np.isfinite(u2).all()
 
 
-def test_checkpoint_resumes_bit_for_bit():
+@pytest.mark.parametrize("look_ahead", [False, True])
+def test_checkpoint_resumes_bit_for_bit(look_ahead):
     plant = ic.plants.make("rnn-converging", seed=3)
     ref = ic.targets.sine(period=50)
-    ctrl = NEPSAC(model=plant, N2=20)
+    ctrl = NEPSAC(model=plant, N2=20, look_ahead=look_ahead)
     full = ic.simulate(plant, ctrl, ref, steps=60, record_states=True)
     ctrl.reset()
-    ys, rs = full.y, full.r
+    ys, rs = full.y, ic.targets.as_array(ref, 60 + ctrl.preview)[ctrl.preview:]  # r given
     for k in range(30):
         ctrl.step(ys[k], rs[k])
-    twin = NEPSAC(model=plant, N2=20)
+    twin = NEPSAC(model=plant, N2=20, look_ahead=look_ahead)
     twin.set_state(ctrl.get_state())
     us = [twin.step(ys[k], rs[k])[0] for k in range(30, 60)]
     np.testing.assert_array_equal(us, full.u[30:, 0])

@@ -20,11 +20,13 @@ EPSAC / NEPSAC (De Keyser, *Model based predictive control for linear systems*, 
       J = sum_{j=N1}^{N2} ((R[k+j] - Y[k+j] - n) / y_scale)^2
           + lam sum_{i=0}^{Nu-1} ((u[k+i] - u[k+i-1]) / u_scale)^2
 
-  with ``R`` the reference (constant, or EPSAC's first-order trajectory from ``y[k]`` with
-  ``ref_filter``), under ``u_min <= u <= u_max`` and ``|u[k+i] - u[k+i-1]| <= du_max``: a
-  bounded quadratic problem in ``dU`` solved by ``casadi.qpsol`` (``daqp`` or ``qrqp``, both
-  shipped in the CasADi wheel).  A ridge of ``1e-10`` times the Hessian's largest diagonal keeps
-  it strictly convex when moves have no effect within the horizon.
+  with ``R`` the reference (the one given at tick ``k`` held over the horizon, or with
+  ``look_ahead`` the reference known ``N2`` ticks ahead; either optionally approached by
+  EPSAC's first-order trajectory from ``y[k]``, ``ref_filter``), under ``u_min <= u <= u_max``
+  and ``|u[k+i] - u[k+i-1]| <= du_max``: a bounded quadratic problem in ``dU`` solved by
+  ``casadi.qpsol`` (``daqp`` or ``qrqp``, both shipped in the CasADi wheel).  A ridge of
+  ``1e-10`` times the Hessian's largest diagonal keeps it strictly convex when moves have no
+  effect within the horizon.
 - Iteration (NEPSAC): ``U_base <- U_base + dU`` until ``max |dU / u_scale| <= tol``, or until
   the linearisation is seen to be exact (the prediction at the new base equals ``Y_base + G dU``
   and ``G`` is unchanged, to round-off: then the next QP would return ``dU = 0``; this is what
@@ -120,7 +122,15 @@ class NEPSAC(StatefulController):
         Ticks of reference preview asked of ``simulate``, ``>= 0``: the ``r`` given at tick
         ``k`` is then ``r[k + preview]`` and is assumed constant over the horizon (with
         ``preview = d`` a delayed plant's first controllable output aims at the right value;
-        the delayed IDRNN gets the same preview).
+        the delayed IDRNN gets the same preview).  Must be 0 with ``look_ahead``.
+    look_ahead : bool
+        True: the reference is known over the whole horizon, as with the reference look-ahead
+        of MPC toolboxes and EPSAC's ``R[k + j]``.  ``simulate`` then previews it ``N2`` ticks
+        (:attr:`preview` is ``N2``); the controller keeps the last ``N2`` references it was
+        given, so the criterion aims ``y[k + j]`` at ``r[k + j]`` for every ``j``.  Until
+        ``N2`` have been given, the first one stands in for those not yet seen.  False (the
+        default): the given ``r`` is held over the horizon, which lags a moving reference
+        (:meth:`for_tracking`).
     x0 : array_like, optional
         Initial model state (default ``model.x0``).
     u0 : float or array_like, optional
@@ -143,7 +153,8 @@ class NEPSAC(StatefulController):
     def __init__(self, model, *, N1: int | None = None, N2: int | None = None, Nu: int = 3,
                  lam: float = 0.01, u_min=None, u_max=None, du_max=None, tol: float = 1e-4,
                  max_iter: int = 10, qp_solver: str = "daqp", ref_filter: float = 0.0,
-                 noise_filter: float = 0.0, preview: int = 0, x0=None, u0=None, seed=None):
+                 noise_filter: float = 0.0, preview: int = 0, look_ahead: bool = False,
+                 x0=None, u0=None, seed=None):
         for attr in ("update", "output", "scaling", "n_x", "n_u", "n_y"):
             if not hasattr(model, attr):
                 raise TypeError(f"model={model!r} is not a plant of the package (no {attr!r})")
@@ -164,6 +175,12 @@ class NEPSAC(StatefulController):
                              f"can change the predicted outputs; need N2 >= {d}")
         self.N1 = check_int("N1", min(d, self.N2) if N1 is None else N1, low=1, high=self.N2)
         self.Nu = check_int("Nu", Nu, low=1, high=self.N2)
+        self.look_ahead = bool(look_ahead)
+        if self.look_ahead:
+            if self.preview:
+                raise ValueError(f"preview={self.preview} with look_ahead=True: the look-ahead "
+                                 f"previews the whole horizon (N2={self.N2}); leave preview at 0")
+            self.preview = self.N2
         self.lam = check_real("lam", lam, low=0.0)
         self.tol = check_real("tol", tol, low=0.0, low_open=True)
         self.max_iter = check_int("max_iter", max_iter, low=1)
@@ -193,12 +210,41 @@ class NEPSAC(StatefulController):
         self._hi = np.maximum(self._hi, self._lo)
         self.n_v = self.Nu * self.n_u
         self._build()
-        self.state = StateVector({"x_model": (self.n_x,), "u_prev": (self.n_u,),
-                                  "U": (self.Nu, self.n_u), "n_f": (self.n_y,), "started": (),
-                                  "ticks": (), "failures": (), "iterations": (),
-                                  "unconverged": ()})
+        layout = {"x_model": (self.n_x,), "u_prev": (self.n_u,), "U": (self.Nu, self.n_u),
+                  "n_f": (self.n_y,), "started": (), "ticks": (), "failures": (),
+                  "iterations": (), "unconverged": ()}
+        if self.look_ahead:  # r[k + 1 .. k + N2], physical: the references given so far
+            layout["r_ahead"] = (self.N2, self.n_y)
+        self.state = StateVector(layout)
         self._cache: dict[bytes, tuple] = {}
         self.reset()
+
+    @classmethod
+    def for_tracking(cls, model, *, horizon: int = 30, lam: float = 0.01, **kwargs) -> NEPSAC:
+        """The controller set up to follow a reference known ahead: the ``horizon + 1`` outputs
+        after the dead time ``d`` in the criterion (``N1 = d``, ``N2 = d + horizon``), every
+        move that reaches one of them free (``Nu = horizon + 1``) and ``look_ahead``.
+
+        A moving reference needs both: held over the horizon it is late by the horizon's
+        length, and with few free moves, then held (``Nu = 3``, the set-point form of
+        PLANTS.md), the plan cannot follow it within the horizon even when it is known.
+        ``reproduce random-networks`` ran NEPSAC with both (``N2 = d + 30``, ``Nu = 3``) up
+        to commit 427c43e, and with the plant as its model it tracked the paper's sine far
+        worse than the model-free controllers; its NEPSAC row is now this form.
+        A plant with an unstable zero needs a horizon far past it (``NEPSAC_CRITERION`` of
+        :mod:`~ideomotor_ctrl.experiments.paper_random`).
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> ctrl = NEPSAC.for_tracking(ic.plants.make("rnn-delayed", seed=0), horizon=10)
+        >>> ctrl.N1, ctrl.N2, ctrl.Nu, ctrl.preview
+        (51, 61, 11, 61)
+        """
+        horizon = check_int("horizon", horizon, low=0)
+        d = dead_time(model)
+        return cls(model, N1=d, N2=d + horizon, Nu=horizon + 1, lam=lam, look_ahead=True,
+                   **kwargs)
 
     def _vec(self, name, value, inf_ok=False) -> np.ndarray:
         arr = np.broadcast_to(np.asarray(value, dtype=float), (self.n_u,)).copy()
@@ -293,15 +339,27 @@ class NEPSAC(StatefulController):
                 "max_iter": self.max_iter, "qp_solver": self.qp_solver, "dead_time": self.delay,
                 "du_max": self.du_max.tolist(), "ref_filter": self.ref_filter,
                 "noise_filter": self.noise_filter,
-                "preview": self.preview}
+                "preview": self.preview, "look_ahead": self.look_ahead}
 
     # --- one tick -------------------------------------------------------------------------------
-    def _reference(self, y, r) -> np.ndarray:
+    def _ahead(self, r) -> np.ndarray | None:
+        """With ``look_ahead``: ``r[k + 1 .. k + N2]`` (physical) once ``r = r[k + N2]`` is
+        given, the stored references shifted by one tick (``None`` without look-ahead)."""
+        if not self.look_ahead:
+            return None
+        if self.state.get("started") == 0:
+            return np.tile(r, (self.N2, 1))
+        return np.vstack([self.state.r_ahead[1:], r[None, :]])
+
+    def _reference(self, y, r, ahead) -> np.ndarray:
+        """``R[k + j]``, ``j = N1 .. N2`` (stacked): ``r`` held, or the look-ahead's ``ahead``,
+        approached from ``y[k]`` with ``ref_filter``."""
         j = np.arange(self.N1, self.N2 + 1)[:, None]
+        R = np.broadcast_to(r, (j.size, self.n_y)) if ahead is None else ahead[self.N1 - 1:]
         if self.ref_filter == 0.0:
-            return np.broadcast_to(r, (j.size, self.n_y)).ravel()
+            return np.ravel(R)
         a = self.ref_filter ** j
-        return (a * y + (1 - a) * r).ravel()
+        return (a * y + (1 - a) * R).ravel()
 
     def _call(self, x, U, target, u_prev):
         """One linearisation and QP: ``(Y_base, G, dU, ok)``."""
@@ -354,14 +412,15 @@ class NEPSAC(StatefulController):
         n = y_phys - np.asarray(self.model.output(x), dtype=float).ravel()
         started = s.get("started") > 0
         n_f = self.noise_filter * s.n_f + (1 - self.noise_filter) * n if started else n
-        target = self._reference(y_phys, r_phys) - np.tile(n_f, self.N2 - self.N1 + 1)
+        ahead = self._ahead(r_phys)
+        target = self._reference(y_phys, r_phys, ahead) - np.tile(n_f, self.N2 - self.N1 + 1)
         U0 = np.vstack([s.U[1:], s.U[-1:]]) if started else s.U.copy()
         U0 = np.clip(U0, self._lo, self._hi).ravel()
         U, ok, iters, converged = self._optimise(x, U0, target, u_prev)
         u = U[: self.n_u].copy() if ok else u_prev.copy()
         if not np.isfinite(u).all():
             u, ok = u_prev.copy(), False
-        result = (u, U.reshape(self.Nu, self.n_u), n_f, n, ok, iters, converged)
+        result = (u, U.reshape(self.Nu, self.n_u), n_f, n, ok, iters, converged, ahead)
         if len(self._cache) >= 4:
             self._cache.pop(next(iter(self._cache)))
         self._cache[key] = result
@@ -383,8 +442,10 @@ class NEPSAC(StatefulController):
     def step(self, y, r) -> np.ndarray:
         """One tick: solve (or reuse the cached solution), advance the model, return ``u[k]``."""
         y, r = self._inputs(y, r, self.n_y)
-        u, U, n_f, n, ok, iters, converged = self._solve(y, r)
+        u, U, n_f, n, ok, iters, converged, ahead = self._solve(y, r)
         s = self.state
+        if ahead is not None:
+            s.r_ahead[...] = ahead
         prediction = np.asarray(self.model.output(s.x_model), dtype=float).ravel()
         s.x_model[...] = self.model.update(s.x_model.copy(), u)
         s.u_prev[...] = u

@@ -214,21 +214,22 @@ def _ridge(A, b, lam: float = 1e-6):
 
 
 def nepsac_error(plant, steps: int, u_limit: float | None, *, horizon: int = 30) -> tuple:
-    """NEPSAC with ``plant`` as its model (``N2 = dead time + horizon``, ``Nu = 3``,
-    ``lam = 0.01``, as in ``reproduce random-networks``) on the paper's sine, with
-    ``|u| <= u_limit`` (``None``: unconstrained).
+    """NEPSAC with ``plant`` as its model following the paper's sine known ahead
+    (:meth:`~ideomotor_ctrl.controllers.nmpc.NEPSAC.for_tracking` with ``horizon`` and
+    ``lam = 0.01``, as in ``reproduce random-networks``), with ``|u| <= u_limit`` (``None``:
+    unconstrained).
 
     Returns ``(error, largest |u|)``: the mean ``|y - r|`` over the last 100 ticks (``inf``
     if the run did not finish) and the largest action it used.
     """
     from threadpoolctl import threadpool_limits
 
-    from ..controllers.nmpc import NEPSAC, dead_time
+    from ..controllers.nmpc import NEPSAC
     from ..simulate import simulate
     from ..targets import sine
 
     lo, hi = (None, None) if u_limit is None else (-u_limit, u_limit)
-    ctrl = NEPSAC(model=plant, N2=dead_time(plant) + horizon, Nu=3, lam=0.01, u_min=lo, u_max=hi)
+    ctrl = NEPSAC.for_tracking(plant, horizon=horizon, u_min=lo, u_max=hi)
     with threadpool_limits(limits=1):
         run = simulate(plant, ctrl, sine(period=100), steps)
     return run.mae(last=100), float(np.abs(run.u).max())

@@ -133,11 +133,19 @@ def _pid_relay(case: PlantCase, plant, seed):
     return relay_autotune(plant, rule="ziegler-nichols").pid()
 
 
-def _nepsac(case: PlantCase, plant, seed):
-    """NEPSAC with the plant as model; the same reference preview as the IDRNN (its delay)."""
-    from ..controllers.nmpc import NEPSAC, dead_time
+#: NEPSAC's criterion per plant (:meth:`~ideomotor_ctrl.controllers.nmpc.NEPSAC.for_tracking`):
+#: 31 outputs after the dead time and a light move weight, except on the linear oscillator,
+#: whose output has an unstable zero (``z = 1.045``: ``C (zI - A)^-1 B = 0.1 (z - 1.045) /
+#: det``): a criterion that short inverts it and the input runs away (31 or 64 outputs, any
+#: move weight from 0.01 to 1, measured); 150 outputs and weight 1 look far enough past it.
+NEPSAC_CRITERION = {"linear-oscillator": {"horizon": 149, "lam": 1.0}}
 
-    return NEPSAC(model=plant, N2=dead_time(plant) + 30, Nu=3, lam=0.01, preview=case.delay)
+
+def _nepsac(case: PlantCase, plant, seed):
+    """NEPSAC with the plant as model, following the sine known ahead (the look-ahead)."""
+    from ..controllers.nmpc import NEPSAC
+
+    return NEPSAC.for_tracking(plant, **NEPSAC_CRITERION.get(case.plant, {}))
 
 
 def _dra(case: PlantCase, plant, seed):
@@ -157,8 +165,10 @@ CONTROLLER_SPECS: list[ControllerSpec] = [
     ControllerSpec("PID relay", _pid_relay,
                    "relay experiment on each draw (d=0.2, r0=0), Ziegler-Nichols gains"),
     ControllerSpec("NEPSAC", _nepsac,
-                   "model = the plant; N1 = dead time, N2 = dead time + 30, Nu = 3, lam = 0.01, "
-                   "preview = the IDRNN's delay; first 10 seeds (1-4 ms a tick)", max_seeds=10),
+                   "model = the plant; the sine known ahead (look-ahead); N1 = dead time, "
+                   "N2 = dead time + 30, every move that reaches the criterion free (Nu = 31), "
+                   "lam = 0.01; on the linear oscillator (an unstable zero) N2 = 150, Nu = 150, "
+                   "lam = 1; first 10 seeds", max_seeds=10),
     ControllerSpec("DRA", _dra,
                    "delta = 2, or the IDRNN's delay (20, 55) on the delayed plants; lambda = "
                    "0.99, mu = 1e-6, read-out on [v, inputs, 1]; reservoir the IDRNN's"),

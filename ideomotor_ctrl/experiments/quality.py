@@ -564,8 +564,9 @@ def _small_gain_test_section(rows, seeds, nepsac) -> str:
     """The test draws with a tiny one-step gain: the IDRNN and NEPSAC knowing the plant."""
     lines = ["", "Test seeds with a tiny one-step gain, the draws that decide "
              "'none diverged' for rnn-diverging: the default IDRNN against NEPSAC with the true "
-             "model (`oracles.nepsac_error`: N2 = dead time + 30, Nu = 3), within abs(u) <= 10 "
-             "and unconstrained (error, largest abs(u)).", "",
+             "model following the sine known ahead (`oracles.nepsac_error`: N2 = dead time "
+             "+ 30, Nu = 31, look-ahead), within abs(u) <= 10 and unconstrained (error, "
+             "largest abs(u)).", "",
              "| seed | abs(c'b) | IDRNN default | NEPSAC, abs(u) <= 10 | NEPSAC, unconstrained |",
              "|---|---|---|---|---|"]
     for s, ((e10, u10), (e_free, u_free)) in zip(seeds, nepsac, strict=True):
