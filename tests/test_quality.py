@@ -222,6 +222,8 @@ def test_quick_experiment_writes_every_table(tmp_path):
     bars = (tmp_path / "quality-quick" / "bars.md").read_text()
     assert "What else was tried" in bars and "`oracles.dead_time_growth` above 1" in bars
     assert "`oracles.off_target_share` above 0.1" in bars
+    assert re.search(r"A setting of the plant, not adopted \(tried: delay 51: delay=51, .*\n\n"
+                     r".*\n.*\n\| rnn-delayed \| 1 \| .* \| \d+ / \d+ \| (yes|NO) \|", bars)
     assert "the default given the plant's full state" in share  # tuning seed 1000 is above
     main, _, roundoff = bars.partition("## Round-off")
     assert "| burst |" in main and len(re.findall(r"\| \d+ of \d+ \|", main)) == 5

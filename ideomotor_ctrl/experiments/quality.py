@@ -107,6 +107,9 @@ VARIANTS = [
 #: it was found late, on 9 tuning seeds of rnn-delayed only).
 CANDIDATE = "+ delayed candidate"
 CANDIDATE_PLANTS = ("linear-oscillator", "rnn-delayed")
+#: The one delayed row better than the default on both sets of tuning seeds (selection.md, the
+#: last section), a setting of the plant's dead time, reported on rnn-delayed's test seeds too.
+DEAD_TIME_ROW = "tried: delay 51"
 
 #: The off-target share (:func:`~.oracles.off_target_share`) above which more than a tenth of
 #: the variance of a draw's exact tracking action is not the target's sine; chosen on tuning seeds
@@ -462,7 +465,8 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
               for group, n in SELECTION_SEEDS.items()}
     check_disjoint(picked["random"] + picked["delayed"], test)
     plan = [("default", test)] + [(v[0], ablation) for v in VARIANTS[1:]] + [
-        ("default", tuning), (CANDIDATE, test, CANDIDATE_PLANTS)] + [
+        ("default", tuning), (CANDIDATE, test, CANDIDATE_PLANTS),
+        (DEAD_TIME_ROW, test, ["rnn-delayed"])] + [
         (label, picked[group], [p for p in plants if p in members])
         for label, _, _, plants in SELECTION
         for group, members in (("random", RANDOM), ("delayed", DELAYED))
@@ -1044,8 +1048,30 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, roundoff) -
                 s = _summary(g, c.plant)
                 lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | "
                              f"{'yes' if bar_status(c.plant, s)[1] else 'NO'} |")
+    lines += _dead_time_section(rows, cases, test)
     path.write_text("\n".join(lines + _roundoff_section(rows, cases, test, *roundoff)) + "\n")
     return path
+
+
+def _dead_time_section(rows, cases, test) -> list[str]:
+    """:data:`DEAD_TIME_ROW` on rnn-delayed's test seeds, paired with the default."""
+    case = next((c for c in cases if c.plant == "rnn-delayed"), None)
+    g = _group(rows, DEAD_TIME_ROW, "rnn-delayed", test) if case else []
+    if not g:
+        return []
+    base = _group(rows, "default", "rnn-delayed", test)
+    threshold = bar_threshold("rnn-delayed")
+    gained, lost = _only_below(g, base, threshold)
+    s = _summary(g, "rnn-delayed")
+    return ["", f"A setting of the plant, not adopted ({DEAD_TIME_ROW}: "
+            + ", ".join(f"{k}={v}" for k, v in _overrides(DEAD_TIME_ROW).items())
+            + f", the dead time + 1 in place of the paper's {case.delay}: the one delayed row "
+            "better than the default on both sets of tuning seeds, selection.md's last "
+            "section), on the same test seeds; pairs: the draws below "
+            f"{threshold:g} with it only / with the default only:", "",
+            "| plant | test seeds | test | pairs | bar met |", "|---|---|---|---|---|",
+            f"| rnn-delayed | {len(g)} | {_cell(s)} | {gained} / {lost} | "
+            f"{'yes' if bar_status('rnn-delayed', s)[1] else 'NO'} |"]
 
 
 def _roundoff_section(rows, cases, test, other: str | None, again: list | None) -> list[str]:
