@@ -18,12 +18,14 @@ from ideomotor_ctrl.interconnect import reference_input, saturation, step_signal
 PLANTS = ["rnn-oscillatory", "linear-oscillator", "rnn-delayed"]
 REF = ic.targets.sine(period=100)
 # motor learning starts at tick 100 (default warm-up 500 would leave 500 ticks of babbling)
-OVERRIDES = {"idrnn": {"warmup": 100}, "idrnn-delayed": {"warmup": 100, "delay": 20}}
+OVERRIDES = {"idrnn": {"warmup": 100}, "idrnn-delayed": {"warmup": 100, "delay": 20},
+             "nepsac-look-ahead": {"look_ahead": True, "Nu": 31}}
+REGISTERED = {"idrnn-delayed": "idrnn", "nepsac-look-ahead": "nepsac"}  # cases of one entry
 FAST = {"idrnn", "idrnn-delayed", "pid"}
 
 
 def _make(case, plant):
-    name = "idrnn" if case == "idrnn-delayed" else case
+    name = REGISTERED.get(case, case)
     params = dict(OVERRIDES.get(case, {}))
     if "plant" in inspect.signature(ic.controllers.factory(name)).parameters:
         params["plant"] = plant
@@ -34,7 +36,7 @@ def _make(case, plant):
 
 
 def _cases():
-    cases = list(ic.controllers.names()) + ["idrnn-delayed"]
+    cases = list(ic.controllers.names()) + list(REGISTERED)
     return [c if c in FAST else pytest.param(c, marks=pytest.mark.slow) for c in cases]
 
 
