@@ -216,6 +216,10 @@ ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what
     ("gamma 0.2, mu_f 3e-4", {"gamma": 0.2, "mu_f": 3e-4}, "the two best rows above together"),
     ("delay 51", {"delay": 51}, "the delay at the dead time + 1, the shortest horizon an action "
      "reaches, in place of the paper's 55: a setting of the plant, not of the default"),
+    ("delay 50", {"delay": 50}, "the first horizon at which the action motor learning trains "
+     "shows: line 8 fits u[k-1], the action of the previous tick, which reaches y[k + 50]"),
+    ("delay 49", {"delay": 49}, "one tick short of it: the future read-out's y[k + 49] does not "
+     "depend on the action line 8 fits, so M = W_fr W_ra is a correlation, not its effect"),
 ]] + [(f"tried: {label}", over, what, "rnn-oscillatory") for label, over, what in [
     ("kappa 0.5", {"kappa": 0.5}, "the stimuli weigh more still"),
     ("gamma 0.5", {"gamma": 0.5}, "the actions weigh more still"),
@@ -254,7 +258,7 @@ SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plan
 #: selection.md's last section.
 MORE_SEEDS_ROWS = ("+ tau 0.15", "delayed: sigma 0.7", "tried: lambda_f 0.995",
                    "tried: mu_f 3e-4", "tried: gamma 0.2", "tried: gamma 0.2, mu_f 3e-4",
-                   "tried: delay 51")
+                   "tried: delay 51", "tried: delay 50")
 DEFAULT_ROW, MORE_SEEDS = "+ tau by algorithm", range(1070, 1270)
 #: Where the pairs of that section are counted: below 0.01 on linear-oscillator, whose draws
 #: nearly all end below its bar's 0.05 (the selection chose its tau on 0.01), else the bar's.
