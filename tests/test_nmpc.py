@@ -76,29 +76,34 @@ def test_linear_unconstrained_is_closed_form_in_one_iteration():
     assert sig["iterations"][0] == 1 and sig["converged"][0] == 1 and sig["solver_ok"][0] == 1
 
 
-def test_look_ahead_aims_each_output_at_its_own_reference():
+@pytest.mark.parametrize("preview", [None, 10])  # the whole horizon (N2 = 25), or 10 ticks
+def test_look_ahead_aims_each_output_at_its_own_reference(preview):
     plant = LinearOscillator()
     c = CASE
     ctrl = NEPSAC(model=plant, N1=c["N1"], N2=c["N2"], Nu=c["Nu"], lam=c["lam"],
-                  look_ahead=True)
-    assert ctrl.preview == c["N2"] and ctrl.params["look_ahead"]
+                  look_ahead=True, preview=preview)
+    p = ctrl.preview
+    assert p == (preview or c["N2"]) and ctrl.params["look_ahead"]
     _prime(ctrl, c["x"], c["u_prev"], [5.0, -3.0, 1.0])
-    given = np.sin(0.3 * np.arange(c["N2"] + 1))  # r[k .. k + N2]: all but the last given before
+    given = np.sin(0.3 * np.arange(p + 1))  # r[k .. k + p]: all but the last given before
     ctrl.state.r_ahead[...] = given[:-1, None]
     u = ctrl.step([c["y"]], [given[-1]])[0]
-    H, f = _quadratic(plant, c["x"], c["y"], given[c["N1"]:], c["u_prev"], c["N1"], c["N2"],
-                      c["Nu"], c["lam"])
+    aims = given[np.minimum(np.arange(c["N1"], c["N2"] + 1), p)]  # r[k + j], held beyond p
+    H, f = _quadratic(plant, c["x"], c["y"], aims, c["u_prev"], c["N1"], c["N2"], c["Nu"],
+                      c["lam"])
     assert u == pytest.approx(np.linalg.solve(H, -f)[0], rel=1e-7, abs=1e-9)
     np.testing.assert_array_equal(ctrl.state.r_ahead[:, 0], given[1:])
 
 
-def test_look_ahead_tracks_a_sine_the_held_reference_lags():
-    plant = ic.plants.make("rnn-converging", seed=1)
-    errors = {}
-    for ahead, ctrl in [(True, NEPSAC.for_tracking(plant, horizon=10)),
-                        (False, NEPSAC(model=plant, N2=11, Nu=3))]:  # held, set-point form
-        errors[ahead] = ic.simulate(plant, ctrl, ic.targets.sine(), steps=300).mae(last=100)
-    assert errors[True] < 1e-5 < 0.01 < errors[False]
+def test_a_moving_reference_needs_the_look_ahead_and_every_move_free():
+    plant = ic.plants.make("rnn-converging", seed=1)  # dead time 1: N2 = 31 outputs
+    forms = {"both": NEPSAC.for_tracking(plant, horizon=30),
+             "look-ahead, 3 moves": NEPSAC(model=plant, N2=31, Nu=3, look_ahead=True),
+             "held, every move": NEPSAC(model=plant, N2=31, Nu=31)}
+    errors = {name: ic.simulate(plant, ctrl, ic.targets.sine(), steps=300).mae(last=100)
+              for name, ctrl in forms.items()}
+    assert errors["both"] < 1e-5
+    assert min(errors["look-ahead, 3 moves"], errors["held, every move"]) > 0.01, errors
 
 
 def _box_qp(H, f, lo, hi):
@@ -188,7 +193,7 @@ def test_offset_free_heating_tank_with_power_mismatch():
     ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"Nu": 0}, "Nu"), ({"N2": 5, "Nu": 6}, "Nu"),
     ({"lam": -1.0}, "lam"), ({"tol": 0.0}, "tol"), ({"qp_solver": "magic"}, "qp_solver"),
     ({"du_max": 0.0}, "du_max"), ({"N1": 10, "N2": 5}, "N1"), ({"preview": -1}, "preview"),
-    ({"preview": 3, "look_ahead": True}, "preview=3 with look_ahead"),
+    ({"preview": 0, "look_ahead": True}, "preview"),
 ])
 def test_bad_parameters_are_named(kwargs, word):
     with pytest.raises(ValueError, match=word):

@@ -110,10 +110,14 @@ class IDRNN(StatefulController):
     ----------
     delay : int
         ``delta`` of Algorithm 3; 0 gives Algorithm 2 (instantaneous).  The horizon the future
-        read-out predicts: at least the plant's dead time + 1, the first tick at which an
-        action shows in the output.  A margin costs: on ``rnn-delayed`` (dead time 50) the
-        paper's 55 left 0.42 of 200 tuning draws below 0.05, 51 left 0.47 (``selection.md``,
-        the last section).
+        read-out predicts, about the plant's dead time: on ``rnn-delayed`` (``b u[k-50]``;
+        the action line 8 fits, ``u[k-1]``, first shows in ``y[k + 50]``) the horizon mattered
+        little near it.  49, 50, 51 and the paper's 55 left 0.49, 0.47, 0.50 and 0.40 of 70
+        tuning draws below 0.05 (``attempts.md``), 50, 51 and 55 left 0.44, 0.47 and 0.42 of
+        200 more (``selection.md``, the last section), and on the test draws 51 left 0.48,
+        55 0.46 (``bars.md``).  At 49 the output predicted does not depend on the action
+        fitted, so the motor gain inverted there is a correlation of the closed loop, not the
+        action's effect, and it tracks as many draws.
     preset : {"default", "paper-literal"}
         Parameter set (:mod:`~ideomotor_ctrl.controllers.presets`).
     seed : int, SeedSequence or Generator, optional

@@ -21,7 +21,7 @@ EPSAC / NEPSAC (De Keyser, *Model based predictive control for linear systems*, 
           + lam sum_{i=0}^{Nu-1} ((u[k+i] - u[k+i-1]) / u_scale)^2
 
   with ``R`` the reference (the one given at tick ``k`` held over the horizon, or with
-  ``look_ahead`` the reference known ``N2`` ticks ahead; either optionally approached by
+  ``look_ahead`` each previewed reference at its own tick; either optionally approached by
   EPSAC's first-order trajectory from ``y[k]``, ``ref_filter``), under ``u_min <= u <= u_max``
   and ``|u[k+i] - u[k+i-1]| <= du_max``: a bounded quadratic problem in ``dU`` solved by
   ``casadi.qpsol`` (``daqp`` or ``qrqp``, both shipped in the CasADi wheel).  A ridge of
@@ -118,19 +118,20 @@ class NEPSAC(StatefulController):
         ``[0, 1)`` (0: the reference itself).
     noise_filter : float
         Low-pass of the disturbance estimate, in ``[0, 1)`` (0: the pure ``1/(1 - q^-1)``).
-    preview : int
-        Ticks of reference preview asked of ``simulate``, ``>= 0``: the ``r`` given at tick
-        ``k`` is then ``r[k + preview]`` and is assumed constant over the horizon (with
-        ``preview = d`` a delayed plant's first controllable output aims at the right value;
-        the delayed IDRNN gets the same preview).  Must be 0 with ``look_ahead``.
+    preview : int, optional
+        Ticks of reference preview asked of ``simulate``, ``>= 0`` (``None``: 0, or ``N2``
+        with ``look_ahead``): the ``r`` given at tick ``k`` is then ``r[k + preview]``.
+        Without ``look_ahead`` it is held over the horizon (with ``preview = d`` a delayed
+        plant's first controllable output aims at the right value; the delayed IDRNN gets the
+        same preview).
     look_ahead : bool
-        True: the reference is known over the whole horizon, as with the reference look-ahead
-        of MPC toolboxes and EPSAC's ``R[k + j]``.  ``simulate`` then previews it ``N2`` ticks
-        (:attr:`preview` is ``N2``); the controller keeps the last ``N2`` references it was
-        given, so the criterion aims ``y[k + j]`` at ``r[k + j]`` for every ``j``.  Until
-        ``N2`` have been given, the first one stands in for those not yet seen.  False (the
-        default): the given ``r`` is held over the horizon, which lags a moving reference
-        (:meth:`for_tracking`).
+        True: each previewed reference at its own tick, as with the reference look-ahead of
+        MPC toolboxes and EPSAC's ``R[k + j]``.  The controller keeps the last ``p =
+        preview`` references it was given (``p >= 1``) and aims ``y[k + j]`` at ``r[k + j]``
+        for ``j <= p``, and at ``r[k + p]`` beyond; with ``p = N2`` (the default) the
+        reference is known over the whole horizon.  Until ``p`` have been given, the first
+        one stands in for those not yet seen.  False (the default): the given ``r`` is held
+        over the horizon, which lags a moving reference (:meth:`for_tracking`).
     x0 : array_like, optional
         Initial model state (default ``model.x0``).
     u0 : float or array_like, optional
@@ -153,8 +154,8 @@ class NEPSAC(StatefulController):
     def __init__(self, model, *, N1: int | None = None, N2: int | None = None, Nu: int = 3,
                  lam: float = 0.01, u_min=None, u_max=None, du_max=None, tol: float = 1e-4,
                  max_iter: int = 10, qp_solver: str = "daqp", ref_filter: float = 0.0,
-                 noise_filter: float = 0.0, preview: int = 0, look_ahead: bool = False,
-                 x0=None, u0=None, seed=None):
+                 noise_filter: float = 0.0, preview: int | None = None,
+                 look_ahead: bool = False, x0=None, u0=None, seed=None):
         for attr in ("update", "output", "scaling", "n_x", "n_u", "n_y"):
             if not hasattr(model, attr):
                 raise TypeError(f"model={model!r} is not a plant of the package (no {attr!r})")
@@ -166,7 +167,6 @@ class NEPSAC(StatefulController):
         self.n_x, self.n_u, self.n_y = model.n_x, model.n_u, model.n_y
         self.n_r = self.n_y
         self.seed = seed
-        self.preview = check_int("preview", preview, low=0)
         self.delay = dead_time(model)
         d = self.delay
         self.N2 = check_int("N2", d + 30 if N2 is None else N2, low=1)
@@ -176,11 +176,9 @@ class NEPSAC(StatefulController):
         self.N1 = check_int("N1", min(d, self.N2) if N1 is None else N1, low=1, high=self.N2)
         self.Nu = check_int("Nu", Nu, low=1, high=self.N2)
         self.look_ahead = bool(look_ahead)
-        if self.look_ahead:
-            if self.preview:
-                raise ValueError(f"preview={self.preview} with look_ahead=True: the look-ahead "
-                                 f"previews the whole horizon (N2={self.N2}); leave preview at 0")
-            self.preview = self.N2
+        default = self.N2 if self.look_ahead else 0
+        self.preview = check_int("preview", default if preview is None else preview,
+                                 low=1 if self.look_ahead else 0)
         self.lam = check_real("lam", lam, low=0.0)
         self.tol = check_real("tol", tol, low=0.0, low_open=True)
         self.max_iter = check_int("max_iter", max_iter, low=1)
@@ -213,8 +211,8 @@ class NEPSAC(StatefulController):
         layout = {"x_model": (self.n_x,), "u_prev": (self.n_u,), "U": (self.Nu, self.n_u),
                   "n_f": (self.n_y,), "started": (), "ticks": (), "failures": (),
                   "iterations": (), "unconverged": ()}
-        if self.look_ahead:  # r[k + 1 .. k + N2], physical: the references given so far
-            layout["r_ahead"] = (self.N2, self.n_y)
+        if self.look_ahead:  # r[k + 1 .. k + preview], physical: the references given so far
+            layout["r_ahead"] = (self.preview, self.n_y)
         self.state = StateVector(layout)
         self._cache: dict[bytes, tuple] = {}
         self.reset()
@@ -225,12 +223,14 @@ class NEPSAC(StatefulController):
         after the dead time ``d`` in the criterion (``N1 = d``, ``N2 = d + horizon``), every
         move that reaches one of them free (``Nu = horizon + 1``) and ``look_ahead``.
 
-        A moving reference needs both: held over the horizon it is late by the horizon's
-        length, and with few free moves, then held (``Nu = 3``, the set-point form of
-        PLANTS.md), the plan cannot follow it within the horizon even when it is known.
-        ``reproduce random-networks`` ran NEPSAC with both (``N2 = d + 30``, ``Nu = 3``) up
-        to commit 427c43e, and with the plant as its model it tracked the paper's sine far
-        worse than the model-free controllers; its NEPSAC row is now this form.
+        A moving reference needs both: held over the horizon it is late, and with few free
+        moves, then held (``Nu = 3``, the set-point form of PLANTS.md), the plan cannot
+        follow it within the horizon even when it is known (on the paper's sine, each alone
+        leaves an error above 0.01 where both leave one below 1e-5:
+        ``test_a_moving_reference_needs_the_look_ahead_and_every_move_free``).
+        ``reproduce random-networks`` ran NEPSAC held with 3 moves up to commit 427c43e, and
+        with the plant as its model it tracked the sine far worse than the model-free
+        controllers; its NEPSAC row is now this form.
         A plant with an unstable zero needs a horizon far past it (``NEPSAC_CRITERION`` of
         :mod:`~ideomotor_ctrl.experiments.paper_random`).
 
@@ -343,19 +343,21 @@ class NEPSAC(StatefulController):
 
     # --- one tick -------------------------------------------------------------------------------
     def _ahead(self, r) -> np.ndarray | None:
-        """With ``look_ahead``: ``r[k + 1 .. k + N2]`` (physical) once ``r = r[k + N2]`` is
-        given, the stored references shifted by one tick (``None`` without look-ahead)."""
+        """With ``look_ahead``: ``r[k + 1 .. k + p]`` (physical, ``p = preview``) once ``r =
+        r[k + p]`` is given, the stored references shifted by one tick (``None`` without
+        look-ahead)."""
         if not self.look_ahead:
             return None
         if self.state.get("started") == 0:
-            return np.tile(r, (self.N2, 1))
+            return np.tile(r, (self.preview, 1))
         return np.vstack([self.state.r_ahead[1:], r[None, :]])
 
     def _reference(self, y, r, ahead) -> np.ndarray:
-        """``R[k + j]``, ``j = N1 .. N2`` (stacked): ``r`` held, or the look-ahead's ``ahead``,
-        approached from ``y[k]`` with ``ref_filter``."""
+        """``R[k + j]``, ``j = N1 .. N2`` (stacked): ``r`` held, or the look-ahead's
+        ``r[k + min(j, p)]``, approached from ``y[k]`` with ``ref_filter``."""
         j = np.arange(self.N1, self.N2 + 1)[:, None]
-        R = np.broadcast_to(r, (j.size, self.n_y)) if ahead is None else ahead[self.N1 - 1:]
+        R = (np.broadcast_to(r, (j.size, self.n_y)) if ahead is None
+             else ahead[np.minimum(j[:, 0], self.preview) - 1])
         if self.ref_filter == 0.0:
             return np.ravel(R)
         a = self.ref_filter ** j

@@ -20,8 +20,10 @@ window of 900 ticks, reported as a mean in degC (:func:`~ideomotor_ctrl.metrics.
 the goal for ``y[k + delta]``: every controller is shown ``z[k]`` at tick ``k`` as its ``r``
 (``simulate`` passes ``r[k + preview]``, so the reference handed to it is ``z`` shifted by the
 controller's preview).  The DRA and the IDRNN use the ``delta``-tick announcement by
-construction; the PID and NEPSAC take ``z[k]`` as their current set point (their own lag then
-counts in the index, for better or worse).  "The index at tick ``t``" is the last window known
+construction, and so does NEPSAC (its ``look_ahead`` with ``preview = delta``: ``y[k + j]``
+aims at ``z[k + j - delta]`` for ``j <= delta`` and at ``z[k]`` beyond); the PID takes
+``z[k]`` as its current set point (its own lag then counts in the index, for better or
+worse).  "The index at tick ``t``" is the last window known
 at ``t``: reference ticks ``t - delta - 900 .. t - delta - 1``.  The initialised IDRNN's ticks
 are its own, counted after the 3000 initialisation ticks (the paper "simulated the IDRNN and
 the DRA control for 50000 time steps"); the period of ``z`` equals the window, so the index
@@ -70,7 +72,8 @@ P_A_RESET = 0.002
 RIDGE, WASHOUT = 1e-4, 100  # the initialisation's fits (ours: the paper gives none)
 BASELINES = {  # registry name -> (label, parameters, colour); included when registered
     "pid-relay": ("PID (relay-tuned)", {}, "tab:gray"),
-    "nepsac": ("NEPSAC", {"N2": 80, "Nu": 3}, "tab:purple"),
+    "nepsac": ("NEPSAC", {"N2": 80, "Nu": 3, "look_ahead": True, "preview": DELTA},
+               "tab:purple"),
 }
 
 

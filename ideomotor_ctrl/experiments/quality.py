@@ -107,8 +107,8 @@ VARIANTS = [
 #: it was found late, on 9 tuning seeds of rnn-delayed only).
 CANDIDATE = "+ delayed candidate"
 CANDIDATE_PLANTS = ("linear-oscillator", "rnn-delayed")
-#: The one delayed row better than the default on both sets of tuning seeds (selection.md, the
-#: last section), a setting of the plant's dead time, reported on rnn-delayed's test seeds too.
+#: The delayed row best on both sets of tuning seeds (selection.md, the last section), a
+#: setting of the plant's dead time, reported on rnn-delayed's test seeds too.
 DEAD_TIME_ROW = "tried: delay 51"
 
 #: The off-target share (:func:`~.oracles.off_target_share`) above which more than a tenth of
@@ -1069,9 +1069,9 @@ def _dead_time_section(rows, cases, test) -> list[str]:
     s = _summary(g, "rnn-delayed")
     return ["", f"A setting of the plant, not adopted ({DEAD_TIME_ROW}: "
             + ", ".join(f"{k}={v}" for k, v in _overrides(DEAD_TIME_ROW).items())
-            + f", the dead time + 1 in place of the paper's {case.delay}: the one delayed row "
-            "better than the default on both sets of tuning seeds, selection.md's last "
-            "section), on the same test seeds; pairs: the draws below "
+            + f", the dead time + 1 in place of the paper's {case.delay}: the delayed row "
+            "best on both sets of tuning seeds, selection.md's last section), on the same "
+            "test seeds; pairs: the draws below "
             f"{threshold:g} with it only / with the default only:", "",
             "| plant | test seeds | test | pairs | bar met |", "|---|---|---|---|---|",
             f"| rnn-delayed | {len(g)} | {_cell(s)} | {gained} / {lost} | "
