@@ -136,8 +136,9 @@ def _pid_relay(case: PlantCase, plant, seed):
 #: NEPSAC's criterion per plant (:meth:`~ideomotor_ctrl.controllers.nmpc.NEPSAC.for_tracking`):
 #: 31 outputs after the dead time and a light move weight, except on the linear oscillator,
 #: whose output has an unstable zero (``z = 1.045``: ``C (zI - A)^-1 B = 0.1 (z - 1.045) /
-#: det``): a criterion that short inverts it and the input runs away (31 or 64 outputs, any
-#: move weight from 0.01 to 1, measured); 150 outputs and weight 1 look far enough past it.
+#: det``): a criterion that short inverts it and the input runs away
+#: (``test_the_oscillators_unstable_zero_needs_the_long_criterion``); 150 outputs and weight 1
+#: look far enough past it.
 NEPSAC_CRITERION = {"linear-oscillator": {"horizon": 149, "lam": 1.0}}
 
 
