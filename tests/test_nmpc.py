@@ -280,11 +280,13 @@ def test_checkpoint_resumes_bit_for_bit(look_ahead):
     np.testing.assert_array_equal(us, full.u[30:, 0])
 
 
-def test_ipopt_form_solves_the_same_problem():
+@pytest.mark.parametrize("look_ahead", [False, True])
+def test_ipopt_form_solves_the_same_problem(look_ahead):
     plant = ic.plants.make("rnn-converging", seed=1)
     ref = ic.targets.steps([0.5, -0.5], 30)
-    a = ic.simulate(plant, NEPSAC(model=plant, N2=25, tol=1e-9), ref, steps=60)
-    ipopt = IpoptNMPC(model=plant, N2=25)
+    a = ic.simulate(plant, NEPSAC(model=plant, N2=25, tol=1e-9, look_ahead=look_ahead), ref,
+                    steps=60)
+    ipopt = IpoptNMPC(model=plant, N2=25, look_ahead=look_ahead)
     b = ic.simulate(plant, ipopt, ref, steps=60)
     assert a.finished and b.finished and ipopt.report()["failures"] == 0
     np.testing.assert_allclose(a.u, b.u, atol=1e-4)
