@@ -126,6 +126,11 @@ def _reference_for(preview: int, start: int, steps: int) -> np.ndarray:
     return heating_tank_profile()(np.arange(start - preview, start + steps))
 
 
+def _dra(plant, seed: int) -> DRA:
+    """The DRA row's controller of ``seed``, also the teacher of the initialised IDRNN."""
+    return DRA.for_plant(plant, seed=seed_streams(seed, 3)[1], delay=DELTA)
+
+
 def _idrnn(seed, **extra) -> IDRNN:
     return IDRNN(seed=seed, delay=DELTA, u_min=-1.0, u_max=1.0, **(PAPER | extra))
 
@@ -137,7 +142,7 @@ def setup(spec: Spec, seed: int, steps: int = STEPS, init_ticks: int = INIT_TICK
     plant = plant_registry.make("heating-tank")
     streams = seed_streams(seed, 3)
     if spec.kind == "dra":
-        ctrl = DRA.for_plant(plant, seed=streams[1], delay=DELTA)
+        ctrl = _dra(plant, seed)
     elif spec.kind in ("idrnn-random", "idrnn-from-dra"):
         ctrl = _idrnn(streams[2], **({"warmup": 0} if spec.kind == "idrnn-from-dra" else {}))
     else:
@@ -168,8 +173,7 @@ def run_one(spec: Spec, seed: int, steps: int = STEPS, init_ticks: int = INIT_TI
     plant, ctrl, made_with = setup(spec, seed, steps, init_ticks)
     start, x0, extra = 0, None, {}
     if spec.kind == "idrnn-from-dra":
-        teacher = DRA.for_plant(plant, seed=seed_streams(seed, 3)[1], delay=DELTA)
-        init = initialise_from(teacher, plant, _reference_for(DELTA, 0, init_ticks), ctrl,
+        init = initialise_from(_dra(plant, seed), plant, _reference_for(DELTA, 0, init_ticks), ctrl,
                                ticks=init_ticks, p_a=P_A_RESET, ridge=RIDGE, washout=WASHOUT)
         start, x0 = init_ticks, init.x_end
         extra = {"fit_error": init.fit_error, "teacher_y": init.recording.y[-500:, 0],
