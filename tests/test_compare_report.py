@@ -118,8 +118,8 @@ def test_list_and_run_commands(tmp_path, capsys):
 
 
 def test_report_names_scenario_files_without_this_machines_absolute_paths(tmp_path, monkeypatch):
-    from ideomotor_ctrl.compare.report import _shown
     from ideomotor_ctrl.compare.scenario import find
+    from ideomotor_ctrl.compare.scenario import shown as _shown
 
     assert _shown(str(find(None))) == "embedded ideomotor_ctrl/scenarios/default.toml"
     monkeypatch.chdir(tmp_path)

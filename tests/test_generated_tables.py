@@ -35,6 +35,7 @@ def test_committed_compare_was_made_by_this_code(name):
     assert scenario.load(path).fingerprint == stored["fingerprint"], (
         f"comparisons/{name} is stale: run `ideomotor-ctrl compare "
         f"{'' if name == 'default' else name} --jobs 2` and commit it")
+    assert not Path(stored["source"]).is_absolute(), "a machine's path in a committed file"
 
 
 def test_committed_quality_runs_were_made_with_the_parameters_of_now():

@@ -197,9 +197,35 @@ class Scenario:
         return out
 
     @property
+    def shown_source(self) -> str:
+        """The scenario file as a reader can find it (:func:`shown`)."""
+        return shown(self.source)
+
+    @property
     def fingerprint(self) -> str:
         """Hash of every run's configuration (changes when any run would change)."""
         return hashlib.sha256("".join(t["config_hash"] for t in self.tasks()).encode()).hexdigest()
+
+
+def shown(source: str) -> str:
+    """A scenario file as a reader can find it: inside the package or relative to the working
+    directory (a committed report or ``scenario.json`` must not carry this machine's absolute
+    paths); any other source as it is.
+
+    Examples
+    --------
+    >>> shown(str(find(None)))
+    'embedded ideomotor_ctrl/scenarios/default.toml'
+    >>> shown("command line")
+    'command line'
+    """
+    path = Path(source).resolve()
+    package = Path(__file__).resolve().parents[1]
+    if path.is_relative_to(package):
+        return "embedded " + path.relative_to(package.parent).as_posix()
+    if path.is_relative_to(Path.cwd().resolve()):
+        return path.relative_to(Path.cwd().resolve()).as_posix()
+    return source
 
 
 @functools.lru_cache(maxsize=1)

@@ -86,7 +86,7 @@ class ResultStore:
             tmp.unlink(missing_ok=True)
         _atomic_write_text(marker, json.dumps({
             "name": scenario.name, "fingerprint": scenario.fingerprint,
-            "source": scenario.source, "text": scenario.text}, indent=1))
+            "source": scenario.shown_source, "text": scenario.text}, indent=1))
 
     def clear(self) -> None:
         """Delete the stored runs and report files (never other files)."""
