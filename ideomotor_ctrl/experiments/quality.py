@@ -197,6 +197,8 @@ ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what
     ("mu_f 1e-2", {"mu_f": 1e-2}, "the future read-out regularised 10x more"),
     ("mu_f 3e-4", {"mu_f": 3e-4}, "about 3x less"),
     ("lambda_a 0.97", {"lambda_a": 0.97}, "motor learning forgets slower"),
+    ("lambda_a 0.995", {"lambda_a": 0.995}, "slower than the future read-out (0.99): the "
+     "action adapts no faster than that read-out checks it, 55 ticks on"),
     ("gamma 0.2", {"gamma": 0.2}, "the actions weigh more in the reservoir"),
     ("eta 1e4", {"eta": 1e4}, "the paper's initial P for rnn-delayed"),
     ("eta 10", {"eta": 10.0}, "between"),
