@@ -154,3 +154,15 @@ def test_bad_parameters_name_the_parameter(kw, match):
 def test_unknown_parameter_lists_the_allowed_ones():
     with pytest.raises(TypeError, match="lam"):
         DRA(lamda=0.9)
+
+
+def test_for_plant_warns_where_the_window_stops_short_of_an_input_delay():
+    import warnings
+
+    plant = ic.plants.make("rnn-delayed", seed=0)  # the input delayed 50 ticks
+    for delay in (20, 50):  # u[k - delay] reaches y[k] from delay 51 on
+        with pytest.warns(UserWarning, match=r"DRA.for_plant: .*pass delay >= 51"):
+            DRA.for_plant(plant, seed=0, delay=delay)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        DRA.for_plant(plant, seed=0, delay=51)

@@ -252,3 +252,16 @@ def test_p_a_trace_max_bounds_motor_learning_s_P_a():
     assert run.signals["p_a_trace"].max() > 1e6  # unbounded it winds up beyond
     assert IDRNN(seed=0).p_a_trace_max == 1e10
     assert IDRNN(seed=0, preset="paper-literal").p_a_trace_max == float("inf")
+
+
+def test_for_plant_warns_where_the_horizon_stops_short_of_an_input_delay():
+    import warnings
+
+    plant = ic.plants.make("rnn-delayed", seed=0)  # the input delayed 50 ticks
+    for kw in ({}, {"delay": 49}, {"horizon": 2}):
+        with pytest.warns(UserWarning, match=r"IDRNN.for_plant: .*50 ticks.*delay >= 50"):
+            IDRNN.for_plant(plant, seed=0, **kw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        IDRNN.for_plant(plant, seed=0, delay=55)
+        IDRNN.for_plant(ic.plants.make("rnn-converging", seed=0), seed=0)

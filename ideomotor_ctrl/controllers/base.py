@@ -34,6 +34,7 @@ The closed loop of the two is :func:`ideomotor_ctrl.interconnect.closed_loop`.
 from __future__ import annotations
 
 import copy
+import warnings
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -69,6 +70,32 @@ def normalised_limits(plant) -> tuple[np.ndarray, np.ndarray]:
     lo = plant.scaling.normalise_u(plant.u_min)
     hi = plant.scaling.normalise_u(plant.u_max)
     return np.minimum(lo, hi), np.maximum(lo, hi)
+
+
+def warn_if_short_of_dead_time(who: str, plant, delay: int, reach: int) -> None:
+    """Warn where ``plant`` delays its input (``plant.delay`` ticks,
+    :class:`~ideomotor_ctrl.plants.InputDelay`) past the output a controller relates its
+    action ``u[k]`` to, ``y[k + delay + reach]`` (the IDRNN: its future read-out's output,
+    ``reach = 1``; the DRA: its inverse model's, ``reach = 0``): no action it learns shows there.
+
+    Examples
+    --------
+    >>> import warnings, ideomotor_ctrl as ic
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warn_if_short_of_dead_time("IDRNN", ic.plants.make("rnn-delayed"), 20, 1)
+    >>> print(caught[0].message)  # doctest: +NORMALIZE_WHITESPACE
+    IDRNN: delay=20 on rnn-delayed, whose input is delayed 50 ticks: u[k] first shows in
+    y[k + 51], past y[k + 21], the output IDRNN relates it to; pass delay >= 50 (the paper:
+    the dead time + 5)
+    """
+    dead = getattr(plant, "delay", 0)
+    if delay + reach <= dead:
+        warnings.warn(f"{who}: delay={delay} on {plant.name}, whose input is delayed {dead} "
+                      f"ticks: u[k] first shows in y[k + {dead + 1}], past y[k + "
+                      f"{delay + reach}], the output {who} relates it to; pass delay >= "
+                      f"{dead + 1 - reach} (the paper: the dead time + 5)", UserWarning,
+                      stacklevel=3)
 
 
 def signal_counts(ctrl) -> tuple[int, int, int]:

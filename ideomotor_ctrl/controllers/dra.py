@@ -63,7 +63,7 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault, StatefulController, normalised_limits
+from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
 from .presets import BY_ALGORITHM
 from .presets import DEFAULT as _IDRNN
 
@@ -186,7 +186,17 @@ class DRA(StatefulController):
     @classmethod
     def for_plant(cls, plant, **params) -> DRA:
         """A DRA sized for ``plant`` whose action limits are the plant's, in the plant's
-        normalised units (the defaults, +-10, where the plant has none)."""
+        normalised units (the defaults, +-10, where the plant has none).
+
+        Warns
+        -----
+        UserWarning
+            When ``plant`` delays its input (``plant.delay`` ticks,
+            :class:`~ideomotor_ctrl.plants.InputDelay`) by ``delay`` ticks or more: the
+            inverse model then relates ``u[k - delay]`` to a ``y[k]`` it has not reached.
+        """
+        warn_if_short_of_dead_time("DRA.for_plant", plant, params.get("delay", DEFAULTS["delay"]),
+                                   0)
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", np.where(np.isfinite(lo), lo, DEFAULTS["u_min"]))
         params.setdefault("u_max", np.where(np.isfinite(hi), hi, DEFAULTS["u_max"]))

@@ -87,7 +87,7 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault, StatefulController, normalised_limits
+from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
 from .presets import PRESETS, resolve
 
 MOTOR_TARGETS = ("derivation", "printed")
@@ -382,6 +382,15 @@ class IDRNN(StatefulController):
         """An IDRNN sized for ``plant`` whose actuator limits ``u_min``, ``u_max`` are the
         plant's, in the plant's normalised units (none where the plant has none).
 
+        Warns
+        -----
+        UserWarning
+            When ``plant`` delays its input (``plant.delay`` ticks,
+            :class:`~ideomotor_ctrl.plants.InputDelay`) past the output the IDRNN predicts:
+            ``delay`` (or ``horizon``) below that dead time, so the output motor learning
+            drives to the target does not depend on the action it learns (Algorithm 2, the
+            paper's "fails at controlling delayed systems").
+
         Examples
         --------
         >>> import ideomotor_ctrl as ic
@@ -389,6 +398,8 @@ class IDRNN(StatefulController):
         >>> [a.tolist() for a in ctrl.action_range]
         [[-1.0], [1.0]]
         """
+        warn_if_short_of_dead_time("IDRNN.for_plant", plant, max(params.get("delay", 0),
+                                                                  params.get("horizon", 0)), 1)
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", lo)
         params.setdefault("u_max", hi)
