@@ -265,3 +265,36 @@ def test_for_plant_warns_where_the_horizon_stops_short_of_an_input_delay():
         warnings.simplefilter("error")
         IDRNN.for_plant(plant, seed=0, delay=55)
         IDRNN.for_plant(ic.plants.make("rnn-converging", seed=0), seed=0)
+
+
+def test_a_neutral_option_leaves_the_run_as_it_was():
+    from ideomotor_ctrl.controllers.presets import NEUTRAL
+    from ideomotor_ctrl.experiments import provenance
+
+    plant, ref = ic.plants.make("rnn-delayed", seed=1), ic.targets.sine(period=100)
+    plain = IDRNN(seed=2, delay=55, warmup=100)
+    runs = [ic.simulate(plant, c, ref, steps=400) for c in (
+        plain, IDRNN(seed=2, delay=55, warmup=100, **NEUTRAL),
+        IDRNN(seed=2, delay=55, warmup=100, forgetting_schedule=(0.99, 1)))]  # lambda_f's own
+    for run in runs[1:]:
+        np.testing.assert_array_equal(run.u, runs[0].u)
+    scheduled = IDRNN(seed=2, delay=55, warmup=100, forgetting_schedule=(0.999, 200))
+    u = ic.simulate(plant, scheduled, ref, steps=400).u
+    np.testing.assert_array_equal(u[:102], runs[0].u[:102])  # the same until the warm-up ends
+    assert not np.array_equal(u, runs[0].u)
+    fingerprint = [provenance.fingerprint(provenance.settings(c.params))
+                   for c in (plain, scheduled)]
+    assert provenance.settings(plain.params) == provenance.settings(
+        {k: v for k, v in plain.params.items() if k not in NEUTRAL})
+    assert fingerprint[0] != fingerprint[1]
+
+
+def test_forgetting_schedule_rises_from_the_warm_up_and_stays():
+    ctrl = IDRNN(seed=0, warmup=500, forgetting_schedule=(0.999, 1000))
+    assert [round(ctrl._lambda(0.99, k), 6) for k in (0, 500, 1000, 1500, 9000)] == [
+        0.99, 0.99, 0.9945, 0.999, 0.999]
+    for bad, match in [((1.5, 10), r"forgetting_schedule\[0\]=1.5"),
+                       ((0.99, 0), r"forgetting_schedule\[1\]=0"),
+                       (0.99, r"forgetting_schedule=0.99 must be None or \(final, ticks\)")]:
+        with pytest.raises(ValueError, match=match):
+            IDRNN(forgetting_schedule=bad)

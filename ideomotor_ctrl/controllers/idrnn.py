@@ -101,6 +101,16 @@ def _smallest_gain(M: np.ndarray) -> float:
     return float(np.linalg.svd(M, compute_uv=False).min())
 
 
+def _schedule(value) -> tuple[float, int] | None:
+    """``forgetting_schedule`` checked: ``None`` or ``(final, ticks)``."""
+    if value is None:
+        return None
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        raise ValueError(f"forgetting_schedule={value!r} must be None or (final, ticks)")
+    return (check_real("forgetting_schedule[0]", value[0], low=0.0, high=1.0, low_open=True),
+            check_int("forgetting_schedule[1]", value[1], low=1))
+
+
 class IDRNN(StatefulController):
     """Ideomotor recurrent neural network controller (paper, Algorithms 2 and 3).
 
@@ -166,6 +176,18 @@ class IDRNN(StatefulController):
         winding up in the directions the closed loop no longer excites (on rnn-diverging it
         does, to 1e8 before a burst).  Measured worse (ablation.md): the local model must
         forget stale information in every direction.
+    forgetting_schedule : (float, int), optional
+        Scheduled forgetting, ``(final, ticks)``: after the warm-up the forgetting factors of
+        the perception and future read-outs (``lambda_p``, ``lambda_f``) each rise linearly
+        to ``final`` in ``(0, 1]`` over ``ticks >= 1`` ticks, then stay: the predictor
+        forgets fast while the loop is being found and averages over more ticks once it has
+        settled, so a read-out estimated from about ``1 / (1 - lambda)`` ticks of data is less
+        noisy at the end.  ``None`` (default): constant factors.  Measured with ``(0.999,
+        2000)``, not better: 0.41 of 70 rnn-delayed tuning draws below 0.05 against the
+        default's 0.40 (a constant ``lambda_f = 0.999`` left 0.31, ``attempts.md``); on the
+        first 30 test draws 0.37 against 0.50 there, and a few draws fewer below 0.01 on the
+        other plants (``ablation.md``): the closed loop keeps changing, and a longer memory
+        keeps what the loop no longer does.
     symmetrize : bool
         Keep ``P`` symmetric (PAPER-NOTES item 3).
     pr_init_std : float
@@ -303,6 +325,7 @@ class IDRNN(StatefulController):
         self.lambda_a = check_real("lambda_a", p["lambda_a"], low=0.0, high=1.0, low_open=True)
         lam_f = self.lambda_p if p["lambda_f"] is None else p["lambda_f"]
         self.lambda_f = check_real("lambda_f", lam_f, low=0.0, high=1.0, low_open=True)
+        self.forgetting_schedule = _schedule(p["forgetting_schedule"])
         self.mu_p = check_real("mu_p", p["mu_p"], low=0.0)
         self.mu_a = check_real("mu_a", p["mu_a"], low=0.0)
         self.mu_f = check_real("mu_f", self.mu_p if p["mu_f"] is None else p["mu_f"], low=0.0)
@@ -537,6 +560,14 @@ class IDRNN(StatefulController):
             return mu
         return mu * K if tick % K == 0 else 0.0
 
+    def _lambda(self, lam: float, tick: int) -> float:
+        """A read-out's forgetting factor at ``tick`` (``forgetting_schedule``)."""
+        if self.forgetting_schedule is None:
+            return lam
+        final, ticks = self.forgetting_schedule
+        done = min(max((tick - self.warmup) / ticks, 0.0), 1.0)
+        return lam + (final - lam) * done
+
     @property
     def action_range(self) -> tuple[np.ndarray, np.ndarray]:
         """The action range in use, ``(low, high)`` (copies): ``u_start`` about the centre,
@@ -669,13 +700,14 @@ class IDRNN(StatefulController):
             prediction = np.dot(W.W_pr, s.v_r)
             if learn:  # line 13 [14-15]
                 self._guarded(s.P_p, s.W_pr, y, s.v_r, self._mu(self.mu_p, tick),
-                              self.lambda_p, "P_p")
+                              self._lambda(self.lambda_p, tick), "P_p")
                 if lookahead:
                     s.history[tick % (lookahead + 1)] = s.v_r
                     if tick >= lookahead:
                         past = s.history[(tick + 1) % (lookahead + 1)]
                         self._guarded(s.P_f, s.W_fr, y[self.controlled], past,
-                                      self._mu(self.mu_f, tick), self.lambda_f, "P_f")
+                                      self._mu(self.mu_f, tick),
+                                      self._lambda(self.lambda_f, tick), "P_f")
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
         v_p = np.dot(W.W_pr, s.v_r, out=s.v_p)  # line 15 [17]

@@ -107,7 +107,8 @@ tau                      None (0.1): 0.15 for  Algorithm 2's reservoir faster: o
                                                tau (``plants.from_iosystem``: use the
                                                delayed form there)
 horizon, explore_*,      off                   measured, not better (below, ablation.md);
-motor_gate, forgetting                         options of
+motor_gate, forgetting,                        options of
+forgetting_schedule
 diagnostics                                    :class:`~ideomotor_ctrl.controllers.idrnn.IDRNN`
 =======================  ====================  ================================================
 
@@ -163,7 +164,16 @@ COMMON = {
     "u_start": math.inf,
     "widen_after": 0,
     "p_a_trace_max": math.inf,
+    "forgetting_schedule": None,
 }
+
+#: Options added after the stored tables under ``comparisons/`` were made, at the value that
+#: leaves the algorithm as it was: a run's fingerprint leaves them out at that value
+#: (:func:`~ideomotor_ctrl.experiments.provenance.settings`), so adding an option does not make
+#: thousands of stored runs stale; any other value, or a default changed to another value,
+#: does.  A fingerprint never covers the code either: an option's neutral value must leave
+#: the numbers as they were (``test_a_neutral_option_leaves_the_run_as_it_was``).
+NEUTRAL = {"forgetting_schedule": None}
 
 PAPER_LITERAL = COMMON | {
     "sigma": 1.5,

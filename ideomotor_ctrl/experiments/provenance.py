@@ -30,9 +30,25 @@ def fingerprint(*parts) -> str:
 
 
 def settings(params: Mapping) -> list[tuple]:
-    """``params`` sorted by name, with floats (also in arrays and lists) written at 10
-    significant digits: what :func:`fingerprint` takes of a controller's ``params``."""
-    return [(k, _plain(v)) for k, v in sorted(params.items())]
+    """``params`` sorted by name (:func:`without_neutral`), with floats (also in arrays and
+    lists) written at 10 significant digits: what :func:`fingerprint` takes of a controller's
+    ``params``."""
+    return [(k, _plain(v)) for k, v in sorted(without_neutral(params).items())]
+
+
+def without_neutral(params: Mapping) -> dict:
+    """``params`` without the options added since the stored tables were made that are at
+    their neutral value (:data:`~ideomotor_ctrl.controllers.presets.NEUTRAL`).
+
+    Examples
+    --------
+    >>> without_neutral({"n_r": 100, "forgetting_schedule": None})
+    {'n_r': 100}
+    """
+    from ..controllers.presets import NEUTRAL
+
+    return {k: v for k, v in params.items()
+            if k not in NEUTRAL or _plain(v) != _plain(NEUTRAL[k])}
 
 
 def _plain(v):

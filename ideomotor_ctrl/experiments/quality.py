@@ -72,6 +72,9 @@ PAPER_TAU = {"tau": 0.1}  # the paper's reservoir time step, a slower reservoir
 FAST_TAU = {"tau": 0.15}  # Algorithm 2's
 
 #: (label, overrides of the default preset, what it tests).
+#: The scheduled forgetting measured (``forgetting_schedule``: final factor, ticks).
+SCHEDULE = (0.999, 2000)
+
 VARIANTS = [
     ("default", {}, "the default preset"),
     ("regularize_every=1", {"regularize_every": 1}, "line 1 of Algorithm 1 every tick"),
@@ -99,6 +102,9 @@ VARIANTS = [
      "near 1e11)"),
     ("+ directional forgetting", {"forgetting": "directional"},
      "RLS forgets only along the observation (no estimator wind-up)"),
+    ("+ forgetting schedule", {"forgetting_schedule": SCHEDULE},
+     "lambda_p and lambda_f rise to 0.999 over the 2000 ticks after the warm-up (scheduled "
+     "forgetting)"),
     ("+ delayed candidate", {"mu_f": 1e-2, "lambda_f": 0.995, "lambda_a": 0.95},
      "best of `ideomotor-ctrl tune rnn-delayed` on tuning seeds 1000-1008 (one set for all)"),
 ]
@@ -194,6 +200,9 @@ ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what
     ("lambda_f 0.995", {"lambda_f": 0.995}, "the future read-out forgets 2x slower"),
     ("lambda_f 0.999", {"lambda_f": 0.999}, "10x slower"),
     ("lambda_f 0.999, mu_f 1e-4", {"lambda_f": 0.999, "mu_f": 1e-4}, "and less regularised"),
+    ("forgetting schedule", {"forgetting_schedule": SCHEDULE}, "lambda_f (and lambda_p) from "
+     "0.99 at the end of the warm-up to 0.999 2000 ticks later: fast while the loop is found, "
+     "10x the memory once it has settled"),
     ("mu_f 1e-2", {"mu_f": 1e-2}, "the future read-out regularised 10x more"),
     ("mu_f 3e-4", {"mu_f": 3e-4}, "about 3x less"),
     ("lambda_a 0.97", {"lambda_a": 0.97}, "motor learning forgets slower"),
@@ -328,8 +337,8 @@ def _run_key(spec, case) -> str:
     """What a run of ``spec`` on ``case`` depends on besides its seed, as a short fingerprint:
     every parameter its IDRNN runs with (the variant over the default, the case's own, the
     values of its algorithm) and the case's length and burst window."""
-    return fingerprint(f"{case.plant} {case.steps} ", sorted(spec.factory.resolved(case).items()),
-                       burst_window(case))
+    params = provenance.without_neutral(spec.factory.resolved(case))
+    return fingerprint(f"{case.plant} {case.steps} ", sorted(params.items()), burst_window(case))
 
 
 def stale(rows: list[dict]) -> list[tuple[str, str]]:
