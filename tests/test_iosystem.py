@@ -42,7 +42,7 @@ def _cases():
 
 @pytest.mark.parametrize("case", _cases())
 @pytest.mark.parametrize("plant_name", PLANTS)
-@pytest.mark.filterwarnings("ignore:IDRNN.for_plant")  # the contract, not control: any horizon
+@pytest.mark.filterwarnings("ignore:(IDRNN|DRA).for_plant")  # the contract, not control
 def test_input_output_response_equals_simulate(case, plant_name):
     plant = ic.plants.make(plant_name, seed=3)
     ctrl = _make(case, plant)
