@@ -71,10 +71,10 @@ UNBOUNDED = {"p_a_trace_max": math.inf}  # motor learning's P_a winds up freely
 PAPER_TAU = {"tau": 0.1}  # the paper's reservoir time step, a slower reservoir
 FAST_TAU = {"tau": 0.15}  # Algorithm 2's
 
-#: (label, overrides of the default preset, what it tests).
 #: The scheduled forgetting measured (``forgetting_schedule``: final factor, ticks).
 SCHEDULE = (0.999, 2000)
 
+#: (label, overrides of the default preset, what it tests).
 VARIANTS = [
     ("default", {}, "the default preset"),
     ("regularize_every=1", {"regularize_every": 1}, "line 1 of Algorithm 1 every tick"),
