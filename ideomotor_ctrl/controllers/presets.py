@@ -171,8 +171,8 @@ COMMON = {
 #: leaves the algorithm as it was: a run's fingerprint leaves them out at that value
 #: (:func:`~ideomotor_ctrl.experiments.provenance.without_neutral`), so adding an option
 #: does not make thousands of stored runs stale; any other value, or a default changed to
-#: another value, does.  A fingerprint never covers the code either: an option's neutral value must leave
-#: the numbers as they were (``test_a_neutral_option_leaves_the_run_as_it_was``).
+#: another value, does.  A fingerprint never covers the code either: an option's neutral
+#: value must leave the numbers as they were (``test_a_neutral_option_leaves_the_run_as_it_was``).
 NEUTRAL = {"forgetting_schedule": None}
 
 PAPER_LITERAL = COMMON | {
