@@ -258,7 +258,7 @@ def test_for_plant_warns_where_the_horizon_stops_short_of_an_input_delay():
     import warnings
 
     plant = ic.plants.make("rnn-delayed", seed=0)  # the input delayed 50 ticks
-    for kw in ({}, {"delay": 49}, {"horizon": 2}):
+    for kw in ({}, {"delay": 49}, {"horizon": 2}, {"delay": 20, "horizon": 60}):  # delay's
         with pytest.warns(UserWarning, match=r"IDRNN.for_plant: .*50 ticks.*delay >= 50"):
             IDRNN.for_plant(plant, seed=0, **kw)
     with warnings.catch_warnings():

@@ -77,6 +77,8 @@ def warn_if_short_of_dead_time(who: str, plant, delay: int, reach: int) -> None:
     :class:`~ideomotor_ctrl.plants.InputDelay`) past the output a controller relates its
     action ``u[k]`` to, ``y[k + delay + reach]`` (the IDRNN: its future read-out's output,
     ``reach = 1``; the DRA: its inverse model's, ``reach = 0``): no action it learns shows there.
+    The dead time is the one the plant declares; :func:`~ideomotor_ctrl.controllers.nmpc.dead_time`
+    finds any plant's, but in CasADi, which the model-free controllers do not import.
 
     Examples
     --------

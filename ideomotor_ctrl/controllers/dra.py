@@ -195,12 +195,12 @@ class DRA(StatefulController):
             :class:`~ideomotor_ctrl.plants.InputDelay`) by ``delay`` ticks or more: the
             inverse model then relates ``u[k - delay]`` to a ``y[k]`` it has not reached.
         """
-        warn_if_short_of_dead_time("DRA.for_plant", plant, params.get("delay", DEFAULTS["delay"]),
-                                   0)
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", np.where(np.isfinite(lo), lo, DEFAULTS["u_min"]))
         params.setdefault("u_max", np.where(np.isfinite(hi), hi, DEFAULTS["u_max"]))
-        return cls(n_y=plant.n_y, n_u=plant.n_u, **params)
+        ctrl = cls(n_y=plant.n_y, n_u=plant.n_u, **params)
+        warn_if_short_of_dead_time("DRA.for_plant", plant, ctrl.delay, 0)
+        return ctrl
 
     # --- set-up -----------------------------------------------------------------------------
     def _layout(self) -> dict[str, tuple[int, ...]]:

@@ -421,12 +421,12 @@ class IDRNN(StatefulController):
         >>> [a.tolist() for a in ctrl.action_range]
         [[-1.0], [1.0]]
         """
-        warn_if_short_of_dead_time("IDRNN.for_plant", plant, max(params.get("delay", 0),
-                                                                  params.get("horizon", 0)), 1)
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", lo)
         params.setdefault("u_max", hi)
-        return cls(n_y=plant.n_y, n_u=plant.n_u, **params)
+        ctrl = cls(n_y=plant.n_y, n_u=plant.n_u, **params)
+        warn_if_short_of_dead_time("IDRNN.for_plant", plant, ctrl.lookahead, 1)
+        return ctrl
 
     # --- set-up -----------------------------------------------------------------------------
     def _layout(self) -> dict[str, tuple[int, ...]]:
