@@ -75,6 +75,49 @@ def test_output_predicts_step_without_changing_state(delay, du_max):
     assert_output_is_the_pure_action_of_step(c, ticks=60)
 
 
+@pytest.mark.parametrize("du_max", [np.inf, 0.05])
+def test_dead_time_form_output_predicts_step_without_changing_state(du_max):
+    c = IDRNN(seed=2, dead_time=6, warmup=20, du_max=du_max)
+    assert_output_is_the_pure_action_of_step(c, ticks=60)
+
+
+def test_dead_time_form_reservoir_sees_the_action_the_plant_acts_on():
+    D = 4
+    c = IDRNN(seed=1, dead_time=D, warmup=10)
+    assert c.preview == D and c.state.pipeline.shape == (D, 1) and c.kappa == 0.3
+    rng, actions = np.random.default_rng(0), []
+    for k in range(40):  # line 11 on the state's reservoir takes u[k-1-D]: zero before tick D+1
+        v_r, v_p = c.state.v_r.copy(), c.state.v_p.copy()
+        applied = actions[k - 1 - D] if k > D else np.zeros(1)
+        expected = c.reservoir.step(v_r, np.concatenate([v_p, applied]))
+        actions.append(c.step(rng.normal(size=1), np.zeros(1)))
+        np.testing.assert_array_equal(c.state.v_r, expected)
+        np.testing.assert_array_equal(c.state.pipeline[:, 0], [
+            actions[j][0] if j >= 0 else 0.0 for j in range(k - D, k)])
+
+
+def test_dead_time_form_tracks_a_delayed_draw_and_predicts_through_the_dead_time():
+    plant = ic.plants.make("rnn-delayed", seed=1)  # u[k-50]
+    c = IDRNN(seed=0, dead_time=50, alpha=0.0, lambda_p=0.999)
+    run = ic.simulate(plant, c, ic.targets.sine(period=100), steps=3000, record=["future"])
+    assert run.status == "finished" and run.mae(last=100) < 0.01
+    future, y = run.signals["future"][:, 0], run.tracked[:, 0]  # at k: y[k + 50]
+    err = {lag: np.abs(future[2000:-60] - y[2000 + lag:len(y) - 60 + lag]).mean()
+           for lag in (45, 50, 55)}
+    assert err[50] < 0.02 and err[50] < min(err[45], err[55]) / 3, err
+
+
+def test_dead_time_form_frozen_copy_keeps_the_actions_on_their_way():
+    c = IDRNN(seed=0, dead_time=5, warmup=5)
+    for k in range(12):
+        c.step(np.array([0.1 * k]), np.array([0.0]))
+    f = c.frozen()
+    assert f.dead_time == 5
+    np.testing.assert_array_equal(f.state.pipeline, c.state.pipeline)
+    np.testing.assert_array_equal(f.output(np.array([1.0]), np.array([0.0])),
+                                  f.step(np.array([1.0]), np.array([0.0])))
+
+
 @pytest.mark.parametrize("delay", [0, 20])
 def test_rate_limit_holds_for_actions_not_motor_targets(delay):
     plant = ic.plants.make("rnn-oscillatory", seed=3)
@@ -172,7 +215,9 @@ def test_non_finite_measurement_writes_nothing(y, r):
     ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"controlled": [3]}, "controlled"),
     ({"du_max": 0.0}, "du_max"), ({"du_max": -1.0}, "du_max"), ({"du_max": float("nan")}, "du_max"),
     ({"u_start": 0.0}, "u_start"), ({"u_start": float("nan")}, "u_start"),
-    ({"widen_after": -1}, "widen_after=-1"),
+    ({"widen_after": -1}, "widen_after=-1"), ({"dead_time": -1}, "dead_time=-1"),
+    ({"dead_time": 5, "delay": 3}, "dead_time=5 runs Algorithm 2 .* needs delay=0 and "
+                                   "horizon=0, got delay=3"),
     ({"p_a_trace_max": 0.0}, "p_a_trace_max=0.0 is out of range"),
     ({"p_a_trace_max": float("nan")}, "p_a_trace_max=nan is not a real number"),
 ])
@@ -258,12 +303,18 @@ def test_for_plant_warns_where_the_horizon_stops_short_of_an_input_delay():
     import warnings
 
     plant = ic.plants.make("rnn-delayed", seed=0)  # the input delayed 50 ticks
-    for kw in ({}, {"delay": 49}, {"horizon": 2}, {"delay": 20, "horizon": 60}):  # delay's
+    for kw in ({"delay": 49}, {"horizon": 2}, {"delay": 20, "horizon": 60},  # delay's
+               {"preset": "paper-literal"}):
         with pytest.warns(UserWarning, match=r"IDRNN.for_plant: .*50 ticks.*delay >= 50"):
             IDRNN.for_plant(plant, seed=0, **kw)
+    for wrong in (49, 51):  # the dead-time form needs the plant's to the tick
+        with pytest.warns(UserWarning, match=rf"dead_time={wrong} .*pass dead_time=50$"):
+            IDRNN.for_plant(plant, seed=0, dead_time=wrong)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        IDRNN.for_plant(plant, seed=0, delay=55)
+        assert IDRNN.for_plant(plant, seed=0, delay=55).dead_time == 0
+        through = IDRNN.for_plant(plant, seed=0)  # the default runs through the dead time
+        assert (through.dead_time, through.lookahead, through.preview) == (50, 0, 50)
         IDRNN.for_plant(ic.plants.make("rnn-converging", seed=0), seed=0)
 
 

@@ -212,7 +212,7 @@ def test_quick_experiment_writes_every_table(tmp_path):
     more = selection.split("## The delayed rows closest to the default, on more tuning seeds")[1]
     for label in quality.MORE_SEEDS_ROWS:  # each with its pairs against the default
         assert re.search(rf"\| {re.escape(label.removeprefix('tried: '))} \|.* \d+ / \d+ \|", more)
-    assert "| + tau by algorithm (the default) |" in more
+    assert "| + tau by algorithm (Algorithm 3's default) |" in more
     diagnosis = (tmp_path / "quality-quick" / "diagnosis.md").read_text()
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
     assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis
@@ -222,7 +222,8 @@ def test_quick_experiment_writes_every_table(tmp_path):
     bars = (tmp_path / "quality-quick" / "bars.md").read_text()
     assert "What else was tried" in bars and "`oracles.dead_time_growth` above 1" in bars
     assert "`oracles.off_target_share` above 0.1" in bars
-    assert re.search(r"A setting of the plant, not adopted \(tried: delay 51: delay=51, .*\n\n"
+    assert re.search(r"A setting of the plant, not adopted \(tried: delay 51: delay=51 with "
+                     r"Algorithm 3, .*\n\n"
                      r".*\n.*\n\| rnn-delayed \| 1 \| .* \| \d+ / \d+ \| (yes|NO) \|", bars)
     assert "the default given the plant's full state" in share  # tuning seed 1000 is above
     main, _, roundoff = bars.partition("## Round-off")

@@ -40,6 +40,11 @@ runs one pass of the algorithm's main loop and returns ``u[k]``, which drives th
 ``r`` it is given: with ``preview = delay`` (the default), ``simulate`` gives it
 ``r[k + delay]`` and ``y`` tracks ``r`` without lag.
 
+With ``dead_time = D > 0`` (Algorithm 2 through the plant's dead time; not in the paper) lines
+11, 13 and 15 run on the state's reservoir with the action the plant acts on now, ``u[k-1-D]``,
+and lines 8-9 and 16 on a copy rolled on through the dead time with the actions on their way
+(:meth:`IDRNN._through_dead_time`), fed ``r[k + D]``.
+
 Why runs fail (issue 3; ``ideomotor-ctrl reproduce quality`` writes the evidence under
 ``comparisons/quality/``): Algorithm 2 is a learned one-step inverse, and its tracking error is
 its perception's prediction error.  The draws of the random networks it fails on are mostly
@@ -80,6 +85,7 @@ measurements behind the default are in :mod:`ideomotor_ctrl.controllers.presets`
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -88,7 +94,7 @@ from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
-from .presets import PRESETS, resolve
+from .presets import PRESETS, resolve, through_dead_time
 
 MOTOR_TARGETS = ("derivation", "printed")
 WIDEN_FACTOR = 2.0  # a widened limit doubles its distance from the range's centre (widen_after)
@@ -128,6 +134,25 @@ class IDRNN(StatefulController):
         55 0.46 (``bars.md``).  At 49 the output predicted does not depend on the action
         fitted, so the motor gain inverted there is a correlation of the closed loop, not the
         action's effect, and it tracks as many draws.
+    dead_time : int
+        ``D >= 0``: the plant's dead time, the ticks it holds an action before acting on it
+        (an :class:`~ideomotor_ctrl.plants.InputDelay` of ``D``: ``u[k]`` first shows in
+        ``y[k + D + 1]``).  ``D > 0`` runs Algorithm 2 on the plant without its dead time, as
+        a Smith predictor does with a model: the state's reservoir takes the action the
+        plant acts on now, ``u[k-1-D]``, and its perception learns ``y[k]`` as in Algorithm 2;
+        each tick a copy of it is rolled on ``D - 1`` ticks (line 11) with the actions on
+        their way (kept in the state, ``pipeline``) and the perception's own predictions as
+        stimuli, and motor learning (lines 8-9) and the action (line 16) run from that copy,
+        with the reference ``r[k + D]`` (``preview``).  Algorithm 3's future read-out has to
+        recall the actions on their way from the reservoir's fading memory instead; here they
+        are exact.  The default's perception takes its own prediction for the stimuli
+        (``alpha = 0``) and forgets 10x slower (``lambda_p = 0.999``), as it is rolled
+        (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).  On 70 rnn-delayed tuning
+        draws 0.67 ended below 0.05, against 0.40 with Algorithm 3 (``selection.md``, the
+        dead time rows).  It needs the dead time to the tick: with ``D`` one tick short or
+        long of the plant's it tracked none of them (:meth:`for_plant` warns).  Needs
+        ``delay = 0`` and ``horizon = 0``; O(D n_r^2) a tick.  0: off (the default, and
+        :meth:`for_plant`'s where the plant declares no dead time).
     preset : {"default", "paper-literal"}
         Parameter set (:mod:`~ideomotor_ctrl.controllers.presets`).
     seed : int, SeedSequence or Generator, optional
@@ -339,6 +364,11 @@ class IDRNN(StatefulController):
         self.pr_init_std = check_real("pr_init_std", p["pr_init_std"], low=0.0)
         self.horizon = horizon
         self.lookahead = self.delay or self.horizon
+        self.dead_time = check_int("dead_time", p["dead_time"], low=0)
+        if self.dead_time and self.lookahead:
+            raise ValueError(f"dead_time={self.dead_time} runs Algorithm 2 through the plant's "
+                             f"dead time: it needs delay=0 and horizon=0, got delay="
+                             f"{self.delay}, horizon={self.horizon}")
         self.u_min = check_array("u_min", np.broadcast_to(p["u_min"], (self.n_u,)), allow_inf=True)
         self.u_max = check_array("u_max", np.broadcast_to(p["u_max"], (self.n_u,)), allow_inf=True)
         if np.any(self.u_min >= self.u_max):
@@ -373,7 +403,7 @@ class IDRNN(StatefulController):
         self.p_resets = 0
         self.regularize_every = check_int("regularize_every", p["regularize_every"], low=1)
         self.diagnostics = check_int("diagnostics", p["diagnostics"], low=0)
-        preview = self.lookahead if p["preview"] is None else p["preview"]
+        preview = self.lookahead + self.dead_time if p["preview"] is None else p["preview"]
         self.preview = check_int("preview", preview, low=0)
         self.params = {k: getattr(self, k) if hasattr(self, k) else p[k] for k in p}
 
@@ -403,16 +433,18 @@ class IDRNN(StatefulController):
     @classmethod
     def for_plant(cls, plant, **params) -> IDRNN:
         """An IDRNN sized for ``plant`` whose actuator limits ``u_min``, ``u_max`` are the
-        plant's, in the plant's normalised units (none where the plant has none).
+        plant's, in the plant's normalised units (none where the plant has none).  Where the
+        plant declares a dead time (``plant.delay``, :class:`~ideomotor_ctrl.plants.InputDelay`)
+        and none of ``delay``, ``horizon`` and ``dead_time`` is given, the default preset runs
+        Algorithm 2 through it (``dead_time = plant.delay``).
 
         Warns
         -----
         UserWarning
-            When ``plant`` delays its input (``plant.delay`` ticks,
-            :class:`~ideomotor_ctrl.plants.InputDelay`) past the output the IDRNN predicts:
-            ``delay`` (or ``horizon``) below that dead time, so the output motor learning
-            drives to the target does not depend on the action it learns (Algorithm 2, the
-            paper's "fails at controlling delayed systems").
+            When ``plant`` delays its input past the output the IDRNN predicts: ``delay`` (or
+            ``horizon``) below that dead time, so the output motor learning drives to the
+            target does not depend on the action it learns (Algorithm 2, the paper's "fails
+            at controlling delayed systems"); or ``dead_time`` not the plant's.
 
         Examples
         --------
@@ -424,14 +456,26 @@ class IDRNN(StatefulController):
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", lo)
         params.setdefault("u_max", hi)
+        dead = getattr(plant, "delay", 0)
+        if through_dead_time(params, dead, params.get("preset", "default")):
+            params["dead_time"] = dead
         ctrl = cls(n_y=plant.n_y, n_u=plant.n_u, **params)
-        warn_if_short_of_dead_time("IDRNN.for_plant", plant, ctrl.lookahead, 1)
+        if not ctrl.dead_time:
+            warn_if_short_of_dead_time("IDRNN.for_plant", plant, ctrl.lookahead, 1)
+        elif dead and ctrl.dead_time != dead:
+            warnings.warn(f"IDRNN.for_plant: dead_time={ctrl.dead_time} on {plant.name}, whose "
+                          f"input is delayed {dead} ticks: Algorithm 2 through the dead time "
+                          f"needs the plant's to the tick (one tick off either way, it tracked "
+                          f"none of 70 rnn-delayed tuning draws); pass dead_time={dead}",
+                          UserWarning, stacklevel=2)
         return ctrl
 
     # --- set-up -----------------------------------------------------------------------------
     def _layout(self) -> dict[str, tuple[int, ...]]:
         n, q = self.n_r, self.controlled.size
         layout = {"v_r": (n,), "v_p": (self.n_y,), "v_a": (self.n_u,)}
+        if self.dead_time:  # the actions on their way, u[k-1-D] .. u[k-2] (v_a is u[k-1])
+            layout["pipeline"] = (self.dead_time, self.n_u)
         weights = {"W_pr": (self.n_y, n), "W_ar": (self.n_u, n)}
         if self.lookahead:
             weights["W_fr"] = (q, n)
@@ -499,31 +543,35 @@ class IDRNN(StatefulController):
         w = self._weights
         return w.W_fr if self.lookahead else w.W_pr[self.controlled]
 
-    def _motor(self, y: np.ndarray, r: np.ndarray, tick: int):
-        """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)) at ``tick``, with the
-        measurement ``y[k]`` for the ``innovation`` feedback.
+    def _motor(self, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.ndarray,
+               v_p: np.ndarray, error: np.ndarray | None = None):
+        """Algorithm 2 line 8 and the RLS gain of line 9 (pure, O(n_r^2)) at ``tick`` from the
+        activity ``v_r, v_p`` (the state's, or rolled through the dead time), with the
+        measurement ``y[k]`` for the ``innovation`` feedback (``error``: the perception's
+        error on it, when given).
 
         Returns the drive ``W_rr s(v_r) + W_rp v_p``, the motor target, and the RLS gain
         (:class:`~ideomotor_ctrl.rls.Gain`); both ``None`` when motor learning is off.
         """
         s = self.state
-        h = self.reservoir.drive(s.v_r, s.v_p, self.W_rp, out=self._h)
+        h = self.reservoir.drive(v_r, v_p, self.W_rp, out=self._h)
         if not self.learn or tick < self.warmup:
             return h, None, None
         W = self._readout()
         M = np.dot(W, self.W_ra)
         if self.motor_gate and _smallest_gain(M) < self.motor_gate:
             return h, None, None
-        base = np.dot(W, self.reservoir.advance(s.v_r, h, out=self._v_new))
+        base = np.dot(W, self.reservoir.advance(v_r, h, out=self._v_new))
         resid = r - base
         if self.innovation and not self.lookahead:  # r - beta (y[k] - yhat[k])
-            yhat = base + self.reservoir.tau * np.dot(M, s.v_a)
-            resid -= self.innovation * (y[self.controlled] - yhat)
+            if error is None:
+                error = y[self.controlled] - (base + self.reservoir.tau * np.dot(M, s.v_a))
+            resid -= self.innovation * error
         if self.motor_target == "derivation":
             resid /= self.reservoir.tau
         target = self._limit(np.dot(self._inverse(M), resid))
         try:
-            k = rls.gain(s.P_a, s.v_r, self._mu(self.mu_a, tick), self.lambda_a,
+            k = rls.gain(s.P_a, v_r, self._mu(self.mu_a, tick), self.lambda_a,
                          self.regularizer, self._work)
         except rls.NumericalFault:
             if not self.p_reset:
@@ -532,6 +580,43 @@ class IDRNN(StatefulController):
         if self.p_reset and not (k.denom > 0.0 and math.isfinite(k.denom)):
             return h, None, "reset"  # P_a lost definiteness: no motor step, P_a reset
         return h, target, k
+
+    def _through_dead_time(self, y: np.ndarray):
+        """The activity motor learning and the action use with ``dead_time = D > 0`` (pure,
+        O(D n_r^2)).
+
+        Line 11 on the state's reservoir with the action the plant acts on now, ``u[k-1-D]``
+        (the oldest in the pipeline), so that reservoir sees what the plant sees, then line 15
+        with ``y[k]``; from there line 11 again ``D - 1`` times with the actions on their way,
+        ``u[k-D] .. u[k-2]``, and the perception's own prediction for ``v_p``: the activity of
+        tick ``k + D - 1``, from which the action ``u[k-1]`` gives the prediction of
+        ``y[k + D]``.  The read-out is the one before it learns ``y[k]``.
+
+        Returns the reservoir of tick ``k`` and its prediction of ``y[k]`` (line 13's ``v_r``
+        and its error), and the rolled ``v_r, v_p``.
+        """
+        s, res, W_pr = self.state, self.reservoir, self._weights.W_pr
+        inputs = np.empty(self.n_y + self.n_u)
+        inputs[: self.n_y], inputs[self.n_y :] = s.v_p, s.pipeline[0]
+        v_now = res.step(s.v_r, inputs)  # line 11, with the action the plant acts on now
+        prediction = np.dot(W_pr, v_now)
+        v, v_p = v_now.copy(), (1.0 - self.alpha) * prediction + self.alpha * y  # line 15
+        for u in s.pipeline[1:]:  # line 11 with the actions on their way, v_p predicted
+            inputs[: self.n_y], inputs[self.n_y :] = v_p, u
+            res.step(v, inputs, out=v)
+            v_p = np.dot(W_pr, v)
+        return v_now, prediction, v, v_p
+
+    def _rolled(self, y: np.ndarray):
+        """The activity ``v_r, v_p`` of lines 8-9 and 11 and the perception's error for the
+        innovation: the state's, or rolled through the dead time (:meth:`_through_dead_time`)
+        with the reservoir of tick ``k`` and its prediction."""
+        s = self.state
+        if not self.dead_time:
+            return s.v_r, s.v_p, None, None, None
+        v_now, prediction, v, v_p = self._through_dead_time(y)
+        c = self.controlled
+        return v, v_p, y[c] - prediction[c], v_now, prediction
 
     def _reset_p(self, name: str) -> None:
         """``P <- eta I`` (the ``p_reset`` remedy); counted in ``p_resets``."""
@@ -659,12 +744,13 @@ class IDRNN(StatefulController):
         y = np.asarray(y, dtype=float).reshape(self.n_y)
         r = np.asarray(r, dtype=float)
         tick = self.tick
-        h, target, k = self._motor(y, r, tick)
-        v_new = self.reservoir.advance(s.v_r, h + np.dot(self.W_ra, s.v_a))
+        v_r, v_p, error, _, _ = self._rolled(y)
+        h, target, k = self._motor(y, r, tick, v_r, v_p, error)
+        v_new = self.reservoir.advance(v_r, h + np.dot(self.W_ra, s.v_a))
         W_ar = self._weights.W_ar
         if target is None:
             return self._action(v_new, W_ar, tick)
-        err = target - np.dot(W_ar, s.v_r)
+        err = target - np.dot(W_ar, v_r)
         u = np.dot(W_ar, v_new)
         u += err * (float(np.dot(k.g, v_new)) / k.denom)
         u += self._explore_at(tick)
@@ -686,18 +772,23 @@ class IDRNN(StatefulController):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         learn, lookahead = self.learn, self.lookahead
         try:
-            h, target, k = self._motor(y, r, tick)  # the exact gain can fault here too
+            v_r, v_p, error, v_now, prediction = self._rolled(y)
+            h, target, k = self._motor(y, r, tick, v_r, v_p, error)  # the gain can fault too
             if isinstance(k, str):
                 self._reset_p("P_a")
             if target is not None:  # lines 8-9
-                rls.rls_step(s.P_a, s.W_ar, target, s.v_r, mu=self._mu(self.mu_a, tick),
+                rls.rls_step(s.P_a, s.W_ar, target, v_r, mu=self._mu(self.mu_a, tick),
                              lam=self.lambda_a, regularizer=self.regularizer,
                              symmetrize=self.symmetrize, work=self._work, precomputed=k,
                              forgetting=self.forgetting, trace_max=self.p_a_trace_max)
             h += np.dot(self.W_ra, s.v_a)  # line 11, with the previous action
-            self.reservoir.advance(s.v_r, h, out=s.v_r)
             W = self._weights
-            prediction = np.dot(W.W_pr, s.v_r)
+            if self.dead_time:  # the action's activity; the state's reservoir is tick k's
+                v_act = self.reservoir.advance(v_r, h)
+                s.v_r[...] = v_now
+            else:
+                v_act = self.reservoir.advance(s.v_r, h, out=s.v_r)
+                prediction = np.dot(W.W_pr, s.v_r)
             if learn:  # line 13 [14-15]
                 self._guarded(s.P_p, s.W_pr, y, s.v_r, self._mu(self.mu_p, tick),
                               self._lambda(self.lambda_p, tick), "P_p")
@@ -713,7 +804,10 @@ class IDRNN(StatefulController):
         v_p = np.dot(W.W_pr, s.v_r, out=s.v_p)  # line 15 [17]
         v_p *= 1.0 - self.alpha
         v_p += self.alpha * y
-        self._action(s.v_r, W.W_ar, tick, out=s.v_a)  # line 16 [19]
+        if self.dead_time:  # u[k-1] joins the actions on their way
+            s.pipeline[:-1] = s.pipeline[1:]
+            s.pipeline[-1] = s.v_a
+        self._action(v_act, W.W_ar, tick, out=s.v_a)  # line 16 [19]
         if self._widening and tick >= self.warmup:
             self._widen(s.v_a)
         if learn:
@@ -721,6 +815,8 @@ class IDRNN(StatefulController):
         self._signals = {"prediction": prediction, "perception": v_p}
         if lookahead:
             self._signals["future"] = np.dot(W.W_fr, s.v_r)  # [18]
+        elif self.dead_time:  # the prediction of y[k + dead_time] the action was chosen on
+            self._signals["future"] = np.dot(W.W_pr, v_act)
         # NaN while motor learning is off (warm-up, gate, reset), so a record keeps its shape
         self._signals["motor_target"] = (np.full(self.n_u, math.nan) if target is None
                                          else target)
@@ -797,6 +893,6 @@ class IDRNN(StatefulController):
             {k: v for k, v in self._weights.layout.items() if k.startswith("W_")})
         for name in twin._frozen_weights.layout:
             getattr(twin._frozen_weights, name)[...] = getattr(self._weights, name)
-        for name in ("v_r", "v_p", "v_a"):
+        for name in twin.state.layout:
             getattr(twin.state, name)[...] = getattr(self.state, name)
         return twin

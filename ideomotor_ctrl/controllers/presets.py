@@ -6,11 +6,13 @@ N(0, 1.5^2) with n_r = 100, spectral radius about 15), the motor target misses t
 tau, and P loses symmetry in float64.  Symmetrisation is off there too, as printed.
 
 ``DEFAULT`` is the best configuration measured (issue 3), one set for every plant
-(plant-specific, as in the paper: only ``delay``, ``lambda_f`` and which algorithm; ``kappa``,
-``gamma`` and ``sigma`` follow the algorithm, :data:`BY_ALGORITHM`).  It is PAPER-NOTES.md's
-"simpler set" (chosen there on screening seeds) with line 1 of Algorithm 1 batched every 10
-ticks, plus seven changes found by studying why runs fail (``comparisons/quality/diagnosis.md``)
-and kept because they helped on tuning seeds, one at a time
+(plant-specific, as in the paper: only ``delay``, ``lambda_f`` and which algorithm, and the
+plant's dead time where it has one; ``kappa``, ``gamma``, ``sigma``, ``tau``, ``alpha`` and
+``lambda_p`` follow the algorithm, :data:`BY_ALGORITHM`).  A plant with a dead time runs
+Algorithm 2 through it (``dead_time``, not in the paper) in place of the paper's Algorithm 3.
+It is PAPER-NOTES.md's "simpler set" (chosen there on screening seeds) with line 1 of
+Algorithm 1 batched every 10 ticks, plus seven changes found by studying why runs fail
+(``comparisons/quality/diagnosis.md``) and kept because they helped on tuning seeds, one at a time
 (``comparisons/quality/selection.md``): the ``innovation`` feedback, ``kappa = 0.3`` and
 ``gamma = 0.3`` for Algorithm 2, ``sigma = 0.8`` for Algorithm 3, an action range that
 starts at ``|u| <= 10`` and widens where the action holds a limit (``u_start``,
@@ -43,6 +45,15 @@ mu_p, mu_a               1e-10 (1e-6, 1e-3)    the largest single gain: the non-
 sigma                    None (1.5): 1.0 for   a less chaotic reservoir (with sqrt_n scaling);
                          Algorithm 2, 0.8 for  calmer still for Algorithm 3, whose future
                          Algorithm 3           read-out predicts delay ticks ahead
+                                               (selection.md)
+dead_time                the plant's (0)       a plant with a dead time (rnn-delayed): Algorithm
+                                               2 through it, the actions on their way exact; on
+                                               70 tuning draws below 0.05 .67 against
+                                               Algorithm 3's .40; to the tick (49 or 51: none)
+                                               (selection.md, the dead time rows)
+alpha, lambda_p          None (0.5, 0.99):     through the dead time the perception is rolled
+                         0, 0.999 through the  on its own predictions, so it learns on them,
+                         dead time             and averages 10x longer: TODO-NUM
                                                (selection.md)
 mu_f                     1e-3 (not given)      W_fr overfits at 1e-6 on rnn-delayed
 regularizer              "safe" ("first-order")  item 6: P - mu P^2 while mu ||P||_inf <= 1/2,
@@ -165,6 +176,7 @@ COMMON = {
     "widen_after": 0,
     "p_a_trace_max": math.inf,
     "forgetting_schedule": None,
+    "dead_time": 0,
 }
 
 #: Options added after the stored tables under ``comparisons/`` were made, at the value that
@@ -173,7 +185,7 @@ COMMON = {
 #: does not make thousands of stored runs stale; any other value, or a default changed to
 #: another value, does.  A fingerprint never covers the code either: an option's neutral
 #: value must leave the numbers as they were (``test_a_neutral_option_leaves_the_run_as_it_was``).
-NEUTRAL = {"forgetting_schedule": None}
+NEUTRAL = {"forgetting_schedule": None, "dead_time": 0}
 
 PAPER_LITERAL = COMMON | {
     "sigma": 1.5,
@@ -218,37 +230,75 @@ DEFAULT = COMMON | {
     "p_reset": True,
     "p_a_trace_max": 1e10,
     "tau": None,  # BY_ALGORITHM
+    "alpha": None,  # BY_ALGORITHM
+    "lambda_p": None,  # BY_ALGORITHM
 }
 
 PRESETS = {"default": DEFAULT, "paper-literal": PAPER_LITERAL}
 
-#: The values a ``None`` of a preset takes, by algorithm (Algorithm 3 also when ``horizon > 0``).
-BY_ALGORITHM = {"instantaneous": {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0, "tau": 0.15},
-                "delayed": {"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1}}
+_PERCEPTION = {"alpha": 0.5, "lambda_p": 0.99}  # the paper's
+_INSTANTANEOUS = {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0, "tau": 0.15}
+
+#: The values a ``None`` of a preset takes, by algorithm: Algorithm 2 (``instantaneous``),
+#: Algorithm 3 (``delayed``, also when ``horizon > 0``) and Algorithm 2 through a dead time
+#: (``dead-time``, ``dead_time > 0``), whose perception is rolled through it, so it learns
+#: from its own predictions (``alpha = 0``) and averages over 10x more ticks.
+BY_ALGORITHM = {"instantaneous": _INSTANTANEOUS | _PERCEPTION,
+                "delayed": {"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION,
+                "dead-time": _INSTANTANEOUS | {"alpha": 0.0, "lambda_p": 0.999}}
 
 
-def by_algorithm(params: dict, *, delayed: bool) -> dict:
-    """``params`` with each ``None`` of :data:`BY_ALGORITHM`'s keys replaced by the value for
-    Algorithm 3 (``delayed``) or Algorithm 2.
+def algorithm(params: dict, delay: int = 0) -> str:
+    """The :data:`BY_ALGORITHM` key of an IDRNN with ``params`` and ``delay``.
 
     Examples
     --------
-    >>> by_algorithm(DEFAULT, delayed=True)["kappa"], by_algorithm(DEFAULT, delayed=False)["kappa"]
-    (0.1, 0.3)
+    >>> algorithm({"horizon": 0}), algorithm({"horizon": 2}), algorithm({"dead_time": 50})
+    ('instantaneous', 'delayed', 'dead-time')
     """
-    values = BY_ALGORITHM["delayed" if delayed else "instantaneous"]
+    if delay or params.get("horizon"):
+        return "delayed"
+    return "dead-time" if params.get("dead_time") else "instantaneous"
+
+
+def through_dead_time(params, dead_time: int, preset: str = "default") -> bool:
+    """Whether an IDRNN of ``preset`` given ``params`` (names) runs Algorithm 2 through a
+    plant's ``dead_time``: the default preset does unless ``params`` choose the algorithm
+    (``delay``, ``horizon`` or ``dead_time``); the paper-literal preset never does.
+
+    Examples
+    --------
+    >>> through_dead_time({}, 50), through_dead_time({"delay": 55}, 50), through_dead_time({}, 0)
+    (True, False, False)
+    """
+    return bool(dead_time) and preset == "default" and not (
+        {"delay", "horizon", "dead_time"} & set(params))
+
+
+def by_algorithm(params: dict, *, algorithm: str) -> dict:
+    """``params`` with each ``None`` of :data:`BY_ALGORITHM`'s keys replaced by the value for
+    ``algorithm``.
+
+    Examples
+    --------
+    >>> [by_algorithm(DEFAULT, algorithm=a)["kappa"] for a in ("delayed", "instantaneous")]
+    [0.1, 0.3]
+    """
+    values = BY_ALGORITHM[algorithm]
     return params | {k: v for k, v in values.items() if params.get(k) is None}
 
 
 def resolve(params: dict, *, delay: int = 0, preset: str = "default") -> dict:
     """Every parameter an IDRNN of ``preset`` with ``params`` and ``delay`` runs with: the
     preset updated by ``params``, each ``None`` of :data:`BY_ALGORITHM` filled for its
-    algorithm (Algorithm 3 where ``delay`` or ``horizon`` is positive).
+    algorithm (:func:`algorithm`).
 
     Examples
     --------
     >>> resolve({}, delay=20)["tau"], resolve({})["tau"], resolve({"horizon": 2})["tau"]
     (0.1, 0.15, 0.1)
+    >>> resolve({"dead_time": 50})["alpha"], resolve({})["alpha"]
+    (0.0, 0.5)
     """
     p = PRESETS[preset] | params
-    return by_algorithm(p, delayed=bool(delay or p["horizon"]))
+    return by_algorithm(p, algorithm=algorithm(p, delay))

@@ -32,7 +32,7 @@ import numpy as np
 
 from .. import plants as plant_registry
 from ..controllers.idrnn import IDRNN
-from ..controllers.presets import resolve
+from ..controllers.presets import resolve, through_dead_time
 from ..metrics import running_away
 from ..seeding import seed_streams
 from ..simulate import simulate
@@ -53,6 +53,7 @@ class PlantCase:
     paper_figure: float | None = None
     paper_note: str = ""
     burst_from: int = 1000  # the first tick of the burst windows (:func:`burst_window`)
+    dead_time: int = 0  # the plant's input delay, which the default runs Algorithm 2 through
 
 
 CASES = [
@@ -62,7 +63,8 @@ CASES = [
     PlantCase("linear-oscillator", 3000, delay=20, lambda_f=0.995, paper_eta=1e-4,
               paper_note="Fig. 5 (no figure given)"),
     PlantCase("rnn-delayed", 6000, delay=55, paper_eta=1e4,
-              paper_note="Fig. 6: converges after about 4000 ticks", burst_from=4000),
+              paper_note="Fig. 6: converges after about 4000 ticks", burst_from=4000,
+              dead_time=50),
 ]
 
 #: A run's ``worst_window``: its largest mean error over ``BURST_WINDOW`` ticks from the case's
@@ -102,7 +104,13 @@ class ControllerSpec:
 @dataclass(frozen=True)
 class IDRNNFactory:
     """A picklable IDRNN factory for :func:`run_one`: the preset, ``params`` and the case's
-    plant-specific settings (``delay``, ``lambda_f``; the paper's ``eta`` for paper-literal)."""
+    plant-specific settings (``delay``, ``lambda_f``; the paper's ``eta`` for paper-literal).
+
+    The default preset runs a case with a dead time through it (Algorithm 2 with the case's
+    ``dead_time``, in place of the paper's Algorithm 3 with ``delay``) unless ``params`` choose
+    the algorithm themselves: a ``delay`` or ``horizon``, or a ``dead_time`` (0: the case's
+    Algorithm 3).
+    """
 
     params: tuple = ()
     preset: str = "default"
@@ -111,7 +119,11 @@ class IDRNNFactory:
         return IDRNN(preset=self.preset, seed=seed, **self._params(case))
 
     def _params(self, case: PlantCase) -> dict:
-        kw = {"delay": case.delay}
+        kw, given = {"delay": case.delay}, dict(self.params)
+        if through_dead_time(given, case.dead_time, self.preset):
+            kw = {"delay": 0, "dead_time": case.dead_time}
+        elif given.get("dead_time") and "delay" not in given:
+            kw["delay"] = 0  # a dead time given runs Algorithm 2 through it
         if case.lambda_f is not None:
             kw["lambda_f"] = case.lambda_f
         if self.preset == "paper-literal":

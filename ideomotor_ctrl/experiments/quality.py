@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import csv
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -70,6 +71,10 @@ DIAGNOSIS_SEEDS = 40
 UNBOUNDED = {"p_a_trace_max": math.inf}  # motor learning's P_a winds up freely
 PAPER_TAU = {"tau": 0.1}  # the paper's reservoir time step, a slower reservoir
 FAST_TAU = {"tau": 0.15}  # Algorithm 2's
+#: The paper's delayed IDRNN on a plant with a dead time (rnn-delayed: Algorithm 3 with delta
+#: 55), in place of the default's Algorithm 2 through the dead time: every row of the selection
+#: and attempts made for it before the dead-time form keeps it.
+ALGORITHM_3 = {"dead_time": 0}
 
 #: The scheduled forgetting measured (``forgetting_schedule``: final factor, ticks).
 SCHEDULE = (0.999, 2000)
@@ -102,11 +107,14 @@ VARIANTS = [
      "near 1e11)"),
     ("+ directional forgetting", {"forgetting": "directional"},
      "RLS forgets only along the observation (no estimator wind-up)"),
+    ("Algorithm 3", ALGORITHM_3, "rnn-delayed: the paper's delayed IDRNN (delta 55) in place of "
+     "Algorithm 2 through the dead time"),
     ("+ forgetting schedule", {"forgetting_schedule": SCHEDULE},
      "lambda_p and lambda_f rise to 0.999 over the 2000 ticks after the warm-up (scheduled "
      "forgetting)"),
-    ("+ delayed candidate", {"mu_f": 1e-2, "lambda_f": 0.995, "lambda_a": 0.95},
-     "best of `ideomotor-ctrl tune rnn-delayed` on tuning seeds 1000-1008 (one set for all)"),
+    ("+ delayed candidate", ALGORITHM_3 | {"mu_f": 1e-2, "lambda_f": 0.995, "lambda_a": 0.95},
+     "best of `ideomotor-ctrl tune rnn-delayed` on tuning seeds 1000-1008 (one set for all; "
+     "Algorithm 3 on rnn-delayed)"),
 ]
 
 #: A candidate reported on every test seed of the plants it is meant for (not the default:
@@ -157,7 +165,7 @@ PREVIOUS = {"innovation": 0.0, "kappa": 0.1, "gamma": 0.1} | FIXED_10 | BEFORE_C
 LIMIT_100 = {"u_min": -100.0, "u_max": 100.0, "u_start": math.inf}
 RANDOM = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
 DELAYED = ("linear-oscillator", "rnn-delayed")
-SELECTION = [
+SELECTION = [(label, ALGORITHM_3 | over, what, plants) for label, over, what, plants in [
     ("previous default", PREVIOUS, "innovation 0, kappa 0.1", RANDOM),
     ("+ innovation 0.5", PREVIOUS | {"innovation": 0.5}, "line 8 aims at r - 0.5 (y - yhat)",
      RANDOM),
@@ -191,12 +199,25 @@ SELECTION = [
     ("delayed: du_max 1", {"du_max": 1.0},
      "Algorithm 3's actions rate-limited, abs(u[k] - u[k-1]) <= 1", DELAYED),
     ("delayed: du_max 0.5", {"du_max": 0.5}, "the same, half the rate", DELAYED),
-]
+]] + [(f"dead time: {label}", over, what, ("rnn-delayed",)) for label, over, what in [
+    ("Algorithm 2 through it", {"alpha": 0.5, "lambda_p": 0.99}, "Algorithm 2 with dead_time "
+     "50 in place of Algorithm 3: its reservoir takes the action the plant acts on, and a copy "
+     "rolled on through the dead time with the actions on their way gives the action "
+     "(Algorithm 2's alpha 0.5 and lambda_p 0.99)"),
+    ("+ alpha 0", {"lambda_p": 0.99}, "the perception learns from its own predictions, as it "
+     "is rolled"),
+    ("+ lambda_p 0.999 (default)", {}, "the perception forgets 10x slower: the default"),
+    ("alpha 0.5", {"alpha": 0.5}, "lambda_p 0.999 alone"),
+    ("no innovation", {"innovation": 0.0}, "line 8 aims at r itself"),
+    ("dead_time 49", {"dead_time": 49}, "one tick short of the plant's dead time"),
+    ("dead_time 51", {"dead_time": 51}, "one tick past it"),
+]]
 
 #: What else was tried on the two bars the default missed (attempts.md; rnn-oscillatory's
 #: missed before tau 0.15), on the tuning seeds of the selection: (label, overrides of the default,
 #: what, plant).  None was adopted.
-ATTEMPTS = [(f"tried: {label}", over, what, "rnn-delayed") for label, over, what in [
+ATTEMPTS = [(f"tried: {label}", ALGORITHM_3 | over, what, "rnn-delayed")
+            for label, over, what in [
     ("lambda_f 0.995", {"lambda_f": 0.995}, "the future read-out forgets 2x slower"),
     ("lambda_f 0.999", {"lambda_f": 0.999}, "10x slower"),
     ("lambda_f 0.999, mu_f 1e-4", {"lambda_f": 0.999, "mu_f": 1e-4}, "and less regularised"),
@@ -269,7 +290,7 @@ SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plan
 #: selection.md's last section.
 MORE_SEEDS_ROWS = ("+ tau 0.15", "delayed: sigma 0.7", "tried: lambda_f 0.995",
                    "tried: mu_f 3e-4", "tried: gamma 0.2", "tried: gamma 0.2, mu_f 3e-4",
-                   "tried: delay 51", "tried: delay 50")
+                   "tried: delay 51", "tried: delay 50", "dead time: + lambda_p 0.999 (default)")
 DEFAULT_ROW, MORE_SEEDS = "+ tau by algorithm", range(1070, 1270)
 #: Where the pairs of that section are counted: below 0.01 on linear-oscillator, whose draws
 #: nearly all end below its bar's 0.05 (the selection chose its tau on 0.01), else the bar's.
@@ -464,8 +485,6 @@ def bar_status(plant: str, s: dict) -> tuple[str, bool]:
 
 def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False) -> list[Path]:
     """Run (what is missing of) the experiment and write its tables; returns the paths."""
-    from dataclasses import replace
-
     seeds = (2 if quick else 100) if seeds is None else seeds
     if seeds < 1:
         raise ValueError(f"seeds={seeds} must be >= 1")
@@ -840,7 +859,8 @@ DELAYED_TAIL = 1000
 
 
 def diagnose_delayed(args) -> dict:
-    """One run of the default delayed IDRNN with diagnostics, and the facts of its draw.
+    """One run of the default delayed IDRNN (Algorithm 3, with the paper's delta, not the
+    default's Algorithm 2 through the dead time) with diagnostics, and the facts of its draw.
 
     Over the last :data:`DELAYED_TAIL` ticks: the future read-out's error (``W_fr v_r[k]``
     against the ``y[k + delay]`` it predicts) and the spread of the motor gain
@@ -856,6 +876,7 @@ def diagnose_delayed(args) -> dict:
     from ..plants.random_rnn import regime
 
     case, seed = args
+    case = replace(case, dead_time=0)  # Algorithm 3, the paper's delayed IDRNN
     ctrl, run, plant = _diagnosed_run(case, seed, ("motor_gain", "future", "reservoir"))
     d = ctrl.delay
     tail = min(DELAYED_TAIL, case.steps - d - d)  # room for d lags of u before the tail
@@ -1022,7 +1043,11 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, roundoff) -
         "test runs that end below the bar's threshold (0.01, or 0.05 where the bar has no "
         "0.01), how many had " + BURST_TEXT + ": the error at the end does not show it.") + [
         f"Default preset: {spec_for(DEFAULT).settings} (None: the value of Algorithm 2 or 3, "
-        f"presets.BY_ALGORITHM = {BY_ALGORITHM}).",
+        f"presets.BY_ALGORITHM = {BY_ALGORITHM}). On "
+        + ", ".join(f"{c.plant}, Algorithm 2 through its dead time of {c.dead_time} ticks "
+                    f"(dead_time={c.dead_time}) in place of the paper's Algorithm 3 with "
+                    f"delta {c.delay} (ablation.md's row 'Algorithm 3')"
+                    for c in cases if c.dead_time) + ".",
         "",
         "| plant | test seeds | test | bar | bar met | burst | tuning seeds | tuning |",
         "|---|---|---|---|---|---|---|---|",
@@ -1079,7 +1104,8 @@ def _dead_time_section(rows, cases, test) -> list[str]:
     gained, lost = _only_below(g, base, threshold)
     s = _summary(g, "rnn-delayed")
     return ["", f"A setting of the plant, not adopted ({DEAD_TIME_ROW}: "
-            + ", ".join(f"{k}={v}" for k, v in _overrides(DEAD_TIME_ROW).items())
+            + ", ".join(f"{k}={v}" for k, v in _overrides(DEAD_TIME_ROW).items()
+                        if k not in ALGORITHM_3) + " with Algorithm 3"
             + f", the dead time + 1 in place of the paper's {case.delay}: the delayed row "
             "best on both sets of tuning seeds, selection.md's last section), on the same "
             "test seeds; pairs: the draws below "
@@ -1170,7 +1196,8 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
         "algorithms; the rows above '+ widening range' keep the range at 10, the rows above "
         "'+ P_a trace cap' leave P_a unbounded and the rows above '+ tau 0.15' keep the "
         "paper's tau 0.1, as the defaults of their time did) and the "
-        "delayed rows change the default of Algorithm 3. "
+        "delayed rows change the default of Algorithm 3, which rnn-delayed ran until the "
+        "'dead time' rows: Algorithm 2 through the plant's dead time, rnn-delayed's default. "
         + CELL_TEXT) + [
         "| step | what | " + " | ".join(c.plant for c in cases) + " |",
         "|---|---|" + "---|" * len(cases),
@@ -1222,7 +1249,8 @@ def _write_selection(path, rows, cases, picked, cmd, robust, more) -> Path:
             cells += [_cell(_summary(g, c.plant)), "-" if label == DEFAULT_ROW else
                       "{} / {}".format(*_only_below(g, default, PAIRED_AT.get(
                           c.plant, bar_threshold(c.plant))))]
-        name = label.removeprefix("tried: ") + (" (the default)" if label == DEFAULT_ROW else "")
+        name = label.removeprefix("tried: ") + (" (Algorithm 3's default)"
+                                                if label == DEFAULT_ROW else "")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -1240,7 +1268,10 @@ def _write_attempts(path, rows, picked, cmd) -> Path:
     lines = _header(
         "What else was tried on the bars the default missed: tuning seeds, none adopted", cmd,
         "Each row changes one thing of the default (all else as the default) on the tuning "
-        "seeds of selection.md. The failures follow the plant draw, not one setting, and a "
+        "seeds of selection.md; on rnn-delayed it changes Algorithm 3, the delayed IDRNN "
+        "with delta 55 (the default there until Algorithm 2 through the dead time, "
+        "selection.md's 'dead time' rows). The failures follow the plant draw, not one "
+        "setting, and a "
         "failing delayed run is unpredictable 55 ticks ahead even in hindsight; the delayed "
         "draws that grow a state error over the dead time are rarely tracked: diagnosis.md. "
         + CELL_TEXT)
