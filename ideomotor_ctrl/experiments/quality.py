@@ -75,6 +75,8 @@ FAST_TAU = {"tau": 0.15}  # Algorithm 2's
 #: 55), in place of the default's Algorithm 2 through the dead time: every row of the selection
 #: and attempts made for it before the dead-time form keeps it.
 ALGORITHM_3 = {"dead_time": 0}
+#: Its row of ablation.md, reported on rnn-delayed's test seeds too (bars.md).
+ALGORITHM_3_ROW = "Algorithm 3"
 
 #: The scheduled forgetting measured (``forgetting_schedule``: final factor, ticks).
 SCHEDULE = (0.999, 2000)
@@ -107,7 +109,7 @@ VARIANTS = [
      "near 1e11)"),
     ("+ directional forgetting", {"forgetting": "directional"},
      "RLS forgets only along the observation (no estimator wind-up)"),
-    ("Algorithm 3", ALGORITHM_3, "rnn-delayed: the paper's delayed IDRNN (delta 55) in place of "
+    (ALGORITHM_3_ROW, ALGORITHM_3, "rnn-delayed: the paper's delayed IDRNN (delta 55) in place of "
      "Algorithm 2 through the dead time"),
     ("+ forgetting schedule", {"forgetting_schedule": SCHEDULE},
      "lambda_p and lambda_f rise to 0.999 over the 2000 ticks after the warm-up (scheduled "
@@ -500,7 +502,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     check_disjoint(picked["random"] + picked["delayed"], test)
     plan = [("default", test)] + [(v[0], ablation) for v in VARIANTS[1:]] + [
         ("default", tuning), (CANDIDATE, test, CANDIDATE_PLANTS),
-        (DEAD_TIME_ROW, test, ["rnn-delayed"])] + [
+        (DEAD_TIME_ROW, test, ["rnn-delayed"]), (ALGORITHM_3_ROW, test, ["rnn-delayed"])] + [
         (label, picked[group], [p for p in plants if p in members])
         for label, _, _, plants in SELECTION
         for group, members in (("random", RANDOM), ("delayed", DELAYED))
@@ -1088,31 +1090,42 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, roundoff) -
                 s = _summary(g, c.plant)
                 lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | "
                              f"{'yes' if bar_status(c.plant, s)[1] else 'NO'} |")
-    lines += _dead_time_section(rows, cases, test)
+    lines += _delayed_sections(rows, cases, test)
     path.write_text("\n".join(lines + _roundoff_section(rows, cases, test, *roundoff)) + "\n")
     return path
 
 
-def _dead_time_section(rows, cases, test) -> list[str]:
-    """:data:`DEAD_TIME_ROW` on rnn-delayed's test seeds, paired with the default."""
-    case = next((c for c in cases if c.plant == "rnn-delayed"), None)
-    g = _group(rows, DEAD_TIME_ROW, "rnn-delayed", test) if case else []
+def _paired_section(rows, test, label: str, intro: str) -> list[str]:
+    """``label`` on rnn-delayed's test seeds, paired with the default, after ``intro``."""
+    g = _group(rows, label, "rnn-delayed", test)
     if not g:
         return []
     base = _group(rows, "default", "rnn-delayed", test)
     threshold = bar_threshold("rnn-delayed")
     gained, lost = _only_below(g, base, threshold)
     s = _summary(g, "rnn-delayed")
-    return ["", f"A setting of the plant, not adopted ({DEAD_TIME_ROW}: "
-            + ", ".join(f"{k}={v}" for k, v in _overrides(DEAD_TIME_ROW).items()
-                        if k not in ALGORITHM_3) + " with Algorithm 3"
-            + f", the dead time + 1 in place of the paper's {case.delay}: the delayed row "
-            "best on both sets of tuning seeds, selection.md's last section), on the same "
-            "test seeds; pairs: the draws below "
-            f"{threshold:g} with it only / with the default only:", "",
+    return ["", f"{intro}, on the same test seeds; pairs: the draws below {threshold:g} with it "
+            "only / with the default only:", "",
             "| plant | test seeds | test | pairs | bar met |", "|---|---|---|---|---|",
             f"| rnn-delayed | {len(g)} | {_cell(s)} | {gained} / {lost} | "
             f"{'yes' if bar_status('rnn-delayed', s)[1] else 'NO'} |"]
+
+
+def _delayed_sections(rows, cases, test) -> list[str]:
+    """The paper's Algorithm 3 (:data:`ALGORITHM_3`) and :data:`DEAD_TIME_ROW` on rnn-delayed's
+    test seeds, each paired with the default."""
+    case = next((c for c in cases if c.plant == "rnn-delayed"), None)
+    if case is None:
+        return []
+    setting = ", ".join(f"{k}={v}" for k, v in _overrides(DEAD_TIME_ROW).items()
+                        if k not in ALGORITHM_3)
+    return _paired_section(
+        rows, test, ALGORITHM_3_ROW, f"The paper's delayed IDRNN in place of the default's "
+        f"Algorithm 2 through the dead time ({ALGORITHM_3_ROW}: Algorithm 3 with delta "
+        f"{case.delay}, the default on rnn-delayed until the dead-time form)") + _paired_section(
+        rows, test, DEAD_TIME_ROW, f"A setting of the plant, not adopted ({DEAD_TIME_ROW}: "
+        f"{setting} with Algorithm 3, the dead time + 1 in place of the paper's {case.delay}: "
+        "the delayed row best on both sets of tuning seeds, selection.md's last section)")
 
 
 def _roundoff_section(rows, cases, test, other: str | None, again: list | None) -> list[str]:
