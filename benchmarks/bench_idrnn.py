@@ -5,6 +5,10 @@ The floor is the time of the same number of ``n_r x n_r`` BLAS products as one t
 Algorithm 3), measured in the same process, interleaved with the controller's ticks so that a
 noisy shared machine affects both alike.  The printed ratio is what counts, not the seconds.
 
+Through a dead time of ``D`` ticks (``dead_time``) a tick also rolls a copy of the reservoir
+on ``D - 1`` ticks; that floor adds, per rolled tick, the least a reservoir step costs: one
+``tanh`` of ``n_r`` values and one ``n_r x n_r`` matrix-vector product.
+
 Both sides run with one BLAS thread (``threadpoolctl``): at 100 x 100 OpenBLAS's threads only
 contend for a shared 2-core machine.  The default preset applies line 1 every
 ``regularize_every`` ticks; the floor counts the products of the exact algorithm (one ``P^2`` per
@@ -55,6 +59,21 @@ def time_floor(n: int, products: int, repeats: int = 2000) -> float:
     return float(np.median(samples))
 
 
+def time_roll(n: int, steps: int, repeats: int = 200) -> float:
+    """Median time of ``steps`` rolled reservoir ticks at their least: ``tanh`` of ``n`` values
+    and one ``n x n`` matrix-vector product each (seconds)."""
+    rng = np.random.default_rng(0)
+    W, v, out = rng.normal(size=(n, n)) / n, rng.normal(size=n), np.empty(n)
+    samples = []
+    for _ in range(repeats // 10):
+        t0 = time.perf_counter()
+        for _ in range(10):
+            for _ in range(steps):
+                np.dot(W, np.tanh(v), out=out)
+        samples.append((time.perf_counter() - t0) / 10)
+    return float(np.median(samples))
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=3000)
@@ -68,6 +87,8 @@ def main(argv=None) -> None:
          "linear-oscillator", 3),
         ("delayed IDRNN, line 1 every tick",
          lambda: ic.IDRNN(seed=0, delay=20, warmup=0, regularize_every=1), "linear-oscillator", 3),
+        ("IDRNN through a dead time of 50", lambda: ic.IDRNN(seed=0, dead_time=50, warmup=0),
+         "rnn-delayed", 2),
     ]
     from threadpoolctl import threadpool_limits
 
@@ -76,16 +97,18 @@ def main(argv=None) -> None:
     for label, make, plant_name, products in cases:
         ratios, ticks_us, floors_us = [], [], []
         for _ in range(args.repeats):
-            floor = time_floor(100, products)
-            tick = time_controller(make(), ic.plants.make(plant_name, seed=1), args.ticks)
-            floor = 0.5 * (floor + time_floor(100, products))
+            ctrl = make()
+            rolled = max(ctrl.dead_time - 1, 0)
+            floor = time_floor(100, products) + (rolled and time_roll(100, rolled))
+            tick = time_controller(ctrl, ic.plants.make(plant_name, seed=1), args.ticks)
+            floor = 0.5 * (floor + time_floor(100, products) + (rolled and time_roll(100, rolled)))
             ratios.append(tick / floor)
             ticks_us.append(tick * 1e6)
             floors_us.append(floor * 1e6)
         print(f"{label:40s} {np.median(ticks_us):10.1f} {np.median(floors_us):11.1f} "
               f"{np.median(ratios):6.2f}")
     print("ratio = controller tick / floor of the same number of 100x100 BLAS products "
-          "(aim: <= 2)")
+          "(and rolled reservoir ticks; aim: <= 2)")
 
 
 if __name__ == "__main__":

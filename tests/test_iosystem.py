@@ -19,9 +19,11 @@ PLANTS = ["rnn-oscillatory", "linear-oscillator", "rnn-delayed"]
 REF = ic.targets.sine(period=100)
 # motor learning starts at tick 100 (default warm-up 500 would leave 500 ticks of babbling)
 OVERRIDES = {"idrnn": {"warmup": 100}, "idrnn-delayed": {"warmup": 100, "delay": 20},
+             "idrnn-dead-time": {"warmup": 100, "dead_time": 4},
              "nepsac-look-ahead": {"look_ahead": True, "Nu": 31}}
-REGISTERED = {"idrnn-delayed": "idrnn", "nepsac-look-ahead": "nepsac"}  # cases of one entry
-FAST = {"idrnn", "idrnn-delayed", "pid"}
+REGISTERED = {"idrnn-delayed": "idrnn", "idrnn-dead-time": "idrnn",  # cases of one entry
+              "nepsac-look-ahead": "nepsac"}
+FAST = {"idrnn", "idrnn-delayed", "idrnn-dead-time", "pid"}
 
 
 def _make(case, plant):

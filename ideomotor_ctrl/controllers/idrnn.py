@@ -149,8 +149,13 @@ class IDRNN(StatefulController):
         (``alpha = 0``) and forgets 10x slower (``lambda_p = 0.999``), as it is rolled
         (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).  On 70 rnn-delayed tuning
         draws 0.67 ended below 0.05, against 0.40 with Algorithm 3 (``selection.md``, the
-        dead time rows).  It needs the dead time to the tick: with ``D`` one tick short or
-        long of the plant's it tracked none of them (:meth:`for_plant` warns).  Needs
+        dead time rows), on 200 more 0.62 against 0.42, and on the 100 test draws 0.60
+        against 0.46 (``bars.md``), short of issue 3's 0.70: it tracks 53 of the 61 test draws
+        that do not grow a state error over the dead time and 7 of the 39 that do
+        (:func:`~ideomotor_ctrl.experiments.oracles.dead_time_growth` above 1), where its
+        prediction, run open loop through the dead time, must be that much closer.  It needs
+        the dead time to the tick: with ``D`` one tick short or long of the plant's it
+        tracked 0 and 2 of the 70 (:meth:`for_plant` warns).  Needs
         ``delay = 0`` and ``horizon = 0``; O(D n_r^2) a tick.  0: off (the default, and
         :meth:`for_plant`'s where the plant declares no dead time).
     preset : {"default", "paper-literal"}
@@ -466,7 +471,7 @@ class IDRNN(StatefulController):
             warnings.warn(f"IDRNN.for_plant: dead_time={ctrl.dead_time} on {plant.name}, whose "
                           f"input is delayed {dead} ticks: Algorithm 2 through the dead time "
                           f"needs the plant's to the tick (one tick off either way, it tracked "
-                          f"none of 70 rnn-delayed tuning draws); pass dead_time={dead}",
+                          f"2 of 70 rnn-delayed tuning draws at most); pass dead_time={dead}",
                           UserWarning, stacklevel=2)
         return ctrl
 

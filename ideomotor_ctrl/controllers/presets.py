@@ -49,11 +49,13 @@ sigma                    None (1.5): 1.0 for   a less chaotic reservoir (with sq
 dead_time                the plant's (0)       a plant with a dead time (rnn-delayed): Algorithm
                                                2 through it, the actions on their way exact; on
                                                70 tuning draws below 0.05 .67 against
-                                               Algorithm 3's .40; to the tick (49 or 51: none)
+                                               Algorithm 3's .40; to the tick (49: .00, 51: .03)
                                                (selection.md, the dead time rows)
 alpha, lambda_p          None (0.5, 0.99):     through the dead time the perception is rolled
                          0, 0.999 through the  on its own predictions, so it learns on them,
-                         dead time             and averages 10x longer: TODO-NUM
+                         dead time             and averages 10x longer: on 70 tuning draws
+                                               below 0.05 .51 / .54 / .63 / .67 with neither
+                                               / alpha 0 / lambda_p 0.999 / both
                                                (selection.md)
 mu_f                     1e-3 (not given)      W_fr overfits at 1e-6 on rnn-delayed
 regularizer              "safe" ("first-order")  item 6: P - mu P^2 while mu ||P||_inf <= 1/2,

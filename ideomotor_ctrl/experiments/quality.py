@@ -1081,7 +1081,8 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, roundoff) -
             if c.plant in CANDIDATE_PLANTS]
     if any(g for _, g in cand):
         lines += ["", f"Candidate not adopted ({CANDIDATE}: "
-                  + ", ".join(f"{k}={v:g}" for k, v in over.items())
+                  + ", ".join(f"{k}={v:g}" for k, v in over.items() if k not in ALGORITHM_3)
+                  + ", with Algorithm 3 on rnn-delayed"
                   + "; chosen on tuning seeds 1000-1008 of rnn-delayed, see ablation.md for the "
                   "other plants), on the same test seeds:", "",
                   "| plant | test seeds | test | bar met |", "|---|---|---|---|"]
@@ -1120,9 +1121,10 @@ def _delayed_sections(rows, cases, test) -> list[str]:
     setting = ", ".join(f"{k}={v}" for k, v in _overrides(DEAD_TIME_ROW).items()
                         if k not in ALGORITHM_3)
     return _paired_section(
-        rows, test, ALGORITHM_3_ROW, f"The paper's delayed IDRNN in place of the default's "
-        f"Algorithm 2 through the dead time ({ALGORITHM_3_ROW}: Algorithm 3 with delta "
-        f"{case.delay}, the default on rnn-delayed until the dead-time form)") + _paired_section(
+        rows, test, ALGORITHM_3_ROW, f"The paper's delayed IDRNN, Algorithm 3 with delta "
+        f"{case.delay}, in place of the default's Algorithm 2 through the dead time (ablation.md's "
+        f"row '{ALGORITHM_3_ROW}'; the default on rnn-delayed until the dead-time form)"
+    ) + _paired_section(
         rows, test, DEAD_TIME_ROW, f"A setting of the plant, not adopted ({DEAD_TIME_ROW}: "
         f"{setting} with Algorithm 3, the dead time + 1 in place of the paper's {case.delay}: "
         "the delayed row best on both sets of tuning seeds, selection.md's last section)")
