@@ -74,6 +74,13 @@ def time_roll(n: int, steps: int, repeats: int = 200) -> float:
     return float(np.median(samples))
 
 
+def time_tick_floor(ctrl, products: int) -> float:
+    """The floor of one tick of ``ctrl``: ``products`` BLAS products and, through a dead time,
+    its rolled reservoir ticks (seconds)."""
+    rolled = max(ctrl.dead_time - 1, 0)
+    return time_floor(ctrl.n_r, products) + (time_roll(ctrl.n_r, rolled) if rolled else 0.0)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=3000)
@@ -98,10 +105,9 @@ def main(argv=None) -> None:
         ratios, ticks_us, floors_us = [], [], []
         for _ in range(args.repeats):
             ctrl = make()
-            rolled = max(ctrl.dead_time - 1, 0)
-            floor = time_floor(100, products) + (rolled and time_roll(100, rolled))
+            floor = time_tick_floor(ctrl, products)
             tick = time_controller(ctrl, ic.plants.make(plant_name, seed=1), args.ticks)
-            floor = 0.5 * (floor + time_floor(100, products) + (rolled and time_roll(100, rolled)))
+            floor = 0.5 * (floor + time_tick_floor(ctrl, products))
             ratios.append(tick / floor)
             ticks_us.append(tick * 1e6)
             floors_us.append(floor * 1e6)

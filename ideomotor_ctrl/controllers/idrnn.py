@@ -43,7 +43,7 @@ runs one pass of the algorithm's main loop and returns ``u[k]``, which drives th
 With ``dead_time = D > 0`` (Algorithm 2 through the plant's dead time; not in the paper) lines
 11, 13 and 15 run on the state's reservoir with the action the plant acts on now, ``u[k-1-D]``,
 and lines 8-9 and 16 on a copy rolled on through the dead time with the actions on their way
-(:meth:`IDRNN._through_dead_time`), fed ``r[k + D]``.
+(:meth:`IDRNN._activity`), fed ``r[k + D]``.
 
 Why runs fail (issue 3; ``ideomotor-ctrl reproduce quality`` writes the evidence under
 ``comparisons/quality/``): Algorithm 2 is a learned one-step inverse, and its tracking error is
@@ -586,42 +586,35 @@ class IDRNN(StatefulController):
             return h, None, "reset"  # P_a lost definiteness: no motor step, P_a reset
         return h, target, k
 
-    def _through_dead_time(self, y: np.ndarray):
-        """The activity motor learning and the action use with ``dead_time = D > 0`` (pure,
-        O(D n_r^2)).
+    def _activity(self, y: np.ndarray):
+        """The activity ``v_r, v_p`` lines 8-9 and 11 run from, the perception's error on
+        ``y[k]`` for the innovation, and (``dead_time > 0``) the reservoir of tick ``k`` and its
+        prediction of ``y[k]``, line 13's ``v_r`` and error; the state's own ``v_r, v_p`` and
+        ``None`` without a dead time.  Pure; O(D n_r^2) with ``dead_time = D``.
 
-        Line 11 on the state's reservoir with the action the plant acts on now, ``u[k-1-D]``
-        (the oldest in the pipeline), so that reservoir sees what the plant sees, then line 15
-        with ``y[k]``; from there line 11 again ``D - 1`` times with the actions on their way,
-        ``u[k-D] .. u[k-2]``, and the perception's own prediction for ``v_p``: the activity of
-        tick ``k + D - 1``, from which the action ``u[k-1]`` gives the prediction of
-        ``y[k + D]``.  The read-out is the one before it learns ``y[k]``.
-
-        Returns the reservoir of tick ``k`` and its prediction of ``y[k]`` (line 13's ``v_r``
-        and its error), and the rolled ``v_r, v_p``.
+        Through the dead time: line 11 on the state's reservoir with the action the plant
+        acts on now, ``u[k-1-D]`` (the oldest in the pipeline), so that reservoir sees what the
+        plant sees, then line 15 with ``y[k]``; from there line 11 again ``D - 1`` times with
+        the actions on their way, ``u[k-D] .. u[k-2]``, and the perception's own prediction for
+        ``v_p``: the activity of tick ``k + D - 1``, from which the action ``u[k-1]`` gives the
+        prediction of ``y[k + D]``.  The read-out is the one before it learns ``y[k]``.
         """
-        s, res, W_pr = self.state, self.reservoir, self._weights.W_pr
-        inputs = np.empty(self.n_y + self.n_u)
-        inputs[: self.n_y], inputs[self.n_y :] = s.v_p, s.pipeline[0]
-        v_now = res.step(s.v_r, inputs)  # line 11, with the action the plant acts on now
-        prediction = np.dot(W_pr, v_now)
-        v, v_p = v_now.copy(), (1.0 - self.alpha) * prediction + self.alpha * y  # line 15
-        for u in s.pipeline[1:]:  # line 11 with the actions on their way, v_p predicted
-            inputs[: self.n_y], inputs[self.n_y :] = v_p, u
-            res.step(v, inputs, out=v)
-            v_p = np.dot(W_pr, v)
-        return v_now, prediction, v, v_p
-
-    def _rolled(self, y: np.ndarray):
-        """The activity ``v_r, v_p`` of lines 8-9 and 11 and the perception's error for the
-        innovation: the state's, or rolled through the dead time (:meth:`_through_dead_time`)
-        with the reservoir of tick ``k`` and its prediction."""
         s = self.state
         if not self.dead_time:
             return s.v_r, s.v_p, None, None, None
-        v_now, prediction, v, v_p = self._through_dead_time(y)
+        res, W_pr, n = self.reservoir, self._weights.W_pr, self.n_y
+        inputs = np.empty(n + self.n_u)
+        inputs[:n], inputs[n:] = s.v_p, s.pipeline[0]
+        v_now = res.step(s.v_r, inputs)  # line 11, with the action the plant acts on now
+        prediction = np.dot(W_pr, v_now)
+        inputs[:n] = (1.0 - self.alpha) * prediction + self.alpha * y  # line 15
+        v, v_p = v_now.copy(), inputs[:n]  # v_p: a view, the stimuli of each rolled tick
+        for u in s.pipeline[1:]:  # line 11 with the actions on their way, v_p predicted
+            inputs[n:] = u
+            res.step(v, inputs, out=v)
+            np.dot(W_pr, v, out=v_p)
         c = self.controlled
-        return v, v_p, y[c] - prediction[c], v_now, prediction
+        return v, v_p.copy(), y[c] - prediction[c], v_now, prediction
 
     def _reset_p(self, name: str) -> None:
         """``P <- eta I`` (the ``p_reset`` remedy); counted in ``p_resets``."""
@@ -749,7 +742,7 @@ class IDRNN(StatefulController):
         y = np.asarray(y, dtype=float).reshape(self.n_y)
         r = np.asarray(r, dtype=float)
         tick = self.tick
-        v_r, v_p, error, _, _ = self._rolled(y)
+        v_r, v_p, error, _, _ = self._activity(y)
         h, target, k = self._motor(y, r, tick, v_r, v_p, error)
         v_new = self.reservoir.advance(v_r, h + np.dot(self.W_ra, s.v_a))
         W_ar = self._weights.W_ar
@@ -777,7 +770,7 @@ class IDRNN(StatefulController):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         learn, lookahead = self.learn, self.lookahead
         try:
-            v_r, v_p, error, v_now, prediction = self._rolled(y)
+            v_r, v_p, error, v_now, prediction = self._activity(y)
             h, target, k = self._motor(y, r, tick, v_r, v_p, error)  # the gain can fault too
             if isinstance(k, str):
                 self._reset_p("P_a")
