@@ -268,8 +268,18 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def case_for(plant: str, steps: int | None = None, delay: int | None = None) -> PlantCase:
-    """The paper's case of ``plant`` (its run length and delay), else a plain case for a
-    registered plant; ``steps``/``delay`` override."""
+    """The paper's case of ``plant`` (its run length, delay and dead time), else a plain case
+    for a registered plant, with the dead time the plant declares (``plant.delay``, as
+    :meth:`~ideomotor_ctrl.controllers.idrnn.IDRNN.for_plant` reads it), so that the default
+    runs Algorithm 2 through it there too; ``steps`` overrides, and a ``delay`` given runs
+    Algorithm 3 with it in place of the dead-time form.
+
+    Examples
+    --------
+    >>> c = case_for("rnn-delayed")
+    >>> c.delay, c.dead_time, case_for("rnn-delayed", delay=55).dead_time
+    (55, 50, 0)
+    """
     from dataclasses import replace
 
     from . import plants as plant_registry
@@ -278,14 +288,14 @@ def case_for(plant: str, steps: int | None = None, delay: int | None = None) -> 
     if plant in known:
         case = known[plant]
     elif plant in plant_registry.names():
-        case = PlantCase(plant, 3000)
+        case = PlantCase(plant, 3000, dead_time=getattr(plant_registry.make(plant), "delay", 0))
     else:
         raise ValueError(f"plant={plant!r} is not registered: choose from "
                          f"{sorted(plant_registry.names())}")
     if steps is not None:
         case = replace(case, steps=steps)
     if delay is not None:
-        case = replace(case, delay=delay)
+        case = replace(case, delay=delay, dead_time=0)
     return case
 
 
@@ -299,7 +309,9 @@ def add_command(subparsers) -> None:
     p.add_argument("--trials", type=int, default=9, help="random parameter sets (default 9)")
     p.add_argument("--seeds", default="1000-1017", help="tuning seeds (default 1000-1017)")
     p.add_argument("--steps", type=int, default=None, help="ticks per run (plant default)")
-    p.add_argument("--delay", type=int, default=None, help="IDRNN delay (plant default)")
+    p.add_argument("--delay", type=int, default=None,
+                   help="IDRNN delay: Algorithm 3 with it, also on a plant with a dead time "
+                        "(plant default)")
     p.add_argument("--base", default="{}", help="JSON of fixed IDRNN overrides")
     p.add_argument("--space", default=None,
                    help="JSON {name: [values...]} (choices) replacing the default space")

@@ -62,6 +62,24 @@ def test_spec_rejects_unknown_parameters_and_names_settings():
         case_for("no-such-plant")
 
 
+def test_case_for_a_registered_plant_runs_through_its_dead_time(monkeypatch):
+    """A user's registered plant that declares a dead time gets the dead-time form, as
+    ``IDRNN.for_plant`` gives it; a ``delay`` given chooses Algorithm 3 instead."""
+    from ideomotor_ctrl import plants
+
+    monkeypatch.setitem(plants._PLANTS._entries, "my-delayed", (
+        lambda seed=None: plants.InputDelay(plants.make("linear-oscillator"), delay=7), ""))
+    case = case_for("my-delayed")
+    assert (case.steps, case.delay, case.dead_time) == (3000, 0, 7)
+    resolved = spec_for({}).factory.resolved(case)
+    assert (resolved["delay"], resolved["dead_time"]) == (0, 7)
+    case = case_for("my-delayed", delay=9)
+    assert (case.delay, case.dead_time) == (9, 0)
+    resolved = spec_for({}).factory.resolved(case)
+    assert (resolved["delay"], resolved["dead_time"]) == (9, 0)
+    assert case_for("linear-oscillator").dead_time == 0
+
+
 def test_tune_prefers_the_usable_action_range():
     """An action limit of 1e-3 cannot move the plant: the search must rank it last."""
     case = replace(CASES[0], steps=400)
