@@ -1,5 +1,6 @@
 """Issue 3: the IDRNN's diagnostics and remedies, and the quality experiment's bookkeeping."""
 
+import math
 import re
 from dataclasses import replace
 
@@ -217,6 +218,7 @@ def test_quick_experiment_writes_every_table(tmp_path):
     assert "Failures by predictability" in diagnosis and "tiny one-step gain" in diagnosis
     assert "## The delayed IDRNN on rnn-delayed" in diagnosis and "hindsight + lags" in diagnosis
     assert "| dead-time growth |" in diagnosis and "by dead-time growth" in diagnosis
+    assert "how well its actions alone model the output" in diagnosis
     share = diagnosis.split("## The draws of the random regimes by off-target share")[1]
     assert share.index("| rnn-converging | 0-0 |") < share.index("| rnn-oscillatory | 1000-1000 |")
     bars = (tmp_path / "quality-quick" / "bars.md").read_text()
@@ -360,3 +362,38 @@ def test_hindsight_fit_of_the_delayed_run_reads_the_reservoir_delay_ticks_before
     fit = quality._hindsight(reservoir, u, y, d, tail=300)
     assert fit["hindsight"] < 1e-6 and fit["hindsight_lags"] < 1e-6
     assert quality._hindsight(reservoir, u, np.roll(y, 1), d, tail=300)["hindsight"] > 0.1
+
+
+def test_action_model_fit_is_the_best_read_out_of_the_run_own_reservoir_by_action_std():
+    """The fit uses the run's own reservoir with the stimuli cut and W_ra rescaled: at the
+    IDRNN's own std it is the hindsight fit of those states; a fit of every std, each a
+    mean error, and the section groups the draws by the default's error."""
+    from ideomotor_ctrl.reservoir import Reservoir
+
+    case = replace(next(c for c in quality.CASES if c.plant == "rnn-delayed"), steps=1300)
+    fit = quality.action_model_fit((case, 1000))
+    assert len(fit["fits"]) == len(quality.ACTION_STDS)
+    assert all(0.0 <= f < 10.0 for f in fit["fits"])
+    ctrl, run, _ = quality._diagnosed_run(case, 1000, ())
+    assert fit["error"] == run.mae(last=100)
+    res = ctrl.reservoir
+    W_in = res.W_in.copy()
+    W_in[:, 0] = 0.0
+    W_in[:, 1:] *= quality.ACTION_STDS[0] / ctrl.gamma
+    model = Reservoir(res.W_rr, W_in, leak=res.leak, tau=res.tau, bias=res.bias)
+    v, states = np.zeros(res.n_r), []
+    for k in range(case.steps):
+        u = run.u[k - 51, 0] if k >= 51 else 0.0
+        v = model.step(v, np.array([0.0, u]))
+        states.append(v)
+    y = run.tracked[:, 0]
+    start = quality._fit_from(case.steps)
+    assert start == 650  # half of a run shorter than twice FIT_FROM
+    expected = oracles.hindsight_error(np.array(states)[start:], y[start:])
+    assert fit["fits"][0] == pytest.approx(expected, rel=1e-9)
+    fits = [{"seed": 1000, "error": 0.01, "fits": [1.0, 2.0, 3.0, 4.0]},
+            {"seed": 1001, "error": math.inf, "fits": [5.0, 6.0, 7.0, 8.0]},
+            {"seed": 1002, "error": 0.2, "fits": [7.0, 8.0, 9.0, 10.0]}]
+    text = quality._action_fit_section(case, fits)
+    assert "tuning seeds 1000-1002" in text
+    assert "| 0.3 | 1 (1) | 6 (2) | 5 (3) |" in text and "| 10 | 4 (1) | 9 (2) | 8 (3) |" in text

@@ -171,7 +171,7 @@ class IDRNN(StatefulController):
     sigma, kappa, gamma : float
         Stds of ``W_rr``, ``W_rp``, ``W_ra`` (``W_rr``'s divided by ``sqrt(n_r)`` when
         ``reservoir_scale="sqrt_n"``).  ``None`` (the default preset's three, and its
-        ``tau``): the value for Algorithm 2 or 3
+        ``tau``): the value for Algorithm 2, Algorithm 3 or Algorithm 2 through a dead time
         (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).
     leak, tau, bias : float
         ``l``, ``tau`` and the offset of ``s(x) = tanh(x + bias)``.

@@ -87,8 +87,15 @@ kappa                    None (0.1): 0.3 for   the stimuli weigh more in the res
                          Algorithm 3           worse with it (selection.md)
 gamma                    None (0.1): 0.3 for   the actions weigh more in the reservoir too
                          Algorithm 2, 0.1 for  (W_ra std): rnn-oscillatory .85 to .90 below
-                         Algorithm 3           0.01 on tuning seeds; Algorithm 3 does worse
-                                               with it (selection.md)
+                         Algorithm 3, 3        0.01 on tuning seeds; Algorithm 3 does worse
+                         through the dead      with it (selection.md).  Through the dead
+                         time                  time the reservoir is driven by the actions
+                                               alone (alpha 0), and at 0.3 it stays near
+                                               its linear range: the best read-out of y
+                                               from it, in hindsight, is several times
+                                               worse (diagnosis.md, its actions alone);
+                                               on 70 tuning draws below 0.05 .67 / .71 /
+                                               .79 / .77 at 0.3 / 1 / 3 / 5 (selection.md)
 warmup                   500 (0)               motor learning off, AR(1) babbling actions
                                                (amplitude 1, coefficient 0.9): perception is
                                                learned before it is used
@@ -244,10 +251,12 @@ _INSTANTANEOUS = {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0, "tau": 0.15}
 #: The values a ``None`` of a preset takes, by algorithm: Algorithm 2 (``instantaneous``),
 #: Algorithm 3 (``delayed``, also when ``horizon > 0``) and Algorithm 2 through a dead time
 #: (``dead-time``, ``dead_time > 0``), whose perception is rolled through it, so it learns
-#: from its own predictions (``alpha = 0``) and averages over 10x more ticks.
+#: from its own predictions (``alpha = 0``) and averages over 10x more ticks; its reservoir is
+#: driven by the actions alone, 10x harder (``gamma = 3``), so that it is nonlinear enough to
+#: model the plant's output from them.
 BY_ALGORITHM = {"instantaneous": _INSTANTANEOUS | _PERCEPTION,
                 "delayed": {"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION,
-                "dead-time": _INSTANTANEOUS | {"alpha": 0.0, "lambda_p": 0.999}}
+                "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999}}
 
 
 def algorithm(params: dict, delay: int = 0) -> str:

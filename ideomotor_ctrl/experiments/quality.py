@@ -19,7 +19,9 @@
   ``rnn-delayed`` also how well the best linear read-out could have predicted its own run in
   hindsight (:func:`~.oracles.hindsight_error`), and, on the test draws, how much a state
   error grows over the dead time on the path that tracks the target
-  (:func:`~.oracles.dead_time_growth`) beside the default's error; for the random regimes,
+  (:func:`~.oracles.dead_time_growth`) beside the default's error, and how well a reservoir
+  driven by the actions alone could model its output, by the std of the action weights
+  (:func:`action_model_fit`); for the random regimes,
   on the test draws, how much of the exact inverse's action is not a sine at the target's
   period (:func:`~.oracles.off_target_share`) beside the default's error;
 - ``selection.md``: how the default was chosen, on tuning seeds only: the previous default
@@ -75,6 +77,9 @@ FAST_TAU = {"tau": 0.15}  # Algorithm 2's
 #: 55), in place of the default's Algorithm 2 through the dead time: every row of the selection
 #: and attempts made for it before the dead-time form keeps it.
 ALGORITHM_3 = {"dead_time": 0}
+#: Algorithm 2's action std, the dead-time form's before ``gamma = 3``: the rows of the dead-time
+#: form made before it keep it.
+ALGORITHM_2_GAMMA = {"gamma": 0.3}
 #: Its row of ablation.md, reported on rnn-delayed's test seeds too (bars.md).
 ALGORITHM_3_ROW = "Algorithm 3"
 
@@ -202,17 +207,23 @@ SELECTION = [(label, ALGORITHM_3 | over, what, plants) for label, over, what, pl
      "Algorithm 3's actions rate-limited, abs(u[k] - u[k-1]) <= 1", DELAYED),
     ("delayed: du_max 0.5", {"du_max": 0.5}, "the same, half the rate", DELAYED),
 ]] + [(f"dead time: {label}", over, what, ("rnn-delayed",)) for label, over, what in [
-    ("Algorithm 2 through it", {"alpha": 0.5, "lambda_p": 0.99}, "Algorithm 2 with dead_time "
-     "50 in place of Algorithm 3: its reservoir takes the action the plant acts on, and a copy "
-     "rolled on through the dead time with the actions on their way gives the action "
-     "(Algorithm 2's alpha 0.5 and lambda_p 0.99)"),
-    ("+ alpha 0", {"lambda_p": 0.99}, "the perception learns from its own predictions, as it "
-     "is rolled"),
-    ("+ lambda_p 0.999 (default)", {}, "the perception forgets 10x slower: the default"),
-    ("alpha 0.5", {"alpha": 0.5}, "lambda_p 0.999 alone"),
-    ("no innovation", {"innovation": 0.0}, "line 8 aims at r itself"),
-    ("dead_time 49", {"dead_time": 49}, "one tick short of the plant's dead time"),
-    ("dead_time 51", {"dead_time": 51}, "one tick past it"),
+    ("Algorithm 2 through it", ALGORITHM_2_GAMMA | {"alpha": 0.5, "lambda_p": 0.99},
+     "Algorithm 2 with dead_time 50 in place of Algorithm 3: its reservoir takes the action the "
+     "plant acts on, and a copy rolled on through the dead time with the actions on their way "
+     "gives the action (Algorithm 2's alpha 0.5, lambda_p 0.99 and gamma 0.3)"),
+    ("+ alpha 0", ALGORITHM_2_GAMMA | {"lambda_p": 0.99}, "the perception learns from its own "
+     "predictions, as it is rolled"),
+    ("+ lambda_p 0.999", ALGORITHM_2_GAMMA, "the perception forgets 10x slower"),
+    ("alpha 0.5", ALGORITHM_2_GAMMA | {"alpha": 0.5}, "lambda_p 0.999 alone"),
+    ("no innovation", ALGORITHM_2_GAMMA | {"innovation": 0.0}, "line 8 aims at r itself"),
+    ("dead_time 49", ALGORITHM_2_GAMMA | {"dead_time": 49},
+     "one tick short of the plant's dead time"),
+    ("dead_time 51", ALGORITHM_2_GAMMA | {"dead_time": 51}, "one tick past it"),
+    ("gamma 1", {"gamma": 1.0}, "+ lambda_p 0.999 with the actions 3x stronger in the "
+     "reservoir (W_ra std)"),
+    ("gamma 3 (default)", {}, "10x: the reservoir, driven by the actions alone, works in its "
+     "nonlinear range and models the plant's output from them better: the default"),
+    ("gamma 5", {"gamma": 5.0}, "stronger still"),
 ]]
 
 #: What else was tried on the two bars the default missed (attempts.md; rnn-oscillatory's
@@ -292,7 +303,8 @@ SELECTION_SEEDS = {"random": 100, "delayed": 70}  # first tuning seeds, per plan
 #: selection.md's last section.
 MORE_SEEDS_ROWS = ("+ tau 0.15", "delayed: sigma 0.7", "tried: lambda_f 0.995",
                    "tried: mu_f 3e-4", "tried: gamma 0.2", "tried: gamma 0.2, mu_f 3e-4",
-                   "tried: delay 51", "tried: delay 50", "dead time: + lambda_p 0.999 (default)")
+                   "tried: delay 51", "tried: delay 50", "dead time: + lambda_p 0.999",
+                   "dead time: gamma 3 (default)")
 DEFAULT_ROW, MORE_SEEDS = "+ tau by algorithm", range(1070, 1270)
 #: Where the pairs of that section are counted: below 0.01 on linear-oscillator, whose draws
 #: nearly all end below its bar's 0.05 (the selection chose its tau on 0.01), else the bar's.
@@ -548,6 +560,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
     small_test = small_gain_seeds(seeds=test)
     nepsac = _map(small_gain_nepsac, [(small_case, s) for s in small_test], jobs)
     delayed = _map(diagnose_delayed, [(delayed_case, s) for s in diag_seeds], jobs)
+    action_fits = _map(action_model_fit, [(delayed_case, s) for s in diag_seeds], jobs)
     failing = [(replace(c, steps=2 * c.steps), s) for c in cases[:3] for s in test
                if not _row(rows, "default", c.plant, s)["mae_last100"] < 0.05]
     longer = _map(run_job, [(c, spec_for({}, "default"), s) for c, s in failing], jobs)
@@ -558,6 +571,7 @@ def run(out: Path, seeds: int | None = None, jobs: int = 2, quick: bool = False)
         f.write(_share_section(rows, share_entries, oscillatory, above, full_state))
         f.write(_delayed_section(delayed))
         f.write(_growth_section(rows, delayed_case, test, growth, growth_split))
+        f.write(_action_fit_section(delayed_case, action_fits))
     written.append(diagnosis)
     return written
 
@@ -913,10 +927,14 @@ def full_state_error(args) -> float:
     """The default IDRNN on a draw given the plant's full state besides its output
     (:class:`~ideomotor_ctrl.plants.StateOutput`, the output alone controlled): the error as
     in ``bars.md``, ``inf`` for a run that did not finish or runs away."""
+    case, seed = args
+    return _bars_error(_diagnosed_run(case, seed, (), full_state=True)[1])
+
+
+def _bars_error(run) -> float:
+    """A run's error as ``bars.md`` counts it: ``inf`` where it did not finish or runs away."""
     from ..metrics import running_away
 
-    case, seed = args
-    _, run, _ = _diagnosed_run(case, seed, (), full_state=True)
     if not run.finished or running_away(run.tracked, run.r):
         return math.inf
     return run.mae(last=100)
@@ -926,6 +944,75 @@ def delayed_growth(args) -> float:
     """:func:`~.oracles.dead_time_growth` of a draw, within the default's starting range."""
     case, seed = args
     return dead_time_growth(draw(case.plant, seed), u_limit=DEFAULT["u_start"])
+
+
+#: The stds of the action weights ``W_ra`` :func:`action_model_fit` tries: Algorithm 2's 0.3
+#: to past the dead-time form's 3.
+ACTION_STDS = (0.3, 1.0, 3.0, 10.0)
+#: The first tick of its fit: past the warm-up and the first convergence (half the run, in a
+#: shorter one).
+FIT_FROM = 1000
+
+
+def _fit_from(steps: int) -> int:
+    return min(FIT_FROM, steps // 2)
+
+
+def action_model_fit(args) -> dict:
+    """How well a reservoir driven by the actions alone could model the output of a draw with
+    a dead time, by the std of its action weights: the default's run of ``case`` on ``seed``
+    (through the dead time, where the perception is rolled on its own predictions), then the
+    run's own reservoir with its stimuli input cut and ``W_ra`` rescaled to each std of
+    :data:`ACTION_STDS`, driven by the action the plant acts on, ``u[k - 1 - dead_time]``;
+    for each, the in-sample error of the best linear read-out of ``y[k]`` from ``FIT_FROM``
+    on (half the run in a shorter one; :func:`~.oracles.hindsight_error`).  Large where
+    ``y`` is not a function of the actions' history that this reservoir can form, whatever
+    the perception learns."""
+    from ..reservoir import Reservoir
+
+    case, seed = args
+    ctrl, run, _ = _diagnosed_run(case, seed, ())
+    res, n_y, lag = ctrl.reservoir, ctrl.n_y, 1 + case.dead_time
+    u, y = run.u, run.tracked[:, 0]
+    fits = []
+    for std in ACTION_STDS:
+        W_in = res.W_in.copy()
+        W_in[:, :n_y] = 0.0
+        W_in[:, n_y:] *= std / ctrl.gamma
+        model = Reservoir(res.W_rr, W_in, leak=res.leak, tau=res.tau, bias=res.bias)
+        v, states = np.zeros(res.n_r), np.empty((len(y), res.n_r))
+        inputs = np.zeros(W_in.shape[1])
+        for k in range(len(y)):
+            inputs[n_y:] = u[k - lag] if k >= lag else 0.0
+            states[k] = v = model.step(v, inputs)
+        start = _fit_from(len(y))
+        fits.append(hindsight_error(states[start:], y[start:]))
+    return {"seed": seed, "error": _bars_error(run), "fits": fits}
+
+
+def _action_fit_section(case, fits) -> str:
+    """The fits of :func:`action_model_fit` on ``case``'s diagnosis draws, by the std."""
+    seeds = [f["seed"] for f in fits]
+    lines = ["", f"### {case.plant}: how well its actions alone model the output", "",
+             f"The default's runs on tuning seeds {seeds[0]}-{seeds[-1]}, each with its "
+             "reservoir's stimuli input cut and the action weights W_ra rescaled to a std, "
+             f"driven by the action the plant acts on, u[k - {1 + case.dead_time}]; cells: "
+             f"the median over the draws of the in-sample error of the best linear read-out "
+             f"of y[k] over ticks {_fit_from(case.steps)}-{case.steps} (`action_model_fit`). The "
+             "dead-time form's reservoir takes the actions and its own predictions, never y "
+             "(alpha 0), as it is rolled on them: with the predictions cut too, this is what "
+             "a read-out of it could do at best on the run's own ticks.", "",
+             "| W_ra std | draws the default tracks (< 0.05) | the others | all |",
+             "|---|---|---|---|"]
+    tracked = [f["error"] < 0.05 for f in fits]
+    for i, std in enumerate(ACTION_STDS):
+        cells = []
+        for group in ([f for f, t in zip(fits, tracked, strict=True) if t],
+                      [f for f, t in zip(fits, tracked, strict=True) if not t], fits):
+            cells.append(f"{np.median([f['fits'][i] for f in group]):.2g} ({len(group)})"
+                         if group else "-")
+        lines.append(f"| {std:g} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 #: The output lags the hindsight fit of :func:`diagnose_delayed` adds (and ``delay`` of ``u``).
