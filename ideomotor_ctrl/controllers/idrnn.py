@@ -146,16 +146,19 @@ class IDRNN(StatefulController):
         with the reference ``r[k + D]`` (``preview``).  Algorithm 3's future read-out has to
         recall the actions on their way from the reservoir's fading memory instead; here they
         are exact.  The default's perception takes its own prediction for the stimuli
-        (``alpha = 0``) and forgets 10x slower (``lambda_p = 0.999``), as it is rolled
+        (``alpha = 0``) and forgets 10x slower (``lambda_p = 0.999``), as it is rolled, and
+        its reservoir, driven by the actions alone, takes them 10x harder (``gamma = 3``), so
+        that it works in its nonlinear range
         (:data:`~ideomotor_ctrl.controllers.presets.BY_ALGORITHM`).  On 70 rnn-delayed tuning
-        draws 0.67 ended below 0.05, against 0.40 with Algorithm 3 (``selection.md``, the
-        dead time rows), on 200 more 0.62 against 0.42, and on the 100 test draws 0.60
-        against 0.46 (``bars.md``), short of issue 3's 0.70: it tracks 53 of the 61 test draws
-        that do not grow a state error over the dead time and 7 of the 39 that do
+        draws 0.79 ended below 0.05, against 0.40 with Algorithm 3 (``selection.md``, the
+        dead time rows; 0.67 at Algorithm 2's ``gamma = 0.3``), on 200 more 0.76 against 0.42,
+        and on the 100 test draws 0.73 against 0.46 (``bars.md``; issue 3's bar is 0.70): it
+        tracks 58 of the 61 test draws that do not grow a state error over the dead time and
+        15 of the 39 that do
         (:func:`~ideomotor_ctrl.experiments.oracles.dead_time_growth` above 1), where its
         prediction, run open loop through the dead time, must be that much closer.  It needs
         the dead time to the tick: with ``D`` one tick short or long of the plant's it
-        tracked 0 and 2 of the 70 (:meth:`for_plant` warns).  Needs
+        tracked 0 and 2 of the 70 (at ``gamma = 0.3``; :meth:`for_plant` warns).  Needs
         ``delay = 0`` and ``horizon = 0``; O(D n_r^2) a tick.  0: off (the default, and
         :meth:`for_plant`'s where the plant declares no dead time).
     preset : {"default", "paper-literal"}

@@ -48,15 +48,16 @@ sigma                    None (1.5): 1.0 for   a less chaotic reservoir (with sq
                                                (selection.md)
 dead_time                the plant's (0)       a plant with a dead time (rnn-delayed): Algorithm
                                                2 through it, the actions on their way exact; on
-                                               70 tuning draws below 0.05 .67 against
-                                               Algorithm 3's .40; to the tick (49: .00, 51: .03)
-                                               (selection.md, the dead time rows)
+                                               70 tuning draws below 0.05 .79 against
+                                               Algorithm 3's .40; to the tick (at gamma 0.3,
+                                               49: .00, 51: .03) (selection.md, the dead time
+                                               rows)
 alpha, lambda_p          None (0.5, 0.99):     through the dead time the perception is rolled
                          0, 0.999 through the  on its own predictions, so it learns on them,
                          dead time             and averages 10x longer: on 70 tuning draws
                                                below 0.05 .51 / .54 / .63 / .67 with neither
-                                               / alpha 0 / lambda_p 0.999 / both
-                                               (selection.md)
+                                               / alpha 0 / lambda_p 0.999 / both (at gamma
+                                               0.3; selection.md)
 mu_f                     1e-3 (not given)      W_fr overfits at 1e-6 on rnn-delayed
 regularizer              "safe" ("first-order")  item 6: P - mu P^2 while mu ||P||_inf <= 1/2,
                                                the exact (P^-1 + mu I)^-1 beyond: P stays
@@ -91,11 +92,15 @@ gamma                    None (0.1): 0.3 for   the actions weigh more in the res
                          through the dead      with it (selection.md).  Through the dead
                          time                  time the reservoir is driven by the actions
                                                alone (alpha 0), and at 0.3 it stays near
-                                               its linear range: the best read-out of y
-                                               from it, in hindsight, is several times
-                                               worse (diagnosis.md, its actions alone);
-                                               on 70 tuning draws below 0.05 .67 / .71 /
-                                               .79 / .77 at 0.3 / 1 / 3 / 5 (selection.md)
+                                               its linear range: on the 30 of 40 tuning
+                                               draws it tracks, the best read-out of y
+                                               from it in hindsight is 0.003 at 0.3 and
+                                               0.00013 at 3; on the other 10 near 0.9 at
+                                               any std, their output not a function of the
+                                               actions' history (diagnosis.md, its actions
+                                               alone); on 70 tuning draws below 0.05 .67 /
+                                               .71 / .79 / .77 at 0.3 / 1 / 3 / 5
+                                               (selection.md)
 warmup                   500 (0)               motor learning off, AR(1) babbling actions
                                                (amplitude 1, coefficient 0.9): perception is
                                                learned before it is used

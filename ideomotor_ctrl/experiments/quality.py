@@ -226,9 +226,9 @@ SELECTION = [(label, ALGORITHM_3 | over, what, plants) for label, over, what, pl
     ("gamma 5", {"gamma": 5.0}, "stronger still"),
 ]]
 
-#: What else was tried on the two bars the default missed (attempts.md; rnn-oscillatory's
-#: missed before tau 0.15), on the tuning seeds of the selection: (label, overrides of the default,
-#: what, plant).  None was adopted.
+#: What else was tried on the two bars the default once missed (attempts.md; rnn-oscillatory's
+#: until tau 0.15, rnn-delayed's until the dead-time form), on the tuning seeds of the
+#: selection: (label, overrides of the default, what, plant).  None was adopted.
 ATTEMPTS = [(f"tried: {label}", ALGORITHM_3 | over, what, "rnn-delayed")
             for label, over, what in [
     ("lambda_f 0.995", {"lambda_f": 0.995}, "the future read-out forgets 2x slower"),
@@ -328,7 +328,11 @@ def draw(plant: str, seed: int):
 
 def _more_seeds_plants(label: str) -> list[str]:
     """The plants a row of selection.md's more-seeds section runs on: both delayed plants, but
-    a row that sets the delay only on the plant whose dead time it is written for."""
+    a row written for one plant's dead time (an attempt that sets the delay, a selection row
+    of one plant, as the dead-time form's) only on that plant."""
+    selected = {row[0]: list(row[3]) for row in SELECTION}
+    if len(selected.get(label, DELAYED)) == 1:
+        return selected[label]
     if "delay" not in _overrides(label):
         return list(DELAYED)
     return [a[3] for a in ATTEMPTS if a[0] == label]
@@ -1131,7 +1135,7 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, roundoff) -
         "the end (`metrics.running_away`), as `reproduce random-networks`. Burst: of the "
         "test runs that end below the bar's threshold (0.01, or 0.05 where the bar has no "
         "0.01), how many had " + BURST_TEXT + ": the error at the end does not show it.") + [
-        f"Default preset: {spec_for(DEFAULT).settings} (None: the value of Algorithm 2 or 3, "
+        f"Default preset: {spec_for(DEFAULT).settings} (None: the value of its algorithm, "
         f"presets.BY_ALGORITHM = {BY_ALGORITHM}). On "
         + ", ".join(f"{c.plant}, Algorithm 2 through its dead time of {c.dead_time} ticks "
                     f"(dead_time={c.dead_time}) in place of the paper's Algorithm 3 with "
@@ -1149,7 +1153,7 @@ def _write_bars(path, rows, cases, test, tuning, cmd, growth, share, roundoff) -
         burst = "{} of {}".format(*_burst_count(g, c.plant))
         lines.append(f"| {c.plant} | {len(g)} | {_cell(s)} | {bar} | {'yes' if ok else 'NO'} "
                      f"| {burst} | {len(gt)} | {_cell(_summary(gt, c.plant)) if gt else '-'} |")
-    lines += ["", "What else was tried on the bars the default missed, one change at a time, "
+    lines += ["", "What else was tried on the bars the default once missed, one change at a time, "
               "is in attempts.md, and why runs fail in diagnosis.md. On rnn-oscillatory, "
               f"{share['over']} of the {len(test)} test draws are tracked exactly only by an "
               f"action of which more than {OFF_TARGET:.0%} (of its variance) is not a sine at "
@@ -1368,7 +1372,8 @@ def _group_of(plant: str) -> str:
 
 def _write_attempts(path, rows, picked, cmd) -> Path:
     lines = _header(
-        "What else was tried on the bars the default missed: tuning seeds, none adopted", cmd,
+        "What else was tried on the bars the default once missed: tuning seeds, none adopted",
+        cmd,
         "Each row changes one thing of the default (all else as the default) on the tuning "
         "seeds of selection.md; on rnn-delayed it changes Algorithm 3, the delayed IDRNN "
         "with delta 55 (the default there until Algorithm 2 through the dead time, "
