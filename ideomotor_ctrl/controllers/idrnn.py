@@ -444,7 +444,10 @@ class IDRNN(StatefulController):
         plant's, in the plant's normalised units (none where the plant has none).  Where the
         plant declares a dead time (``plant.delay``, :class:`~ideomotor_ctrl.plants.InputDelay`)
         and none of ``delay``, ``horizon`` and ``dead_time`` is given, the default preset runs
-        Algorithm 2 through it (``dead_time = plant.delay``).
+        Algorithm 2 through it (``dead_time = plant.delay``).  That is Algorithm 2 on the
+        plant without its dead time, so it fails where Algorithm 2 fails on that plant: the
+        linear oscillator, which the paper controls with Algorithm 3 and ``delta = 20``,
+        behind an input delay too; give ``delay`` = that ``delta`` + the dead time there.
 
         Warns
         -----
