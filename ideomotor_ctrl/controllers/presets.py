@@ -154,9 +154,10 @@ adopted.
 
 Did not help alone (PAPER-NOTES study): action-rate limits, lambda_a 0.8 to 0.99, lambda_p
 0.999 or scheduled, initial W_pr std 0.3 or 3, eta 0.1 or 10, alpha 0.9; a damped inverse of M
-biased the motor target.  On the two bars the default missed (rnn-oscillatory below 0.01,
-before tau 0.15, and rnn-delayed below 0.05), forty more single changes on tuning seeds, none
-better beyond the seeds' spread: ``comparisons/quality/attempts.md``.
+biased the motor target.  On the two bars the default once missed (rnn-oscillatory below
+0.01, before tau 0.15, and rnn-delayed below 0.05, before the dead-time form), forty more
+single changes on tuning seeds, none better beyond the seeds' spread:
+``comparisons/quality/attempts.md``.
 """
 
 from __future__ import annotations

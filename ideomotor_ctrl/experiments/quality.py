@@ -28,7 +28,7 @@
   and each remedy added to it in turn (:data:`SELECTION`), for the delayed form the values
   it did not take, and the delayed rows of this table and of attempts.md that came closest to
   the default again on 200 more tuning seeds (:data:`MORE_SEEDS`);
-- ``attempts.md``: what else was tried on the bars the default missed (:data:`ATTEMPTS`),
+- ``attempts.md``: what else was tried on the bars the default once missed (:data:`ATTEMPTS`),
   one change at a time on the same tuning seeds, none adopted;
 - ``runs.csv``: every run (variant, plant, seed, status, error, ``settings``, a fingerprint
   of every parameter it ran with, and ``blas``, the BLAS kernel it ran with).  How much the
