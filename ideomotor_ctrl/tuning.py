@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .controllers.base import declared_dead_time
 from .controllers.presets import PRESETS
 from .experiments.paper_random import (
     CASES,
@@ -288,7 +289,7 @@ def case_for(plant: str, steps: int | None = None, delay: int | None = None) -> 
     if plant in known:
         case = known[plant]
     elif plant in plant_registry.names():
-        case = PlantCase(plant, 3000, dead_time=getattr(plant_registry.make(plant), "delay", 0))
+        case = PlantCase(plant, 3000, dead_time=declared_dead_time(plant_registry.make(plant)))
     else:
         raise ValueError(f"plant={plant!r} is not registered: choose from "
                          f"{sorted(plant_registry.names())}")

@@ -72,6 +72,19 @@ def normalised_limits(plant) -> tuple[np.ndarray, np.ndarray]:
     return np.minimum(lo, hi), np.maximum(lo, hi)
 
 
+def declared_dead_time(plant) -> int:
+    """The dead time ``plant`` declares: ``plant.delay`` ticks
+    (:class:`~ideomotor_ctrl.plants.InputDelay`), 0 where it declares none.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [declared_dead_time(ic.plants.make(name)) for name in ("rnn-delayed", "heating-tank")]
+    [50, 0]
+    """
+    return getattr(plant, "delay", 0)
+
+
 def warn_if_short_of_dead_time(who: str, plant, delay: int, reach: int) -> None:
     """Warn where ``plant`` delays its input (``plant.delay`` ticks,
     :class:`~ideomotor_ctrl.plants.InputDelay`) past the output a controller relates its
@@ -91,7 +104,7 @@ def warn_if_short_of_dead_time(who: str, plant, delay: int, reach: int) -> None:
     y[k + 51], past y[k + 21], the output IDRNN relates it to; pass delay >= 50 (the paper:
     the dead time + 5)
     """
-    dead = getattr(plant, "delay", 0)
+    dead = declared_dead_time(plant)
     if delay + reach <= dead:
         warnings.warn(f"{who}: delay={delay} on {plant.name}, whose input is delayed {dead} "
                       f"ticks: u[k] first shows in y[k + {dead + 1}], past y[k + "

@@ -93,7 +93,13 @@ from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
-from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
+from .base import (
+    ControllerFault,
+    StatefulController,
+    declared_dead_time,
+    normalised_limits,
+    warn_if_short_of_dead_time,
+)
 from .presets import PRESETS, resolve, through_dead_time
 
 MOTOR_TARGETS = ("derivation", "printed")
@@ -467,7 +473,7 @@ class IDRNN(StatefulController):
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", lo)
         params.setdefault("u_max", hi)
-        dead = getattr(plant, "delay", 0)
+        dead = declared_dead_time(plant)
         if through_dead_time(params, dead, params.get("preset", "default")):
             params["dead_time"] = dead
         ctrl = cls(n_y=plant.n_y, n_u=plant.n_u, **params)
@@ -613,7 +619,7 @@ class IDRNN(StatefulController):
         inputs[:n], inputs[n:] = s.v_p, s.pipeline[0]
         v_now = res.step(s.v_r, inputs)  # line 11, with the action the plant acts on now
         prediction = np.dot(W_pr, v_now)
-        inputs[:n] = (1.0 - self.alpha) * prediction + self.alpha * y  # line 15
+        self._perception(prediction, y, out=inputs[:n])  # line 15
         v, v_p = v_now.copy(), inputs[:n]  # v_p: a view, the stimuli of each rolled tick
         for u in s.pipeline[1:]:  # line 11 with the actions on their way, v_p predicted
             inputs[n:] = u
@@ -621,6 +627,13 @@ class IDRNN(StatefulController):
             np.dot(W_pr, v, out=v_p)
         c = self.controlled
         return v, v_p.copy(), y[c] - prediction[c], v_now, prediction
+
+    def _perception(self, prediction: np.ndarray, y: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """Line 15 [17]: ``v_p = (1 - alpha) W_pr v_r + alpha y`` from the prediction
+        ``W_pr v_r``, into ``out`` (which may be ``prediction``)."""
+        np.multiply(prediction, 1.0 - self.alpha, out=out)
+        out += self.alpha * y
+        return out
 
     def _reset_p(self, name: str) -> None:
         """``P <- eta I`` (the ``p_reset`` remedy); counted in ``p_resets``."""
@@ -805,9 +818,7 @@ class IDRNN(StatefulController):
                                       self._lambda(self.lambda_f, tick), "P_f")
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
-        v_p = np.dot(W.W_pr, s.v_r, out=s.v_p)  # line 15 [17]
-        v_p *= 1.0 - self.alpha
-        v_p += self.alpha * y
+        v_p = self._perception(np.dot(W.W_pr, s.v_r, out=s.v_p), y, out=s.v_p)  # line 15 [17]
         if self.dead_time:  # u[k-1] joins the actions on their way
             s.pipeline[:-1] = s.pipeline[1:]
             s.pipeline[-1] = s.v_a

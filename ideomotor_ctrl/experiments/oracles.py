@@ -32,6 +32,8 @@ import math
 
 import numpy as np
 
+from ..controllers.base import declared_dead_time
+
 
 def oracle_inverse(plant, steps: int, u_limit: float, *, noise: float = 0.0, seed=0,
                    ahead: int = 1):
@@ -105,7 +107,7 @@ def dead_time_growth(plant, steps: int = 2000, u_limit: float = 10.0, *, tail: i
     >>> round(dead_time_growth(ic.plants.make("rnn-delayed", seed=4), steps=400, tail=100), 1)
     1.4
     """
-    span = getattr(plant, "delay", 0) + 1
+    span = declared_dead_time(plant) + 1
     n = getattr(plant, "inner", plant).n_x
     _, U, X, error = _oracle_path(plant, steps, u_limit, ahead=span)
     if not math.isfinite(error):
