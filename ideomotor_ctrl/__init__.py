@@ -12,11 +12,11 @@ Examples
 (100, 1)
 """
 
-from . import metrics, plants, rls, targets
+from . import metrics, plants, procedures, rls, targets
 from .controllers import DRA, IDRNN, PID
 from .controllers.base import Controller, ControllerFault
-from .interconnect import closed_loop
-from .simulate import SimulationResult, simulate
+from .iosys import closed_loop
+from .simulate import SimulationResult, simulate, single_blas_thread
 
 __version__ = "0.1.0"
 
@@ -40,7 +40,9 @@ __all__ = [
     "closed_loop",
     "metrics",
     "plants",
+    "procedures",
     "rls",
     "simulate",
+    "single_blas_thread",
     "targets",
 ]

@@ -5,7 +5,13 @@
 shows ``y[k]``; a non-finite or too large measurement ends the run with that status; the
 controller reads the normalised ``y[k]`` and ``r[k + preview]`` and answers ``u[k]``
 (normalised), which is scaled to physical units, clipped to the plant's limits, recorded and
-applied.  Results are in physical units.
+applied.  Results are in physical units.  A time-varying plant (``plant.time_varying``) is given
+the time ``t = k dt`` of each tick, as ``control.input_output_response`` gives it.
+
+BLAS threads.  The products of a tick are small (100 x 100 for the default IDRNN), and BLAS
+threads only contend on them: ``simulate`` runs with one BLAS thread (``threadpoolctl``) unless
+told otherwise (``blas_threads``), and :func:`single_blas_thread` does the same for any block of
+code, such as a ``control.input_output_response`` of a learning controller.
 
 Examples
 --------
@@ -18,7 +24,9 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import sys
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,6 +34,7 @@ import numpy as np
 from . import metrics
 from .controllers.base import ControllerFault
 from .targets import as_array
+from .validation import check_int
 
 STATUSES = ("finished", "diverged", "invalid-measurement", "controller-fault")
 
@@ -121,7 +130,7 @@ class SimulationResult:
 
     def to_time_response(self):
         """The run as python-control's ``TimeResponseData`` (inputs ``r``, outputs ``y``, ``u``)."""
-        from .controllers.base import time_response
+        from .iosys import time_response
 
         return time_response(self)
 
@@ -132,9 +141,58 @@ class SimulationResult:
         return plot_run(self, ax=ax, **kwargs)
 
 
+_POOLS: list = [None, -1]  # threadpoolctl's controller and the module count it was made at
+
+
+def _threadpools():
+    """threadpoolctl's view of the loaded BLAS libraries, made again when modules were loaded."""
+    from threadpoolctl import ThreadpoolController
+
+    if _POOLS[0] is None or _POOLS[1] != len(sys.modules):
+        _POOLS[:] = [ThreadpoolController(), len(sys.modules)]
+    return _POOLS[0]
+
+
+@contextmanager
+def blas_threads(threads: int | None = 1) -> Iterator[None]:
+    """Limit BLAS to ``threads`` threads inside the ``with`` block (``None``: leave as is).
+
+    Examples
+    --------
+    >>> from threadpoolctl import threadpool_info
+    >>> with blas_threads(1):
+    ...     {pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"}
+    {1}
+    """
+    if threads is None:
+        yield
+        return
+    threads = check_int("blas_threads", threads, low=1)
+    with _threadpools().limit(limits=threads, user_api="blas"):
+        yield
+
+
+_blas = blas_threads  # simulate's keyword of that name hides the context manager
+
+
+def single_blas_thread():
+    """One BLAS thread inside the ``with`` block: what :func:`simulate` does for its run.
+
+    For ``control.input_output_response`` of a closed loop with a learning controller, whose
+    small products BLAS threads only slow down.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> with ic.single_blas_thread():
+    ...     run = ic.simulate(ic.plants.make("linear-oscillator"), ic.PID(), 0.5, 10)
+    """
+    return blas_threads(1)
+
+
 def simulate(plant, controller, reference, steps: int, *, x0=None, record: Iterable[str] = (),
-             record_states: bool = False, scaled: bool = True,
-             divergence: float = 1e6) -> SimulationResult:
+             record_states: bool = False, scaled: bool = True, divergence: float = 1e6,
+             blas_threads: int | None = 1) -> SimulationResult:
     """Run ``controller`` on ``plant`` for ``steps`` ticks following ``reference``.
 
     Parameters
@@ -158,6 +216,8 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
         Give the controller normalised signals (the plant's scaling); else physical ones.
     divergence : float
         A measurement larger than this in magnitude ends the run as ``"diverged"``.
+    blas_threads : int or None
+        BLAS threads during the run (default 1, ``>= 1``); ``None`` leaves them as they are.
 
     Returns
     -------
@@ -168,6 +228,14 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
     steps = int(steps)
     if not np.isfinite(divergence) or divergence <= 0:
         raise ValueError(f"divergence={divergence!r} must be a finite positive number")
+    if blas_threads is not None:
+        blas_threads = check_int("blas_threads", blas_threads, low=1)
+    with _blas(blas_threads):
+        return _run(plant, controller, reference, steps, x0, tuple(record), record_states,
+                    scaled, divergence)
+
+
+def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled, divergence):
     preview = int(getattr(controller, "preview", 0) or 0)
     R = as_array(reference, steps + preview)
     n_r = R.shape[1]
@@ -182,11 +250,12 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
     Y = np.empty((steps, plant.n_y))
     U = np.empty((steps, plant.n_u))
     X = np.empty((steps, plant.n_x)) if record_states else None
-    wanted = tuple(record)
     sig: dict[str, list] = {}
+    clock = getattr(plant, "time_varying", False)
+    tick = 1.0 if plant.dt is True else float(plant.dt)
     status, message, k = "finished", "", steps
     for k in range(steps):  # noqa: B007 (k is the end tick)
-        y = plant.output(x)
+        y = plant.output(x, t=k * tick) if clock else plant.output(x)
         if not np.isfinite(y).all() or not np.isfinite(x).all():
             status, message = "invalid-measurement", f"non-finite measurement {y} at tick {k}"
             break
@@ -212,7 +281,7 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
             names = current if wanted == ("all",) else wanted
             for name in names:
                 sig.setdefault(name, []).append(np.array(current.get(name, np.nan), float))
-        x = plant.update(x, u)
+        x = plant.update(x, u, t=k * tick) if clock else plant.update(x, u)
     else:
         k = steps
     n = k

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.controllers.base import controller_iosystem, state_floats
-from ideomotor_ctrl.interconnect import reference_input, saturation, step_signal
+from ideomotor_ctrl.iosys import controller_iosystem, reference_input, saturation, step_signal
+from ideomotor_ctrl.protocols import state_floats
 
 PLANTS = ["rnn-oscillatory", "linear-oscillator", "rnn-delayed"]
 REF = ic.targets.sine(period=100)

@@ -10,10 +10,10 @@ import pytest
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.pid import PID
-from ideomotor_ctrl.controllers.pid_tuning import (
-    normalised_limits,
+from ideomotor_ctrl.procedures.pid_tuning import (
     optimize_tuning,
     relay_autotune,
+    scalar_limits,
 )
 
 
@@ -167,7 +167,7 @@ def test_relay_pid_runs_on_every_registered_plant(name):
     plant = ic.plants.make(name, seed=1)
     t = relay_autotune(plant)
     assert t.method.startswith("relay:")
-    lo, hi = normalised_limits(plant)
+    lo, hi = scalar_limits(plant)
     ref = ic.targets.heating_tank_profile() if name == "heating-tank" else ic.targets.sine()
     run = ic.simulate(plant, t.pid(), ref, steps=500)
     assert run.status in ("finished", "diverged")

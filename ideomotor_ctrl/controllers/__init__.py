@@ -1,7 +1,15 @@
 """Controllers: the IDRNN and the baselines, made by name from a registry.
 
 Each entry is a factory ``factory(seed=..., **params) -> controller``; comparisons make
-controllers by these names, so a new controller joins by registering here.
+controllers by these names, so a new controller joins by registering here.  Controllers made by
+a closed-loop procedure (``pid-relay``) register from :mod:`ideomotor_ctrl.procedures`, the
+floor above ``simulate``, which ``import ideomotor_ctrl`` loads.
+
+Examples
+--------
+>>> import ideomotor_ctrl as ic
+>>> {"idrnn", "dra", "pid", "pid-relay", "nepsac"} <= set(ic.controllers.names())
+True
 """
 
 from __future__ import annotations
@@ -38,21 +46,8 @@ register("idrnn-paper-literal", _for_plant(IDRNN, preset="paper-literal"),
          "ideomotor RNN exactly as printed (fails: see PAPER-NOTES)")
 register("dra", _for_plant(DRA),
          "double reservoir architecture (Waegeman et al. 2012), delta=20, lambda=0.9999, mu=1e-6")
-
-
-def _pid_relay(seed=None, plant=None, rule="ziegler-nichols", **params):
-    """A PID tuned on ``plant`` by a relay experiment (:func:`.pid_tuning.relay_autotune`)."""
-    from .pid_tuning import relay_autotune
-
-    if plant is None:
-        raise ValueError("pid-relay needs plant=...: it is tuned by an experiment on the plant")
-    return relay_autotune(plant, rule=rule).pid(**params)
-
-
 register("pid", lambda seed=None, **p: PID(**p),
          "discrete PID, parallel form, derivative on the measurement, anti-windup")
-register("pid-relay", _pid_relay,
-         "PID tuned by a relay experiment on the plant (Astrom-Hagglund), Ziegler-Nichols rule")
 
 
 def _nmpc(cls_name):

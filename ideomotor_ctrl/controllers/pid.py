@@ -27,7 +27,8 @@ it further into saturation), or ``"none"``.
 
 The PID is single-input single-output and works in the signals ``simulate`` gives it (the
 plant's normalised units); ``u_min``/``u_max`` are in those units too
-(:func:`~ideomotor_ctrl.controllers.pid_tuning.normalised_limits` gives a plant's).
+(:func:`~ideomotor_ctrl.protocols.normalised_limits` gives a plant's; the tunings of
+:mod:`ideomotor_ctrl.procedures.pid_tuning` set them).
 """
 
 from __future__ import annotations
@@ -205,12 +206,10 @@ class PID(StatefulController):
         >>> C.dt
         1.0
         """
-        import control
+        from ..iosys import pid_transfer_function
 
-        h, tf = self.dt, self.tf
-        z = control.tf([1.0, 0.0], [1.0], h)
-        return self.direction * (self.kp + self.ki * h / (z - 1)
-                                 + self.kd * (z - 1) / ((tf + h) * z - tf))
+        return pid_transfer_function(self.kp, self.ki, self.kd, self.tf, self.dt,
+                                     self.direction)
 
     def __repr__(self) -> str:
         return (f"PID(kp={self.kp:.4g}, ki={self.ki:.4g}, kd={self.kd:.4g}, "

@@ -10,6 +10,11 @@ Tick convention (DESIGN.md): at tick ``k`` the plant shows ``y[k] = output(x[k])
 controller answers ``u[k]``, and ``x[k+1] = update(x[k], u[k])``.  :meth:`Plant.update` clips
 ``u`` to ``[u_min, u_max]`` before the equations see it, so the limits hold in every form.
 
+Time.  The package's plants are time invariant.  A plant whose equations read the time (a
+wrapped python-control system may) sets ``time_varying = True`` and takes ``t`` as a keyword of
+``_dynamics`` and ``_measure``; ``simulate`` and the python-control adapter then give it
+``t = k dt`` at tick ``k``, as ``control.input_output_response`` does.
+
 Examples
 --------
 >>> import ideomotor_ctrl as ic
@@ -105,7 +110,11 @@ class Plant:
         Input limits (physical units), ``-inf``/``inf`` where there are none.
     scaling : Scaling
         Map to the normalised signals a controller sees.
+    time_varying : bool
+        Whether the equations read the time ``t`` (default False).
     """
+
+    time_varying: bool = False
 
     def _setup(
         self,
@@ -168,17 +177,23 @@ class Plant:
             return u
         return ops.clip(u, self.u_min, self.u_max)
 
-    def update(self, x, u, ops=NUMPY):
-        """Next state ``x[k+1]`` from ``x[k]`` and ``u[k]`` (clipped to the limits)."""
+    def update(self, x, u, ops=NUMPY, t: float = 0.0):
+        """Next state ``x[k+1]`` from ``x[k]`` and ``u[k]`` (clipped to the limits); ``t`` is
+        the time of tick ``k``, read by a time-varying plant only."""
+        if self.time_varying:
+            return self._dynamics(x, self.saturate(u, ops), ops, t=t)
         return self._dynamics(x, self.saturate(u, ops), ops)
 
-    def output(self, x, ops=NUMPY):
-        """Measurement ``y[k]`` of state ``x[k]`` (no direct feedthrough)."""
+    def output(self, x, ops=NUMPY, t: float = 0.0):
+        """Measurement ``y[k]`` of state ``x[k]`` (no direct feedthrough) at time ``t``."""
+        if self.time_varying:
+            return self._measure(x, ops, t=t)
         return self._measure(x, ops)
 
     def to_iosystem(self, name: str | None = None, **kwargs):
-        """This plant as a python-control ``NonlinearIOSystem`` (see :mod:`..adapters`)."""
-        from ..controllers.base import plant_iosystem
+        """This plant as a python-control ``NonlinearIOSystem``
+        (:func:`ideomotor_ctrl.iosys.plant_iosystem`)."""
+        from ..iosys import plant_iosystem
 
         return plant_iosystem(self, name=name, **kwargs)
 
@@ -233,19 +248,24 @@ class InputDelay(Plant):
             output_names=plant.output_names,
         )
 
-    def _dynamics(self, x, u, ops):
+    @property
+    def time_varying(self) -> bool:
+        """The wrapped plant's."""
+        return self.inner.time_varying
+
+    def _dynamics(self, x, u, ops, t: float = 0.0):
         n, m, d = self.inner.n_x, self.inner.n_u, self.delay
         if d == 0:
-            return self.inner.update(x, u, ops)
+            return self.inner.update(x, u, ops, t=t)
         x_inner, past = x[:n], x[n:]
         applied = past[(d - 1) * m : d * m]
-        parts = [self.inner.update(x_inner, applied, ops), u]
+        parts = [self.inner.update(x_inner, applied, ops, t=t), u]
         if d > 1:
             parts.append(past[: (d - 1) * m])
         return ops.concat(parts)
 
-    def _measure(self, x, ops):
-        return self.inner.output(x[: self.inner.n_x], ops)
+    def _measure(self, x, ops, t: float = 0.0):
+        return self.inner.output(x[: self.inner.n_x], ops, t=t)
 
 
 class StateOutput(Plant):
@@ -283,8 +303,13 @@ class StateOutput(Plant):
             output_names=plant.output_names + plant.state_names,
         )
 
-    def _dynamics(self, x, u, ops):
-        return self.inner.update(x, u, ops)
+    @property
+    def time_varying(self) -> bool:
+        """The wrapped plant's."""
+        return self.inner.time_varying
 
-    def _measure(self, x, ops):
-        return ops.concat([self.inner.output(x, ops), x])
+    def _dynamics(self, x, u, ops, t: float = 0.0):
+        return self.inner.update(x, u, ops, t=t)
+
+    def _measure(self, x, ops, t: float = 0.0):
+        return ops.concat([self.inner.output(x, ops, t=t), x])

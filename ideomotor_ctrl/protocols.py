@@ -1,0 +1,156 @@
+"""What the controller and plant protocols let any module read, numpy only.
+
+A controller is anything with ``reset()`` and ``step(y, r) -> u``; a plant is a
+:class:`~ideomotor_ctrl.plants.base.Plant` or anything of its shape.  The readers here work on
+either by duck typing, so every layer can use them: the python-control adapters
+(:mod:`ideomotor_ctrl.iosys`), the controllers and the plants, ``simulate`` and the procedures.
+
+Optional members of a controller that the readers honour:
+
+``n_y``, ``n_u``
+    Signal counts (measured outputs, actions).
+``n_ref`` or ``controlled``
+    Reference channels: ``n_ref``, else ``len(controlled)`` (the IDRNN follows the reference on
+    its ``controlled`` outputs; its ``n_r`` is the reservoir size), else ``n_y``.
+``state`` (a :class:`~ideomotor_ctrl.state.StateVector`), ``frozen()``
+    Explicit state and a learning-off copy.
+
+Examples
+--------
+>>> import ideomotor_ctrl as ic
+>>> signal_counts(ic.PID()), declared_dead_time(ic.plants.make("rnn-delayed"))
+((1, 1, 1), 50)
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+FORMS = ("learning", "frozen")
+"""The two forms of a controller as a python-control system: learning on, or weights frozen."""
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """What ``simulate`` needs of a controller.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> isinstance(ic.PID(), Controller)
+    True
+    """
+
+    def reset(self) -> None:
+        """Return to the initial state (same seed, same run)."""
+
+    def step(self, y: np.ndarray, r: np.ndarray) -> np.ndarray:
+        """Read ``y[k]`` and ``r[k]`` (or ``r[k + preview]``), learn, and return ``u[k]``."""
+
+
+def normalised_limits(plant) -> tuple[np.ndarray, np.ndarray]:
+    """The plant's input limits in its normalised units, ``(low, high)`` (infinite where the
+    plant has none): the limits a controller that sees normalised signals must keep to.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [a.tolist() for a in normalised_limits(ic.plants.make("heating-tank"))]
+    [[-1.0], [1.0]]
+    """
+    lo = plant.scaling.normalise_u(plant.u_min)
+    hi = plant.scaling.normalise_u(plant.u_max)
+    return np.minimum(lo, hi), np.maximum(lo, hi)
+
+
+def declared_dead_time(plant) -> int:
+    """The dead time ``plant`` declares: ``plant.delay`` ticks
+    (:class:`~ideomotor_ctrl.plants.InputDelay`), 0 where it declares none.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [declared_dead_time(ic.plants.make(name)) for name in ("rnn-delayed", "heating-tank")]
+    [50, 0]
+    """
+    return getattr(plant, "delay", 0)
+
+
+def signal_counts(ctrl) -> tuple[int, int, int]:
+    """``(n_y, n_ref, n_u)`` of a controller: measured outputs, reference channels, actions.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> signal_counts(ic.IDRNN(seed=0, n_y=2, controlled=[1]))
+    (2, 1, 1)
+    """
+    name = type(ctrl).__name__
+    missing = [a for a in ("n_y", "n_u") if not hasattr(ctrl, a)]
+    if missing:
+        raise ValueError(f"controller {name} has no {' or '.join(missing)}: the python-control "
+                         "adapter needs the signal counts n_y and n_u as attributes")
+    n_y, n_u = int(ctrl.n_y), int(ctrl.n_u)
+    if hasattr(ctrl, "n_ref"):
+        n_ref = int(ctrl.n_ref)
+    elif hasattr(ctrl, "controlled"):
+        n_ref = len(np.atleast_1d(ctrl.controlled))
+    else:
+        n_ref = n_y
+    return n_y, n_ref, n_u
+
+
+def check_form(form: str) -> str:
+    """``form`` if it is one of :data:`FORMS`, else a ``ValueError`` naming it.
+
+    Examples
+    --------
+    >>> check_form("frozen")
+    'frozen'
+    """
+    if form not in FORMS:
+        raise ValueError(f"form={form!r} is not allowed: choose one of {list(FORMS)}")
+    return form
+
+
+def explicit_state(ctrl):
+    """The controller's explicit ``state`` (a :class:`~ideomotor_ctrl.state.StateVector`), or a
+    ``ValueError`` saying that the python-control adapter needs one.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> explicit_state(ic.PID()).flat.size
+    5
+    """
+    state = getattr(ctrl, "state", None)
+    if state is None or not hasattr(state, "flat"):
+        raise ValueError(f"controller {type(ctrl).__name__} has no explicit `state` (a "
+                         "StateVector): the python-control adapter keeps the controller's "
+                         "whole state in the system's state vector and needs it")
+    return state
+
+
+def state_floats(ctrl, form: str = "learning") -> int:
+    """Floats stored per tick by ``input_output_response`` for the controller's state.
+
+    The learning form's state holds every learned weight and RLS matrix: for the IDRNN
+    ``2 n_r^2 + (n_y + n_u + 1) n_r + n_y + n_u + 1`` floats (Algorithm 2), plus
+    ``n_r^2 + (q + delay + 1) n_r`` for Algorithm 3 (``P_f``, ``W_fr`` and the ``delay + 1``
+    reservoir states it learns from), and ``4 n_u`` for a widening action range (``u_start``,
+    ``widen_after``).  The frozen form stores the activity only.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> ctrl = ic.IDRNN(seed=0)          # n_r = 100: about 160 kB a tick in python-control
+    >>> state_floats(ctrl), state_floats(ctrl) * 8 / 1e3, state_floats(ctrl, "frozen")
+    (20307, 162.456, 102)
+    >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3
+    260.056
+    """
+    check_form(form)
+    target = ctrl.frozen() if form == "frozen" else ctrl
+    return int(explicit_state(target).flat.size)
