@@ -23,7 +23,7 @@ import time
 import tracemalloc
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.controllers.base import state_floats
+from ideomotor_ctrl.protocols import state_floats
 
 LIMIT_MB = 300.0
 

@@ -322,3 +322,32 @@ def test_time_response_conversion_and_plot(tmp_path):
     cplt = resp.plot()
     cplt.figure.savefig(tmp_path / "resp.png", dpi=50)
     assert (tmp_path / "resp.png").stat().st_size > 0
+
+
+def _drifting_system(dt):
+    """A time-varying nlsys: its update and output read t."""
+    def update(t, x, u, params):
+        return 0.8 * x + u + 0.1 * np.sin(0.3 * t)
+
+    def output(t, x, u, params):
+        return x + 0.01 * t
+
+    return control.nlsys(update, output, inputs=1, outputs=1, states=1, dt=dt, name="drift")
+
+
+@pytest.mark.parametrize("dt", [True, 0.5])
+def test_a_time_varying_user_system_gets_the_time_of_each_tick(dt):
+    """Issue 30 item 10: from_iosystem plants are called with t = k dt, as
+    input_output_response calls the system (they were called with t = 0)."""
+    sys = _drifting_system(dt)
+    plant = ic.plants.from_iosystem(sys)
+    assert plant.time_varying and ic.plants.InputDelay(plant, 2).time_varying
+    h = 1.0 if dt is True else dt
+    run = ic.simulate(plant, ic.PID(kp=0.3, ki=0.1, dt=h), 1.0, steps=60)
+    T = np.arange(60) * h
+    replay = control.input_output_response(sys, T, run.u[:, 0], X0=[0.0])
+    np.testing.assert_allclose(replay.outputs, run.y[:, 0], rtol=0, atol=1e-12)
+    loop = ic.closed_loop(plant, ic.PID(kp=0.3, ki=0.1, dt=h))
+    T, R = reference_input(loop, 1.0, 60)
+    resp = control.input_output_response(loop, T, R, X0=loop.x0)
+    np.testing.assert_allclose(resp.outputs[0], run.y[:, 0], rtol=0, atol=1e-12)

@@ -184,3 +184,33 @@ def test_tuning_rejects_bad_input():
         relay_autotune(plant, rule="guess")
     with pytest.raises(ValueError, match="effort"):
         optimize_tuning(plant, 0.0, effort=-1.0)
+
+
+def test_tuned_pid_takes_the_plant_sample_time():
+    """Issue 29: the tunings compute gains in seconds from plant.dt; the PID they build must run
+    with that dt (it was 1.0 whatever the plant's), so the integral per tick is ki dt e."""
+    plant = ic.plants.make("heating-tank")  # dt = 2 s
+    relay = relay_autotune(plant)
+    assert relay.dt == 2.0 and relay.pid().dt == 2.0
+    assert ic.controllers.make("pid-relay", plant=plant).dt == 2.0
+    opt = optimize_tuning(plant, ic.targets.heating_tank_profile(), steps=60, maxfev=3,
+                          start=relay)
+    assert opt.pid().dt == 2.0
+    pid = relay.pid(anti_windup="none", u_min=-math.inf, u_max=math.inf)
+    pid.step([0.0], [0.5])
+    assert pid.get_state()[0] == pytest.approx(relay.ki * 2.0 * 0.5)  # I[1] = ki h e[0]
+
+
+def test_relay_on_a_plant_in_physical_units_starts_at_its_operating_point():
+    """Issue 29: on a plant without scaling whose input range excludes 0, the default set point 0
+    is out of reach; the relay starts at the centre of the input range and the output there."""
+    plant = ic.plants.HeatingTank(y_offset=0.0, y_scale=1.0, u_offset=0.0, u_scale=1.0)
+    t = relay_autotune(plant)
+    assert t.record["cycle"] and t.kp > 0 and t.method == "relay:ziegler-nichols"
+    assert t.record["r0_source"] == "operating point"
+    assert t.record["r0"] == pytest.approx(plant.steady_state(6.0), abs=0.05)
+    run = ic.simulate(plant, t.pid(), ic.targets.heating_tank_profile(), steps=1500)
+    assert run.finished and run.mae(last=500) < 2.0
+    with pytest.warns(UserWarning, match="never crossed the set point r0=0"):
+        fallback = relay_autotune(plant, r0=0.0)
+    assert fallback.method == "relay:fallback"

@@ -5,6 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from threadpoolctl import threadpool_info, threadpool_limits
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import metrics
@@ -161,3 +162,42 @@ def test_the_motor_target_is_recorded_across_the_warm_up_as_nan():
     target = run.signals["motor_target"]
     assert target.shape == (40, 1)
     assert np.isnan(target[:20]).all() and np.isfinite(target[20:]).all()
+
+
+class _BlasProbe:
+    """A user's controller that records the BLAS thread counts threadpoolctl reports."""
+
+    n_y = n_u = 1
+
+    def __init__(self):
+        self.seen: list[set[int]] = []
+
+    def reset(self) -> None:
+        self.seen = []
+
+    def step(self, y, r):
+        self.seen.append({pool["num_threads"] for pool in threadpool_info()
+                          if pool["user_api"] == "blas"})
+        return np.zeros(1)
+
+
+def test_simulate_runs_with_one_blas_thread_unless_told_otherwise():
+    plant = ic.plants.make("linear-oscillator")
+    with threadpool_limits(limits=2, user_api="blas"):
+        outside = {pool["num_threads"] for pool in threadpool_info()
+                   if pool["user_api"] == "blas"}
+        if outside != {2}:
+            pytest.skip(f"BLAS cannot run 2 threads here ({outside})")
+        pinned, free, chosen = _BlasProbe(), _BlasProbe(), _BlasProbe()
+        ic.simulate(plant, pinned, 0.0, steps=3)
+        ic.simulate(plant, free, 0.0, steps=3, blas_threads=None)
+        ic.simulate(plant, chosen, 0.0, steps=3, blas_threads=2)
+        with ic.single_blas_thread():
+            inside = {pool["num_threads"] for pool in threadpool_info()
+                      if pool["user_api"] == "blas"}
+        after = {pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"}
+    assert pinned.seen == [{1}] * 3
+    assert free.seen == [{2}] * 3 and chosen.seen == [{2}] * 3
+    assert inside == {1} and after == {2}
+    with pytest.raises(ValueError, match="blas_threads"):
+        ic.simulate(plant, _BlasProbe(), 0.0, steps=3, blas_threads=0)
