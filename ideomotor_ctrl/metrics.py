@@ -3,7 +3,7 @@
 Numpy only; every function takes arrays of shape ``(ticks, n)`` or ``(ticks,)``.
 
 Where the paper says "L1 error over the last 100 time steps" it does not say whether it means a
-sum or a mean (PAPER-NOTES item 9); the package reports the mean absolute error and says so.
+sum or a mean; the package reports the mean absolute error and says so.
 
 Examples
 --------

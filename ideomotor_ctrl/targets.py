@@ -104,7 +104,7 @@ def ramp(start: float, stop: float, duration: int) -> Target:
 
 
 def heating_tank_profile() -> Target:
-    """The heating-tank benchmark target of PLANTS.md section 3 (degC), period 900 ticks.
+    """The heating-tank benchmark target (degC), period 900 ticks.
 
     Four segments of 225 ticks: hold 35 (entered by a step from the previous segment's end),
     ramp 35 to 43, step down to 32 and hold, ramp 32 to 26; repeated.  The period equals the

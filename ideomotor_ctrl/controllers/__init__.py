@@ -43,7 +43,7 @@ def _for_plant(cls, **fixed):
 register("idrnn", _for_plant(IDRNN),
          "ideomotor RNN, Algorithm 2 (Algorithm 3 with delay > 0), default preset")
 register("idrnn-paper-literal", _for_plant(IDRNN, preset="paper-literal"),
-         "ideomotor RNN exactly as printed (fails: see PAPER-NOTES)")
+         "ideomotor RNN exactly as printed (fails on the paper's plants)")
 register("dra", _for_plant(DRA),
          "double reservoir architecture (Waegeman et al. 2012), delta=20, lambda=0.9999, mu=1e-6")
 register("pid", lambda seed=None, **p: PID(**p),

@@ -46,7 +46,7 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     controller's flat state vector (``ctrl.state.flat``, names ``ctrl.state.names()``), its
     current value in the returned system's ``x0`` attribute.  The update function loads the
     state into a private copy of the controller and runs the controller's own ``step`` (one
-    implementation: DESIGN.md, "One tick").  ``ctrl`` itself is never changed: after a
+    implementation of the tick).  ``ctrl`` itself is never changed: after a
     response, ``ctrl.state.copy_from(x)`` loads a reached state into it.
 
     The output function is pure (a function of ``x``, ``y``, ``r`` alone), as ``interconnect``

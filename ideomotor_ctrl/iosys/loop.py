@@ -15,7 +15,7 @@ finite input limits, so the ``u`` output is the action :func:`~ideomotor_ctrl.si
 records.  Units: the loop speaks physical units; the controller sees the normalised signals
 (the plant's scaling), exactly as in ``simulate`` (``scaled=False``: the physical ones).
 
-One tick is DESIGN.md's: the plant shows ``y[k]`` (no feedthrough), the controller answers
+One tick: the plant shows ``y[k]`` (no feedthrough), the controller answers
 ``u[k]`` from ``y[k]`` and ``r[k]``; ``interconnect`` resolves the loop by evaluating the
 output functions again until the signals settle, which terminates because the plant has no
 feedthrough.
@@ -219,6 +219,13 @@ def closed_loop(plant, controller, *, sensor=None, actuator=None, disturbance=No
     ValueError
         Signal counts that do not match (naming the system and signal), a continuous-time or
         feedthrough plant or block, sampling times that differ.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> loop = closed_loop(ic.plants.make("heating-tank"), ic.PID(kp=0.5), disturbance="input")
+    >>> loop.input_labels, loop.output_labels, sorted(loop.state_slices)
+    (['r[0]', 'd[0]'], ['y[0]', 'u[0]'], ['controller', 'disturbance', 'limits', 'plant'])
     """
     import control
 

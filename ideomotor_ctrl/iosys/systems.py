@@ -3,7 +3,7 @@ continuous-time one, and the PID's transfer function.
 
 :func:`plant_system` is what :func:`ideomotor_ctrl.plants.from_iosystem` and
 :func:`~ideomotor_ctrl.iosys.closed_loop` ask of a user's system: discrete time (``dt=True``
-or a sampling time) and no direct feedthrough (in the tick of DESIGN.md the plant shows ``y[k]``
+or a sampling time) and no direct feedthrough (at each tick the plant shows ``y[k]``
 before the controller chooses ``u[k]``).  A continuous-time system is refused with what to do:
 ``control.sample_system(sys, Ts)`` for a linear one, :func:`discretize` for a nonlinear one.
 
@@ -38,6 +38,12 @@ class PlantSystem:
         Its sampling time.
     matrices : tuple of ndarray or None
         ``(A, B, C)`` of a linear system (its CasADi form exists), ``None`` for a nonlinear one.
+
+    Examples
+    --------
+    >>> import control
+    >>> plant_system(control.ss([[0.5]], [[1.0]], [[1.0]], 0, dt=0.1)).dt
+    0.1
     """
 
     sys: object

@@ -46,7 +46,7 @@ register("rnn-delayed", delayed_rnn,
 register("linear-oscillator", lambda seed=None, **p: LinearOscillator(**p),
          "linear oscillator with one positive control direction (paper Fig. 5)")
 register("heating-tank", lambda seed=None, **p: HeatingTank(**p),
-         "heated tank with a plug-flow pipe, flow 2-10 L/min, dt 2 s (paper Fig. 7, PLANTS.md 3)")
+         "heated tank with a plug-flow pipe, flow 2-10 L/min, dt 2 s (paper Fig. 7)")
 
 __all__ = [
     "IOSystemPlant",

@@ -6,7 +6,7 @@ A plant subclasses :class:`Plant` and writes its equations once, in :meth:`Plant
 then runs on numpy arrays (``simulate``, python-control) and on CasADi symbols (the NMPC's
 prediction model, :mod:`ideomotor_ctrl.plants.casadi_form`).
 
-Tick convention (DESIGN.md): at tick ``k`` the plant shows ``y[k] = output(x[k])``, the
+Tick convention: at tick ``k`` the plant shows ``y[k] = output(x[k])``, the
 controller answers ``u[k]``, and ``x[k+1] = update(x[k], u[k])``.  :meth:`Plant.update` clips
 ``u`` to ``[u_min, u_max]`` before the equations see it, so the limits hold in every form.
 

@@ -4,7 +4,7 @@
 :class:`~ideomotor_ctrl.plants.base.Plant` (limits, initial state, optional scaling), usable by
 ``simulate``, ``closed_loop`` and every controller.  A continuous-time system is refused with
 what to do: ``control.sample_system(sys, Ts)`` for a linear one, :func:`discretize` for a
-nonlinear one.  A system with feedthrough is refused too: in the tick of DESIGN.md the plant
+nonlinear one.  A system with feedthrough is refused too: at each tick the plant
 shows ``y[k]`` before the controller chooses ``u[k]``.
 
 What a user's system must be, and how feedthrough is probed, is said in

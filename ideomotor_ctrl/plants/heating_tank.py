@@ -2,14 +2,14 @@
 
 Cold water (``T_in``) flows at ``q`` into a well-mixed tank of volume ``V`` heated at constant
 power ``P``; the warm water leaves through a pipe of volume ``V_pipe`` and its temperature is
-measured at the pipe's end (PLANTS.md section 3)::
+measured at the pipe's end::
 
     V dT/dt = q (T_in - T) + P / (rho c)
     y(t)    = T(t - d(t)),  with  integral_{t-d}^{t} q(s) ds = V_pipe
 
 More flow means colder water but a shorter transport delay: the delay follows the action.  The
-paper only cites Waegeman et al. for this plant and its full text is not available here, so the
-parameters are PLANTS.md's (table below), not necessarily the original's.
+paper only cites Waegeman et al. for this plant, so the parameters are ours (table below), not
+necessarily the original's.
 
 Model (ours, documented)
 ------------------------
@@ -24,8 +24,7 @@ such a flow, so the discrete plant has no discretisation error at all:
   the past ticks backwards, ``A_m = sum_{j=m}^{k-1} q_j dt / 60``, ``t*`` lies in the tick ``m``
   at which ``A_m`` first reaches ``V_pipe``, at ``s = dt - 60 (V_pipe - A_{m+1}) / q_m`` into
   it, and ``y[k] = T(t*)`` is the tank's exact exponential solution from ``T[m]`` after ``s``
-  seconds at flow ``q_m``.  (PLANTS.md's NEPSAC notes: exact and cheap, matched a fine
-  simulation to 1e-8 degC; well-mixed or advected cell models were slower and less accurate.)
+  seconds at flow ``q_m``.
 
 State, a fixed-size vector so that the CasADi form (:mod:`.casadi_form`) is the same code:
 ``[T[k], T[k-1], ..., T[k-N], q[k-1], ..., q[k-N]]`` with ``N = history`` ticks, which must

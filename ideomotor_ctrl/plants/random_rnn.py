@@ -1,18 +1,18 @@
 """Random recurrent networks, the paper's first environments.
 
-Paper, section "Learning to control random neural networks" (PLANTS.md section 1)::
+Paper, section "Learning to control random neural networks"::
 
     x[k+1] = (1 - lbar * taubar) x[k] + taubar * Wbar tanh(x[k]) + b u[k]
     y[k]   = c' x[k]
 
 with the entries of ``Wbar``, ``b``, ``c`` i.i.d. ``N(0, sigmabar^2)``, ``N(0, kappabar^2)``,
-``N(0, gammabar^2)``.  The paper prints ``tau`` (the network's) before ``Wbar``; it is ``taubar``
-(PAPER-NOTES item 7).  The initial state is not given by the paper; ours is drawn
-``N(0, x0_std^2)`` from the same seed (PAPER-NOTES item 8: ``N(0, 1)`` and 0 gave similar results).
+``N(0, gammabar^2)``.  The paper prints ``tau`` (the network's) before ``Wbar``; read as
+``taubar``, the plant's own time constant.  The initial state is not given by the paper; ours is
+drawn ``N(0, x0_std^2)`` from the same seed.
 
 The regime names (converging, oscillatory, diverging) describe the paper's hand-picked draws, not
-a guarantee: with the "converging" parameters about a third of draws oscillate (PAPER-NOTES item
-10).  :func:`regime` tells what a given draw does when run freely.
+a guarantee: with the "converging" parameters some draws oscillate.  :func:`regime` tells what a
+given draw does when run freely.
 """
 
 from __future__ import annotations
