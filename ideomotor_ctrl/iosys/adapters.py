@@ -99,6 +99,10 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     (:func:`~ideomotor_ctrl.protocols.state_floats` floats); long runs belong to
     :func:`~ideomotor_ctrl.simulate.simulate`, which stores no controller state.
 
+    Threads.  The update function runs the controller's small products; BLAS threads only
+    slow them down: run ``input_output_response`` inside
+    :func:`ideomotor_ctrl.single_blas_thread` (``simulate`` pins one thread by itself).
+
     Examples
     --------
     >>> import numpy as np

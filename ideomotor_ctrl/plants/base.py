@@ -200,16 +200,28 @@ class Plant:
     def free_response(self, steps: int, u=None, x0=None) -> tuple[np.ndarray, np.ndarray]:
         """Run the plant open loop for ``steps`` ticks with a constant input (default 0).
 
-        Returns the state and output trajectories, shapes ``(steps, n_x)`` and ``(steps, n_y)``.
+        Returns the state and output trajectories, shapes ``(steps, n_x)`` and ``(steps, n_y)``;
+        a time-varying plant runs from ``t = 0`` on.
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> xs, ys = ic.plants.make("linear-oscillator").free_response(3, u=1.0)
+        >>> ys.shape
+        (3, 1)
         """
         x = self.x0.copy() if x0 is None else np.asarray(x0, dtype=float)
         u = np.zeros(self.n_u) if u is None else np.broadcast_to(np.asarray(u, float), (self.n_u,))
+        tick = 1.0 if self.dt is True else float(self.dt)
         xs = np.empty((steps, self.n_x))
         ys = np.empty((steps, self.n_y))
+        timed = {"t": 0.0} if self.time_varying else {}
         for k in range(steps):
+            if timed:
+                timed["t"] = k * tick
             xs[k] = x
-            ys[k] = self.output(x)
-            x = self.update(x, u)
+            ys[k] = self.output(x, **timed)
+            x = self.update(x, u, **timed)
         return xs, ys
 
 
