@@ -31,11 +31,11 @@ fallback is a pure integral controller with a gain from the step test
 of the registry gets a PID, and the record's ``"cycle"`` is False.
 
 Operating point.  The relay starts at the action ``u0 = 0`` and the set point ``r0 = 0``, the
-centre of the normalised range, when 0 lies within the plant's normalised input limits (every
-plant with a :class:`~ideomotor_ctrl.plants.Scaling` and the paper's plants).  A plant whose
-input range excludes 0 speaks physical units: the relay then starts at the centre of the input
-range, and ``r0`` defaults to the output the plant settles to there (the mean of the last
-quarter of a ``settle``-tick open-loop run).  Where the output never crosses ``r0`` (a set
+centre of the normalised range, when 0 lies within the plant's normalised input limits (the
+paper's plants, and any plant whose :class:`~ideomotor_ctrl.plants.Scaling` centres its input
+range).  A plant whose input range excludes 0 speaks physical units: the relay then starts at
+the centre of the input range, and ``r0`` defaults to the output the plant settles to there
+(the mean of the last quarter of an open-loop run of ``min(ticks // 4, 200)`` ticks).  Where the output never crosses ``r0`` (a set
 point out of the plant's reach) the fallback is taken with a ``UserWarning`` that says so.
 The gains are in seconds (``plant.dt``; 1 for a plant in ticks), and :meth:`TuningResult.pid`
 builds the PID with that sample time.
