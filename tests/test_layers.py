@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import ast
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -267,3 +269,13 @@ def test_relative_imports_resolve_to_modules():
     assert found == [("import", "ideomotor_ctrl.ops"),
                      ("import", "ideomotor_ctrl.plants.random_rnn"),
                      ("import", "ideomotor_ctrl.iosys")]
+
+
+def test_importing_the_package_loads_no_heavy_library():
+    """``import ideomotor_ctrl`` stays lean: python-control, CasADi and matplotlib load on first
+    use (iosys imports control inside its functions)."""
+    code = ("import sys, ideomotor_ctrl\n"
+            "print(sorted(m for m in ('control', 'casadi', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, timeout=120)
+    assert out.stdout.strip() == "[]"
