@@ -35,8 +35,9 @@ centre of the normalised range, when 0 lies within the plant's normalised input 
 paper's plants, and any plant whose :class:`~ideomotor_ctrl.plants.Scaling` centres its input
 range).  A plant whose input range excludes 0 speaks physical units: the relay then starts at
 the centre of the input range, and ``r0`` defaults to the output the plant settles to there
-(the mean of the last quarter of an open-loop run of ``min(ticks // 4, 200)`` ticks).  Where the output never crosses ``r0`` (a set
-point out of the plant's reach) the fallback is taken with a ``UserWarning`` that says so.
+(the mean of the last quarter of an open-loop run of ``min(ticks // 4, 200)`` ticks).  Where
+the output never crosses ``r0`` (a set point out of the plant's reach) the fallback is taken
+with a ``UserWarning`` that says so.
 The gains are in seconds (``plant.dt``; 1 for a plant in ticks), and :meth:`TuningResult.pid`
 builds the PID with that sample time.
 
