@@ -9,11 +9,11 @@ with ``W_r = (W_rr  W_in)``: the recurrent weights ``W_rr`` (``n_r x n_r``, entr
 with std ``kappa`` and ``W_ra`` with std ``gamma``).  ``s(x) = tanh(x + bias)`` (paper:
 ``bias = 0.01``, so that ``v_r = 0`` is no equilibrium).
 
-Reading (PAPER-NOTES item 1): literally ``W_rr`` entries ``N(0, sigma^2)`` with ``sigma = 1.5``,
-``n_r = 100`` give a spectral radius of about 15 and a saturated reservoir.  The paper's remark
-that ``sigma > 1`` gives spontaneous activity is the classical result for entries
-``N(0, sigma^2 / n_r)``: ``scale="sqrt_n"`` (the default) divides the std by ``sqrt(n_r)``;
-``scale="literal"`` does not.
+The paper's reading 1 (docs/readings.rst): literally ``W_rr`` entries ``N(0, sigma^2)`` with
+``sigma = 1.5``, ``n_r = 100`` give a spectral radius of about 15 and a saturated reservoir.
+The paper's remark that ``sigma > 1`` gives spontaneous activity is the classical result for
+entries ``N(0, sigma^2 / n_r)``: ``scale="sqrt_n"`` (the default) divides the std by
+``sqrt(n_r)``; ``scale="literal"`` does not.
 
 Examples
 --------

@@ -15,7 +15,7 @@ Line 3 uses the updated ``P``, so ``P y = g / (lambda + y' g)`` with ``g`` the v
 line 1's ``P``: the gain costs ``O(n^2)`` and can be formed before the ``O(n^3)`` line 1 is
 carried out (:func:`gain`), which is what a python-control output function needs.
 
-Readings (PAPER-NOTES.md items 3 and 6), each an option of :func:`rls_step`:
+The paper's readings 3 and 6 (docs/readings.rst), each an option of :func:`rls_step`:
 
 ``regularizer``
     ``"first-order"``: line 1 as printed; ``P - mu P^2`` is positive definite only while
@@ -59,7 +59,6 @@ import numpy as np
 from scipy.linalg import blas, lapack
 
 REGULARIZERS = ("first-order", "safe", "exact")
-FORGETTINGS = ("exponential", "directional")
 
 
 class NumericalFault(ArithmeticError):
@@ -166,8 +165,7 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
              lam: float, regularizer: str = "first-order", symmetrize: bool = True,
              work: RLSWorkspace | None = None, precomputed: Gain | None = None,
-             reset_to: float | None = None, forgetting: str = "exponential",
-             trace_max: float = math.inf) -> bool:
+             reset_to: float | None = None, trace_max: float = math.inf) -> bool:
     """One regularised RLS step (Algorithm 1), in place on ``P`` (``n x n``) and ``W``
     (``m x n``, or ``n`` for one output).
 
@@ -186,7 +184,8 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     regularizer : {"first-order", "safe", "exact"}
         How line 1 is carried out (module docstring).
     symmetrize : bool
-        Replace ``P`` by ``(P + P') / 2`` after the step (PAPER-NOTES item 3).
+        Replace ``P`` by ``(P + P') / 2`` after the step (the paper's reading 3,
+        docs/readings.rst).
     work : RLSWorkspace, optional
         Scratch buffers, to allocate nothing.
     precomputed : Gain, optional
@@ -197,16 +196,9 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         happens in float64 when ``P``'s condition number reaches ~1e8, e.g. when a saturated
         reservoir stops exciting most directions while a tiny ``mu`` lets ``P`` grow toward
         ``(1 - lambda) / mu``), restart from ``P = reset_to I`` instead of raising.
-    forgetting : {"exponential", "directional"}
-        ``"exponential"``: line 2 as printed, all past information discounted by ``lambda``
-        every step.  ``"directional"`` (Bittanti, Bolzern and Campi, 1990): only the
-        information along this step's ``y`` is discounted, ``P^-1 <- P^-1 + (1 - (1 - lambda)
-        / r) y y'`` with ``r = y' P1 y``; so line 2 becomes ``P <- P1 - (1 - (1 - lambda) / r)
-        g g' / (lambda + r)``.  The gain of line 3, and so the weights of this step, are the
-        same as with exponential forgetting; what differs is that ``P`` no longer grows by
-        ``1 / lambda`` a step in the directions the observations do not excite (estimator
-        wind-up), which in a closed loop that stops exciting most of them makes ``P``'s
-        largest eigenvalue climb toward ``1 / mu``.
+    trace_max : float
+        ``> 0``: a ``P`` whose trace exceeds it after the step is scaled down to it
+        (bounded-gain RLS); ``inf`` (default): off.
 
     Returns
     -------
@@ -236,20 +228,19 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     # Lines 1-2, checked before they replace P.  The factors 1/lambda (line 2) and 1/2
     # (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only line 1 can break
     # P's exact symmetry (GEMM and the Cholesky solve round (i, j) and (j, i) differently); the
-    # downdate written as -+h h' with h = sqrt(scale |d| / denom) g keeps it, since h_i h_j ==
+    # downdate written as -h h' with h = sqrt(scale / denom) g keeps it, since h_i h_j ==
     # h_j h_i in IEEE arithmetic, so a tick without line 1 needs no pass.
     symmetrize = symmetrize and form != "none"
-    scale, d = _line2_factors(lam, denom, forgetting)
-    scale *= 0.5 if symmetrize else 1.0
-    h = np.multiply(g, math.sqrt(scale * abs(d) / denom), out=work.pg)
-    sign = math.copysign(1.0, d)
+    scale = (1.0 / lam) * (0.5 if symmetrize else 1.0)
+    h = np.multiply(g, math.sqrt(scale / denom), out=work.pg)
     if form == "none" and scale * P.trace() < 1e300:
-        # No line 1: P <- scale P -+ h h' in place, one GEMM of inner dimension 1 (P.T: the
+        # No line 1: P <- scale P - h h' in place, one GEMM of inner dimension 1 (P.T: the
         # Fortran view).  P is positive semi-definite with a finite trace far from overflow and
         # h is finite (denom was checked), so the result is finite.
-        blas.dgemm(-sign, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
+        blas.dgemm(-1.0, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
         _bound_trace(P, trace_max)
-        return _update_weights(W, err, g, denom, was_reset)
+        update_weights(W, err, g, denom)
+        return was_reset
     sq = work.square
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
         sq[...] = P
@@ -259,7 +250,7 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     else:
         np.multiply(P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
-    blas.dger(-sign, h, h, a=sq.T, overwrite_a=True)
+    blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
     # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace suffices.
     if not math.isfinite(sq.trace()):
         raise NumericalFault("RLS inverse correlation matrix would become non-finite")
@@ -268,7 +259,8 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     else:
         P[...] = sq
     _bound_trace(P, trace_max)
-    return _update_weights(W, err, g, denom, was_reset)
+    update_weights(W, err, g, denom)
+    return was_reset
 
 
 def _bound_trace(P: np.ndarray, trace_max: float) -> None:
@@ -281,28 +273,22 @@ def _bound_trace(P: np.ndarray, trace_max: float) -> None:
         P *= trace_max / t
 
 
-def _line2_factors(lam: float, denom: float, forgetting: str) -> tuple[float, float]:
-    """Line 2 as ``P <- scale (P1 - d g g' / denom)``: ``(scale, d)`` for the forgetting.
+def update_weights(W: np.ndarray, err, g: np.ndarray, denom: float) -> None:
+    """Line 3 of Algorithm 1, ``W <- W + err k'`` with ``k = P_new y = g / denom`` (the
+    ``1 / denom`` folded into the update), in place.
 
-    Exponential: ``(1 / lambda, 1)``.  Directional: ``(1, 1 - (1 - lambda) / r)``
-    with ``r = y' P1 y = denom - lambda`` (``d = 1`` when ``r = 0``: then ``g = 0``), which can
-    be negative; ``P`` stays positive definite since ``1 + d r = lambda + r > 0``.
+    Examples
+    --------
+    >>> import numpy as np
+    >>> W = np.zeros((1, 2))
+    >>> update_weights(W, np.array([2.0]), np.array([1.0, 0.0]), 2.0)
+    >>> W
+    array([[1., 0.]])
     """
-    if forgetting == "exponential":
-        return 1.0 / lam, 1.0
-    if forgetting != "directional":
-        raise ValueError(f"forgetting={forgetting!r} is not allowed: one of {FORGETTINGS}")
-    r = denom - lam
-    return 1.0, (1.0 - (1.0 - lam) / r) if r > 0.0 else 1.0
-
-
-def _update_weights(W: np.ndarray, err, g: np.ndarray, denom: float, was_reset: bool) -> bool:
-    """Line 3 with ``k = P_new y = g / denom`` (the ``1 / denom`` folded into the update)."""
     if W.ndim == 1:
         W += (float(err) / denom) * g
     else:
         blas.dger(1.0 / denom, g, err, a=W.T, overwrite_a=True)
-    return was_reset
 
 
 def lms_step(W: np.ndarray, x: np.ndarray, y: np.ndarray, rate: float) -> None:

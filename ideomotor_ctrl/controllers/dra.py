@@ -33,9 +33,9 @@ inverse model learns nothing.  A small exploration noise (``noise_std`` during t
 
 Parameters that the source does not give are the IDRNN's ("The parameters for the DRA are
 identical to that of the IDRNN", paper): reservoir size, scalings, leak, bias, ``eta``, the RLS
-readings, taken from the IDRNN's default preset (:mod:`~ideomotor_ctrl.controllers.presets`);
+readings, taken from the IDRNN's default preset (:data:`~ideomotor_ctrl.controllers.idrnn.PRESETS`);
 both input groups use the IDRNN's input std ``kappa``.  Where the IDRNN's value follows its
-algorithm (``presets.BY_ALGORITHM``), the DRA takes Algorithm 3's ``kappa`` and Algorithm 2's
+algorithm (``idrnn.BY_ALGORITHM``), the DRA takes Algorithm 3's ``kappa`` and Algorithm 2's
 ``sigma`` (screened) and ``tau`` (0.15: on the heating tank its median index was 1.57 against
 2.44 at the paper's 0.1: ``comparisons/heating-tank/summary.csv`` at commits abd840c and
 905fc5a).  ``delta``, ``lam`` and ``mu`` default to
@@ -64,26 +64,27 @@ from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
 from ..validation import check_array, check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
-from .presets import BY_ALGORITHM
-from .presets import DEFAULT as _IDRNN
+from .idrnn.config import BY_ALGORITHM, PRESETS
+
+_IDRNN = PRESETS["default"]
 
 DEFAULTS = {
     "delay": 20,
     "lam": 0.9999,
     "mu": 1e-6,
-    "n_r": _IDRNN["n_r"],
+    "n_r": _IDRNN.n_r,
     "sigma": BY_ALGORITHM["instantaneous"]["sigma"],  # 1.0, as screened
-    "reservoir_scale": _IDRNN["reservoir_scale"],
+    "reservoir_scale": _IDRNN.reservoir_scale,
     "input_std": BY_ALGORITHM["delayed"]["kappa"],  # the delayed IDRNN's
-    "leak": _IDRNN["leak"],
+    "leak": _IDRNN.leak,
     "tau": BY_ALGORITHM["instantaneous"]["tau"],  # 0.15, as sigma
-    "bias": _IDRNN["bias"],
-    "eta": _IDRNN["eta"],
-    "regularizer": _IDRNN["regularizer"],
-    "symmetrize": _IDRNN["symmetrize"],
-    "readout_init_std": _IDRNN["pr_init_std"],
-    "u_min": -_IDRNN["u_start"],  # the IDRNN's starting range, fixed
-    "u_max": _IDRNN["u_start"],
+    "bias": _IDRNN.bias,
+    "eta": _IDRNN.eta,
+    "regularizer": _IDRNN.regularizer,
+    "symmetrize": _IDRNN.symmetrize,
+    "readout_init_std": _IDRNN.pr_init_std,
+    "u_min": -_IDRNN.u_start,  # the IDRNN's starting range, fixed
+    "u_max": _IDRNN.u_start,
     "noise_std": 0.0,
     "noise_ticks": 0,
     "readout_inputs": False,

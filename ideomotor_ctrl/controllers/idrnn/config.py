@@ -1,0 +1,363 @@
+"""The IDRNN's parameters as one typed, validated value, and the two presets as values of it.
+
+Examples
+--------
+>>> cfg = PRESETS["default"].resolved()
+>>> cfg.algorithm, cfg.tau, cfg.preview
+('instantaneous', 0.15, 0)
+>>> IDRNNConfig(delay=20).resolved().tau
+0.1
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...reservoir import SCALES
+from ...rls import REGULARIZERS
+from ...validation import check_choice, check_int, check_real
+
+MOTOR_TARGETS = ("derivation", "printed")
+ALGORITHMS = ("instantaneous", "delayed", "dead-time")
+
+_PERCEPTION = {"alpha": 0.5, "lambda_p": 0.99}  # the paper's
+_INSTANTANEOUS = {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0, "tau": 0.15}
+
+#: The value each ``None`` field of a preset takes, by algorithm: Algorithm 2
+#: (``"instantaneous"``), Algorithm 3 (``"delayed"``, ``delay > 0``) and Algorithm 2 through a
+#: dead time (``"dead-time"``, ``dead_time > 0``).  Why: ``docs/idrnn-defaults.md``.
+BY_ALGORITHM: dict[str, dict[str, float]] = {
+    "instantaneous": _INSTANTANEOUS | _PERCEPTION,
+    "delayed": {"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION,
+    "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999},
+}
+
+Limit = float | tuple[float, ...]
+
+# (name, low, high, low_open, high_open, allow_inf) of the real fields; None: may be None
+_REALS = {
+    "sigma": (0.0, math.inf, False, False, False), "kappa": (0.0, math.inf, False, False, False),
+    "gamma": (0.0, math.inf, False, False, False), "leak": (0.0, math.inf, False, False, False),
+    "tau": (0.0, math.inf, True, False, False), "bias": (-math.inf, math.inf, False, False, False),
+    "alpha": (0.0, 1.0, False, False, False), "eta": (0.0, math.inf, True, False, False),
+    "lambda_p": (0.0, 1.0, True, False, False), "lambda_a": (0.0, 1.0, True, False, False),
+    "lambda_f": (0.0, 1.0, True, False, False), "mu_p": (0.0, math.inf, False, False, False),
+    "mu_a": (0.0, math.inf, False, False, False), "mu_f": (0.0, math.inf, False, False, False),
+    "p_a_trace_max": (0.0, math.inf, True, False, True),
+    "pr_init_std": (0.0, math.inf, False, False, False),
+    "innovation": (0.0, 1.0, False, False, False),
+    "babble_amplitude": (0.0, math.inf, False, False, False),
+    "babble_coefficient": (0.0, 1.0, False, True, False),
+}
+_INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
+         "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0}
+_BOOLS = ("learn", "symmetrize", "p_reset")
+_CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
+            "regularizer": REGULARIZERS}
+#: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
+RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
+                 "preview")
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, int | float | np.integer | np.floating) and not isinstance(
+        value, bool | np.bool_)
+
+
+def _limit(name: str, value, n_u: int, *, positive: bool) -> Limit:
+    """A limit field checked: a real or ``n_u`` reals (``+-inf`` allowed), kept as given."""
+    values = value if isinstance(value, tuple | list | np.ndarray) else (value,)
+    values = np.asarray(values, dtype=object).ravel().tolist()
+    if not all(_is_real(v) for v in values):
+        raise TypeError(f"{name}={value!r} must be a real number or {n_u} of them")
+    if len(values) not in (1, n_u):
+        raise ValueError(f"{name}={value!r} has {len(values)} entries: allowed 1 or n_u={n_u}")
+    out = tuple(float(v) for v in values)
+    if any(math.isnan(v) for v in out) or (positive and any(v <= 0.0 for v in out)):
+        raise ValueError(f"{name}={value!r} is out of range: allowed > 0 (inf: none)")
+    return out[0] if np.ndim(value) == 0 else out
+
+
+@dataclass(frozen=True)
+class IDRNNConfig:
+    """Every parameter of an :class:`~ideomotor_ctrl.controllers.idrnn.IDRNN`.
+
+    The field defaults are the ``"default"`` preset; a ``None`` is filled for the algorithm by
+    :meth:`resolved` (:data:`BY_ALGORITHM`).  Why each default: ``docs/idrnn-defaults.md``.
+
+    Parameters
+    ----------
+    delay : int
+        ``delta`` of Algorithm 3, ``>= 0``; 0 runs Algorithm 2.  Default 0.
+    dead_time : int
+        ``D >= 0``: Algorithm 2 run through a plant's dead time of ``D`` ticks (the plant's
+        ``InputDelay``; not in the paper; needs ``delay = 0``).  Default 0 (off).
+    n_y, n_u : int
+        Numbers of measured outputs (``n_p``) and actions (``n_a``), ``>= 1``.  Default 1.
+    controlled : tuple of int, optional
+        Indices of the outputs that follow the reference (``q`` of them); ``None``: all.
+    learn : bool
+        False: the frozen form (weights fixed, state = activity).  Default True.
+    n_r : int
+        Reservoir size ``n_r >= 1``.  Default 100.
+    sigma, kappa, gamma : float, optional
+        Stds of ``W_rr``, ``W_rp``, ``W_ra`` (equation 1), ``>= 0``; ``None``: by algorithm.
+    leak, tau, bias : float
+        ``l >= 0``, ``tau > 0`` and the offset of ``s(x) = tanh(x + bias)`` (equation 1).
+        Defaults 1, ``None`` (by algorithm), 0.01.
+    alpha : float, optional
+        Weight of the stimuli in the perception (line 15), in ``[0, 1]``; ``None``: by algorithm.
+    eta : float
+        ``P_p, P_a, P_f <- eta I`` at start, ``> 0``.  Default 1.
+    lambda_p, lambda_a, lambda_f : float, optional
+        Forgetting factors in ``(0, 1]`` (Algorithm 1); ``lambda_p=None``: by algorithm,
+        ``lambda_f=None``: ``lambda_p``.  ``lambda_a`` default 0.9.
+    mu_p, mu_a, mu_f : float, optional
+        Non-fading regularisation ``>= 0`` (Algorithm 1, line 1); ``mu_f=None``: ``mu_p``.
+        Defaults 1e-10, 1e-10, 1e-3.
+    p_a_trace_max : float
+        ``> 0``: after line 9 a ``P_a`` of larger trace is scaled down to it; ``inf``: off.
+        Default 1e10.
+    reservoir_scale : {"sqrt_n", "literal"}
+        ``W_rr``'s std ``sigma / sqrt(n_r)`` or ``sigma``: the paper's reading 1
+        (docs/readings.rst).  Default "sqrt_n".
+    motor_target : {"derivation", "printed"}
+        Line 8 divided by ``tau`` (the derivation after equation 4) or as printed: the paper's
+        reading 2 (docs/readings.rst).  Default "derivation".
+    regularizer : {"safe", "first-order", "exact"}
+        Form of Algorithm 1's line 1 (:mod:`ideomotor_ctrl.rls`).  Default "safe".
+    symmetrize : bool
+        Keep ``P`` symmetric: the paper's reading 3 (docs/readings.rst).  Default True.
+    pr_init_std : float
+        Std ``>= 0`` of the initial ``W_pr`` (Algorithm 2) or ``W_fr`` (Algorithm 3).  Default 1.
+    u_min, u_max : float or tuple of float
+        The actuator's limits in normalised units (one, or one per action); default none.
+    u_start : float or tuple of float
+        ``> 0``: the action range starts at ``c +- u_start`` within ``[u_min, u_max]``, ``c``
+        its centre; ``inf``: ``[u_min, u_max]`` from the start.  Default 10.
+    widen_after : int
+        ``N >= 0``: a limit the action held ``N`` ticks doubles its distance from ``c``; 0:
+        the range stays.  Default 50.
+    du_max : float or tuple of float
+        Rate limit ``|u[k] - u[k-1]| <= du_max``, ``> 0``; ``inf`` (default): none.
+    innovation : float
+        ``beta`` in ``[0, 1]``, Algorithm 2 only: line 8 aims at ``r - beta (y[k] - yhat[k])``.
+        Default 0.5.
+    warmup : int
+        Ticks ``>= 0`` of motor learning off with AR(1) babbling actions.  Default 500.
+    babble_amplitude, babble_coefficient : float
+        Stationary std ``>= 0`` and coefficient in ``[0, 1)`` of the babbling.  Defaults 1, 0.9.
+    preview : int, optional
+        Ticks ``>= 0`` of reference preview asked of ``simulate``; ``None``: ``delay +
+        dead_time``.
+    p_reset : bool
+        An RLS step that would make ``P`` indefinite resets it to ``eta I`` (counted in
+        ``p_resets``) instead of raising.  Default True.
+    regularize_every : int
+        ``K >= 1``: Algorithm 1's line 1 every ``K``-th tick with ``K mu``.  Default 10.
+    diagnostics : int
+        ``N >= 1``: :meth:`~ideomotor_ctrl.controllers.idrnn.IDRNN.signals` gives the
+        diagnostic signals too (``P_a``'s condition number every ``N`` ticks); 0 (default): off.
+
+    Examples
+    --------
+    >>> IDRNNConfig(n_r=50).n_r
+    50
+    >>> IDRNNConfig(alpha=2.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: alpha=2.0 is out of range: allowed [0.0, 1.0]
+    """
+
+    delay: int = 0
+    dead_time: int = 0
+    n_y: int = 1
+    n_u: int = 1
+    controlled: tuple[int, ...] | None = None
+    learn: bool = True
+    n_r: int = 100
+    sigma: float | None = None
+    kappa: float | None = None
+    gamma: float | None = None
+    leak: float = 1.0
+    tau: float | None = None
+    bias: float = 0.01
+    alpha: float | None = None
+    eta: float = 1.0
+    lambda_p: float | None = None
+    lambda_a: float = 0.9
+    lambda_f: float | None = None
+    mu_p: float = 1e-10
+    mu_a: float = 1e-10
+    mu_f: float | None = 1e-3
+    p_a_trace_max: float = 1e10
+    reservoir_scale: str = "sqrt_n"
+    motor_target: str = "derivation"
+    regularizer: str = "safe"
+    symmetrize: bool = True
+    pr_init_std: float = 1.0
+    u_min: Limit = -math.inf
+    u_max: Limit = math.inf
+    u_start: Limit = 10.0
+    widen_after: int = 50
+    du_max: Limit = math.inf
+    innovation: float = 0.5
+    warmup: int = 500
+    babble_amplitude: float = 1.0
+    babble_coefficient: float = 0.9
+    preview: int | None = None
+    p_reset: bool = True
+    regularize_every: int = 10
+    diagnostics: int = field(default=0)
+
+    def __post_init__(self) -> None:
+        for name, low in _INTS.items():
+            value = getattr(self, name)
+            if value is None and name in RESOLVED_LATE:
+                continue
+            if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+                raise TypeError(f"{name}={value!r} must be an integer")
+            object.__setattr__(self, name, check_int(name, value, low=low))
+        for name, (low, high, low_open, high_open, allow_inf) in _REALS.items():
+            value = getattr(self, name)
+            if value is None and name in RESOLVED_LATE:
+                continue
+            if not _is_real(value):
+                raise TypeError(f"{name}={value!r} must be a real number")
+            object.__setattr__(self, name, check_real(name, value, low=low, high=high,
+                                                      low_open=low_open, high_open=high_open,
+                                                      allow_inf=allow_inf))
+        for name in _BOOLS:
+            value = getattr(self, name)
+            if not isinstance(value, bool | np.bool_):
+                raise TypeError(f"{name}={value!r} must be True or False")
+            object.__setattr__(self, name, bool(value))
+        for name, choices in _CHOICES.items():
+            value = getattr(self, name)
+            if not isinstance(value, str):
+                raise TypeError(f"{name}={value!r} must be a string: one of {list(choices)}")
+            check_choice(name, value, choices)
+        self._check_controlled()
+        for name in ("u_min", "u_max", "u_start", "du_max"):
+            object.__setattr__(self, name, _limit(name, getattr(self, name), self.n_u,
+                                                  positive=name in ("u_start", "du_max")))
+        if np.any(np.asarray(self.u_min) >= np.asarray(self.u_max)):
+            raise ValueError(f"u_min={self.u_min!r} must be below u_max={self.u_max!r}")
+        if self.dead_time and self.delay:
+            raise ValueError(f"dead_time={self.dead_time} runs Algorithm 2 through the plant's "
+                             f"dead time: it needs delay=0, got delay={self.delay}")
+
+    def _check_controlled(self) -> None:
+        ctl = self.controlled
+        if ctl is None:
+            return
+        if isinstance(ctl, str | bytes) or not isinstance(ctl, tuple | list | np.ndarray):
+            raise TypeError(f"controlled={ctl!r} must be a sequence of integers or None")
+        items = list(np.asarray(ctl, dtype=object).ravel()) if isinstance(ctl, np.ndarray) \
+            else list(ctl)
+        if not all(isinstance(i, int | np.integer) and not isinstance(i, bool | np.bool_)
+                   for i in items):
+            raise TypeError(f"controlled={ctl!r} must hold integers only")
+        items = [int(i) for i in items]
+        if not items or len(set(items)) != len(items) or min(items) < 0 \
+                or max(items) >= self.n_y:
+            raise ValueError(f"controlled={ctl!r} must be distinct indices in "
+                             f"[0, {self.n_y - 1}]")
+        object.__setattr__(self, "controlled", tuple(items))
+
+    @property
+    def algorithm(self) -> str:
+        """The :data:`BY_ALGORITHM` key: ``"delayed"``, ``"dead-time"`` or ``"instantaneous"``.
+
+        Examples
+        --------
+        >>> IDRNNConfig(dead_time=50).algorithm, IDRNNConfig(delay=5).algorithm
+        ('dead-time', 'delayed')
+        """
+        if self.delay:
+            return "delayed"
+        return "dead-time" if self.dead_time else "instantaneous"
+
+    def replace(self, **changes) -> IDRNNConfig:
+        """A copy with ``changes`` (validated); an unknown name is a TypeError.
+
+        Examples
+        --------
+        >>> PRESETS["default"].replace(n_r=20).n_r
+        20
+        """
+        unknown = set(changes) - set(field_names())
+        if unknown:
+            raise TypeError(f"IDRNNConfig got unknown parameters {sorted(unknown)}: allowed "
+                            f"{field_names()}")
+        return dataclasses.replace(self, **changes)
+
+    def resolved(self) -> IDRNNConfig:
+        """This configuration with no ``None`` left: :data:`BY_ALGORITHM`'s values for its
+        algorithm, ``lambda_f = lambda_p``, ``mu_f = mu_p``, ``preview = delay + dead_time``.
+
+        Examples
+        --------
+        >>> IDRNNConfig(dead_time=50).resolved().alpha, IDRNNConfig().resolved().alpha
+        (0.0, 0.5)
+        """
+        fill = {k: v for k, v in BY_ALGORITHM[self.algorithm].items() if getattr(self, k) is None}
+        cfg = dataclasses.replace(self, **fill) if fill else self
+        late = {}
+        if cfg.lambda_f is None:
+            late["lambda_f"] = cfg.lambda_p
+        if cfg.mu_f is None:
+            late["mu_f"] = cfg.mu_p
+        if cfg.preview is None:
+            late["preview"] = cfg.delay + cfg.dead_time
+        return dataclasses.replace(cfg, **late) if late else cfg
+
+    def as_dict(self) -> dict:
+        """The fields as a plain dict (JSON-friendly: tuples as lists).
+
+        Examples
+        --------
+        >>> IDRNNConfig().as_dict()["warmup"]
+        500
+        """
+        return {f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v
+                for f in dataclasses.fields(self)}
+
+
+def field_names() -> list[str]:
+    """The names of :class:`IDRNNConfig`'s fields, in order.
+
+    Examples
+    --------
+    >>> field_names()[:3]
+    ['delay', 'dead_time', 'n_y']
+    """
+    return [f.name for f in dataclasses.fields(IDRNNConfig)]
+
+
+#: The paper's Algorithms 2 and 3 as printed, with its parameters for the random networks.
+PAPER_LITERAL = IDRNNConfig(
+    sigma=1.5, kappa=0.1, gamma=0.1, tau=0.1, alpha=0.5, lambda_p=0.99, reservoir_scale="literal",
+    motor_target="printed", symmetrize=False, regularizer="first-order", mu_p=1e-6, mu_a=1e-3,
+    mu_f=None, p_a_trace_max=math.inf, u_start=math.inf, widen_after=0, innovation=0.0,
+    warmup=0, preview=0, p_reset=False, regularize_every=1)
+
+#: The presets: the default (the best measured, docs/idrnn-defaults.md) and the paper's.
+PRESETS: dict[str, IDRNNConfig] = {"default": IDRNNConfig(), "paper-literal": PAPER_LITERAL}
+
+
+def through_dead_time(given, dead_time: int, preset: str = "default") -> bool:
+    """Whether an IDRNN of ``preset`` given the parameter names ``given`` runs Algorithm 2
+    through a plant's ``dead_time``: the default preset does unless ``given`` chooses the
+    algorithm (``delay`` or ``dead_time``); the paper-literal preset never does.
+
+    Examples
+    --------
+    >>> through_dead_time({}, 50), through_dead_time({"delay": 55}, 50), through_dead_time({}, 0)
+    (True, False, False)
+    """
+    return bool(dead_time) and preset == "default" and not ({"delay", "dead_time"} & set(given))

@@ -1,0 +1,49 @@
+"""The IDRNN's opt-in diagnostic signals (``diagnostics = N > 0``).
+
+Examples
+--------
+>>> from ideomotor_ctrl.controllers.idrnn import IDRNN
+>>> ctrl = IDRNN(seed=0, diagnostics=10)
+>>> _ = ctrl.step([0.0], [0.5])
+>>> sorted(ctrl.signals())[:3]
+['action_range', 'action_raw', 'future']
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def diagnose(ctrl, tick: int) -> None:
+    """Add to ``ctrl``'s signals of the tick just run: ``motor_gain`` (``M`` flattened),
+    ``action_raw`` (``W_ar v_r`` before the action limits), ``action_range`` (the range in use,
+    low then high), ``reservoir`` (``v_r`` after the tick) and, learning, ``p_a_trace``,
+    ``p_p_trace``, ``p_a_diag_ratio`` (largest over smallest diagonal entry of ``P_a``) and
+    ``p_a_cond`` (``P_a``'s 2-norm condition number, O(n_r^3), every ``diagnostics`` ticks and
+    held in between).
+
+    Examples
+    --------
+    >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
+    >>> ctrl = IDRNN(seed=0, diagnostics=10)
+    >>> _ = ctrl.step([0.0], [0.5])
+    >>> float(ctrl.signals()["p_a_trace"][0])
+    100.0
+    """
+    s, W = ctrl.state, ctrl._weights
+    sig = ctrl._signals
+    sig["motor_gain"] = ctrl.motor_gain().ravel()
+    sig["action_raw"] = W.W_ar @ s.v_r
+    sig["action_range"] = np.concatenate(ctrl._bounds())
+    sig["reservoir"] = s.v_r.copy()
+    if not ctrl.learn:
+        return
+    d = np.diagonal(s.P_a)
+    sig["p_a_trace"] = np.array([d.sum()])
+    sig["p_a_diag_ratio"] = np.array([d.max() / d.min() if d.min() > 0 else math.inf])
+    if tick % ctrl.diagnostics == 0:
+        ctrl._cond = float(np.linalg.cond(s.P_a))
+    sig["p_a_cond"] = np.array([ctrl._cond])
+    sig["p_p_trace"] = np.array([s.P_p.trace()])

@@ -1,0 +1,297 @@
+"""One implementation of each step of the paper's Algorithms 2 and 3.
+
+Algorithm 2, Algorithm 3 and the dead-time form all call these functions; the line numbers
+are Algorithm 2's, Algorithm 3's in brackets.  Equation (1) itself is
+:meth:`~ideomotor_ctrl.reservoir.Reservoir.step`, and Algorithm 1 (one RLS step)
+:func:`~ideomotor_ctrl.rls.rls_step`.
+
+==============================  ==============================================
+paper                           function
+==============================  ==============================================
+line 8 [8]  motor target        :func:`motor_target` (with :func:`motor_gain`)
+line 9 [9]  motor RLS           :func:`motor_gain_of_rls`, :func:`learned_motor_weights`
+line 11 [11] reservoir          :func:`reservoir_with_action`
+line 13 [14-15] perception RLS  :func:`learn_readout`
+line 15 [17] perception         :func:`perception`
+[18] future                     :func:`future`
+line 16 [19] action             :func:`action`
+==============================  ==============================================
+
+Examples
+--------
+>>> import numpy as np
+>>> perception(np.array([1.0]), np.array([3.0]), alpha=0.5, out=np.empty(1))
+array([2.])
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from ... import rls
+from ...reservoir import Reservoir
+
+
+def motor_gain(readout: np.ndarray, W_ra: np.ndarray) -> np.ndarray:
+    """``M = W W_ra`` (``q x n_a``): the action's effect on the prediction ``W v_r`` per
+    ``tau``, with ``W`` the controlled rows of ``W_pr`` [``W_fr``] (the derivation after
+    equation 4).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> motor_gain(np.ones((1, 2)), np.ones((2, 1)))
+    array([[2.]])
+    """
+    return np.dot(readout, W_ra)
+
+
+def pseudo_inverse(M: np.ndarray) -> np.ndarray:
+    """``M^+`` of the ``q x n_a`` motor gain (``m / m^2`` for one action and one output, 0 for
+    ``m = 0``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> pseudo_inverse(np.array([[4.0]]))
+    array([[0.25]])
+    """
+    if M.size == 1:
+        m = float(M[0, 0])
+        d = m * m
+        return np.array([[m / d if d > 0.0 else 0.0]])
+    return np.linalg.pinv(M)
+
+
+def motor_target(readout: np.ndarray, M: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
+                 drive: np.ndarray, r: np.ndarray, *, divide_by_tau: bool,
+                 innovation: float = 0.0, error: np.ndarray | None = None,
+                 out: np.ndarray | None = None) -> np.ndarray:
+    """Line 8 [8]: ``y_m = M^+ (r - W ((1 - l tau) v_r + tau drive)) / tau``, unclipped.
+
+    ``drive = W_rr s(v_r) + W_rp v_p``; ``divide_by_tau`` is the derivation after equation (4)
+    (False: as printed, the paper's reading 2 in docs/readings.rst).  ``innovation = beta > 0``
+    aims at ``r - beta error`` instead, ``error`` the perception's error on ``y[k]``
+    (:func:`prediction_error`).  ``out`` is a scratch buffer for the free reservoir step.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = Reservoir(np.zeros((2, 2)), np.eye(2), tau=0.5, bias=0.0)
+    >>> W, W_ra = np.ones((1, 2)), np.ones((2, 1))
+    >>> motor_target(W, motor_gain(W, W_ra), res, np.zeros(2), np.zeros(2), np.array([1.0]),
+    ...              divide_by_tau=True)
+    array([1.])
+    """
+    base = np.dot(readout, reservoir.advance(v_r, drive, out=out))
+    resid = r - base
+    if innovation:
+        if error is None:
+            raise ValueError("motor_target: innovation > 0 needs the perception's error")
+        resid -= innovation * error
+    if divide_by_tau:
+        resid /= reservoir.tau
+    return np.dot(pseudo_inverse(M), resid)
+
+
+def prediction_error(y_controlled: np.ndarray, readout: np.ndarray, M: np.ndarray,
+                     reservoir: Reservoir, v_r: np.ndarray, drive: np.ndarray,
+                     v_a: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """``y[k] - W v_r[k]`` with ``v_r[k]`` line 11's reservoir with the previous action
+    ``v_a``, as ``W ((1 - l tau) v_r + tau drive) + tau M v_a`` (the innovation of line 8).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = Reservoir(np.zeros((1, 1)), np.eye(1), tau=0.5, bias=0.0)
+    >>> prediction_error(np.array([1.0]), np.ones((1, 1)), np.ones((1, 1)), res,
+    ...                  np.zeros(1), np.zeros(1), np.array([1.0]))
+    array([0.5])
+    """
+    base = np.dot(readout, reservoir.advance(v_r, drive, out=out))
+    return y_controlled - (base + reservoir.tau * np.dot(M, v_a))
+
+
+class MotorStatus(Enum):
+    """What motor learning (lines 8-9) does on a tick."""
+
+    OFF = "off"  #: not this tick (warm-up, frozen form)
+    LEARN = "learn"  #: one RLS step towards the motor target
+    RESET = "reset"  #: ``P_a`` lost definiteness: reset to ``eta I``, no step
+
+
+@dataclass
+class MotorStep:
+    """Lines 8-9 of a tick, formed without touching ``P_a``: the status, the (clipped) motor
+    target, the RLS gain and the motor weights after the step (``W_ar`` when not learning)."""
+
+    status: MotorStatus
+    W_ar: np.ndarray
+    target: np.ndarray | None = None
+    gain: rls.Gain | None = None
+
+
+def motor_gain_of_rls(P_a: np.ndarray, v_r: np.ndarray, *, mu: float, lam: float,
+                      regularizer: str, work: rls.RLSWorkspace,
+                      p_reset: bool) -> rls.Gain | None:
+    """Line 9 [9]'s RLS gain on ``v_r`` (:func:`~ideomotor_ctrl.rls.gain`, pure); ``None``
+    where ``P_a`` has lost definiteness and ``p_reset`` asks for a reset (else it raises
+    :class:`~ideomotor_ctrl.rls.NumericalFault`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> k = motor_gain_of_rls(np.eye(2), np.ones(2), mu=0.0, lam=1.0, regularizer="safe",
+    ...                       work=rls.RLSWorkspace(2), p_reset=True)
+    >>> k.denom
+    3.0
+    """
+    try:
+        k = rls.gain(P_a, v_r, mu, lam, regularizer, work)
+    except rls.NumericalFault:
+        if not p_reset:
+            raise
+        return None
+    if p_reset and not (k.denom > 0.0 and math.isfinite(k.denom)):
+        return None
+    return k
+
+
+def learned_motor_weights(W_ar: np.ndarray, target: np.ndarray, v_r: np.ndarray,
+                          k: rls.Gain) -> np.ndarray:
+    """Line 9 [9]'s new ``W_ar`` (a copy, ``n_a x n_r``): line 3 of Algorithm 1 with the gain
+    ``k``, the same operation :func:`~ideomotor_ctrl.rls.rls_step` applies in place.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> k = rls.gain(np.eye(2), np.ones(2), 0.0, 1.0)
+    >>> learned_motor_weights(np.zeros((1, 2)), np.array([3.0]), np.ones(2), k)
+    array([[1., 1.]])
+    """
+    W = W_ar.copy()
+    rls.update_weights(W, target - np.dot(W_ar, v_r), k.g, k.denom)
+    return W
+
+
+def reservoir_with_action(reservoir: Reservoir, v_r: np.ndarray, drive: np.ndarray,
+                          W_ra: np.ndarray, v_a: np.ndarray,
+                          out: np.ndarray | None = None) -> np.ndarray:
+    """Line 11 [11]: ``v_r <- (1 - l tau) v_r + tau (drive + W_ra v_a)`` with the previous
+    tick's action ``v_a`` (the paper's reading 5, docs/readings.rst); ``drive`` is updated in
+    place to ``drive + W_ra v_a``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = Reservoir(np.zeros((1, 1)), np.ones((1, 2)), tau=0.5, bias=0.0)
+    >>> reservoir_with_action(res, np.zeros(1), np.zeros(1), np.ones((1, 1)), np.ones(1))
+    array([0.5])
+    """
+    drive += np.dot(W_ra, v_a)
+    return reservoir.advance(v_r, drive, out=out)
+
+
+def learn_readout(P: np.ndarray, W: np.ndarray, x: np.ndarray, v: np.ndarray, *, mu: float,
+                  lam: float, regularizer: str, symmetrize: bool, work: rls.RLSWorkspace,
+                  eta: float, p_reset: bool) -> bool:
+    """Line 13 [14] (``W_pr`` to ``y[k]``) and [15] (``W_fr`` to ``y[k]`` from
+    ``v_r[k - delay]``): one RLS step (Algorithm 1); with ``p_reset`` a step that would lose
+    definiteness resets ``P <- eta I`` instead (``W`` kept).  Returns True on a reset.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> P, W = np.eye(2), np.zeros((1, 2))
+    >>> learn_readout(P, W, np.array([2.0]), np.ones(2), mu=0.0, lam=1.0, regularizer="safe",
+    ...               symmetrize=True, work=rls.RLSWorkspace(2), eta=1.0, p_reset=True)
+    False
+    """
+    try:
+        rls.rls_step(P, W, x, v, mu=mu, lam=lam, regularizer=regularizer,
+                     symmetrize=symmetrize, work=work)
+    except rls.NumericalFault:
+        if not p_reset:
+            raise
+        P[...] = 0.0
+        np.fill_diagonal(P, eta)
+        return True
+    return False
+
+
+def perception(prediction: np.ndarray, y: np.ndarray, *, alpha: float,
+               out: np.ndarray) -> np.ndarray:
+    """Line 15 [17]: ``v_p = (1 - alpha) W_pr v_r + alpha y`` from the prediction ``W_pr v_r``,
+    into ``out`` (which may be ``prediction``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> perception(np.array([1.0]), np.array([0.0]), alpha=0.25, out=np.empty(1))
+    array([0.75])
+    """
+    np.multiply(prediction, 1.0 - alpha, out=out)
+    out += alpha * y
+    return out
+
+
+def future(W_fr: np.ndarray, v_r: np.ndarray) -> np.ndarray:
+    """[18]: ``v_f = W_fr v_r``, the prediction of ``y[k + delay]`` (printed ``W_f v_f``, the
+    paper's reading 11 in docs/readings.rst).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> future(np.ones((1, 2)), np.ones(2))
+    array([2.])
+    """
+    return np.dot(W_fr, v_r)
+
+
+def action(W_ar: np.ndarray, v_r: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """Line 16 [19]: ``v_a = W_ar v_r``, before the action limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> action(np.ones((1, 2)), np.array([1.0, 2.0]))
+    array([3.])
+    """
+    return np.dot(W_ar, v_r, out=out)
+
+
+def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarray,
+                           pipeline: np.ndarray, W_pr: np.ndarray, y: np.ndarray, *,
+                           alpha: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The dead-time form's activity: equation (1) on ``v_r`` with the action the plant acts on
+    now (``pipeline[0]``), line 15 with ``y[k]``, then equation (1) again with each action on
+    its way and the perception's own prediction as stimuli.
+
+    Returns ``(v_rolled, v_p_rolled, v_now, prediction)``: the activity lines 8-9 and 16 run
+    from, the reservoir of tick ``k`` and its prediction ``W_pr v_now`` of ``y[k]``.  Pure.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = Reservoir(np.zeros((2, 2)), np.ones((2, 2)), tau=0.5, bias=0.0)
+    >>> out = roll_through_dead_time(res, np.zeros(2), np.zeros(1), np.ones((2, 1)),
+    ...                              np.ones((1, 2)), np.zeros(1), alpha=0.0)
+    >>> [a.tolist() for a in out]
+    [[1.25, 1.25], [2.5], [0.5, 0.5], [1.0]]
+    """
+    n = v_p.size
+    inputs = np.empty(n + pipeline.shape[1])
+    inputs[:n], inputs[n:] = v_p, pipeline[0]
+    v_now = reservoir.step(v_r, inputs)
+    prediction = np.dot(W_pr, v_now)
+    perception(prediction, y, alpha=alpha, out=inputs[:n])
+    v, v_p_rolled = v_now.copy(), inputs[:n]  # a view: the stimuli of each rolled tick
+    for u in pipeline[1:]:
+        inputs[n:] = u
+        reservoir.step(v, inputs, out=v)
+        np.dot(W_pr, v, out=v_p_rolled)
+    return v, v_p_rolled.copy(), v_now, prediction
