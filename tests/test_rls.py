@@ -146,39 +146,27 @@ def test_covariance_reset_replaces_an_indefinite_P():
     np.testing.assert_array_equal(W, expect_W)
 
 
-def test_directional_forgetting_discounts_only_along_the_observation():
-    """Bittanti et al. (1990): P^-1 <- P^-1 + (1 - (1 - lambda) / r) y y', r = y' P y; the
-    step's weights are those of exponential forgetting from the same P."""
+def test_update_weights_is_the_step_s_line_3_bit_for_bit():
+    """The IDRNN's output() forms motor learning's W on a copy with update_weights: it must
+    be exactly what rls_step writes."""
     rng = np.random.default_rng(7)
-    n = 5
+    n = 6
     A = rng.normal(size=(n, n))
-    for scale in (1.0, 0.01):  # d > 0, and d < 0 (r < 1 - lambda)
-        P0 = scale * (A @ A.T + np.eye(n))
-        y, x = rng.normal(size=n), rng.normal(size=1)
-        P, W = P0.copy(), np.zeros((1, n))
-        P_e, W_e = P0.copy(), np.zeros((1, n))
-        rls.rls_step(P, W, x, y, mu=0.0, lam=0.9, forgetting="directional", symmetrize=False)
-        rls.rls_step(P_e, W_e, x, y, mu=0.0, lam=0.9, symmetrize=False)
-        r = y @ P0 @ y
-        R = np.linalg.inv(P0) + (1.0 - 0.1 / r) * np.outer(y, y)
-        np.testing.assert_allclose(np.linalg.inv(P), R, rtol=1e-9, atol=1e-9 * np.abs(R).max())
-        np.testing.assert_allclose(W, W_e, rtol=1e-12)
-        assert np.linalg.eigvalsh(P).min() > 0
+    for m in (1, 2):
+        P, W = A @ A.T + np.eye(n), rng.normal(size=(m, n))
+        y, x = rng.normal(size=n), rng.normal(size=m)
+        k = rls.gain(P, y, 1e-3, 0.9, "safe")
+        copy = W.copy()
+        rls.update_weights(copy, x - W @ y, k.g.copy(), k.denom)
+        rls.rls_step(P, W, x, y, mu=1e-3, lam=0.9, regularizer="safe", precomputed=k)
+        assert np.array_equal(copy, W)
+        assert not np.array_equal(copy, W + 1e-12)
 
 
-def test_directional_forgetting_does_not_wind_up_unexcited_directions():
-    rng = np.random.default_rng(8)
-    n = 20
-    basis = rng.normal(size=(n, 3))  # data in 3 directions of 20
-    P_d, P_e, W = np.eye(n), np.eye(n), np.zeros((1, n))
-    for _ in range(300):
-        y = basis @ rng.normal(size=3)
-        rls.rls_step(P_d, W, np.array([y.sum()]), y, mu=0.0, lam=0.9, forgetting="directional")
-        rls.rls_step(P_e, W.copy(), np.array([y.sum()]), y, mu=0.0, lam=0.9)
-    assert np.linalg.eigvalsh(P_d).max() <= 1.0 + 1e-9  # P0 = I kept off the data's span
-    assert np.linalg.eigvalsh(P_e).max() > 1e10  # 0.9^-300: exponential forgetting winds up
-    with pytest.raises(ValueError, match="forgetting='none'"):
-        rls.rls_step(P_d, W, np.array([1.0]), y, mu=0.0, lam=0.9, forgetting="none")
+def test_forgetting_is_exponential_only():
+    with pytest.raises(TypeError, match="forgetting"):
+        rls.rls_step(np.eye(2), np.zeros((1, 2)), np.array([1.0]), np.ones(2), mu=0.0, lam=0.9,
+                     forgetting="directional")
 
 
 def test_trace_max_scales_a_wound_up_P_down_and_leaves_the_step_s_weights():

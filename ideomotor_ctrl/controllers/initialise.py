@@ -50,6 +50,7 @@ import numpy as np
 
 from ..simulate import SimulationResult, simulate
 from ..validation import check_int, check_real
+from .idrnn.steps import perception
 
 
 @dataclass
@@ -222,7 +223,7 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
     # Activity and clock as if the IDRNN had been running: Algorithm 3 lines 17 and 19 of the
     # last recorded tick, the action being the one actually applied.
     s.v_r[...] = V[-1]
-    s.v_p[...] = (1.0 - idrnn.alpha) * s.W_pr @ V[-1] + idrnn.alpha * y[-1]
+    perception(np.dot(s.W_pr, V[-1]), y[-1], alpha=idrnn.alpha, out=s.v_p)
     s.v_a[...] = u[-1]
     if d:
         for k in range(ticks - d - 1, ticks):

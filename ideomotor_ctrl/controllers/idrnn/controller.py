@@ -1,7 +1,7 @@
 """The IDRNN controller: Algorithm 2, Algorithm 3 and Algorithm 2 through a dead time, from the
 paper steps of :mod:`~ideomotor_ctrl.controllers.idrnn.steps`.
 
-A tick (:meth:`IDRNN.step`) is planned by :meth:`IDRNN._plan`, which forms the action without
+A tick (:meth:`IDRNN.step`) is planned by :func:`~.tick.plan`, which forms the action without
 touching the state, then committed; :meth:`IDRNN.output` is the plan alone, so it returns the
 very action :meth:`IDRNN.step` returns.
 """
@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,26 +20,15 @@ from ..base import (
     ControllerFault,
     StatefulController,
     declared_dead_time,
-    normalised_limits,
     warn_if_short_of_dead_time,
 )
 from . import steps
 from .actuation import Actuation, babble_sequence
-from .config import PRESETS, IDRNNConfig, field_names, through_dead_time
+from .config import PRESETS, IDRNNConfig, field_names
 from .diagnostics import diagnose
-from .steps import MotorStatus, MotorStep
-
-
-@dataclass
-class _Tick:
-    """A planned tick: the activity it ran from, motor learning, the action."""
-
-    v_r: np.ndarray  # the activity lines 8-9 and 11 ran from (rolled through the dead time)
-    v_act: np.ndarray  # line 11's reservoir, from which the action is read
-    v_now: np.ndarray | None  # the dead-time form: the reservoir of tick k
-    prediction: np.ndarray | None  # the dead-time form: W_pr v_now
-    motor: MotorStep
-    u: np.ndarray
+from .sizing import plant_params, resolve_params, state_layout
+from .steps import MotorStatus
+from .tick import plan
 
 
 class IDRNN(StatefulController):
@@ -56,24 +44,14 @@ class IDRNN(StatefulController):
     dead_time : int
         ``D > 0``: Algorithm 2 through the plant's dead time of ``D`` ticks; 0 (default): off.
     preset : {"default", "paper-literal"}
-        The parameter set the other parameters default to
-        (:data:`~ideomotor_ctrl.controllers.idrnn.PRESETS`).
+        The values the other parameters default to (:data:`~.config.PRESETS`).
     seed : int, SeedSequence or Generator, optional
         Fixes the random weights and the babbling.
-    n_y, n_u, controlled, learn
-        Numbers of outputs and actions, the outputs that follow the reference, the frozen form.
-    n_r, sigma, kappa, gamma, leak, tau, bias, alpha, eta : optional
-        The reservoir (equation 1) and the perception (line 15).
-    lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max : optional
-        The three RLS read-outs (Algorithm 1).
-    reservoir_scale, motor_target, regularizer, symmetrize, pr_init_std : optional
-        Readings of the paper (docs/readings.rst).
-    u_min, u_max, u_start, widen_after, du_max : optional
-        Actuation (:mod:`~ideomotor_ctrl.controllers.idrnn.actuation`).
-    innovation, warmup, babble_amplitude, babble_coefficient, preview, p_reset : optional
-        Motor learning and the warm-up.
-    regularize_every, diagnostics : optional
-        Cost of line 1 of Algorithm 1, and the opt-in diagnostic signals.
+    n_y, n_u, controlled, learn, n_r, sigma, kappa, gamma, leak, tau, bias, alpha, eta, \
+lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, motor_target, \
+regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
+warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics
+        As :class:`~.config.IDRNNConfig`.
 
     Examples
     --------
@@ -87,14 +65,13 @@ class IDRNN(StatefulController):
 
     def __init__(self, *, delay: int = 0, dead_time: int = 0, preset: str = "default",
                  seed=None, n_y: int = 1, n_u: int = 1, controlled=None, learn: bool = True,
-                 n_r: int | None = None, sigma: float | None = None,
-                 kappa: float | None = None, gamma: float | None = None,
-                 leak: float | None = None, tau: float | None = None,
-                 bias: float | None = None, alpha: float | None = None,
-                 eta: float | None = None, lambda_p: float | None = None,
-                 lambda_a: float | None = None, lambda_f: float | None = None,
-                 mu_p: float | None = None, mu_a: float | None = None,
-                 mu_f: float | None = None, p_a_trace_max: float | None = None,
+                 n_r: int | None = None, sigma: float | None = None, kappa: float | None = None,
+                 gamma: float | None = None, leak: float | None = None, tau: float | None = None,
+                 bias: float | None = None, alpha: float | None = None, eta: float | None = None,
+                 lambda_p: float | None = None, lambda_a: float | None = None,
+                 lambda_f: float | None = None, mu_p: float | None = None,
+                 mu_a: float | None = None, mu_f: float | None = None,
+                 p_a_trace_max: float | None = None,
                  reservoir_scale: str | None = None, motor_target: str | None = None,
                  regularizer: str | None = None, symmetrize: bool | None = None,
                  pr_init_std: float | None = None, u_min=None, u_max=None, u_start=None,
@@ -130,9 +107,8 @@ class IDRNN(StatefulController):
 
     @staticmethod
     def resolve(params: dict, *, plant=None) -> dict:
-        """Every parameter, resolved, of the IDRNN ``IDRNN(**params)`` (or
-        ``IDRNN.for_plant(plant, **params)``) without drawing its weights; ``preset`` and
-        ``seed`` are not among them.
+        """Every parameter, resolved, of ``IDRNN(**params)`` (or ``IDRNN.for_plant(plant,
+        **params)``) without drawing weights (:func:`~.sizing.resolve_params`).
 
         Examples
         --------
@@ -141,14 +117,7 @@ class IDRNN(StatefulController):
         >>> p["dead_time"], p["alpha"], p["preview"]
         (50, 0.0, 50)
         """
-        params = dict(params)
-        preset = params.pop("preset", "default")
-        params.pop("seed", None)
-        if plant is not None:
-            params = _plant_params(plant, params, preset)
-        if preset not in PRESETS:
-            raise ValueError(f"preset={preset!r} is not allowed: choose one of {list(PRESETS)}")
-        return PRESETS[preset].replace(**params).resolved().as_dict()
+        return resolve_params(params, plant=plant)
 
     def _build(self, cfg: IDRNNConfig, seed, preset: str) -> None:
         """Draw the weights and set up the state of the resolved configuration ``cfg``."""
@@ -159,14 +128,12 @@ class IDRNN(StatefulController):
                 setattr(self, name, getattr(cfg, name))
         ctl = range(cfg.n_y) if cfg.controlled is None else cfg.controlled
         self.controlled = np.array(list(ctl))
-        self.actuation = Actuation(n_u=cfg.n_u, u_min=cfg.u_min, u_max=cfg.u_max,
-                                   u_start=cfg.u_start, widen_after=cfg.widen_after,
-                                   du_max=cfg.du_max, learn=cfg.learn)
-        act = self.actuation
-        self.u_min, self.u_max, self.u_start, self.du_max = (act.u_min, act.u_max, act.u_start,
-                                                             act.du_max)
-        self.lookahead = cfg.delay
-        self.p_resets = 0
+        self.actuation = act = Actuation(n_u=cfg.n_u, u_min=cfg.u_min, u_max=cfg.u_max,
+                                         u_start=cfg.u_start, widen_after=cfg.widen_after,
+                                         du_max=cfg.du_max, learn=cfg.learn)
+        self.u_min, self.u_max, self.u_start, self.du_max = act.u_min, act.u_max, act.u_start, \
+            act.du_max
+        self.lookahead, self.p_resets = cfg.delay, 0
         rng = np.random.default_rng(seed)
         self.reservoir = Reservoir.random(
             cfg.n_r, [cfg.n_y, cfg.n_u], input_std=[cfg.kappa, cfg.gamma], sigma=cfg.sigma,
@@ -179,12 +146,11 @@ class IDRNN(StatefulController):
         self._babble = babble_sequence(rng, ticks=cfg.warmup, n_u=cfg.n_u,
                                        amplitude=cfg.babble_amplitude,
                                        coefficient=cfg.babble_coefficient, bounds=act.start)
-        self.state = StateVector(self._layout())
+        self.state = StateVector(state_layout(cfg, widening=act.widening))
         self._work = rls.RLSWorkspace(cfg.n_r)
         self._h = np.empty(cfg.n_r)
         self._v_free = np.empty(cfg.n_r)
-        self._signals: dict[str, np.ndarray] = {}
-        self._cond = math.nan
+        self._signals, self._cond = {}, math.nan
         self.signal_units = {"prediction": "y", "perception": "y", "future": "y",
                              "motor_target": "u"}
         self.reset()
@@ -208,7 +174,7 @@ class IDRNN(StatefulController):
         >>> [a.tolist() for a in ctrl.action_range]
         [[-1.0], [1.0]]
         """
-        params = _plant_params(plant, params, params.get("preset", "default"))
+        params = plant_params(plant, params, params.get("preset", "default"))
         ctrl = cls(**params)
         dead = declared_dead_time(plant)
         if not ctrl.dead_time:
@@ -221,23 +187,6 @@ class IDRNN(StatefulController):
         return ctrl
 
     # --- set-up -----------------------------------------------------------------------------
-    def _layout(self) -> dict[str, tuple[int, ...]]:
-        n, q, n_u = self.n_r, self.controlled.size, self.n_u
-        layout = {"v_r": (n,), "v_p": (self.n_y,), "v_a": (n_u,)}
-        if self.dead_time:  # the actions on their way, u[k-1-D] .. u[k-2] (v_a is u[k-1])
-            layout["pipeline"] = (self.dead_time, n_u)
-        weights = {"W_pr": (self.n_y, n), "W_ar": (n_u, n)}
-        if self.delay:
-            weights["W_fr"] = (q, n)
-        if not self.learn:
-            return layout
-        layout |= {"tick": ()} | weights | {"P_p": (n, n), "P_a": (n, n)}
-        if self.delay:
-            layout |= {"P_f": (n, n), "history": (self.delay + 1, n)}
-        if self.actuation.widening:  # the range in use, and ticks held at each limit
-            layout |= {"u_low": (n_u,), "u_high": (n_u,), "u_held": (2, n_u)}
-        return layout
-
     def reset(self) -> None:
         """Back to the initial state of Algorithm 2 (3): activity 0, ``W_ar`` 0, ``P = eta I``."""
         s = self.state
@@ -290,51 +239,9 @@ class IDRNN(StatefulController):
             return mu
         return mu * K if tick % K == 0 else 0.0
 
-    def _motor(self, y, r, tick: int, v_r, drive, error) -> MotorStep:
-        """Lines 8-9 formed from the activity ``v_r`` and ``drive`` (pure, O(n_r^2))."""
-        W_ar = self._weights.W_ar
-        if not self.learn or tick < self.warmup:
-            return MotorStep(MotorStatus.OFF, W_ar)
-        W = self._readout()
-        M = steps.motor_gain(W, self.W_ra)
-        res, beta = self.reservoir, self.innovation if not self.delay else 0.0
-        if beta and error is None:
-            error = steps.prediction_error(y[self.controlled], W, M, res, v_r, drive,
-                                           self.state.v_a, out=self._v_free)
-        target = steps.motor_target(W, M, res, v_r, drive, r,
-                                    divide_by_tau=self.motor_target == "derivation",
-                                    innovation=beta, error=error, out=self._v_free)
-        target = self.actuation.limit(target, self._bounds())
-        k = steps.motor_gain_of_rls(self.state.P_a, v_r, mu=self._mu(self.mu_a, tick),
-                                    lam=self.lambda_a, regularizer=self.regularizer,
-                                    work=self._work, p_reset=self.p_reset)
-        if k is None:
-            return MotorStep(MotorStatus.RESET, W_ar)
-        return MotorStep(MotorStatus.LEARN, steps.learned_motor_weights(W_ar, target, v_r, k),
-                         target, k)
-
-    def _plan(self, y: np.ndarray, r: np.ndarray) -> _Tick:
-        """The tick's motor learning and action from ``(y, r)``, the state untouched."""
-        s, tick = self.state, self.tick
-        v_r, v_p, error, v_now, prediction = s.v_r, s.v_p, None, None, None
-        if self.dead_time:
-            v_r, v_p, v_now, prediction = steps.roll_through_dead_time(
-                self.reservoir, s.v_r, s.v_p, s.pipeline, self._weights.W_pr, y,
-                alpha=self.alpha)
-            error = y[self.controlled] - prediction[self.controlled]
-        drive = self.reservoir.drive(v_r, v_p, self.W_rp, out=self._h)
-        motor = self._motor(y, r, tick, v_r, drive, error)
-        v_act = steps.reservoir_with_action(self.reservoir, v_r, drive, self.W_ra, s.v_a)
-        if self.learn and tick < self.warmup:
-            u = self._babble[tick].copy()
-        else:
-            u = self.actuation.limit(steps.action(motor.W_ar, v_act), self._bounds(), s.v_a)
-        return _Tick(v_r, v_act, v_now, prediction, motor, u)
-
     def _inputs(self, y, r) -> tuple[np.ndarray, np.ndarray]:
-        y = np.asarray(y, dtype=float).reshape(self.n_y)
-        r = np.asarray(r, dtype=float).reshape(self.controlled.size)
-        return y, r
+        return (np.asarray(y, dtype=float).reshape(self.n_y),
+                np.asarray(r, dtype=float).reshape(self.controlled.size))
 
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` returns for ``(y, r)``, bit for bit, without changing the
@@ -350,7 +257,7 @@ class IDRNN(StatefulController):
         """
         y, r = self._inputs(y, r)
         try:
-            return self._plan(y, r).u
+            return plan(self, y, r).u
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {self.tick}: {exc}") from exc
 
@@ -375,21 +282,21 @@ class IDRNN(StatefulController):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
         try:
-            plan = self._plan(y, r)
-            motor = plan.motor
+            planned = plan(self, y, r)
+            motor = planned.motor
             if motor.status is MotorStatus.RESET:
                 self._reset_p("P_a")
             elif motor.status is MotorStatus.LEARN:  # line 9, the step _plan formed
-                rls.rls_step(s.P_a, s.W_ar, motor.target, plan.v_r,
+                rls.rls_step(s.P_a, s.W_ar, motor.target, planned.v_r,
                              mu=self._mu(self.mu_a, tick), lam=self.lambda_a,
                              regularizer=self.regularizer, symmetrize=self.symmetrize,
                              work=self._work, precomputed=motor.gain,
                              trace_max=self.p_a_trace_max)
             if self.dead_time:  # the state's reservoir is tick k's
-                s.v_r[...] = plan.v_now
-                prediction = plan.prediction
+                s.v_r[...] = planned.v_now
+                prediction = planned.prediction
             else:
-                s.v_r[...] = plan.v_act
+                s.v_r[...] = planned.v_act
                 prediction = np.dot(W.W_pr, s.v_r)
             if self.learn:
                 self._learn_perception(y, tick)
@@ -400,7 +307,7 @@ class IDRNN(StatefulController):
         if self.dead_time:  # u[k-1] joins the actions on their way
             s.pipeline[:-1] = s.pipeline[1:]
             s.pipeline[-1] = s.v_a
-        s.v_a[...] = plan.u  # line 16 [19]
+        s.v_a[...] = planned.u  # line 16 [19]
         if self.actuation.widening and tick >= self.warmup:
             self.actuation.widen(s.v_a, s.u_low, s.u_high, s.u_held)
         if self.learn:
@@ -409,7 +316,7 @@ class IDRNN(StatefulController):
         if self.delay:
             self._signals["future"] = steps.future(W.W_fr, s.v_r)  # [18]
         elif self.dead_time:  # the prediction of y[k + dead_time] the action was chosen on
-            self._signals["future"] = np.dot(W.W_pr, plan.v_act)
+            self._signals["future"] = np.dot(W.W_pr, planned.v_act)
         # NaN while motor learning is off (warm-up, reset), so a record keeps its shape
         self._signals["motor_target"] = (motor.target if motor.target is not None
                                          else np.full(self.n_u, math.nan))
@@ -446,8 +353,7 @@ class IDRNN(StatefulController):
         """Internal signals of the last tick: ``prediction`` (``W_pr v_r`` before learning on
         ``y[k]``), ``perception`` (``v_p``), ``future`` (the prediction of ``y[k + delay]``, or
         of ``y[k + dead_time]``) and ``motor_target`` (NaN while motor learning is off); with
-        ``diagnostics > 0`` also those of
-        :func:`~ideomotor_ctrl.controllers.idrnn.diagnostics.diagnose`.
+        ``diagnostics > 0`` also those of :func:`~.diagnostics.diagnose`.
 
         Examples
         --------
@@ -484,25 +390,10 @@ class IDRNN(StatefulController):
         cfg = self.config.replace(learn=False, u_min=tuple(lo.tolist()),
                                   u_max=tuple(hi.tolist()), u_start=math.inf)
         twin = IDRNN.from_config(cfg, seed=self.seed, preset=self.preset)
-        twin._frozen_weights = StateVector(
-            {k: v for k, v in self._weights.layout.items() if k.startswith("W_")})
-        for name in twin._frozen_weights.layout:
-            getattr(twin._frozen_weights, name)[...] = getattr(self._weights, name)
-        for name in twin.state.layout:
-            getattr(twin.state, name)[...] = getattr(self.state, name)
+        frozen = StateVector({k: v for k, v in self._weights.layout.items() if k[:2] == "W_"})
+        for target, source in ((frozen, self._weights), (twin.state, self.state)):
+            for name in target.layout:
+                getattr(target, name)[...] = getattr(source, name)
+        twin._frozen_weights = frozen
         return twin
-
-
-def _plant_params(plant, params: dict, preset: str) -> dict:
-    """``params`` for ``plant``: its sizes, its actuator limits where ``params`` give none, and
-    its dead time where the default preset runs through it."""
-    lo, hi = normalised_limits(plant)
-    out = dict(params)
-    out.setdefault("u_min", tuple(np.asarray(lo, dtype=float).ravel().tolist()))
-    out.setdefault("u_max", tuple(np.asarray(hi, dtype=float).ravel().tolist()))
-    out["n_y"], out["n_u"] = plant.n_y, plant.n_u
-    dead = declared_dead_time(plant)
-    if through_dead_time(params, dead, preset):
-        out["dead_time"] = dead
-    return out
 

@@ -1,0 +1,87 @@
+"""What an IDRNN is for a plant and what its state holds, without drawing any weight.
+
+Examples
+--------
+>>> import ideomotor_ctrl as ic
+>>> p = resolve_params({"delay": 20}, plant=ic.plants.make("heating-tank"))
+>>> p["u_min"], p["tau"], p["preview"]
+([-1.0], 0.1, 20)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..base import declared_dead_time, normalised_limits
+from .config import PRESETS, IDRNNConfig, through_dead_time
+
+
+def plant_params(plant, params: dict, preset: str = "default") -> dict:
+    """``params`` for ``plant``: its sizes, its actuator limits where ``params`` give none, and
+    its dead time where the default preset runs Algorithm 2 through it
+    (:func:`~ideomotor_ctrl.controllers.idrnn.through_dead_time`).
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> plant_params(ic.plants.make("rnn-delayed"), {})["dead_time"]
+    50
+    """
+    lo, hi = normalised_limits(plant)
+    out = dict(params)
+    out.setdefault("u_min", tuple(np.asarray(lo, dtype=float).ravel().tolist()))
+    out.setdefault("u_max", tuple(np.asarray(hi, dtype=float).ravel().tolist()))
+    out["n_y"], out["n_u"] = plant.n_y, plant.n_u
+    dead = declared_dead_time(plant)
+    if through_dead_time(params, dead, preset):
+        out["dead_time"] = dead
+    return out
+
+
+def resolve_params(params: dict, *, plant=None) -> dict:
+    """Every parameter, resolved, of ``IDRNN(**params)`` (``IDRNN.for_plant(plant,
+    **params)`` with ``plant``), as :meth:`IDRNNConfig.as_dict`; ``preset`` and ``seed`` are
+    read, not returned.
+
+    Examples
+    --------
+    >>> resolve_params({"preset": "paper-literal"})["sigma"]
+    1.5
+    """
+    params = dict(params)
+    preset = params.pop("preset", "default")
+    params.pop("seed", None)
+    if not isinstance(preset, str) or preset not in PRESETS:
+        raise ValueError(f"preset={preset!r} is not allowed: choose one of {list(PRESETS)}")
+    if plant is not None:
+        params = plant_params(plant, params, preset)
+    return PRESETS[preset].replace(**params).resolved().as_dict()
+
+
+def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ...]]:
+    """The parts of the state of an IDRNN of the resolved ``cfg`` and their shapes, in order:
+    the activity ``v_r, v_p, v_a`` (and the actions on their way, ``pipeline``, through a dead
+    time); learning, also the clock, read-outs, RLS matrices, the history of ``v_r`` for
+    Algorithm 3 and the range in use where it widens (``widening``).
+
+    Examples
+    --------
+    >>> list(state_layout(IDRNNConfig(n_r=3, learn=False), widening=False))
+    ['v_r', 'v_p', 'v_a']
+    """
+    n, n_u = cfg.n_r, cfg.n_u
+    q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
+    layout = {"v_r": (n,), "v_p": (cfg.n_y,), "v_a": (n_u,)}
+    if cfg.dead_time:  # the actions on their way, u[k-1-D] .. u[k-2] (v_a is u[k-1])
+        layout["pipeline"] = (cfg.dead_time, n_u)
+    if not cfg.learn:
+        return layout
+    layout |= {"tick": (), "W_pr": (cfg.n_y, n), "W_ar": (n_u, n)}
+    if cfg.delay:
+        layout["W_fr"] = (q, n)
+    layout |= {"P_p": (n, n), "P_a": (n, n)}
+    if cfg.delay:
+        layout |= {"P_f": (n, n), "history": (cfg.delay + 1, n)}
+    if widening:  # the range in use, and ticks held at each limit
+        layout |= {"u_low": (n_u,), "u_high": (n_u,), "u_held": (2, n_u)}
+    return layout
