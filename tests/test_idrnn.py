@@ -62,7 +62,7 @@ def test_full_innovation_target_is_the_applied_action_corrected_by_the_observed_
 
 def test_default_input_std_follows_the_algorithm():
     assert IDRNN(seed=0).kappa == 0.3
-    assert IDRNN(seed=0, delay=3).kappa == IDRNN(seed=0, horizon=2).kappa == 0.1
+    assert IDRNN(seed=0, delay=3).kappa == 0.1 and IDRNN(seed=0, dead_time=4).gamma == 3.0
     assert IDRNN(seed=0, kappa=0.2).kappa == 0.2
     assert IDRNN(seed=0).sigma == 1.0 and IDRNN(seed=0, delay=3).sigma == 0.8
     with pytest.raises(ValueError, match="innovation"):
@@ -211,13 +211,12 @@ def test_non_finite_measurement_writes_nothing(y, r):
     ({"mu_p": -1.0}, "mu_p=-1.0"), ({"alpha": 2.0}, "alpha=2.0"), ({"n_r": 0}, "n_r=0"),
     ({"delay": -1}, "delay=-1"), ({"eta": 0.0}, "eta=0.0"), ({"sigma": float("nan")}, "sigma"),
     ({"regularizer": "magic"}, "regularizer='magic'"), ({"preset": "best"}, "preset='best'"),
-    ({"forgetting": "none"}, "forgetting='none'"),
+    ({"regularize_every": 0}, "regularize_every=0"), ({"diagnostics": -1}, "diagnostics=-1"),
     ({"u_min": 1.0, "u_max": 0.0}, "u_min"), ({"controlled": [3]}, "controlled"),
     ({"du_max": 0.0}, "du_max"), ({"du_max": -1.0}, "du_max"), ({"du_max": float("nan")}, "du_max"),
     ({"u_start": 0.0}, "u_start"), ({"u_start": float("nan")}, "u_start"),
     ({"widen_after": -1}, "widen_after=-1"), ({"dead_time": -1}, "dead_time=-1"),
-    ({"dead_time": 5, "delay": 3}, "dead_time=5 runs Algorithm 2 .* needs delay=0 and "
-                                   "horizon=0, got delay=3"),
+    ({"dead_time": 5, "delay": 3}, "dead_time=5 runs Algorithm 2 .* needs delay=0, got delay=3"),
     ({"p_a_trace_max": 0.0}, "p_a_trace_max=0.0 is out of range"),
     ({"p_a_trace_max": float("nan")}, "p_a_trace_max=nan is not a real number"),
 ])
@@ -226,21 +225,27 @@ def test_bad_parameters_name_the_parameter(kw, match):
         IDRNN(**kw)
 
 
+def widen(c, u):
+    """One tick's widening of ``c``'s range in use by the action ``u``."""
+    s = c.state
+    c.actuation.widen(u, s.u_low, s.u_high, s.u_held)
+
+
 def test_a_limit_held_widen_after_ticks_doubles_its_distance_from_the_centre():
     # hard limits [-3, 5]: centre 1, start range 1 +- 1
     c = IDRNN(seed=0, u_min=-3.0, u_max=5.0, u_start=1.0, widen_after=3)
     assert [a.tolist() for a in c.action_range] == [[0.0], [2.0]]
     at_high, at_low = np.array([2.0]), np.array([0.0])
     for u in (at_high, at_high, at_low, at_high, at_high):  # the other limit held in between
-        c._widen(u)
+        widen(c, u)
     assert c.action_range[1].tolist() == [2.0]
-    c._widen(at_high)  # the third tick at the high limit since the low one was held
+    widen(c, at_high)  # the third tick at the high limit since the low one was held
     assert [a.tolist() for a in c.action_range] == [[0.0], [3.0]]
     for _ in range(3):
-        c._widen(np.array([3.0]))
+        widen(c, np.array([3.0]))
     assert c.action_range[1].tolist() == [5.0]  # 1 + 2 (3 - 1) = 5: the actuator's limit
     for _ in range(9):
-        c._widen(np.array([5.0]))
+        widen(c, np.array([5.0]))
     assert [a.tolist() for a in c.action_range] == [[0.0], [5.0]]  # never beyond it
     c.reset()
     assert [a.tolist() for a in c.action_range] == [[0.0], [2.0]]
@@ -265,7 +270,7 @@ def test_widening_range_tracks_a_tiny_gain_draw_the_fixed_range_cannot():
 def test_range_in_use_is_state_checkpointed_and_kept_by_the_frozen_form():
     c = IDRNN(seed=0, u_start=1.0, widen_after=2, warmup=0)
     for _ in range(4):  # at the low limit: -1 widens to -2 after 2 ticks, then to -4
-        c._widen(c.action_range[0])
+        widen(c, c.action_range[0])
     assert c.action_range[0].tolist() == [-4.0]
     twin = IDRNN(seed=0, u_start=1.0, widen_after=2, warmup=0)
     twin.set_state(c.get_state())
@@ -277,13 +282,15 @@ def test_for_plant_keeps_the_plant_limits_in_its_normalised_units():
     tank = ic.plants.make("heating-tank")
     c = ic.controllers.make("idrnn", seed=0, plant=tank, delay=20)
     assert [a.tolist() for a in c.action_range] == [[-1.0], [1.0]]
-    assert not c._widening  # the plant's range is narrower than u_start: nothing to widen
+    assert not c.actuation.widening  # the plant's range is narrower than u_start: nothing to widen
     assert ic.controllers.make("idrnn", seed=0).action_range[1].tolist() == [10.0]
 
 
-def test_unknown_parameter_lists_the_allowed_ones():
-    with pytest.raises(TypeError, match="lambda_p"):
+def test_unknown_parameter_is_named_and_the_config_lists_the_allowed_ones():
+    with pytest.raises(TypeError, match="lamda_p"):
         IDRNN(lamda_p=0.9)
+    with pytest.raises(TypeError, match=r"\['lamda_p'\]: allowed .*'lambda_p'"):
+        IDRNN(seed=0).config.replace(lamda_p=0.9)
 
 
 def test_p_a_trace_max_bounds_motor_learning_s_P_a():
@@ -303,8 +310,7 @@ def test_for_plant_warns_where_the_horizon_stops_short_of_an_input_delay():
     import warnings
 
     plant = ic.plants.make("rnn-delayed", seed=0)  # the input delayed 50 ticks
-    for kw in ({"delay": 49}, {"horizon": 2}, {"delay": 20, "horizon": 60},  # delay's
-               {"preset": "paper-literal"}):
+    for kw in ({"delay": 49}, {"delay": 20}, {"preset": "paper-literal"}):
         with pytest.warns(UserWarning, match=r"IDRNN.for_plant: .*50 ticks.*delay >= 50"):
             IDRNN.for_plant(plant, seed=0, **kw)
     for wrong in (49, 51):  # the dead-time form needs the plant's to the tick
@@ -316,36 +322,3 @@ def test_for_plant_warns_where_the_horizon_stops_short_of_an_input_delay():
         through = IDRNN.for_plant(plant, seed=0)  # the default runs through the dead time
         assert (through.dead_time, through.lookahead, through.preview) == (50, 0, 50)
         IDRNN.for_plant(ic.plants.make("rnn-converging", seed=0), seed=0)
-
-
-def test_a_neutral_option_leaves_the_run_as_it_was():
-    from ideomotor_ctrl.controllers.presets import NEUTRAL
-    from ideomotor_ctrl.experiments import provenance
-
-    plant, ref = ic.plants.make("rnn-delayed", seed=1), ic.targets.sine(period=100)
-    plain = IDRNN(seed=2, delay=55, warmup=100)
-    runs = [ic.simulate(plant, c, ref, steps=400) for c in (
-        plain, IDRNN(seed=2, delay=55, warmup=100, **NEUTRAL),
-        IDRNN(seed=2, delay=55, warmup=100, forgetting_schedule=(0.99, 1)))]  # lambda_f's own
-    for run in runs[1:]:
-        np.testing.assert_array_equal(run.u, runs[0].u)
-    scheduled = IDRNN(seed=2, delay=55, warmup=100, forgetting_schedule=(0.999, 200))
-    u = ic.simulate(plant, scheduled, ref, steps=400).u
-    np.testing.assert_array_equal(u[:102], runs[0].u[:102])  # the same until the warm-up ends
-    assert not np.array_equal(u, runs[0].u)
-    fingerprint = [provenance.fingerprint(provenance.settings(c.params))
-                   for c in (plain, scheduled)]
-    assert provenance.settings(plain.params) == provenance.settings(
-        {k: v for k, v in plain.params.items() if k not in NEUTRAL})
-    assert fingerprint[0] != fingerprint[1]
-
-
-def test_forgetting_schedule_rises_from_the_warm_up_and_stays():
-    ctrl = IDRNN(seed=0, warmup=500, forgetting_schedule=(0.999, 1000))
-    assert [round(ctrl._lambda(0.99, k), 6) for k in (0, 500, 1000, 1500, 9000)] == [
-        0.99, 0.99, 0.9945, 0.999, 0.999]
-    for bad, match in [((1.5, 10), r"forgetting_schedule\[0\]=1.5"),
-                       ((0.99, 0), r"forgetting_schedule\[1\]=0"),
-                       (0.99, r"forgetting_schedule=0.99 must be None or \(final, ticks\)")]:
-        with pytest.raises(ValueError, match=match):
-            IDRNN(forgetting_schedule=bad)

@@ -6,7 +6,7 @@ Examples
 >>> ctrl = IDRNN(seed=0, diagnostics=10)
 >>> _ = ctrl.step([0.0], [0.5])
 >>> sorted(ctrl.signals())[:3]
-['action_range', 'action_raw', 'future']
+['action_range', 'action_raw', 'motor_gain']
 """
 
 from __future__ import annotations
