@@ -350,6 +350,21 @@ PAPER_LITERAL = IDRNNConfig(
 PRESETS: dict[str, IDRNNConfig] = {"default": IDRNNConfig(), "paper-literal": PAPER_LITERAL}
 
 
+def preset_config(preset: str) -> IDRNNConfig:
+    """The preset named ``preset``; a TypeError or ValueError naming it otherwise.
+
+    Examples
+    --------
+    >>> preset_config("paper-literal").sigma
+    1.5
+    """
+    if not isinstance(preset, str):
+        raise TypeError(f"preset={preset!r} must be a string: one of {list(PRESETS)}")
+    if preset not in PRESETS:
+        raise ValueError(f"preset={preset!r} is not allowed: choose one of {list(PRESETS)}")
+    return PRESETS[preset]
+
+
 def through_dead_time(given, dead_time: int, preset: str = "default") -> bool:
     """Whether an IDRNN of ``preset`` given the parameter names ``given`` runs Algorithm 2
     through a plant's ``dead_time``: the default preset does unless ``given`` chooses the

@@ -24,7 +24,7 @@ from ..base import (
 )
 from . import steps
 from .actuation import Actuation, babble_sequence
-from .config import PRESETS, IDRNNConfig, field_names
+from .config import IDRNNConfig, field_names, preset_config
 from .diagnostics import diagnose
 from .sizing import plant_params, resolve_params, state_layout
 from .steps import MotorStatus
@@ -81,13 +81,11 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
                  p_reset: bool | None = None, regularize_every: int | None = None,
                  diagnostics: int | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
-        if not isinstance(preset, str) or preset not in PRESETS:
-            raise ValueError(f"preset={preset!r} is not allowed: choose one of {list(PRESETS)}")
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
         elif isinstance(controlled, list):
             given["controlled"] = tuple(controlled)
-        self._build(PRESETS[preset].replace(**given).resolved(), seed, preset)
+        self._build(preset_config(preset).replace(**given).resolved(), seed, preset)
 
     @classmethod
     def from_config(cls, config: IDRNNConfig, *, seed=None, preset: str = "default") -> IDRNN:
@@ -101,6 +99,7 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
         """
         if not isinstance(config, IDRNNConfig):
             raise TypeError(f"config={config!r} must be an IDRNNConfig")
+        preset_config(preset)  # a known name: the label frozen() and the run keys carry
         twin = cls.__new__(cls)
         twin._build(config.resolved(), seed, preset)
         return twin

@@ -12,11 +12,15 @@ Examples
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from .controller import IDRNN
 
-def diagnose(ctrl, tick: int) -> None:
+
+def diagnose(ctrl: IDRNN, tick: int) -> None:
     """Add to ``ctrl``'s signals of the tick just run: ``motor_gain`` (``M`` flattened),
     ``action_raw`` (``W_ar v_r`` before the action limits), ``action_range`` (the range in use,
     low then high), ``reservoir`` (``v_r`` after the tick) and, learning, ``p_a_trace``,

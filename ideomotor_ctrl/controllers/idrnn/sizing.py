@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..base import declared_dead_time, normalised_limits
-from .config import PRESETS, IDRNNConfig, through_dead_time
+from .config import IDRNNConfig, preset_config, through_dead_time
 
 
 def plant_params(plant, params: dict, preset: str = "default") -> dict:
@@ -51,11 +51,9 @@ def resolve_params(params: dict, *, plant=None) -> dict:
     params = dict(params)
     preset = params.pop("preset", "default")
     params.pop("seed", None)
-    if not isinstance(preset, str) or preset not in PRESETS:
-        raise ValueError(f"preset={preset!r} is not allowed: choose one of {list(PRESETS)}")
     if plant is not None:
         params = plant_params(plant, params, preset)
-    return PRESETS[preset].replace(**params).resolved().as_dict()
+    return preset_config(preset).replace(**params).resolved().as_dict()
 
 
 def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ...]]:

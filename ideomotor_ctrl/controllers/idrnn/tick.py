@@ -16,11 +16,15 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import steps
 from .steps import MotorStatus, MotorStep
+
+if TYPE_CHECKING:
+    from .controller import IDRNN
 
 
 @dataclass
@@ -35,7 +39,8 @@ class TickPlan:
     u: np.ndarray
 
 
-def motor_step(ctrl, y, r, tick: int, v_r, drive, error) -> MotorStep:
+def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.ndarray,
+               drive: np.ndarray, error: np.ndarray | None) -> MotorStep:
     """Lines 8-9 of ``ctrl`` at ``tick`` from the activity ``v_r``, its ``drive`` and the
     perception's ``error`` (the dead-time form's, else ``None``), ``P_a`` untouched (O(n_r^2)).
 
@@ -70,7 +75,7 @@ def motor_step(ctrl, y, r, tick: int, v_r, drive, error) -> MotorStep:
                      target, k)
 
 
-def plan(ctrl, y: np.ndarray, r: np.ndarray) -> TickPlan:
+def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray) -> TickPlan:
     """``ctrl``'s tick from ``(y, r)``: motor learning and the action, the state untouched."""
     s, tick = ctrl.state, ctrl.tick
     v_r, v_p, error, v_now, prediction = s.v_r, s.v_p, None, None, None
