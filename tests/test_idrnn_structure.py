@@ -102,7 +102,8 @@ def test_resolve_gives_for_plant_s_parameters_without_drawing_weights():
 
 class OutputThenStep:
     """Drives ``ctrl`` as simulate does, asking ``output`` before each ``step``: output must
-    leave the state as it was and return exactly the action step then returns."""
+    leave the state as it was and return exactly the action step then returns, read from the
+    very motor weights step then stores."""
 
     def __init__(self, ctrl):
         self.ctrl, self.preview, self.ticks = ctrl, ctrl.preview, 0
@@ -110,9 +111,12 @@ class OutputThenStep:
     def step(self, y, r):
         before = self.ctrl.get_state()
         u_output = self.ctrl.output(y, r)
+        planned = plan(self.ctrl, np.asarray(y, float), np.asarray(r, float))
         assert np.array_equal(before, self.ctrl.get_state())
         u = self.ctrl.step(y, r)
         assert np.array_equal(u_output, u), (self.ticks, u_output - u)
+        # the motor weights the action was read from are those the RLS step wrote
+        assert np.array_equal(planned.motor.W_ar, self.ctrl.state.W_ar)
         self.ticks += 1
         return u
 
@@ -148,8 +152,11 @@ def test_motor_learning_says_what_it_does_on_a_tick():
     y, r = np.array([0.1]), np.array([0.2])
     statuses = []
     for _ in range(5):
-        statuses.append(plan(ctrl, y, r).motor.status)
+        planned = plan(ctrl, y, r)
+        statuses.append(planned.motor.status)
         ctrl.step(y, r)
+        # the W_ar the plan's action was read from is the one rls_step then wrote
+        assert np.array_equal(planned.motor.W_ar, ctrl.state.W_ar)
     assert statuses == [MotorStatus.OFF] * 3 + [MotorStatus.LEARN] * 2
     ctrl.state.P_a[...] = -100.0 * np.eye(ctrl.n_r)  # indefinite: the gain's denominator < 0
     planned = plan(ctrl, y, r)

@@ -99,7 +99,7 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
         """
         if not isinstance(config, IDRNNConfig):
             raise TypeError(f"config={config!r} must be an IDRNNConfig")
-        preset_config(preset)  # a known name: the label frozen() and the run keys carry
+        preset_config(preset)  # a known name: the label frozen() carries on
         twin = cls.__new__(cls)
         twin._build(config.resolved(), seed, preset)
         return twin
@@ -285,7 +285,7 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
             motor = planned.motor
             if motor.status is MotorStatus.RESET:
                 self._reset_p("P_a")
-            elif motor.status is MotorStatus.LEARN:  # line 9, the step _plan formed
+            elif motor.status is MotorStatus.LEARN:  # line 9: the step plan() formed
                 rls.rls_step(s.P_a, s.W_ar, motor.target, planned.v_r,
                              mu=self._mu(self.mu_a, tick), lam=self.lambda_a,
                              regularizer=self.regularizer, symmetrize=self.symmetrize,
