@@ -18,7 +18,7 @@ def one_blas_thread():
 
 
 def manual_tick(c, y, r):
-    """PLANTS.md section 4 written out with plain numpy, from the controller's current state."""
+    """The DRA's tick written out with plain numpy, from the controller's current state."""
     s, res, d = c.state, c.reservoir, c.delay
     tick = c.tick
     y_old = s.y_past[(tick + 1) % (d + 1)]
@@ -101,7 +101,7 @@ def test_checkpoint_resume_and_reset_are_bit_for_bit():
 
 
 def test_zero_readout_without_noise_never_explores():
-    # PLANTS.md: the exploration comes from the random initial read-out.
+    # the exploration comes from the random initial read-out alone
     plant = ic.plants.make("heating-tank")
     c = DRA.for_plant(plant, seed=0, readout_init_std=0.0)
     run = ic.simulate(plant, c, ic.targets.heating_tank_profile(), steps=200)

@@ -58,7 +58,8 @@ def test_P_stays_symmetric_positive_definite_over_long_runs(regularizer):
 
 
 def test_first_order_form_loses_definiteness_where_safe_form_does_not():
-    """PAPER-NOTES item 6: mu eta > 1 makes P - mu P^2 negative definite at once."""
+    """The paper's reading 6 (docs/readings.rst): mu eta > 1 makes P - mu P^2 negative definite
+    at once."""
     y = np.ones(3) / np.sqrt(3)
     P, W = 1e4 * np.eye(3), np.zeros((1, 3))
     with pytest.raises(rls.NumericalFault):
