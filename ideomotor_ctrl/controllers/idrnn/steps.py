@@ -8,7 +8,7 @@ are Algorithm 2's, Algorithm 3's in brackets.  Equation (1) itself is
 ==============================  ==============================================
 paper                           function
 ==============================  ==============================================
-line 8 [8]  motor target        :func:`motor_target` (with :func:`motor_gain`)
+line 8 [8]  motor target        :func:`motor_target` (:func:`motor_gain`, :func:`free_prediction`)
 line 9 [9]  motor RLS           :func:`motor_gain_of_rls`, :func:`learned_motor_weights`
 line 11 [11] reservoir          :func:`reservoir_with_action`
 line 13 [14-15] perception RLS  :func:`learn_readout`
@@ -67,53 +67,62 @@ def pseudo_inverse(M: np.ndarray) -> np.ndarray:
     return np.linalg.pinv(M)
 
 
-def motor_target(readout: np.ndarray, M: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
-                 drive: np.ndarray, r: np.ndarray, *, divide_by_tau: bool,
-                 innovation: float = 0.0, error: np.ndarray | None = None,
-                 out: np.ndarray | None = None) -> np.ndarray:
-    """Line 8 [8]: ``y_m = M^+ (r - W ((1 - l tau) v_r + tau drive)) / tau``, unclipped.
-
-    ``drive = W_rr s(v_r) + W_rp v_p``; ``divide_by_tau`` is the derivation after equation (4)
-    (False: as printed, the paper's reading 2 in docs/readings.rst).  ``innovation = beta > 0``
-    aims at ``r - beta error`` instead, ``error`` the perception's error on ``y[k]``
-    (:func:`prediction_error`).  ``out`` is a scratch buffer for the free reservoir step.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> res = Reservoir(np.zeros((2, 2)), np.eye(2), tau=0.5, bias=0.0)
-    >>> W, W_ra = np.ones((1, 2)), np.ones((2, 1))
-    >>> motor_target(W, motor_gain(W, W_ra), res, np.zeros(2), np.zeros(2), np.array([1.0]),
-    ...              divide_by_tau=True)
-    array([1.])
-    """
-    base = np.dot(readout, reservoir.advance(v_r, drive, out=out))
-    resid = r - base
-    if innovation:
-        if error is None:
-            raise ValueError("motor_target: innovation > 0 needs the perception's error")
-        resid -= innovation * error
-    if divide_by_tau:
-        resid /= reservoir.tau
-    return np.dot(pseudo_inverse(M), resid)
-
-
-def prediction_error(y_controlled: np.ndarray, readout: np.ndarray, M: np.ndarray,
-                     reservoir: Reservoir, v_r: np.ndarray, drive: np.ndarray,
-                     v_a: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """``y[k] - W v_r[k]`` with ``v_r[k]`` line 11's reservoir with the previous action
-    ``v_a``, as ``W ((1 - l tau) v_r + tau drive) + tau M v_a`` (the innovation of line 8).
+def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
+                    drive: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """``W ((1 - l tau) v_r + tau drive)``: line 8's prediction of the next output without the
+    action's part, ``drive = W_rr s(v_r) + W_rp v_p`` (``out``: a scratch buffer).
 
     Examples
     --------
     >>> import numpy as np
     >>> res = Reservoir(np.zeros((1, 1)), np.eye(1), tau=0.5, bias=0.0)
-    >>> prediction_error(np.array([1.0]), np.ones((1, 1)), np.ones((1, 1)), res,
-    ...                  np.zeros(1), np.zeros(1), np.array([1.0]))
+    >>> free_prediction(np.ones((1, 1)), res, np.ones(1), np.ones(1))
+    array([1.])
+    """
+    return np.dot(readout, reservoir.advance(v_r, drive, out=out))
+
+
+def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,
+                 divide_by_tau: bool, innovation: float = 0.0,
+                 error: np.ndarray | None = None) -> np.ndarray:
+    """Line 8 [8]: ``y_m = M^+ (r - free) / tau``, unclipped, ``free`` the
+    :func:`free_prediction`.
+
+    ``divide_by_tau`` is the derivation after equation (4) (False: as printed, the paper's
+    reading 2 in docs/readings.rst).  ``innovation = beta > 0`` aims at ``r - beta error``
+    instead, ``error`` the perception's error on ``y[k]`` (:func:`prediction_error`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> motor_target(np.array([[2.0]]), np.array([0.0]), np.array([1.0]), tau=0.5,
+    ...              divide_by_tau=True)
+    array([1.])
+    """
+    resid = r - free
+    if innovation:
+        if error is None:
+            raise ValueError("motor_target: innovation > 0 needs the perception's error")
+        resid -= innovation * error
+    if divide_by_tau:
+        resid /= tau
+    return np.dot(pseudo_inverse(M), resid)
+
+
+def prediction_error(y_controlled: np.ndarray, free: np.ndarray, M: np.ndarray,
+                     v_a: np.ndarray, *, tau: float) -> np.ndarray:
+    """``y[k] - W v_r[k]``, ``v_r[k]`` line 11's reservoir with the previous action ``v_a``,
+    as ``y[k] - (free + tau M v_a)`` (``free`` the :func:`free_prediction`): the innovation of
+    line 8.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> prediction_error(np.array([1.0]), np.array([0.0]), np.ones((1, 1)), np.array([1.0]),
+    ...                  tau=0.5)
     array([0.5])
     """
-    base = np.dot(readout, reservoir.advance(v_r, drive, out=out))
-    return y_controlled - (base + reservoir.tau * np.dot(M, v_a))
+    return y_controlled - (free + tau * np.dot(M, v_a))
 
 
 class MotorStatus(Enum):

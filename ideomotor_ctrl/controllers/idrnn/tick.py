@@ -58,13 +58,13 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
         return MotorStep(MotorStatus.OFF, W_ar)
     W = ctrl._readout()
     M = steps.motor_gain(W, ctrl.W_ra)
-    res, beta = ctrl.reservoir, ctrl.innovation if not ctrl.delay else 0.0
+    tau, beta = ctrl.reservoir.tau, ctrl.innovation if not ctrl.delay else 0.0
+    free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=ctrl._v_free)
     if beta and error is None:
-        error = steps.prediction_error(y[ctrl.controlled], W, M, res, v_r, drive,
-                                       ctrl.state.v_a, out=ctrl._v_free)
-    target = steps.motor_target(W, M, res, v_r, drive, r,
+        error = steps.prediction_error(y[ctrl.controlled], free, M, ctrl.state.v_a, tau=tau)
+    target = steps.motor_target(M, free, r, tau=tau,
                                 divide_by_tau=ctrl.motor_target == "derivation",
-                                innovation=beta, error=error, out=ctrl._v_free)
+                                innovation=beta, error=error)
     target = ctrl.actuation.limit(target, ctrl._bounds())
     k = steps.motor_gain_of_rls(ctrl.state.P_a, v_r, mu=ctrl._mu(ctrl.mu_a, tick),
                                 lam=ctrl.lambda_a, regularizer=ctrl.regularizer,
