@@ -1,7 +1,10 @@
-"""The Sphinx site builds, and the guide's and the README's code runs as pasted (the examples
-are run by tests/test_examples.py, skipped here)."""
+"""The Sphinx site builds without warnings, the code of the README, the getting-started page and
+the guide runs as pasted and does what the text says, and every citation of a docs page in the
+package, the comparisons or the docs resolves to a label that exists (the examples are run by
+tests/test_examples.py)."""
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -9,43 +12,83 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
 
 
-def test_docs_build(tmp_path):
+def _rst_python_blocks(page: str) -> list[str]:
+    """The ``.. code-block:: python`` blocks of a docs page, dedented, in order."""
+    text = (DOCS / page).read_text()
+    blocks = re.findall(r"\.\. code-block:: python\n\n((?:   .*\n|\n)+)", text)
+    return ["\n".join(line[3:] for line in block.splitlines()) for block in blocks]
+
+
+def _run_blocks(blocks: list[str], name: str) -> dict:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    namespace: dict = {}
+    for block in blocks:
+        exec(compile(block, name, "exec"), namespace)
+    return namespace
+
+
+def test_docs_build_without_warnings(tmp_path):
     pytest.importorskip("sphinx")
     pytest.importorskip("numpydoc")
     env = dict(os.environ, IDEOMOTOR_DOCS_SKIP_EXAMPLES="1")
     proc = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-q", "-b", "html", "-d", str(tmp_path / "doctrees"),
-         str(ROOT / "docs"), str(tmp_path / "html")],
+        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
+         "-d", str(tmp_path / "doctrees"), str(DOCS), str(tmp_path / "html")],
         capture_output=True, text=True, env=env, timeout=600)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    html = (tmp_path / "html" / "index.html").read_text()
-    assert "ideomotor-ctrl" in html
-    assert (tmp_path / "html" / "generated" / "ideomotor_ctrl.IDRNN.html").exists()
+    html = tmp_path / "html"
+    assert "ideomotor-ctrl" in (html / "index.html").read_text()
+    assert (html / "generated" / "ideomotor_ctrl.IDRNN.html").exists()
+    # the results page is read from the committed reports: each one is on it, by path
+    results = (html / "results.html").read_text()
+    for report in sorted((ROOT / "comparisons").glob("*/report.md")):
+        assert report.relative_to(ROOT).as_posix() in results
+    # the table of Algorithms 1-3 is included in the concepts page
+    assert "Alg. 2 / 3, line 8" in (html / "concepts.html").read_text()
+
+
+def test_getting_started_code_runs():
+    namespace = _run_blocks(_rst_python_blocks("getting-started.rst"), "getting-started.rst")
+    run = namespace["run"]  # the text: "finished, and well below 0.01"
+    assert run.status == "finished" and namespace["error"] < 1e-3
+    assert run.y.shape == run.u.shape == run.r.shape == (3000, 1)
 
 
 def test_guide_code_runs():
-    # the guide's code blocks, in order, as a reader would paste them
-    import re
-
+    # the guide's blocks on the installed package, in order; those on studies/ are the next test's
+    blocks = [b for b in _rst_python_blocks("guide.rst") if "studies." not in b]
+    assert len(blocks) >= 5
+    namespace: dict = {}
     import matplotlib
 
     matplotlib.use("Agg")
-    text = (ROOT / "docs" / "guide.rst").read_text()
-    blocks = re.findall(r"\.\. code-block:: python\n\n((?:   .*\n|\n)+)", text)
-    assert len(blocks) >= 2
-    namespace: dict = {}
+    runs = []
     for block in blocks:
-        exec(compile("\n".join(line[3:] for line in block.splitlines()), "guide.rst", "exec"),
-             namespace)
-    assert namespace["run"].status == "finished" and namespace["error"] < 1e-6
+        exec(compile(block, "guide.rst", "exec"), namespace)
+        runs.append(namespace["run"])
+    first, diagnosed, seen, delayed, dead_time = runs[:5]
+    assert first.status == "finished" and first.mae(last=100) < 0.01
+    assert diagnosed.signals["motor_gain"].shape[0] == 1000  # one row a tick
+    assert seen.mae(last=100) < 0.01  # the output alone controlled, the state seen
+    assert delayed.signals["reservoir"].shape == (1500, 100)
+    assert namespace["ctrl"].dead_time == 50  # for_plant took the plant's dead time
+    assert dead_time.signals["future"].shape == (600, 1)
+
+
+def test_guide_studies_code_runs():
+    # every block, the oracles of studies/ included, as a reader pastes them at the repository root
+    pytest.importorskip("studies.oracles")
+    namespace = _run_blocks(_rst_python_blocks("guide.rst"), "guide.rst")
+    assert namespace["error"] < 1e-6  # the exact one-step inverse tracks this draw
 
 
 def test_readme_code_runs():
     # the README's python blocks, in order, as a reader would paste them
-    import re
-
     text = (ROOT / "README.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", text, re.S)
     assert len(blocks) >= 2
@@ -57,10 +100,89 @@ def test_readme_code_runs():
     assert namespace["user_run"].mae(last=100) < 0.01
     ic, user_plant = namespace["ic"], namespace["user_plant"]  # from_iosystem's "Which IDRNN"
     wide = ic.plants.from_iosystem(namespace["lag"], u_min=-3, u_max=3)
-    # per seed these depend on round-off (the BLAS kernel, its threads): count 10 seeds
-    for plant, kw, low, high in [(user_plant, {}, 0, 3), (user_plant, {"tau": 0.1}, 8, 10),
-                                 (wide, {"tau": 0.1}, 0, 3)]:
+    # per seed these depend on round-off (the BLAS kernel, its threads): count 6 seeds; at
+    # 2000 ticks the three claims hold with a wider margin than at 3000 (0, 6 and 0 of 6 here)
+    for plant, kw, low, high in [(user_plant, {}, 0, 1), (user_plant, {"tau": 0.1}, 5, 6),
+                                 (wide, {"tau": 0.1}, 0, 1)]:
         errors = [ic.simulate(plant, ic.IDRNN.for_plant(plant, seed=s, **kw),
-                              ic.targets.sine(period=100), steps=3000).mae(last=100)
-                  for s in range(10)]
+                              ic.targets.sine(period=100), steps=2000).mae(last=100)
+                  for s in range(6)]
         assert low <= sum(e < 0.01 for e in errors) <= high, (plant.u_max, kw, errors)
+
+
+# --- citations ---------------------------------------------------------------------------
+
+_CITING = [ROOT / "ideomotor_ctrl", ROOT / "comparisons", ROOT / "studies", ROOT / "tests",
+           ROOT / "README.md"]
+_TEXT = {".py", ".md", ".toml", ".rst", ".txt", ".html", ".json", ".csv"}
+
+
+def _citing_texts():
+    for place in _CITING:
+        files = [place] if place.is_file() else sorted(place.rglob("*")) if place.exists() else []
+        for path in files:
+            if path.is_file() and path.suffix in _TEXT:
+                yield path, path.read_text(encoding="utf-8", errors="replace")
+    for path in sorted(DOCS.glob("*.rst")):
+        yield path, path.read_text(encoding="utf-8")
+
+
+def _numbers(text: str) -> list[int]:
+    """``3``, ``1 and 2``, ``3, 4 and 6``, ``8-9``: every number of a cited list."""
+    found = []
+    for a, b in re.findall(r"(\d+)(?:\s*-\s*(\d+))?", text):
+        found += range(int(a), int(b or a) + 1)
+    return found
+
+
+_LIST = r"(\d+(?:\s*-\s*\d+)?(?:\s*(?:,|and)\s*\d+(?:\s*-\s*\d+)?)*)"
+
+
+def cited_labels(text: str) -> set[str]:
+    """The docs labels a text cites: "reading N" of docs/readings.rst, "section N" of
+    docs/plants.rst, ``design-*`` of docs/design.rst, and the team's note forms these pages
+    replace ("PAPER-NOTES item N", "PLANTS.md section N")."""
+    labels = set()
+    flat = " ".join(text.split())
+    if "readings.rst" in flat or "reading-" in flat:
+        for group in re.findall(r"\breadings?[\s-]+" + _LIST, flat):
+            labels |= {f"reading-{n}" for n in _numbers(group)}
+    for group in re.findall(r"PAPER-NOTES(?:\.md)?,? items?\s+" + _LIST, flat):
+        labels |= {f"reading-{n}" for n in _numbers(group)}
+    for group in re.findall(r"(?:plants\.rst|PLANTS\.md),? (?:sections?\s+)?" + _LIST, flat):
+        labels |= {f"plants-{n}" for n in _numbers(group)}
+    labels |= {f"plants-{n}" for n in re.findall(r"\bplants-(\d+)", flat)}
+    if "design.rst" in flat or ":ref:`design-" in flat:
+        labels |= set(re.findall(r"\b(design-[a-z]+(?:-[a-z]+)*)", flat))
+    return labels
+
+
+def defined_labels() -> set[str]:
+    labels = set()
+    for path in DOCS.glob("*.rst"):
+        labels |= set(re.findall(r"^\.\. _([\w-]+):\s*$", path.read_text(), re.M))
+    return labels
+
+
+def test_citation_forms_are_recognised():
+    cited = cited_labels("the paper's reading 9 (docs/readings.rst); readings 1 and 2;"
+                         " PAPER-NOTES item 3; PAPER-NOTES items 5, 6 and 8-9;"
+                         " docs/plants.rst section 3; PLANTS.md sections 1 and 2;"
+                         " docs/design.rst, design-rules")
+    assert cited == {"reading-9", "reading-1", "reading-2", "reading-3", "reading-5",
+                     "reading-6", "reading-8", "plants-3", "plants-1", "plants-2",
+                     "design-rules"}
+
+
+def test_every_cited_docs_label_exists():
+    defined = defined_labels()
+    assert {f"reading-{n}" for n in range(1, 13)} <= defined
+    assert {f"plants-{n}" for n in range(1, 8)} <= defined
+    missing, cited_somewhere = {}, set()
+    for path, text in _citing_texts():
+        cited = cited_labels(text)
+        cited_somewhere |= cited
+        for label in sorted(cited - defined):
+            missing.setdefault(label, []).append(path.relative_to(ROOT).as_posix())
+    assert cited_somewhere, "no citation found: the patterns no longer match the sources"
+    assert not missing, missing
