@@ -164,6 +164,20 @@ def defined_labels() -> set[str]:
     return labels
 
 
+_REPO_PATH = re.compile(
+    r"``((?:comparisons|docs|studies|tests|benchmarks|ideomotor_ctrl)/[^`\s]*)``")
+
+
+def test_every_repository_path_the_docs_name_exists():
+    # a page that names a table, a study or a module by its path points to a file that is there
+    missing = {}
+    for page in sorted(DOCS.glob("*.rst")):
+        for path in _REPO_PATH.findall(page.read_text()):
+            if not (ROOT / path).exists():
+                missing.setdefault(path, []).append(page.name)
+    assert not missing, missing
+
+
 def test_citation_forms_are_recognised():
     cited = cited_labels("the paper's reading 9 (docs/readings.rst); readings 1 and 2;"
                          " PAPER-NOTES item 3; PAPER-NOTES items 5, 6 and 8-9;"
