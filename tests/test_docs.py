@@ -110,6 +110,36 @@ def test_readme_code_runs():
         assert low <= sum(e < 0.01 for e in errors) <= high, (plant.u_max, kw, errors)
 
 
+def _resolve(dotted: str):
+    """The object ``ideomotor_ctrl.<dotted>`` names (the prefix ``ideomotor_ctrl.`` optional)."""
+    import importlib
+
+    parts = dotted.removeprefix("ideomotor_ctrl.").split(".")
+    for cut in range(len(parts), -1, -1):
+        try:
+            obj = importlib.import_module(".".join(["ideomotor_ctrl", *parts[:cut]]))
+        except ModuleNotFoundError:
+            continue
+        for name in parts[cut:]:
+            obj = getattr(obj, name)
+        return obj
+    raise AssertionError(dotted)
+
+
+def test_the_algorithm_lines_table_names_functions_that_exist():
+    # the table of Algorithms 1-3 names, for each line, functions of the package as it is
+    text = (DOCS / "algorithm-lines.rst").read_text()
+    rows = re.findall(r"^   \* - (.+)\n     - (.+)\n     - (.+)$", text, re.M)
+    lines = [row[0] for row in rows]
+    for line in ("Alg. 1, line 1", "Alg. 2 / 3, line 8", "Alg. 2 line 16, Alg. 3 line 19"):
+        assert line in lines
+    names = [name for row in rows[1:] for name in re.findall(r"``([\w.]+)``", row[2])]
+    assert len(names) >= 13
+    for name in names:
+        if "." in name:  # a dotted name is a module, function or method; a bare one a signal
+            assert _resolve(name) is not None, name
+
+
 # --- citations ---------------------------------------------------------------------------
 
 _CITING = [ROOT / "ideomotor_ctrl", ROOT / "comparisons", ROOT / "studies", ROOT / "tests",
