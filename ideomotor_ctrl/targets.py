@@ -125,7 +125,7 @@ def heating_tank_profile() -> Target:
 
 
 def as_array(reference, steps: int, n_r: int | None = None) -> np.ndarray:
-    """The reference for ticks ``0 .. steps - 1`` as an array of shape ``(steps, n_r)``.
+    """The reference for ticks ``0`` to ``steps - 1`` as an array of shape ``(steps, n_r)``.
 
     Accepts a :class:`Target`, a callable of the (integer) tick, a scalar, or an array with at
     least ``steps`` rows.

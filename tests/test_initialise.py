@@ -7,7 +7,7 @@ from threadpoolctl import threadpool_limits
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
 from ideomotor_ctrl.controllers.dra import DRA
-from ideomotor_ctrl.controllers.initialise import initialise_from, ridge_fit, teacher_forced_states
+from ideomotor_ctrl.procedures.initialise import initialise_from, ridge_fit, teacher_forced_states
 
 
 @pytest.fixture(autouse=True)

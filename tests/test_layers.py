@@ -56,8 +56,6 @@ THIRD_PARTY: dict[str, tuple[str, ...]] = {
 # What modules being rewritten by others still do (issue 27).  Empty it at integration: each
 # entry that no longer happens fails test_known_violations_still_happen.
 KNOWN_VIOLATIONS: set[tuple] = {
-    # controllers/initialise.py runs a closed loop: it moves to procedures/ at integration.
-    ("upward", "ideomotor_ctrl.controllers.initialise", "ideomotor_ctrl.simulate"),
     # the deprecated re-export of procedures.pid_tuning, kept while experiments/ imports it.
     ("upward", "ideomotor_ctrl.controllers.pid_tuning", "ideomotor_ctrl.procedures.pid_tuning"),
     # compare/scenario.py and compare/runner.py import each other.

@@ -6,8 +6,8 @@ themselves never import ``simulate``:
 - :mod:`~ideomotor_ctrl.procedures.pid_tuning`: relay autotuning and optimised tuning of the PID,
   and the ``pid-relay`` controller of the registry (a PID tuned by a relay experiment on the
   plant it is made for);
-- the initialisation of a controller from a recorded one (today
-  :mod:`ideomotor_ctrl.controllers.initialise`) belongs here too.
+- :mod:`~ideomotor_ctrl.procedures.initialise`: a controller initialised from the recorded run of
+  another (the IDRNN from a DRA, as the paper's heating-tank experiment does).
 
 Importing :mod:`ideomotor_ctrl` imports this package, so its registrations are there for
 ``ic.controllers.make``.
@@ -23,6 +23,7 @@ Examples
 from __future__ import annotations
 
 from .. import controllers
+from .initialise import initialise_from
 from .pid_tuning import TuningResult, optimize_tuning, relay_autotune
 
 
@@ -55,4 +56,4 @@ controllers.register("pid-relay", pid_relay,
                      "PID tuned by a relay experiment on the plant (Astrom-Hagglund), "
                      "Ziegler-Nichols rule")
 
-__all__ = ["TuningResult", "optimize_tuning", "pid_relay", "relay_autotune"]
+__all__ = ["TuningResult", "initialise_from", "optimize_tuning", "pid_relay", "relay_autotune"]

@@ -50,7 +50,7 @@ import numpy as np
 
 from ..simulate import SimulationResult, simulate
 from ..validation import check_int, check_real
-from .idrnn.steps import perception
+from ..controllers.idrnn.steps import perception
 
 
 @dataclass
