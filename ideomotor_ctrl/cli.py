@@ -1,26 +1,26 @@
 """The ``ideomotor-ctrl`` command.
 
 Each subcommand lives in its own module, which defines ``add_command(subparsers)``; a new
-subcommand joins by adding its module to :data:`COMMAND_MODULES`.
+subcommand joins by adding its module to :data:`COMMAND_MODULES`.  ``compare`` (with its alias
+``reproduce``), ``list`` and ``run`` are :mod:`ideomotor_ctrl.compare.commands`; ``tune`` is
+:mod:`ideomotor_ctrl.tuning`.
 
 Examples
 --------
 >>> parser = build_parser()
->>> parser.parse_args(["reproduce", "--quick"]).experiment
-'random-networks'
+>>> parser.parse_args(["reproduce", "heating-tank"]).scenario
+['heating-tank']
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 
-COMMAND_MODULES = [
-    "ideomotor_ctrl.experiments",  # reproduce: the paper's experiments
-    "ideomotor_ctrl.compare.commands",  # compare, list, run: comparisons (the main job)
-    "ideomotor_ctrl.tuning",  # tune: the IDRNN on tuning seeds
-]
+from . import tuning
+from .compare import commands
+
+COMMAND_MODULES = [commands, tuning]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -29,8 +29,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="ideomotor-ctrl",
         description="Model-free adaptive control with reservoir networks (IDRNN, DRA, baselines).")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for name in COMMAND_MODULES:
-        importlib.import_module(name).add_command(sub)
+    for module in COMMAND_MODULES:
+        module.add_command(sub)
     return parser
 
 

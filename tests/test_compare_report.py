@@ -51,7 +51,8 @@ def test_report_files_and_tables(report):
     sc, out, res = report
     names = {p.name for p in res.files}
     assert {"report.html", "report.md", "runs.csv", "summary.csv", "settings.csv",
-            "timings.csv"} <= names
+            "keys.csv"} <= names
+    assert "timings.csv" not in names and (out / "runs" / "timings.csv").exists()
     with open(out / "runs.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == len(sc.tasks())

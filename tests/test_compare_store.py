@@ -53,7 +53,8 @@ def test_kill_and_restart_gives_the_uninterrupted_table(tmp_path):
     assert f"{n_tasks - len(before)} runs done, {len(before)} already stored" in done.stdout
     store = ResultStore(out)
     assert store.keys() == sorted(t["key"] for t in sc.tasks())   # none missing, none twice
-    assert not [p for p in runs.iterdir() if not p.name.endswith(".npz")]  # no temp files left
+    assert not [p for p in runs.iterdir()  # no temp files left
+                if not p.name.endswith(".npz") and p.name != "timings.csv"]
     for name, data in before.items():   # stored runs were skipped, not redone
         assert (runs / name).read_bytes() == data
     for table in ("runs.csv", "summary.csv"):

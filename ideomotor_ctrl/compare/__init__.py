@@ -2,12 +2,18 @@
 
 ``compare`` uses ``simulate`` and the plant and controller registries, nothing concrete:
 
-- :mod:`.scenario`: TOML scenarios, validated on load (:func:`load_scenario`);
+- :mod:`.scenario`: TOML scenarios, validated on load (:func:`load_scenario`; the checks of
+  the values in :mod:`.validate`);
+- :mod:`.keys`: what identifies a run (resolved parameters, versions; :data:`NUMERICS_VERSION`);
+- :mod:`.builders`: plant, controller and reference from a task, and the registered
+  controllers that need a closed loop (``idrnn-from-dra``, ``nepsac-tracking``);
 - :mod:`.runner`: one run from its plain description (:func:`~.runner.run_task`);
 - :mod:`.store`: one atomic file per run (:class:`ResultStore`);
 - :mod:`.executors`: serial, local processes, Dask (:func:`~.executors.execute`);
-- :mod:`.report`: HTML, Markdown and CSV (:func:`~.report.write_report`);
-- :mod:`.commands`: ``ideomotor-ctrl compare``, ``list`` and ``run``.
+- :mod:`.summary` and :mod:`.report`: the numbers and the HTML, Markdown and CSV
+  (:func:`~.report.write_report`);
+- :mod:`.check`: which committed reports are stale;
+- :mod:`.commands`: ``ideomotor-ctrl compare`` (alias ``reproduce``), ``list`` and ``run``.
 
 Examples
 --------
@@ -25,7 +31,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .check import check
 from .executors import EXECUTORS, execute
+from .keys import NUMERICS_VERSION, config_hash
 from .report import write_report
 from .scenario import Scenario, ScenarioError, available, find, load, loads
 from .store import ResultStore, StoreError
@@ -65,6 +73,6 @@ def run_scenario(scenario: Scenario, out: str | Path, *, executor: str = "serial
                          files=files)
 
 
-__all__ = ["EXECUTORS", "CompareResult", "ResultStore", "Scenario", "ScenarioError",
-           "StoreError", "available", "execute", "find", "load", "load_scenario", "loads",
-           "run_scenario", "write_report"]
+__all__ = ["EXECUTORS", "NUMERICS_VERSION", "CompareResult", "ResultStore", "Scenario",
+           "ScenarioError", "StoreError", "available", "check", "config_hash", "execute", "find",
+           "load", "load_scenario", "loads", "run_scenario", "write_report"]

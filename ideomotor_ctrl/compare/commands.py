@@ -4,6 +4,10 @@
     Run a scenario (a path, a name under ``comparisons/``, or an embedded name; none: the
     embedded ``default``) into ``--out`` (default ``comparisons/<name>/``), skipping runs already
     stored, and write its report there.
+``ideomotor-ctrl compare --check [NAMES ...]``
+    Which committed reports are stale (:mod:`.check`); exit status 1 if any is.
+``ideomotor-ctrl reproduce [SCENARIO]``
+    The same as ``compare`` (the paper's experiments are scenarios like any other).
 ``ideomotor-ctrl list``
     The registered plants and controllers and the scenarios found, with descriptions.
 ``ideomotor-ctrl run PLANT CONTROLLER``
@@ -31,16 +35,27 @@ from .. import controllers, plants
 
 
 def add_command(subparsers) -> None:
-    """Register ``compare``, ``list`` and ``run``."""
+    """Register ``compare`` (and its alias ``reproduce``), ``list`` and ``run``."""
+    for name in ("compare", "reproduce"):
+        _add_compare(subparsers, name)
+    _add_list_and_run(subparsers)
+
+
+def _add_compare(subparsers, name: str) -> None:
     from .executors import EXECUTORS
 
     p = subparsers.add_parser(
-        "compare", help="run a comparison scenario and write its report (the main job)",
+        name, help="run a comparison scenario and write its report (the main job)"
+        if name == "compare" else "the same as compare",
         description="Run every plant x controller x seed of a scenario (TOML), store each run "
                     "as it finishes (a re-run skips what is done), and write an HTML, Markdown "
-                    "and CSV report into the output folder.")
-    p.add_argument("scenario", nargs="?", default=None,
-                   help="scenario file or name (default: the embedded 'default', about a minute)")
+                    "and CSV report into the output folder.  With --check, run nothing and "
+                    "list the committed reports that are stale.")
+    p.add_argument("scenario", nargs="*", default=[],
+                   help="scenario file or name (default: the embedded 'default', about a "
+                        "minute); with --check, any number of names (default: every report)")
+    p.add_argument("--check", action="store_true",
+                   help="report which committed reports are stale; exit status 1 if any")
     p.add_argument("--jobs", type=int, default=1, help="parallel workers (default 1)")
     p.add_argument("--executor", choices=EXECUTORS, default=None,
                    help="serial, process or dask (default: serial for --jobs 1, else process; "
@@ -56,6 +71,8 @@ def add_command(subparsers) -> None:
     p.add_argument("--no-report", action="store_true", help="run only, write no report")
     p.set_defaults(func=_compare)
 
+
+def _add_list_and_run(subparsers) -> None:
     p = subparsers.add_parser("list", help="list plants, controllers and scenarios",
                               description="The registered plants and controllers, and the "
                                           "scenarios under comparisons/ and embedded ones.")
@@ -82,11 +99,31 @@ def add_command(subparsers) -> None:
     p.set_defaults(func=_run)
 
 
+def _check(args: argparse.Namespace) -> int:
+    from .check import check
+
+    results = check(args.scenario)
+    for r in results:
+        state = "fresh" if r.fresh else f"stale: {len(r.stale)} of {r.runs} runs changed"
+        print(f"{r.name}: {state} ({r.folder})")
+        for key in r.stale[:5]:
+            print(f"  {key}")
+    if not results:
+        print("no committed reports found")
+    return 1 if any(not r.fresh for r in results) else 0
+
+
 def _compare(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from . import find, load, run_scenario
 
+    if args.check:
+        return _check(args)
+    if len(args.scenario) > 1:
+        raise ValueError(f"give one scenario to run, not {args.scenario} (several only with "
+                         "--check)")
+    args.scenario = args.scenario[0] if args.scenario else None
     path = find(args.scenario)
     scenario = load(path)
     if args.seeds is not None:
@@ -147,7 +184,7 @@ def _parse_params(items: list[str], what: str) -> dict:
 def _run(args: argparse.Namespace) -> int:
     from .report import colours, trajectory_figure
     from .runner import run_task
-    from .scenario import METRICS_DEFAULT, ControllerSpec, PlantSpec, Scenario, _Validator
+    from .scenario import METRICS_DEFAULT, ControllerSpec, PlantSpec, Scenario, Validator
     from .store import save_run
 
     if args.plant not in plants.names():
@@ -160,7 +197,7 @@ def _run(args: argparse.Namespace) -> int:
         raise ValueError(f"--steps={args.steps} must be >= 1 and --seed={args.seed} >= 0")
     kind = args.reference or ("heating-tank" if args.plant == "heating-tank" else "sine")
     ref = {"kind": kind} | ({"period": 100} if kind == "sine" else {})
-    v = _Validator("command line")
+    v = Validator("command line")
     ref = v.reference(ref, "--reference")
     metrics = v.metrics({}, "metrics", METRICS_DEFAULT)
     plant = PlantSpec(name=args.plant, label=args.plant,

@@ -12,8 +12,11 @@ Typical seed: the scenario's ``typical_seed``, else the seed at which the first 
 primary metric is the median over its seeds (the lower median; failed runs count as the worst).
 
 Files: ``report.html``, ``report.md``, ``figures/*.png``, ``runs.csv`` (one row per run:
-status and every metric), ``summary.csv`` (per plant and controller), ``settings.csv``,
-``timings.csv`` (wall times: the only numbers that differ between two identical sweeps).
+status and every metric), ``summary.csv`` (per plant and controller, :mod:`.summary`),
+``settings.csv`` and ``keys.csv`` (each run's configuration hash, which
+``ideomotor-ctrl compare --check`` compares with the scenario's).  Wall times go to
+``runs/timings.csv`` in the run store, never beside the report: they differ between two
+identical sweeps.
 """
 
 from __future__ import annotations
@@ -28,9 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import metrics
 from .scenario import Scenario, metric_names
 from .store import ResultStore
+from .summary import burst_threshold, cells, collect, header, runs_table, summarise, typical_seed
 
 ZOOM = 300  # ticks shown in the close-up panel
 
@@ -40,98 +43,6 @@ def colours(labels: list[str]) -> dict[str, str]:
     tab10 = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
              "#7f7f7f", "#bcbd22", "#17becf"]
     return {lab: tab10[i % len(tab10)] for i, lab in enumerate(labels)}
-
-
-def collect(scenario: Scenario, store: ResultStore) -> tuple[list[dict], list[str]]:
-    """Metadata of every stored run of the scenario, in task order, and the missing keys."""
-    rows, missing = [], []
-    for task in scenario.tasks():
-        if store.is_done(task):
-            rows.append(store.read_meta(task["key"]))
-        else:
-            missing.append(task["key"])
-    return rows, missing
-
-
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        return "fail" if math.isinf(v) else f"{v:.3g}"
-    return str(v)
-
-
-def runs_table(metas: list[dict]) -> tuple[list[str], list[list]]:
-    """Header and rows of ``runs.csv``: identical for two sweeps of the same scenario."""
-    names: list[str] = []
-    for m in metas:
-        for k in m["metrics"]:
-            if k not in names:
-                names.append(k)
-    header = ["plant", "controller", "seed", "status", "end_tick"] + names
-    rows = [[m["task"]["plant"]["label"], m["task"]["controller"]["label"], m["task"]["seed"],
-             m["status"], m["end_tick"]] + [repr(m["metrics"].get(k, math.nan)) for k in names]
-            for m in metas]
-    return header, rows
-
-
-def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
-    """Per plant and controller: runs, failures and the primary metric's distribution."""
-    out = []
-    for p in scenario.plants:
-        primary = p.metrics["primary"]
-        for c in scenario.controllers:
-            group = [m for m in metas if m["task"]["plant"]["label"] == p.label
-                     and m["task"]["controller"]["label"] == c.label]
-            vals = np.array([m["metrics"][primary] for m in group], dtype=float)
-            if not c.runs_on(p.label) or vals.size == 0:
-                continue
-            row = {"plant": p.label, "controller": c.label, "metric": primary, "runs": vals.size,
-                   "failed": float(np.mean(np.isinf(vals))),
-                   "median": _quantile(vals, 50), "q1": _quantile(vals, 25),
-                   "q3": _quantile(vals, 75)}
-            for thr in p.metrics["success"]:
-                row[f"frac<{thr:g}"] = float(np.mean(vals < thr))
-            row["burst"], row["burst_of"] = _bursts(p, group, vals)
-            out.append(row)
-    return out
-
-
-def _burst_threshold(m: dict) -> float | None:
-    """The final error below which a run counts for the burst column (the first success
-    threshold), ``None`` where the column is off (``settle`` 0, or no threshold)."""
-    return m["success"][0] if m["settle"] and m["success"] else None
-
-
-def _bursts(p, group, vals) -> tuple[int | str, int | str]:
-    """Of the runs ``group`` (primary metric ``vals``) ending below :func:`_burst_threshold`
-    ``t``, how many had a ``worst_window`` above ``burst_factor * t``, and how many such runs
-    there are (:func:`~ideomotor_ctrl.metrics.count_bursts`; ``"-"`` for both where the
-    column is off)."""
-    t = _burst_threshold(p.metrics)
-    if t is None:
-        return "-", "-"
-    worst = [x["metrics"]["worst_window"] for x in group]
-    return metrics.count_bursts(vals, worst, threshold=t, factor=p.metrics["burst_factor"])
-
-
-def _quantile(vals: np.ndarray, q: float) -> float:
-    """Percentile with failures (``inf``) counted as the worst values, never ``nan``."""
-    big = 1e300
-    v = float(np.percentile(np.where(np.isinf(vals), big, vals), q))
-    return math.inf if v >= 1e299 else v
-
-
-def typical_seed(scenario: Scenario, plant_label: str, metas: list[dict]) -> int | None:
-    """The seed shown in a plant's trajectory figure (module docstring)."""
-    if scenario.typical_seed is not None:
-        return scenario.typical_seed
-    primary = next(p for p in scenario.plants if p.label == plant_label).metrics["primary"]
-    for c in scenario.controllers:
-        ms = [m for m in metas if m["task"]["plant"]["label"] == plant_label
-              and m["task"]["controller"]["label"] == c.label]
-        if ms:
-            ms.sort(key=lambda m: (m["metrics"][primary], m["task"]["seed"]))
-            return ms[(len(ms) - 1) // 2]["task"]["seed"]
-    return None
 
 
 # --- figures ---------------------------------------------------------------------------------
@@ -265,21 +176,23 @@ def write_report(scenario: Scenario, store: ResultStore, *, out: str | Path | No
     cols = colours([c.label for c in scenario.controllers])
     written = []
 
-    header, rows = runs_table(metas)
-    written.append(_csv(out / "runs.csv", header, rows))
+    written.append(_csv(out / "runs.csv", *runs_table(metas, scenario.report["diverged"])))
+    written.append(_csv(out / "keys.csv", ["key", "config_hash"],
+                        [[m["key"], m["task"]["config_hash"]] for m in metas]))
     summary = summarise(scenario, metas)
     if summary:
         written.append(_csv(out / "summary.csv", list(summary[0].keys()),
                             [[repr(v) if isinstance(v, float) else v for v in r.values()]
                              for r in summary]))
-    written.append(_csv(out / "timings.csv",
+    store.runs.mkdir(parents=True, exist_ok=True)
+    _csv(store.runs / "timings.csv",
                         ["plant", "controller", "seed", "seconds_build", "seconds_run",
                          "us_per_tick"],
                         [[m["task"]["plant"]["label"], m["task"]["controller"]["label"],
                           m["task"]["seed"], f"{m['seconds_build']:.4f}",
                           f"{m['seconds_run']:.4f}",
                           f"{1e6 * m['seconds_run'] / max(m['end_tick'], 1):.1f}"]
-                         for m in metas]))
+                         for m in metas])
     settings = _settings(scenario, metas)
     written.append(_csv(out / "settings.csv", ["controller", "plant", "name", "params",
                                                "recorded"], settings))
@@ -305,8 +218,9 @@ def write_report(scenario: Scenario, store: ResultStore, *, out: str | Path | No
             (figdir / name).write_bytes(data)
             written.append(figdir / name)
         rows_p = [r for r in summary if r["plant"] == p.label]
-        sections_html.append(_plant_html(p, figs, rows_p, seed, cols))
-        sections_md.append(_plant_md(p, figs, rows_p, seed))
+        table = [header(scenario, p, rows_p), *(cells(scenario, p, r) for r in rows_p)]
+        sections_html.append(_plant_html(p, figs, table, seed, cols))
+        sections_md.append(_plant_md(p, figs, table, seed))
 
     versions = metas[0]["versions"] if metas else {}
     written.append(_write(out / "report.html", _page_html(scenario, sections_html, settings,
@@ -344,22 +258,9 @@ def _write(path: Path, text: str) -> Path:
     return path
 
 
-def _summary_cells(r: dict) -> list[str]:
-    fr = [f"{v:.2f}" for k, v in r.items() if k.startswith("frac<")]
-    burst = [f"{r['burst']} of {r['burst_of']}"] if r["burst"] != "-" else []
-    return [r["controller"], str(r["runs"]), _fmt(r["median"]),
-            f"{_fmt(r['q1'])} – {_fmt(r['q3'])}", *fr, f"{r['failed']:.2f}", *burst]
-
-
-def _summary_header(rows: list[dict]) -> list[str]:
-    fr = [k for k in rows[0] if k.startswith("frac<")] if rows else []
-    burst = ["burst"] if rows and rows[0]["burst"] != "-" else []
-    return ["controller", "runs", "median", "quartiles", *fr, "failed", *burst]
-
-
 def _burst_text(p) -> str:
     """What the burst column counts, for a plant's meta line ("" where ``settle`` is off)."""
-    m, t = p.metrics, _burst_threshold(p.metrics)
+    m, t = p.metrics, burst_threshold(p.metrics)
     if t is None:
         return ""
     return (f"; burst: of the runs ending below {t:g}, those whose mean error over some "
@@ -374,17 +275,17 @@ def _paper_text(p) -> str:
     return "Paper: " + "; ".join(parts)
 
 
-def _plant_html(p, figs, rows, seed, cols) -> str:
+def _plant_html(p, figs, table, seed, cols) -> str:
     e = html.escape
     imgs = "".join(
         f'<figure><img alt="{e(cap)}" src="data:image/png;base64,'
         f'{base64.b64encode(data).decode()}"><figcaption>{e(cap)}</figcaption></figure>'
         for _, data, cap in figs)
-    head = _summary_header(rows)
+    head, rows = table[0], table[1:]
     trs = "".join(
         "<tr>" + "".join(
-            f'<td><span class="sw" style="background:{cols[r["controller"]]}"></span>{e(c)}</td>'
-            if i == 0 else f"<td>{e(c)}</td>" for i, c in enumerate(_summary_cells(r)))
+            f'<td><span class="sw" style="background:{cols[r[0]]}"></span>{e(c)}</td>'
+            if i == 0 else f"<td>{e(c)}</td>" for i, c in enumerate(r))
         + "</tr>" for r in rows)
     table = (f"<table><tr>{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{trs}</table>"
              if rows else "<p>No finished runs yet.</p>")
@@ -397,8 +298,8 @@ def _plant_html(p, figs, rows, seed, cols) -> str:
             f'<div class="figs">{imgs}</div></section>')
 
 
-def _plant_md(p, figs, rows, seed) -> str:
-    head = _summary_header(rows)
+def _plant_md(p, figs, table, seed) -> str:
+    head, rows = table[0], table[1:]
     lines = [f"## {p.label}", "",
              f"Plant `{p.name}` {json.dumps(p.params)}, {p.steps} ticks, reference "
              f"`{json.dumps(p.reference)}`, metric `{p.metrics['primary']}` (last="
@@ -407,7 +308,7 @@ def _plant_md(p, figs, rows, seed) -> str:
              _paper_text(p), ""]
     if rows:
         lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(_summary_cells(r)) + " |" for r in rows]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
         lines.append("")
     lines += [f"![{cap}](figures/{name})" for name, _, cap in figs]
     return "\n".join(lines) + "\n"
@@ -430,9 +331,11 @@ def _intro(scenario, missing, versions, command, n_runs) -> tuple[str, list[str]
     if missing:
         notes.append(f"{len(missing)} runs are missing (not run yet): {missing[:5]}...")
     notes.append("Metrics are means of |r[k] - y[k + delay]| (the paper's \"L1 error\" as a "
-                 "mean, PAPER-NOTES item 9); a run that diverged or faulted counts as 'fail' "
-                 "(infinite error) in every statistic. Seed s gives the plant and the "
-                 "controller the streams numpy.random.SeedSequence(s).spawn(2).")
+                 "mean); a run that diverged or faulted counts as 'fail' (infinite error) in "
+                 "every statistic" + (", and so does a run whose output runs away at its end"
+                                      if scenario.report["diverged"] == "running-away" else "")
+                 + ". Seed s gives the plant stream 0 of numpy.random.SeedSequence(s).spawn(n) "
+                 "and the controller its seed_stream (default 1).")
     vers = ", ".join(f"{k} {v}" for k, v in versions.items())
     return vers, notes
 

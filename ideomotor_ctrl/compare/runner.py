@@ -25,8 +25,8 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
-import inspect
 import math
 import platform
 import sys
@@ -36,56 +36,21 @@ from importlib import metadata
 
 import numpy as np
 
-from .. import controllers, metrics, plants
+from .. import metrics
 from ..seeding import seed_streams
 from ..simulate import simulate
-from .scenario import REFERENCES
+from .builders import (
+    Continuation,
+    build_controller,
+    build_plant,
+    jsonable,
+    make_reference,
+    shown_reference,
+    streams_of,
+)
 
 VERSIONED = ("ideomotor-ctrl", "numpy", "scipy", "control", "casadi", "matplotlib", "dask",
              "distributed")
-
-
-def build_plant(spec: Mapping, seed):
-    """The plant ``spec["name"]`` of the registry with ``spec["params"]`` and ``seed``."""
-    return plants.make(spec["name"], seed=seed, **spec.get("params", {}))
-
-
-def build_controller(spec: Mapping, plant, seed):
-    """The controller of ``spec`` for ``plant``, given the plant if its factory asks for it."""
-    params = dict(spec.get("params", {}))
-    arg = spec.get("plant_arg", "auto")
-    if arg == "auto":
-        try:
-            sig = inspect.signature(controllers.factory(spec["name"]))
-            arg = "plant" if "plant" in sig.parameters else ""
-        except (TypeError, ValueError):
-            arg = ""
-    if arg:
-        params[arg] = plant
-    return controllers.make(spec["name"], seed=seed, **params)
-
-
-def make_reference(spec: Mapping):
-    """The :class:`~ideomotor_ctrl.targets.Target` of a reference table (``kind`` + params)."""
-    params = {k: v for k, v in spec.items() if k != "kind"}
-    return REFERENCES[spec["kind"]](**params)
-
-
-def jsonable(value, depth: int = 0):
-    """A JSON-safe copy of ``value`` (arrays to lists, objects to their ``repr``)."""
-    if depth > 6:
-        return repr(value)
-    if isinstance(value, Mapping):
-        return {str(k): jsonable(v, depth + 1) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [jsonable(v, depth + 1) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist() if value.size <= 64 else f"array{value.shape}"
-    if isinstance(value, (np.floating, np.integer, np.bool_)):
-        return value.item()
-    if value is None or isinstance(value, (str, int, float, bool)):
-        return value
-    return repr(value)
 
 
 def controller_settings(ctrl) -> dict:
@@ -127,6 +92,11 @@ def compute_metrics(res, m: Mapping) -> dict[str, float]:
         idx = res.sliding_l1(window=m["window"], delay=m["delay"]) if res.finished else []
         out["index_final"] = float(idx[-1]) if len(idx) else inf
         out["index_min"] = float(np.min(idx)) if len(idx) else inf
+        if m.get("index_at"):
+            every = res.sliding_l1(window=m["window"], delay=m["delay"])
+            for t in m["index_at"]:
+                i = t - m["delay"] - m["window"]  # the last window known at tick t
+                out[f"index_at_{t}"] = float(every[i]) if 0 <= i < len(every) else inf
         if m["tolerance"] > 0:
             tick = (metrics.time_to_converge(res.y, res.r, tol=m["tolerance"], window=m["window"],
                                              delay=m["delay"]) if res.finished else None)
@@ -156,20 +126,32 @@ def run_task(task: Mapping) -> dict:
 def _run_task(task: Mapping) -> dict:
     for mod in task.get("imports", ()):
         importlib.import_module(mod)
-    plant_ss, ctrl_ss = seed_streams(task["seed"])
+    spec, ref, steps = task["controller"], task["reference"], task["steps"]
+    ctrl_ss, extra = streams_of(task["seed"], spec)
     t0 = time.perf_counter()
-    plant = build_plant(task["plant"], plant_ss)
-    ctrl = build_controller(task["controller"], plant, ctrl_ss)
+    plant = build_plant(task["plant"], seed_streams(task["seed"])[0])
+    ctrl = build_controller(spec, plant, ctrl_ss, reference=ref, extra_seeds=extra)
+    x0, start, details = None, 0, {}
+    if isinstance(ctrl, Continuation):
+        x0, start, details, ctrl = ctrl.x0, ctrl.start_tick, ctrl.details, ctrl.controller
     built = time.perf_counter()
-    res = simulate(plant, ctrl, make_reference(task["reference"]), task["steps"],
-                   record=task.get("record", ()))
+    preview = int(getattr(ctrl, "preview", 0) or 0)
+    plain = start == 0 and ref.get("timing", "ahead") == "ahead"
+    shown = make_reference(ref) if plain else shown_reference(ref, steps, start, preview)
+    res = simulate(plant, ctrl, shown, steps, x0=x0, record=task.get("record", ()))
+    if not plain:  # score against the goal r[k] of the run's own ticks (builders.TIMINGS)
+        goal = make_reference(ref)(np.arange(start, start + res.end_tick))
+        res = dataclasses.replace(res, r=goal.reshape(res.end_tick, -1)[:, : res.r.shape[1]])
     done = time.perf_counter()
     arrays = {"y": res.y, "u": res.u, "r": res.r}
     arrays |= {f"signal.{k}": np.asarray(v) for k, v in res.signals.items()}
     meta = {
         "key": task["key"],
         "task": dict(task),
-        "settings": controller_settings(ctrl),
+        "settings": controller_settings(ctrl) | ({"initialisation": jsonable(details)}
+                                                   if details else {}),
+        "running_away": bool(res.finished and metrics.running_away(res.tracked, res.r)),
+        "start_tick": start,
         "plant_dt": jsonable(plant.dt),
         "status": res.status,
         "end_tick": res.end_tick,

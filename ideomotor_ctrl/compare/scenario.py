@@ -11,7 +11,7 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
     steps = 3000                      # ticks per run
     seeds = 20                        # an int n (seeds first_seed .. first_seed + n - 1) or a list
     first_seed = 0
-    reference = { kind = "sine", period = 100 }
+    reference = { kind = "sine", period = 100 }   # timing = "announced": see below
     imports = ["mypackage.controllers"]   # modules to import first (your own registrations)
     typical_seed = 3                  # seed shown in the trajectory figures (default: median)
 
@@ -25,6 +25,14 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
                       # above burst_factor times it (a burst the error at the end hides)
     primary = "mae_last"
     success = [0.01, 0.05]
+    index_at = [5000, 20000]  # window > 0: index_at_<t>, the sliding index of the last window
+                              # known at tick t (the window ending at t - delay)
+
+    [report]                  # how the summary tables read (every key optional)
+    columns = ["runs", "median", "quartiles", "success", "failed", "burst"]   # the default;
+                              # also "p90", "diverged", "paper" and "median:<metric>"
+    diverged = "ended-early"  # or "running-away": a finished run whose output runs away at
+                              # the end (metrics.running_away) counts as diverged too
 
     [[plants]]
     name = "rnn-delayed"              # a name of ideomotor_ctrl.plants
@@ -41,11 +49,31 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
     plant_arg = "auto"                # factory keyword that receives the plant ("auto": `plant`
                                       # if the factory declares it; "" never)
     record = ["prediction"]           # controller signals to store
+    seeds = 10                        # run on the first 10 of the scenario's seeds only (or a
+                                      # list of them); 1 for a deterministic controller
+    seed_stream = 1                   # which stream of the run's seed draws the controller
+    streams = { teacher_seed = 1 }    # factory keywords given further streams of the seed
     [controllers.per_plant.rnn-delayed]   # parameters for one plant label, over `params`
     delay = 55
 
-Seeds: run seed ``s`` gives the plant and the controller the separate streams of
-:func:`ideomotor_ctrl.seeding.seed_streams`, so every controller meets the same plant draws.
+Seeds: run seed ``s`` gives the plant and the controller separate streams of
+:func:`ideomotor_ctrl.seeding.seed_streams` (stream 0 the plant, stream ``seed_stream`` the
+controller), so every controller meets the same plant draws.
+
+Reference timing: by default (``timing = "ahead"``) a controller with a preview ``p`` is shown
+``r[k + p]`` at tick ``k`` and the goal of ``y[k]`` is ``r[k]``.  With ``timing = "announced"``
+every controller is shown ``r[k]`` at tick ``k`` and, with ``metrics.delay = d``, the metrics
+compare ``y[k + d]`` with ``r[k]`` (the paper's heating-tank convention).  A controller made
+as a continuation (``idrnn-from-dra``, :mod:`.builders`) starts at the plant state and the
+reference tick where its recording ended.
+
+Keys: a run is stored under ``<plant>--<controller>--seed<NNNN>`` and is fresh while its
+configuration hash (:mod:`.keys`: the resolved parameters, the package version and the
+numerics version, never the source) is unchanged.
+
+Changes of the format: ``[report]``, ``metrics.index_at``, the reference's ``timing`` and the
+controllers' ``seeds``, ``seed_stream`` and ``streams`` are new; the source fingerprint
+(``code_hash``) is gone from the runs' keys.
 
 Examples
 --------
@@ -64,60 +92,39 @@ Examples
 >>> loads('[scenario]\\nname = "x"\\nsteps = -1\\n', source="b")
 Traceback (most recent call last):
 ...
-ideomotor_ctrl.compare.scenario.ScenarioError: b: [scenario].steps: -1 must be an integer >= 1
+ideomotor_ctrl.compare.validate.ScenarioError: b: [scenario].steps: -1 must be an integer >= 1
 """
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import importlib
-import inspect
-import json
-import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import tomllib
 
-from .. import controllers, plants, targets
+from .. import controllers, plants
 from ..seeding import seed_streams
+from .builders import REFERENCES, build_controller, build_plant, resolved_params, streams_of
+from .keys import config_hash
+from .validate import (
+    BASE_METRICS,
+    METRICS_DEFAULT,
+    REPORT_DEFAULT,
+    ScenarioError,
+    Validator,
+    metric_names,
+)
 
-REFERENCES = {
-    "sine": targets.sine,
-    "constant": targets.constant,
-    "steps": targets.steps,
-    "ramp": targets.ramp,
-    "piecewise": targets.piecewise_linear,
-    "heating-tank": targets.heating_tank_profile,
-}
-METRICS_DEFAULT = {"last": 100, "delay": 0, "window": 0, "tolerance": 0.0, "settle": 0,
-                   "burst_factor": 10.0, "primary": "mae_last", "success": [0.01, 0.05]}
-BASE_METRICS = ("mae_last", "iae", "ise", "u_mean_square", "u_mean_abs_change")
-_LABEL = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 _SCENARIO_KEYS = {"name", "description", "steps", "seeds", "first_seed", "reference", "imports",
                   "typical_seed"}
 _PLANT_KEYS = {"name", "label", "params", "steps", "reference", "metrics", "paper"}
 _CONTROLLER_KEYS = {"name", "label", "params", "per_plant", "plants", "plant_arg", "record",
-                    "description"}
-
-
-class ScenarioError(ValueError):
-    """A scenario that cannot be run: the message names the file, the key and the reason."""
-
-
-def metric_names(metrics: dict) -> list[str]:
-    """Names of the metrics a run computes under the metrics settings ``metrics``."""
-    names = list(BASE_METRICS)
-    if metrics.get("window", 0) > 0:
-        names += ["index_final", "index_min"]
-        if metrics.get("tolerance", 0) > 0:
-            names.append("converge_tick")
-    if metrics.get("settle", 0) > 0:
-        names.append("worst_window")
-    return names
-
+                    "description", "seeds", "seed_stream", "streams"}
+SEED_RULE = ("numpy.random.SeedSequence(seed).spawn(n): stream 0 the plant, stream "
+             "seed_stream (default 1) the controller, the streams table's for its keywords")
 
 @dataclass(frozen=True)
 class PlantSpec:
@@ -144,6 +151,9 @@ class ControllerSpec:
     plant_arg: str
     record: tuple[str, ...]
     description: str = ""
+    seeds: tuple[int, ...] | None = None
+    seed_stream: int = 1
+    streams: dict = field(default_factory=dict)
 
     def params_for(self, plant_label: str) -> dict:
         """Parameters on the plant ``plant_label``: ``params`` updated by its ``per_plant``."""
@@ -152,6 +162,10 @@ class ControllerSpec:
     def runs_on(self, plant_label: str) -> bool:
         """True when the controller runs on the plant ``plant_label``."""
         return self.plants is None or plant_label in self.plants
+
+    def seeds_of(self, seeds: tuple[int, ...]) -> tuple[int, ...]:
+        """The scenario's ``seeds`` this controller runs on (its own ``seeds`` key)."""
+        return seeds if self.seeds is None else tuple(s for s in seeds if s in self.seeds)
 
 
 @dataclass(frozen=True)
@@ -167,30 +181,38 @@ class Scenario:
     controllers: tuple[ControllerSpec, ...]
     imports: tuple[str, ...] = ()
     typical_seed: int | None = None
+    report: dict = field(default_factory=lambda: dict(REPORT_DEFAULT))
 
     def tasks(self) -> list[dict]:
         """Every run of the cross product plants x controllers x seeds, as plain dicts."""
         out = []
         for p in self.plants:
+            plant = None
             for c in self.controllers:
                 if not c.runs_on(p.label):
                     continue
-                for s in self.seeds:
+                if plant is None:  # resolution sees seed 0's draw (never the draw's numbers)
+                    plant = build_plant({"name": p.name, "params": p.params}, seed_streams(0)[0])
+                params = c.params_for(p.label)
+                resolved = resolved_params({"name": c.name, "params": params,
+                                            "plant_arg": c.plant_arg, "streams": c.streams},
+                                           plant)
+                for s in c.seeds_of(self.seeds):
                     task = {
                         "scenario": self.name,
                         "key": f"{p.label}--{c.label}--seed{s:04d}",
                         "plant": {"name": p.name, "label": p.label, "params": p.params},
-                        "controller": {"name": c.name, "label": c.label,
-                                       "params": c.params_for(p.label),
-                                       "plant_arg": c.plant_arg},
+                        "controller": {"name": c.name, "label": c.label, "params": params,
+                                       "resolved": resolved, "plant_arg": c.plant_arg,
+                                       "seed_stream": c.seed_stream,
+                                       "streams": dict(c.streams)},
                         "seed": s,
-                        "seed_rule": "numpy.random.SeedSequence(seed).spawn(2): plant, controller",
+                        "seed_rule": SEED_RULE,
                         "steps": p.steps,
                         "reference": p.reference,
                         "metrics": p.metrics,
                         "record": list(c.record),
                         "imports": list(self.imports),
-                        "code": code_hash(),
                     }
                     task["config_hash"] = config_hash(task)
                     out.append(task)
@@ -228,24 +250,6 @@ def shown(source: str) -> str:
     return source
 
 
-@functools.lru_cache(maxsize=1)
-def code_hash() -> str:
-    """Hash of the package's Python sources: a stored run is reused only if the same code made
-    it (a changed preset default, say, changes the numbers without changing the scenario)."""
-    root = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256()
-    for f in sorted(root.rglob("*.py")):
-        h.update(f.relative_to(root).as_posix().encode())
-        h.update(f.read_bytes())
-    return h.hexdigest()[:16]
-
-
-def config_hash(task: dict) -> str:
-    """Hash of what fixes a run's numbers (its description without key or hash)."""
-    body = {k: v for k, v in task.items() if k not in ("key", "config_hash", "scenario")}
-    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()[:20]
-
-
 # --- loading ---------------------------------------------------------------------------------
 def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenario:
     """Parse and validate a scenario from TOML text.
@@ -269,8 +273,8 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{source}: not valid TOML: {exc}") from None
-    v = _Validator(source)
-    v.keys(doc, {"scenario", "metrics", "plants", "controllers"}, "top level")
+    v = Validator(source)
+    v.keys(doc, {"scenario", "metrics", "plants", "controllers", "report"}, "top level")
     head = v.table(doc, "scenario", "top level", required=True)
     v.keys(head, _SCENARIO_KEYS, "[scenario]")
     name = v.label(head, "name", "[scenario]", required=True)
@@ -311,6 +315,10 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             v.fail(f"{where}.metrics.settle", f"{p.metrics['settle']} leaves no window of "
                    f"last={p.metrics['last']} ticks (delay {p.metrics['delay']}) in a "
                    f"{p.steps}-tick run: allowed 0 (off) to {max(room, 0)}")
+        for t in p.metrics["index_at"]:
+            if not p.metrics["window"] + p.metrics["delay"] <= t <= p.steps:
+                v.fail(f"{where}.metrics.index_at", f"tick {t} is outside the run's sliding "
+                       f"index: allowed {p.metrics['window'] + p.metrics['delay']} to {p.steps}")
     v.unique([p.label for p in plant_specs], "[[plants]]")
     plant_labels = [p.label for p in plant_specs]
 
@@ -334,17 +342,28 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
                 if lab not in plant_labels:
                     raise ScenarioError(f"{source}: {where}.plants: {lab!r} is no plant label: "
                                         f"choose from {plant_labels}")
+        own = entry.get("seeds")
+        if own is not None:
+            own = _seeds(v, {"seeds": own}, f"{where}.seeds")
+            own = own if isinstance(entry["seeds"], list) else seeds[: entry["seeds"]]
+            if not set(own) <= set(seeds):
+                v.fail(f"{where}.seeds", f"{sorted(set(own) - set(seeds))} are not seeds of "
+                       f"the scenario: choose from {list(seeds)}")
+        streams = v.table(entry, "streams", where)
+        for kw in streams:
+            v.integer(streams, kw, f"{where}.streams", 1, low=1)
         ctrl_specs.append(ControllerSpec(
             name=cname, label=v.label(entry, "label", where, default=cname),
             params=v.table(entry, "params", where), per_plant=per_plant, plants=only,
             plant_arg=v.typed(entry, "plant_arg", str, where, "auto"),
             record=tuple(v.str_list(entry, "record", where, [])),
-            description=v.typed(entry, "description", str, where, "")))
+            description=v.typed(entry, "description", str, where, ""), seeds=own,
+            seed_stream=v.integer(entry, "seed_stream", where, 1, low=1), streams=streams))
     v.unique([c.label for c in ctrl_specs], "[[controllers]]")
 
     sc = Scenario(name=name, description=description, source=source, text=text, seeds=seeds,
                   plants=tuple(plant_specs), controllers=tuple(ctrl_specs), imports=imports,
-                  typical_seed=typical)
+                  typical_seed=typical, report=v.report(v.table(doc, "report", "top level")))
     if check:
         _build_each_pair(sc)
     return sc
@@ -402,28 +421,26 @@ def description_of(path: Path) -> str:
 
 
 # --- helpers ---------------------------------------------------------------------------------
-def _seeds(v: _Validator, head: dict) -> tuple[int, ...]:
+def _seeds(v: Validator, head: dict, where: str = "[scenario].seeds") -> tuple[int, ...]:
     seeds = head.get("seeds", 5)
     first = v.integer(head, "first_seed", "[scenario]", 0, low=0)
     if isinstance(seeds, int) and not isinstance(seeds, bool):
         if seeds < 1:
-            raise ScenarioError(f"{v.source}: [scenario].seeds: {seeds} must be >= 1 (a count) "
+            raise ScenarioError(f"{v.source}: {where}: {seeds} must be >= 1 (a count) "
                                 "or a list of seeds")
         return tuple(range(first, first + seeds))
     if (isinstance(seeds, list) and seeds and all(isinstance(s, int) and not isinstance(s, bool)
                                                   and s >= 0 for s in seeds)):
         if len(set(seeds)) != len(seeds):
-            raise ScenarioError(f"{v.source}: [scenario].seeds: {seeds} has repeated seeds")
+            raise ScenarioError(f"{v.source}: {where}: {seeds} has repeated seeds")
         return tuple(seeds)
-    raise ScenarioError(f"{v.source}: [scenario].seeds: {seeds!r} must be a count >= 1 or a "
+    raise ScenarioError(f"{v.source}: {where}: {seeds!r} must be a count >= 1 or a "
                         "non-empty list of integers >= 0")
 
 
 def _build_each_pair(sc: Scenario) -> None:
     """Build every plant, and every controller on each plant it runs on, with seed 0."""
-    from .runner import build_controller, build_plant
-
-    plant_ss, ctrl_ss = seed_streams(0)
+    plant_ss = seed_streams(0)[0]
     for i, p in enumerate(sc.plants):
         try:
             plant = build_plant({"name": p.name, "params": p.params}, plant_ss)
@@ -432,130 +449,18 @@ def _build_each_pair(sc: Scenario) -> None:
         for j, c in enumerate(sc.controllers):
             if not c.runs_on(p.label):
                 continue
-            spec = {"name": c.name, "params": c.params_for(p.label), "plant_arg": c.plant_arg}
+            spec = {"name": c.name, "params": c.params_for(p.label), "plant_arg": c.plant_arg,
+                    "seed_stream": c.seed_stream, "streams": c.streams}
+            ctrl_ss, extra = streams_of(0, spec)
             try:
-                build_controller(spec, plant, ctrl_ss)
+                build_controller(spec, plant, ctrl_ss, reference=p.reference, extra_seeds=extra)
             except (TypeError, ValueError) as exc:
                 raise ScenarioError(f"{sc.source}: [[controllers]][{j}].params ({c.label} on "
                                     f"{p.label}): {exc}") from None
 
 
-class _Validator:
-    """Typed look-ups that raise :class:`ScenarioError` naming the file and the key."""
 
-    def __init__(self, source: str):
-        self.source = source
 
-    def fail(self, key: str, reason: str):
-        raise ScenarioError(f"{self.source}: {key}: {reason}")
-
-    def keys(self, table: dict, allowed: set[str], where: str) -> None:
-        unknown = sorted(set(table) - allowed)
-        if unknown:
-            self.fail(f"{where}.{unknown[0]}" if where != "top level" else unknown[0],
-                      f"unknown key: allowed {sorted(allowed)}")
-
-    def table(self, table: dict, key: str, where: str, required: bool = False) -> dict:
-        if key not in table:
-            if required:
-                self.fail(f"[{key}]", "missing table")
-            return {}
-        value = table[key]
-        if not isinstance(value, dict):
-            self.fail(f"{where}.{key}", f"must be a table, got {type(value).__name__}")
-        return dict(value)
-
-    def array_of_tables(self, doc: dict, key: str) -> list[dict]:
-        value = doc.get(key)
-        if not value:
-            self.fail(f"[[{key}]]", "at least one entry is needed")
-        if not isinstance(value, list) or not all(isinstance(e, dict) for e in value):
-            self.fail(f"[[{key}]]", "must be an array of tables ([[...]] entries)")
-        return value
-
-    def typed(self, table: dict, key: str, types, where: str, default):
-        if key not in table:
-            return default
-        value = table[key]
-        if not isinstance(value, types) or isinstance(value, bool) and types is not bool:
-            name = getattr(types, "__name__", str(types))
-            self.fail(f"{where}.{key}", f"{value!r} must be of type {name}")
-        return value
-
-    def integer(self, table: dict, key: str, where: str, default: int, low: int) -> int:
-        value = table.get(key, default)
-        if isinstance(value, bool) or not isinstance(value, int) or value < low:
-            self.fail(f"{where}.{key}", f"{value!r} must be an integer >= {low}")
-        return value
-
-    def label(self, table: dict, key: str, where: str, default=None, required=False) -> str:
-        if key not in table and required:
-            self.fail(f"{where}.{key}", "missing")
-        value = table.get(key, default)
-        if not isinstance(value, str) or not _LABEL.match(value):
-            self.fail(f"{where}.{key}", f"{value!r} must be a string of letters, digits, "
-                                        "'.', '_' and '-' (used in file names)")
-        return value
-
-    def str_list(self, table: dict, key: str, where: str, default: list) -> list[str]:
-        value = table.get(key, default)
-        if not isinstance(value, list) or not all(isinstance(s, str) for s in value):
-            self.fail(f"{where}.{key}", f"{value!r} must be a list of strings")
-        return value
-
-    def unique(self, labels: list[str], where: str) -> None:
-        seen = set()
-        for lab in labels:
-            if lab in seen:
-                self.fail(where, f"label {lab!r} is used twice: give each entry its own `label`")
-            seen.add(lab)
-
-    def registry_name(self, table, key, where, known, kind, check) -> str:
-        if key not in table:
-            self.fail(f"{where}.{key}", f"missing: name a {kind} of the registry")
-        value = table[key]
-        if not isinstance(value, str):
-            self.fail(f"{where}.{key}", f"{value!r} must be a string")
-        if check and value not in known:
-            self.fail(f"{where}.{key}", f"unknown {kind} {value!r}: choose one of {sorted(known)}")
-        return value
-
-    def reference(self, value, where: str) -> dict:
-        if not isinstance(value, dict) or "kind" not in value:
-            self.fail(where, f"{value!r} must be a table with a `kind`: one of "
-                             f"{sorted(REFERENCES)}")
-        kind = value["kind"]
-        if kind not in REFERENCES:
-            self.fail(f"{where}.kind", f"{kind!r} is unknown: choose one of {sorted(REFERENCES)}")
-        params = {k: v for k, v in value.items() if k != "kind"}
-        fn = REFERENCES[kind]
-        allowed = list(inspect.signature(fn).parameters)
-        bad = sorted(set(params) - set(allowed))
-        if bad:
-            self.fail(f"{where}.{bad[0]}", f"unknown for kind {kind!r}: allowed {allowed}")
-        try:
-            fn(**params)
-        except (TypeError, ValueError) as exc:
-            self.fail(where, str(exc))
-        return dict(value)
-
-    def metrics(self, table: dict, where: str, base: dict) -> dict:
-        self.keys(table, set(METRICS_DEFAULT), where)
-        m = dict(base) | table
-        for key in ("last", "delay", "window", "settle"):
-            self.integer(m, key, where, 0, low=1 if key == "last" else 0)
-        for key, low in (("tolerance", 0.0), ("burst_factor", 1.0)):
-            x = m[key]
-            if isinstance(x, bool) or not isinstance(x, (int, float)) or not x >= low:
-                self.fail(f"{where}.{key}", f"{x!r} must be a number >= {low:g}")
-            m[key] = float(x)
-        if m["primary"] not in metric_names(m):
-            self.fail(f"{where}.primary", f"{m['primary']!r} is not computed: choose one of "
-                                          f"{metric_names(m)}")
-        succ = m["success"]
-        if (not isinstance(succ, list) or not all(isinstance(s, (int, float))
-                                                   and not isinstance(s, bool) and s > 0
-                                                   for s in succ)):
-            self.fail(f"{where}.success", f"{succ!r} must be a list of positive thresholds")
-        m["success"] = [float(s) for s in succ]
-        return m
+__all__ = ["BASE_METRICS", "METRICS_DEFAULT", "REFERENCES", "ControllerSpec", "PlantSpec",
+           "Scenario", "ScenarioError", "Validator", "available", "config_hash", "description_of",
+           "find", "load", "loads", "metric_names", "shown"]

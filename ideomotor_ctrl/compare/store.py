@@ -13,8 +13,10 @@ either the whole file or none, so a process killed at any instant leaves only fi
 at worst, a temporary file that :meth:`ResultStore.open` deletes.  A run counts as done when its
 file exists and records the same configuration hash as the task (an edited scenario re-runs
 exactly the runs whose configuration changed).  One file per run also means no run can be
-stored twice.  The configuration includes a hash of the package's sources
-(:func:`~ideomotor_ctrl.compare.scenario.code_hash`), so runs made by other code are redone.
+stored twice.  The configuration hash is made of the run's resolved parameters, the package
+version and the numerics version (:mod:`.keys`), never of the source: an edit that changes no
+number leaves every stored run fresh.  ``runs/timings.csv`` holds the wall times of the last
+report (they differ between two identical sweeps, so they stay out of the report's folder).
 
 Examples
 --------
@@ -38,8 +40,8 @@ from pathlib import Path
 import numpy as np
 
 META = "__meta__"
-REPORT_FILES = ("report.html", "report.md", "runs.csv", "summary.csv", "timings.csv",
-                "settings.csv")
+REPORT_FILES = ("report.html", "report.md", "runs.csv", "summary.csv", "settings.csv",
+                "keys.csv")
 
 
 class StoreError(ValueError):

@@ -1,0 +1,189 @@
+"""The numbers of a report: the stored runs of a scenario, per plant and controller, under the
+scenario's report options (``[report]``: columns and the diverged rule, :mod:`.validate`).
+
+A run that did not finish counts as diverged, its metrics infinite; under the
+``running-away`` rule so does a finished run whose output runs away at its end
+(:func:`ideomotor_ctrl.metrics.running_away`, recorded by the runner).  Quantiles count
+diverged runs as the worst values, never ``nan``.
+
+Examples
+--------
+>>> import numpy as np
+>>> quantile(np.array([1.0, 2.0, np.inf]), 50), quantile(np.array([1.0, 2.0, 3.0]), 90, "higher")
+(2.0, 3.0)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import metrics
+from .scenario import Scenario
+from .store import ResultStore
+
+
+def collect(scenario: Scenario, store: ResultStore) -> tuple[list[dict], list[str]]:
+    """Metadata of every stored run of the scenario, in task order, and the missing keys."""
+    rows, missing = [], []
+    for task in scenario.tasks():
+        if store.is_done(task):
+            rows.append(store.read_meta(task["key"]))
+        else:
+            missing.append(task["key"])
+    return rows, missing
+
+
+def fmt(v) -> str:
+    """A number as a report shows it (three digits; ``fail`` for infinite)."""
+    if isinstance(v, float):
+        return "fail" if math.isinf(v) else f"{v:.3g}"
+    return str(v)
+
+
+def diverged(meta: dict, rule: str) -> bool:
+    """Whether a run counts as diverged under ``rule`` (module docstring)."""
+    if meta["status"] != "finished":
+        return True
+    return rule == "running-away" and bool(meta.get("running_away", False))
+
+
+def metric_of(meta: dict, name: str, rule: str) -> float:
+    """A run's metric ``name``, infinite for a diverged run."""
+    return math.inf if diverged(meta, rule) else float(meta["metrics"].get(name, math.nan))
+
+
+def runs_table(metas: list[dict], rule: str = "ended-early") -> tuple[list[str], list[list]]:
+    """Header and rows of ``runs.csv``: identical for two sweeps of the same scenario."""
+    names: list[str] = []
+    for m in metas:
+        for k in m["metrics"]:
+            if k not in names:
+                names.append(k)
+    header = ["plant", "controller", "seed", "status", "end_tick", "diverged"] + names
+    rows = [[m["task"]["plant"]["label"], m["task"]["controller"]["label"], m["task"]["seed"],
+             m["status"], m["end_tick"], int(diverged(m, rule))]
+            + [repr(m["metrics"].get(k, math.nan)) for k in names] for m in metas]
+    return header, rows
+
+
+def quantile(vals: np.ndarray, q: float, method: str = "linear") -> float:
+    """Percentile ``q`` with infinite values counted as the worst ones, never ``nan``."""
+    big = 1e300
+    v = float(np.percentile(np.where(np.isinf(vals), big, vals), q, method=method))
+    return math.inf if v >= 1e299 else v
+
+
+def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
+    """Per plant and controller: runs, diverged fraction, the primary metric's distribution,
+    success fractions, bursts and the medians of the ``median:<metric>`` columns."""
+    rule = scenario.report["diverged"]
+    extra = [c.split(":", 1)[1] for c in scenario.report["columns"] if c.startswith("median:")]
+    out = []
+    for p in scenario.plants:
+        primary = p.metrics["primary"]
+        for c in scenario.controllers:
+            group = [m for m in metas if m["task"]["plant"]["label"] == p.label
+                     and m["task"]["controller"]["label"] == c.label]
+            if not c.runs_on(p.label) or not group:
+                continue
+            vals = np.array([metric_of(m, primary, rule) for m in group], dtype=float)
+            row = {"plant": p.label, "controller": c.label, "metric": primary, "runs": vals.size,
+                   "failed": float(np.mean([diverged(m, rule) for m in group])),
+                   "median": quantile(vals, 50), "q1": quantile(vals, 25),
+                   "q3": quantile(vals, 75), "p90": quantile(vals, 90, "higher")}
+            for thr in p.metrics["success"]:
+                row[f"frac<{thr:g}"] = float(np.mean(vals < thr))
+            row["burst"], row["burst_of"] = _bursts(p, group, vals)
+            for name in extra:
+                v = np.array([metric_of(m, name, rule) for m in group], dtype=float)
+                row[f"median:{name}"] = quantile(v, 50)
+                row[f"min:{name}"], row[f"max:{name}"] = float(np.min(v)), float(np.max(v))
+            out.append(row)
+    return out
+
+
+def burst_threshold(m: dict) -> float | None:
+    """The final error below which a run counts for the burst column (the first success
+    threshold), ``None`` where the column is off (``settle`` 0, or no threshold)."""
+    return m["success"][0] if m["settle"] and m["success"] else None
+
+
+def _bursts(p, group, vals) -> tuple[int | str, int | str]:
+    """Of the runs ``group`` (primary metric ``vals``) ending below :func:`burst_threshold`
+    ``t``, how many had a ``worst_window`` above ``burst_factor * t``, and how many such runs
+    there are (:func:`~ideomotor_ctrl.metrics.count_bursts`; ``"-"`` where it is off)."""
+    t = burst_threshold(p.metrics)
+    if t is None:
+        return "-", "-"
+    worst = [x["metrics"]["worst_window"] for x in group]
+    return metrics.count_bursts(vals, worst, threshold=t, factor=p.metrics["burst_factor"])
+
+
+def typical_seed(scenario: Scenario, plant_label: str, metas: list[dict]) -> int | None:
+    """The seed shown in a plant's trajectory figure: the scenario's ``typical_seed``, else
+    the (lower) median seed of the first controller's primary metric."""
+    if scenario.typical_seed is not None:
+        return scenario.typical_seed
+    rule = scenario.report["diverged"]
+    primary = next(p for p in scenario.plants if p.label == plant_label).metrics["primary"]
+    for c in scenario.controllers:
+        ms = [m for m in metas if m["task"]["plant"]["label"] == plant_label
+              and m["task"]["controller"]["label"] == c.label]
+        if ms:
+            ms.sort(key=lambda m: (metric_of(m, primary, rule), m["task"]["seed"]))
+            return ms[(len(ms) - 1) // 2]["task"]["seed"]
+    return None
+
+
+def paper_cell(p) -> str:
+    """The paper column of a plant: its value (figure), else its figure or note."""
+    paper = p.paper
+    if "value" in paper:
+        return f"{float(paper['value']):g} ({paper.get('figure', '')})".replace(" ()", "")
+    return str(paper.get("figure") or paper.get("note") or "-")
+
+
+def header(scenario: Scenario, p, rows: list[dict]) -> list[str]:
+    """Column heads of a plant's summary table under ``[report].columns``."""
+    heads = ["controller"]
+    for col in scenario.report["columns"]:
+        if col == "success":
+            heads += [f"< {t:g}" for t in p.metrics["success"]]
+        elif col == "burst":
+            heads += ["burst"] if rows and rows[0]["burst"] != "-" else []
+        elif col.startswith("median:"):
+            heads.append(col.split(":", 1)[1])
+        else:
+            heads.append(col)
+    return heads
+
+
+def cells(scenario: Scenario, p, r: dict) -> list[str]:
+    """One row of a plant's summary table (the same columns as :func:`header`)."""
+    out = [r["controller"]]
+    for col in scenario.report["columns"]:
+        if col == "runs":
+            out.append(str(r["runs"]))
+        elif col in ("median", "p90"):
+            out.append(fmt(r[col]))
+        elif col == "quartiles":
+            out.append(f"{fmt(r['q1'])} – {fmt(r['q3'])}")
+        elif col == "success":
+            out += [f"{r[f'frac<{t:g}']:.2f}" for t in p.metrics["success"]]
+        elif col in ("failed", "diverged"):
+            out.append(f"{r['failed']:.2f}")
+        elif col == "burst":
+            out += [f"{r['burst']} of {r['burst_of']}"] if r["burst"] != "-" else []
+        elif col == "paper":
+            out.append(paper_cell(p))
+        else:
+            name = col.split(":", 1)[1]
+            out.append(f"{fmt(r[f'median:{name}'])} [{fmt(r[f'min:{name}'])}–"
+                       f"{fmt(r[f'max:{name}'])}]")
+    return out
+
+
+__all__ = ["burst_threshold", "cells", "collect", "diverged", "fmt", "header", "metric_of",
+           "paper_cell", "quantile", "runs_table", "summarise", "typical_seed"]
