@@ -3,20 +3,22 @@
 The paper's conclusion names the lack of tuning procedures as a weakness of ESN control; this
 module is the package's procedure, and ``ideomotor-ctrl tune PLANT`` its command.  A *trial* is
 one set of IDRNN parameters (the default preset, overridden by values drawn from a search
-space); it is scored on runs of the plants over a set of *tuning seeds* (seed ``s`` draws the
-plant and the network from separate streams, :func:`ideomotor_ctrl.seeding.seed_streams`, the
-same rule as the paper's experiments, so a seed set means the same draws everywhere).
+space); it is scored on runs of the plants over a set of *tuning seeds*.  Every run is a task
+of a scenario (:class:`~ideomotor_ctrl.compare.scenario.Scenario`, the seed rule of every
+comparison) run by the one runner through :func:`~ideomotor_ctrl.compare.executors.execute`,
+and, given a result store, stored there: a trial's run already stored with the same
+configuration is not run again.
 
 Search: plain random search with successive halving (Jamieson and Talwalkar 2016): every trial
 is run on the first few seeds, the best third goes on to three times as many seeds, and so on
-until the survivors have seen every tuning seed.  No optional dependency is needed.
+until the survivors have seen every tuning seed.
 
 Score (lower is better): the mean over runs of ``log10(clip(error, 1e-6, 10))``, the error being
-the mean ``|y - r|`` over the last 100 ticks (``+1`` for a diverged run).  It rewards a low
-median and few failures together, and one bad draw cannot dominate it.
+the mean ``|y - r|`` over the last 100 ticks (``+1`` for a run that did not finish).  It rewards
+a low median and few failures together, and one bad draw cannot dominate it.
 
-The test seeds must be disjoint from the tuning seeds; :func:`check_disjoint` is what the
-quality experiment (:mod:`ideomotor_ctrl.experiments.quality`) calls before it reports.
+Report on test seeds disjoint from the tuning seeds (:func:`check_disjoint`), with a scenario
+(``comparisons/quality.toml``).
 
 Examples
 --------
@@ -30,27 +32,34 @@ Examples
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
+from . import controllers
+from . import plants as plant_registry
+from .compare.executors import EXECUTORS, execute
+from .compare.scenario import METRICS_DEFAULT, ControllerSpec, PlantSpec, Scenario
+from .compare.store import ResultStore
 from .controllers.base import declared_dead_time
-from .controllers.presets import PRESETS
-from .experiments.paper_random import (
-    CASES,
-    ControllerSpec,
-    IDRNNFactory,
-    PlantCase,
-    run_one,
-    summarise,
-)
 
 TUNING_SEEDS = range(1000, 1100)
 TEST_SEEDS = range(0, 100)
+#: The paper's plant-specific settings (steps, IDRNN parameters) of the plants it names; the
+#: same as ``comparisons/random-networks.toml``'s default IDRNN.
+PAPER_PLANTS = {
+    "rnn-converging": (3000, {}),
+    "rnn-oscillatory": (3000, {}),
+    "rnn-diverging": (3000, {}),
+    "linear-oscillator": (3000, {"delay": 20, "lambda_f": 0.995}),
+    "rnn-delayed": (6000, {"dead_time": 50}),
+}
+REFERENCE = {"kind": "sine", "period": 100}
 
 
 # --- search spaces --------------------------------------------------------------------------
@@ -94,7 +103,7 @@ class Uniform:
         return float(rng.uniform(self.low, self.high))
 
 
-#: The default search space: the mechanisms and hyper-parameters of the quality study.
+#: The default search space: hyper-parameters of the IDRNN's default preset.
 DEFAULT_SPACE = {
     "sigma": Choice([0.8, 0.9, 1.0, 1.2]),
     "mu_a": LogUniform(1e-12, 1e-8),
@@ -119,43 +128,89 @@ def check_disjoint(tuning: Iterable[int], test: Iterable[int]) -> None:
                          "seeds): report on seeds that tuning never saw")
 
 
-# --- evaluation -----------------------------------------------------------------------------
-def spec_for(params: dict, label: str = "trial", preset: str = "default") -> ControllerSpec:
-    """A :class:`ControllerSpec` of the IDRNN with ``params`` over ``preset``; ``delay`` among
-    them replaces the case's (Algorithm 3's horizon, a setting of the plant's dead time)."""
-    allowed = sorted(set(PRESETS[preset]) | {"delay"})
-    unknown = set(params) - set(allowed)
-    if unknown:
-        raise ValueError(f"unknown IDRNN parameters {sorted(unknown)}: allowed {allowed}")
-    return ControllerSpec(label, IDRNNFactory(tuple(sorted(params.items())), preset),
-                          settings=", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
-                                             for k, v in sorted(params.items())) or preset)
+# --- the runs -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class TuningPlant:
+    """A plant of the tuning: its registry name, run length and the IDRNN parameters it
+    needs there (a delay, a dead time), under every trial's."""
+
+    name: str
+    steps: int = 3000
+    params: dict = field(default_factory=dict)
 
 
-def run_job(args) -> dict:
-    """:func:`~ideomotor_ctrl.experiments.paper_random.run_one` of ``(case, spec, seed)`` with
-    one BLAS thread (worker processes run in parallel), for a process pool's ``map``."""
-    from threadpoolctl import threadpool_limits
+def plant_for(plant: str, steps: int | None = None, delay: int | None = None) -> TuningPlant:
+    """The paper's settings of ``plant`` (:data:`PAPER_PLANTS`), else those of a registered
+    plant: the dead time it declares, which the default runs Algorithm 2 through (as
+    ``IDRNN.for_plant``); ``steps`` overrides, and a ``delay`` runs Algorithm 3 with it.
 
-    case, spec, seed = args
-    with threadpool_limits(limits=1):  # small products, parallel workers: one BLAS thread
-        return run_one(case, spec, seed)
+    Examples
+    --------
+    >>> plant_for("rnn-delayed").params, plant_for("rnn-delayed", delay=55).params
+    ({'dead_time': 50}, {'delay': 55})
+    """
+    if plant in PAPER_PLANTS:
+        n, params = PAPER_PLANTS[plant]
+    elif plant in plant_registry.names():
+        dead = declared_dead_time(plant_registry.make(plant))
+        n, params = 3000, ({"dead_time": dead} if dead else {})
+    else:
+        raise ValueError(f"plant={plant!r} is not registered: choose from "
+                         f"{sorted(plant_registry.names())}")
+    if delay is not None:
+        params = {k: v for k, v in params.items() if k != "dead_time"} | {"delay": delay}
+    return TuningPlant(plant, n if steps is None else steps, dict(params))
 
 
-def evaluate(cases: Sequence[PlantCase], specs: Sequence[ControllerSpec], seeds: Iterable[int],
-             jobs: int = 2) -> list[dict]:
-    """Run every spec on every case and seed (``jobs`` worker processes); the rows of
-    :func:`~ideomotor_ctrl.experiments.paper_random.run_one`."""
-    work = [(c, s, seed) for s in specs for c in cases for seed in seeds]
-    if jobs > 1 and len(work) > 1:
-        with ProcessPoolExecutor(jobs) as pool:
-            return list(pool.map(run_job, work, chunksize=1))
-    return [run_job(a) for a in work]
+def label_of(params: dict) -> str:
+    """The controller label of a trial's runs: a hash of its parameters, so the same trial
+    finds its stored runs again."""
+    text = json.dumps(params, sort_keys=True, default=repr)
+    return "trial-" + hashlib.sha256(text.encode()).hexdigest()[:10]
+
+
+def check_params(params: dict) -> None:
+    """Raise ``ValueError`` naming the parameters the IDRNN does not accept."""
+    try:
+        controllers.make("idrnn", seed=0, **params)
+    except TypeError as exc:
+        raise ValueError(f"unknown IDRNN parameters in {sorted(params)}: {exc}") from None
+
+
+def trial_scenario(plants: Sequence[TuningPlant], params: dict, seeds: Sequence[int]) -> Scenario:
+    """The scenario of one trial: the IDRNN with ``params`` (over each plant's) on ``plants``
+    and ``seeds``, error over the last 100 ticks."""
+    metrics = dict(METRICS_DEFAULT)
+    ps = tuple(PlantSpec(name=p.name, label=p.name, params={}, steps=p.steps,
+                         reference=dict(REFERENCE), metrics=metrics) for p in plants)
+    ctrl = ControllerSpec(name="idrnn", label=label_of(params), params=dict(params),
+                          per_plant={p.name: p.params | params for p in plants}, plants=None,
+                          plant_arg="", record=())
+    return Scenario(name="tune", description="", source="ideomotor_ctrl.tuning", text="",
+                    seeds=tuple(seeds), plants=ps, controllers=(ctrl,))
+
+
+def evaluate(plants: Sequence[TuningPlant], params: dict, seeds: Iterable[int], *,
+             executor: str = "serial", jobs: int = 1, store: ResultStore | None = None,
+             ) -> list[dict]:
+    """The rows (plant, seed, status, ``mae_last``) of the IDRNN with ``params`` on ``plants``
+    and ``seeds``, run by :func:`~ideomotor_ctrl.compare.executors.execute` (runs stored in
+    ``store`` are read back, not run again)."""
+    tasks = trial_scenario(plants, params, list(seeds)).tasks()
+    metas = {}
+    if store is not None:
+        metas = {t["key"]: store.read_meta(t["key"]) for t in tasks if store.is_done(t)}
+    pending = [t for t in tasks if t["key"] not in metas]
+    for result in execute(pending, executor, jobs=jobs,
+                          on_result=None if store is None else store.write):
+        metas[result["key"]] = result["meta"]
+    return [{"plant": t["plant"]["name"], "seed": t["seed"], "status": metas[t["key"]]["status"],
+             "mae_last": metas[t["key"]]["metrics"]["mae_last"]} for t in tasks]
 
 
 def score(rows: Sequence[dict]) -> float:
     """Mean of ``log10(clip(error, 1e-6, 10))`` over runs (diverged: ``+1``); lower is better."""
-    err = np.array([r["mae_last100"] for r in rows], dtype=float)
+    err = np.array([r["mae_last"] for r in rows], dtype=float)
     err = np.where(np.isfinite(err), err, 10.0)
     return float(np.mean(np.log10(np.clip(err, 1e-6, 10.0))))
 
@@ -170,23 +225,26 @@ class Trial:
 
     @property
     def score(self) -> float:
+        """:func:`score` of its rows."""
         return score(self.rows)
 
     @property
     def seeds(self) -> int:
+        """The number of seeds it has been run on."""
         return len({r["seed"] for r in self.rows})
 
 
-def tune(cases: Sequence[PlantCase], *, space: dict | None = None, trials: int = 9,
+def tune(plants: Sequence[TuningPlant], *, space: dict | None = None, trials: int = 9,
          seeds: Sequence[int] = TUNING_SEEDS[:18], base: dict | None = None,
-         include_base: bool = True, reduction: int = 3, jobs: int = 2, rng=None,
+         include_base: bool = True, reduction: int = 3, executor: str = "serial",
+         jobs: int = 1, store: ResultStore | None = None, rng=None,
          progress: Callable[[str], None] | None = None) -> list[Trial]:
-    """Random search with successive halving over ``space`` on ``cases`` and tuning ``seeds``.
+    """Random search with successive halving over ``space`` on ``plants`` and tuning ``seeds``.
 
     Parameters
     ----------
-    cases : sequence of PlantCase
-        Plants with their run length and plant-specific settings.
+    plants : sequence of TuningPlant
+        Plants with their run length and plant-specific settings (:func:`plant_for`).
     space : dict, optional
         Parameter name -> :class:`Choice` / :class:`LogUniform` / :class:`Uniform`
         (default :data:`DEFAULT_SPACE`).
@@ -196,10 +254,16 @@ def tune(cases: Sequence[PlantCase], *, space: dict | None = None, trials: int =
         Tuning seeds; rung ``i`` uses the first ``len(seeds) / reduction^(rungs - 1 - i)``.
     base : dict, optional
         Fixed overrides of the default preset, under every trial.
+    include_base : bool
+        Also score ``base`` alone.
     reduction : int
         Keep the best ``1 / reduction`` of the trials at every rung (``>= 2``).
+    executor : {"serial", "process", "dask"}
+        Where the runs go (:func:`~ideomotor_ctrl.compare.executors.execute`).
     jobs : int
-        Worker processes.
+        Workers of the executor.
+    store : ResultStore, optional
+        Where every run is stored and found again.
     rng : int or Generator, optional
         Seed of the search.
     progress : callable, optional
@@ -212,10 +276,8 @@ def tune(cases: Sequence[PlantCase], *, space: dict | None = None, trials: int =
 
     Examples
     --------
-    >>> from dataclasses import replace
-    >>> case = replace(CASES[0], steps=200)
-    >>> res = tune([case], space={"sigma": Choice([0.9, 1.0])}, trials=1, seeds=[1000],
-    ...            base={"warmup": 50}, jobs=1, rng=0)
+    >>> res = tune([plant_for("rnn-converging", steps=200)], space={"sigma": Choice([0.9])},
+    ...            trials=1, seeds=[1000], base={"warmup": 50}, rng=0)
     >>> len(res), res[0].seeds
     (2, 1)
     """
@@ -231,6 +293,8 @@ def tune(cases: Sequence[PlantCase], *, space: dict | None = None, trials: int =
         Trial(base | sample(space, rng)) for _ in range(trials)]
     if not pool:
         raise ValueError("nothing to tune: trials=0 and include_base=False")
+    for t in pool:
+        check_params(t.params)
     # Enough rungs to cut the pool down to one, but no rung without new seeds.
     rungs = 1 + min(math.ceil(math.log(len(pool), reduction) - 1e-9),
                     int(math.log(len(seeds), reduction) + 1e-9))
@@ -242,7 +306,8 @@ def tune(cases: Sequence[PlantCase], *, space: dict | None = None, trials: int =
             have = {r["seed"] for r in t.rows}
             todo = [s for s in seeds[:n_seeds] if s not in have]
             if todo:
-                t.rows += evaluate(cases, [spec_for(t.params)], todo, jobs)
+                t.rows += evaluate(plants, t.params, todo, executor=executor, jobs=jobs,
+                                   store=store)
         alive.sort(key=lambda t: t.score)
         if progress:
             progress(f"rung {i}: {len(alive)} trials on {n_seeds} seeds, best score "
@@ -268,44 +333,13 @@ def parse_seeds(text: str) -> list[int]:
     return out
 
 
-def case_for(plant: str, steps: int | None = None, delay: int | None = None) -> PlantCase:
-    """The paper's case of ``plant`` (its run length, delay and dead time), else a plain case
-    for a registered plant, with the dead time the plant declares (``plant.delay``, as
-    :meth:`~ideomotor_ctrl.controllers.idrnn.IDRNN.for_plant` reads it), so that the default
-    runs Algorithm 2 through it there too; ``steps`` overrides, and a ``delay`` given runs
-    Algorithm 3 with it in place of the dead-time form.
-
-    Examples
-    --------
-    >>> c = case_for("rnn-delayed")
-    >>> c.delay, c.dead_time, case_for("rnn-delayed", delay=55).dead_time
-    (55, 50, 0)
-    """
-    from dataclasses import replace
-
-    from . import plants as plant_registry
-
-    known = {c.plant: c for c in CASES}
-    if plant in known:
-        case = known[plant]
-    elif plant in plant_registry.names():
-        case = PlantCase(plant, 3000, dead_time=declared_dead_time(plant_registry.make(plant)))
-    else:
-        raise ValueError(f"plant={plant!r} is not registered: choose from "
-                         f"{sorted(plant_registry.names())}")
-    if steps is not None:
-        case = replace(case, steps=steps)
-    if delay is not None:
-        case = replace(case, delay=delay, dead_time=0)
-    return case
-
-
 def add_command(subparsers) -> None:
     """Register ``tune``."""
     p = subparsers.add_parser(
         "tune", help="tune the IDRNN on tuning seeds (random search, successive halving)",
-        description="Choose IDRNN parameters on tuning seeds of one or more plants; report "
-                    "them on disjoint test seeds afterwards (ideomotor-ctrl reproduce quality).")
+        description="Choose IDRNN parameters on tuning seeds of one or more plants, through "
+                    "the comparisons' runner, executors and result store; report them on "
+                    "disjoint test seeds afterwards (ideomotor-ctrl compare quality).")
     p.add_argument("plants", nargs="+", metavar="PLANT", help="registered plant names")
     p.add_argument("--trials", type=int, default=9, help="random parameter sets (default 9)")
     p.add_argument("--seeds", default="1000-1017", help="tuning seeds (default 1000-1017)")
@@ -316,7 +350,11 @@ def add_command(subparsers) -> None:
     p.add_argument("--base", default="{}", help="JSON of fixed IDRNN overrides")
     p.add_argument("--space", default=None,
                    help="JSON {name: [values...]} (choices) replacing the default space")
-    p.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
+    p.add_argument("--jobs", type=int, default=1, help="parallel workers (default 1)")
+    p.add_argument("--executor", choices=EXECUTORS, default=None,
+                   help="serial, process or dask (default: serial for --jobs 1, else process)")
+    p.add_argument("--store", type=Path, default=Path("runs") / "tune",
+                   help="result store of the runs (default runs/tune/)")
     p.add_argument("--rng", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument("--out", default=None, help="write every trial as JSON here")
     p.set_defaults(func=_run)
@@ -326,19 +364,21 @@ def _run(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise ValueError(f"--jobs={args.jobs} must be >= 1")
     seeds = parse_seeds(args.seeds)
-    cases = [case_for(p, args.steps, args.delay) for p in args.plants]
+    plants = [plant_for(p, args.steps, args.delay) for p in args.plants]
     space = None if args.space is None else {
         k: Choice(list(v)) for k, v in json.loads(args.space).items()}
-    res = tune(cases, space=space, trials=args.trials, seeds=seeds, base=json.loads(args.base),
-               jobs=args.jobs, rng=args.rng, progress=print)
-    print("\n| score | seeds | " + " | ".join(f"{c.plant} median / <0.01" for c in cases)
+    executor = args.executor or ("serial" if args.jobs == 1 else "process")
+    res = tune(plants, space=space, trials=args.trials, seeds=seeds, base=json.loads(args.base),
+               executor=executor, jobs=args.jobs, store=ResultStore(args.store), rng=args.rng,
+               progress=print)
+    print("\n| score | seeds | " + " | ".join(f"{p.name} median / <0.01" for p in plants)
           + " | parameters |")
-    print("|---" * (3 + len(cases)) + "|")
+    print("|---" * (3 + len(plants)) + "|")
     for t in res:
         cells = []
-        for c in cases:
-            s = summarise([r for r in t.rows if r["plant"] == c.plant])
-            cells.append(f"{s['median']:.2g} / {s['below_0.01']:.2f}")
+        for p in plants:
+            err = np.array([r["mae_last"] for r in t.rows if r["plant"] == p.name], dtype=float)
+            cells.append(f"{np.median(err):.2g} / {np.mean(err < 0.01):.2f}")
         print(f"| {t.score:.3f} | {t.seeds} | " + " | ".join(cells) + f" | {t.params} |")
     if args.out:
         with open(args.out, "w") as f:

@@ -145,47 +145,57 @@ def test_bad_parameters_name_themselves(kw, match):
         HeatingTank(**kw)
 
 
-# --- the paper's comparison (ideomotor_ctrl/experiments/heating_tank.py) ----------------------
-def test_best_constant_flow_is_the_level_plants_md_quotes():
-    from ideomotor_ctrl.experiments import heating_tank as exp
-
-    assert exp.best_constant_flow_index() == pytest.approx(3.24, abs=0.005)
-
-
-def test_experiment_runs_and_reports(tmp_path):
-    from threadpoolctl import threadpool_limits
-
-    from ideomotor_ctrl.experiments import heating_tank as exp
-
-    rows = [s for s in exp.specs() if s.kind != "registry"]
-    with threadpool_limits(limits=1):
-        results = [exp.run_one(s, 0, steps=1000, init_ticks=300) for s in rows]
-    dra = [r for r in results if r["label"] == "DRA"]
-    assert all(r["status"] == "finished" for r in results)
-    assert set(dra[0]["index"]) == set(exp.read_ticks(1000)) == {920, 1000}
-    assert np.isfinite(dra[0]["curve"]).all() and dra[0]["index_final"] < 3.0
-    init = next(r for r in results if r["label"] == "IDRNN from DRA")
-    assert init["start"] == 300 and set(init["fit_error"]) == {"W_pr", "W_ar", "W_fr"}
-    paths = exp.write_report(tmp_path, rows, results, command="test", steps=1000)
-    names = {p.name for p in paths}
-    assert {"paper-experiment.md", "paper-experiment.csv", "paper-index.png",
-            "paper-trajectories.png", "paper-initialisation.png"} <= names
-    text = (tmp_path / "paper-experiment.md").read_text()
-    assert "DRA faster" in text and "| DRA | 1 |" in text
+# --- the paper's comparison: comparisons/heating-tank.toml, idrnn-from-dra -------------------
+PAPER = {"delay": 20, "u_min": -1.0, "u_max": 1.0, "lambda_p": 0.9999, "lambda_a": 0.9999,
+         "lambda_f": 0.9999, "mu_p": 1e-6, "mu_a": 1e-6, "mu_f": 1e-6}
+ANNOUNCED = {"kind": "heating-tank", "timing": "announced"}
 
 
-def test_the_finding_is_read_from_the_numbers():
-    from ideomotor_ctrl.experiments import heating_tank as exp
+def test_idrnn_from_dra_takes_over_where_the_recording_ended_acting_as_the_dra():
+    """Initialised from 1500 recorded ticks, the IDRNN's first actions are close to those the
+    DRA would have taken from the same state; the same reservoir at random is far off."""
+    from ideomotor_ctrl.compare.builders import idrnn_from_dra, shown_reference
+    from ideomotor_ctrl.seeding import seed_streams
 
-    def results(dra, idrnn, rnd):
-        return [{"label": label, "index": dict(zip(exp.READ_AT, v, strict=True))}
-                for label, v in (("DRA", dra), ("IDRNN from DRA", idrnn),
-                                 ("IDRNN random", rnd))]
+    plant, ss, ticks = ic.plants.make("heating-tank"), seed_streams(0, 3), 1500
+    ctrl = idrnn_from_dra(seed=ss[2], plant=plant, reference=ic.targets.heating_tank_profile(),
+                          teacher_seed=ss[1], ticks=ticks, warmup=0, **PAPER)
+    assert ctrl.start_tick == ticks and set(ctrl.details["fit_error"]) >= {"W_pr", "W_ar"}
+    idrnn = ctrl.controller
+    after = ic.simulate(plant, idrnn, shown_reference(ANNOUNCED, 5, ticks, idrnn.preview), 5,
+                        x0=ctrl.x0)
+    teacher = ic.DRA.for_plant(plant, seed=ss[1], delay=20)
+    recorded = ic.simulate(plant, teacher, shown_reference(ANNOUNCED, ticks + 5, 0,
+                                                           teacher.preview), ticks + 5)
+    np.testing.assert_array_equal(recorded.y[ticks], after.y[0])  # the same plant state
+    gap = np.abs(after.u[:, 0] - recorded.u[ticks:, 0])
+    assert gap[0] < 0.1 and gap.max() < 0.25  # L/min, of a 2-10 L/min range
+    rnd = ic.IDRNN(seed=ss[2], **PAPER)
+    at_random = ic.simulate(plant, rnd, shown_reference(ANNOUNCED, 5, ticks, rnd.preview), 5,
+                            x0=ctrl.x0)
+    assert abs(at_random.u[0, 0] - recorded.u[ticks, 0]) > 10 * gap[0]
 
-    paper = exp.finding(results((0.5, 0.45, 0.6), (1.0, 0.7, 0.6), (3, 3, 3)))
-    assert paper.startswith("The paper's finding holds here") and "does not hold" not in paper
-    part = exp.finding(results((0.5, 0.5, 0.5), (3.0, 3.1, 3.0), (2, 2, 2)))
-    assert part.startswith("The paper's finding holds only in part here, 2 of 5 claims")
-    assert '"DRA faster" holds' in part and '"DRA slowly deteriorates" does not hold' in part
-    none = exp.finding(results((3.0, 0.5, 0.4), (1.0, 0.9, 1.0), (0.5, 0.5, 0.5)))
-    assert none.startswith("The paper's finding does not hold here")
+
+def test_idrnn_from_dra_needs_the_plant_and_the_reference():
+    from ideomotor_ctrl.compare.builders import idrnn_from_dra
+
+    with pytest.raises(ValueError, match="needs plant"):
+        idrnn_from_dra(seed=0, reference=ic.targets.heating_tank_profile())
+
+
+def test_the_heating_tank_scenario_reads_the_index_where_the_paper_does():
+    """The committed scenario: announced timing, delay 20, the index at 5000, 20000, 50000;
+    the DRA and the teacher share stream 1, both IDRNN rows stream 2, baselines one seed."""
+    from pathlib import Path
+
+    from ideomotor_ctrl.compare import load
+
+    sc = load(Path(__file__).parents[1] / "comparisons" / "heating-tank.toml", check=False)
+    (p,) = sc.plants
+    assert p.reference["timing"] == "announced" and p.metrics["delay"] == 20
+    assert p.metrics["index_at"] == [5000, 20000, 50000]
+    by = {c.label: c for c in sc.controllers}
+    assert by["dra"].seed_stream == 1 and by["idrnn-from-dra"].streams == {"teacher_seed": 1}
+    assert by["idrnn-from-dra"].seed_stream == by["idrnn-random"].seed_stream == 2
+    assert by["pid-relay"].seeds_of(sc.seeds) == by["nepsac"].seeds_of(sc.seeds) == (0,)
+    assert len(sc.seeds) == 12

@@ -1,22 +1,22 @@
-"""Tuning engine: search spaces, disjoint seeds, score, successive halving, the tune command."""
-
-from dataclasses import replace
+"""Tuning engine: search spaces, disjoint seeds, score, successive halving, the tune command;
+every run through the comparisons' executors and result store."""
 
 import numpy as np
 import pytest
 
-from ideomotor_ctrl import cli
-from ideomotor_ctrl.experiments.paper_random import CASES
+from ideomotor_ctrl import cli, tuning
+from ideomotor_ctrl.compare import executors
+from ideomotor_ctrl.compare.store import ResultStore
 from ideomotor_ctrl.tuning import (
     Choice,
     LogUniform,
     Uniform,
-    case_for,
     check_disjoint,
+    check_params,
     parse_seeds,
+    plant_for,
     sample,
     score,
-    spec_for,
     tune,
 )
 
@@ -45,46 +45,61 @@ def test_disjoint_seeds_and_seed_parsing():
 
 
 def test_score_orders_errors_and_counts_divergence_as_worst():
-    good = [{"mae_last100": 1e-4}, {"mae_last100": 1e-3}]
-    bad = [{"mae_last100": 1e-4}, {"mae_last100": float("inf")}]
+    good = [{"mae_last": 1e-4}, {"mae_last": 1e-3}]
+    bad = [{"mae_last": 1e-4}, {"mae_last": float("inf")}]
     assert score(good) == pytest.approx(-3.5)
     assert score(bad) == pytest.approx((-4 + 1) / 2)
     assert score(good) < score(bad)
 
 
-def test_spec_rejects_unknown_parameters_and_names_settings():
+def test_plant_settings_and_parameter_checks():
     with pytest.raises(ValueError, match="unknown IDRNN parameters"):
-        spec_for({"nope": 1})
-    assert spec_for({"sigma": 0.9, "warmup": 10}).settings == "sigma=0.9, warmup=10"
-    assert case_for("rnn-delayed").delay == 55
-    assert case_for("rnn-converging", steps=10).steps == 10
+        check_params({"nope": 1})
+    assert plant_for("rnn-delayed").steps == 6000
+    assert plant_for("linear-oscillator").params == {"delay": 20, "lambda_f": 0.995}
+    assert plant_for("rnn-converging", steps=10).steps == 10
     with pytest.raises(ValueError, match="not registered"):
-        case_for("no-such-plant")
+        plant_for("no-such-plant")
 
 
-def test_case_for_a_registered_plant_runs_through_its_dead_time(monkeypatch):
+def test_a_registered_plant_runs_through_its_dead_time(monkeypatch):
     """A user's registered plant that declares a dead time gets the dead-time form, as
     ``IDRNN.for_plant`` gives it; a ``delay`` given chooses Algorithm 3 instead."""
     from ideomotor_ctrl import plants
 
     monkeypatch.setitem(plants._PLANTS._entries, "my-delayed", (
         lambda seed=None: plants.InputDelay(plants.make("linear-oscillator"), delay=7), ""))
-    case = case_for("my-delayed")
-    assert (case.steps, case.delay, case.dead_time) == (3000, 0, 7)
-    resolved = spec_for({}).factory.resolved(case)
-    assert (resolved["delay"], resolved["dead_time"]) == (0, 7)
-    case = case_for("my-delayed", delay=9)
-    assert (case.delay, case.dead_time) == (9, 0)
-    resolved = spec_for({}).factory.resolved(case)
-    assert (resolved["delay"], resolved["dead_time"]) == (9, 0)
-    assert case_for("linear-oscillator").dead_time == 0
+    assert plant_for("my-delayed").params == {"dead_time": 7}
+    assert plant_for("my-delayed", delay=9).params == {"delay": 9}
+    assert plant_for("linear-oscillator", delay=3).params == {"delay": 3, "lambda_f": 0.995}
+
+
+def test_tune_runs_through_the_executors_and_the_store(monkeypatch, tmp_path):
+    """Every run of a search is a task of the one runner, handed to ``execute``; with a store,
+    a second identical search runs nothing and finds the same rows."""
+    calls = []
+    real = executors.execute
+
+    def counting(tasks, *args, **kwargs):
+        calls.extend(t["key"] for t in tasks)
+        return real(tasks, *args, **kwargs)
+
+    monkeypatch.setattr(tuning, "execute", counting)
+    store = ResultStore(tmp_path / "store")
+    kw = {"space": {"sigma": Choice([0.9])}, "trials": 1, "seeds": [1000, 1001],
+          "base": {"warmup": 30, "n_r": 20}, "rng": 0, "store": store}
+    first = tune([plant_for("rnn-converging", steps=120)], **kw)
+    assert len(calls) == 4 and len(store.keys()) == 4
+    assert all(k.startswith("rnn-converging--trial-") for k in calls)
+    calls.clear()
+    again = tune([plant_for("rnn-converging", steps=120)], **kw)
+    assert calls == [] and [t.rows for t in again] == [t.rows for t in first]
 
 
 def test_tune_prefers_the_usable_action_range():
     """An action limit of 1e-3 cannot move the plant: the search must rank it last."""
-    case = replace(CASES[0], steps=400)
-    res = tune([case], space={"u_max": Choice([1e-3, 10.0])}, trials=3, seeds=[1000, 1001],
-               base={"warmup": 100}, include_base=False, jobs=1, rng=1)
+    res = tune([plant_for("rnn-converging", steps=400)], space={"u_max": Choice([1e-3, 10.0])},
+               trials=3, seeds=[1000, 1001], base={"warmup": 100}, include_base=False, rng=1)
     assert len(res) == 3
     assert res[0].params["u_max"] == 10.0 and res[0].seeds == 2
     assert all(t.score <= u.score for t, u in zip(res, res[1:], strict=False)
@@ -97,7 +112,7 @@ def test_tune_command_prints_a_table(capsys, tmp_path):
     out = tmp_path / "trials.json"
     rc = cli.main(["tune", "rnn-converging", "--trials", "1", "--seeds", "1000",
                    "--steps", "150", "--base", '{"warmup": 50}', "--space",
-                   '{"sigma": [0.9]}', "--jobs", "1", "--out", str(out)])
+                   '{"sigma": [0.9]}', "--store", str(tmp_path / "store"), "--out", str(out)])
     text = capsys.readouterr().out
     assert rc == 0 and "| score | seeds |" in text and out.exists()
     assert cli.main(["tune", "rnn-converging", "--seeds", "x"]) == 2

@@ -14,8 +14,9 @@
 - :func:`nepsac_error`: the error of NEPSAC with the plant itself as its model, within an
   action limit: a multi-step controller that knows everything.
 
-``comparisons/quality/diagnosis.md`` (``ideomotor-ctrl reproduce quality``) puts them beside
-the IDRNN's runs.
+``docs/history/diagnosis.md`` (made at commit 8594a4d) put them beside the IDRNN's runs.
+Built on the package's public API only; run from the repository's root, e.g.
+``python -c "from studies.oracles import oracle_inverse"``.
 
 Examples
 --------
@@ -32,7 +33,7 @@ import math
 
 import numpy as np
 
-from ..controllers.base import declared_dead_time
+from ideomotor_ctrl.controllers.base import declared_dead_time
 
 
 def oracle_inverse(plant, steps: int, u_limit: float, *, noise: float = 0.0, seed=0,
@@ -226,9 +227,9 @@ def nepsac_error(plant, steps: int, u_limit: float | None, *, horizon: int = 30)
     """
     from threadpoolctl import threadpool_limits
 
-    from ..controllers.nmpc import NEPSAC
-    from ..simulate import simulate
-    from ..targets import sine
+    from ideomotor_ctrl.controllers.nmpc import NEPSAC
+    from ideomotor_ctrl.simulate import simulate
+    from ideomotor_ctrl.targets import sine
 
     lo, hi = (None, None) if u_limit is None else (-u_limit, u_limit)
     ctrl = NEPSAC.for_tracking(plant, horizon=horizon, u_min=lo, u_max=hi)
