@@ -194,11 +194,12 @@ def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
     Examples
     --------
     >>> import ideomotor_ctrl as ic
-    >>> c = idrnn_from_dra(seed=1, plant=ic.plants.make("heating-tank"), teacher_seed=2,
-    ...                    reference=ic.targets.heating_tank_profile(), ticks=300, washout=50,
-    ...                    n_r=20, delay=20, warmup=0)
-    >>> c.start_tick, c.x0.shape
-    (300, (2,))
+    >>> plant = ic.plants.make("heating-tank")
+    >>> c = idrnn_from_dra(seed=1, plant=plant, teacher_seed=2, ticks=300, washout=50,
+    ...                    reference=ic.targets.heating_tank_profile(), n_r=20, delay=20,
+    ...                    warmup=0)
+    >>> c.start_tick, c.x0.shape == plant.x0.shape
+    (300, True)
     """
     from ..controllers.dra import DRA
     from ..controllers.idrnn import IDRNN

@@ -1,0 +1,63 @@
+"""The command line: ``compare --check`` tells fresh reports from stale ones, ``reproduce`` is
+``compare``, and the parser reaches every command module directly."""
+
+from pathlib import Path
+
+import pytest
+from compare_helpers import tiny
+
+from ideomotor_ctrl import cli
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch):
+    """A working directory with ``comparisons/tiny.toml`` and its report."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "comparisons").mkdir()
+    tiny(tmp_path / "comparisons", steps=40, seeds=1, n_r=10)
+    assert cli.main(["compare", "tiny"]) == 0
+    return tmp_path
+
+
+def test_check_tells_a_fresh_report_from_a_stale_one(folder, capsys):
+    capsys.readouterr()
+    assert cli.main(["compare", "--check"]) == 0
+    assert "tiny: fresh" in capsys.readouterr().out
+    path = folder / "comparisons" / "tiny.toml"
+    path.write_text("# a comment changes no run\n" + path.read_text())
+    assert cli.main(["compare", "--check", "tiny"]) == 0
+    path.write_text(path.read_text().replace("warmup = 20", "warmup = 21"))
+    assert cli.main(["compare", "--check", "tiny"]) == 1
+    out = capsys.readouterr().out
+    assert "tiny: stale: 2 of 4 runs changed" in out and "--idrnn-small--seed0000" in out
+
+
+def test_check_counts_a_report_without_keys_as_stale_and_names_unknown_scenarios(folder,
+                                                                                 capsys):
+    (folder / "comparisons" / "tiny" / "keys.csv").unlink()
+    assert cli.main(["compare", "--check"]) == 1
+    assert cli.main(["compare", "--check", "nope"]) == 2
+    assert "scenario 'nope' is unknown" in capsys.readouterr().err
+
+
+def test_reproduce_is_compare(folder):
+    assert cli.main(["reproduce", "tiny", "--out", "again"]) == 0
+    a = (folder / "comparisons" / "tiny" / "runs.csv").read_text()
+    assert a == (folder / "again" / "runs.csv").read_text()
+    assert not list((folder / "comparisons" / "tiny").glob("timings.csv"))
+
+
+def test_the_parser_has_every_command_and_one_scenario_to_run():
+    parser = cli.build_parser()
+    for command in ("compare", "reproduce", "list", "run", "tune"):
+        assert parser.parse_args([command] + (["x", "y"] if command == "run" else
+                                              ["x"] if command == "tune" else []))
+    assert cli.main(["compare", "a", "b"]) == 2
+
+
+def test_no_module_of_the_package_starts_worker_processes_but_the_executors():
+    root = Path(cli.__file__).parent
+    starters = [p.relative_to(root).as_posix() for p in root.rglob("*.py")
+                if any(w in p.read_text() for w in ("ProcessPoolExecutor", "get_context",
+                                                    "import multiprocessing"))]
+    assert starters == ["compare/executors.py"]
