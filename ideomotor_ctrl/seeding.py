@@ -4,7 +4,9 @@ A comparison seed ``s`` fixes a run bit for bit: the plant's draw and the contro
 from two independent children of ``numpy.random.SeedSequence(s)`` (``spawn(2)``), so the same
 ``s`` gives every controller the same plant draw, and the controller's weights do not depend on
 the plant's.  Every part of the package that draws plants and controllers for a seed (the
-comparisons, the paper's experiments) goes through :func:`seed_streams`, so their draws agree.
+comparisons' runner, the tuning) goes through :func:`seed_streams`, so their draws agree; a
+scenario may give a controller another stream (``seed_stream``) or further ones
+(``streams``), as the paper's heating-tank comparison does for the DRA it learns from.
 
 Examples
 --------
@@ -36,7 +38,7 @@ def seed_streams(seed: int, n: int = 2) -> tuple[np.random.SeedSequence, ...]:
         Non-negative integer seed of the run.
     n : int
         Number of streams; the first two are the plant's and the controller's
-        (:data:`STREAMS`), further ones are free for other uses (noise, tuning experiments).
+        (:data:`STREAMS`), further ones are free for other uses (a teacher controller, noise).
 
     Returns
     -------

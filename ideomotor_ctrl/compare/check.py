@@ -72,7 +72,7 @@ def check(names: list[str] | None = None, folder: str | Path = "comparisons") ->
         names = [n for n in found if (Path(folder) / n).is_dir()]
     out = []
     for name in names:
-        sc = load(found[name])
+        sc = load(found[name], check=False)
         report = Path(folder) / sc.name
         out.append(Staleness(name=name, folder=report, runs=len(sc.tasks()),
                              stale=tuple(stale_runs(sc, report))))
