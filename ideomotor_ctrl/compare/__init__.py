@@ -4,6 +4,7 @@
 
 - :mod:`.scenario`: TOML scenarios, validated on load (:func:`load_scenario`; the checks of
   the values in :mod:`.validate`);
+- :mod:`.files`: where scenario files are (embedded, ``comparisons/``);
 - :mod:`.keys`: what identifies a run (resolved parameters, versions; :data:`NUMERICS_VERSION`);
 - :mod:`.builders`: plant, controller and reference from a task, and the registered
   controllers that need a closed loop (``idrnn-from-dra``, ``nepsac-tracking``);

@@ -100,7 +100,6 @@ from __future__ import annotations
 import hashlib
 import importlib
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import tomllib
@@ -108,6 +107,7 @@ import tomllib
 from .. import controllers, plants
 from ..seeding import seed_streams
 from .builders import REFERENCES, build_controller, build_plant, resolved_params, streams_of
+from .files import available, description_of, find, shown
 from .keys import config_hash
 from .validate import (
     BASE_METRICS,
@@ -227,27 +227,6 @@ class Scenario:
     def fingerprint(self) -> str:
         """Hash of every run's configuration (changes when any run would change)."""
         return hashlib.sha256("".join(t["config_hash"] for t in self.tasks()).encode()).hexdigest()
-
-
-def shown(source: str) -> str:
-    """A scenario file as a reader can find it: inside the package or relative to the working
-    directory (a committed report or ``scenario.json`` must not carry this machine's absolute
-    paths); any other source as it is.
-
-    Examples
-    --------
-    >>> shown(str(find(None)))
-    'embedded ideomotor_ctrl/scenarios/default.toml'
-    >>> shown("command line")
-    'command line'
-    """
-    path = Path(source).resolve()
-    package = Path(__file__).resolve().parents[1]
-    if path.is_relative_to(package):
-        return "embedded " + path.relative_to(package.parent).as_posix()
-    if path.is_relative_to(Path.cwd().resolve()):
-        return path.relative_to(Path.cwd().resolve()).as_posix()
-    return source
 
 
 # --- loading ---------------------------------------------------------------------------------
@@ -377,47 +356,6 @@ def load(path: str | Path, *, check: bool = True) -> Scenario:
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read the scenario: {exc.strerror}") from None
     return loads(text, source=str(path), check=check)
-
-
-def available(folder: str | Path = "comparisons") -> dict[str, Path]:
-    """Scenario files by name: ``folder/*.toml`` (usually ``comparisons/``) over embedded ones."""
-    found: dict[str, Path] = {}
-    embedded = resources.files("ideomotor_ctrl") / "scenarios"
-    if embedded.is_dir():
-        for f in sorted(embedded.iterdir(), key=lambda f: f.name):
-            if f.name.endswith(".toml"):
-                found[f.name[:-5]] = Path(str(f))
-    folder = Path(folder)
-    if folder.is_dir():
-        for f in sorted(folder.glob("*.toml")):
-            found[f.stem] = f
-    return found
-
-
-def find(name_or_path: str | None, folder: str | Path = "comparisons") -> Path:
-    """The scenario file for a path, a name in ``folder`` or an embedded name (``None``:
-    the embedded ``default``)."""
-    if name_or_path is None:
-        return Path(str(resources.files("ideomotor_ctrl") / "scenarios" / "default.toml"))
-    p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists():
-        if not p.exists():
-            raise ScenarioError(f"{p}: no such scenario file")
-        return p
-    known = available(folder)
-    if name_or_path not in known:
-        raise ScenarioError(f"scenario {name_or_path!r} is unknown: choose one of "
-                            f"{sorted(known)} or give a path to a .toml file")
-    return known[name_or_path]
-
-
-def description_of(path: Path) -> str:
-    """The ``[scenario].description`` of a file, without validating it."""
-    try:
-        return str(tomllib.loads(path.read_text("utf-8")).get("scenario", {})
-                   .get("description", ""))
-    except (OSError, tomllib.TOMLDecodeError):
-        return "(unreadable)"
 
 
 # --- helpers ---------------------------------------------------------------------------------
