@@ -332,7 +332,9 @@ def _intro(scenario, missing, versions, command, n_runs) -> tuple[str, list[str]
         notes.append(f"{len(missing)} runs are missing (not run yet): {missing[:5]}...")
     notes.append("Metrics are means of |r[k] - y[k + delay]| (the paper's \"L1 error\" as a "
                  "mean); a run that diverged or faulted counts as 'fail' (infinite error) in "
-                 "every statistic" + (", and so does a run whose output runs away at its end"
+                 "every statistic" + ("; the diverged column also counts the runs whose output "
+                                      "runs away at their end (metrics.running_away), their "
+                                      "error as measured"
                                       if scenario.report["diverged"] == "running-away" else "")
                  + ". Seed s gives the plant stream 0 of numpy.random.SeedSequence(s).spawn(n) "
                  "and the controller its seed_stream (default 1).")

@@ -13,6 +13,15 @@ keyword of its registered factory: ``plant`` when the factory declares that para
 controller then reports about itself (its ``params``, ``tuning`` or ``settings()`` mappings) is
 recorded in the run's configuration.
 
+The controller is drawn from the stream ``seed_stream`` of the run's seed, the plant from
+stream 0 (:func:`~.builders.streams_of`).  A controller built as a
+:class:`~.builders.Continuation` starts the loop at its plant state and reference tick.  With
+the reference's ``timing = "announced"``, or a continuation, ``simulate`` is handed the
+reference as the controller must see it (:func:`~.builders.shown_reference`) and the metrics
+are computed against the goal ``r[k]`` of the run's own ticks.  Each run also records whether
+its output runs away at the end (``running_away``, :func:`ideomotor_ctrl.metrics.running_away`)
+for the reports' diverged rule.
+
 Examples
 --------
 >>> from ideomotor_ctrl.compare.scenario import loads

@@ -32,7 +32,8 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
     columns = ["runs", "median", "quartiles", "success", "failed", "burst"]   # the default;
                               # also "p90", "diverged", "paper" and "median:<metric>"
     diverged = "ended-early"  # or "running-away": a finished run whose output runs away at
-                              # the end (metrics.running_away) counts as diverged too
+                              # the end (metrics.running_away) counts as diverged too (its
+                              # error stays the one measured; a run that ended early: inf)
 
     [[plants]]
     name = "rnn-delayed"              # a name of ideomotor_ctrl.plants

@@ -3,8 +3,9 @@ scenario's report options (``[report]``: columns and the diverged rule, :mod:`.v
 
 A run that did not finish counts as diverged, its metrics infinite; under the
 ``running-away`` rule so does a finished run whose output runs away at its end
-(:func:`ideomotor_ctrl.metrics.running_away`, recorded by the runner).  Quantiles count
-diverged runs as the worst values, never ``nan``.
+(:func:`ideomotor_ctrl.metrics.running_away`, recorded by the runner), whose metrics stay the
+ones measured (large: its output is far off).  Quantiles count infinite values as the worst
+ones, never ``nan``.
 
 Examples
 --------
@@ -49,9 +50,11 @@ def diverged(meta: dict, rule: str) -> bool:
     return rule == "running-away" and bool(meta.get("running_away", False))
 
 
-def metric_of(meta: dict, name: str, rule: str) -> float:
-    """A run's metric ``name``, infinite for a diverged run."""
-    return math.inf if diverged(meta, rule) else float(meta["metrics"].get(name, math.nan))
+def metric_of(meta: dict, name: str) -> float:
+    """A run's metric ``name``, infinite for a run that did not finish."""
+    if meta["status"] != "finished":
+        return math.inf
+    return float(meta["metrics"].get(name, math.nan))
 
 
 def runs_table(metas: list[dict], rule: str = "ended-early") -> tuple[list[str], list[list]]:
@@ -88,7 +91,7 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
                      and m["task"]["controller"]["label"] == c.label]
             if not c.runs_on(p.label) or not group:
                 continue
-            vals = np.array([metric_of(m, primary, rule) for m in group], dtype=float)
+            vals = np.array([metric_of(m, primary) for m in group], dtype=float)
             row = {"plant": p.label, "controller": c.label, "metric": primary, "runs": vals.size,
                    "failed": float(np.mean([diverged(m, rule) for m in group])),
                    "median": quantile(vals, 50), "q1": quantile(vals, 25),
@@ -97,7 +100,7 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
                 row[f"frac<{thr:g}"] = float(np.mean(vals < thr))
             row["burst"], row["burst_of"] = _bursts(p, group, vals)
             for name in extra:
-                v = np.array([metric_of(m, name, rule) for m in group], dtype=float)
+                v = np.array([metric_of(m, name) for m in group], dtype=float)
                 row[f"median:{name}"] = quantile(v, 50)
                 row[f"min:{name}"], row[f"max:{name}"] = float(np.min(v)), float(np.max(v))
             out.append(row)
@@ -126,13 +129,12 @@ def typical_seed(scenario: Scenario, plant_label: str, metas: list[dict]) -> int
     the (lower) median seed of the first controller's primary metric."""
     if scenario.typical_seed is not None:
         return scenario.typical_seed
-    rule = scenario.report["diverged"]
     primary = next(p for p in scenario.plants if p.label == plant_label).metrics["primary"]
     for c in scenario.controllers:
         ms = [m for m in metas if m["task"]["plant"]["label"] == plant_label
               and m["task"]["controller"]["label"] == c.label]
         if ms:
-            ms.sort(key=lambda m: (metric_of(m, primary, rule), m["task"]["seed"]))
+            ms.sort(key=lambda m: (metric_of(m, primary), m["task"]["seed"]))
             return ms[(len(ms) - 1) // 2]["task"]["seed"]
     return None
 

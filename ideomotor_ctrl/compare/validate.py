@@ -33,9 +33,9 @@ COLUMNS = {
     "burst": "runs ending below the first threshold with a burst before (settle > 0)",
     "paper": "the paper's value or note for the plant",
 }
-#: What counts as diverged (its primary metric infinite): ``ended-early`` (the run did not
-#: finish) or ``running-away`` (also a finished run whose output runs away at the end,
-#: :func:`ideomotor_ctrl.metrics.running_away`).
+#: What the diverged column counts: ``ended-early`` (the runs that did not finish, their
+#: metrics infinite) or ``running-away`` (also the finished runs whose output runs away at the
+#: end, :func:`ideomotor_ctrl.metrics.running_away`; their metrics stay the ones measured).
 DIVERGED_RULES = ("ended-early", "running-away")
 REPORT_DEFAULT = {"columns": ["runs", "median", "quartiles", "success", "failed", "burst"],
                   "diverged": "ended-early"}
