@@ -143,3 +143,14 @@ def test_the_report_shows_the_chosen_columns(tmp_path):
     assert "| controller | runs | median | p90 | paper |" in text
     assert "0.0006 (Fig. 2)" in text and "runs away at their end" in text
     assert res.ran == 2
+
+
+def test_burst_threshold_replaces_the_first_success_threshold():
+    metas = [_meta(s, e) | {"metrics": {"mae_last": e, "worst_window": w}}
+             for s, (e, w) in enumerate([(0.001, 0.7), (0.02, 0.6), (0.02, 0.1), (0.3, 9.0)])]
+    first = scenario(seeds=4, metrics="settle = 10", check=False)
+    (row,) = summarise(first, metas)
+    assert (row["burst"], row["burst_of"]) == (1, 1)  # below 0.01: one run, it burst
+    wider = scenario(seeds=4, metrics="settle = 10\nburst_threshold = 0.05", check=False)
+    (row,) = summarise(wider, metas)
+    assert (row["burst"], row["burst_of"]) == (2, 3)  # below 0.05: three, two above 0.5

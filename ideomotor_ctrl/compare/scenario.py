@@ -23,6 +23,7 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
     settle = 1000     # > 0: worst_window, the worst `last`-tick mean error from this tick on; the
     burst_factor = 10 # report counts the runs ending below success[0] whose worst_window was
                       # above burst_factor times it (a burst the error at the end hides)
+    burst_threshold = 0.05    # > 0: that threshold in place of success[0]
     primary = "mae_last"
     success = [0.01, 0.05]
     index_at = [5000, 20000]  # window > 0: index_at_<t>, the sliding index of the last window

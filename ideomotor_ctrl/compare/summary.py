@@ -108,9 +108,13 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
 
 
 def burst_threshold(m: dict) -> float | None:
-    """The final error below which a run counts for the burst column (the first success
-    threshold), ``None`` where the column is off (``settle`` 0, or no threshold)."""
-    return m["success"][0] if m["settle"] and m["success"] else None
+    """The final error below which a run counts for the burst column: ``burst_threshold``,
+    else (0) the first success threshold; ``None`` where the column is off (``settle`` 0)."""
+    if not m["settle"]:
+        return None
+    if m.get("burst_threshold", 0.0) > 0:
+        return m["burst_threshold"]
+    return m["success"][0] if m["success"] else None
 
 
 def _bursts(p, group, vals) -> tuple[int | str, int | str]:

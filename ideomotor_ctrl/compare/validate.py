@@ -17,8 +17,8 @@ import re
 from .builders import REFERENCE_OPTIONS, REFERENCES, TIMINGS
 
 METRICS_DEFAULT = {"last": 100, "delay": 0, "window": 0, "tolerance": 0.0, "settle": 0,
-                   "burst_factor": 10.0, "primary": "mae_last", "success": [0.01, 0.05],
-                   "index_at": []}
+                   "burst_factor": 10.0, "burst_threshold": 0.0, "primary": "mae_last",
+                   "success": [0.01, 0.05], "index_at": []}
 BASE_METRICS = ("mae_last", "iae", "ise", "u_mean_square", "u_mean_abs_change")
 #: Columns of a report's summary tables (``[report].columns``); ``median:<metric>`` adds the
 #: median of another metric with its range over the seeds.
@@ -174,7 +174,7 @@ class Validator:
         m = dict(base) | table
         for key in ("last", "delay", "window", "settle"):
             self.integer(m, key, where, 0, low=1 if key == "last" else 0)
-        for key, low in (("tolerance", 0.0), ("burst_factor", 1.0)):
+        for key, low in (("tolerance", 0.0), ("burst_factor", 1.0), ("burst_threshold", 0.0)):
             x = m[key]
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not x >= low:
                 self.fail(f"{where}.{key}", f"{x!r} must be a number >= {low:g}")
