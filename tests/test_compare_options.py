@@ -154,3 +154,37 @@ def test_burst_threshold_replaces_the_first_success_threshold():
     wider = scenario(seeds=4, metrics="settle = 10\nburst_threshold = 0.05", check=False)
     (row,) = summarise(wider, metas)
     assert (row["burst"], row["burst_of"]) == (2, 3)  # below 0.05: three, two above 0.5
+
+
+def test_a_continuation_starts_where_its_recording_ended():
+    """idrnn-from-dra through the runner: the loop starts at the recorded plant state and
+    reference tick 300, and is scored against the reference of those ticks."""
+    sc = loads("""
+[scenario]
+name = "cont"
+steps = 40
+seeds = 1
+reference = { kind = "heating-tank", timing = "announced" }
+[metrics]
+last = 20
+delay = 20
+[[plants]]
+name = "heating-tank"
+[[controllers]]
+name = "idrnn-from-dra"
+seed_stream = 2
+streams = { teacher_seed = 1 }
+params = { ticks = 300, washout = 50, n_r = 20, delay = 20, warmup = 0 }
+[[controllers]]
+name = "dra"
+params = { delay = 20 }
+""")
+    tasks = sc.tasks()
+    cont = run_task(tasks[0])
+    assert cont["meta"]["start_tick"] == 300
+    assert set(cont["meta"]["settings"]["initialisation"]["fit_error"]) >= {"W_pr", "W_ar"}
+    profile = ic.targets.heating_tank_profile()
+    np.testing.assert_array_equal(cont["arrays"]["r"], profile(np.arange(300, 340)))
+    longer = loads(sc.text.replace("steps = 40", "steps = 340")).tasks()[1]
+    teacher = run_task(longer)  # the DRA alone from tick 0, the teacher's stream and settings
+    np.testing.assert_array_equal(cont["arrays"]["y"][0], teacher["arrays"]["y"][300])
