@@ -104,11 +104,13 @@ def test_a_registered_resolve_decides_what_the_key_sees(toy):
         return {"gain": params.get("gain", 2.0), "plant_outputs": plant.n_y}
 
     toy(resolve)
-    task = loads(TOY.format(params="{ offset = 1.0 }")).tasks()[0]
+    given = TOY.replace('"toy"\nparams', '"toy"\nplant_arg = "plant"\nparams')
+    task = loads(given.format(params="{ offset = 1.0 }"), check=False).tasks()[0]
     assert task["controller"]["resolved"] == {"gain": 2.0, "plant_outputs": 1}
     assert seen and set(seen) == {"linear-oscillator"}
-    assert _hashes("{ offset = 1.0 }") == _hashes("{ offset = 5.0 }")  # resolve ignores it
-    assert _hashes("{}") != _hashes("{ gain = 1.0 }")
+    hashes = [[t["config_hash"] for t in loads(given.format(params=p), check=False).tasks()]
+              for p in ("{ offset = 1.0 }", "{ offset = 5.0 }", "{ gain = 1.0 }")]
+    assert hashes[0] == hashes[1] != hashes[2]  # the resolver ignores offset
 
 
 def test_labels_do_not_count_but_versions_do(toy, monkeypatch):
@@ -134,3 +136,13 @@ def test_registry_resolve_rejects_a_resolver_that_is_no_callable_or_returns_no_d
         reg.resolve("w", {})
     reg.register("v", lambda seed=None, plant=None, size=1, **p: None)
     assert reg.resolve("v", {"extra": 2}) == {"size": 1, "extra": 2}
+
+
+def test_the_resolver_sees_the_plant_only_where_the_factory_is_given_it(toy):
+    seen = []
+    toy(lambda params, plant: seen.append(plant) or dict(params))
+    loads(TOY.format(params="{}")).tasks()
+    assert seen[-1] is None  # _toy declares no plant keyword
+    loads(TOY.format(params="{}").replace('"toy"\nparams', '"toy"\nplant_arg = "gain"\nparams'),
+          check=False).tasks()
+    assert seen[-1] is not None and seen[-1].name == "linear-oscillator"

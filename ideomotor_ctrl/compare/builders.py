@@ -175,9 +175,12 @@ def _registry():
 
 def resolved_params(spec: Mapping, plant) -> dict:
     """Every parameter the controller of ``spec`` runs with on ``plant`` (JSON-safe), the
-    keywords the runner fills in left out: what a run's key is made of (:mod:`.keys`)."""
+    keywords the runner fills in left out: what a run's key is made of (:mod:`.keys`).  The
+    resolver sees the plant only where the factory is given it (``plant_arg``), else ``None``.
+    """
     given = {k: v for k, v in spec.get("params", {}).items() if k not in FILLED_IN}
-    resolved = _registry().resolve(spec["name"], given, plant)
+    gets_plant = bool(_plant_keyword(spec, controllers.factory(spec["name"])))
+    resolved = _registry().resolve(spec["name"], given, plant if gets_plant else None)
     skip = set(FILLED_IN) | set(spec.get("streams", {})) | {spec.get("plant_arg", "auto")}
     return jsonable({k: v for k, v in resolved.items() if k not in skip})
 
