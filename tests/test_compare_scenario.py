@@ -87,3 +87,33 @@ def test_repository_scenarios_are_valid():
     load(ROOT / "comparisons" / "random-networks.toml")
     sc = load(find(None))  # the embedded default
     assert sc.name == "default" and "default" in available(ROOT / "comparisons")
+
+
+def test_the_compare_modules_import_each_other_without_a_circle():
+    """Every import inside ``compare/`` (at module level or in a function) runs one way."""
+    import ast
+
+    import ideomotor_ctrl.compare as compare
+
+    folder = Path(compare.__file__).parent
+    graph = {}
+    for path in folder.glob("*.py"):
+        deps = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                deps |= {node.module} if node.module else {a.name for a in node.names}
+        graph[path.stem] = {d.split(".")[0] for d in deps} - {path.stem}
+    order, seen = [], set()
+
+    def visit(name, stack=()):
+        assert name not in stack, f"import circle: {' -> '.join(stack + (name,))}"
+        if name in seen or name not in graph:
+            return
+        for dep in sorted(graph[name]):
+            visit(dep, stack + (name,))
+        seen.add(name)
+        order.append(name)
+
+    for name in sorted(graph):
+        visit(name)
+    assert "scenario" not in graph["runner"] and "runner" not in graph["scenario"]
