@@ -204,15 +204,13 @@ def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
     >>> c.start_tick, c.x0.shape == plant.x0.shape
     (300, True)
     """
-    from ..controllers.dra import DRA
-    from ..controllers.idrnn import IDRNN
     from ..controllers.initialise import initialise_from
 
     if plant is None or reference is None:
         raise ValueError("idrnn-from-dra needs plant=... and reference=...: it records a DRA "
                          "controlling the plant")
-    idrnn = IDRNN(seed=seed, **params)
-    teacher = DRA.for_plant(plant, seed=teacher_seed, delay=teacher_delay)
+    idrnn = controllers.IDRNN(seed=seed, **params)
+    teacher = controllers.DRA.for_plant(plant, seed=teacher_seed, delay=teacher_delay)
     preview = int(getattr(teacher, "preview", 0) or 0)
     shown = reference(np.arange(-preview, ticks))
     init = initialise_from(teacher, plant, shown, idrnn, ticks=ticks, p_a=p_a, ridge=ridge,
