@@ -146,3 +146,27 @@ def test_the_resolver_sees_the_plant_only_where_the_factory_is_given_it(toy):
     loads(TOY.format(params="{}").replace('"toy"\nparams', '"toy"\nplant_arg = "gain"\nparams'),
           check=False).tasks()
     assert seen[-1] is not None and seen[-1].name == "linear-oscillator"
+
+
+def test_idrnn_from_dra_resolves_its_idrnn_as_the_registry_resolves_idrnn(monkeypatch):
+    """Wire a resolver into ``idrnn`` and the initialised IDRNN's key follows it."""
+    reg = controllers.register.__self__
+    text = """
+[scenario]
+name = "h"
+steps = 10
+seeds = 1
+[[plants]]
+name = "heating-tank"
+[[controllers]]
+name = "idrnn-from-dra"
+streams = { teacher_seed = 1 }
+params = { delay = 20, ticks = 500 }
+"""
+    resolved = loads(text, check=False).tasks()[0]["controller"]["resolved"]
+    assert resolved["ticks"] == 500 and resolved["washout"] == 100 and resolved["delay"] == 20
+    assert "teacher_seed" not in resolved and "reference" not in resolved
+    monkeypatch.setitem(reg._resolvers, "idrnn", lambda p, plant: p | {"n_r": 100,
+                                                                     "plant": repr(plant)})
+    resolved = loads(text, check=False).tasks()[0]["controller"]["resolved"]
+    assert resolved["n_r"] == 100 and resolved["ticks"] == 500

@@ -229,12 +229,31 @@ def nepsac_tracking(seed=None, plant=None, **params):
     return NEPSAC.for_tracking(plant, **params)
 
 
+def resolve_idrnn_from_dra(params: dict, plant) -> dict:
+    """The resolved parameters of :func:`idrnn_from_dra`: its own keywords with their
+    defaults, and its IDRNN's as the registry resolves ``idrnn`` without a plant (the IDRNN
+    is made as ``IDRNN(seed=..., **params)``).
+
+    Examples
+    --------
+    >>> resolve_idrnn_from_dra({"delay": 20}, None)["ticks"]
+    3000
+    """
+    own = {name: p.default for name, p in inspect.signature(idrnn_from_dra).parameters.items()
+           if p.kind is p.KEYWORD_ONLY and name != "teacher_seed"}
+    given = {k: v for k, v in params.items() if k in own}
+    rest = {k: v for k, v in params.items() if k not in own and k not in FILLED_IN
+            and k != "teacher_seed"}
+    return own | given | _registry().resolve("idrnn", rest, None)
+
+
 def register_closed_loop_controllers() -> None:
     """Add :func:`idrnn_from_dra` and :func:`nepsac_tracking` to the controller registry."""
     if "idrnn-from-dra" not in controllers.names():
         controllers.register("idrnn-from-dra", idrnn_from_dra,
                              "IDRNN initialised from recorded DRA control of the plant "
-                             "(the paper's heating-tank experiment)")
+                             "(the paper's heating-tank experiment)",
+                             resolve=resolve_idrnn_from_dra)
     if "nepsac-tracking" not in controllers.names():
         controllers.register("nepsac-tracking", nepsac_tracking,
                              "NEPSAC set up to follow a reference known ahead (for_tracking)")
@@ -244,5 +263,5 @@ register_closed_loop_controllers()
 
 __all__ = ["FILLED_IN", "REFERENCES", "TIMINGS", "Continuation", "build_controller",
            "build_plant", "idrnn_from_dra", "jsonable", "make_reference", "nepsac_tracking",
-           "register_closed_loop_controllers", "resolved_params", "shown_reference",
-           "streams_of"]
+           "register_closed_loop_controllers", "resolve_idrnn_from_dra", "resolved_params",
+           "shown_reference", "streams_of"]
