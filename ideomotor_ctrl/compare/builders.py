@@ -6,7 +6,7 @@ need a closed loop to be made, which the controllers' own registry (below ``simu
 
 ``idrnn-from-dra``
     An IDRNN initialised from ``ticks`` ticks of a DRA controlling the plant
-    (:func:`~ideomotor_ctrl.controllers.initialise.initialise_from`, the paper's heating-tank
+    (:func:`~ideomotor_ctrl.procedures.initialise.initialise_from`, the paper's heating-tank
     experiment); the run continues from the plant state and the reference tick where the
     recording ended (:class:`Continuation`).
 ``nepsac-tracking``
@@ -167,12 +167,6 @@ def build_controller(spec: Mapping, plant, seed, *, reference: Mapping | None = 
     return controllers.make(spec["name"], seed=seed, **params)
 
 
-def _registry():
-    """The controllers' :class:`~ideomotor_ctrl.registry.Registry` (for ``resolve``)."""
-    resolve = getattr(controllers, "resolve", None)
-    return controllers.register.__self__ if resolve is None else controllers
-
-
 def resolved_params(spec: Mapping, plant) -> dict:
     """Every parameter the controller of ``spec`` runs with on ``plant`` (JSON-safe), the
     keywords the runner fills in left out: what a run's key is made of (:mod:`.keys`).  The
@@ -180,7 +174,7 @@ def resolved_params(spec: Mapping, plant) -> dict:
     """
     given = {k: v for k, v in spec.get("params", {}).items() if k not in FILLED_IN}
     gets_plant = bool(_plant_keyword(spec, controllers.factory(spec["name"])))
-    resolved = _registry().resolve(spec["name"], given, plant if gets_plant else None)
+    resolved = controllers.resolve(spec["name"], given, plant if gets_plant else None)
     skip = set(FILLED_IN) | set(spec.get("streams", {})) | {spec.get("plant_arg", "auto")}
     return jsonable({k: v for k, v in resolved.items() if k not in skip})
 
@@ -204,7 +198,7 @@ def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
     >>> c.start_tick, c.x0.shape == plant.x0.shape
     (300, True)
     """
-    from ..controllers.initialise import initialise_from
+    from ..procedures.initialise import initialise_from
 
     if plant is None or reference is None:
         raise ValueError("idrnn-from-dra needs plant=... and reference=...: it records a DRA "
@@ -244,7 +238,7 @@ def resolve_idrnn_from_dra(params: dict, plant) -> dict:
     given = {k: v for k, v in params.items() if k in own}
     rest = {k: v for k, v in params.items() if k not in own and k not in FILLED_IN
             and k != "teacher_seed"}
-    return own | given | _registry().resolve("idrnn", rest, None)
+    return own | given | controllers.resolve("idrnn", rest, None)
 
 
 def register_closed_loop_controllers() -> None:

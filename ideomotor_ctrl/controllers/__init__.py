@@ -26,6 +26,15 @@ names = _CONTROLLERS.names
 describe = _CONTROLLERS.describe
 factory = _CONTROLLERS.factory
 make = _CONTROLLERS.make
+resolve = _CONTROLLERS.resolve
+
+
+def _resolve_idrnn(**fixed):
+    """The resolver of an IDRNN registration: every parameter it runs with, no weights drawn."""
+    def resolver(params: dict, plant=None) -> dict:
+        return IDRNN.resolve(fixed | params, plant=plant)
+
+    return resolver
 
 
 def _for_plant(cls, **fixed):
@@ -41,9 +50,11 @@ def _for_plant(cls, **fixed):
 
 
 register("idrnn", _for_plant(IDRNN),
-         "ideomotor RNN, Algorithm 2 (Algorithm 3 with delay > 0), default preset")
+         "ideomotor RNN, Algorithm 2 (Algorithm 3 with delay > 0), default preset",
+         resolve=_resolve_idrnn())
 register("idrnn-paper-literal", _for_plant(IDRNN, preset="paper-literal"),
-         "ideomotor RNN exactly as printed (fails on the paper's plants)")
+         "ideomotor RNN exactly as printed (fails on the paper's plants)",
+         resolve=_resolve_idrnn(preset="paper-literal"))
 register("dra", _for_plant(DRA),
          "double reservoir architecture (Waegeman et al. 2012), delta=20, lambda=0.9999, mu=1e-6")
 register("pid", lambda seed=None, **p: PID(**p),
@@ -70,4 +81,4 @@ register("nmpc-ipopt", _nmpc("IpoptNMPC"),
          "the NEPSAC problem solved by Ipopt (multiple shooting, warm-started): slow reference")
 
 __all__ = ["DRA", "IDRNN", "PID", "Controller", "ControllerFault", "describe", "factory", "make",
-           "names", "register"]
+           "names", "register", "resolve"]
