@@ -1,7 +1,7 @@
 """A 50 000-tick run of one controller on the heating tank, against the 60 s budget of issue 5.
 
-Runs ``simulate`` exactly as the paper's comparison does (``experiments/heating_tank.py``: the
-profile shown ``delta`` ticks ahead, one BLAS thread), for the DRA and the delayed IDRNN with
+Runs ``simulate`` exactly as the paper's comparison does (``comparisons/heating-tank.toml``: the
+profile announced ``delta`` ticks ahead, one BLAS thread), for the DRA and the delayed IDRNN with
 the paper's settings, and prints the wall and CPU times and their ratios to 60 s (below 1:
 within budget), the per-tick cost of the plant alone, and the load average: on a shared machine
 the wall time is the CPU time stretched by the other processes.
@@ -19,16 +19,20 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.experiments import heating_tank as exp
+from ideomotor_ctrl.compare.builders import shown_reference
 
 BUDGET_S = 60.0
+STEPS = 50_000
+DELTA = 20  # the paper's delta on the heating tank
+PAPER = {"lambda_p": 0.9999, "lambda_a": 0.9999, "lambda_f": 0.9999, "mu_p": 1e-6,
+         "mu_a": 1e-6, "mu_f": 1e-6}  # the paper's heating-tank settings
 
 
 def make(name: str, plant):
     if name == "dra":
-        return ic.DRA.for_plant(plant, seed=0, delay=exp.DELTA)
+        return ic.DRA.for_plant(plant, seed=0, delay=DELTA)
     if name == "idrnn":
-        return ic.IDRNN(seed=0, delay=exp.DELTA, u_min=-1.0, u_max=1.0, **exp.PAPER)
+        return ic.IDRNN(seed=0, delay=DELTA, u_min=-1.0, u_max=1.0, **PAPER)
     raise ValueError(f"controller {name!r}: choose dra or idrnn")
 
 
@@ -43,7 +47,7 @@ def plant_tick_us(plant, ticks: int = 5000) -> float:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--ticks", type=int, default=exp.STEPS)
+    parser.add_argument("--ticks", type=int, default=STEPS)
     parser.add_argument("--controllers", nargs="+", default=["dra", "idrnn"])
     args = parser.parse_args(argv)
     plant = ic.plants.make("heating-tank")
@@ -52,7 +56,8 @@ def main(argv=None) -> None:
     with threadpool_limits(limits=1):
         for name in args.controllers:
             ctrl = make(name, plant)
-            ref = exp._reference_for(ctrl.preview, 0, args.ticks)
+            ref = shown_reference({"kind": "heating-tank", "timing": "announced"}, args.ticks,
+                                  0, ctrl.preview)
             w0, c0 = time.perf_counter(), time.process_time()
             run = ic.simulate(plant, ctrl, ref, args.ticks)
             wall, cpu = time.perf_counter() - w0, time.process_time() - c0

@@ -35,12 +35,12 @@ ROOT = Path(ideomotor_ctrl.__file__).parent
 
 LAYERS: list[tuple[str, set[str]]] = [
     ("core", {"rls", "reservoir", "metrics", "targets", "validation", "state", "seeding", "ops",
-              "registry", "protocols", "iosys", "interconnect", "plotting"}),
+              "registry", "protocols", "iosys", "plotting", "_version"}),
     ("plants", {"plants"}),
     ("controllers", {"controllers"}),
     ("simulate", {"simulate"}),
     ("procedures", {"procedures"}),
-    ("compare", {"compare", "experiments", "tuning"}),
+    ("compare", {"compare", "tuning"}),
     ("cli", {"cli"}),
 ]
 """The layers, lowest first, by the first name of a module under ``ideomotor_ctrl``."""
@@ -55,23 +55,7 @@ THIRD_PARTY: dict[str, tuple[str, ...]] = {
 
 # What modules being rewritten by others still do (issue 27).  Empty it at integration: each
 # entry that no longer happens fails test_known_violations_still_happen.
-KNOWN_VIOLATIONS: set[tuple] = {
-    # the deprecated re-export of procedures.pid_tuning, kept while experiments/ imports it.
-    ("upward", "ideomotor_ctrl.controllers.pid_tuning", "ideomotor_ctrl.procedures.pid_tuning"),
-    # compare/scenario.py and compare/runner.py import each other.
-    ("cycle", ("ideomotor_ctrl.compare.runner", "ideomotor_ctrl.compare.scenario")),
-    # experiments/ and tuning.py import each other (experiments/ leaves the package).
-    ("cycle", ("ideomotor_ctrl.experiments", "ideomotor_ctrl.experiments.quality",
-               "ideomotor_ctrl.tuning")),
-    # the cli reaches its commands through import strings only.
-    ("by-string", "ideomotor_ctrl.cli", "ideomotor_ctrl.compare.commands"),
-    ("by-string", "ideomotor_ctrl.cli", "ideomotor_ctrl.experiments"),
-    ("by-string", "ideomotor_ctrl.cli", "ideomotor_ctrl.tuning"),
-    # so does the `reproduce` command of experiments/ (which leaves the package).
-    ("by-string", "ideomotor_ctrl.experiments", "ideomotor_ctrl.experiments.heating_tank"),
-    ("by-string", "ideomotor_ctrl.experiments", "ideomotor_ctrl.experiments.paper_random"),
-    ("by-string", "ideomotor_ctrl.experiments", "ideomotor_ctrl.experiments.quality"),
-}
+KNOWN_VIOLATIONS: set[tuple] = set()
 """Violations known at the time of writing, each with why it is there."""
 
 _MODULE_NAME = re.compile(r"^ideomotor_ctrl(\.\w+)+$")
@@ -116,14 +100,27 @@ def _docstrings(tree: ast.AST) -> set[int]:
     return ids
 
 
+def _type_checking_only(tree: ast.AST) -> set[int]:
+    """Ids of the import statements under ``if TYPE_CHECKING:``: for annotations only, never run,
+    so they make no cycle."""
+    ids = set()
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.If) and isinstance(node.test, ast.Name)
+                and node.test.id == "TYPE_CHECKING"):
+            ids |= {id(inner) for stmt in node.body for inner in ast.walk(stmt)}
+    return ids
+
+
 def imports_of(module: str, source: str) -> list[tuple[str, str]]:
     """``(kind, imported)`` for every import in ``source`` of ``module``: kind ``"import"`` (a
     statement, at any depth) or ``"by-string"`` (a string literal naming a package module);
     imported names are absolute, the package's resolved to a module where one is named."""
     tree = ast.parse(source)
-    skip = _docstrings(tree)
+    skip = _docstrings(tree) | _type_checking_only(tree)
     found = []
     for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
         if isinstance(node, ast.Import):
             found += [("import", alias.name) for alias in node.names]
         elif isinstance(node, ast.ImportFrom):

@@ -107,12 +107,10 @@ def test_a_moving_reference_needs_the_look_ahead_and_every_move_free():
 
 
 def test_the_oscillators_unstable_zero_needs_the_long_criterion():
-    from ideomotor_ctrl.experiments.paper_random import NEPSAC_CRITERION
-
     plant = LinearOscillator()  # y's zero at z = 1.045: a short criterion inverts it
     short = ic.simulate(plant, NEPSAC.for_tracking(plant, horizon=30), ic.targets.sine(), 600)
     assert not short.finished
-    long = NEPSAC.for_tracking(plant, **NEPSAC_CRITERION["linear-oscillator"])
+    long = NEPSAC.for_tracking(plant, horizon=149, lam=1.0)  # as random-networks.toml
     run = ic.simulate(plant, long, ic.targets.sine(), 600)
     assert run.finished and run.mae(last=100) < 0.05
 

@@ -7,7 +7,7 @@ Teaching example (run by ``tests/test_examples.py``)::
 1. The loop: the random network ``rnn-oscillatory`` (the paper's Fig. 3 plant), a first-order
    sensor filter (``1 / (s + 1)``, one tick's time constant, sampled with
    ``control.sample_system``), a step input disturbance
-   (:func:`ideomotor_ctrl.interconnect.step_signal`) and the IDRNN, all python-control blocks
+   (:func:`ideomotor_ctrl.iosys.step_signal`) and the IDRNN, all python-control blocks
    joined by :func:`ideomotor_ctrl.closed_loop`.  The IDRNN sees only the filtered
    measurement and learns online, inside ``control.input_output_response``.
 2. Which IDRNN: the sampled sensor answers ``y[k]`` only at ``k + 1`` (``sample_system``
@@ -37,7 +37,7 @@ import control
 import numpy as np
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.interconnect import reference_input, step_signal
+from ideomotor_ctrl.iosys import reference_input, step_signal
 
 STEPS, CHUNK, DISTURBANCE_AT, DISTURBANCE = 3000, 500, 2000, 0.2
 DELAY = 2  # the sensor adds a tick: the delayed form (0 is Algorithm 2): see the docstring

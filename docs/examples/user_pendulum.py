@@ -23,7 +23,7 @@ import control
 import numpy as np
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.interconnect import reference_input
+from ideomotor_ctrl.iosys import reference_input
 
 G, DAMPING, DT = 9.81, 0.5, 0.05
 

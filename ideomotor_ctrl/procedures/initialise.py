@@ -48,9 +48,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..controllers.idrnn.steps import perception
 from ..simulate import SimulationResult, simulate
 from ..validation import check_int, check_real
-from ..controllers.idrnn.steps import perception
 
 
 @dataclass
