@@ -13,12 +13,11 @@ Examples
 """
 
 from . import metrics, plants, procedures, rls, targets
+from ._version import __version__ as __version__
 from .controllers import DRA, IDRNN, PID
 from .controllers.base import Controller, ControllerFault
 from .iosys import closed_loop
 from .simulate import SimulationResult, simulate, single_blas_thread
-
-__version__ = "0.1.0"
 
 
 def __getattr__(name: str):

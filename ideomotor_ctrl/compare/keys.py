@@ -27,7 +27,7 @@ from __future__ import annotations
 import hashlib
 import json
 
-from .. import __version__
+from .._version import __version__
 
 #: Bump this integer in the commit that changes results on purpose (a new default, a fixed
 #: bug in a controller or a metric): every stored run and every committed report becomes
