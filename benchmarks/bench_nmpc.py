@@ -1,6 +1,6 @@
 """Time per tick of NEPSAC and of the Ipopt NMPC on the heating tank (a benchmark, not a test).
 
-Set-point steps between 28 and 42 degC (PLANTS.md section 5), horizon ``N2`` covering the
+Set-point steps between 28 and 42 degC (docs/plants.rst section 5), horizon ``N2`` covering the
 longest transport delay (at the minimum flow) plus the tank's time constant at the initial
 flow, ``Nu = 3``.  Prints the median and 95th percentile of the controller's time per tick,
 the mean iterations per tick, the failures, the tracking error, and the time of a reference

@@ -29,7 +29,7 @@ def test_random_rnn_equation_and_seed():
 
 def test_regimes_of_the_parameters():
     kinds = [ic.plants.regime(ic.plants.make("rnn-diverging", seed=s)) for s in range(10)]
-    assert kinds.count("diverging") >= 7  # PAPER-NOTES item 10: 18 of 20
+    assert kinds.count("diverging") >= 7  # the paper's reading 10 (docs/readings.rst): 18 of 20
     kinds = [ic.plants.regime(ic.plants.make("rnn-converging", seed=s)) for s in range(10)]
     assert "converging" in kinds
 

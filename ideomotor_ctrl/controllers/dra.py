@@ -1,7 +1,7 @@
 """The double reservoir architecture (DRA) of Waegeman, wyffels and Schrauwen (2012, TNNLS 23(10)).
 
 The paper compares the IDRNN with it on the heating tank; its full text is not available here,
-so this follows PLANTS.md section 4.  Two reservoirs with the same fixed weights (drawn once,
+so this follows docs/plants.rst section 4.  Two reservoirs with the same fixed weights (drawn once,
 shared), each the leaky tanh reservoir of the paper's equation (1)
 (:class:`~ideomotor_ctrl.reservoir.Reservoir`), and one linear read-out ``W`` (``n_u x n_r``)
 on the reservoir state ``v``:
@@ -15,8 +15,8 @@ on the reservoir state ``v``:
 
 The reference is needed ``delta`` ticks ahead: the controller declares ``preview = delta`` and
 :func:`~ideomotor_ctrl.simulate.simulate` gives it ``r[k + delta]``.  ``delta`` must cover the
-plant's dead time plus part of its response (PLANTS.md: on the heating tank ``delta = 10``,
-shorter than the 12 to 15-tick delay at low flows, latched the flow at a limit).
+plant's dead time plus part of its response (docs/plants.rst section 4: on the heating tank
+``delta = 10``, shorter than the 12 to 15-tick delay at low flows, latched the flow at a limit).
 
 One tick ``k`` (order ours; the source is not available): store ``y[k]``; advance the training
 reservoir with ``[y[k - delta], y[k]]``; once ``k >= delta``, one RLS step towards the applied
@@ -39,8 +39,8 @@ algorithm (``idrnn.BY_ALGORITHM``), the DRA takes Algorithm 3's ``kappa`` and Al
 ``sigma`` (screened) and ``tau`` (0.15: on the heating tank its median index was 1.57 against
 2.44 at the paper's 0.1: ``comparisons/heating-tank/summary.csv`` at commits abd840c and
 905fc5a).  ``delta``, ``lam`` and ``mu`` default to
-the paper's heating-tank values (20, 0.9999, 1e-6).  PLANTS.md's measurements with these
-values: the DRA controls the tank quickly, then slowly deteriorates (mu = 1e-6 lets ``P`` grow
+the paper's heating-tank values (20, 0.9999, 1e-6).  With these values (docs/plants.rst
+section 4) the DRA controls the tank quickly, then slowly deteriorates (mu = 1e-6 lets ``P`` grow
 toward ``(1 - lambda) / mu`` and the read-out with it); ``mu = 1e-3`` removed that.
 
 Examples
@@ -94,7 +94,7 @@ DEFAULTS = {
 
 
 class DRA(StatefulController):
-    """Double reservoir architecture controller (Waegeman et al. 2012; PLANTS.md section 4).
+    """Double reservoir architecture controller (Waegeman et al. 2012; docs/plants.rst section 4).
 
     Parameters
     ----------

@@ -2,7 +2,7 @@
 
 EPSAC / NEPSAC (De Keyser, *Model based predictive control for linear systems*, UNESCO EOLSS
 2003; De Keyser and Ionescu, "The disturbance model in model based predictive control", IEEE CCA
-2003), as PLANTS.md section 5 fixes it (the original texts are not available here):
+2003), as docs/plants.rst section 5 fixes it (the original texts are not available here):
 
 - Model.  The controller simulates the plant's equations (:func:`casadi_functions`: the same
   code as the plant, dead time included, since the plant's state holds it) in parallel with the
@@ -224,15 +224,12 @@ class NEPSAC(StatefulController):
         move that reaches one of them free (``Nu = horizon + 1``) and ``look_ahead``.
 
         A moving reference needs both: held over the horizon it is late, and with few free
-        moves, then held (``Nu = 3``, the set-point form of PLANTS.md), the plan cannot
-        follow it within the horizon even when it is known (on the paper's sine, each alone
+        moves, then held (``Nu = 3``, the set-point form of docs/plants.rst section 5), the plan
+        cannot follow it within the horizon even when it is known (on the paper's sine, each alone
         leaves an error above 0.01 where both leave one below 1e-5:
         ``test_a_moving_reference_needs_the_look_ahead_and_every_move_free``).
-        ``reproduce random-networks`` ran NEPSAC held with 3 moves up to commit 427c43e, and
-        with the plant as its model it tracked the sine far worse than the model-free
-        controllers; its NEPSAC row is now this form.
-        A plant with an unstable zero needs a horizon far past it (``NEPSAC_CRITERION`` of
-        :mod:`~ideomotor_ctrl.experiments.paper_random`).
+        A plant with an unstable zero needs a horizon far past it (``horizon=149, lam=1`` on
+        the linear oscillator, as ``comparisons/random-networks.toml`` runs it).
 
         Examples
         --------

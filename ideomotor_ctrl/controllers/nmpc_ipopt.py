@@ -8,11 +8,11 @@ The problem is built once with ``casadi.Opti`` and turned into a parametric func
 (``Opti.to_function``) whose inputs are the parameters (model state, target, previous input)
 and the initial guess; each tick warm-starts it from the previous solution shifted by one tick.
 
-PLANTS.md: with *every* move free, Ipopt stalled on about 10 % of heating-tank ticks (the
-output has kinks where the pipe-exit instant crosses a tick boundary); the NEPSAC input
-structure (few free moves) is kept here for that reason and so that the two forms solve the
-same problem.  A tick whose Ipopt run does not report success applies the previous input
-(as NEPSAC does) and is counted in ``failures``.
+Measured (docs/plants.rst section 5): with *every* move free, Ipopt stalled on about 10 % of
+heating-tank ticks (the output has kinks where the pipe-exit instant crosses a tick
+boundary); the NEPSAC input structure (few free moves) is kept here for that reason and so that
+the two forms solve the same problem.  A tick whose Ipopt run does not report success applies
+the previous input (as NEPSAC does) and is counted in ``failures``.
 """
 
 from __future__ import annotations
