@@ -8,6 +8,15 @@ controller reads the normalised ``y[k]`` and ``r[k + preview]`` and answers ``u[
 applied.  Results are in physical units.  A time-varying plant (``plant.time_varying``) is given
 the time ``t = k dt`` of each tick, as ``control.input_output_response`` gives it.
 
+Faults end the run and keep the data of the ticks before: a non-finite action, or a non-finite
+controller state (its ``state.flat``, checked every ``state_check_every`` ticks and at the end),
+is ``"controller-fault"`` with the tick and the first non-finite quantity; a plant that raises
+is ``"plant-error"``, a controller that raises ``"controller-error"``, both with the tick and
+the message; a :class:`~ideomotor_ctrl.controllers.base.ControllerFault` carrying a ``status``
+(such as ``"solver-failed"``) ends the run with that status.  Before anything is allocated the
+controller's declared signal counts (``n_y``, ``n_u``) are checked against the plant's, and a run
+whose arrays could not fit in memory is refused.
+
 BLAS threads.  The products of a tick are small (100 x 100 for the default IDRNN), and BLAS
 threads only contend on them: ``simulate`` runs with one BLAS thread (``threadpoolctl``) unless
 told otherwise (``blas_threads``), and :func:`single_blas_thread` does the same for any block of
@@ -24,6 +33,7 @@ Examples
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
@@ -34,9 +44,12 @@ import numpy as np
 from . import metrics
 from .controllers.base import ControllerFault
 from .targets import as_array
-from .validation import check_int
+from .validation import check_int, check_real
 
-STATUSES = ("finished", "diverged", "invalid-measurement", "controller-fault")
+STATUSES = ("finished", "diverged", "invalid-measurement", "controller-fault", "plant-error",
+            "controller-error", "solver-failed")
+STATE_CHECK_EVERY = 100
+"""Ticks between two checks of the controller's whole state for non-finite values."""
 
 
 @dataclass
@@ -53,7 +66,9 @@ class SimulationResult:
     signals : dict of str to ndarray
         Recorded internal signals of the controller.
     status : str
-        ``"finished"``, ``"diverged"``, ``"invalid-measurement"`` or ``"controller-fault"``.
+        One of :data:`STATUSES` (``"finished"``, ``"diverged"``, ``"invalid-measurement"``,
+        ``"controller-fault"``, ``"plant-error"``, ``"controller-error"``, or a status of the
+        controller's own fault such as ``"solver-failed"``).
     end_tick : int
         Ticks run; for a run that did not finish, the tick at which it ended.
     message : str
@@ -192,7 +207,8 @@ def single_blas_thread():
 
 def simulate(plant, controller, reference, steps: int, *, x0=None, record: Iterable[str] = (),
              record_states: bool = False, scaled: bool = True, divergence: float = 1e6,
-             blas_threads: int | None = 1) -> SimulationResult:
+             blas_threads: int | None = 1,
+             state_check_every: int = STATE_CHECK_EVERY) -> SimulationResult:
     """Run ``controller`` on ``plant`` for ``steps`` ticks following ``reference``.
 
     Parameters
@@ -218,25 +234,107 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
         A measurement larger than this in magnitude ends the run as ``"diverged"``.
     blas_threads : int or None
         BLAS threads during the run (default 1, ``>= 1``); ``None`` leaves them as they are.
+    state_check_every : int
+        Ticks between checks of the controller's ``state.flat`` for non-finite values (default
+        100, ``>= 1``; also checked after the last tick).
 
     Returns
     -------
     SimulationResult
     """
-    if steps < 0 or int(steps) != steps:
-        raise ValueError(f"steps={steps!r} must be a non-negative integer")
-    steps = int(steps)
-    if not np.isfinite(divergence) or divergence <= 0:
-        raise ValueError(f"divergence={divergence!r} must be a finite positive number")
+    steps = _check_steps(steps)
+    divergence = check_real("divergence", divergence, low=0.0, low_open=True)
     if blas_threads is not None:
         blas_threads = check_int("blas_threads", blas_threads, low=1)
+    every = check_int("state_check_every", state_check_every, low=1)
+    if isinstance(record, str):
+        raise TypeError(f"record={record!r} must be an iterable of signal names, not a string "
+                        f"(write record=[{record!r}])")
+    wanted = tuple(record)
+    bad = [w for w in wanted if not isinstance(w, str)]
+    if bad:
+        raise TypeError(f"record={list(wanted)!r} must hold signal names (str): got {bad!r}")
+    preview = _check_preview(getattr(controller, "preview", 0))
+    _check_signal_counts(plant, controller)
+    _check_memory(plant, steps, preview, record_states, len(wanted))
     with _blas(blas_threads):
-        return _run(plant, controller, reference, steps, x0, tuple(record), record_states,
-                    scaled, divergence)
+        return _run(plant, controller, reference, steps, x0, wanted, record_states,
+                    scaled, divergence, every, preview)
 
 
-def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled, divergence):
-    preview = int(getattr(controller, "preview", 0) or 0)
+def _check_steps(steps) -> int:
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer | float | np.floating):
+        raise TypeError(f"steps={steps!r} must be a non-negative integer, not "
+                        f"{type(steps).__name__}")
+    if not np.isfinite(steps) or steps < 0 or int(steps) != steps:
+        raise ValueError(f"steps={steps!r} must be a non-negative integer")
+    return int(steps)
+
+
+def _check_preview(preview) -> int:
+    preview = preview or 0
+    if isinstance(preview, bool) or int(preview) != preview or preview < 0:
+        raise ValueError(f"the controller's preview={preview!r} must be a non-negative integer")
+    return int(preview)
+
+
+def _check_signal_counts(plant, controller) -> None:
+    """The controller's declared ``n_y`` and ``n_u`` (where it declares them) must be the
+    plant's."""
+    for attr, what in (("n_y", "outputs"), ("n_u", "inputs")):
+        declared = getattr(controller, attr, None)
+        if declared is None or isinstance(declared, property):
+            continue
+        have = int(getattr(plant, attr))
+        if int(declared) != have:
+            raise ValueError(f"{type(controller).__name__} has {attr}={int(declared)} but plant "
+                             f"{plant.name!r} has {have} {what}: make the controller with "
+                             f"{attr}={have} (or for_plant(plant) where it has one)")
+
+
+def _available_memory() -> int:
+    """Bytes of memory available to this process (MemAvailable, else physical memory)."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - platforms without sysconf
+        return 2**63
+
+
+def _check_memory(plant, steps, preview, record_states, n_signals) -> None:
+    """Refuse a run whose recorded arrays (y, u, r, states, one float per recorded signal at
+    the least) exceed the memory available, before anything is allocated."""
+    per_tick = plant.n_y + plant.n_u + plant.n_y + (plant.n_x if record_states else 0)
+    per_tick += n_signals
+    need = 8 * (steps + preview) * per_tick
+    have = _available_memory()
+    if need > have:
+        raise ValueError(f"steps={steps} needs at least {need / 2**30:.3g} GiB for its recorded "
+                         f"arrays, more than the {have / 2**30:.3g} GiB available: run fewer "
+                         "steps")
+
+
+def _state_fault(controller) -> str | None:
+    """The first non-finite part of the controller's state, or None (all finite or no state)."""
+    state = getattr(controller, "state", None)
+    flat = getattr(state, "flat", None)
+    if not isinstance(flat, np.ndarray) or np.isfinite(flat).all():
+        return None
+    for name, part in getattr(state, "slices", {}).items():
+        values = flat[part]
+        if not np.isfinite(values).all():
+            return f"{name} = {values[~np.isfinite(values)][0]}"
+    return "state"
+
+
+def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled, divergence,
+         every, preview):
     R = as_array(reference, steps + preview)
     n_r = R.shape[1]
     scaling = plant.scaling
@@ -255,7 +353,11 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
     tick = 1.0 if plant.dt is True else float(plant.dt)
     status, message, k = "finished", "", steps
     for k in range(steps):  # noqa: B007 (k is the end tick)
-        y = plant.output(x, t=k * tick) if clock else plant.output(x)
+        try:
+            y = plant.output(x, t=k * tick) if clock else plant.output(x)
+        except Exception as exc:  # noqa: BLE001 - any plant failure ends the run, data kept
+            status, message = "plant-error", f"plant output raised {_describe(exc)} at tick {k}"
+            break
         if not np.isfinite(y).all() or not np.isfinite(x).all():
             status, message = "invalid-measurement", f"non-finite measurement {y} at tick {k}"
             break
@@ -267,11 +369,23 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
         try:
             un = np.asarray(controller.step(yn, Rn[k + preview]), dtype=float)
         except ControllerFault as exc:
-            status, message = "controller-fault", str(exc)
+            status = getattr(exc, "status", None)
+            status = status if isinstance(status, str) and status else "controller-fault"
+            message = str(exc)
+            break
+        except Exception as exc:  # noqa: BLE001 - any controller failure ends the run, data kept
+            status = "controller-error"
+            message = f"controller step raised {_describe(exc)} at tick {k}"
             break
         if un.size != plant.n_u or not np.isfinite(un).all():
             status, message = "controller-fault", f"controller returned u={un} at tick {k}"
             break
+        if (k + 1) % every == 0 or k + 1 == steps:
+            fault = _state_fault(controller)
+            if fault is not None:
+                status = "controller-fault"
+                message = f"non-finite controller state {fault} at tick {k}"
+                break
         u = plant.saturate(scaling.u_offset + scaling.u_scale * un if scaled else un.ravel())
         Y[k], U[k] = y, u
         if X is not None:
@@ -281,7 +395,12 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
             names = current if wanted == ("all",) else wanted
             for name in names:
                 sig.setdefault(name, []).append(np.array(current.get(name, np.nan), float))
-        x = plant.update(x, u, t=k * tick) if clock else plant.update(x, u)
+        try:
+            x = plant.update(x, u, t=k * tick) if clock else plant.update(x, u)
+        except Exception as exc:  # noqa: BLE001 - any plant failure ends the run, data kept
+            status, message = "plant-error", f"plant update raised {_describe(exc)} at tick {k}"
+            k += 1  # tick k was recorded
+            break
     else:
         k = steps
     n = k
@@ -291,6 +410,11 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
         y=Y[:n], u=U[:n], r=R[:n], x=None if X is None else X[:n], signals=signals,
         status=status, end_tick=n, message=message, steps=steps, dt=plant.dt,
         plant=plant.name, controller=type(controller).__name__)
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else ''}".rstrip(": ")
 
 
 def _to_physical(controller, name, values, scaling, scaled):
