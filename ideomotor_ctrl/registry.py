@@ -6,6 +6,11 @@ is made from these resolved parameters (:mod:`ideomotor_ctrl.compare.keys`).  Wi
 :meth:`Registry.resolve` binds the given parameters over the defaults of the factory's
 signature (``seed`` and ``plant`` left out).
 
+A parameter the entry does not take is a ``ValueError`` that lists the ones it takes: those of
+the factory's signature, or, for a factory that passes ``**params`` on to a class, of the
+classes it refers to (``PID``, ``IDRNN``), or those given to :meth:`Registry.register` as
+``parameters``.
+
 Examples
 --------
 >>> reg = Registry("widget")
@@ -14,16 +19,22 @@ Examples
 ('unit', 3, {'size': 2})
 >>> reg.resolve("unit", {"size": 2})
 {'size': 2}
+>>> reg.register("fixed", lambda seed=None, size=1: size, "a test entry")
+>>> reg.make("fixed", sise=2)
+Traceback (most recent call last):
+...
+ValueError: widget 'fixed' has no parameter 'sise' (did you mean 'size'?): allowed ['size']
 >>> reg.make("other")
 Traceback (most recent call last):
 ...
-ValueError: widget 'other' is unknown: choose one of ['unit']
+ValueError: widget 'other' is unknown: choose one of ['fixed', 'unit']
 """
 
 from __future__ import annotations
 
+import difflib
 import inspect
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 Resolver = Callable[[dict, object], dict]
 NOT_PARAMETERS = ("seed", "plant")
@@ -42,9 +53,11 @@ class Registry:
         self.kind = kind
         self._entries: dict[str, tuple[Callable, str]] = {}
         self._resolvers: dict[str, Resolver | None] = {}
+        self._parameters: dict[str, tuple[str, ...] | None] = {}
 
     def register(self, name: str, factory: Callable, description: str = "", *,
-                 resolve: Resolver | None = None) -> None:
+                 resolve: Resolver | None = None,
+                 parameters: Iterable[str] | None = None) -> None:
         """Add ``factory`` under ``name`` (replacing an entry of that name).
 
         Parameters
@@ -58,12 +71,16 @@ class Registry:
         resolve : callable, optional
             ``resolve(params, plant) -> dict``: every parameter the factory runs with for the
             given ``params`` on ``plant`` (``None`` where no plant is known).
+        parameters : iterable of str, optional
+            The parameter names the factory takes, where its signature does not say them (a
+            factory with ``**params``); default: found from the factory (module docstring).
         """
         if resolve is not None and not callable(resolve):
             raise TypeError(f"resolve={resolve!r} must be a callable (params, plant) -> dict "
                             "or None")
         self._entries[name] = (factory, description)
         self._resolvers[name] = resolve
+        self._parameters[name] = None if parameters is None else tuple(parameters)
 
     def names(self) -> list[str]:
         """Registered names, in registration order."""
@@ -83,6 +100,40 @@ class Registry:
         """The factory of ``name`` (to inspect which keywords it accepts)."""
         return self._entry(name)[0]
 
+    def parameters(self, name: str) -> list[str] | None:
+        """The parameter names ``name`` takes (without ``seed`` and ``plant``), sorted; None
+        when they cannot be known (a factory whose ``**params`` go to an unknown callee).
+
+        Examples
+        --------
+        >>> from ideomotor_ctrl.controllers import _CONTROLLERS
+        >>> "kp" in _CONTROLLERS.parameters("pid")
+        True
+        """
+        factory, _ = self._entry(name)
+        given = self._parameters.get(name)
+        if given is not None:
+            return sorted(given)
+        return _parameters_of(factory)
+
+    def check_params(self, name: str, params) -> None:
+        """Raise a ``ValueError`` listing the allowed names when ``params`` holds a name the
+        entry does not take (nothing when they cannot be known)."""
+        allowed = self.parameters(name)
+        if allowed is None:
+            return
+        unknown = [k for k in params if k not in allowed and k not in NOT_PARAMETERS]
+        if unknown:
+            raise ValueError(self._unknown_message(name, unknown, allowed))
+
+    def _unknown_message(self, name: str, unknown: list[str], allowed: list[str]) -> str:
+        first = unknown[0]
+        close = difflib.get_close_matches(first, allowed, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        what = (f"parameter {first!r}" if len(unknown) == 1
+                else f"parameters {sorted(unknown)}")
+        return f"{self.kind} {name!r} has no {what}{hint}: allowed {allowed}"
+
     def resolve(self, name: str, params: dict, plant=None) -> dict:
         """Every parameter ``name`` runs with for ``params`` (on ``plant``).
 
@@ -90,6 +141,7 @@ class Registry:
         signature (without ``seed`` and ``plant``) updated by ``params``.
         """
         factory, _ = self._entry(name)
+        self.check_params(name, params)
         resolver = self._resolvers.get(name)
         if resolver is not None:
             out = resolver(dict(params), plant)
@@ -112,5 +164,55 @@ class Registry:
         return defaults | dict(params)
 
     def make(self, name: str, seed=None, **params):
-        """Make ``name`` with ``seed`` and ``params``."""
-        return self._entry(name)[0](seed=seed, **params)
+        """Make ``name`` with ``seed`` and ``params`` (an unknown parameter: ``ValueError``)."""
+        factory = self._entry(name)[0]
+        self.check_params(name, params)
+        try:
+            return factory(seed=seed, **params)
+        except TypeError as exc:
+            text = str(exc)
+            if "unexpected keyword argument" not in text:
+                raise
+            bad = text.rsplit("argument", 1)[-1].strip().strip("'\"")
+            allowed = self.parameters(name)
+            listed = f": allowed {allowed}" if allowed is not None else ""
+            raise ValueError(f"{self.kind} {name!r} has no parameter {bad!r}{listed}") from None
+
+
+def _named_parameters(func) -> tuple[set[str], bool]:
+    """Keyword names of ``func`` (without ``self``, ``seed``, ``plant``) and whether it also
+    takes ``**kwargs``."""
+    try:
+        sig = inspect.signature(func)
+    except (TypeError, ValueError):
+        return set(), True
+    names, var = set(), False
+    for pname, param in sig.parameters.items():
+        if param.kind is param.VAR_KEYWORD:
+            var = True
+        elif param.kind is not param.VAR_POSITIONAL and pname not in ("self", *NOT_PARAMETERS):
+            names.add(pname)
+    return names, var
+
+
+def _parameters_of(factory) -> list[str] | None:
+    """The names ``factory`` takes: its signature's, and where it passes ``**params`` on, those
+    of the classes it refers to (closure or globals); None when that leaves them unknown."""
+    names, var = _named_parameters(factory)
+    if not var:
+        return sorted(names)
+    try:
+        refs = inspect.getclosurevars(factory)
+    except (TypeError, ValueError):
+        return None
+    classes = [v for v in (*refs.nonlocals.values(), *refs.globals.values())
+               if inspect.isclass(v)]
+    if not classes:
+        return None
+    for cls in classes:
+        more, cls_var = _named_parameters(cls.__init__)
+        declared = getattr(cls, "PARAMETERS", None)
+        if cls_var and declared is None:
+            return None
+        names |= more | set(declared or ())
+    return sorted(names)

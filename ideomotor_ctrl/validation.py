@@ -31,7 +31,9 @@ def check_real(
     allow_inf: bool = False,
 ) -> float:
     """Return ``value`` as a float if it is a finite real (or, with ``allow_inf``, an
-    infinite one) inside the given interval."""
+    infinite one) inside the given interval; a string or a boolean is refused."""
+    if isinstance(value, str | bytes):
+        raise ValueError(f"{name}={value!r} is not a real number (a string: give a number)")
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -59,6 +61,64 @@ def check_int(name: str, value: int, *, low: int | None = None, high: int | None
     return v
 
 
+def check_bool(name: str, value) -> bool:
+    """Return ``value`` if it is a boolean (``bool`` or ``numpy.bool_``); anything else,
+    strings such as ``"False"`` and the integers 0 and 1 included, is a ``TypeError``.
+
+    Examples
+    --------
+    >>> check_bool("learn", False)
+    False
+    >>> check_bool("learn", "False")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    TypeError: learn='False' is not a boolean: allowed True or False ...
+    """
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    raise TypeError(f"{name}={value!r} is not a boolean: allowed True or False (true or false "
+                    "in TOML and on the command line)")
+
+
+def check_indices(name: str, value, *, size: int | None = None) -> tuple[int, ...]:
+    """Return ``value`` as a tuple of distinct integers in ``[0, size)`` (``size`` None: any
+    non-negative); floats, booleans and strings are a ``TypeError``.
+
+    Examples
+    --------
+    >>> check_indices("controlled", [0, 2], size=3)
+    (0, 2)
+    >>> check_indices("controlled", [0.7])
+    Traceback (most recent call last):
+    ...
+    TypeError: controlled=[0.7] must hold integers only: got 0.7
+    """
+    if isinstance(value, str | bytes) or not hasattr(value, "__iter__"):
+        raise TypeError(f"{name}={value!r} must be a sequence of integers")
+    items = list(value)
+    for i in items:
+        if isinstance(i, bool | np.bool_) or not isinstance(i, int | np.integer):
+            raise TypeError(f"{name}={value!r} must hold integers only: got {i!r}")
+    out = tuple(int(i) for i in items)
+    high = "" if size is None else f", {size - 1}"
+    if len(set(out)) != len(out) or any(i < 0 or (size is not None and i >= size) for i in out):
+        raise ValueError(f"{name}={value!r} must be distinct indices in [0{high}]")
+    return out
+
+
+def parse_bool_text(text: str) -> bool | str:
+    """``true``/``false`` (any case, as typed on a command line) as booleans; other text
+    unchanged.
+
+    Examples
+    --------
+    >>> parse_bool_text("False"), parse_bool_text("TRUE"), parse_bool_text("0.7")
+    (False, True, '0.7')
+    """
+    low = text.strip().lower()
+    return {"true": True, "false": False}.get(low, text)
+
+
 def check_choice(name: str, value: str, choices: Sequence[str]) -> str:
     """Return ``value`` if it is one of ``choices``."""
     if value not in choices:
@@ -69,7 +129,12 @@ def check_choice(name: str, value: str, choices: Sequence[str]) -> str:
 def check_array(
     name: str, value, shape: tuple[int, ...] | None = None, *, allow_inf: bool = False
 ) -> np.ndarray:
-    """Return ``value`` as a float64 array of the given shape with finite entries."""
+    """Return ``value`` as a float64 array of the given shape with finite entries (strings
+    refused)."""
+    if isinstance(value, str | bytes):
+        raise ValueError(f"{name} is not a numeric array: {value!r}")
+    if np.asarray(value).dtype.kind in "USV":
+        raise ValueError(f"{name} is not a numeric array (it holds text): {value!r}")
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError):

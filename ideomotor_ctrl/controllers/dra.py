@@ -62,7 +62,7 @@ import numpy as np
 from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
-from ..validation import check_array, check_choice, check_int, check_real
+from ..validation import check_array, check_bool, check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
 from .idrnn.config import BY_ALGORITHM, PRESETS
 
@@ -140,7 +140,7 @@ class DRA(StatefulController):
                             f"allowed {sorted(DEFAULTS)}")
         p = DEFAULTS | params
         self.seed = seed
-        self.learn = bool(learn)
+        self.learn = check_bool("learn", learn)
         self.delay = check_int("delay", p["delay"], low=1)
         self.preview = self.delay
         self.n_y = check_int("n_y", n_y, low=1)
@@ -150,7 +150,7 @@ class DRA(StatefulController):
         self.mu = check_real("mu", p["mu"], low=0.0)
         self.eta = check_real("eta", p["eta"], low=0.0, low_open=True)
         self.regularizer = check_choice("regularizer", p["regularizer"], rls.REGULARIZERS)
-        self.symmetrize = bool(p["symmetrize"])
+        self.symmetrize = check_bool("symmetrize", p["symmetrize"])
         check_choice("reservoir_scale", p["reservoir_scale"], SCALES)
         self.readout_init_std = check_real("readout_init_std", p["readout_init_std"], low=0.0)
         self.u_min = check_array("u_min", np.broadcast_to(p["u_min"], (self.n_u,)), allow_inf=True)
@@ -168,8 +168,8 @@ class DRA(StatefulController):
             sigma=p["sigma"], scale=p["reservoir_scale"], seed=rng, leak=p["leak"],
             tau=p["tau"], bias=p["bias"])
         self.n_r = self.reservoir.n_r
-        self.readout_inputs = bool(p["readout_inputs"])
-        self.readout_bias = bool(p["readout_bias"])
+        self.readout_inputs = check_bool("readout_inputs", p["readout_inputs"])
+        self.readout_bias = check_bool("readout_bias", p["readout_bias"])
         self.n_features = (self.n_r + 2 * self.n_y * self.readout_inputs
                            + int(self.readout_bias))
         self._readout0 = rng.normal(0.0, self.readout_init_std, (self.n_u, self.n_features))

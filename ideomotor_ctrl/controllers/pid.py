@@ -113,7 +113,7 @@ class PID(StatefulController):
             tt = math.sqrt(ti * td) if td > 0 else ti
             tt = max(tt, self.dt)
         self.tt = check_real("tt", tt, low=0.0, low_open=True)
-        if direction not in (1, -1):
+        if isinstance(direction, bool | str) or direction not in (1, -1):
             raise ValueError(f"direction={direction!r} is not allowed: choose 1 or -1")
         self.direction = int(direction)
         self.u0 = check_real("u0", u0)
@@ -217,6 +217,8 @@ class PID(StatefulController):
 
 
 def _limit(name: str, value) -> float:
+    if isinstance(value, bool | str | bytes):
+        raise ValueError(f"{name}={value!r} is not a real number: give a number or +-inf")
     try:
         v = float(value)
     except (TypeError, ValueError):
