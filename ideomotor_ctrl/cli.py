@@ -23,25 +23,85 @@ from .compare import commands
 COMMAND_MODULES = [commands, tuning]
 
 
+FORESEEABLE = (ValueError, TypeError, OSError, MemoryError)
+"""Errors the command line reports as one ``ideomotor-ctrl: error: ...`` line (bad input, a
+file that cannot be read or written, a run too large); ``--traceback`` shows them whole."""
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every registered subcommand."""
     parser = argparse.ArgumentParser(
         prog="ideomotor-ctrl",
         description="Model-free adaptive control with reservoir networks (IDRNN, DRA, baselines).")
+    parser.add_argument("--traceback", action="store_true",
+                        help="show the whole traceback of an error instead of one line")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in COMMAND_MODULES:
         module.add_command(sub)
     return parser
 
 
+def error_line(exc: BaseException) -> str:
+    """The one line the command prints for ``exc``.
+
+    Examples
+    --------
+    >>> error_line(PermissionError(13, "Permission denied", "/ro/out"))
+    "ideomotor-ctrl: error: Permission denied: '/ro/out'"
+    """
+    if isinstance(exc, OSError) and exc.strerror:
+        text = exc.strerror + (f": {str(exc.filename)!r}" if exc.filename else "")
+    elif isinstance(exc, MemoryError):
+        text = f"out of memory{': ' + str(exc) if str(exc) else ''} (run fewer steps or seeds)"
+    else:
+        text = str(exc) or type(exc).__name__
+    return "ideomotor-ctrl: error: " + " ".join(text.split())
+
+
+PARAM_FLAGS = ("-p", "--param", "--plant-param")
+
+
+def normalise_booleans(argv: list[str]) -> list[str]:
+    """``KEY=True``/``KEY=False`` (any case) after a parameter flag as TOML's ``true``/``false``,
+    so that ``-p symmetrize=False`` is the boolean and not the string ``"False"``.
+
+    Examples
+    --------
+    >>> normalise_booleans(["run", "a", "b", "-p", "symmetrize=False", "--param=learn=TRUE"])
+    ['run', 'a', 'b', '-p', 'symmetrize=false', '--param=learn=true']
+    """
+    out = list(argv)
+    for i, item in enumerate(out):
+        flag, eq, rest = item.partition("=")
+        if flag in PARAM_FLAGS[1:] and eq:
+            out[i] = f"{flag}={_lower_bool(rest)}"
+        elif i > 0 and out[i - 1] in PARAM_FLAGS:
+            out[i] = _lower_bool(item)
+    return out
+
+
+def _lower_bool(pair: str) -> str:
+    key, eq, value = pair.partition("=")
+    if eq and value.strip().lower() in ("true", "false"):
+        return f"{key}={value.strip().lower()}"
+    return pair
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status (2 for an error, 130 when interrupted)."""
+    argv = normalise_booleans(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (ValueError, FileNotFoundError) as exc:
-        print(f"ideomotor-ctrl: error: {exc}", file=sys.stderr)
+    except FORESEEABLE as exc:
+        if args.traceback:
+            raise
+        print(error_line(exc), file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("ideomotor-ctrl: interrupted (finished runs are stored; run again to resume)",
+              file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":
