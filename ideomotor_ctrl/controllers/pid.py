@@ -85,6 +85,7 @@ class PID(StatefulController):
     n_r = 1
     n_u = 1
     preview = 0
+    checkpoint_seed = False  # deterministic: the seed is not part of a checkpoint's fingerprint
     signal_units = {"p": None, "i": None, "d": None, "v": "u"}
 
     def __init__(self, kp: float = 1.0, ki: float = 0.0, kd: float = 0.0, *, dt: float = 1.0,
