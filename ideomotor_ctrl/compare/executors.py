@@ -10,7 +10,11 @@ only the runs in flight.
 ``process``
     :class:`concurrent.futures.ProcessPoolExecutor` with ``jobs`` workers, started with
     ``spawn`` (no state inherited from the parent; modules in the scenario's ``imports`` are
-    imported by the task itself).
+    imported by the task itself).  The workers end with their parent: each watches that its
+    parent is alive (:func:`watch_parent`, every 0.5 s) and exits when it is gone, a
+    ``SIGKILL`` of the parent included; they ignore ``SIGINT`` (a Ctrl-C reaches the whole
+    process group: the parent stops them); on ``SIGTERM``, ``SIGINT`` or any error the parent
+    cancels the pending runs and terminates the workers before it returns.
 ``dask``
     ``dask.distributed``: the scheduler at ``scheduler`` (an address such as
     ``tcp://10.0.0.5:8786``), or a ``LocalCluster`` on 127.0.0.1 started for the run with
@@ -29,8 +33,12 @@ Examples
 from __future__ import annotations
 
 import multiprocessing
+import os
+import signal
+import threading
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 
 from ..validation import check_choice, check_int
 from .runner import run_task
@@ -86,18 +94,84 @@ def _serial(tasks, jobs, scheduler, dask_processes):
         yield run_task(task)
 
 
+PARENT_POLL_SECONDS = 0.5
+"""How often a worker checks that its parent is still alive."""
+
+
+def watch_parent(parent: int, interval: float = PARENT_POLL_SECONDS) -> threading.Thread:
+    """Start a daemon thread that ends this process (``os._exit``) as soon as ``parent`` (a
+    PID) is no longer its parent: what the ``process`` executor's workers run first.
+
+    Examples
+    --------
+    >>> watch_parent(os.getppid(), interval=60).daemon
+    True
+    """
+    def watch() -> None:
+        event = threading.Event()
+        while not event.wait(interval):
+            if os.getppid() != parent:
+                os._exit(70)  # the parent is gone: nobody will read this worker's results
+
+    thread = threading.Thread(target=watch, name="watch-parent", daemon=True)
+    thread.start()
+    return thread
+
+
+def _worker_start(parent: int) -> None:
+    """Initializer of a worker: ignore SIGINT (the parent stops its workers), watch the parent."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    watch_parent(parent)
+
+
+@contextmanager
+def _sigterm_raises() -> Iterator[None]:
+    """Inside the block, SIGTERM raises ``SystemExit`` (so that the workers are stopped)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum, frame):
+        raise SystemExit(128 + signum)
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Cancel what is pending and terminate the workers (a run in flight is lost)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in processes:
+        if proc.is_alive():
+            proc.terminate()
+    for proc in processes:
+        proc.join(timeout=5)
+        if proc.is_alive():  # pragma: no cover - a worker stuck in C code ignoring SIGTERM
+            proc.kill()
+
+
 def _process(tasks, jobs, scheduler, dask_processes):
     if not tasks:
         return
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=ctx) as pool:
-        futures = [pool.submit(run_task, t) for t in tasks]
+    with _sigterm_raises():
+        pool = ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=ctx,
+                                   initializer=_worker_start, initargs=(os.getpid(),))
+        finished = False
         try:
+            futures = [pool.submit(run_task, t) for t in tasks]
             for fut in as_completed(futures):
                 yield fut.result()
+            finished = True
         finally:
-            for fut in futures:
-                fut.cancel()
+            if finished:
+                pool.shutdown(wait=True)
+            else:
+                _stop_pool(pool)
 
 
 def _dask(tasks, jobs, scheduler, dask_processes):
