@@ -6,10 +6,11 @@ is made from these resolved parameters (:mod:`ideomotor_ctrl.compare.keys`).  Wi
 :meth:`Registry.resolve` binds the given parameters over the defaults of the factory's
 signature (``seed`` and ``plant`` left out).
 
-A parameter the entry does not take is a ``ValueError`` that lists the ones it takes: those of
-the factory's signature, or, for a factory that passes ``**params`` on to a class, of the
-classes it refers to (``PID``, ``IDRNN``), or those given to :meth:`Registry.register` as
-``parameters``.
+A parameter the entry does not take is a ``ValueError`` that lists the ones it takes: those
+given to :meth:`Registry.register` as ``parameters``, else those of the factory's signature,
+checked before the factory is called; for a factory that passes ``**params`` on to a class, the
+class's ``TypeError`` becomes that ``ValueError``, listing the parameters of the class it names
+(``PID``, ``IDRNN``) where the factory refers to it.
 
 Examples
 --------
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import difflib
 import inspect
+import re
 from collections.abc import Callable, Iterable
 
 Resolver = Callable[[dict, object], dict]
@@ -100,9 +102,10 @@ class Registry:
         """The factory of ``name`` (to inspect which keywords it accepts)."""
         return self._entry(name)[0]
 
-    def parameters(self, name: str) -> list[str] | None:
+    def parameters(self, name: str, callee: str | None = None) -> list[str] | None:
         """The parameter names ``name`` takes (without ``seed`` and ``plant``), sorted; None
-        when they cannot be known (a factory whose ``**params`` go to an unknown callee).
+        when they cannot be known.  For a factory with ``**params``: those of the class it
+        refers to whose name is ``callee`` (or of the only class it refers to).
 
         Examples
         --------
@@ -114,11 +117,15 @@ class Registry:
         given = self._parameters.get(name)
         if given is not None:
             return sorted(given)
-        return _parameters_of(factory)
+        return _parameters_of(factory, callee)
 
     def check_params(self, name: str, params) -> None:
         """Raise a ``ValueError`` listing the allowed names when ``params`` holds a name the
-        entry does not take (nothing when they cannot be known)."""
+        entry does not take; only where they are known for sure (registered ``parameters``,
+        or a factory without ``**params``)."""
+        factory, _ = self._entry(name)
+        if self._parameters.get(name) is None and _named_parameters(factory)[1]:
+            return
         allowed = self.parameters(name)
         if allowed is None:
             return
@@ -144,7 +151,10 @@ class Registry:
         self.check_params(name, params)
         resolver = self._resolvers.get(name)
         if resolver is not None:
-            out = resolver(dict(params), plant)
+            try:
+                out = resolver(dict(params), plant)
+            except TypeError as exc:
+                raise self._as_unknown(name, exc) from None
             if not isinstance(out, dict):
                 raise TypeError(f"the resolve callable of {self.kind} {name!r} returned "
                                 f"{type(out).__name__}, not a dict")
@@ -170,13 +180,21 @@ class Registry:
         try:
             return factory(seed=seed, **params)
         except TypeError as exc:
-            text = str(exc)
-            if "unexpected keyword argument" not in text:
-                raise
-            bad = text.rsplit("argument", 1)[-1].strip().strip("'\"")
-            allowed = self.parameters(name)
-            listed = f": allowed {allowed}" if allowed is not None else ""
-            raise ValueError(f"{self.kind} {name!r} has no parameter {bad!r}{listed}") from None
+            raise self._as_unknown(name, exc) from None
+
+    def _as_unknown(self, name: str, exc: TypeError) -> Exception:
+        """A callee's "unexpected keyword argument" as the registry's ``ValueError`` listing
+        the allowed names; any other ``TypeError`` unchanged."""
+        text = str(exc)
+        found = re.search(r"(\w+)(?:\.__init__)?\(\) got an unexpected keyword argument "
+                          r"'(\w+)'", text)
+        if found is None:
+            return exc
+        callee, bad = found.groups()
+        allowed = self.parameters(name, callee)
+        if allowed is None:
+            return ValueError(f"{self.kind} {name!r} has no parameter {bad!r} ({text})")
+        return ValueError(self._unknown_message(name, [bad], allowed))
 
 
 def _named_parameters(func) -> tuple[set[str], bool]:
@@ -195,9 +213,10 @@ def _named_parameters(func) -> tuple[set[str], bool]:
     return names, var
 
 
-def _parameters_of(factory) -> list[str] | None:
+def _parameters_of(factory, callee: str | None = None) -> list[str] | None:
     """The names ``factory`` takes: its signature's, and where it passes ``**params`` on, those
-    of the classes it refers to (closure or globals); None when that leaves them unknown."""
+    of the class it refers to (closure or globals) named ``callee``, or of the only class it
+    refers to; None when that leaves them unknown."""
     names, var = _named_parameters(factory)
     if not var:
         return sorted(names)
@@ -207,7 +226,9 @@ def _parameters_of(factory) -> list[str] | None:
         return None
     classes = [v for v in (*refs.nonlocals.values(), *refs.globals.values())
                if inspect.isclass(v)]
-    if not classes:
+    if callee is not None:
+        classes = [c for c in classes if c.__name__ == callee]
+    if len(classes) != 1:
         return None
     for cls in classes:
         more, cls_var = _named_parameters(cls.__init__)

@@ -99,11 +99,14 @@ ideomotor_ctrl.compare.validate.ScenarioError: b: [scenario].steps: -1 must be a
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import importlib
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import tomllib
 
 from .. import controllers, plants
@@ -292,6 +295,10 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             paper=v.table(entry, "paper", where)))
         p = plant_specs[-1]
         room = p.steps - p.metrics["last"] - p.metrics["delay"]  # the last window's start
+        if room < 0:
+            v.fail(f"{where}.metrics.last", f"last={p.metrics['last']} (delay "
+                   f"{p.metrics['delay']}) is longer than the {p.steps}-tick run: allowed 1 to "
+                   f"{max(p.steps - p.metrics['delay'], 1)}")
         if p.metrics["settle"] and p.metrics["settle"] > room:
             v.fail(f"{where}.metrics.settle", f"{p.metrics['settle']} leaves no window of "
                    f"last={p.metrics['last']} ticks (delay {p.metrics['delay']}) in a "
@@ -393,10 +400,37 @@ def _build_each_pair(sc: Scenario) -> None:
                     "seed_stream": c.seed_stream, "streams": c.streams}
             ctrl_ss, extra = streams_of(0, spec)
             try:
-                build_controller(spec, plant, ctrl_ss, reference=p.reference, extra_seeds=extra)
+                ctrl = build_controller(spec, plant, ctrl_ss, reference=p.reference,
+                                        extra_seeds=extra)
             except (TypeError, ValueError) as exc:
                 raise ScenarioError(f"{sc.source}: [[controllers]][{j}].params ({c.label} on "
                                     f"{p.label}): {exc}") from None
+            bad, known = _unknown_signals(getattr(ctrl, "controller", ctrl), plant, c.record)
+            if bad:
+                what = "is not a signal" if len(bad) == 1 else "are not signals"
+                raise ScenarioError(f"{sc.source}: [[controllers]][{j}].record: {bad!r} "
+                                    f"{what} of {c.label}: choose from {known} or ['all']")
+
+
+def _unknown_signals(ctrl, plant, record) -> tuple[list[str], list[str]]:
+    """Names in ``record`` that a copy of ``ctrl``'s ``signals()`` lacks after one tick, and
+    the names it has (nothing unknown when the probe tick itself fails)."""
+    wanted = [r for r in record if r != "all"]
+    if not wanted:
+        return [], []
+    if not callable(getattr(ctrl, "signals", None)):
+        return wanted, []
+    probe = copy.deepcopy(ctrl)
+    y = (plant.output(plant.x0) - plant.scaling.y_offset) / plant.scaling.y_scale
+    n_ref = getattr(probe, "n_ref", None) or len(getattr(probe, "controlled", None) or y)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            probe.step(y, np.zeros(n_ref))
+            known = sorted(probe.signals())
+    except Exception:  # noqa: BLE001 - a probe that fails says nothing about the names
+        return [], []
+    return [r for r in wanted if r not in known], known
 
 
 

@@ -1,0 +1,120 @@
+"""Strict inputs and one-line errors (issue 30, items 5 and 8 of its "Why")."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.cli import main
+from ideomotor_ctrl.compare import ScenarioError, loads
+
+SCENARIO = """
+[scenario]
+name = "t"
+steps = {steps}
+seeds = 1
+[metrics]
+last = {last}
+[[plants]]
+name = "linear-oscillator"
+[[controllers]]
+name = "idrnn"
+params = {{ n_r = 10 }}
+record = {record}
+"""
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: ic.IDRNN(p_reset="False"), "p_reset"),
+    (lambda: ic.IDRNN(symmetrize="False"), "symmetrize"),
+    (lambda: ic.DRA(symmetrize="False"), "symmetrize"),
+    (lambda: ic.DRA(readout_bias="yes"), "readout_bias"),
+    (lambda: ic.DRA(learn=0), "learn"),
+    (lambda: ic.PID(kp="1"), "kp"),
+    (lambda: ic.PID(u_max="inf"), "u_max"),
+    (lambda: ic.PID(direction=True), "direction"),
+    (lambda: ic.IDRNN(controlled=[0.7]), "controlled"),
+])
+def test_strings_and_numbers_are_not_taken_as_booleans_or_indices(make, match):
+    """Item 5: a string is no boolean, a float no index, a string no number: each is an
+    error naming the parameter.  The DRA and PID cases fail on main (DRA(symmetrize='False')
+    ran symmetrised, PID(kp='1') took the string); the IDRNN's config already checked them."""
+    with pytest.raises((TypeError, ValueError), match=match):
+        make()
+
+
+def _error_line(capsys, argv) -> str:
+    status = main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert status == 2 and len(err) == 1, err
+    assert err[0].startswith("ideomotor-ctrl: error: ")
+    return err[0]
+
+
+def test_a_boolean_given_on_the_command_line_as_false_is_false(tmp_path, capsys):
+    """Item 5: `-p symmetrize=False` runs with symmetrize False (main: the string 'False',
+    run with symmetrize True)."""
+    assert main(["run", "linear-oscillator", "idrnn", "--steps", "30", "-p", "n_r=10",
+                 "-p", "symmetrize=False", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    from ideomotor_ctrl.compare.store import load_run
+
+    (path,) = tmp_path.glob("*.npz")
+    _, meta = load_run(path)
+    assert meta["settings"]["params"]["symmetrize"] is False
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["-p", "delya=20"], "'delay'"),
+    (["-p", "controlled=[0.7]"], "controlled"),
+    (["-p", "symmetrize='no'"], "symmetrize"),
+    (["--steps", "1000000000000"], "steps=1000000000000"),
+])
+def test_foreseeable_errors_of_run_are_one_line(tmp_path, capsys, argv, match):
+    """Item 8: each is one `ideomotor-ctrl: error:` line naming the culprit (main: tracebacks
+    of 31 lines, or a 7 TiB allocation)."""
+    line = _error_line(capsys, ["run", "linear-oscillator", "idrnn", "--steps", "30", *argv,
+                                "--out", str(tmp_path)])
+    assert match in line
+
+
+def test_an_unknown_pid_parameter_lists_the_allowed_ones(tmp_path, capsys):
+    """Item 8: `-p kpp=1` on the PID names kpp, suggests kp and lists the PID's parameters."""
+    line = _error_line(capsys, ["run", "linear-oscillator", "pid", "--steps", "30", "-p",
+                                "kpp=1", "--out", str(tmp_path)])
+    assert "'kpp'" in line and "did you mean 'kp'" in line and "'anti_windup'" in line
+
+
+def test_the_registry_lists_the_classes_parameters_for_a_factory_with_params():
+    """Item 8: the registry's unknown-parameter error lists the IDRNN's parameters although
+    its factory takes **params."""
+    with pytest.raises(ValueError, match=r"did you mean 'delay'.*'delay'.*'warmup'"):
+        ic.controllers.make("idrnn", delya=20)
+
+
+@pytest.mark.parametrize("fields, match", [
+    ({"last": 300}, r"metrics.last: last=300 .* longer than the 200-tick run"),
+    ({"record": '["bogus"]'}, r"record: \['bogus'\] is not a signal of idrnn: choose from"),
+])
+def test_scenario_keys_once_silently_accepted_are_errors(fields, match):
+    """Item 8: metrics.last above steps and record = ["bogus"] (an all-NaN signal stored on
+    main) are scenario errors naming the key."""
+    text = SCENARIO.format(**({"steps": 200, "last": 50, "record": "[]"} | fields))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        with pytest.raises(ScenarioError, match=match):
+            loads(text)
+
+
+def test_known_signals_are_still_recorded():
+    """The record check lets a real signal through, and it is stored."""
+    text = SCENARIO.format(steps=60, last=20, record='["prediction"]')
+    task = loads(text).tasks()[0]
+    from ideomotor_ctrl.compare.runner import run_task
+
+    arrays = run_task(task)["arrays"]
+    assert arrays["signal.prediction"].shape[0] == 60
+    assert np.isfinite(arrays["signal.prediction"]).all()
