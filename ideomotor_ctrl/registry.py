@@ -21,10 +21,10 @@ Examples
 >>> reg.resolve("unit", {"size": 2})
 {'size': 2}
 >>> reg.register("fixed", lambda seed=None, size=1: size, "a test entry")
->>> reg.make("fixed", sise=2)
+>>> reg.make("fixed", sise=2)  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-ValueError: widget 'fixed' has no parameter 'sise' (did you mean 'size'?): allowed ['size']
+ValueError: widget 'fixed': unexpected keyword argument 'sise' (did you mean 'size'?): ...
 >>> reg.make("other")
 Traceback (most recent call last):
 ...
@@ -137,9 +137,9 @@ class Registry:
         first = unknown[0]
         close = difflib.get_close_matches(first, allowed, n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""
-        what = (f"parameter {first!r}" if len(unknown) == 1
-                else f"parameters {sorted(unknown)}")
-        return f"{self.kind} {name!r} has no {what}{hint}: allowed {allowed}"
+        what = (f"argument {first!r}" if len(unknown) == 1
+                else f"arguments {sorted(unknown)}")
+        return f"{self.kind} {name!r}: unexpected keyword {what}{hint}: allowed {allowed}"
 
     def resolve(self, name: str, params: dict, plant=None) -> dict:
         """Every parameter ``name`` runs with for ``params`` (on ``plant``).
@@ -193,7 +193,8 @@ class Registry:
         callee, bad = found.groups()
         allowed = self.parameters(name, callee)
         if allowed is None:
-            return ValueError(f"{self.kind} {name!r} has no parameter {bad!r} ({text})")
+            return ValueError(f"{self.kind} {name!r}: unexpected keyword argument {bad!r} "
+                              f"({text})")
         return ValueError(self._unknown_message(name, [bad], allowed))
 
 

@@ -40,7 +40,7 @@ def test_serial_process_and_dask_agree_bit_for_bit(tmp_path):
 
 
 def test_results_arrive_one_by_one_and_bad_options_fail(tmp_path):
-    tasks = load(tiny(tmp_path, steps=30, seeds=1, n_r=10)).tasks()
+    tasks = load(tiny(tmp_path, steps=50, seeds=1, n_r=10)).tasks()
     seen = []
     keys = [r["key"] for r in execute(tasks, "serial", on_result=lambda r: seen.append(r["key"]))]
     assert keys == seen == [t["key"] for t in tasks]

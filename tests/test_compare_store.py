@@ -83,8 +83,8 @@ def test_rerun_skips_and_changed_config_reruns(tmp_path):
 
 def test_other_scenario_refused_unless_overwrite(tmp_path):
     out = tmp_path / "out"
-    run_scenario(load(tiny(tmp_path, name="one", steps=40, seeds=1, n_r=10)), out, report=False)
-    other = load(tiny(tmp_path, name="two", steps=40, seeds=1, n_r=10))
+    run_scenario(load(tiny(tmp_path, name="one", steps=50, seeds=1, n_r=10)), out, report=False)
+    other = load(tiny(tmp_path, name="two", steps=50, seeds=1, n_r=10))
     with pytest.raises(StoreError, match="holds results of scenario 'one'.*--overwrite"):
         run_scenario(other, out, report=False)
     res = run_scenario(other, out, overwrite=True, report=False)
@@ -100,16 +100,16 @@ def test_other_scenario_refused_unless_overwrite(tmp_path):
 
 def test_cli_refuses_other_scenario(tmp_path):
     out = tmp_path / "out"
-    run_scenario(load(tiny(tmp_path, name="one", steps=40, seeds=1, n_r=10)), out, report=False)
+    run_scenario(load(tiny(tmp_path, name="one", steps=50, seeds=1, n_r=10)), out, report=False)
     from ideomotor_ctrl.cli import main
 
-    assert main(["compare", str(tiny(tmp_path, name="two", steps=40, seeds=1)), "--out",
+    assert main(["compare", str(tiny(tmp_path, name="two", steps=50, seeds=1)), "--out",
                  str(out), "--no-report"]) == 2
 
 
 def test_temporary_files_are_ignored_and_cleaned(tmp_path):
     out = tmp_path / "out"
-    sc = load(tiny(tmp_path, steps=40, seeds=1, n_r=10))
+    sc = load(tiny(tmp_path, steps=50, seeds=1, n_r=10))
     (out / "runs").mkdir(parents=True)
     (out / "runs" / ".rnn-converging--idrnn-small--seed0000.123.tmp").write_bytes(b"half")
     store = ResultStore(out)
@@ -122,7 +122,7 @@ def test_temporary_files_are_ignored_and_cleaned(tmp_path):
 def test_cli_seeds_runs_the_first_seeds_only(tmp_path, capsys):
     from ideomotor_ctrl.cli import main
 
-    path = tiny(tmp_path, steps=40, seeds=3, n_r=10)
+    path = tiny(tmp_path, steps=50, seeds=3, n_r=10)
     out = tmp_path / "out"
     assert main(["compare", str(path), "--out", str(out), "--seeds", "1", "--no-report"]) == 0
     assert "4 runs done, 0 already stored" in capsys.readouterr().out

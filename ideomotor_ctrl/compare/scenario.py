@@ -295,7 +295,8 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             paper=v.table(entry, "paper", where)))
         p = plant_specs[-1]
         room = p.steps - p.metrics["last"] - p.metrics["delay"]  # the last window's start
-        if room < 0:
+        given_last = "last" in doc.get("metrics", {}) or "last" in entry.get("metrics", {})
+        if room < 0 and given_last:  # the default last=100 covers a shorter run whole
             v.fail(f"{where}.metrics.last", f"last={p.metrics['last']} (delay "
                    f"{p.metrics['delay']}) is longer than the {p.steps}-tick run: allowed 1 to "
                    f"{max(p.steps - p.metrics['delay'], 1)}")
