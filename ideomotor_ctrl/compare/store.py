@@ -117,14 +117,7 @@ class ResultStore:
             if not overwrite:
                 raise StoreError(f"{d} is not empty and holds no result store: choose another "
                                  "--out or pass --overwrite to use it anyway")
-        try:
-            self.runs.mkdir(parents=True, exist_ok=True)
-            probe = self.runs / f".probe.{os.getpid()}.{uuid.uuid4().hex[:12]}.tmp"
-            probe.write_bytes(b"")
-            probe.unlink()
-        except OSError as exc:
-            raise StoreError(f"cannot write results into {d}: {exc.strerror or exc} "
-                             "(choose another --out)") from None
+        ensure_writable(self.runs)
         remove_stale_temporaries(self.runs)
         _atomic_write_text(marker, json.dumps({
             "name": scenario.name, "fingerprint": scenario.fingerprint,
@@ -212,6 +205,28 @@ class ResultStore:
         warnings.warn(f"run file {path.name} is damaged ({reason}): moved to {target}; the run "
                       "will be computed again", DamagedRunWarning, stacklevel=2)
         return target
+
+
+def ensure_writable(directory: str | Path) -> Path:
+    """Create ``directory`` if needed and check that a file can be written in it (a
+    :class:`StoreError` naming it otherwise), before any run is computed.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> ensure_writable(Path(tempfile.mkdtemp()) / "runs").name
+    'runs'
+    """
+    directory = Path(directory)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        probe = _temporary(directory / ".probe")
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise StoreError(f"cannot write results into {directory}: {exc.strerror or exc} "
+                         "(choose another --out)") from None
+    return directory
 
 
 def checksum(members: dict[str, np.ndarray]) -> str:
