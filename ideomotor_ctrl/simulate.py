@@ -33,7 +33,6 @@ Examples
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
@@ -44,7 +43,7 @@ import numpy as np
 from . import metrics
 from .controllers.base import ControllerFault
 from .targets import as_array
-from .validation import check_int, check_real
+from .validation import check_fits_in_memory, check_int, check_real
 
 STATUSES = ("finished", "diverged", "invalid-measurement", "controller-fault", "plant-error",
             "controller-error", "solver-failed")
@@ -292,32 +291,12 @@ def _check_signal_counts(plant, controller) -> None:
                              f"{attr}={have} (or for_plant(plant) where it has one)")
 
 
-def _available_memory() -> int:
-    """Bytes of memory available to this process (MemAvailable, else physical memory)."""
-    try:
-        with open("/proc/meminfo", encoding="ascii") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-    except (ValueError, OSError, AttributeError):  # pragma: no cover - platforms without sysconf
-        return 2**63
-
-
 def _check_memory(plant, steps, preview, record_states, n_signals) -> None:
     """Refuse a run whose recorded arrays (y, u, r, states, one float per recorded signal at
     the least) exceed the memory available, before anything is allocated."""
-    per_tick = plant.n_y + plant.n_u + plant.n_y + (plant.n_x if record_states else 0)
-    per_tick += n_signals
-    need = 8 * (steps + preview) * per_tick
-    have = _available_memory()
-    if need > have:
-        raise ValueError(f"steps={steps} needs at least {need / 2**30:.3g} GiB for its recorded "
-                         f"arrays, more than the {have / 2**30:.3g} GiB available: run fewer "
-                         "steps")
+    per_tick = 2 * plant.n_y + plant.n_u + (plant.n_x if record_states else 0) + n_signals
+    check_fits_in_memory("steps", steps, 8 * (steps + preview) * per_tick,
+                         advice="run fewer steps")
 
 
 def _state_fault(controller) -> str | None:

@@ -15,6 +15,7 @@ ValueError: lambda_p=1.5 is out of range: allowed [0.0, 1.0]
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
 
 import numpy as np
@@ -145,3 +146,42 @@ def check_array(
     if bad.any():
         raise ValueError(f"{name} has non-finite entries: {arr[bad][:3]} ...")
     return arr
+
+
+def available_memory() -> int:
+    """Bytes of memory available now (Linux ``MemAvailable``, else the physical memory).
+
+    Examples
+    --------
+    >>> available_memory() > 0
+    True
+    """
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - no sysconf
+        return 2**63
+
+
+def check_fits_in_memory(name: str, value, nbytes: int, *, advice: str = "") -> None:
+    """Raise a ``ValueError`` naming ``name=value`` when ``nbytes`` exceed the memory
+    available (:func:`available_memory`), before anything is allocated.
+
+    Examples
+    --------
+    >>> check_fits_in_memory("steps", 10**12, 8 * 3 * 10**12)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: steps=1000000000000 needs at least 2.18e+04 GiB, more than the ... available
+    """
+    have = available_memory()
+    if nbytes > have:
+        tail = f": {advice}" if advice else ""
+        raise ValueError(f"{name}={value!r} needs at least {nbytes / 2**30:.3g} GiB, more than "
+                         f"the {have / 2**30:.3g} GiB available{tail}")
