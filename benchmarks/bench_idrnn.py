@@ -1,120 +1,224 @@
-"""Per-tick time of the IDRNN and the delayed IDRNN against the floor of the exact algorithm.
+"""Per-tick time of the IDRNN against the floor of the work its configuration does.
 
-The floor is the time of the same number of ``n_r x n_r`` BLAS products as one tick performs
-(``P^2`` of line 1 of Algorithm 1 for each RLS matrix: two for Algorithm 2, three for
-Algorithm 3), measured in the same process, interleaved with the controller's ticks so that a
-noisy shared machine affects both alike.  The printed ratio is what counts, not the seconds.
+The floor of a configuration is the BLAS work one of its ticks needs, run bare in the same
+process: the matrix-vector products (``W_rr s(v_r)``, ``P v`` of each RLS matrix stepped, the
+read-outs), the rank-one updates (``P``'s downdate, line 2 of Algorithm 1, and line 3's weight
+update), one ``tanh`` of ``n_r`` values per reservoir step, the rolled reservoir steps of the
+dead-time form, and line 1's share: every ``K = regularize_every`` ticks, for each RLS matrix,
+the form of line 1 the run took there (one ``n_r x n_r`` product for the first-order form, the
+Cholesky factor, its inverse and two products for the exact one), counted on the run itself.
+Controller blocks and floor blocks alternate, so that a noisy shared machine affects both alike;
+the printed ratios are medians over blocks of the mean per tick.
 
-Through a dead time of ``D`` ticks (``dead_time``) a tick also rolls a copy of the reservoir
-on ``D - 1`` ticks; that floor adds, per rolled tick, the least a reservoir step costs: one
-``tanh`` of ``n_r`` values and one ``n_r x n_r`` matrix-vector product.
+Beside it, the old floor: one ``n_r x n_r`` product per RLS matrix every tick (the exact
+algorithm's ``P^2``), and a rolled reservoir step at its least.
 
-Both sides run with one BLAS thread (``threadpoolctl``): at 100 x 100 OpenBLAS's threads only
-contend for a shared 2-core machine.  The default preset applies line 1 every
-``regularize_every`` ticks; the floor counts the products of the exact algorithm (one ``P^2`` per
-RLS matrix every tick), so a ratio below 1 is possible and means the default does less work.
+Both sides run with one BLAS thread.  Printed: ratios only (tick / floor, tick / old floor).
 
-Run: ``python benchmarks/bench_idrnn.py [--ticks 3000] [--repeats 5]``
+Run: ``python benchmarks/bench_idrnn.py [--sizes 50 100 200 400] [--ticks 600]``
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+import warnings
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import blas, lapack
+from threadpoolctl import threadpool_limits
 
 import ideomotor_ctrl as ic
+from ideomotor_ctrl import rls
+
+#: (label, plant, IDRNN parameters) of each configuration measured.
+CASES: list[tuple[str, str, dict]] = [
+    ("Algorithm 2, default (line 1 every 10 ticks)", "rnn-converging", {}),
+    ("Algorithm 2, line 1 every tick", "rnn-converging", {"regularize_every": 1}),
+    ("Algorithm 3 (delay 20)", "linear-oscillator", {"delay": 20}),
+    ("dead-time form (dead time 50)", "rnn-delayed", {}),
+]
+BLOCK = 100  # ticks per timed block (a multiple of regularize_every)
 
 
-def time_controller(ctrl, plant, ticks: int) -> float:
-    """Median over blocks of the per-tick time of a closed loop, ``ctrl.step`` and the plant's
-    ``output`` and ``update`` (seconds; the plant's share is 6 to 9 us of it)."""
-    ref = ic.targets.sine(period=100)(np.arange(ticks + ctrl.preview))
-    x = plant.x0.copy()
-    per_block, block = [], 100
-    for start in range(0, ticks, block):
-        t0 = time.perf_counter()
-        for k in range(start, min(start + block, ticks)):
-            y = plant.output(x)
-            u = ctrl.step(y, ref[k + ctrl.preview])
-            x = plant.update(x, u)
-        per_block.append((time.perf_counter() - t0) / block)
-    return float(np.median(per_block))
+@dataclass
+class Work:
+    """The BLAS work of one tick, by kind: counts per tick (``line1`` forms per K ticks)."""
+
+    gemv: int  # n x n matrix-vector products
+    rank_one: int  # n x n rank-one downdates
+    small: int  # 1 x n products and rank-one updates of the read-outs
+    reservoir_steps: int  # tanh + W_rr gemv + input gemv (the rolled ones included)
+    line1: Counter  # form -> count over the run, per RLS matrix and regularising tick
+    ticks: int
 
 
-def time_floor(n: int, products: int, repeats: int = 2000) -> float:
-    """Median time of ``products`` ``n x n`` matrix products (seconds)."""
-    rng = np.random.default_rng(0)
-    a = rng.normal(size=(n, n))
-    P = a @ a.T / n
-    out = np.empty((n, n))
-    samples = []
-    for _ in range(repeats // 20):
-        t0 = time.perf_counter()
-        for _ in range(20):
-            for _ in range(products):
-                np.dot(P, P, out=out)
-        samples.append((time.perf_counter() - t0) / 20)
-    return float(np.median(samples))
+def count_work(make: Callable, plant_name: str, ticks: int) -> Work:
+    """Run the configuration once and count what its ticks do (the forms of line 1 taken)."""
+    forms: Counter = Counter()
+    original = rls.line1_form
 
+    def counting(P, mu, regularizer, work=None):
+        form = original(P, mu, regularizer, work)
+        forms[form] += 1
+        return form
 
-def time_roll(n: int, steps: int, repeats: int = 200) -> float:
-    """Median time of ``steps`` rolled reservoir ticks at their least: ``tanh`` of ``n`` values
-    and one ``n x n`` matrix-vector product each (seconds)."""
-    rng = np.random.default_rng(0)
-    W, v, out = rng.normal(size=(n, n)) / n, rng.normal(size=n), np.empty(n)
-    samples = []
-    for _ in range(repeats // 10):
-        t0 = time.perf_counter()
-        for _ in range(10):
-            for _ in range(steps):
-                np.dot(W, np.tanh(v), out=out)
-        samples.append((time.perf_counter() - t0) / 10)
-    return float(np.median(samples))
-
-
-def time_tick_floor(ctrl, products: int) -> float:
-    """The floor of one tick of ``ctrl``: ``products`` BLAS products and, through a dead time,
-    its rolled reservoir ticks (seconds)."""
+    rls.line1_form = counting
+    try:
+        ctrl = make()
+        ic.simulate(ic.plants.make(plant_name, seed=1), ctrl, ic.targets.sine(period=100),
+                    ticks)
+    finally:
+        rls.line1_form = original
+    # line1_form runs once per RLS step with mu > 0 (rls.gain).  Small products: M, the free
+    # prediction, the motor error, line 3 of W_ar, the action, W_ra v_a, the prediction, the
+    # perception, line 3 of W_pr and y'g of both RLS steps; Algorithm 3 adds the future, the
+    # error, line 3 and y'g of W_fr; the dead-time form, W_pr v of each rolled reservoir step.
+    matrices = 3 if ctrl.delay else 2
     rolled = max(ctrl.dead_time - 1, 0)
-    return time_floor(ctrl.n_r, products) + (time_roll(ctrl.n_r, rolled) if rolled else 0.0)
+    small = 11 + 4 * bool(ctrl.delay) + (rolled + 1 if ctrl.dead_time else 0)
+    return Work(gemv=matrices, rank_one=matrices, small=small,
+                reservoir_steps=1 + rolled + bool(ctrl.dead_time), line1=forms, ticks=ticks)
+
+
+class Floor:
+    """The bare BLAS calls of :class:`Work` at ``n``, run as blocks of ticks."""
+
+    def __init__(self, n: int, work: Work, regularize_every: int):
+        rng = np.random.default_rng(0)
+        a = rng.normal(size=(n, n))
+        self.P = a @ a.T / n + np.eye(n)
+        self.W = rng.normal(size=(n, n)) / n
+        self.W_in, self.inputs = rng.normal(size=(n, 2)), rng.normal(size=2)
+        self.w, self.v = rng.normal(size=(1, n)), rng.normal(size=n)
+        self.out, self.sq, self.one = np.empty(n), np.empty((n, n)), np.empty(1)
+        self.s, self.part = np.empty(n), np.empty(n)
+        self.work, self.K = work, regularize_every
+        self.h = 1e-3 * rng.normal(size=n)
+        # RLS steps of each form of line 1 per regularising tick, carried as a running sum
+        regularising_ticks = max(work.ticks // regularize_every, 1)
+        self.line1_per_tick = {f: c / regularising_ticks for f, c in work.line1.items()
+                               if f != "none"}
+        self.carried = dict.fromkeys(self.line1_per_tick, 0.0)
+
+    def tick(self, regularising: bool) -> None:
+        w, P, v, out = self.work, self.P, self.v, self.out
+        for _ in range(w.reservoir_steps):
+            np.tanh(v, out=self.s)
+            np.dot(self.W, self.s, out=out)
+            np.dot(self.W_in, self.inputs, out=self.part)
+        for _ in range(w.gemv):
+            np.dot(P, v, out=out)
+        for _ in range(w.rank_one):  # the downdate as the RLS step does it (0 * P: P kept)
+            blas.dgemm(-1.0, self.h[:, None], self.h[None, :], beta=1.0, c=self.sq.T,
+                       overwrite_c=True)
+        for _ in range(w.small):
+            np.dot(self.w, v, out=self.one)
+        if regularising:
+            for form, per_tick in self.line1_per_tick.items():
+                self.carried[form] += per_tick
+                steps = int(self.carried[form])
+                self.carried[form] -= steps
+                for _ in range(steps):
+                    if form == "first-order":
+                        np.dot(P, P, out=self.sq)
+                    else:  # exact: Cholesky, inverse of the factor, two products
+                        c, _ = lapack.dpotrf(P.T, lower=False, clean=True)
+                        inv, _ = lapack.dtrtri(c, lower=False)
+                        np.dot(inv, np.dot(inv.T, P), out=self.sq)
+
+    def block(self, ticks: int) -> float:
+        t0 = time.perf_counter()
+        for k in range(ticks):
+            self.tick(k % self.K == 0)
+        return (time.perf_counter() - t0) / ticks
+
+
+def old_floor_block(n: int, matrices: int, rolled: int, ticks: int) -> float:
+    """The old floor: ``matrices`` ``n x n`` products and ``rolled`` least reservoir steps a
+    tick."""
+    rng = np.random.default_rng(0)
+    P, W, v, out, sq = (rng.normal(size=(n, n)), rng.normal(size=(n, n)) / n,
+                        rng.normal(size=n), np.empty(n), np.empty((n, n)))
+    t0 = time.perf_counter()
+    for _ in range(ticks):
+        for _ in range(matrices):
+            np.dot(P, P, out=sq)
+        for _ in range(rolled):
+            np.dot(W, np.tanh(v), out=out)
+    return (time.perf_counter() - t0) / ticks
+
+
+def controller_blocks(ctrl, plant, ticks: int):
+    """Generator of the mean time of ``ctrl.step`` per tick over each block of the closed loop
+    (the plant's output and update outside the timing)."""
+    ref = ic.targets.sine(period=100)(np.arange(ticks + ctrl.preview + BLOCK))
+    x = plant.x0.copy()
+    k = 0
+    while True:
+        spent = 0.0
+        for _ in range(BLOCK):
+            y = plant.output(x)
+            r = ref[(k + ctrl.preview) % len(ref)]
+            t0 = time.perf_counter()
+            u = ctrl.step(y, r)
+            spent += time.perf_counter() - t0
+            x = plant.update(x, u)
+            k += 1
+        yield spent / BLOCK
+
+
+def measure(label: str, plant_name: str, params: dict, n: int, ticks: int) -> dict:
+    """Ratios tick / floor and tick / old floor of one configuration at ``n_r = n``."""
+    plant = ic.plants.make(plant_name, seed=1)
+
+    def make():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return ic.IDRNN.for_plant(plant, seed=0, warmup=0, n_r=n, **params)
+
+    work = count_work(make, plant_name, ticks)
+    ctrl = make()
+    floor = Floor(n, work, ctrl.regularize_every)
+    matrices = 3 if ctrl.delay else 2
+    rolled = max(ctrl.dead_time - 1, 0)
+    blocks = controller_blocks(ctrl, ic.plants.make(plant_name, seed=1), ticks)
+    ratios, old_ratios = [], []
+    for _ in range(max(ticks // BLOCK, 3)):
+        tick = next(blocks)
+        f = floor.block(BLOCK)
+        old = old_floor_block(n, matrices, rolled, BLOCK // 10)
+        ratios.append(tick / f)
+        old_ratios.append(tick / old)
+    return {"configuration": label, "n_r": n, "ratio": float(np.median(ratios)),
+            "old_ratio": float(np.median(old_ratios)),
+            "line1": dict(work.line1)}
+
+
+def run(sizes=(50, 100, 200, 400), ticks: int = 600) -> list[dict]:
+    """Every configuration of :data:`CASES` at every size; a list of rows."""
+    rows = []
+    with threadpool_limits(limits=1):
+        for label, plant_name, params in CASES:
+            for n in sizes:
+                rows.append(measure(label, plant_name, params, n, ticks))
+    return rows
 
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--ticks", type=int, default=3000)
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[50, 100, 200, 400])
+    parser.add_argument("--ticks", type=int, default=600)
     args = parser.parse_args(argv)
-    cases = [
-        ("IDRNN (Algorithm 2), default", lambda: ic.IDRNN(seed=0, warmup=0), "rnn-converging", 2),
-        ("IDRNN (Algorithm 2), line 1 every tick",
-         lambda: ic.IDRNN(seed=0, warmup=0, regularize_every=1), "rnn-converging", 2),
-        ("delayed IDRNN (Algorithm 3, delay 20)", lambda: ic.IDRNN(seed=0, delay=20, warmup=0),
-         "linear-oscillator", 3),
-        ("delayed IDRNN, line 1 every tick",
-         lambda: ic.IDRNN(seed=0, delay=20, warmup=0, regularize_every=1), "linear-oscillator", 3),
-        ("IDRNN through a dead time of 50", lambda: ic.IDRNN(seed=0, dead_time=50, warmup=0),
-         "rnn-delayed", 2),
-    ]
-    from threadpoolctl import threadpool_limits
-
-    threadpool_limits(limits=1)
-    print(f"{'controller':40s} {'tick [us]':>10s} {'floor [us]':>11s} {'ratio':>6s}")
-    for label, make, plant_name, products in cases:
-        ratios, ticks_us, floors_us = [], [], []
-        for _ in range(args.repeats):
-            ctrl = make()
-            floor = time_tick_floor(ctrl, products)
-            tick = time_controller(ctrl, ic.plants.make(plant_name, seed=1), args.ticks)
-            floor = 0.5 * (floor + time_tick_floor(ctrl, products))
-            ratios.append(tick / floor)
-            ticks_us.append(tick * 1e6)
-            floors_us.append(floor * 1e6)
-        print(f"{label:40s} {np.median(ticks_us):10.1f} {np.median(floors_us):11.1f} "
-              f"{np.median(ratios):6.2f}")
-    print("ratio = controller tick / floor of the same number of 100x100 BLAS products "
-          "(and rolled reservoir ticks; aim: <= 2)")
+    print(f"{'configuration':48s} {'n_r':>4s} {'tick/floor':>10s} {'tick/old floor':>14s}")
+    for row in run(args.sizes, args.ticks):
+        print(f"{row['configuration']:48s} {row['n_r']:4d} {row['ratio']:10.2f} "
+              f"{row['old_ratio']:14.2f}")
+    print("floor: the bare BLAS calls of the configuration's ticks (module docstring); "
+          "goal: tick/floor <= 1.5 at n_r = 100 and 400")
 
 
 if __name__ == "__main__":

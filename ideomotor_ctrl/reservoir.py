@@ -60,7 +60,9 @@ class Reservoir:
         self.tau = check_real("tau", tau, low=0.0, low_open=True)
         self.bias = check_real("bias", bias)
         self.decay = 1.0 - self.leak * self.tau
-        self._s = np.empty(self.n_r)
+        n = self.n_r
+        self._s, self._inputs_part, self._scaled = np.empty(n), np.empty(n), np.empty(n)
+        self._drive = np.empty(n)
 
     @classmethod
     def random(cls, n_r: int, input_sizes: Sequence[int], *, input_std: Sequence[float],
@@ -95,21 +97,24 @@ class Reservoir:
         return np.tanh(out, out=out)
 
     def drive(self, v_r: np.ndarray, inputs: np.ndarray, W_in=None, out=None) -> np.ndarray:
-        """``W_rr s(v_r) + W_in inputs`` (``W_in`` may be a column block of the input weights)."""
+        """``W_rr s(v_r) + W_in inputs`` (``W_in`` may be a column block of the input weights),
+        into ``out`` if given (no other allocation)."""
         s = self.activation(v_r, out=self._s)
         h = np.dot(self.W_rr, s, out=out)
-        h += np.dot(self.W_in if W_in is None else W_in, inputs)
-        return h
+        part = np.dot(self.W_in if W_in is None else W_in, inputs, out=self._inputs_part)
+        return np.add(h, part, out=h)
 
     def advance(self, v_r: np.ndarray, drive: np.ndarray, out=None) -> np.ndarray:
-        """Equation (1): ``(1 - l tau) v_r + tau drive``."""
+        """Equation (1): ``(1 - l tau) v_r + tau drive``, into ``out`` if given (which may be
+        ``v_r``; ``drive`` is left as it is)."""
+        scaled = np.multiply(drive, self.tau, out=self._scaled)
         out = np.multiply(v_r, self.decay, out=out)
-        out += self.tau * drive
-        return out
+        return np.add(out, scaled, out=out)
 
     def step(self, v_r: np.ndarray, inputs: np.ndarray, out=None) -> np.ndarray:
-        """One update of equation (1) from ``v_r`` with ``inputs`` (new array unless ``out``)."""
-        return self.advance(v_r, self.drive(v_r, inputs), out=out)
+        """One update of equation (1) from ``v_r`` with ``inputs`` (new array unless ``out``,
+        which may be ``v_r``)."""
+        return self.advance(v_r, self.drive(v_r, inputs, out=self._drive), out=out)
 
     def spectral_radius(self) -> float:
         """Largest eigenvalue modulus of ``W_rr``."""

@@ -165,7 +165,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
              lam: float, regularizer: str = "first-order", symmetrize: bool = True,
              work: RLSWorkspace | None = None, precomputed: Gain | None = None,
-             reset_to: float | None = None, trace_max: float = math.inf) -> bool:
+             reset_to: float | None = None, trace_max: float = math.inf,
+             error: np.ndarray | None = None, new_weights: np.ndarray | None = None) -> bool:
     """One regularised RLS step (Algorithm 1), in place on ``P`` (``n x n``) and ``W``
     (``m x n``, or ``n`` for one output).
 
@@ -199,6 +200,12 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     trace_max : float
         ``> 0``: a ``P`` whose trace exceeds it after the step is scaled down to it
         (bounded-gain RLS); ``inf`` (default): off.
+    error : ndarray, optional
+        ``x - W y``, when the caller has it (the same operation, so the same bits).
+    new_weights : ndarray, optional
+        Line 3's ``W`` of this very step (:func:`update_weights` of ``W``, ``error`` and
+        ``precomputed``), when the caller formed it: copied into ``W`` instead of recomputed.
+        Ignored when ``P`` is reset (``reset_to``), which changes the gain.
 
     Returns
     -------
@@ -219,11 +226,13 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         P[...] = 0.0
         P.flat[:: P.shape[0] + 1] = reset_to
         g, denom, form, factor = gain(P, y, mu, lam, regularizer, work)
-    err = x - np.dot(W, y)
+    if was_reset:
+        new_weights = None
+    err = x - np.dot(W, y) if error is None else error
     # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
     if not (denom > 0.0 and math.isfinite(denom)):
         raise NumericalFault(f"RLS denominator lambda + y'Py = {denom!r} (must be finite > 0)")
-    if not math.isfinite(err.sum()):
+    if not all(map(math.isfinite, np.ravel(err).tolist())):
         raise NumericalFault(f"RLS prediction error is not finite: {err!r}")
     # Lines 1-2, checked before they replace P.  The factors 1/lambda (line 2) and 1/2
     # (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only line 1 can break
@@ -239,7 +248,7 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         # h is finite (denom was checked), so the result is finite.
         blas.dgemm(-1.0, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
         _bound_trace(P, trace_max)
-        update_weights(W, err, g, denom)
+        _write_weights(W, err, g, denom, new_weights)
         return was_reset
     sq = work.square
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
@@ -259,8 +268,18 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     else:
         P[...] = sq
     _bound_trace(P, trace_max)
-    update_weights(W, err, g, denom)
+    _write_weights(W, err, g, denom, new_weights)
     return was_reset
+
+
+def _write_weights(W: np.ndarray, err, g: np.ndarray, denom: float,
+                   new_weights: np.ndarray | None) -> None:
+    """Line 3 in place: :func:`update_weights`, or ``new_weights`` copied where the caller
+    formed them."""
+    if new_weights is None:
+        update_weights(W, err, g, denom)
+    else:
+        W[...] = new_weights
 
 
 def _bound_trace(P: np.ndarray, trace_max: float) -> None:

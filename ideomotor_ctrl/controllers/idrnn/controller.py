@@ -28,7 +28,7 @@ from .config import IDRNNConfig, field_names, preset_config
 from .diagnostics import diagnose
 from .sizing import plant_params, resolve_params, state_layout
 from .steps import MotorStatus
-from .tick import plan
+from .tick import TickBuffers, plan
 
 
 class IDRNN(StatefulController):
@@ -147,8 +147,9 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
                                        coefficient=cfg.babble_coefficient, bounds=act.start)
         self.state = StateVector(state_layout(cfg, widening=act.widening))
         self._work = rls.RLSWorkspace(cfg.n_r)
-        self._h = np.empty(cfg.n_r)
-        self._v_free = np.empty(cfg.n_r)
+        q = self.controlled.size
+        self._controls_all = bool(np.array_equal(self.controlled, np.arange(cfg.n_y)))
+        self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q)
         self._signals, self._cond = {}, math.nan
         self.signal_units = {"prediction": "y", "perception": "y", "future": "y",
                              "motor_target": "u"}
@@ -229,7 +230,9 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
     def _readout(self) -> np.ndarray:
         """The read-out whose output motor learning drives to ``r``: ``W_pr|`` or ``W_fr``."""
         w = self._weights
-        return w.W_fr if self.delay else w.W_pr[self.controlled]
+        if self.delay:
+            return w.W_fr
+        return w.W_pr if self._controls_all else w.W_pr[self.controlled]
 
     def _mu(self, mu: float, tick: int) -> float:
         """``mu * K`` every ``K = regularize_every`` ticks, else 0 (line 1 of Algorithm 1)."""
@@ -239,8 +242,7 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
         return mu * K if tick % K == 0 else 0.0
 
     def _inputs(self, y, r) -> tuple[np.ndarray, np.ndarray]:
-        return (np.asarray(y, dtype=float).reshape(self.n_y),
-                np.asarray(r, dtype=float).reshape(self.controlled.size))
+        return _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
 
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` returns for ``(y, r)``, bit for bit, without changing the
@@ -256,7 +258,7 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
         """
         y, r = self._inputs(y, r)
         try:
-            return plan(self, y, r).u
+            return plan(self, y, r).u.copy()
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {self.tick}: {exc}") from exc
 
@@ -277,7 +279,7 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
         """
         y, r = self._inputs(y, r)
         s, tick = self.state, self.tick
-        if not (np.isfinite(y).all() and np.isfinite(r).all()):
+        if not (_all_finite(y) and _all_finite(r)):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
         try:
@@ -290,15 +292,17 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
                              mu=self._mu(self.mu_a, tick), lam=self.lambda_a,
                              regularizer=self.regularizer, symmetrize=self.symmetrize,
                              work=self._work, precomputed=motor.gain,
-                             trace_max=self.p_a_trace_max)
+                             trace_max=self.p_a_trace_max, error=motor.error,
+                             new_weights=motor.W_ar)
+            prediction = self._buffers.prediction
             if self.dead_time:  # the state's reservoir is tick k's
                 s.v_r[...] = planned.v_now
-                prediction = planned.prediction
+                prediction[...] = planned.prediction
             else:
                 s.v_r[...] = planned.v_act
-                prediction = np.dot(W.W_pr, s.v_r)
+                np.dot(W.W_pr, s.v_r, out=prediction)
             if self.learn:
-                self._learn_perception(y, tick)
+                self._learn_perception(y, tick, prediction)
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
         v_p = steps.perception(np.dot(W.W_pr, s.v_r, out=s.v_p), y, alpha=self.alpha,
@@ -323,14 +327,16 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
             diagnose(self, tick)
         return s.v_a.copy()
 
-    def _learn_perception(self, y: np.ndarray, tick: int) -> None:
-        """Line 13 [14] on the new reservoir, and [15] on the one of ``delay`` ticks ago."""
+    def _learn_perception(self, y: np.ndarray, tick: int, prediction: np.ndarray) -> None:
+        """Line 13 [14] on the new reservoir (``prediction = W_pr v_r``), and [15] on the one
+        of ``delay`` ticks ago."""
         s = self.state
         common = {"regularizer": self.regularizer, "symmetrize": self.symmetrize,
                   "work": self._work, "eta": self.eta, "p_reset": self.p_reset}
+        error = np.subtract(y, prediction, out=self._buffers.perception_error)
         self.p_resets += steps.learn_readout(s.P_p, s.W_pr, y, s.v_r,
                                              mu=self._mu(self.mu_p, tick), lam=self.lambda_p,
-                                             **common)
+                                             error=error, **common)
         d = self.delay
         if d:
             s.history[tick % (d + 1)] = s.v_r
@@ -396,3 +402,14 @@ warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every
         twin._frozen_weights = frozen
         return twin
 
+
+def _as_vector(a, n: int) -> np.ndarray:
+    """``a`` as a float vector of ``n`` entries (itself when it is one already)."""
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (n,):
+        return a
+    return np.asarray(a, dtype=float).reshape(n)
+
+
+def _all_finite(a: np.ndarray) -> bool:
+    """Whether every entry of the small vector ``a`` is finite."""
+    return all(map(math.isfinite, a.tolist()))

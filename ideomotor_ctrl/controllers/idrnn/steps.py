@@ -68,9 +68,11 @@ def pseudo_inverse(M: np.ndarray) -> np.ndarray:
 
 
 def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
-                    drive: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+                    drive: np.ndarray, out: np.ndarray | None = None,
+                    into: np.ndarray | None = None) -> np.ndarray:
     """``W ((1 - l tau) v_r + tau drive)``: line 8's prediction of the next output without the
-    action's part, ``drive = W_rr s(v_r) + W_rp v_p`` (``out``: a scratch buffer).
+    action's part, ``drive = W_rr s(v_r) + W_rp v_p`` (``out``: a scratch buffer of ``n_r``,
+    ``into``: one for the prediction).
 
     Examples
     --------
@@ -79,7 +81,7 @@ def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
     >>> free_prediction(np.ones((1, 1)), res, np.ones(1), np.ones(1))
     array([1.])
     """
-    return np.dot(readout, reservoir.advance(v_r, drive, out=out))
+    return np.dot(readout, reservoir.advance(v_r, drive, out=out), out=into)
 
 
 def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,
@@ -133,15 +135,17 @@ class MotorStatus(Enum):
     RESET = "reset"  #: ``P_a`` lost definiteness: reset to ``eta I``, no step
 
 
-@dataclass
+@dataclass(slots=True)
 class MotorStep:
     """Lines 8-9 of a tick, formed without touching ``P_a``: the status, the (clipped) motor
-    target, the RLS gain and the motor weights after the step (``W_ar`` when not learning)."""
+    target, the RLS gain, the motor weights after the step (``W_ar`` when not learning) and
+    the error ``target - W_ar v_r`` they were learned from."""
 
     status: MotorStatus
     W_ar: np.ndarray
     target: np.ndarray | None = None
     gain: rls.Gain | None = None
+    error: np.ndarray | None = None
 
 
 def motor_gain_of_rls(P_a: np.ndarray, v_r: np.ndarray, *, mu: float, lam: float,
@@ -171,9 +175,11 @@ def motor_gain_of_rls(P_a: np.ndarray, v_r: np.ndarray, *, mu: float, lam: float
 
 
 def learned_motor_weights(W_ar: np.ndarray, target: np.ndarray, v_r: np.ndarray,
-                          k: rls.Gain) -> np.ndarray:
-    """Line 9 [9]'s new ``W_ar`` (a copy, ``n_a x n_r``): line 3 of Algorithm 1 with the gain
-    ``k``, the same operation :func:`~ideomotor_ctrl.rls.rls_step` applies in place.
+                          k: rls.Gain, out: np.ndarray | None = None,
+                          error: np.ndarray | None = None) -> np.ndarray:
+    """Line 9 [9]'s new ``W_ar`` (a copy, ``n_a x n_r``, into ``out`` if given): line 3 of
+    Algorithm 1 with the gain ``k``, the same operation :func:`~ideomotor_ctrl.rls.rls_step`
+    applies in place; ``error`` (``n_a``), if given, receives ``target - W_ar v_r``.
 
     Examples
     --------
@@ -182,8 +188,13 @@ def learned_motor_weights(W_ar: np.ndarray, target: np.ndarray, v_r: np.ndarray,
     >>> learned_motor_weights(np.zeros((1, 2)), np.array([3.0]), np.ones(2), k)
     array([[1., 1.]])
     """
-    W = W_ar.copy()
-    rls.update_weights(W, target - np.dot(W_ar, v_r), k.g, k.denom)
+    if out is None:
+        W = W_ar.copy()
+    else:
+        W = out
+        np.copyto(W, W_ar)
+    err = np.subtract(target, np.dot(W_ar, v_r), out=error)
+    rls.update_weights(W, err, k.g, k.denom)
     return W
 
 
@@ -201,16 +212,17 @@ def reservoir_with_action(reservoir: Reservoir, v_r: np.ndarray, drive: np.ndarr
     >>> reservoir_with_action(res, np.zeros(1), np.zeros(1), np.ones((1, 1)), np.ones(1))
     array([0.5])
     """
-    drive += np.dot(W_ra, v_a)
+    np.add(drive, np.dot(W_ra, v_a), out=drive)
     return reservoir.advance(v_r, drive, out=out)
 
 
 def learn_readout(P: np.ndarray, W: np.ndarray, x: np.ndarray, v: np.ndarray, *, mu: float,
                   lam: float, regularizer: str, symmetrize: bool, work: rls.RLSWorkspace,
-                  eta: float, p_reset: bool) -> bool:
+                  eta: float, p_reset: bool, error: np.ndarray | None = None) -> bool:
     """Line 13 [14] (``W_pr`` to ``y[k]``) and [15] (``W_fr`` to ``y[k]`` from
     ``v_r[k - delay]``): one RLS step (Algorithm 1); with ``p_reset`` a step that would lose
-    definiteness resets ``P <- eta I`` instead (``W`` kept).  Returns True on a reset.
+    definiteness resets ``P <- eta I`` instead (``W`` kept).  ``error``: ``x - W v``, when the
+    caller has it.  Returns True on a reset.
 
     Examples
     --------
@@ -222,7 +234,7 @@ def learn_readout(P: np.ndarray, W: np.ndarray, x: np.ndarray, v: np.ndarray, *,
     """
     try:
         rls.rls_step(P, W, x, v, mu=mu, lam=lam, regularizer=regularizer,
-                     symmetrize=symmetrize, work=work)
+                     symmetrize=symmetrize, work=work, error=error)
     except rls.NumericalFault:
         if not p_reset:
             raise
@@ -273,15 +285,27 @@ def action(W_ar: np.ndarray, v_r: np.ndarray, out: np.ndarray | None = None) -> 
     return np.dot(W_ar, v_r, out=out)
 
 
+class RollWorkspace:
+    """Buffers of :func:`roll_through_dead_time` for a reservoir of ``n_r`` neurons, ``n_y``
+    stimuli and ``n_u`` actions, allocated once."""
+
+    def __init__(self, n_r: int, n_y: int, n_u: int):
+        self.inputs = np.empty(n_y + n_u)
+        self.v_now, self.v = np.empty(n_r), np.empty(n_r)
+        self.prediction, self.v_p = np.empty(n_y), np.empty(n_y)
+
+
 def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarray,
                            pipeline: np.ndarray, W_pr: np.ndarray, y: np.ndarray, *,
-                           alpha: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                           alpha: float, work: RollWorkspace | None = None,
+                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The dead-time form's activity: equation (1) on ``v_r`` with the action the plant acts on
     now (``pipeline[0]``), line 15 with ``y[k]``, then equation (1) again with each action on
     its way and the perception's own prediction as stimuli.
 
     Returns ``(v_rolled, v_p_rolled, v_now, prediction)``: the activity lines 8-9 and 16 run
-    from, the reservoir of tick ``k`` and its prediction ``W_pr v_now`` of ``y[k]``.  Pure.
+    from, the reservoir of tick ``k`` and its prediction ``W_pr v_now`` of ``y[k]`` (arrays of
+    ``work`` when given, overwritten by the next call).  Pure.
 
     Examples
     --------
@@ -293,14 +317,19 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
     [[1.25, 1.25], [2.5], [0.5, 0.5], [1.0]]
     """
     n = v_p.size
-    inputs = np.empty(n + pipeline.shape[1])
+    if work is None:
+        work = RollWorkspace(v_r.size, n, pipeline.shape[1])
+    inputs = work.inputs
     inputs[:n], inputs[n:] = v_p, pipeline[0]
-    v_now = reservoir.step(v_r, inputs)
-    prediction = np.dot(W_pr, v_now)
+    v_now = reservoir.step(v_r, inputs, out=work.v_now)
+    prediction = np.dot(W_pr, v_now, out=work.prediction)
     perception(prediction, y, alpha=alpha, out=inputs[:n])
-    v, v_p_rolled = v_now.copy(), inputs[:n]  # a view: the stimuli of each rolled tick
+    v, v_p_rolled = work.v, inputs[:n]  # a view: the stimuli of each rolled tick
+    np.copyto(v, v_now)
+    stimuli, action_part = inputs[:n], inputs[n:]
     for u in pipeline[1:]:
-        inputs[n:] = u
+        np.copyto(action_part, u)
         reservoir.step(v, inputs, out=v)
-        np.dot(W_pr, v, out=v_p_rolled)
-    return v, v_p_rolled.copy(), v_now, prediction
+        np.dot(W_pr, v, out=stimuli)
+    np.copyto(work.v_p, v_p_rolled)
+    return v, work.v_p, v_now, prediction

@@ -27,7 +27,20 @@ if TYPE_CHECKING:
     from .controller import IDRNN
 
 
-@dataclass
+class TickBuffers:
+    """Every array a tick of an IDRNN writes outside its state, allocated once
+    (:func:`plan` and :meth:`~.controller.IDRNN.step` allocate nothing else of size ``n_r``)."""
+
+    def __init__(self, n_r: int, n_y: int, n_u: int, q: int):
+        self.drive, self.free_state, self.v_act = np.empty(n_r), np.empty(n_r), np.empty(n_r)
+        self.free, self.M = np.empty(q), np.empty((q, n_u))
+        self.W_ar, self.motor_error = np.empty((n_u, n_r)), np.empty(n_u)
+        self.u = np.empty(n_u)
+        self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
+        self.roll = steps.RollWorkspace(n_r, n_y, n_u)
+
+
+@dataclass(slots=True)
 class TickPlan:
     """A planned tick: the activity it ran from, motor learning, the action."""
 
@@ -56,12 +69,15 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
     W_ar = ctrl._weights.W_ar
     if not ctrl.learn or tick < ctrl.warmup:
         return MotorStep(MotorStatus.OFF, W_ar)
+    buf = ctrl._buffers
     W = ctrl._readout()
-    M = steps.motor_gain(W, ctrl.W_ra)
+    M = np.dot(W, ctrl.W_ra, out=buf.M)  # steps.motor_gain
     tau, beta = ctrl.reservoir.tau, ctrl.innovation if not ctrl.delay else 0.0
-    free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=ctrl._v_free)
+    free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=buf.free_state,
+                                 into=buf.free)
     if beta and error is None:
-        error = steps.prediction_error(y[ctrl.controlled], free, M, ctrl.state.v_a, tau=tau)
+        y_c = y if ctrl._controls_all else y[ctrl.controlled]
+        error = steps.prediction_error(y_c, free, M, ctrl.state.v_a, tau=tau)
     target = steps.motor_target(M, free, r, tau=tau,
                                 divide_by_tau=ctrl.motor_target == "derivation",
                                 innovation=beta, error=error)
@@ -71,24 +87,29 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
                                 work=ctrl._work, p_reset=ctrl.p_reset)
     if k is None:
         return MotorStep(MotorStatus.RESET, W_ar)
-    return MotorStep(MotorStatus.LEARN, steps.learned_motor_weights(W_ar, target, v_r, k),
-                     target, k)
+    W_new = steps.learned_motor_weights(W_ar, target, v_r, k, out=buf.W_ar,
+                                        error=buf.motor_error)
+    return MotorStep(MotorStatus.LEARN, W_new, target, k, buf.motor_error)
 
 
 def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray) -> TickPlan:
-    """``ctrl``'s tick from ``(y, r)``: motor learning and the action, the state untouched."""
-    s, tick = ctrl.state, ctrl.tick
+    """``ctrl``'s tick from ``(y, r)``: motor learning and the action, the state untouched
+    (the arrays of the plan are ``ctrl``'s buffers, overwritten by the next plan)."""
+    s, tick, buf = ctrl.state, ctrl.tick, ctrl._buffers
     v_r, v_p, error, v_now, prediction = s.v_r, s.v_p, None, None, None
     if ctrl.dead_time:
         v_r, v_p, v_now, prediction = steps.roll_through_dead_time(
             ctrl.reservoir, s.v_r, s.v_p, s.pipeline, ctrl._weights.W_pr, y,
-            alpha=ctrl.alpha)
+            alpha=ctrl.alpha, work=buf.roll)
         error = y[ctrl.controlled] - prediction[ctrl.controlled]
-    drive = ctrl.reservoir.drive(v_r, v_p, ctrl.W_rp, out=ctrl._h)
+    drive = ctrl.reservoir.drive(v_r, v_p, ctrl.W_rp, out=buf.drive)
     motor = motor_step(ctrl, y, r, tick, v_r, drive, error)
-    v_act = steps.reservoir_with_action(ctrl.reservoir, v_r, drive, ctrl.W_ra, s.v_a)
+    v_act = steps.reservoir_with_action(ctrl.reservoir, v_r, drive, ctrl.W_ra, s.v_a,
+                                        out=buf.v_act)
     if ctrl.learn and tick < ctrl.warmup:
-        u = ctrl._babble[tick].copy()
+        u = buf.u
+        np.copyto(u, ctrl._babble[tick])
     else:
-        u = ctrl.actuation.limit(steps.action(motor.W_ar, v_act), ctrl._bounds(), s.v_a)
+        u = ctrl.actuation.limit(steps.action(motor.W_ar, v_act, out=buf.u), ctrl._bounds(),
+                                 s.v_a)
     return TickPlan(v_r, v_act, v_now, prediction, motor, u)
