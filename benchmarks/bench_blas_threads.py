@@ -11,7 +11,7 @@ at load), the three kinds alternated so that a change of the machine's load hits
 - ``free``: the environment's default threads and ``simulate(..., blas_threads=None)``, which
   leaves them as they are (what ``simulate`` did before it pinned them).
 
-Printed: the median seconds of each kind and the ratios ``pinned / env-1`` (about 1 when the
+Printed: the ratios of the median times, ``pinned / env-1`` (about 1 when the
 pinning works) and ``free / env-1`` (what a user's plain script lost).  Nothing is asserted.
 
 Run: ``python benchmarks/bench_blas_threads.py [--ticks 3000] [--repeats 3]``
@@ -53,23 +53,25 @@ def run_once(kind: str, ticks: int) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
+def measure(ticks: int = 3000, repeats: int = 3) -> dict[str, float]:
+    """Median seconds of each kind over ``repeats`` alternated fresh processes."""
+    kinds = ("pinned", "env-1", "free")
+    times: dict[str, list[float]] = {kind: [] for kind in kinds}
+    for _ in range(repeats):
+        for kind in kinds:
+            times[kind].append(run_once(kind, ticks))
+    return {kind: statistics.median(v) for kind, v in times.items()}
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the benchmark and print the medians and ratios."""
+    """Run the benchmark and print the ratios."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ticks", type=int, default=3000)
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args(argv)
-    kinds = ("pinned", "env-1", "free")
-    times: dict[str, list[float]] = {kind: [] for kind in kinds}
-    for _ in range(args.repeats):
-        for kind in kinds:
-            times[kind].append(run_once(kind, args.ticks))
-    median = {kind: statistics.median(v) for kind, v in times.items()}
+    median = measure(args.ticks, args.repeats)
     print(f"simulate, default IDRNN on rnn-oscillatory, {args.ticks} ticks, "
           f"{args.repeats} fresh processes each, {os.cpu_count()} cores")
-    for kind in kinds:
-        each = ", ".join(f"{t:.3f}" for t in times[kind])
-        print(f"  {kind:7s} median {median[kind]:.3f} s  ({each})")
     print(f"ratio pinned / env-1: {median['pinned'] / median['env-1']:.2f}")
     print(f"ratio free / env-1:   {median['free'] / median['env-1']:.2f}")
     return 0

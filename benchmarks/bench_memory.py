@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import resource
 import sys
-import time
 import tracemalloc
 
 import ideomotor_ctrl as ic
@@ -28,35 +27,40 @@ from ideomotor_ctrl.protocols import state_floats
 LIMIT_MB = 300.0
 
 
+def measure(ticks: int = 50_000, delay: int = 50) -> dict:
+    """Peak allocations and resident memory of one long run, and what python-control would
+    store for it, in MB and as ratios to :data:`LIMIT_MB`."""
+    plant = ic.plants.make("rnn-delayed", seed=1)
+    ctrl = ic.IDRNN(seed=0, delay=delay)
+    tracemalloc.start()
+    run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=ticks,
+                      record=("prediction",))
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    rss_mb = rss / (1e6 if sys.platform == "darwin" else 1e3)  # bytes on macOS, kB on Linux
+    iosys_mb = state_floats(ctrl) * 8 * ticks / 1e6
+    return {"ticks": ticks, "delay": delay, "status": run.status, "peak_mb": peak / 1e6,
+            "rss_mb": rss_mb, "iosys_mb": iosys_mb, "limit_mb": LIMIT_MB,
+            "state_floats": state_floats(ctrl)}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ticks", type=int, default=50_000)
     ap.add_argument("--delay", type=int, default=50)
     args = ap.parse_args(argv)
-
-    plant = ic.plants.make("rnn-delayed", seed=1)
-    ctrl = ic.IDRNN(seed=0, delay=args.delay)
-    tracemalloc.start()
-    t0 = time.perf_counter()
-    run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=args.ticks,
-                      record=("prediction",))
-    seconds = time.perf_counter() - t0
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    rss_mb = rss / (1e6 if sys.platform == "darwin" else 1e3)  # bytes on macOS, kB on Linux
-    peak_mb = peak / 1e6
-    per_tick_kb = state_floats(ctrl) * 8 / 1e3
-    print(f"simulate: {args.ticks} ticks of IDRNN(delay={args.delay}) on rnn-delayed, "
-          f"status {run.status}, {seconds:.1f} s")
-    print(f"  peak allocations during the run (tracemalloc): {peak_mb:.1f} MB, "
-          f"ratio to {LIMIT_MB:.0f} MB: {peak_mb / LIMIT_MB:.3f}")
-    print(f"  peak resident memory of the process (resource): {rss_mb:.1f} MB, "
-          f"ratio to {LIMIT_MB:.0f} MB: {rss_mb / LIMIT_MB:.3f}")
-    print(f"input_output_response of the learning form would store {per_tick_kb:.0f} kB a tick "
-          f"({state_floats(ctrl)} floats): {per_tick_kb * args.ticks / 1e6:.1f} GB for this run "
-          f"(ratio to {LIMIT_MB:.0f} MB: {per_tick_kb * args.ticks / 1e3 / LIMIT_MB:.0f})")
-    return 0 if max(peak_mb, rss_mb) < LIMIT_MB else 1
+    m = measure(args.ticks, args.delay)
+    print(f"simulate: {m['ticks']} ticks of IDRNN(delay={m['delay']}) on rnn-delayed, "
+          f"status {m['status']}")
+    print(f"  peak allocations during the run (tracemalloc): {m['peak_mb']:.1f} MB, "
+          f"ratio to {LIMIT_MB:.0f} MB: {m['peak_mb'] / LIMIT_MB:.3f}")
+    print(f"  peak resident memory of the process (resource): {m['rss_mb']:.1f} MB, "
+          f"ratio to {LIMIT_MB:.0f} MB: {m['rss_mb'] / LIMIT_MB:.3f}")
+    print(f"input_output_response of the learning form would store {m['state_floats']} floats "
+          f"a tick: {m['iosys_mb'] / 1e3:.1f} GB for this run (ratio to {LIMIT_MB:.0f} MB: "
+          f"{m['iosys_mb'] / LIMIT_MB:.0f})")
+    return 0 if max(m["peak_mb"], m["rss_mb"]) < LIMIT_MB else 1
 
 
 if __name__ == "__main__":

@@ -3,9 +3,9 @@
 Set-point steps between 28 and 42 degC (docs/plants.rst section 5), horizon ``N2`` covering the
 longest transport delay (at the minimum flow) plus the tank's time constant at the initial
 flow, ``Nu = 3``.  Prints the median and 95th percentile of the controller's time per tick,
-the mean iterations per tick, the failures, the tracking error, and the time of a reference
-operation (a 100 x 100 matrix product) measured in the same run, so that numbers from a loaded
-machine can be compared.
+the mean iterations per tick, the failures and the tracking error, as ratios to the time of a
+reference operation (a 100 x 100 matrix product) measured in the same run, so that numbers
+from a loaded machine can be compared.
 
 Usage::
 
@@ -52,31 +52,43 @@ def run(ctrl, plant, ref, ticks):
     return times, float(np.mean(np.abs(ys - R[:, 0])))
 
 
+def measure(ticks: int = 2000, ipopt_ticks: int = 300, N2: int | None = None) -> dict:
+    """Per-tick medians of NEPSAC and the Ipopt NMPC as ratios to a 100 x 100 product."""
+    plant = ic.plants.make("heating-tank")
+    delay = plant.delay_ticks(float(plant.q_min))
+    tau = plant.time_constant(float(plant.q0)) / float(plant.dt)
+    n2 = N2 or int(np.ceil(delay + tau))
+    ref = ic.targets.steps([28.0, 42.0, 33.0, 38.0], 150)
+    op_before = reference_op_us()
+    rows = []
+    for cls, n in ((NEPSAC, ticks), (IpoptNMPC, ipopt_ticks)):
+        if n <= 0:
+            continue
+        ctrl = cls(model=plant, N2=n2, Nu=3)
+        times, mae = run(ctrl, plant, ref, n)
+        rows.append({"controller": cls.__name__, "ticks": n, "median_us": 1e6 * np.median(times),
+                     "p95_us": 1e6 * np.percentile(times, 95),
+                     "iterations": ctrl.report()["mean_iterations"],
+                     "failures": ctrl.report()["failures"], "mae": mae})
+    op = 0.5 * (op_before + reference_op_us())
+    for row in rows:
+        row["median_ratio"], row["p95_ratio"] = row["median_us"] / op, row["p95_us"] / op
+    return {"N2": n2, "delay": delay, "rows": rows}
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--ticks", type=int, default=2000)
     p.add_argument("--ipopt-ticks", type=int, default=300)
     p.add_argument("--N2", type=int, default=None)
     args = p.parse_args()
-    plant = ic.plants.make("heating-tank")
-    delay = plant.delay_ticks(float(plant.q_min))
-    tau = plant.time_constant(float(plant.q0)) / float(plant.dt)
-    n2 = args.N2 or int(np.ceil(delay + tau))
-    ref = ic.targets.steps([28.0, 42.0, 33.0, 38.0], 150)
-    print(f"heating tank: longest delay {delay} ticks, time constant at q0 {tau:.0f} ticks "
-          f"-> N2 = {n2}, Nu = 3")
-    print(f"reference operation (100x100 matmul): {reference_op_us():.1f} us")
-    for cls, ticks in ((NEPSAC, args.ticks), (IpoptNMPC, args.ipopt_ticks)):
-        t0 = time.perf_counter()
-        ctrl = cls(model=plant, N2=n2, Nu=3)
-        build = time.perf_counter() - t0
-        times, mae = run(ctrl, plant, ref, ticks)
-        rep = ctrl.report()
-        print(f"{cls.__name__:10s} ticks {ticks:5d}  build {build:5.2f} s  "
-              f"median {1e3 * np.median(times):6.3f} ms  p95 {1e3 * np.percentile(times, 95):6.3f}"
-              f" ms  iterations/tick {rep['mean_iterations']:.2f}  failures {rep['failures']:.0f}"
-              f"  unconverged {rep['unconverged']:.0f}  mean |r - y| {mae:.3f} degC")
-    print(f"reference operation again: {reference_op_us():.1f} us")
+    out = measure(args.ticks, args.ipopt_ticks, args.N2)
+    print(f"heating tank: longest delay {out['delay']} ticks -> N2 = {out['N2']}, Nu = 3")
+    for row in out["rows"]:
+        print(f"{row['controller']:10s} ticks {row['ticks']:5d}  median tick / 100x100 product "
+              f"{row['median_ratio']:7.1f}  p95 {row['p95_ratio']:7.1f}  iterations/tick "
+              f"{row['iterations']:.2f}  failures {row['failures']:.0f}  mean |r - y| "
+              f"{row['mae']:.3f} degC")
 
 
 if __name__ == "__main__":

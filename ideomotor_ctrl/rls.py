@@ -72,6 +72,15 @@ class RLSWorkspace:
         self.square = np.empty((n, n))
         self.g = np.empty(n)
         self.pg = np.empty(n)
+        self._factor_buffers: tuple[np.ndarray, np.ndarray] | None = None
+
+    @property
+    def factor_buffers(self) -> tuple[np.ndarray, np.ndarray]:
+        """Two more ``n x n`` buffers for the exact form of line 1 (made at its first use)."""
+        if self._factor_buffers is None:
+            n = self.g.size
+            self._factor_buffers = (np.empty((n, n)), np.empty((n, n)))
+        return self._factor_buffers
 
 
 class Gain(NamedTuple):
@@ -89,14 +98,15 @@ def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
     return float(np.abs(P, out=work).sum(axis=1).max())
 
 
-def cholesky_of_regularizer(P: np.ndarray, mu: float) -> np.ndarray:
+def cholesky_of_regularizer(P: np.ndarray, mu: float,
+                            out: np.ndarray | None = None) -> np.ndarray:
     """The upper triangular Cholesky factor ``U`` of ``I + mu P`` (``U'U = I + mu P``, LAPACK
-    ``potrf``), for the exact form of line 1.
+    ``potrf``), for the exact form of line 1 (formed in ``out``, ``n x n``, if given).
 
     ``I + mu P`` is symmetric, so its C-ordered array is factorised in place as the Fortran
     view (no copy).
     """
-    a = P * mu
+    a = np.multiply(P, mu, out=out)
     a.flat[:: P.shape[0] + 1] += 1.0
     c, info = lapack.dpotrf(a.T, lower=False, clean=True, overwrite_a=True)
     if info != 0:
@@ -104,19 +114,21 @@ def cholesky_of_regularizer(P: np.ndarray, mu: float) -> np.ndarray:
     return c
 
 
-def _exact(factor: np.ndarray, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def _exact(factor: np.ndarray, rhs: np.ndarray, out: np.ndarray | None = None,
+           scratch: np.ndarray | None = None) -> np.ndarray:
     """``(I + mu P)^-1 rhs`` from the factor ``U`` of :func:`cholesky_of_regularizer`.
 
     A vector: two triangular solves (``potrs``).  A matrix: ``U^-1 (U^-T rhs)`` with the
-    inverted triangle (``trtri``) and two GEMMs, into ``out`` if given; at ``n = 100`` that
-    takes 3/4 of the time of OpenBLAS's triangular solves with ``n`` right-hand sides, with the
-    same accuracy (measured up to ``cond(I + mu P) = 1e6``).
+    inverted triangle (``trtri``, in place of ``factor``, which it consumes) and two GEMMs,
+    into ``out`` if given (``scratch``: an ``n x n`` buffer for the inner product); at
+    ``n = 100`` that takes 3/4 of the time of OpenBLAS's triangular solves with ``n``
+    right-hand sides, with the same accuracy (measured up to ``cond(I + mu P) = 1e6``).
     """
     if rhs.ndim == 1:
         x, info = lapack.dpotrs(factor, rhs, lower=False)
     else:
-        inv, info = lapack.dtrtri(factor, lower=False)
-        x = None if info else np.dot(inv, np.dot(inv.T, rhs), out=out)
+        inv, info = lapack.dtrtri(factor, lower=False, overwrite_c=True)
+        x = None if info else np.dot(inv, np.dot(inv.T, rhs, out=scratch), out=out)
     if info != 0:
         raise NumericalFault(f"LAPACK potrs/trtri failed (info={info})")
     return x
@@ -151,7 +163,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
     g = np.dot(P, y, out=None if work is None else work.g)
     factor = None
     if form == "exact":
-        factor = cholesky_of_regularizer(P, mu)
+        factor = cholesky_of_regularizer(P, mu, None if work is None else
+                                         work.factor_buffers[0])
         g[:] = _exact(factor, g)
     elif form == "first-order":
         # A P near overflow makes g non-finite here, and so denom (y is finite): rls_step
@@ -255,7 +268,7 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         sq[...] = P
         blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
     elif form == "exact":  # S = scale (I + mu P)^-1 P
-        np.multiply(_exact(factor, P, out=sq), scale, out=sq)
+        np.multiply(_exact(factor, P, out=sq, scratch=work.factor_buffers[1]), scale, out=sq)
     else:
         np.multiply(P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).

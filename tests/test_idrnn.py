@@ -322,3 +322,34 @@ def test_for_plant_warns_where_the_horizon_stops_short_of_an_input_delay():
         through = IDRNN.for_plant(plant, seed=0)  # the default runs through the dead time
         assert (through.dead_time, through.lookahead, through.preview) == (50, 0, 50)
         IDRNN.for_plant(ic.plants.make("rnn-converging", seed=0), seed=0)
+
+
+def _peak_allocations(plant_name: str, params: dict, n_r: int, ticks: int = 35) -> list[int]:
+    """Peak bytes traced during each tick of a closed loop of an IDRNN of ``n_r`` neurons."""
+    import tracemalloc
+
+    plant = ic.plants.make(plant_name, seed=1)
+    ctrl = IDRNN.for_plant(plant, seed=0, warmup=5, n_r=n_r, **params)
+    x = plant.x0.copy()
+    peaks = []
+    for _ in range(ticks):
+        y = plant.output(x)
+        tracemalloc.start()
+        u = ctrl.step(y, np.array([0.2]))
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+        x = plant.update(x, u)
+    return peaks
+
+
+@pytest.mark.parametrize(("plant_name", "params"), [
+    ("rnn-converging", {}), ("rnn-converging", {"regularizer": "exact", "regularize_every": 1}),
+    ("linear-oscillator", {"delay": 5}), ("rnn-delayed", {}),
+])
+def test_a_tick_allocates_nothing_that_grows_with_the_reservoir(plant_name, params):
+    """The hot loop runs in preallocated buffers: after the first ticks (which make the lazy
+    buffers), what a tick allocates (small Python objects, numpy's fixed iterator buffer) is
+    the same for 100 and for 300 neurons, on learning and regularising ticks alike."""
+    small, large = (_peak_allocations(plant_name, params, n) for n in (100, 300))
+    assert max(large[12:]) < 8 * 300 * 300  # not one matrix of the larger size
+    assert abs(max(large[12:]) - max(small[12:])) < 8 * 100, (small, large)

@@ -1,0 +1,104 @@
+"""``simulate`` against ``control.input_output_response`` on the same IDRNN closed loop.
+
+The same plant and default IDRNN (``rnn-oscillatory``, seed 3; the IDRNN seed 0) run for the
+same ticks by ``simulate`` and by ``input_output_response`` of ``closed_loop(plant, ctrl)``
+(python-control's interconnection of the plant and the controller's system), in the same
+process with one BLAS thread, alternated.  The trajectories are checked equal (to 1e-10, as
+``tests/test_iosystem.py`` does), and the profile of one python-control run is split into
+python-control's own code, the adapters (``ideomotor_ctrl/iosys``) and the controller's
+``step``, to say where the time goes.
+
+Printed: ratios only (python-control / simulate; shares of the python-control run).
+
+Run: ``python benchmarks/bench_iosys.py [--ticks 500] [--repeats 3]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import pstats
+import time
+
+import control
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.iosys.loop import reference_input
+
+REF = ic.targets.sine(period=100)
+
+
+def _pair(ticks: int):
+    plant = ic.plants.make("rnn-oscillatory", seed=3)
+    ctrl = ic.IDRNN(seed=0)
+    loop = ic.closed_loop(plant, ctrl)
+    T, R = reference_input(loop, REF, ticks)
+    return plant, ctrl, loop, T, R
+
+
+def time_simulate(ticks: int) -> tuple[float, object]:
+    plant, ctrl, *_ = _pair(ticks)
+    t0 = time.process_time()
+    run = ic.simulate(plant, ctrl, REF, steps=ticks)
+    return time.process_time() - t0, run
+
+
+def time_iosys(ticks: int) -> tuple[float, object]:
+    _, _, loop, T, R = _pair(ticks)
+    t0 = time.process_time()
+    resp = control.input_output_response(loop, T, R, X0=loop.x0)
+    return time.process_time() - t0, resp
+
+
+def shares(ticks: int) -> dict[str, float]:
+    """Shares of one ``input_output_response`` run's time (cumulative, by where it runs)."""
+    _, _, loop, T, R = _pair(ticks)
+    prof = cProfile.Profile()
+    prof.enable()
+    control.input_output_response(loop, T, R, X0=loop.x0)
+    prof.disable()
+    stats = pstats.Stats(prof).stats
+    total = sum(v[2] for v in stats.values())  # tottime over every function
+
+    def own(pred) -> float:
+        return sum(v[2] for k, v in stats.items() if pred(k[0], k[2])) / total
+
+    return {
+        "IDRNN step (cumulative)": max(v[3] for k, v in stats.items()
+                                       if k[2] == "step" and "idrnn" in k[0]) / total,
+        "adapters, own code (ideomotor_ctrl/iosys)": own(lambda f, n: "ideomotor_ctrl/iosys" in f),
+        "python-control, own code": own(lambda f, n: "/control/" in f),
+        "state vector copies (state.py)": own(lambda f, n: f.endswith("ideomotor_ctrl/state.py")),
+    }
+
+
+def run(ticks: int = 500, repeats: int = 3) -> dict:
+    """Median ratio python-control / simulate, the equality check and the shares."""
+    ratios = []
+    with threadpool_limits(limits=1):
+        for _ in range(repeats):
+            t_sim, sim = time_simulate(ticks)
+            t_ios, resp = time_iosys(ticks)
+            ratios.append(t_ios / t_sim)
+        equal = bool(np.allclose(resp.outputs[1], sim.u[:, 0], rtol=0, atol=1e-10)
+                     and np.allclose(resp.outputs[0], sim.y[:, 0], rtol=0, atol=1e-10))
+        return {"ticks": ticks, "ratio": float(np.median(ratios)), "equal": equal,
+                "shares": shares(ticks)}
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ticks", type=int, default=500)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args(argv)
+    out = run(args.ticks, args.repeats)
+    print(f"{args.ticks} ticks, default IDRNN on rnn-oscillatory: input_output_response / "
+          f"simulate = {out['ratio']:.1f} (goal >= 20); trajectories equal: {out['equal']}")
+    for name, share in out["shares"].items():
+        print(f"  {name:45s} {share:6.1%} of the python-control run")
+
+
+if __name__ == "__main__":
+    main()
