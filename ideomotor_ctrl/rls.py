@@ -72,6 +72,15 @@ class RLSWorkspace:
         self.square = np.empty((n, n))
         self.g = np.empty(n)
         self.pg = np.empty(n)
+        self._factor_buffers: tuple[np.ndarray, np.ndarray] | None = None
+
+    @property
+    def factor_buffers(self) -> tuple[np.ndarray, np.ndarray]:
+        """Two more ``n x n`` buffers for the exact form of line 1 (made at its first use)."""
+        if self._factor_buffers is None:
+            n = self.g.size
+            self._factor_buffers = (np.empty((n, n)), np.empty((n, n)))
+        return self._factor_buffers
 
 
 class Gain(NamedTuple):
@@ -89,14 +98,15 @@ def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
     return float(np.abs(P, out=work).sum(axis=1).max())
 
 
-def cholesky_of_regularizer(P: np.ndarray, mu: float) -> np.ndarray:
+def cholesky_of_regularizer(P: np.ndarray, mu: float,
+                            out: np.ndarray | None = None) -> np.ndarray:
     """The upper triangular Cholesky factor ``U`` of ``I + mu P`` (``U'U = I + mu P``, LAPACK
-    ``potrf``), for the exact form of line 1.
+    ``potrf``), for the exact form of line 1 (formed in ``out``, ``n x n``, if given).
 
     ``I + mu P`` is symmetric, so its C-ordered array is factorised in place as the Fortran
     view (no copy).
     """
-    a = P * mu
+    a = np.multiply(P, mu, out=out)
     a.flat[:: P.shape[0] + 1] += 1.0
     c, info = lapack.dpotrf(a.T, lower=False, clean=True, overwrite_a=True)
     if info != 0:
@@ -104,19 +114,21 @@ def cholesky_of_regularizer(P: np.ndarray, mu: float) -> np.ndarray:
     return c
 
 
-def _exact(factor: np.ndarray, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def _exact(factor: np.ndarray, rhs: np.ndarray, out: np.ndarray | None = None,
+           scratch: np.ndarray | None = None) -> np.ndarray:
     """``(I + mu P)^-1 rhs`` from the factor ``U`` of :func:`cholesky_of_regularizer`.
 
     A vector: two triangular solves (``potrs``).  A matrix: ``U^-1 (U^-T rhs)`` with the
-    inverted triangle (``trtri``) and two GEMMs, into ``out`` if given; at ``n = 100`` that
-    takes 3/4 of the time of OpenBLAS's triangular solves with ``n`` right-hand sides, with the
-    same accuracy (measured up to ``cond(I + mu P) = 1e6``).
+    inverted triangle (``trtri``, in place of ``factor``, which it consumes) and two GEMMs,
+    into ``out`` if given (``scratch``: an ``n x n`` buffer for the inner product); at
+    ``n = 100`` that takes 3/4 of the time of OpenBLAS's triangular solves with ``n``
+    right-hand sides, with the same accuracy (measured up to ``cond(I + mu P) = 1e6``).
     """
     if rhs.ndim == 1:
         x, info = lapack.dpotrs(factor, rhs, lower=False)
     else:
-        inv, info = lapack.dtrtri(factor, lower=False)
-        x = None if info else np.dot(inv, np.dot(inv.T, rhs), out=out)
+        inv, info = lapack.dtrtri(factor, lower=False, overwrite_c=True)
+        x = None if info else np.dot(inv, np.dot(inv.T, rhs, out=scratch), out=out)
     if info != 0:
         raise NumericalFault(f"LAPACK potrs/trtri failed (info={info})")
     return x
@@ -151,7 +163,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
     g = np.dot(P, y, out=None if work is None else work.g)
     factor = None
     if form == "exact":
-        factor = cholesky_of_regularizer(P, mu)
+        factor = cholesky_of_regularizer(P, mu, None if work is None else
+                                         work.factor_buffers[0])
         g[:] = _exact(factor, g)
     elif form == "first-order":
         # A P near overflow makes g non-finite here, and so denom (y is finite): rls_step
@@ -165,7 +178,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
              lam: float, regularizer: str = "first-order", symmetrize: bool = True,
              work: RLSWorkspace | None = None, precomputed: Gain | None = None,
-             reset_to: float | None = None, trace_max: float = math.inf) -> bool:
+             reset_to: float | None = None, trace_max: float = math.inf,
+             error: np.ndarray | None = None, new_weights: np.ndarray | None = None) -> bool:
     """One regularised RLS step (Algorithm 1), in place on ``P`` (``n x n``) and ``W``
     (``m x n``, or ``n`` for one output).
 
@@ -199,6 +213,12 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     trace_max : float
         ``> 0``: a ``P`` whose trace exceeds it after the step is scaled down to it
         (bounded-gain RLS); ``inf`` (default): off.
+    error : ndarray, optional
+        ``x - W y``, when the caller has it (the same operation, so the same bits).
+    new_weights : ndarray, optional
+        Line 3's ``W`` of this very step (:func:`update_weights` of ``W``, ``error`` and
+        ``precomputed``), when the caller formed it: copied into ``W`` instead of recomputed.
+        Ignored when ``P`` is reset (``reset_to``), which changes the gain.
 
     Returns
     -------
@@ -219,11 +239,13 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         P[...] = 0.0
         P.flat[:: P.shape[0] + 1] = reset_to
         g, denom, form, factor = gain(P, y, mu, lam, regularizer, work)
-    err = x - np.dot(W, y)
+    if was_reset:
+        new_weights = None
+    err = x - np.dot(W, y) if error is None else error
     # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
     if not (denom > 0.0 and math.isfinite(denom)):
         raise NumericalFault(f"RLS denominator lambda + y'Py = {denom!r} (must be finite > 0)")
-    if not math.isfinite(err.sum()):
+    if not all(map(math.isfinite, np.ravel(err).tolist())):
         raise NumericalFault(f"RLS prediction error is not finite: {err!r}")
     # Lines 1-2, checked before they replace P.  The factors 1/lambda (line 2) and 1/2
     # (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only line 1 can break
@@ -239,14 +261,14 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         # h is finite (denom was checked), so the result is finite.
         blas.dgemm(-1.0, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
         _bound_trace(P, trace_max)
-        update_weights(W, err, g, denom)
+        _write_weights(W, err, g, denom, new_weights)
         return was_reset
     sq = work.square
     if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
         sq[...] = P
         blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
     elif form == "exact":  # S = scale (I + mu P)^-1 P
-        np.multiply(_exact(factor, P, out=sq), scale, out=sq)
+        np.multiply(_exact(factor, P, out=sq, scratch=work.factor_buffers[1]), scale, out=sq)
     else:
         np.multiply(P, scale, out=sq)
     # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
@@ -259,8 +281,18 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     else:
         P[...] = sq
     _bound_trace(P, trace_max)
-    update_weights(W, err, g, denom)
+    _write_weights(W, err, g, denom, new_weights)
     return was_reset
+
+
+def _write_weights(W: np.ndarray, err, g: np.ndarray, denom: float,
+                   new_weights: np.ndarray | None) -> None:
+    """Line 3 in place: :func:`update_weights`, or ``new_weights`` copied where the caller
+    formed them."""
+    if new_weights is None:
+        update_weights(W, err, g, denom)
+    else:
+        W[...] = new_weights
 
 
 def _bound_trace(P: np.ndarray, trace_max: float) -> None:
