@@ -2,12 +2,21 @@
 
 import os
 import re
-import runpy
 import sys
 from pathlib import Path
 
 from docutils.parsers.rst import Directive
 from docutils.statemachine import StringList
+
+# the examples run ticks of small products: one BLAS thread (more only contend); set before
+# numpy loads, and again through threadpoolctl in case it already has
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy  # noqa: E402,F401  (loaded here so that the limit below reaches its BLAS)
+from threadpoolctl import threadpool_limits  # noqa: E402
+
+threadpool_limits(1)
 
 DOCS = Path(__file__).resolve().parent
 ROOT = DOCS.parent
@@ -17,11 +26,12 @@ project = "ideomotor-ctrl"
 author = "the ideomotor-ctrl developers"
 copyright = "2026, the ideomotor-ctrl developers"
 extensions = ["sphinx.ext.autodoc", "sphinx.ext.autosummary", "numpydoc",
-              "sphinx.ext.mathjax"]
+              "sphinx.ext.mathjax", "sphinx_gallery.gen_gallery"]
 autosummary_generate = True
 numpydoc_show_class_members = False
 # algorithm-lines.rst is included by concepts.rst, not a page of its own
-exclude_patterns = ["_build", "examples/output", "algorithm-lines.rst"]
+# examples/ holds the gallery's sources (sphinx-gallery reads them, Sphinx does not)
+exclude_patterns = ["_build", "algorithm-lines.rst", "examples"]
 html_theme = "alabaster"
 
 
@@ -94,20 +104,66 @@ class GeneratedTables(Directive):
         return []
 
 
-def _run_examples(app):
-    """Execute the teaching examples when the docs build (their figures go to _build)."""
-    out = Path(app.outdir) / "_examples"
-    out.mkdir(parents=True, exist_ok=True)
-    for script in sorted((DOCS / "examples").glob("*.py")):
-        argv = sys.argv
-        sys.argv = [str(script), str(out)]
-        try:
-            runpy.run_path(str(script), run_name="__main__")
-        finally:
-            sys.argv = argv
+class OptionalToctree(Directive):
+    """``.. optional-toctree::``: a hidden toctree of the pages listed that exist (a page another
+    command generates, such as ``benchmarks``, is linked once it is there, with no warning
+    before)."""
+
+    has_content = True
+
+    def run(self):
+        pages = [p.strip() for p in self.content if (DOCS / f"{p.strip()}.rst").exists()]
+        if not pages:
+            return []
+        source = self.state_machine.input_lines.source(
+            self.lineno - self.state_machine.input_offset - 1)
+        lines = [".. toctree::", "   :hidden:", ""] + [f"   {p}" for p in pages] + [""]
+        self.state_machine.insert_input(StringList(lines, source=source), source)
+        return []
+
+
+class IfPage(Directive):
+    """``.. if-page:: NAME``: its content, only when the page ``NAME`` exists."""
+
+    required_arguments = 1
+    has_content = True
+
+    def run(self):
+        if not (DOCS / f"{self.arguments[0]}.rst").exists():
+            return []
+        source = self.state_machine.input_lines.source(
+            self.lineno - self.state_machine.input_offset - 1)
+        self.state_machine.insert_input(StringList(list(self.content) + [""], source=source),
+                                        source)
+        return []
+
+
+# --- the teaching examples: sphinx-gallery, executed when the docs build ------------------
+# IDEOMOTOR_DOCS_SKIP_EXAMPLES=1 builds their pages without running them (no figures), as the
+# default test run does; the gallery's pages and figures go to docs/auto_examples/ (ignored by
+# git), never to the caller's working directory.
+RUN_EXAMPLES = os.environ.get("IDEOMOTOR_DOCS_SKIP_EXAMPLES") != "1"
+
+
+sphinx_gallery_conf = {
+    "examples_dirs": "examples",
+    "gallery_dirs": "auto_examples",
+    "filename_pattern": r"/plot_",
+    "ignore_pattern": r"__init__\.py",
+    "plot_gallery": RUN_EXAMPLES,
+    "within_subsection_order": "FileNameSortKey",
+    "download_all_examples": False,
+    "reset_modules": ("matplotlib",),
+    "matplotlib_animations": False,
+    "image_scrapers": ("matplotlib",),
+    "show_memory": False,
+    "line_numbers": False,
+    "remove_config_comments": True,
+    "min_reported_time": 0,
+}
 
 
 def setup(app):
     app.add_directive("generated-tables", GeneratedTables)
-    if os.environ.get("IDEOMOTOR_DOCS_SKIP_EXAMPLES") != "1":
-        app.connect("builder-inited", _run_examples)
+    app.add_directive("optional-toctree", OptionalToctree)
+    app.add_directive("if-page", IfPage)

@@ -1,10 +1,15 @@
-"""The Sphinx site builds without warnings, the code of the README, the getting-started page and
-the guide runs as pasted and does what the text says, and every citation of a docs page in the
-package, the comparisons or the docs resolves to a label that exists (the examples are run by
+"""The Sphinx site builds without warnings (the default run without executing the gallery,
+a slow test with it), its pages load in headless Chromium, every public name's docstring has
+an example, the code of the README, the getting-started page and the guide runs as pasted and
+does what the text says, and every citation of a docs page in the package, the comparisons or
+the docs resolves to a label that exists (the examples themselves are run by
 tests/test_examples.py)."""
 
+import inspect
+import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +18,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
+EXAMPLES = sorted(p.stem for p in (DOCS / "examples").glob("plot_*.py"))
 
 
 def _rst_python_blocks(page: str) -> list[str]:
@@ -32,16 +38,32 @@ def _run_blocks(blocks: list[str], name: str) -> dict:
     return namespace
 
 
-def test_docs_build_without_warnings(tmp_path):
+def _build(out: Path, *, run_examples: bool) -> subprocess.CompletedProcess:
+    """``sphinx-build -W --keep-going -b html docs out/html``, the gallery executed or not."""
     pytest.importorskip("sphinx")
     pytest.importorskip("numpydoc")
-    env = dict(os.environ, IDEOMOTOR_DOCS_SKIP_EXAMPLES="1")
-    proc = subprocess.run(
+    pytest.importorskip("sphinx_gallery", reason="pip install -e '.[docs]' for sphinx-gallery")
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MPLBACKEND="Agg")
+    if run_examples:
+        env.pop("IDEOMOTOR_DOCS_SKIP_EXAMPLES", None)
+    else:
+        env["IDEOMOTOR_DOCS_SKIP_EXAMPLES"] = "1"
+    return subprocess.run(
         [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
-         "-d", str(tmp_path / "doctrees"), str(DOCS), str(tmp_path / "html")],
-        capture_output=True, text=True, env=env, timeout=600)
+         "-d", str(out / "doctrees"), str(DOCS), str(out / "html")],
+        capture_output=True, text=True, env=env, timeout=1800)
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    """The site built without executing the examples (their pages, no figures)."""
+    out = tmp_path_factory.mktemp("site")
+    return _build(out, run_examples=False), out / "html"
+
+
+def test_docs_build_without_warnings(site):
+    proc, html = site
     assert proc.returncode == 0, proc.stderr[-3000:]
-    html = tmp_path / "html"
     assert "ideomotor-ctrl" in (html / "index.html").read_text()
     assert (html / "generated" / "ideomotor_ctrl.IDRNN.html").exists()
     # the results page is read from the committed reports: each one is on it, by path
@@ -50,6 +72,139 @@ def test_docs_build_without_warnings(tmp_path):
         assert report.relative_to(ROOT).as_posix() in results
     # the table of Algorithms 1-3 is included in the concepts page
     assert "Alg. 2 / 3, line 8" in (html / "concepts.html").read_text()
+    # every example has its page, linked from the gallery's index, itself linked from the index
+    gallery = (html / "auto_examples" / "index.html").read_text()
+    for name in EXAMPLES:
+        assert (html / "auto_examples" / f"{name}.html").exists(), name
+        assert f"{name}.html" in gallery, name
+    assert "auto_examples/index.html" in (html / "index.html").read_text()
+
+
+# --- the pages in a browser --------------------------------------------------------------
+
+_CHECK = """<script>
+window.__errors = [];
+window.addEventListener('error', e => window.__errors.push(String(e.message || e.type)), true);
+window.addEventListener('load', () => {
+  const imgs = Array.from(document.images);
+  const bad = imgs.filter(i => !i.complete || i.naturalWidth === 0).map(i => i.src);
+  const sizes = imgs.map(i => [i.naturalWidth, i.naturalHeight]);
+  const d = document.createElement('pre'); d.id = '__check';
+  d.textContent = JSON.stringify({images: imgs.length, bad: bad, sizes: sizes,
+                                  title: document.title, text: document.body.innerText.length,
+                                  errors: window.__errors});
+  document.body.appendChild(d);
+});
+</script>"""
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def browser_check(page: Path, tmp_path: Path) -> dict:
+    """Load ``page`` in headless Chromium (its copy beside it, with a checking script): the
+    images it shows, those that did not load, its title, text length and script errors."""
+    browser = _chromium()
+    if browser is None:
+        pytest.skip("Chromium is not installed (apt-get install chromium): the docs' browser "
+                    "check is skipped")
+    checked = page.with_name(f"__checked_{page.name}")
+    checked.write_text(page.read_text().replace("<head>", "<head>" + _CHECK, 1))
+    cmd = [browser, "--headless", "--no-sandbox", "--disable-gpu",
+           "--disable-background-networking", "--enable-logging=stderr", "--v=0",
+           f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=5000",
+           "--dump-dom", checked.as_uri()]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    checked.unlink()
+    found = re.search(r'<pre id="__check">(.*?)</pre>', done.stdout, re.S)
+    assert found, f"no check result: {done.stderr[-2000:]}"
+    return json.loads(found.group(1).replace("&quot;", '"').replace("&amp;", "&"))
+
+
+def test_index_and_an_example_page_load_in_chromium(site, tmp_path):
+    proc, html = site
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    index = browser_check(html / "index.html", tmp_path)
+    assert index["errors"] == [] and index["bad"] == [], index
+    assert "ideomotor-ctrl" in index["title"] and index["text"] > 500, index
+    example = browser_check(html / "auto_examples" / f"{EXAMPLES[0]}.html", tmp_path)
+    assert example["errors"] == [] and example["bad"] == [], example
+    assert example["text"] > 1000, example
+
+
+@pytest.mark.slow
+def test_docs_build_with_the_gallery_executed(tmp_path):
+    # what .ci/run builds: every example executed, its figures on its page, no warning
+    proc = _build(tmp_path, run_examples=True)
+    assert proc.returncode == 0, proc.stderr[-5000:]
+    html = tmp_path / "html"
+    for name in EXAMPLES:
+        page = (html / "auto_examples" / f"{name}.html").read_text()
+        figures = re.findall(r'src="(\.\./_images/sphx_glr_[^"]+\.png)"', page)
+        assert figures, f"{name}: no figure on its page"
+        for figure in figures:
+            assert (html / "auto_examples" / figure).resolve().stat().st_size > 5_000, figure
+        assert "What to see" in page, name
+    check = browser_check(html / "auto_examples" / f"{EXAMPLES[0]}.html", tmp_path)
+    assert check["errors"] == [] and check["bad"] == [] and check["images"] >= 1, check
+    assert all(w >= 400 and h >= 200 for w, h in check["sizes"] if w > 100), check
+    index = browser_check(html / "index.html", tmp_path)
+    assert index["errors"] == [] and index["bad"] == [], index
+
+
+# --- every public name documented with an example -----------------------------------------
+
+def _public_callables():
+    """``(qualified name, object)`` of the classes and functions that ``ideomotor_ctrl``,
+    ``ideomotor_ctrl.plants`` and ``ideomotor_ctrl.controllers`` export in ``__all__``."""
+    import ideomotor_ctrl as ic
+
+    found = []
+    for module in (ic, ic.plants, ic.controllers):
+        for name in module.__all__:
+            obj = getattr(module, name)
+            if inspect.isclass(obj) or inspect.isfunction(obj) or inspect.ismethod(obj):
+                found.append((f"{module.__name__}.{name}", obj))
+    return found
+
+
+#: Public names whose docstring has no Examples section yet (the package is not this test's
+#: to edit): each is an expected failure, strict, so the list shrinks as examples are added.
+NO_EXAMPLE_YET = {
+    "ideomotor_ctrl.ControllerFault", "ideomotor_ctrl.SimulationResult",
+    "ideomotor_ctrl.simulate", "ideomotor_ctrl.plants.Plant", "ideomotor_ctrl.plants.delayed_rnn",
+    "ideomotor_ctrl.controllers.ControllerFault",
+    *(f"ideomotor_ctrl.{where}.{name}" for where in ("plants", "controllers")
+      for name in ("describe", "make", "names", "register")),
+    "ideomotor_ctrl.controllers.factory", "ideomotor_ctrl.controllers.resolve",
+}
+
+
+def _has_examples(obj) -> bool:
+    return bool(re.search(r"^Examples\n-{3,}\n", inspect.getdoc(obj) or "", re.M))
+
+
+def test_the_walk_finds_the_public_names():
+    names = {name for name, _ in _public_callables()}
+    assert {"ideomotor_ctrl.IDRNN", "ideomotor_ctrl.closed_loop",
+            "ideomotor_ctrl.plants.from_iosystem", "ideomotor_ctrl.controllers.PID"} <= names
+    assert NO_EXAMPLE_YET <= names, NO_EXAMPLE_YET - names
+    assert not _has_examples(type("Bare", (), {"__doc__": "No example."}))
+
+
+@pytest.mark.parametrize(
+    "name", [pytest.param(name, marks=pytest.mark.xfail(
+        strict=True, reason="no Examples section yet: add one to the docstring, then remove "
+                            "the name from NO_EXAMPLE_YET"))
+             if name in NO_EXAMPLE_YET else name for name, _ in _public_callables()])
+def test_public_name_has_an_example(name):
+    obj = dict(_public_callables())[name]
+    assert _has_examples(obj), f"{name}: its docstring has no Examples section"
 
 
 def test_getting_started_code_runs():

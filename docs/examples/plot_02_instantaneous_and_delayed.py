@@ -60,7 +60,7 @@ for label, run in runs.items():
 
 fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
 ax[0].stem(np.arange(60), h, basefmt="k-")
-ax[0].set(xlabel="ticks after a unit action pulse", ylabel="output y (a.u.)",
+ax[0].set(xlabel="time after a unit action pulse (ticks)", ylabel="output y (a.u.)",
           title="impulse response of the oscillator")
 k = np.arange(STEPS)
 for label, run in runs.items():

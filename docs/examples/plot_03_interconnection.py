@@ -150,7 +150,8 @@ circle = np.exp(1j * np.linspace(0, 2 * np.pi, 200))
 ax2.plot(circle.real, circle.imag, "k", lw=0.6)
 ax2.plot(p_ctrl.real, p_ctrl.imag, "x", ms=4, label="frozen controller")
 ax2.plot(p_loop.real, p_loop.imag, "o", mfc="none", ms=4, label="frozen closed loop")
-ax2.set(aspect="equal", title="poles (linearised at the mean)", xlabel="Re z", ylabel="Im z")
+ax2.set(aspect="equal", title="poles (linearised at the mean)", xlabel="Re z (1)",
+        ylabel="Im z (1)")
 ax2.legend(fontsize=8)
 fig.tight_layout()
 

@@ -135,18 +135,20 @@ circle = np.exp(1j * np.linspace(0, 2 * np.pi, 200))
 ax[0].plot(circle.real, circle.imag, "k", lw=0.6)
 for (label, p), marker in zip(poles.items(), ["x", "s", "o"], strict=True):
     ax[0].plot(p.real, p.imag, marker, mfc="none", ms=4, label=label)
-ax[0].set(aspect="equal", xlabel="Re z", ylabel="Im z", title="poles at the equilibrium")
-ax[0].legend(fontsize=7)
+ax[0].set(aspect="equal", xlabel="Re z (1)", ylabel="Im z (1)", title="poles at the equilibrium")
+ax[0].legend(fontsize=7, loc="lower left")
 ax[1].plot(gains, radii)
 ax[1].axhline(1.0, color="k", lw=0.6)
 for k in (k_low, k_high):
     ax[1].axvline(k, color="grey", lw=0.8, ls="--")
-ax[1].set(xlabel="loop gain k (multiplies L = -C_y P)", ylabel="closed-loop spectral radius",
+ax[1].set(xlabel="loop gain k (1), multiplying L = -C_y P",
+          ylabel="closed-loop spectral radius (1)",
           title="stability against the loop gain")
 ax[2].plot(t, per_load_linear, "k", lw=1.5, label="linearised loop")
 for load, values in per_load.items():
     ax[2].plot(t, values, "--", lw=1, label=f"nonlinear, load {load:.0e}")
-ax[2].set(xlabel="ticks after the load step", ylabel="output change per unit of load",
+ax[2].set(xlabel="time after the load step (ticks)",
+          ylabel="output change per unit of load (1)",
           title="load steps, frozen loop", ylim=(-3 * np.abs(per_load_linear).max(),
                                                    3 * np.abs(per_load_linear).max()))
 ax[2].legend(fontsize=7)

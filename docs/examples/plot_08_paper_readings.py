@@ -93,6 +93,7 @@ ax.axvline(base_error, color="k", lw=1, label=f"default ({base_error:.1e})")
 ax.axvline(min(literal_error, ceiling), color="C3", lw=1, ls="--", label="paper-literal")
 ax.set_xscale("log")
 ax.set(xlabel="tracking error: mean |y - r| over the last 100 ticks (a.u.; failed: at 10)",
+       ylabel="parameter set to the paper's value (reading)",
        title="default IDRNN with one parameter switched to the paper's value")
 ax.legend(fontsize=8, loc="lower right")
 fig.tight_layout()
