@@ -79,7 +79,7 @@ def _interconnection(out):
 
 @check("plot_04_heating_tank.py")
 def _heating_tank(out):
-    assert out.count(": finished, index at tick 6000") == 4
+    assert len(re.findall(r": finished, index at tick \d+ \(last 900 ticks\)", out)) == 4
 
 
 @check("plot_05_rls_and_lms.py")

@@ -22,14 +22,15 @@ The index over time is the paper's: the mean absolute error over the last 900 ti
 period of the profile), in degC, here on the reference each controller was given
 (:func:`ideomotor_ctrl.metrics.sliding_l1`).
 
-This is a short run: 6000 ticks (3 h 20 min of plant time), where the paper's comparison runs
-50 000 ticks and starts the IDRNN from a recording of the DRA.  That comparison, with 12 seeds
-and the paper's timing of the reference, is ``comparisons/heating-tank.toml`` (run with
-``ideomotor-ctrl compare heating-tank``; its table is on the results page).
+This is a short run: 4500 ticks (2 h 30 min of plant time, five cycles), where the paper's
+comparison runs 50 000 ticks and starts the IDRNN from a recording of the DRA.  That
+comparison, with 12 seeds and the paper's timing of the reference, is
+``comparisons/heating-tank.toml`` (run with ``ideomotor-ctrl compare heating-tank``; its
+table is on the results page).
 
 What to see: at the end of the run NEPSAC, which knows the plant, has the lowest index, the
 DRA comes next without any model, then the PID, tuned once around one operating point; the
-IDRNN at random is still far behind after 6000 ticks, which is why the paper initialises it
+IDRNN at random is still far behind after 4500 ticks, which is why the paper initialises it
 from the DRA.
 """
 
@@ -41,7 +42,7 @@ import numpy as np
 
 import ideomotor_ctrl as ic
 
-STEPS, WINDOW = 6000, 900
+STEPS, WINDOW = 4500, 900
 plant = ic.plants.make("heating-tank")
 reference = ic.targets.heating_tank_profile()
 paper_rls = {"lambda_p": 0.9999, "lambda_a": 0.9999, "lambda_f": 0.9999, "mu_p": 1e-6,
