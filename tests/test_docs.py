@@ -14,6 +14,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -233,6 +234,8 @@ def test_guide_code_runs():
     assert delayed.signals["reservoir"].shape == (1500, 100)
     assert namespace["ctrl"].dead_time == 50  # for_plant took the plant's dead time
     assert dead_time.signals["future"].shape == (600, 1)
+    # checkpoint and resume: the resumed half is the uncut run's, bit for bit
+    assert np.array_equal(namespace["run"].y, namespace["whole"].y[400:])
 
 
 def test_guide_studies_code_runs():
