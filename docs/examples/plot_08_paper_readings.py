@@ -87,7 +87,8 @@ shown = [min(errors[f], ceiling) for f in order]
 fig, ax = plt.subplots(figsize=(8, 6.5))
 ax.barh(range(len(order)), shown, color=["C3" if e >= 0.1 else "C0" for e in shown])
 ax.set_yticks(range(len(order)),
-              [f"{f} = {getattr(literal, f)!r} (reading {mentioned_in(f)})" for f in order],
+              [f"{f} = {getattr(literal, f)!r} " + (f"(reading {mentioned_in(f)})"
+               if mentioned_in(f) != "-" else "(no reading names it)") for f in order],
               fontsize=7)
 ax.axvline(base_error, color="k", lw=1, label=f"default ({base_error:.1e})")
 ax.axvline(min(literal_error, ceiling), color="C3", lw=1, ls="--", label="paper-literal")
