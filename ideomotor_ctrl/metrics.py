@@ -140,3 +140,188 @@ def running_away(y, r, *, window: int = 250, windows: int = 4, factor: float = 1
     peaks = y[len(y) - window * windows :].reshape(windows, window).max(axis=1)
     bound = factor * float(np.abs(np.asarray(r, dtype=float)).max())
     return bool(np.all(peaks > bound) and np.all(np.diff(peaks) > 0.0))
+
+
+# --- metrics a control engineer reads (ordinary control tasks) ---------------------------------
+def _abs_err(y, r) -> np.ndarray:
+    e = np.abs(_err(y, r))
+    return e.reshape(len(e), -1).max(axis=1)
+
+
+def _channel(x) -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    return x.reshape(len(x), -1)[:, 0]
+
+
+def set_point_steps(r, *, tol: float = 1e-9) -> list[tuple[int, int, float, float]]:
+    """The set-point steps of a piecewise-constant reference (first channel): for each tick
+    ``k`` at which ``r`` changes by more than ``tol``, ``(k, end, before, after)`` with ``end``
+    the tick of the next change (or the run's length).
+
+    Examples
+    --------
+    >>> set_point_steps([0, 0, 1, 1, 1, -1, -1])
+    [(2, 5, 0.0, 1.0), (5, 7, 1.0, -1.0)]
+    """
+    r = _channel(r)
+    at = np.flatnonzero(np.abs(np.diff(r)) > tol) + 1
+    ends = list(at[1:]) + [len(r)]
+    return [(int(k), int(e), float(r[k - 1]), float(r[k])) for k, e in zip(at, ends, strict=True)]
+
+
+def iae_after(y, r, *, start: int = 0, dt: float = 1.0) -> float:
+    """Integral of the absolute error from tick ``start`` on (after learning), ``dt`` the tick
+    in seconds: ``dt * sum_{k >= start} |r[k] - y[k]|``.
+
+    Examples
+    --------
+    >>> iae_after([0.0, 0.0, 0.5], [1.0, 1.0, 1.0], start=1, dt=0.1)
+    0.15
+    """
+    e = np.abs(_err(y, r))[start:]
+    if e.size == 0:
+        raise ValueError(f"start={start} is past the run's {len(np.asarray(y))} ticks")
+    return round(float(dt * e.sum()), 12)
+
+
+def overshoot(y, r, *, start: int = 0) -> float:
+    """The largest overshoot of the set-point steps beginning at tick ``start`` or later, as a
+    fraction of each step's size: ``max (y - after) sign(after - before) / |after - before|``
+    over each step's ticks, 0 when the output never passes the new set point; ``nan`` when no
+    step begins there.
+
+    Examples
+    --------
+    >>> r = np.array([0.0, 1, 1, 1, 1])
+    >>> overshoot(np.array([0.0, 0.5, 1.2, 1.1, 1.0]), r)
+    0.2
+    """
+    y = _channel(y)
+    worst = np.nan
+    for k, end, before, after in set_point_steps(r):
+        if k < start:
+            continue
+        size = after - before
+        over = max(float(np.max((y[k:end] - after) * np.sign(size))) / abs(size), 0.0)
+        worst = over if np.isnan(worst) else max(worst, over)
+    return round(float(worst), 12)
+
+
+def settling_time(y, r, *, band: float = 0.02, start: int = 0, dt: float = 1.0) -> float:
+    """The longest settling time of the set-point steps beginning at tick ``start`` or later:
+    for each step, the time (s, ``dt`` a tick) from the step to the first tick after which
+    ``|y - after|`` stays within ``band * |after - before|`` up to the next step; ``inf`` when a
+    step does not settle before the next, ``nan`` when no step begins there.
+
+    Examples
+    --------
+    >>> r = np.array([0.0, 1, 1, 1, 1, 1])
+    >>> settling_time(np.array([0.0, 0.5, 0.9, 0.99, 1.0, 1.0]), r, band=0.02)
+    2.0
+    """
+    y = _channel(y)
+    worst = np.nan
+    for k, end, before, after in set_point_steps(r):
+        if k < start:
+            continue
+        outside = np.flatnonzero(np.abs(y[k:end] - after) > band * abs(after - before))
+        if outside.size and outside[-1] == end - k - 1:
+            ticks = np.inf
+        else:
+            ticks = float(outside[-1] + 1) if outside.size else 0.0
+        worst = ticks if np.isnan(worst) else max(worst, ticks)
+    return float(worst * dt)
+
+
+def time_to_learn(y, r, *, threshold: float, window: int = 1, dt: float = 1.0) -> float:
+    """Time (s) of the first tick after which the ``window``-tick mean absolute error stays
+    under ``threshold`` to the end of the run (:func:`time_to_converge`); ``inf`` if never.
+
+    Examples
+    --------
+    >>> e = np.array([1.0, 0.5, 0.01, 0.0, 0.0])
+    >>> time_to_learn(e, np.zeros(5), threshold=0.1, dt=0.5)
+    1.0
+    """
+    tick = time_to_converge(y, r, tol=threshold, window=window)
+    return np.inf if tick is None else float(tick * dt)
+
+
+def recovery_time(y, r, *, at: int, threshold: float, dt: float = 1.0) -> float:
+    """Time (s) from a disturbance at tick ``at`` to the first tick after which
+    ``|r - y|`` stays under ``threshold`` until the reference next changes (or the run ends);
+    ``inf`` if it does not recover.
+
+    Examples
+    --------
+    >>> y = np.array([0.0, 0.0, 0.5, 0.2, 0.05, 0.0])
+    >>> recovery_time(y, np.zeros(6), at=2, threshold=0.1, dt=0.1)
+    0.2
+    """
+    e = _abs_err(y, r)
+    if not 0 <= at < len(e):
+        raise ValueError(f"at={at} is outside the run's {len(e)} ticks")
+    end = next((k for k, *_ in set_point_steps(r) if k > at), len(e))
+    outside = np.flatnonzero(e[at:end] >= threshold)
+    if not outside.size:
+        return 0.0
+    if outside[-1] == end - at - 1:
+        return np.inf
+    return round(float((outside[-1] + 1) * dt), 12)
+
+
+def total_variation(u) -> float:
+    """Total variation of the action, ``sum_k |u[k+1] - u[k]|`` (summed over channels).
+
+    Examples
+    --------
+    >>> total_variation([0.0, 1.0, -1.0, -1.0])
+    3.0
+    """
+    u = np.asarray(u, dtype=float)
+    u = u.reshape(len(u), -1)
+    return float(np.abs(np.diff(u, axis=0)).sum()) if len(u) > 1 else 0.0
+
+
+def limit_share(u, u_min: float, u_max: float, *, rtol: float = 1e-6) -> float:
+    """Share of ticks at which the action is at a limit (within ``rtol`` of the range).
+
+    Examples
+    --------
+    >>> limit_share([-1.0, 0.0, 1.0, 1.0], -1.0, 1.0)
+    0.75
+    """
+    if not u_min < u_max:
+        raise ValueError(f"u_min={u_min} and u_max={u_max}: need u_min < u_max")
+    u = _channel(u)
+    tol = rtol * (u_max - u_min)
+    return float(np.mean((u <= u_min + tol) | (u >= u_max - tol)))
+
+
+def reference_amplitude(r) -> float:
+    """Half the range of the reference (first channel), or ``|r|`` for a constant one.
+
+    Examples
+    --------
+    >>> reference_amplitude([-1.0, 3.0]), reference_amplitude([2.0, 2.0])
+    (2.0, 2.0)
+    """
+    r = _channel(r)
+    half = float(np.ptp(r)) / 2.0
+    return half if half > 0 else float(np.abs(r).max())
+
+
+def failed(y, r, *, status: str = "finished", last: int = 100) -> bool:
+    """A failed run: it did not finish (diverged, faulted), or its mean absolute error over the
+    ``last`` ticks is above the reference's amplitude (:func:`reference_amplitude`).
+
+    Examples
+    --------
+    >>> failed(np.zeros(4), np.array([1.0, -1.0, 1.0, -1.0]), last=4)
+    False
+    >>> failed(np.zeros(4), np.ones(4), status="diverged")
+    True
+    """
+    if status != "finished":
+        return True
+    return bool(mae(y, r, last=last) > reference_amplitude(r))

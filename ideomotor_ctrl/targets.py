@@ -124,6 +124,123 @@ def heating_tank_profile() -> Target:
     return Target(fn, "heating-tank profile (900-tick period)")
 
 
+def square_wave(period: int = 200, amplitude: float = 1.0, offset: float = 0.0) -> Target:
+    """``offset + amplitude`` for the first half of each ``period`` ticks, ``offset -
+    amplitude`` for the second (``period`` an even number of ticks ``>= 2``).
+
+    Examples
+    --------
+    >>> square_wave(period=4)(np.arange(5))[:, 0].tolist()
+    [1.0, 1.0, -1.0, -1.0, 1.0]
+    """
+    period = check_int("period", period, low=2)
+    if period % 2:
+        raise ValueError(f"period={period} must be even: two halves of whole ticks")
+    amplitude = check_real("amplitude", amplitude)
+    offset = check_real("offset", offset)
+    half = period // 2
+    return Target(lambda k: offset + amplitude * np.where(np.mod(k, period) < half, 1.0, -1.0),
+                  f"square(period={period}, amplitude={amplitude:g})")
+
+
+def triangle(period: int = 400, amplitude: float = 1.0, offset: float = 0.0) -> Target:
+    """Ramps up and down: from ``offset - amplitude`` to ``offset + amplitude`` over the first
+    half of each ``period`` ticks and back over the second (``period >= 2``).
+
+    Examples
+    --------
+    >>> triangle(period=4)(np.arange(5))[:, 0].tolist()
+    [-1.0, 0.0, 1.0, 0.0, -1.0]
+    """
+    period = check_int("period", period, low=2)
+    amplitude = check_real("amplitude", amplitude)
+    offset = check_real("offset", offset)
+    return piecewise_linear([0, period / 2, period],
+                            [offset - amplitude, offset + amplitude, offset - amplitude],
+                            period=period, name=f"triangle(period={period}, "
+                                                f"amplitude={amplitude:g})")
+
+
+def random_steps(duration: int = 200, amplitude: float = 1.0, min_change: float = 0.25,
+                 seed: int = 0, offset: float = 0.0) -> Target:
+    """Set-point steps of both signs and several sizes: a new level every ``duration`` ticks,
+    drawn uniformly in ``offset +- amplitude`` (seeded by ``seed``), each differing from the
+    one before by at least ``min_change * amplitude`` (``0 <= min_change < 1``); the first
+    level is drawn too.  Negative ticks hold the first level.
+
+    Examples
+    --------
+    >>> t = random_steps(duration=2, seed=1)
+    >>> v = t(np.arange(8))[:, 0]
+    >>> bool(np.all(v[::2] == v[1::2])), bool(np.all(np.abs(np.diff(v[::2])) >= 0.25))
+    (True, True)
+    """
+    duration = check_int("duration", duration, low=1)
+    amplitude = check_real("amplitude", amplitude, low=0.0, low_open=True)
+    min_change = check_real("min_change", min_change, low=0.0, high=1.0, high_open=True)
+    seed = check_int("seed", seed, low=0)
+    offset = check_real("offset", offset)
+
+    def levels(n: int) -> np.ndarray:
+        rng = np.random.default_rng(seed)
+        out = np.empty(n)
+        last = np.nan
+        for i in range(n):
+            while True:
+                v = rng.uniform(-1.0, 1.0)
+                if not abs(v - last) < min_change:  # the first (last = nan) is always taken
+                    break
+            out[i] = last = v
+        return offset + amplitude * out
+
+    def fn(k):
+        idx = np.maximum(k, 0) // duration
+        return levels(int(idx.max()) + 1 if idx.size else 1)[idx]
+
+    return Target(fn, f"random_steps(duration={duration}, amplitude={amplitude:g}, "
+                      f"seed={seed})")
+
+
+def reference_model(period: int = 200, amplitude: float = 1.0, time_constant: float = 10.0,
+                    gain: float = 1.0, offset: float = 0.0) -> Target:
+    """The output ``y_m`` of the first-order reference model ``T dy_m/dt = -y_m + g u_c`` driven
+    by the square wave ``u_c`` (:func:`square_wave` of ``period`` and ``amplitude``), sampled
+    exactly per tick (``y_m[k+1] = a y_m[k] + (1 - a) g u_c[k]``, ``a = exp(-1 / T)``, ``T`` in
+    ticks ``> 0``), from rest (``y_m[0] = 0``; negative ticks hold it), plus ``offset``.
+
+    Examples
+    --------
+    >>> ym = reference_model(period=400, time_constant=10.0)(np.array([0, 1, 10, 199]))[:, 0]
+    >>> ym.round(4).tolist()
+    [0.0, 0.0952, 0.6321, 1.0]
+    """
+    command = square_wave(period, amplitude)
+    time_constant = check_real("time_constant", time_constant, low=0.0, low_open=True)
+    gain = check_real("gain", gain)
+    offset = check_real("offset", offset)
+    a = float(np.exp(-1.0 / time_constant))
+
+    def fn(k):
+        k = np.maximum(k, 0)
+        n = int(k.max()) + 1 if k.size else 1
+        uc = command(np.arange(n))[:, 0]
+        ym = np.zeros(n)
+        for i in range(1, n):
+            ym[i] = a * ym[i - 1] + (1.0 - a) * gain * uc[i - 1]
+        return offset + ym[k]
+
+    return Target(fn, f"reference_model(period={period}, time_constant={time_constant:g})")
+
+
+#: The references of ordinary control tasks, by the name a scenario's ``kind`` gives.
+TASK_REFERENCES = {
+    "square": square_wave,
+    "triangle": triangle,
+    "random-steps": random_steps,
+    "reference-model": reference_model,
+}
+
+
 def as_array(reference, steps: int, n_r: int | None = None) -> np.ndarray:
     """The reference for ticks ``0`` to ``steps - 1`` as an array of shape ``(steps, n_r)``.
 

@@ -13,10 +13,20 @@ from __future__ import annotations
 
 from ..registry import Registry
 from .base import InputDelay, Plant, Scaling, StateOutput
+from .disturbances import Disturbed
 from .from_iosystem import IOSystemPlant, discretize, from_iosystem
 from .heating_tank import HeatingTank
 from .oscillator import LinearOscillator
 from .random_rnn import RandomRNN, delayed_rnn, regime
+from .textbook import (
+    FirstOrderLag,
+    IntegratorLag,
+    LinearPlant,
+    NonMinimumPhase,
+    PumpedTank,
+    SecondOrder,
+    fopdt,
+)
 
 _PLANTS = Registry("plant")
 register = _PLANTS.register
@@ -48,7 +58,46 @@ register("linear-oscillator", lambda seed=None, **p: LinearOscillator(**p),
 register("heating-tank", lambda seed=None, **p: HeatingTank(**p),
          "heated tank with a plug-flow pipe, flow 2-10 L/min, dt 2 s (paper Fig. 7)")
 
+#: Keywords of every textbook plant's factory that add a disturbance (:class:`Disturbed`).
+DISTURBANCES = ("load", "load_time", "output_step", "output_time", "snr_db", "signal_rms",
+                "gain_drift")
+
+
+def _textbook(cls):
+    """A factory of ``cls`` (its keywords) wrapped in :class:`Disturbed` when a keyword of
+    :data:`DISTURBANCES` is given; the noise is drawn from the plant's ``seed``."""
+    def factory(seed=None, **params):
+        wanted = {k: params.pop(k) for k in DISTURBANCES if k in params}
+        plant = cls(**params)
+        return Disturbed(plant, seed=seed, **wanted) if wanted else plant
+
+    factory.__doc__ = f"{cls.__name__}, disturbed by the keywords of DISTURBANCES."
+    return factory
+
+
+register("first-order-lag", _textbook(FirstOrderLag),
+         "K/(Ts+1), K=2, T=5 s, dt 0.1 s, action -10..10 V (docs: plants/textbook.py)")
+register("second-order", _textbook(SecondOrder),
+         "K w^2/(s^2+2zws+w^2), K=1, w=1 rad/s, z=0.2, dt 0.1 s, action -10..10 V")
+register("integrator-lag", _textbook(IntegratorLag),
+         "K/(s(Ts+1)), K=0.5 1/s, T=2 s, dt 0.1 s, action -10..10 V")
+register("fopdt", _textbook(fopdt),
+         "K exp(-Ls)/(Ts+1), K=2, T=5 s, L=1 s (10 ticks), dt 0.1 s, action -10..10 V")
+register("non-minimum-phase", _textbook(NonMinimumPhase),
+         "K(1-as)/((T1 s+1)(T2 s+1)), K=1, a=1 s, T1=2 s, T2=0.5 s, dt 0.1 s, action -10..10 V")
+register("tank", _textbook(PumpedTank),
+         "tank with a saturating pump (tanh) and a square-root outflow, level in m, 0..10 V")
+
 __all__ = [
+    "DISTURBANCES",
+    "Disturbed",
+    "FirstOrderLag",
+    "IntegratorLag",
+    "LinearPlant",
+    "NonMinimumPhase",
+    "PumpedTank",
+    "SecondOrder",
+    "fopdt",
     "IOSystemPlant",
     "discretize",
     "from_iosystem",
