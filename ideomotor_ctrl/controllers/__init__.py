@@ -18,6 +18,8 @@ from ..registry import Registry
 from .base import Controller, ControllerFault
 from .dra import DRA
 from .idrnn import IDRNN
+from .mfac import MFAC
+from .mrac import MRAC
 from .pid import PID
 
 _CONTROLLERS = Registry("controller")
@@ -59,6 +61,13 @@ register("dra", _for_plant(DRA),
          "double reservoir architecture (Waegeman et al. 2012), delta=20, lambda=0.9999, mu=1e-6")
 register("pid", lambda seed=None, **p: PID(**p),
          "discrete PID, parallel form, derivative on the measurement, anti-windup")
+register("mrac", _for_plant(MRAC),
+         "model-reference adaptive control of a first-order plant, MIT rule, gamma=0.5, "
+         "T_m=1 s (Astrom-Wittenmark ch. 5)")
+register("mrac-lyapunov", _for_plant(MRAC, rule="lyapunov"),
+         "model-reference adaptive control of a first-order plant, Lyapunov rule, gamma=0.5")
+register("mfac", _for_plant(MFAC),
+         "model-free adaptive control, compact-form dynamic linearisation (Hou), lambda=200")
 
 
 def _nmpc(cls_name):
@@ -80,5 +89,5 @@ register("nepsac", _nmpc("NEPSAC"),
 register("nmpc-ipopt", _nmpc("IpoptNMPC"),
          "the NEPSAC problem solved by Ipopt (multiple shooting, warm-started): slow reference")
 
-__all__ = ["DRA", "IDRNN", "PID", "Controller", "ControllerFault", "describe", "factory", "make",
-           "names", "register", "resolve"]
+__all__ = ["DRA", "IDRNN", "MFAC", "MRAC", "PID", "Controller", "ControllerFault", "describe",
+           "factory", "make", "names", "register", "resolve"]
