@@ -165,7 +165,7 @@ def set_point_steps(r, *, tol: float = 1e-9) -> list[tuple[int, int, float, floa
     """
     r = _channel(r)
     at = np.flatnonzero(np.abs(np.diff(r)) > tol) + 1
-    ends = list(at[1:]) + [len(r)]
+    ends = [*at[1:], len(r)] if at.size else []
     return [(int(k), int(e), float(r[k - 1]), float(r[k])) for k, e in zip(at, ends, strict=True)]
 
 

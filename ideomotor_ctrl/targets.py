@@ -234,7 +234,7 @@ def reference_model(period: int = 200, amplitude: float = 1.0, time_constant: fl
 
 #: The references of ordinary control tasks, by the name a scenario's ``kind`` gives.
 TASK_REFERENCES = {
-    "square": square_wave,
+    "square-wave": square_wave,
     "triangle": triangle,
     "random-steps": random_steps,
     "reference-model": reference_model,

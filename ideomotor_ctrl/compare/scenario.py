@@ -99,14 +99,17 @@ ideomotor_ctrl.compare.validate.ScenarioError: b: [scenario].steps: -1 must be a
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import importlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import tomllib
 
 from .. import controllers, plants
+from ..protocols import signal_counts
 from ..seeding import seed_streams
 from .builders import REFERENCES, build_controller, build_plant, resolved_params, streams_of
 from .files import available, description_of, find, shown
@@ -291,6 +294,8 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             metrics=v.metrics(v.table(entry, "metrics", where), f"{where}.metrics", metrics),
             paper=v.table(entry, "paper", where)))
         p = plant_specs[-1]
+        given_last = "last" in doc.get("metrics", {}) or "last" in entry.get("metrics", {})
+        _check_windows(v, p, where, given_last)
         room = p.steps - p.metrics["last"] - p.metrics["delay"]  # the last window's start
         if p.metrics["settle"] and p.metrics["settle"] > room:
             v.fail(f"{where}.metrics.settle", f"{p.metrics['settle']} leaves no window of "
@@ -378,6 +383,39 @@ def _seeds(v: Validator, head: dict, where: str = "[scenario].seeds") -> tuple[i
                         "non-empty list of integers >= 0")
 
 
+def _check_windows(v: Validator, p: PlantSpec, where: str, given_last: bool) -> None:
+    """The metrics' windows and ticks of plant ``p`` lie inside its run (``last`` when the
+    scenario gives it: the default window is the whole of a shorter run)."""
+    m, steps = p.metrics, p.steps
+    if given_last and m["last"] + m["delay"] > steps:
+        v.fail(f"{where}.metrics.last", f"{m['last']} (delay {m['delay']}) is more than the "
+               f"run's {steps} ticks: allowed 1 to {max(steps - m['delay'], 1)}")
+    if m.get("learn_after", 0) >= steps:
+        v.fail(f"{where}.metrics.learn_after", f"{m['learn_after']} is not a tick of the "
+               f"{steps}-tick run: allowed 0 to {steps - 1}")
+    for t in m.get("recovery_at", []):
+        if t >= steps:
+            v.fail(f"{where}.metrics.recovery_at", f"tick {t} is not a tick of the "
+                   f"{steps}-tick run: allowed 0 to {steps - 1}")
+
+
+def _check_record(sc: Scenario, j: int, c: ControllerSpec, ctrl, label: str) -> None:
+    """Each name of ``c.record`` is a signal ``ctrl`` gives (a copy of it stepped once)."""
+    if not c.record or list(c.record) == ["all"]:
+        return
+    where = f"{sc.source}: [[controllers]][{j}].record ({c.label} on {label})"
+    if not callable(getattr(ctrl, "signals", None)):
+        raise ScenarioError(f"{where}: {list(c.record)}: the controller records no signals")
+    twin = copy.deepcopy(ctrl)
+    n_y, n_ref, _ = signal_counts(twin)
+    twin.step(np.zeros(n_y), np.zeros(n_ref))
+    known = sorted(twin.signals())
+    for name in c.record:
+        if name not in known:
+            raise ScenarioError(f"{where}: {name!r} is no signal of {c.name}: choose from "
+                                f"{known} or 'all'")
+
+
 def _build_each_pair(sc: Scenario) -> None:
     """Build every plant, and every controller on each plant it runs on, with seed 0."""
     plant_ss = seed_streams(0)[0]
@@ -393,10 +431,12 @@ def _build_each_pair(sc: Scenario) -> None:
                     "seed_stream": c.seed_stream, "streams": c.streams}
             ctrl_ss, extra = streams_of(0, spec)
             try:
-                build_controller(spec, plant, ctrl_ss, reference=p.reference, extra_seeds=extra)
+                ctrl = build_controller(spec, plant, ctrl_ss, reference=p.reference,
+                                        extra_seeds=extra)
             except (TypeError, ValueError) as exc:
                 raise ScenarioError(f"{sc.source}: [[controllers]][{j}].params ({c.label} on "
                                     f"{p.label}): {exc}") from None
+            _check_record(sc, j, c, ctrl, p.label)
 
 
 

@@ -3,7 +3,8 @@
 :func:`compute_metrics` is what the runner stores for each run: the base metrics of
 :meth:`~ideomotor_ctrl.simulate.SimulationResult.metrics`, the paper's sliding index where a
 ``window`` is set (and its readings at ``index_at`` ticks), the convergence tick, and the worst
-window after ``settle``; the names it computes are
+window after ``settle``, and, where a scenario asks (:data:`~.validate.TASK_METRICS`), the
+metrics of ordinary control tasks (:func:`task_metrics`); the names it computes are
 :func:`~ideomotor_ctrl.compare.validate.metric_names`.
 """
 
@@ -41,4 +42,54 @@ def compute_metrics(res, m: Mapping) -> dict[str, float]:
     if m["settle"] > 0:
         out["worst_window"] = res.worst_window(window=m["last"], start=m["settle"],
                                                delay=m["delay"])
+    out |= task_metrics(res, m)
     return {k: float(v) for k, v in out.items()}
+
+
+def task_metrics(res, m: Mapping) -> dict[str, float]:
+    """The metrics of an ordinary control task that the settings ``m`` ask for (none unless
+    ``control``, ``learn_threshold``, ``recovery_at`` or ``u_limits`` is set), times in s.
+
+    ``iae_after`` (from tick ``learn_after``), ``overshoot`` and ``settling_time`` (of the
+    set-point steps from ``learn_after`` on, band ``settling_band``), ``total_variation`` of
+    the action and ``failed`` (1 for a run that did not finish or whose error over the last
+    ``last`` ticks is above the reference's amplitude) with ``control``; ``learn_time`` with
+    ``learn_threshold`` (window ``learn_window``, default ``last``); ``recovery_time`` (the
+    longest over the ticks ``recovery_at``, threshold ``recovery_threshold``);
+    ``limit_share`` with ``u_limits``.  A run that did not finish gives ``inf`` (``failed``: 1).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> res = SimpleNamespace(y=np.zeros((4, 1)), r=np.ones((4, 1)), u=np.ones((4, 1)), dt=0.1,
+    ...                       status="finished", finished=True)
+    >>> task_metrics(res, {"last": 2, "u_limits": [-1.0, 1.0]})
+    {'limit_share': 1.0}
+    """
+    dt = 1.0 if res.dt is True else float(res.dt)
+    ok = res.finished
+    inf = math.inf
+    y, r = res.y[:, : res.r.shape[1]], res.r
+    out: dict[str, float] = {}
+    if m.get("control"):
+        start = m.get("learn_after", 0)
+        out["iae_after"] = metrics.iae_after(y, r, start=start, dt=dt) if ok else inf
+        out["overshoot"] = metrics.overshoot(y, r, start=start) if ok else inf
+        out["settling_time"] = (metrics.settling_time(y, r, band=m.get("settling_band", 0.02),
+                                                      start=start, dt=dt) if ok else inf)
+        out["total_variation"] = metrics.total_variation(res.u) if ok else inf
+        out["failed"] = float(metrics.failed(y, r, status=res.status, last=m["last"])
+                              if ok else True)
+    if m.get("learn_threshold", 0) > 0:
+        out["learn_time"] = (metrics.time_to_learn(y, r, threshold=m["learn_threshold"],
+                                                   window=m.get("learn_window", m["last"]),
+                                                   dt=dt) if ok else inf)
+    if m.get("recovery_at"):
+        out["recovery_time"] = (max(metrics.recovery_time(y, r, at=t,
+                                                          threshold=m["recovery_threshold"],
+                                                          dt=dt) for t in m["recovery_at"])
+                                if ok else inf)
+    if m.get("u_limits"):
+        lo, hi = m["u_limits"]
+        out["limit_share"] = metrics.limit_share(res.u, lo, hi) if ok else inf
+    return out

@@ -14,11 +14,23 @@ from __future__ import annotations
 import inspect
 import re
 
+from .. import targets
 from .builders import REFERENCE_OPTIONS, REFERENCES, TIMINGS
+
+# The references of ordinary control tasks (targets.TASK_REFERENCES), until the builders'
+# REFERENCES table lists them itself: the runner and this check read the one table.
+for _kind, _fn in targets.TASK_REFERENCES.items():
+    REFERENCES.setdefault(_kind, _fn)
 
 METRICS_DEFAULT = {"last": 100, "delay": 0, "window": 0, "tolerance": 0.0, "settle": 0,
                    "burst_factor": 10.0, "burst_threshold": 0.0, "primary": "mae_last",
                    "success": [0.01, 0.05], "index_at": []}
+#: Optional settings of the metrics of ordinary control tasks
+#: (:func:`~ideomotor_ctrl.compare.scoring.task_metrics`) and their defaults.  Only the keys a
+#: scenario gives enter its settings, so the runs of a scenario without them keep their keys.
+TASK_METRICS = {"control": False, "learn_after": 0, "settling_band": 0.02,
+                "learn_threshold": 0.0, "learn_window": 0, "recovery_at": [],
+                "recovery_threshold": 0.0, "u_limits": []}
 BASE_METRICS = ("mae_last", "iae", "ise", "u_mean_square", "u_mean_abs_change")
 #: Columns of a report's summary tables (``[report].columns``); ``median:<metric>`` adds the
 #: median of another metric with its range over the seeds.
@@ -56,6 +68,14 @@ def metric_names(metrics: dict) -> list[str]:
         names += [f"index_at_{t}" for t in metrics.get("index_at", [])]
     if metrics.get("settle", 0) > 0:
         names.append("worst_window")
+    if metrics.get("control"):
+        names += ["iae_after", "overshoot", "settling_time", "total_variation", "failed"]
+    if metrics.get("learn_threshold", 0) > 0:
+        names.append("learn_time")
+    if metrics.get("recovery_at"):
+        names.append("recovery_time")
+    if metrics.get("u_limits"):
+        names.append("limit_share")
     return names
 
 
@@ -170,8 +190,9 @@ class Validator:
         return dict(value)
 
     def metrics(self, table: dict, where: str, base: dict) -> dict:
-        self.keys(table, set(METRICS_DEFAULT), where)
+        self.keys(table, set(METRICS_DEFAULT) | set(TASK_METRICS), where)
         m = dict(base) | table
+        self.task_metrics(m, where)
         for key in ("last", "delay", "window", "settle"):
             self.integer(m, key, where, 0, low=1 if key == "last" else 0)
         for key, low in (("tolerance", 0.0), ("burst_factor", 1.0), ("burst_threshold", 0.0)):
@@ -196,6 +217,39 @@ class Validator:
             self.fail(f"{where}.index_at", f"{at} needs the sliding index: set window > 0")
         m["index_at"] = list(at)
         return m
+
+    def task_metrics(self, m: dict, where: str) -> None:
+        """Check the :data:`TASK_METRICS` settings present in ``m`` (in place: floats)."""
+        if "control" in m and not isinstance(m["control"], bool):
+            self.fail(f"{where}.control", f"{m['control']!r} must be true or false")
+        for key in ("learn_after", "learn_window"):
+            if key in m:
+                self.integer(m, key, where, 0, low=0)
+        for key, low, open_ in (("settling_band", 0.0, True), ("learn_threshold", 0.0, False),
+                                ("recovery_threshold", 0.0, True)):
+            if key in m:
+                x = m[key]
+                if (isinstance(x, bool) or not isinstance(x, (int, float))
+                        or not (x > low if open_ else x >= low)):
+                    self.fail(f"{where}.{key}", f"{x!r} must be a number "
+                                                f"{'>' if open_ else '>='} {low:g}")
+                m[key] = float(x)
+        if "recovery_at" in m:
+            at = m["recovery_at"]
+            if (not isinstance(at, list) or not all(isinstance(t, int) and not isinstance(t, bool)
+                                                     and t >= 0 for t in at)):
+                self.fail(f"{where}.recovery_at", f"{at!r} must be a list of ticks >= 0")
+            if at and "recovery_threshold" not in m:
+                self.fail(f"{where}.recovery_at", "needs recovery_threshold > 0: the error "
+                                                  "the output must get back under")
+        if "u_limits" in m:
+            lim = m["u_limits"]
+            if (not isinstance(lim, list) or len(lim) != 2
+                    or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                               for x in lim) or not lim[0] < lim[1]):
+                self.fail(f"{where}.u_limits", f"{lim!r} must be [low, high] with low < high "
+                                               "(the plant's action limits, physical units)")
+            m["u_limits"] = [float(x) for x in lim]
 
     def report(self, table: dict, where: str = "[report]") -> dict:
         """The ``[report]`` options, defaults filled in (:data:`REPORT_DEFAULT`)."""

@@ -1,0 +1,156 @@
+"""The metrics of ordinary control tasks on signals with a known answer, the task references,
+and their scenario settings (issue 30 item 8 too: ``last`` above ``steps``, a bogus record)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl import metrics, targets
+from ideomotor_ctrl.compare.scenario import ScenarioError, loads
+
+
+def first_order_step(steps=400, tau=20.0, size=2.0, at=100):
+    """A step of ``size`` at ``at`` and the exact first-order response with time constant
+    ``tau`` ticks."""
+    k = np.arange(steps)
+    r = np.where(k >= at, size, 0.0)
+    y = np.where(k >= at, size * (1 - np.exp(-(k - at) / tau)), 0.0)
+    return y, r
+
+
+def test_settling_time_of_a_first_order_response_is_tau_ln_50():
+    y, r = first_order_step()
+    # |y - 2| <= 0.02 * 2  <=>  exp(-n / 20) <= 0.02  <=>  n >= 20 ln 50 = 78.2: tick 79.
+    assert metrics.settling_time(y, r, dt=0.5) == pytest.approx(79 * 0.5)
+    assert metrics.overshoot(y, r) == 0.0
+
+
+def test_overshoot_of_an_underdamped_response():
+    z = 0.3
+    k = np.arange(2000) * 0.01
+    wd = math.sqrt(1 - z * z)
+    y = 1 - np.exp(-z * k) * np.sin(wd * k + math.acos(z)) / wd
+    y = np.concatenate([[0.0], y])
+    r = np.concatenate([[0.0], np.ones(2000)])
+    assert metrics.overshoot(y, r) == pytest.approx(math.exp(-math.pi * z / wd), abs=1e-4)
+
+
+def test_overshoot_of_a_downward_step_counts_below_the_set_point():
+    r = np.array([1.0, 1.0, -1.0, -1.0, -1.0])
+    y = np.array([1.0, 1.0, 0.0, -1.5, -1.0])
+    assert metrics.overshoot(y, r) == pytest.approx(0.25)
+    assert metrics.set_point_steps(r) == [(2, 5, 1.0, -1.0)]
+
+
+def test_a_step_that_does_not_settle_is_infinite():
+    r = np.array([0.0, 1.0, 1.0, 1.0])
+    assert metrics.settling_time(np.array([0.0, 0.0, 0.5, 0.9]), r) == math.inf
+    assert math.isnan(metrics.settling_time(np.zeros(3), np.zeros(3)))
+
+
+def test_iae_after_learning_of_a_known_error():
+    y, r = first_order_step(steps=2000, tau=20.0, size=1.0, at=0)
+    # sum_{n>=100} exp(-n / 20) = exp(-5) / (1 - exp(-1 / 20)).
+    exact = math.exp(-5) / (1 - math.exp(-0.05))
+    assert metrics.iae_after(y, r, start=100) == pytest.approx(exact, rel=1e-9)
+
+
+def test_time_to_learn_and_recovery_time():
+    e = np.concatenate([np.ones(10), 0.01 * np.ones(10)])
+    assert metrics.time_to_learn(e, np.zeros(20), threshold=0.1, dt=0.1) == pytest.approx(1.0)
+    assert metrics.time_to_learn(np.ones(5), np.zeros(5), threshold=0.1) == math.inf
+    k = np.arange(300)
+    y = np.where(k >= 100, 0.5 * np.exp(-(k - 100) / 10.0), 0.0)  # a load, then rejected
+    # 0.5 exp(-n / 10) < 0.05  <=>  n > 10 ln 10 = 23.03: from tick 24 on.
+    assert metrics.recovery_time(y, np.zeros(300), at=100, threshold=0.05) == 24.0
+    assert metrics.recovery_time(0.2 + 0 * y, np.zeros(300), at=100, threshold=0.05) == math.inf
+
+
+def test_recovery_is_read_up_to_the_next_set_point_change():
+    r = np.concatenate([np.zeros(50), np.ones(50)])
+    y = np.concatenate([np.zeros(20), 0.3 * np.ones(10), np.zeros(20), np.zeros(50)])
+    assert metrics.recovery_time(y, r, at=20, threshold=0.1) == 10.0
+
+
+def test_total_variation_limit_share_and_failure():
+    u = np.array([0.0, 10.0, 10.0, -10.0, 5.0])
+    assert metrics.total_variation(u) == 45.0
+    assert metrics.limit_share(u, -10.0, 10.0) == pytest.approx(0.6)
+    sq = targets.square_wave(period=10)(np.arange(100))
+    assert not metrics.failed(0.5 * sq, sq)
+    assert metrics.failed(-sq, sq)  # error 2 above the amplitude 1
+    assert metrics.failed(sq, sq, status="controller-fault")
+
+
+def test_task_references():
+    sq = targets.square_wave(period=6, amplitude=2.0, offset=1.0)(np.arange(7))[:, 0]
+    assert sq.tolist() == [3.0, 3.0, 3.0, -1.0, -1.0, -1.0, 3.0]
+    steps = targets.random_steps(duration=50, amplitude=1.0, min_change=0.3, seed=4)
+    levels = steps(np.arange(0, 5000, 50))[:, 0]
+    assert np.all(np.abs(np.diff(levels)) >= 0.3) and levels.min() < 0 < levels.max()
+    np.testing.assert_array_equal(levels[:10], steps(np.arange(0, 500, 50))[:, 0])
+    assert not np.array_equal(levels, targets.random_steps(duration=50, seed=5)(
+        np.arange(0, 5000, 50))[:, 0])
+    tri = targets.triangle(period=8, amplitude=1.0)(np.arange(9))[:, 0]
+    assert tri.tolist() == [-1.0, -0.5, 0.0, 0.5, 1.0, 0.5, 0.0, -0.5, -1.0]
+    ym = targets.reference_model(period=200, time_constant=5.0, gain=2.0)(np.arange(200))[:, 0]
+    k = np.arange(100)
+    np.testing.assert_allclose(ym[:100], 2.0 * (1 - np.exp(-k / 5.0)), atol=1e-12)
+    with pytest.raises(ValueError, match="period"):
+        targets.square_wave(period=5)
+
+
+SCENARIO = '''
+[scenario]
+name = "t"
+steps = 300
+seeds = 1
+reference = {{ kind = "square-wave", period = 200, amplitude = 0.5 }}
+[metrics]
+{metrics}
+[[plants]]
+name = "first-order-lag"
+params = {{ load = 2.0, load_time = 15.0 }}
+[[controllers]]
+name = "pid"
+params = {{ kp = 0.1, ki = 0.05, dt = 0.1 }}
+{controller}
+'''
+
+
+def test_a_scenario_computes_the_task_metrics():
+    from ideomotor_ctrl.compare.runner import run_task
+
+    text = SCENARIO.format(metrics='last = 50\ncontrol = true\nlearn_after = 100\n'
+                                   'learn_threshold = 0.05\nrecovery_at = [150]\n'
+                                   'recovery_threshold = 0.05\nu_limits = [-10.0, 10.0]',
+                           controller="")
+    out = run_task(loads(text).tasks()[0])
+    names = {"iae_after", "overshoot", "settling_time", "total_variation", "failed",
+             "learn_time", "recovery_time", "limit_share"}
+    assert names <= set(out["meta"]["metrics"])
+    res_y, res_r = out["arrays"]["y"], out["arrays"]["r"]
+    assert out["meta"]["metrics"]["overshoot"] == pytest.approx(metrics.overshoot(res_y, res_r,
+                                                                          start=100))
+
+
+@pytest.mark.parametrize(("metrics_text", "controller", "where"), [
+    ("last = 400", "", "metrics.last"),
+    ("", 'record = ["bogus"]', "record"),
+    ("control = 1", "", "control"),
+    ("recovery_at = [100]", "", "recovery_at"),
+    ("recovery_at = [1000]\nrecovery_threshold = 0.1", "", "recovery_at"),
+    ("u_limits = [1.0, -1.0]", "", "u_limits"),
+    ("learn_after = 300", "", "learn_after"),
+])
+def test_bad_settings_are_scenario_errors(metrics_text, controller, where):
+    with pytest.raises(ScenarioError, match=where):
+        loads(SCENARIO.format(metrics=metrics_text, controller=controller))
+
+
+def test_a_known_record_name_is_accepted():
+    sc = loads(SCENARIO.format(metrics="", controller='record = ["p", "saturated"]'))
+    assert sc.controllers[0].record == ("p", "saturated")
+    assert ic.controllers.names()
