@@ -8,7 +8,7 @@ import pytest
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import metrics, targets
-from ideomotor_ctrl.compare.scenario import ScenarioError, loads
+from ideomotor_ctrl.compare.scenario import ScenarioError, loads, metric_names
 
 
 def first_order_step(steps=400, tau=20.0, size=2.0, at=100):
@@ -136,10 +136,17 @@ def test_a_scenario_computes_the_task_metrics():
                                                                           start=100))
 
 
+def test_step_response_false_leaves_out_overshoot_and_settling():
+    sc = loads(SCENARIO.format(metrics="control = true\nstep_response = false", controller=""))
+    names = set(metric_names(sc.plants[0].metrics))
+    assert {"iae_after", "failed"} <= names and not {"overshoot", "settling_time"} & names
+
+
 @pytest.mark.parametrize(("metrics_text", "controller", "where"), [
     ("last = 400", "", "metrics.last"),
     ("", 'record = ["bogus"]', "record"),
     ("control = 1", "", "control"),
+    ("step_response = 0", "", "step_response"),
     ("recovery_at = [100]", "", "recovery_at"),
     ("recovery_at = [1000]\nrecovery_threshold = 0.1", "", "recovery_at"),
     ("u_limits = [1.0, -1.0]", "", "u_limits"),

@@ -51,7 +51,8 @@ def task_metrics(res, m: Mapping) -> dict[str, float]:
     ``control``, ``learn_threshold``, ``recovery_at`` or ``u_limits`` is set), times in s.
 
     ``iae_after`` (from tick ``learn_after``), ``overshoot`` and ``settling_time`` (of the
-    set-point steps from ``learn_after`` on, band ``settling_band``), ``total_variation`` of
+    set-point steps from ``learn_after`` on, band ``settling_band``; unless ``step_response``
+    is false, for a reference that is not piecewise constant), ``total_variation`` of
     the action and ``failed`` (1 for a run that did not finish or whose error over the last
     ``last`` ticks is above the reference's amplitude) with ``control``; ``learn_time`` with
     ``learn_threshold`` (window ``learn_window``, default ``last``); ``recovery_time`` (the
@@ -74,9 +75,11 @@ def task_metrics(res, m: Mapping) -> dict[str, float]:
     if m.get("control"):
         start = m.get("learn_after", 0)
         out["iae_after"] = metrics.iae_after(y, r, start=start, dt=dt) if ok else inf
-        out["overshoot"] = metrics.overshoot(y, r, start=start) if ok else inf
-        out["settling_time"] = (metrics.settling_time(y, r, band=m.get("settling_band", 0.02),
-                                                      start=start, dt=dt) if ok else inf)
+        if m.get("step_response", True):
+            out["overshoot"] = metrics.overshoot(y, r, start=start) if ok else inf
+            out["settling_time"] = (metrics.settling_time(y, r, start=start, dt=dt,
+                                                          band=m.get("settling_band", 0.02))
+                                    if ok else inf)
         out["total_variation"] = metrics.total_variation(res.u) if ok else inf
         out["failed"] = float(metrics.failed(y, r, status=res.status, last=m["last"])
                               if ok else True)

@@ -28,8 +28,8 @@ METRICS_DEFAULT = {"last": 100, "delay": 0, "window": 0, "tolerance": 0.0, "sett
 #: Optional settings of the metrics of ordinary control tasks
 #: (:func:`~ideomotor_ctrl.compare.scoring.task_metrics`) and their defaults.  Only the keys a
 #: scenario gives enter its settings, so the runs of a scenario without them keep their keys.
-TASK_METRICS = {"control": False, "learn_after": 0, "settling_band": 0.02,
-                "learn_threshold": 0.0, "learn_window": 0, "recovery_at": [],
+TASK_METRICS = {"control": False, "step_response": True, "learn_after": 0,
+                "settling_band": 0.02, "learn_threshold": 0.0, "learn_window": 0, "recovery_at": [],
                 "recovery_threshold": 0.0, "u_limits": []}
 BASE_METRICS = ("mae_last", "iae", "ise", "u_mean_square", "u_mean_abs_change")
 #: Columns of a report's summary tables (``[report].columns``); ``median:<metric>`` adds the
@@ -69,7 +69,10 @@ def metric_names(metrics: dict) -> list[str]:
     if metrics.get("settle", 0) > 0:
         names.append("worst_window")
     if metrics.get("control"):
-        names += ["iae_after", "overshoot", "settling_time", "total_variation", "failed"]
+        names.append("iae_after")
+        if metrics.get("step_response", True):
+            names += ["overshoot", "settling_time"]
+        names += ["total_variation", "failed"]
     if metrics.get("learn_threshold", 0) > 0:
         names.append("learn_time")
     if metrics.get("recovery_at"):
@@ -220,8 +223,9 @@ class Validator:
 
     def task_metrics(self, m: dict, where: str) -> None:
         """Check the :data:`TASK_METRICS` settings present in ``m`` (in place: floats)."""
-        if "control" in m and not isinstance(m["control"], bool):
-            self.fail(f"{where}.control", f"{m['control']!r} must be true or false")
+        for key in ("control", "step_response"):
+            if key in m and not isinstance(m[key], bool):
+                self.fail(f"{where}.{key}", f"{m[key]!r} must be true or false")
         for key in ("learn_after", "learn_window"):
             if key in m:
                 self.integer(m, key, where, 0, low=0)
