@@ -67,9 +67,11 @@ class LinearPlant(Plant):
     dt : float
         Sampling time in s, ``> 0``.
     u_min, u_max : float
-        Action limits in V, ``u_min < u_max``.
+        Action limits in V, ``u_min < u_max``; the scaling maps them to ``[-1, 1]``.
     name : str
         Name of the plant.
+    y_offset, y_scale : float
+        The output's scaling ``(y - y_offset) / y_scale``; defaults 0 and 1.
 
     Examples
     --------
