@@ -110,6 +110,7 @@ import numpy as np
 import tomllib
 
 from .. import controllers, plants
+from ..protocols import signal_counts
 from ..seeding import seed_streams
 from .builders import REFERENCES, build_controller, build_plant, resolved_params, streams_of
 from .files import available, description_of, find, shown
@@ -294,12 +295,9 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             metrics=v.metrics(v.table(entry, "metrics", where), f"{where}.metrics", metrics),
             paper=v.table(entry, "paper", where)))
         p = plant_specs[-1]
-        room = p.steps - p.metrics["last"] - p.metrics["delay"]  # the last window's start
         given_last = "last" in doc.get("metrics", {}) or "last" in entry.get("metrics", {})
-        if room < 0 and given_last:  # the default last=100 covers a shorter run whole
-            v.fail(f"{where}.metrics.last", f"last={p.metrics['last']} (delay "
-                   f"{p.metrics['delay']}) is longer than the {p.steps}-tick run: allowed 1 to "
-                   f"{max(p.steps - p.metrics['delay'], 1)}")
+        _check_windows(v, p, where, given_last)
+        room = p.steps - p.metrics["last"] - p.metrics["delay"]  # the last window's start
         if p.metrics["settle"] and p.metrics["settle"] > room:
             v.fail(f"{where}.metrics.settle", f"{p.metrics['settle']} leaves no window of "
                    f"last={p.metrics['last']} ticks (delay {p.metrics['delay']}) in a "
@@ -386,6 +384,43 @@ def _seeds(v: Validator, head: dict, where: str = "[scenario].seeds") -> tuple[i
                         "non-empty list of integers >= 0")
 
 
+def _check_windows(v: Validator, p: PlantSpec, where: str, given_last: bool) -> None:
+    """The metrics' windows and ticks of plant ``p`` lie inside its run (``last`` when the
+    scenario gives it: the default window is the whole of a shorter run)."""
+    m, steps = p.metrics, p.steps
+    if given_last and m["last"] + m["delay"] > steps:
+        v.fail(f"{where}.metrics.last", f"last={m['last']} (delay {m['delay']}) is longer "
+               f"than the {steps}-tick run: allowed 1 to {max(steps - m['delay'], 1)}")
+    if m.get("learn_after", 0) >= steps:
+        v.fail(f"{where}.metrics.learn_after", f"{m['learn_after']} is not a tick of the "
+               f"{steps}-tick run: allowed 0 to {steps - 1}")
+    for t in m.get("recovery_at", []):
+        if t >= steps:
+            v.fail(f"{where}.metrics.recovery_at", f"tick {t} is not a tick of the "
+                   f"{steps}-tick run: allowed 0 to {steps - 1}")
+
+
+def _check_record(sc: Scenario, j: int, c: ControllerSpec, ctrl, label: str) -> None:
+    """Each name of ``c.record`` is a signal ``ctrl`` gives (a copy of it stepped once)."""
+    wanted = [name for name in c.record if name != "all"]
+    if not wanted:
+        return
+    where = f"{sc.source}: [[controllers]][{j}].record"
+    if not callable(getattr(ctrl, "signals", None)):
+        raise ScenarioError(f"{where}: {wanted!r}: {c.label} records no signals")
+    twin = copy.deepcopy(ctrl)
+    n_y, n_ref, _ = signal_counts(twin)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        twin.step(np.zeros(n_y), np.zeros(n_ref))
+    known = sorted(twin.signals())
+    bad = [name for name in wanted if name not in known]
+    if bad:
+        what = "is not a signal" if len(bad) == 1 else "are not signals"
+        raise ScenarioError(f"{where}: {bad!r} {what} of {c.label} (on {label}): choose from "
+                            f"{known} or ['all']")
+
+
 def _build_each_pair(sc: Scenario) -> None:
     """Build every plant, and every controller on each plant it runs on, with seed 0."""
     plant_ss = seed_streams(0)[0]
@@ -406,32 +441,7 @@ def _build_each_pair(sc: Scenario) -> None:
             except (TypeError, ValueError) as exc:
                 raise ScenarioError(f"{sc.source}: [[controllers]][{j}].params ({c.label} on "
                                     f"{p.label}): {exc}") from None
-            bad, known = _unknown_signals(getattr(ctrl, "controller", ctrl), plant, c.record)
-            if bad:
-                what = "is not a signal" if len(bad) == 1 else "are not signals"
-                raise ScenarioError(f"{sc.source}: [[controllers]][{j}].record: {bad!r} "
-                                    f"{what} of {c.label}: choose from {known} or ['all']")
-
-
-def _unknown_signals(ctrl, plant, record) -> tuple[list[str], list[str]]:
-    """Names in ``record`` that a copy of ``ctrl``'s ``signals()`` lacks after one tick, and
-    the names it has (nothing unknown when the probe tick itself fails)."""
-    wanted = [r for r in record if r != "all"]
-    if not wanted:
-        return [], []
-    if not callable(getattr(ctrl, "signals", None)):
-        return wanted, []
-    probe = copy.deepcopy(ctrl)
-    y = (plant.output(plant.x0) - plant.scaling.y_offset) / plant.scaling.y_scale
-    n_ref = getattr(probe, "n_ref", None) or len(getattr(probe, "controlled", None) or y)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            probe.step(y, np.zeros(n_ref))
-            known = sorted(probe.signals())
-    except Exception:  # noqa: BLE001 - a probe that fails says nothing about the names
-        return [], []
-    return [r for r in wanted if r not in known], known
+            _check_record(sc, j, c, ctrl, p.label)
 
 
 
