@@ -97,7 +97,8 @@ def test_the_registry_lists_the_classes_parameters_for_a_factory_with_params():
 
 @pytest.mark.parametrize("fields, match", [
     ({"last": 300}, r"metrics.last: last=300 .* longer than the 200-tick run"),
-    ({"record": '["bogus"]'}, r"record: \['bogus'\] is not a signal of idrnn \(on .*\): choose from"),
+    ({"record": '["bogus"]'},
+     r"record: \['bogus'\] is not a signal of idrnn \(on .*\): choose from"),
 ])
 def test_scenario_keys_once_silently_accepted_are_errors(fields, match):
     """Item 8: metrics.last above steps and record = ["bogus"] (an all-NaN signal stored on
