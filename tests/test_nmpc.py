@@ -225,11 +225,71 @@ class _NumpyOnly(ic.plants.Plant):
         return x
 
 
-def test_plant_without_casadi_form_is_an_error():
+def test_plant_without_casadi_form_is_predicted_by_simulation():
     with pytest.raises(TypeError, match="CasADi form"):
-        NEPSAC(model=_NumpyOnly())
+        NEPSAC(model=_NumpyOnly(), prediction="casadi")
     with pytest.raises(TypeError, match="not a plant"):
         NEPSAC(model=object())
+    with pytest.raises(ValueError, match="prediction"):
+        NEPSAC(model=_NumpyOnly(), prediction="finite")
+    ctrl = NEPSAC(model=_NumpyOnly(), N2=10)
+    assert ctrl.simulated and ctrl.params["prediction"] == "simulation"
+
+
+def test_simulation_path_solves_the_casadi_paths_qp_on_the_heating_tank():
+    """At states along a run and random (interior) base moves, one linearisation and QP by
+    simulation equals the CasADi one, and the converged NEPSAC iterations agree to 1e-8."""
+    plant = ic.plants.make("heating-tank")
+    kw = {"N2": 60, "Nu": 3}
+    exact, simulated = NEPSAC(model=plant, **kw), NEPSAC(model=plant, prediction="simulation",
+                                                         **kw)
+    assert simulated.simulated and not exact.simulated and simulated.N1 == exact.N1
+    run = ic.simulate(plant, NEPSAC(model=plant, **kw), ic.targets.heating_tank_profile(),
+                      steps=80, record_states=True)
+    rng = np.random.default_rng(0)
+    converged = 0
+    for k in range(20, 80, 10):
+        x, U = run.x[k], rng.uniform(2.5, 9.5, 3)
+        target = np.full(exact.N2 - exact.N1 + 1, rng.uniform(30.0, 60.0))
+        u_prev = rng.uniform(2.5, 9.5, 1)
+        (Ya, Ga, dUa, oka), (Yb, Gb, dUb, okb) = (c._call(x, U, target, u_prev)
+                                                  for c in (exact, simulated))
+        assert oka and okb
+        np.testing.assert_allclose(Yb, Ya, rtol=1e-12)
+        np.testing.assert_allclose(Gb, Ga, atol=1e-8 * np.max(np.abs(Ga)))
+        np.testing.assert_allclose(dUb, dUa, atol=1e-8 * 4.0)  # u_scale of the flow: 4 L/min
+        a, b = exact._optimise(x, U, target, u_prev), simulated._optimise(x, U, target, u_prev)
+        if a[3] and b[3]:
+            converged += 1
+            np.testing.assert_allclose(b[0], a[0], atol=1e-8)
+    assert converged >= 4
+
+
+def test_a_users_nonlinear_iosystem_plant_tracks_a_set_point_step():
+    control = pytest.importorskip("control")
+    nl = control.nlsys(lambda t, x, u, params: 0.9 * x + 0.5 * np.tanh(u),
+                       lambda t, x, u, params: x, inputs=1, outputs=1, states=1, dt=True,
+                       name="tanh-lag")
+    plant = ic.plants.from_iosystem(nl, u_min=-3, u_max=3)
+    ctrl = NEPSAC(model=plant, N2=20)
+    run = ic.simulate(plant, ctrl, ic.targets.steps([0.5, 2.0], 50), steps=100)
+    assert ctrl.simulated and ctrl.delay == 1 and run.finished
+    np.testing.assert_allclose(run.y[[45, 99], 0], [0.5, 2.0], atol=1e-6)
+    assert ctrl.report()["failures"] == 0
+
+
+def test_consecutive_solver_failures_raise_a_solver_failed_fault():
+    from ideomotor_ctrl.controllers.nmpc import SolverFailure
+
+    ctrl = NEPSAC(model=LinearOscillator(), N2=20, max_failures=3)
+    ctrl.step([0.0], [0.5])
+    ctrl._call = lambda *a: (None, None, None, False)
+    ctrl.step([0.1], [0.5])
+    ctrl.step([0.1], [0.5])
+    with pytest.raises(SolverFailure, match="3 ticks in a row") as caught:
+        ctrl.step([0.1], [0.5])
+    assert isinstance(caught.value, ic.ControllerFault)
+    assert caught.value.status == "solver-failed" and ctrl.report()["failures"] == 3
 
 
 @pytest.mark.parametrize("look_ahead", [False, True])

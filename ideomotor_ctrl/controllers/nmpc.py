@@ -1,4 +1,4 @@
-"""A NEPSAC-like nonlinear predictive controller on the plant's own CasADi equations.
+"""A NEPSAC-like nonlinear predictive controller on a model's CasADi equations or simulation.
 
 EPSAC / NEPSAC (De Keyser, *Model based predictive control for linear systems*, UNESCO EOLSS
 2003; De Keyser and Ionescu, "The disturbance model in model based predictive control", IEEE CCA
@@ -14,7 +14,9 @@ EPSAC / NEPSAC (De Keyser, *Model based predictive control for linear systems*, 
 - Input.  ``Nu`` free moves ``U = (u[k], ..., u[k + Nu - 1])``, then held to the end of the
   horizon; ``U = U_base + dU``.
 - Prediction.  ``Y = Y_base + G dU`` over ``j = N1 .. N2``, with ``Y_base`` the model's response
-  to ``U_base`` and ``G = dY/dU`` from CasADi's derivatives at ``U_base``.
+  to ``U_base`` and ``G = dY/dU`` from CasADi's derivatives at ``U_base``; for a model without a
+  CasADi form (a user's nonlinear plant, an identified model) both by simulation, the original
+  EPSAC scheme (:mod:`.epsac`), and the same QP (``prediction``).
 - Criterion (normalised units, so that the weights do not depend on the plant's units)::
 
       J = sum_{j=N1}^{N2} ((R[k+j] - Y[k+j] - n) / y_scale)^2
@@ -41,12 +43,13 @@ Jacobian) and ``N2`` to ``d + 30``.
 
 Failure.  If the QP solver reports failure in the first iteration of a tick, the controller
 applies the previous input (documented fallback; never NaN) and counts the failure; in a later
-iteration it keeps the last successful base.  ``signals()`` gives ``solver_ok``, ``iterations``,
-``converged``, ``failures`` (cumulative) and :meth:`NEPSAC.report` a summary of the run.
+iteration it keeps the last successful base.  After ``max_failures`` failed ticks in a row it
+raises :class:`SolverFailure` (a ``ControllerFault`` with ``status = "solver-failed"``).
+``signals()`` gives ``solver_ok``, ``iterations``, ``converged``, ``failures`` (cumulative) and
+:meth:`NEPSAC.report` a summary of the run.
 
-python-control.  The adapter calls ``output(y, r)`` several times per tick and then the update
-(``step``); each distinct ``(state, y, r)`` is solved once and cached (the last few keys), so
-the output function never re-solves and ``step`` reuses the cached solution.
+python-control.  The adapter calls ``output(y, r)`` several times per tick, then ``step``: each
+distinct ``(state, y, r)`` is solved once and cached (the last few keys).
 
 Units: ``step``/``output`` speak the normalised signals ``simulate`` gives (the model's
 ``scaling``); inside, everything is in the model's physical units, and ``u_min``, ``u_max``,
@@ -62,30 +65,16 @@ from ..plants.casadi_form import casadi_functions
 from ..state import StateVector
 from ..validation import check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController
+from .epsac import SimulatedStep, dead_time, model_time, simulated_dead_time
 
 QP_SOLVERS = ("daqp", "qrqp", "osqp", "qpoases", "proxqp")
+PREDICTIONS = ("auto", "casadi", "simulation")
 
 
-def dead_time(model, horizon: int = 400) -> int:
-    """First ``j >= 1`` such that ``y[k + j]`` depends on ``u[k]`` (structurally, in CasADi).
+class SolverFailure(ControllerFault):
+    """NEPSAC's QP failed on ``max_failures`` ticks in a row: ``status = "solver-failed"``."""
 
-    Examples
-    --------
-    >>> import ideomotor_ctrl as ic
-    >>> dead_time(ic.plants.make("rnn-delayed", seed=0))
-    51
-    """
-    F, H = casadi_functions(model)
-    x = ca.SX.sym("x", model.n_x)
-    u = ca.SX.sym("u", model.n_u)
-    zero = ca.DM.zeros(model.n_u)
-    xj = F(x, u)
-    for j in range(1, horizon + 1):
-        if ca.jacobian(H(xj), u).nnz() > 0:
-            return j
-        xj = F(xj, zero)
-    raise ValueError(f"model {model.name!r}: the output does not depend on the input within "
-                     f"{horizon} ticks")
+    status = "solver-failed"
 
 
 class NEPSAC(StatefulController):
@@ -120,18 +109,18 @@ class NEPSAC(StatefulController):
         Low-pass of the disturbance estimate, in ``[0, 1)`` (0: the pure ``1/(1 - q^-1)``).
     preview : int, optional
         Ticks of reference preview asked of ``simulate``, ``>= 0`` (``None``: 0, or ``N2``
-        with ``look_ahead``): the ``r`` given at tick ``k`` is then ``r[k + preview]``.
-        Without ``look_ahead`` it is held over the horizon (with ``preview = d`` a delayed
-        plant's first controllable output aims at the right value; the delayed IDRNN gets the
-        same preview).
+        with ``look_ahead``): the ``r`` given at tick ``k`` is ``r[k + preview]``, held over
+        the horizon without ``look_ahead``.
     look_ahead : bool
-        True: each previewed reference at its own tick, as with the reference look-ahead of
-        MPC toolboxes and EPSAC's ``R[k + j]``.  The controller keeps the last ``p =
-        preview`` references it was given (``p >= 1``) and aims ``y[k + j]`` at ``r[k + j]``
-        for ``j <= p``, and at ``r[k + p]`` beyond; with ``p = N2`` (the default) the
-        reference is known over the whole horizon.  Until ``p`` have been given, the first
-        one stands in for those not yet seen.  False (the default): the given ``r`` is held
-        over the horizon, which lags a moving reference (:meth:`for_tracking`).
+        True: each previewed reference at its own tick (EPSAC's ``R[k + j]``): the last ``p =
+        preview >= 1`` references given are kept and ``y[k + j]`` aims at ``r[k + min(j,
+        p)]``; until ``p`` have been given, the first stands in for the rest.  False (the
+        default): the given ``r`` is held, which lags a moving reference (:meth:`for_tracking`).
+    prediction : {"auto", "casadi", "simulation"}
+        ``Y_base`` and ``G`` from the model's CasADi form, or by simulation (:mod:`.epsac`);
+        ``auto`` (default): CasADi where the model has that form.
+    max_failures : int
+        Failed ticks in a row, ``>= 1``, after which :class:`SolverFailure` is raised; default 20.
     x0 : array_like, optional
         Initial model state (default ``model.x0``).
     u0 : float or array_like, optional
@@ -155,19 +144,26 @@ class NEPSAC(StatefulController):
                  lam: float = 0.01, u_min=None, u_max=None, du_max=None, tol: float = 1e-4,
                  max_iter: int = 10, qp_solver: str = "daqp", ref_filter: float = 0.0,
                  noise_filter: float = 0.0, preview: int | None = None,
-                 look_ahead: bool = False, x0=None, u0=None, seed=None):
+                 look_ahead: bool = False, prediction: str = "auto", max_failures: int = 20,
+                 x0=None, u0=None, seed=None):
         for attr in ("update", "output", "scaling", "n_x", "n_u", "n_y"):
             if not hasattr(model, attr):
                 raise TypeError(f"model={model!r} is not a plant of the package (no {attr!r})")
-        try:
-            self.F, self.H = casadi_functions(model)
-        except TypeError as exc:
-            raise TypeError(f"NEPSAC needs a model with a CasADi form: {exc}") from exc
+        self.prediction = check_choice("prediction", prediction, PREDICTIONS)
+        self.max_failures = check_int("max_failures", max_failures, low=1)
+        self.F = self.H = None
+        if self.prediction != "simulation":
+            try:
+                self.F, self.H = casadi_functions(model)
+            except TypeError as exc:
+                if self.prediction == "casadi":
+                    raise TypeError(f"NEPSAC needs a model with a CasADi form: {exc}") from exc
+        self.simulated = self.F is None
         self.model = model
         self.n_x, self.n_u, self.n_y = model.n_x, model.n_u, model.n_y
         self.n_r = self.n_y
         self.seed = seed
-        self.delay = dead_time(model)
+        self.delay = simulated_dead_time(model) if self.simulated else dead_time(model)
         d = self.delay
         self.N2 = check_int("N2", d + 30 if N2 is None else N2, low=1)
         if self.N2 < d:
@@ -210,7 +206,7 @@ class NEPSAC(StatefulController):
         self._build()
         layout = {"x_model": (self.n_x,), "u_prev": (self.n_u,), "U": (self.Nu, self.n_u),
                   "n_f": (self.n_y,), "started": (), "ticks": (), "failures": (),
-                  "iterations": (), "unconverged": ()}
+                  "iterations": (), "unconverged": (), "failing": ()}
         if self.look_ahead:  # r[k + 1 .. k + preview], physical: the references given so far
             layout["r_ahead"] = (self.preview, self.n_y)
         self.state = StateVector(layout)
@@ -223,13 +219,9 @@ class NEPSAC(StatefulController):
         after the dead time ``d`` in the criterion (``N1 = d``, ``N2 = d + horizon``), every
         move that reaches one of them free (``Nu = horizon + 1``) and ``look_ahead``.
 
-        A moving reference needs both: held over the horizon it is late, and with few free
-        moves, then held (``Nu = 3``, the set-point form of docs/plants.rst section 5), the plan
-        cannot follow it within the horizon even when it is known (on the paper's sine, each alone
-        leaves an error above 0.01 where both leave one below 1e-5:
-        ``test_a_moving_reference_needs_the_look_ahead_and_every_move_free``).
-        A plant with an unstable zero needs a horizon far past it (``horizon=149, lam=1`` on
-        the linear oscillator, as ``comparisons/random-networks.toml`` runs it).
+        A moving reference needs both (docs/plants.rst section 5;
+        ``test_a_moving_reference_needs_the_look_ahead_and_every_move_free``); a plant with an
+        unstable zero a horizon far past it (``horizon=149, lam=1`` on the linear oscillator).
 
         Examples
         --------
@@ -243,7 +235,7 @@ class NEPSAC(StatefulController):
         return cls(model, N1=d, N2=d + horizon, Nu=horizon + 1, lam=lam, look_ahead=True,
                    **kwargs)
 
-    def _vec(self, name, value, inf_ok=False) -> np.ndarray:
+    def _vec(self, name, value, inf_ok=False) -> np.ndarray:  # noqa: D102
         arr = np.broadcast_to(np.asarray(value, dtype=float), (self.n_u,)).copy()
         if np.isnan(arr).any() or (not inf_ok and not np.isfinite(arr).all()):
             raise ValueError(f"{name}={value!r} has non-finite entries")
@@ -261,8 +253,11 @@ class NEPSAC(StatefulController):
         return ca.vertcat(*ys)
 
     def _build(self) -> None:
-        """One CasADi function per NEPSAC iteration: prediction, Jacobian and the bounded QP."""
+        """One CasADi function per NEPSAC iteration: prediction, Jacobian and the bounded QP
+        (by simulation: the QP alone, :meth:`_build_simulated`)."""
         nu, nv = self.n_u, self.n_v
+        if self.simulated:
+            return self._build_simulated()
         x = ca.SX.sym("x", self.n_x)
         U = ca.SX.sym("U", nv)
         Y = self._rollout(x, U)
@@ -273,16 +268,8 @@ class NEPSAC(StatefulController):
         n_out = (self.N2 - self.N1 + 1) * self.n_y
         wy = np.tile(1.0 / self._ys**2, self.N2 - self.N1 + 1)
         wu = self.lam * np.tile(1.0 / self._us**2, self.Nu)
-        opts = {"error_on_fail": False}
-        if self.qp_solver == "qrqp":
-            opts |= {"print_iter": False, "print_header": False, "print_info": False}
-        elif self.qp_solver == "osqp":
-            opts |= {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10}}
-        elif self.qp_solver == "qpoases":
-            opts |= {"printLevel": "none"}
         Dm = ca.DM(D)
-        qp = ca.conic("nepsac_qp", self.qp_solver,
-                      {"h": ca.Sparsity.dense(nv, nv), "a": Dm.sparsity()}, opts)
+        qp = self._conic(Dm)
         xm, Um = ca.MX.sym("x", self.n_x), ca.MX.sym("U", nv)
         target, u_prev = ca.MX.sym("target", n_out), ca.MX.sym("u_prev", nu)
         Ym, Gm = self._pred(xm, Um)
@@ -300,6 +287,31 @@ class NEPSAC(StatefulController):
                  lba=ca.DM(dlo) - mv, uba=ca.DM(dhi) - mv)
         self._iterate = ca.Function("nepsac_iteration", [xm, Um, target, u_prev],
                                     [Ym, Gm, sol["x"]])
+
+    def _conic(self, Dm):
+        """The bounded QP in ``dU`` (``casadi.conic`` of ``qp_solver``)."""
+        opts = {"error_on_fail": False}
+        if self.qp_solver == "qrqp":
+            opts |= {"print_iter": False, "print_header": False, "print_info": False}
+        elif self.qp_solver == "osqp":
+            opts |= {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10}}
+        elif self.qp_solver == "qpoases":
+            opts |= {"printLevel": "none"}
+        return ca.conic("nepsac_qp", self.qp_solver,
+                        {"h": ca.Sparsity.dense(self.n_v, self.n_v), "a": Dm.sparsity()}, opts)
+
+    def _build_simulated(self) -> None:
+        """The QP with ``Y_base`` and ``G`` by simulation (:class:`.epsac.SimulatedStep`)."""
+        D = np.eye(self.n_v) - np.eye(self.n_v, k=-self.n_u)
+        self._sim = SimulatedStep(self.model, self, self._conic(ca.DM(D)), D)
+
+    def _time(self) -> float:
+        """The model's time at this tick (``ticks * dt``)."""
+        return model_time(self.model, self.state.get("ticks"))
+
+    def _time_kw(self) -> dict:
+        """``{"t": ...}`` for a time-varying model, else nothing."""
+        return {"t": self._time()} if getattr(self.model, "time_varying", False) else {}
 
     # --- bookkeeping ---------------------------------------------------------------------------
     def reset(self) -> None:
@@ -336,7 +348,9 @@ class NEPSAC(StatefulController):
                 "max_iter": self.max_iter, "qp_solver": self.qp_solver, "dead_time": self.delay,
                 "du_max": self.du_max.tolist(), "ref_filter": self.ref_filter,
                 "noise_filter": self.noise_filter,
-                "preview": self.preview, "look_ahead": self.look_ahead}
+                "preview": self.preview, "look_ahead": self.look_ahead,
+                "prediction": "simulation" if self.simulated else "casadi",
+                "max_failures": self.max_failures}
 
     # --- one tick -------------------------------------------------------------------------------
     def _ahead(self, r) -> np.ndarray | None:
@@ -362,6 +376,8 @@ class NEPSAC(StatefulController):
 
     def _call(self, x, U, target, u_prev):
         """One linearisation and QP: ``(Y_base, G, dU, ok)``."""
+        if self.simulated:
+            return self._sim(x, U, target, u_prev, self._time())
         try:
             Y, G, dU = self._iterate(x, U, target, u_prev)
         except RuntimeError:  # an ill-posed QP (cannot happen with feasible bounds)
@@ -408,7 +424,7 @@ class NEPSAC(StatefulController):
         r_phys = sc.physical_y(r)
         x = s.x_model.copy()
         u_prev = s.u_prev.copy()
-        n = y_phys - np.asarray(self.model.output(x), dtype=float).ravel()
+        n = y_phys - np.asarray(self.model.output(x, **self._time_kw()), dtype=float).ravel()
         started = s.get("started") > 0
         n_f = self.noise_filter * s.n_f + (1 - self.noise_filter) * n if started else n
         ahead = self._ahead(r_phys)
@@ -445,8 +461,9 @@ class NEPSAC(StatefulController):
         s = self.state
         if ahead is not None:
             s.r_ahead[...] = ahead
-        prediction = np.asarray(self.model.output(s.x_model), dtype=float).ravel()
-        s.x_model[...] = self.model.update(s.x_model.copy(), u)
+        timed = self._time_kw()
+        prediction = np.asarray(self.model.output(s.x_model, **timed), dtype=float).ravel()
+        s.x_model[...] = self.model.update(s.x_model.copy(), u, **timed)
         s.u_prev[...] = u
         s.U[...] = U if ok else u
         s.n_f[...] = n_f
@@ -454,11 +471,16 @@ class NEPSAC(StatefulController):
         s.set("ticks", s.get("ticks") + 1)
         s.set("iterations", s.get("iterations") + iters)
         s.set("failures", s.get("failures") + (not ok))
+        s.set("failing", 0.0 if ok else s.get("failing") + 1)
         s.set("unconverged", s.get("unconverged") + (not converged))
         self._signals = {"solver_ok": np.array([float(ok)]), "iterations": np.array([iters]),
                          "converged": np.array([float(converged)]),
                          "failures": np.array([s.get("failures")]), "disturbance": n,
                          "prediction": prediction}
+        if s.get("failing") >= self.max_failures:
+            raise SolverFailure(f"NEPSAC: the QP solver ({self.qp_solver}) failed on "
+                                f"{self.max_failures} ticks in a row ({s.get('failures'):.0f} "
+                                f"failed ticks in all)")
         return self.model.scaling.normalise_u(u)
 
     def __repr__(self) -> str:
