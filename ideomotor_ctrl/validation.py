@@ -178,7 +178,7 @@ def check_fits_in_memory(name: str, value, nbytes: int, *, advice: str = "") -> 
     >>> check_fits_in_memory("steps", 10**12, 8 * 3 * 10**12)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: steps=1000000000000 needs at least 2.18e+04 GiB, more than the ... available
+    ValueError: steps=1000000000000 needs at least 2.24e+04 GiB, more than the ... available
     """
     have = available_memory()
     if nbytes > have:

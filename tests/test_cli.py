@@ -14,7 +14,7 @@ def folder(tmp_path, monkeypatch):
     """A working directory with ``comparisons/tiny.toml`` and its report."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "comparisons").mkdir()
-    tiny(tmp_path / "comparisons", steps=40, seeds=1, n_r=10)
+    tiny(tmp_path / "comparisons", steps=50, seeds=1, n_r=10)
     assert cli.main(["compare", "tiny"]) == 0
     return tmp_path
 

@@ -177,9 +177,8 @@ def _public_callables():
 #: Public names whose docstring has no Examples section yet (the package is not this test's
 #: to edit): each is an expected failure, strict, so the list shrinks as examples are added.
 NO_EXAMPLE_YET = {
-    "ideomotor_ctrl.ControllerFault", "ideomotor_ctrl.SimulationResult",
+    "ideomotor_ctrl.SimulationResult",
     "ideomotor_ctrl.simulate", "ideomotor_ctrl.plants.Plant", "ideomotor_ctrl.plants.delayed_rnn",
-    "ideomotor_ctrl.controllers.ControllerFault",
     *(f"ideomotor_ctrl.{where}.{name}" for where in ("plants", "controllers")
       for name in ("describe", "make", "names", "register")),
     "ideomotor_ctrl.controllers.factory", "ideomotor_ctrl.controllers.resolve",
@@ -223,16 +222,17 @@ def test_guide_code_runs():
     import matplotlib
 
     matplotlib.use("Agg")
-    runs = []
+    runs, ctrls = [], []
     for block in blocks:
         exec(compile(block, "guide.rst", "exec"), namespace)
         runs.append(namespace["run"])
+        ctrls.append(namespace["ctrl"])
     first, diagnosed, seen, delayed, dead_time = runs[:5]
     assert first.status == "finished" and first.mae(last=100) < 0.01
     assert diagnosed.signals["motor_gain"].shape[0] == 1000  # one row a tick
     assert seen.mae(last=100) < 0.01  # the output alone controlled, the state seen
     assert delayed.signals["reservoir"].shape == (1500, 100)
-    assert namespace["ctrl"].dead_time == 50  # for_plant took the plant's dead time
+    assert ctrls[4].dead_time == 50  # for_plant took the plant's dead time
     assert dead_time.signals["future"].shape == (600, 1)
     # checkpoint and resume: the resumed half is the uncut run's, bit for bit
     assert np.array_equal(namespace["run"].y, namespace["whole"].y[400:])

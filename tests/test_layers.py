@@ -10,7 +10,7 @@ of its first name under ``ideomotor_ctrl`` (:data:`LAYERS`, lowest first):
 
 A module may import its own layer or a lower one.  The same-layer imports must form no cycle
 (importing ``a.b.c`` runs the ``__init__`` of the package ``a.b`` too, so it counts).
-Only ``iosys`` imports ``control``, only the NMPC and the plants' CasADi form import ``casadi``,
+Only ``iosys`` imports ``control``, only the NMPC (nmpc, epsac, nmpc_ipopt) and the plants' CasADi form import ``casadi``,
 only the report and ``plotting`` import ``matplotlib``.
 
 :data:`KNOWN_VIOLATIONS` lists what modules being rewritten elsewhere still do; a new violation
@@ -47,7 +47,8 @@ LAYERS: list[tuple[str, set[str]]] = [
 
 THIRD_PARTY: dict[str, tuple[str, ...]] = {
     "control": ("ideomotor_ctrl.iosys",),
-    "casadi": ("ideomotor_ctrl.controllers.nmpc", "ideomotor_ctrl.controllers.nmpc_ipopt",
+    "casadi": ("ideomotor_ctrl.controllers.nmpc", "ideomotor_ctrl.controllers.epsac",
+               "ideomotor_ctrl.controllers.nmpc_ipopt",
                "ideomotor_ctrl.plants.casadi_form"),
     "matplotlib": ("ideomotor_ctrl.compare.report", "ideomotor_ctrl.plotting"),
 }

@@ -53,7 +53,7 @@ def test_score_orders_errors_and_counts_divergence_as_worst():
 
 
 def test_plant_settings_and_parameter_checks():
-    with pytest.raises(ValueError, match="unknown IDRNN parameters"):
+    with pytest.raises(ValueError, match="unexpected keyword argument .nope.: allowed"):
         check_params({"nope": 1})
     assert plant_for("rnn-delayed").steps == 6000
     assert plant_for("linear-oscillator").params == {"delay": 20, "lambda_f": 0.995}

@@ -66,20 +66,26 @@ class ControllerFault(RuntimeError):
     message : str
         What went wrong, with the tick where known.
     status : str, optional
-        The status :func:`~ideomotor_ctrl.simulate` ends the run with (default
-        ``"controller-fault"``; the NMPC's ``"solver-failed"``, say).
+        The status :func:`~ideomotor_ctrl.simulate` ends the run with (default: the class's
+        ``status``, ``"controller-fault"`` here, ``"solver-failed"`` for the NMPC's
+        :class:`~ideomotor_ctrl.controllers.nmpc.SolverFailure`).
 
     Examples
     --------
     >>> ControllerFault("QP failed 5 times", status="solver-failed").status
     'solver-failed'
+    >>> ControllerFault("no finite action").status
+    'controller-fault'
     """
 
-    def __init__(self, message: str = "", *, status: str = "controller-fault"):
+    status: str = "controller-fault"
+
+    def __init__(self, message: str = "", *, status: str | None = None):
         super().__init__(message)
-        if not isinstance(status, str) or not status:
-            raise TypeError(f"status={status!r} must be a non-empty string")
-        self.status = status
+        if status is not None:
+            if not isinstance(status, str) or not status:
+                raise TypeError(f"status={status!r} must be a non-empty string")
+            self.status = status
 
 
 CHECKPOINT_FORMAT = 1

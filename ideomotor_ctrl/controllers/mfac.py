@@ -170,7 +170,7 @@ class MFAC(StatefulController):
         """A copy whose PPD estimate stays where it is (the control law still integrates)."""
         twin = MFAC(**self.params)
         twin.learn = False
-        twin.set_state(self.get_state())
+        twin.set_state(self.state.flat.copy())  # another configuration (learn off): the raw vector
         return twin
 
     def __repr__(self) -> str:

@@ -252,7 +252,7 @@ class MRAC(StatefulController):
     def frozen(self) -> MRAC:
         """A copy that no longer adapts (``gamma = 0``), with the current state."""
         twin = MRAC(**(self.params | {"gamma": 0.0}))
-        twin.set_state(self.get_state())
+        twin.set_state(self.state.flat.copy())  # another configuration (gamma 0): the raw vector
         return twin
 
     def __repr__(self) -> str:
