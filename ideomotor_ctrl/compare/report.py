@@ -33,7 +33,16 @@ import numpy as np
 
 from .scenario import Scenario, metric_names
 from .store import ResultStore
-from .summary import burst_threshold, cells, collect, header, runs_table, summarise, typical_seed
+from .summary import (
+    burst_threshold,
+    cells,
+    collect,
+    header,
+    runs_table,
+    standings,
+    summarise,
+    typical_seed,
+)
 
 ZOOM = 300  # ticks shown in the close-up panel
 
@@ -222,6 +231,9 @@ def write_report(scenario: Scenario, store: ResultStore, *, out: str | Path | No
         sections_html.append(_plant_html(p, figs, table, seed, cols))
         sections_md.append(_plant_md(p, figs, table, seed))
 
+    ranking = standings(scenario, summary)
+    sections_html.insert(0, _standings_html(scenario, *ranking))
+    sections_md.insert(0, _standings_md(scenario, *ranking))
     versions = metas[0]["versions"] if metas else {}
     written.append(_write(out / "report.html", _page_html(scenario, sections_html, settings,
                                                          missing, versions, command, len(metas))))
@@ -296,6 +308,30 @@ def _plant_html(p, figs, table, seed, cols) -> str:
             f"typical seed {seed}</p>"
             f'<div class="paper">{e(_paper_text(p))}</div>{table}'
             f'<div class="figs">{imgs}</div></section>')
+
+
+_STANDINGS_TEXT = ("Per plant, the controller of the lowest median error (the winner) and each "
+                   "controller's median error divided by the winner's (1 for the winner, 2 for "
+                   "twice its error; fail: diverged on half its runs or more).")
+
+
+def _standings_html(scenario, head, rows, said) -> str:
+    e = html.escape
+    trs = "".join("<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in rows)
+    items = "".join(f"<li>{e(s)}</li>" for s in said)
+    return (f"<section><h2>Standings</h2><p>{e(_STANDINGS_TEXT)}</p><table><tr>"
+            f"{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{trs}</table>"
+            + (f"<ul>{items}</ul>" if items else "") + "</section>")
+
+
+def _standings_md(scenario, head, rows, said) -> str:
+    lines = ["## Standings", "", _STANDINGS_TEXT, ""]
+    if rows:
+        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
+        lines.append("")
+    lines += [f"- {s}" for s in said]
+    return "\n".join(lines) + "\n"
 
 
 def _plant_md(p, figs, table, seed) -> str:

@@ -107,6 +107,67 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
     return out
 
 
+def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[list[str]],
+                                                                 list[str]]:
+    """The report's first table: per plant, the controller of the lowest median primary
+    metric (the winner) and every controller's median as a ratio to the winner's, with one
+    sentence per plant on the standing of the scenario's first controller.
+
+    Returns the header, the rows and the sentences.  A ratio is ``fail`` where the
+    controller's median is infinite (half its runs or more diverged), ``-`` where it does not
+    run on the plant, and is left out where the winner's median is 0.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> sc = NS(plants=[NS(label="p", metrics={"primary": "mae_last"})],
+    ...         controllers=[NS(label="a"), NS(label="b")])
+    >>> head, rows, said = standings(sc, [
+    ...     {"plant": "p", "controller": "a", "median": 0.3},
+    ...     {"plant": "p", "controller": "b", "median": 0.1}])
+    >>> head, rows
+    (['plant', 'winner', 'median', 'a', 'b'], [['p', 'b', '0.1', '3', '1']])
+    >>> said
+    ['p: a 3 times the error of b (the winner).']
+    """
+    labels = [c.label for c in scenario.controllers]
+    head = ["plant", "winner", "median", *labels]
+    rows, said = [], []
+    for p in scenario.plants:
+        medians = {r["controller"]: r["median"] for r in summary if r["plant"] == p.label}
+        finite = {c: v for c, v in medians.items() if math.isfinite(v)}
+        if not finite:
+            if medians:
+                rows.append([p.label, "none", "fail", *("fail" if c in medians else "-"
+                                                        for c in labels)])
+            continue
+        winner = min(finite, key=lambda c: (finite[c], labels.index(c)))
+        best = finite[winner]
+
+        def ratio(c: str, medians: dict = medians, best: float = best) -> str:
+            if c not in medians:
+                return "-"
+            if math.isinf(medians[c]):
+                return "fail"
+            return fmt(medians[c] / best) if best > 0 else fmt(medians[c])
+
+        rows.append([p.label, winner, fmt(best), *(ratio(c) for c in labels)])
+        first = labels[0]
+        if first in medians:
+            if first == winner:
+                others = sorted((v / best, c) for c, v in finite.items() if c != first)
+                tail = (f", {fmt(others[0][0])} times better than the next, {others[0][1]}"
+                        if others and best > 0 else "")
+                said.append(f"{p.label}: {first} wins{tail}.")
+            elif math.isinf(medians[first]):
+                said.append(f"{p.label}: {first} fails on half its runs or more; {winner} "
+                            "wins.")
+            elif best > 0:
+                said.append(f"{p.label}: {first} {ratio(first)} times the error of {winner} "
+                            "(the winner).")
+    return head, rows, said
+
+
 def burst_threshold(m: dict) -> float | None:
     """The final error below which a run counts for the burst column: ``burst_threshold``,
     else (0) the first success threshold; ``None`` where the column is off (``settle`` 0)."""
@@ -192,4 +253,5 @@ def cells(scenario: Scenario, p, r: dict) -> list[str]:
 
 
 __all__ = ["burst_threshold", "cells", "collect", "diverged", "fmt", "header", "metric_of",
-           "paper_cell", "quantile", "runs_table", "summarise", "typical_seed"]
+           "paper_cell", "quantile", "runs_table", "standings", "summarise",
+           "typical_seed"]
