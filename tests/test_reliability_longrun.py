@@ -1,7 +1,7 @@
 """Long runs with forgetting 0.9 on a calm loop, the known wind-up case (issue 30, Build).
 
 With little excitation, ``P`` grows by ``1 / lambda`` a tick along the directions the data no
-longer visits; the non-fading regularisation bounds it.  Over 10^6 RLS ticks and 2 * 10^5
+longer visits; the non-fading regularisation bounds it.  Over 10^6 RLS ticks and 10^6
 IDRNN ticks, ``P`` must stay symmetric and positive definite and the weights finite, or the
 run must end with a clear status.  Both tests are slow (minutes).
 """
@@ -16,7 +16,7 @@ from ideomotor_ctrl import rls
 from ideomotor_ctrl.simulate import STATUSES
 
 RLS_TICKS = 10**6
-IDRNN_TICKS = 2 * 10**5
+IDRNN_TICKS = 10**6
 CHECK_EVERY = 10**4
 
 
@@ -78,8 +78,8 @@ def test_a_million_rls_ticks_with_forgetting_0_9_keep_p_positive_definite():
 
 @pytest.mark.slow
 @pytest.mark.timeout(3600)
-def test_200_000_idrnn_ticks_with_forgetting_0_9_stay_finite_or_end_clearly():
+def test_a_million_idrnn_ticks_with_forgetting_0_9_stay_finite_or_end_clearly():
     """The IDRNN's P matrices stay symmetric positive definite and its state finite over
-    2 * 10^5 calm ticks with lambda_p = lambda_a = 0.9, or the run ends with a clear status
+    10^6 calm ticks with lambda_p = lambda_a = 0.9, or the run ends with a clear status
     and a finite state."""
     calm_idrnn(IDRNN_TICKS)

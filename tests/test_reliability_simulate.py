@@ -172,3 +172,18 @@ def test_the_same_run_is_bit_identical_across_processes_executors_and_thread_set
     for key, arrays in by["serial"].items():
         for name, values in arrays.items():
             assert np.array_equal(values, by["process"][key][name], equal_nan=True), name
+
+
+def test_nepsac_refuses_a_non_finite_model_state_and_ends_a_run_of_failed_solves():
+    """Item 4: NEPSAC(x0=[nan] * 5) ran 'finished' with every QP failed (main); now the state
+    is refused, and a run whose solves keep failing ends as solver-failed with its count."""
+    from ideomotor_ctrl.controllers.nmpc import NEPSAC
+
+    plant = ic.plants.make("rnn-converging", seed=0)
+    with pytest.raises(ValueError, match="x0=.*non-finite"):
+        NEPSAC(model=plant, N2=10, x0=[np.nan] * plant.n_x)
+    ctrl = NEPSAC(model=plant, N2=10, max_failures=5)
+    ctrl._call = lambda *a: (None, None, None, False)  # every QP solve fails
+    run = ic.simulate(plant, ctrl, ic.targets.sine(), steps=50)
+    assert run.status == "solver-failed" and run.end_tick == 4
+    assert ctrl.report()["failures"] == 5

@@ -194,6 +194,9 @@ class NEPSAC(StatefulController):
         self.x0 = np.array(model.x0 if x0 is None else x0, dtype=float)
         if self.x0.shape != (self.n_x,):
             raise ValueError(f"x0 has shape {self.x0.shape}: the model has {self.n_x} states")
+        if not np.all(np.isfinite(self.x0)):
+            raise ValueError(f"x0={self.x0.tolist()} has non-finite entries: allowed finite "
+                             "model states")
         u0 = np.clip(sc.u_offset if u0 is None else self._vec("u0", u0), self.u_min, self.u_max)
         self.u0 = u0
         self._ys, self._us = np.abs(sc.y_scale), np.abs(sc.u_scale)
