@@ -35,7 +35,7 @@ ROOT = Path(ideomotor_ctrl.__file__).parent
 
 LAYERS: list[tuple[str, set[str]]] = [
     ("core", {"rls", "reservoir", "metrics", "targets", "validation", "state", "seeding", "ops",
-              "registry", "protocols", "iosys", "plotting", "_version"}),
+              "registry", "protocols", "iosys", "plotting", "identification", "_version"}),
     ("plants", {"plants"}),
     ("controllers", {"controllers"}),
     ("simulate", {"simulate"}),

@@ -12,6 +12,10 @@ need a closed loop to be made, which the controllers' own registry (below ``simu
 ``nepsac-tracking``
     :meth:`NEPSAC.for_tracking <ideomotor_ctrl.controllers.nmpc.NEPSAC.for_tracking>` with the
     plant as its model (the criterion set up to follow a reference known ahead).
+``nepsac-identified``
+    :class:`~ideomotor_ctrl.controllers.nmpc_identified.IdentifiedNEPSAC`: NEPSAC on a model
+    identified from the plant's answer to an experiment of the run's first ticks (the plant
+    lends its limits, scaling and sample time, not its equations).
 
 A factory receives, besides ``seed``: the plant (keyword ``plant``, or the one the scenario's
 ``plant_arg`` names), the run's reference (keyword ``reference``, a
@@ -223,6 +227,16 @@ def nepsac_tracking(seed=None, plant=None, **params):
     return NEPSAC.for_tracking(plant, **params)
 
 
+def nepsac_identified(seed=None, plant=None, **params):
+    """:class:`~ideomotor_ctrl.controllers.nmpc_identified.IdentifiedNEPSAC` for ``plant``
+    (``params``: the experiment's and NEPSAC's keywords), its signal drawn from ``seed``."""
+    from ..controllers.nmpc_identified import IdentifiedNEPSAC
+
+    if plant is None:
+        raise ValueError("nepsac-identified needs plant=...: it runs its experiment on it")
+    return IdentifiedNEPSAC(plant, seed=seed, **params)
+
+
 def resolve_idrnn_from_dra(params: dict, plant) -> dict:
     """The resolved parameters of :func:`idrnn_from_dra`: its own keywords with their
     defaults, and its IDRNN's as the registry resolves ``idrnn`` without a plant (the IDRNN
@@ -242,7 +256,8 @@ def resolve_idrnn_from_dra(params: dict, plant) -> dict:
 
 
 def register_closed_loop_controllers() -> None:
-    """Add :func:`idrnn_from_dra` and :func:`nepsac_tracking` to the controller registry."""
+    """Add :func:`idrnn_from_dra`, :func:`nepsac_tracking` and :func:`nepsac_identified` to
+    the controller registry."""
     if "idrnn-from-dra" not in controllers.names():
         controllers.register("idrnn-from-dra", idrnn_from_dra,
                              "IDRNN initialised from recorded DRA control of the plant "
@@ -251,11 +266,16 @@ def register_closed_loop_controllers() -> None:
     if "nepsac-tracking" not in controllers.names():
         controllers.register("nepsac-tracking", nepsac_tracking,
                              "NEPSAC set up to follow a reference known ahead (for_tracking)")
+    if "nepsac-identified" not in controllers.names():
+        controllers.register("nepsac-identified", nepsac_identified,
+                             "NEPSAC on an (N)ARX model identified from a 500-tick experiment "
+                             "at the start of the run (the practitioner's NMPC)")
 
 
 register_closed_loop_controllers()
 
 __all__ = ["FILLED_IN", "REFERENCES", "TIMINGS", "Continuation", "build_controller",
-           "build_plant", "idrnn_from_dra", "jsonable", "make_reference", "nepsac_tracking",
+           "build_plant", "idrnn_from_dra", "jsonable", "make_reference", "nepsac_identified",
+           "nepsac_tracking",
            "register_closed_loop_controllers", "resolve_idrnn_from_dra", "resolved_params",
            "shown_reference", "streams_of"]
