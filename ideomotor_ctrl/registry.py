@@ -76,6 +76,15 @@ class Registry:
         parameters : iterable of str, optional
             The parameter names the factory takes, where its signature does not say them (a
             factory with ``**params``); default: found from the factory (module docstring).
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> mine = Registry("controller")  # ic.controllers.register adds to the package's own
+        >>> mine.register("p-only", lambda seed=None, kp=1.0: ic.PID(kp=kp),
+        ...               "a proportional controller")
+        >>> mine.names(), mine.make("p-only", kp=2.0).kp
+        (['p-only'], 2.0)
         """
         if resolve is not None and not callable(resolve):
             raise TypeError(f"resolve={resolve!r} must be a callable (params, plant) -> dict "
@@ -85,7 +94,14 @@ class Registry:
         self._parameters[name] = None if parameters is None else tuple(parameters)
 
     def names(self) -> list[str]:
-        """Registered names, in registration order."""
+        """Registered names, in registration order.
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> ic.plants.names()[:3]
+        ['rnn-converging', 'rnn-oscillatory', 'rnn-diverging']
+        """
         return list(self._entries)
 
     def _entry(self, name: str) -> tuple[Callable, str]:
@@ -95,11 +111,25 @@ class Registry:
         return self._entries[name]
 
     def describe(self, name: str) -> str:
-        """One-line description of ``name``."""
+        """One-line description of ``name``.
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> ic.controllers.describe("pid")  # doctest: +ELLIPSIS
+        '...PID...'
+        """
         return self._entry(name)[1]
 
     def factory(self, name: str) -> Callable:
-        """The factory of ``name`` (to inspect which keywords it accepts)."""
+        """The factory of ``name`` (to inspect which keywords it accepts).
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> ic.controllers.factory("pid")(seed=None, kp=2.0).kp
+        2.0
+        """
         return self._entry(name)[0]
 
     def parameters(self, name: str, callee: str | None = None) -> list[str] | None:
@@ -146,6 +176,13 @@ class Registry:
 
         The entry's ``resolve`` callable where it has one; else the defaults of the factory's
         signature (without ``seed`` and ``plant``) updated by ``params``.
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> resolved = ic.controllers.resolve("idrnn", {"delay": 20})
+        >>> resolved["delay"], resolved["n_r"]
+        (20, 100)
         """
         factory, _ = self._entry(name)
         self.check_params(name, params)
@@ -174,7 +211,18 @@ class Registry:
         return defaults | dict(params)
 
     def make(self, name: str, seed=None, **params):
-        """Make ``name`` with ``seed`` and ``params`` (an unknown parameter: ``ValueError``)."""
+        """Make ``name`` with ``seed`` and ``params`` (an unknown parameter: ``ValueError``).
+
+        Examples
+        --------
+        >>> import ideomotor_ctrl as ic
+        >>> ic.plants.make("rnn-converging", seed=0).n_y
+        1
+        >>> ic.controllers.make("pid", kpp=1.0)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: controller 'pid': unexpected keyword argument 'kpp' (did you mean 'kp'?)...
+        """
         factory = self._entry(name)[0]
         self.check_params(name, params)
         try:

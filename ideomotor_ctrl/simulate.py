@@ -72,6 +72,14 @@ class SimulationResult:
         Ticks run; for a run that did not finish, the tick at which it ended.
     message : str
         What ended the run.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> plant = ic.plants.make("rnn-converging", seed=0)
+    >>> run = ic.simulate(plant, ic.IDRNN.for_plant(plant, seed=0), ic.targets.sine(), 300)
+    >>> run.status, run.end_tick, run.y.shape, run.finished
+    ('finished', 300, (300, 1), True)
     """
 
     y: np.ndarray
@@ -240,6 +248,15 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
     Returns
     -------
     SimulationResult
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> plant = ic.plants.make("first-order-lag")  # sample time 0.1 s
+    >>> pid = ic.PID(kp=1.0, ki=0.5, dt=plant.dt, u_min=-10.0, u_max=10.0)
+    >>> run = ic.simulate(plant, pid, ic.targets.constant(1.0), 600)
+    >>> run.status, round(float(run.y[-1, 0]), 3)
+    ('finished', 1.0)
     """
     steps = _check_steps(steps)
     divergence = check_real("divergence", divergence, low=0.0, low_open=True)

@@ -174,17 +174,6 @@ def _public_callables():
     return found
 
 
-#: Public names whose docstring has no Examples section yet (the package is not this test's
-#: to edit): each is an expected failure, strict, so the list shrinks as examples are added.
-NO_EXAMPLE_YET = {
-    "ideomotor_ctrl.SimulationResult",
-    "ideomotor_ctrl.simulate", "ideomotor_ctrl.plants.Plant", "ideomotor_ctrl.plants.delayed_rnn",
-    *(f"ideomotor_ctrl.{where}.{name}" for where in ("plants", "controllers")
-      for name in ("describe", "make", "names", "register")),
-    "ideomotor_ctrl.controllers.factory", "ideomotor_ctrl.controllers.resolve",
-}
-
-
 def _has_examples(obj) -> bool:
     return bool(re.search(r"^Examples\n-{3,}\n", inspect.getdoc(obj) or "", re.M))
 
@@ -193,15 +182,10 @@ def test_the_walk_finds_the_public_names():
     names = {name for name, _ in _public_callables()}
     assert {"ideomotor_ctrl.IDRNN", "ideomotor_ctrl.closed_loop",
             "ideomotor_ctrl.plants.from_iosystem", "ideomotor_ctrl.controllers.PID"} <= names
-    assert NO_EXAMPLE_YET <= names, NO_EXAMPLE_YET - names
     assert not _has_examples(type("Bare", (), {"__doc__": "No example."}))
 
 
-@pytest.mark.parametrize(
-    "name", [pytest.param(name, marks=pytest.mark.xfail(
-        strict=True, reason="no Examples section yet: add one to the docstring, then remove "
-                            "the name from NO_EXAMPLE_YET"))
-             if name in NO_EXAMPLE_YET else name for name, _ in _public_callables()])
+@pytest.mark.parametrize("name", [name for name, _ in _public_callables()])
 def test_public_name_has_an_example(name):
     obj = dict(_public_callables())[name]
     assert _has_examples(obj), f"{name}: its docstring has no Examples section"

@@ -112,6 +112,14 @@ class Plant:
         Map to the normalised signals a controller sees.
     time_varying : bool
         Whether the equations read the time ``t`` (default False).
+
+    Examples
+    --------
+    >>> import numpy as np, ideomotor_ctrl as ic
+    >>> plant = ic.plants.make("linear-oscillator")
+    >>> x = plant.update(plant.x0, np.array([0.5]))  # one tick of the dynamics
+    >>> plant.output(x).shape, plant.n_u, plant.n_y
+    ((1,), 1, 1)
     """
 
     time_varying: bool = False

@@ -114,7 +114,15 @@ def regime(plant: Plant, steps: int = 3000, tail: int = 500, big: float = 1e6) -
 
 
 def delayed_rnn(delay: int = 50, *, seed=None, **params) -> Plant:
-    """The paper's delayed random network: ``b u[k - delay]``, ``lbar = 1``, ``taubar = 0.1``."""
+    """The paper's delayed random network: ``b u[k - delay]``, ``lbar = 1``, ``taubar = 0.1``.
+
+    Examples
+    --------
+    >>> from ideomotor_ctrl.plants import delayed_rnn
+    >>> plant = delayed_rnn(seed=3)
+    >>> plant.name, plant.delay
+    ('rnn-delayed', 50)
+    """
     params.setdefault("leak", 1.0)
     params.setdefault("tau", 0.1)
     return InputDelay(RandomRNN(seed=seed, **params), delay, name="rnn-delayed")
