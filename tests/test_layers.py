@@ -10,8 +10,8 @@ of its first name under ``ideomotor_ctrl`` (:data:`LAYERS`, lowest first):
 
 A module may import its own layer or a lower one.  The same-layer imports must form no cycle
 (importing ``a.b.c`` runs the ``__init__`` of the package ``a.b`` too, so it counts).
-Only ``iosys`` imports ``control``, only the NMPC (nmpc, epsac, nmpc_ipopt) and the plants' CasADi form import ``casadi``,
-only the report and ``plotting`` import ``matplotlib``.
+Only ``iosys`` imports ``control``, only the NMPC (``nmpc``, ``epsac``, ``nmpc_ipopt``) and the
+plants' CasADi form import ``casadi``, only the report and ``plotting`` import ``matplotlib``.
 
 :data:`KNOWN_VIOLATIONS` lists what modules being rewritten elsewhere still do; a new violation
 fails :func:`test_no_new_import_violations`, and an entry that no longer happens fails
