@@ -149,6 +149,11 @@ class NARXModel:
         Sampling time of the experiment.
     name : str
         Model name.
+    phi_range : tuple of ndarray, optional
+        Lowest and highest value of each scaled regressor in the experiment: the factors of
+        the monomials of degree 2 and 3 are clipped to it, so that outside the range the
+        experiment visited the model extrapolates linearly (a polynomial's higher terms
+        otherwise grow without bound there).  Default: no clipping.
 
     Examples
     --------
@@ -158,7 +163,8 @@ class NARXModel:
     """
 
     def __init__(self, orders, theta, centre, spread, *, u_min: float = -math.inf,
-                 u_max: float = math.inf, scaling=None, dt=True, name: str = "narx"):
+                 u_max: float = math.inf, scaling=None, dt=True, name: str = "narx",
+                 phi_range=None):
         na, nb, nk, degree = (int(v) for v in orders)
         check_int("na", na, low=1)
         check_int("nb", nb, low=1)
@@ -178,6 +184,8 @@ class NARXModel:
         self.dt, self.name = dt, name
         self.n_u = self.n_y = 1
         self.output_names, self.input_names = ["y"], ["u"]
+        self.phi_range = (None if phi_range is None else
+                          tuple(np.asarray(v, float).tolist() for v in phi_range))
 
     @property
     def n_x(self) -> int:
@@ -195,14 +203,20 @@ class NARXModel:
             us.append((value - cu) / su)
         return ys + us
 
-    def predict_next(self, x, u):
+    def predict_next(self, x, u, ops=NUMPY):
         """``y[k + 1]`` from the state ``x[k]`` and the applied input ``u[k]``."""
         phi = self._regressors(x, u)
+        inside = phi
+        if self.phi_range is not None and len(self.terms) > 1 + len(phi):
+            low, high = self.phi_range
+            inside = [ops.fmin(ops.fmax(p, lo), hi) for p, lo, hi in zip(phi, low, high,
+                                                                          strict=True)]
         total = 0.0
         for coef, term in zip(self.theta.tolist(), self.terms, strict=True):
             value = coef
+            factors = phi if len(term) == 1 else inside
             for i in term:
-                value = value * phi[i]
+                value = value * factors[i]
             total = total + value
         return float(self.centre[0]) + float(self.spread[0]) * total
 
@@ -211,7 +225,7 @@ class NARXModel:
         na = self.orders[0]
         if np.isfinite(self.u_min).any() or np.isfinite(self.u_max).any():
             u = ops.clip(u, self.u_min, self.u_max)
-        parts = [self.predict_next(x, u)]
+        parts = [self.predict_next(x, u, ops)]
         parts += [x[i] for i in range(na - 1)]
         if self.n_past:
             parts += [u[0]] + [x[na + i] for i in range(self.n_past - 1)]
@@ -308,17 +322,18 @@ def _design(y, u, orders, centre, spread):
     phi = np.column_stack(cols)
     M = np.column_stack([np.prod(phi[:, list(t)], axis=1) if t else np.ones(len(ks))
                          for t in terms])
-    return M, (y[ks + 1] - centre[0]) / spread[0]
+    return M, (y[ks + 1] - centre[0]) / spread[0], phi
 
 
 def _fit(y, u, orders, centre, spread, ridge, **model_kw) -> NARXModel:
-    M, target = _design(y, u, orders, centre, spread)
+    M, target, phi = _design(y, u, orders, centre, spread)
     if ridge > 0:
         n = M.shape[1]
         M = np.vstack([M, math.sqrt(ridge * len(target)) * np.eye(n)])
         target = np.concatenate([target, np.zeros(n)])
     theta = np.linalg.lstsq(M, target, rcond=None)[0]
-    return NARXModel(orders, theta, centre, spread, **model_kw)
+    return NARXModel(orders, theta, centre, spread, phi_range=(phi.min(0), phi.max(0)),
+                     **model_kw)
 
 
 def _score(model: NARXModel, y, u, start: int, horizon: int) -> float:
@@ -409,7 +424,7 @@ def identify(u, y, *, na=(1, 2, 3), nb=(1, 2, 3), degrees=(1, 2, 3), max_delay: 
             model = _fit(train_y, train_u, orders, centre, spread, ridge, **kw)
         except np.linalg.LinAlgError:
             return math.inf
-        M, target = _design(y, u, orders, centre, spread)
+        M, target, _ = _design(y, u, orders, centre, spread)
         held = M[-(len(u) - split):]
         return float(np.sqrt(np.mean((held @ model.theta - target[-len(held):]) ** 2)))
 

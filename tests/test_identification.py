@@ -95,3 +95,22 @@ def test_nepsac_on_an_identified_model_tracks_steps_after_its_experiment():
     settings = ctrl.settings()
     assert settings["orders"] == [1, 1, 1, 1] and settings["fit_error"] < 1e-8
     np.testing.assert_allclose(settings["arx"]["a"], [0.9], atol=1e-8)
+
+
+def test_a_narx_model_extrapolates_linearly_outside_its_experiment():
+    """The factors of the quadratic and cubic terms are clipped to the range the experiment
+    visited: inside it the fit is the polynomial's, outside it the prediction grows linearly
+    (an unclipped square drove NEPSAC's QP to failure on the heating tank)."""
+    rng = np.random.default_rng(2)
+    u = excitation("babble", 600, rng, amplitude=0.5, coefficient=0.5)
+    y = np.zeros(601)
+    for k in range(600):
+        y[k + 1] = 0.5 * y[k] + u[k] + 0.8 * u[k] ** 2
+    fit = identify(u, y, na=(1,), nb=(1,), degrees=(2,), max_delay=2)
+    model = fit.model
+    assert model.orders == (1, 1, 1, 2) and fit.fit_error < 1e-6
+    inside = model.predict_next(np.array([0.2]), np.array([0.4]))
+    assert inside == pytest.approx(0.5 * 0.2 + 0.4 + 0.8 * 0.16, abs=1e-6)
+    far = [model.predict_next(np.array([0.0]), np.array([v])) for v in (10.0, 20.0, 40.0)]
+    steps = np.diff(far)  # linear beyond the range: twice the step, twice the change
+    assert steps[1] == pytest.approx(2 * steps[0], rel=1e-9) and 5 < steps[0] < 15

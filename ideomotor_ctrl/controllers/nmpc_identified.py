@@ -2,11 +2,12 @@
 
 For its first ``ticks`` ticks (default 500, the IDRNN's warm-up) the controller applies an
 identification signal (:func:`~ideomotor_ctrl.identification.excitation`: the IDRNN's AR(1)
-babbling by default, or a PRBS) and records the plant's answer; at tick ``ticks`` it fits a
-polynomial (N)ARX model whose orders, dead time and degree are chosen by validation on the
-last 30 % of the experiment (:func:`~ideomotor_ctrl.identification.identify`), and from then on
-it is :class:`~ideomotor_ctrl.controllers.nmpc.NEPSAC` with that model (started at the state
-the recorded data give).  The experiment's ticks are part of the run: the controller does not
+babbling by default, or a PRBS) and records the plant's answer; at tick ``ticks`` it fits an
+ARX model (linear by default, a polynomial NARX model with ``degrees``) whose orders, dead time
+and degree are chosen by validation on the last 30 % of the experiment
+(:func:`~ideomotor_ctrl.identification.identify`), and from then on it is
+:class:`~ideomotor_ctrl.controllers.nmpc.NEPSAC` with that model (started at the state the
+recorded data give).  The experiment's ticks are part of the run: the controller does not
 track during them.
 
 What it is told of the plant: its action limits, its scaling (the units the controller's
@@ -40,8 +41,12 @@ class IdentifiedNEPSAC:
         The identification signal (normalised units); default ``"babble"``.
     amplitude, coefficient, hold
         Of the signal (:func:`~ideomotor_ctrl.identification.excitation`); defaults 1, 0.9, 5.
-    na, nb, degrees : sequence of int
-        Candidate orders and degrees; defaults ``(1, 2, 3)`` each.
+    na, nb : sequence of int
+        Candidate orders; default ``(1, 2, 3)`` each.
+    degrees : sequence of int
+        Candidate degrees of the polynomial model; default ``(1,)``, a linear ARX model.  A
+        degree above 1 fits the experiment better but extrapolates without bound outside the
+        range the experiment visited, where a tracking task soon goes.
     max_delay : int
         Largest dead time tried, ``>= 1``; default 30.
     seed : optional
@@ -62,7 +67,7 @@ class IdentifiedNEPSAC:
 
     def __init__(self, plant, *, ticks: int = 500, excitation: str = "babble",
                  amplitude: float = 1.0, coefficient: float = 0.9, hold: int = 5,
-                 na=(1, 2, 3), nb=(1, 2, 3), degrees=(1, 2, 3), max_delay: int = 30,
+                 na=(1, 2, 3), nb=(1, 2, 3), degrees=(1,), max_delay: int = 30,
                  seed=None, **nepsac):
         if getattr(plant, "n_u", None) != 1 or getattr(plant, "n_y", None) != 1:
             raise ValueError(f"plant={plant!r}: IdentifiedNEPSAC identifies one-input, "
