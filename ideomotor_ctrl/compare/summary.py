@@ -83,6 +83,7 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
     success fractions, bursts and the medians of the ``median:<metric>`` columns."""
     rule = scenario.report["diverged"]
     extra = [c.split(":", 1)[1] for c in scenario.report["columns"] if c.startswith("median:")]
+    shown = [c.split(":", 1)[1] for c in scenario.report["columns"] if c.startswith("setting:")]
     out = []
     for p in scenario.plants:
         primary = p.metrics["primary"]
@@ -103,6 +104,8 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
                 v = np.array([metric_of(m, name) for m in group], dtype=float)
                 row[f"median:{name}"] = quantile(v, 50)
                 row[f"min:{name}"], row[f"max:{name}"] = float(np.min(v)), float(np.max(v))
+            for name in shown:
+                row[f"setting:{name}"] = setting_median(group, name)
             out.append(row)
     return out
 
@@ -168,6 +171,22 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
     return head, rows, said
 
 
+def setting_median(metas: list[dict], name: str) -> float | None:
+    """The median of the number ``name`` in the runs' controller settings; ``None`` where no
+    run reports one.
+
+    Examples
+    --------
+    >>> setting_median([{"settings": {"fit_error": 0.1}}, {"settings": {"fit_error": 0.3}},
+    ...                 {"settings": {}}], "fit_error")
+    0.2
+    """
+    vals = [m["settings"][name] for m in metas
+            if isinstance(m.get("settings", {}).get(name), (int, float))
+            and not isinstance(m["settings"][name], bool)]
+    return float(np.median(vals)) if vals else None
+
+
 def burst_threshold(m: dict) -> float | None:
     """The final error below which a run counts for the burst column: ``burst_threshold``,
     else (0) the first success threshold; ``None`` where the column is off (``settle`` 0)."""
@@ -220,7 +239,7 @@ def header(scenario: Scenario, p, rows: list[dict]) -> list[str]:
             heads += [f"< {t:g}" for t in p.metrics["success"]]
         elif col == "burst":
             heads += ["burst"] if rows and rows[0]["burst"] != "-" else []
-        elif col.startswith("median:"):
+        elif col.startswith(("median:", "setting:")):
             heads.append(col.split(":", 1)[1])
         else:
             heads.append(col)
@@ -245,6 +264,9 @@ def cells(scenario: Scenario, p, r: dict) -> list[str]:
             out += [f"{r['burst']} of {r['burst_of']}"] if r["burst"] != "-" else []
         elif col == "paper":
             out.append(paper_cell(p))
+        elif col.startswith("setting:"):
+            v = r[col]
+            out.append("-" if v is None else fmt(v))
         else:
             name = col.split(":", 1)[1]
             out.append(f"{fmt(r[f'median:{name}'])} [{fmt(r[f'min:{name}'])}–"
@@ -253,5 +275,5 @@ def cells(scenario: Scenario, p, r: dict) -> list[str]:
 
 
 __all__ = ["burst_threshold", "cells", "collect", "diverged", "fmt", "header", "metric_of",
-           "paper_cell", "quantile", "runs_table", "standings", "summarise",
+           "paper_cell", "quantile", "runs_table", "setting_median", "standings", "summarise",
            "typical_seed"]

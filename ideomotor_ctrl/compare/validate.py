@@ -33,7 +33,8 @@ TASK_METRICS = {"control": False, "step_response": True, "learn_after": 0,
                 "recovery_threshold": 0.0, "u_limits": []}
 BASE_METRICS = ("mae_last", "iae", "ise", "u_mean_square", "u_mean_abs_change")
 #: Columns of a report's summary tables (``[report].columns``); ``median:<metric>`` adds the
-#: median of another metric with its range over the seeds.
+#: median of another metric with its range over the seeds, ``setting:<name>`` the median of a
+#: number the controller reports in its settings (an identified model's ``fit_error``, say).
 COLUMNS = {
     "runs": "number of runs",
     "median": "median of the primary metric",
@@ -263,9 +264,9 @@ class Validator:
         if not isinstance(cols, list) or not cols or not all(isinstance(c, str) for c in cols):
             self.fail(f"{where}.columns", f"{cols!r} must be a non-empty list of column names")
         for c in cols:
-            if c not in COLUMNS and not c.startswith("median:"):
+            if c not in COLUMNS and not c.startswith(("median:", "setting:")):
                 self.fail(f"{where}.columns", f"{c!r} is unknown: choose from {list(COLUMNS)} "
-                                              "or 'median:<metric>'")
+                                              "or 'median:<metric>' or 'setting:<name>'")
         if out["diverged"] not in DIVERGED_RULES:
             self.fail(f"{where}.diverged", f"{out['diverged']!r} is unknown: choose one of "
                                            f"{list(DIVERGED_RULES)}")
