@@ -112,6 +112,8 @@ class Plant:
         Map to the normalised signals a controller sees.
     time_varying : bool
         Whether the equations read the time ``t`` (default False).
+    input_labels, output_labels : list of str
+        What each action and measurement is, with its unit, for plots (default: the names).
 
     Examples
     --------
@@ -138,6 +140,8 @@ class Plant:
         state_names: list[str] | None = None,
         input_names: list[str] | None = None,
         output_names: list[str] | None = None,
+        input_labels: list[str] | None = None,
+        output_labels: list[str] | None = None,
     ) -> None:
         self.name = name
         self.dt = dt
@@ -155,6 +159,8 @@ class Plant:
         self.state_names = state_names or [f"x[{i}]" for i in range(n_x)]
         self.input_names = input_names or [f"u[{i}]" for i in range(n_u)]
         self.output_names = output_names or [f"y[{i}]" for i in range(n_y)]
+        self.input_labels = list(input_labels or self.input_names)
+        self.output_labels = list(output_labels or self.output_names)
 
     # --- sizes ------------------------------------------------------------------------------
     @property
@@ -266,6 +272,8 @@ class InputDelay(Plant):
             + [f"u_past[{i}][{j}]" for i in range(1, self.delay + 1) for j in range(plant.n_u)],
             input_names=plant.input_names,
             output_names=plant.output_names,
+            input_labels=plant.input_labels,
+            output_labels=plant.output_labels,
         )
 
     @property
@@ -321,6 +329,8 @@ class StateOutput(Plant):
             state_names=plant.state_names,
             input_names=plant.input_names,
             output_names=plant.output_names + plant.state_names,
+            input_labels=plant.input_labels,
+            output_labels=plant.output_labels + plant.state_names,
         )
 
     @property

@@ -93,7 +93,8 @@ class Disturbed(Plant):
         self._setup(name=name or plant.name, x0=plant.x0.copy(), n_u=plant.n_u, n_y=plant.n_y,
                     dt=plant.dt, u_min=plant.u_min, u_max=plant.u_max, scaling=plant.scaling,
                     state_names=plant.state_names, input_names=plant.input_names,
-                    output_names=plant.output_names)
+                    output_names=plant.output_names, input_labels=plant.input_labels,
+                    output_labels=plant.output_labels)
 
     def noise(self, tick: int) -> np.ndarray:
         """The measurement noise at ``tick`` (zeros without noise), output units."""

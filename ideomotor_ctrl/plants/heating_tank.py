@@ -131,7 +131,9 @@ class HeatingTank(Plant):
             name=name, x0=x0, n_u=1, n_y=1, dt=self.dt_s, u_min=self.q_min, u_max=self.q_max,
             scaling=Scaling([y_offset], [y_scale], [u_offset], [u_scale]),
             state_names=["T_tank"] + [f"T_tank[k-{i}]" for i in range(1, n + 1)]
-            + [f"q[k-{i}]" for i in range(1, n + 1)])
+            + [f"q[k-{i}]" for i in range(1, n + 1)],
+            input_labels=["hot-water flow (L/min)"],
+            output_labels=["outlet temperature (degC)"])
 
     # --- analytic facts ---------------------------------------------------------------------
     def steady_state(self, q: float) -> float:

@@ -38,7 +38,8 @@ class LinearOscillator(Plant):
         self.B = 0.1 * np.array([[1.0], [0.5]])
         self.C = np.array([[1.0, 0.0]])
         self._setup(name=name, x0=check_array("x0", x0, (2,)), n_u=1, n_y=1,
-                    state_names=["y", "x"])
+                    state_names=["y", "x"], input_labels=["u (dimensionless)"],
+                    output_labels=["y (dimensionless)"])
 
     def _dynamics(self, x, u, ops):
         return ops.matmul(self.A, x) + ops.matmul(self.B, u)

@@ -79,7 +79,9 @@ class RandomRNN(Plant):
         self.B = rng.normal(0.0, self.kappa, (self.n, n_u))
         self.C = rng.normal(0.0, self.gamma, (1, self.n))
         self.decay = 1.0 - self.leak * self.tau
-        self._setup(name=name, x0=rng.normal(0.0, x0_std, self.n), n_u=n_u, n_y=1)
+        self._setup(name=name, x0=rng.normal(0.0, x0_std, self.n), n_u=n_u, n_y=1,
+                    input_labels=[f"stimulus u[{i}] (dimensionless)" for i in range(n_u)],
+                    output_labels=["read-out y (dimensionless)"])
 
     def _dynamics(self, x, u, ops):
         return self.decay * x + self.tau * ops.matmul(self.W, ops.tanh(x)) + ops.matmul(self.B, u)

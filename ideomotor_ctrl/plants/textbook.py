@@ -15,7 +15,7 @@ registry name                ``G(s)``                                 defaults
 ``tank``                     nonlinear (:class:`PumpedTank`)          area 0.1 m^2
 ===========================  =======================================  ========================
 
-The output is a voltage-like signal in its own units (``y_unit``), the action a drive voltage
+The output is a voltage-like signal (V, ``output_labels``), the action a drive voltage
 in V within ``[u_min, u_max]`` (default ``[-10, 10]`` V; the tank's pump ``[0, 10]`` V); the
 sampling time ``dt`` is 0.1 s.  The scaling a controller sees maps the limits to ``[-1, 1]``
 and leaves ``y`` as it is (the tank: ``(h - 0.5) / 0.25`` m).  The dead time of ``fopdt`` is
@@ -94,7 +94,8 @@ class LinearPlant(Plant):
         mid, half = (lo + hi) / 2.0, (hi - lo) / 2.0
         self._setup(name=name, x0=np.zeros(self.A_c.shape[0]), n_u=1, n_y=1, dt=self.dt_s,
                     u_min=lo, u_max=hi,
-                    scaling=Scaling([y_offset], [y_scale], [mid], [half]))
+                    scaling=Scaling([y_offset], [y_scale], [mid], [half]),
+                    input_labels=["drive voltage (V)"], output_labels=["output y (V)"])
 
     def steady_state(self, u: float) -> float:
         """Output at rest under the constant action ``u`` (``-C A^-1 B u``; a stable plant)."""
@@ -317,7 +318,8 @@ class PumpedTank(Plant):
         self.substeps = check_int("substeps", substeps, low=1)
         self._setup(name=name, x0=[self.h0], n_u=1, n_y=1, dt=self.dt_s, u_min=0.0, u_max=top,
                     scaling=Scaling([0.5], [0.25], [top / 2.0], [top / 2.0]),
-                    state_names=["h"], input_names=["pump voltage"], output_names=["level"])
+                    state_names=["h"], input_names=["pump voltage"], output_names=["level"],
+                    input_labels=["pump voltage (V)"], output_labels=["level (m)"])
 
     def steady_state(self, u: float) -> float:
         """Level in m at rest under the constant pump voltage ``u``."""
