@@ -4,8 +4,9 @@ What needs a closed loop to make or tune a controller lives here, so that the co
 themselves never import ``simulate``:
 
 - :mod:`~ideomotor_ctrl.procedures.pid_tuning`: relay autotuning and optimised tuning of the PID,
-  and the ``pid-relay`` controller of the registry (a PID tuned by a relay experiment on the
-  plant it is made for);
+  and the ``pid-relay`` and ``pid-optimised`` controllers of the registry (a PID tuned by a
+  relay experiment on the plant it is made for; one whose gains minimise the error of
+  simulated runs on a copy of that plant, started from the relay tuning);
 - :mod:`~ideomotor_ctrl.procedures.initialise`: a controller initialised from the recorded run of
   another (the IDRNN from a DRA, as the paper's heating-tank experiment does).
 
@@ -52,8 +53,48 @@ def pid_relay(seed=None, plant=None, rule: str = "ziegler-nichols", **params):
     return relay_autotune(plant, rule=rule).pid(**params)
 
 
+def pid_optimised(seed=None, plant=None, reference=None, *, steps: int = 1000,
+                  effort: float = 0.01, maxfev: int = 200, **params):
+    """The registry's ``pid-optimised``: a PID whose gains minimise IAE plus an effort term over
+    ``steps`` ticks of ``reference`` on a copy of ``plant`` (:func:`optimize_tuning`, started
+    from the relay tuning).  It is tuned on the plant itself, so it knows more than a relay
+    experiment tells: a bound for a PID, as NEPSAC on the plant's equations is for an NMPC.
+
+    Parameters
+    ----------
+    seed : optional
+        Unused (the tuning is deterministic); accepted for the registry.
+    plant : Plant
+        The plant the tuning runs are simulated on (deep-copied; required).
+    reference : Target, callable, scalar or array, optional
+        The tuning runs' reference (default: the relay tuning's set point held).
+    steps, effort, maxfev
+        Of :func:`optimize_tuning`; defaults 1000, 0.01, 200.
+    **params
+        Overrides of the tuned :class:`~ideomotor_ctrl.controllers.pid.PID`'s parameters.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> plant = ic.plants.make("first-order-lag")
+    >>> pid = pid_optimised(plant=plant, reference=1.0, steps=300, maxfev=20)
+    >>> pid.dt, pid.kp > 0
+    (0.1, True)
+    """
+    if plant is None:
+        raise ValueError("pid-optimised needs plant=...: it is tuned by runs on a copy of it")
+    start = relay_autotune(plant)
+    target = start.record.get("r0", 0.0) if reference is None else reference
+    return optimize_tuning(plant, target, steps=steps, effort=effort, maxfev=maxfev,
+                           start=start).pid(**params)
+
+
 controllers.register("pid-relay", pid_relay,
                      "PID tuned by a relay experiment on the plant (Astrom-Hagglund), "
                      "Ziegler-Nichols rule")
+controllers.register("pid-optimised", pid_optimised,
+                     "PID whose gains minimise IAE + effort on simulated runs of a copy of the "
+                     "plant, from the relay tuning (a bound: it is tuned on the plant itself)")
 
-__all__ = ["TuningResult", "initialise_from", "optimize_tuning", "pid_relay", "relay_autotune"]
+__all__ = ["TuningResult", "initialise_from", "optimize_tuning", "pid_optimised", "pid_relay",
+           "relay_autotune"]
