@@ -15,7 +15,7 @@ def folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "comparisons").mkdir()
     tiny(tmp_path / "comparisons", steps=50, seeds=1, n_r=10)
-    assert cli.main(["compare", "tiny"]) == 0
+    assert cli.main(["compare", "tiny", "--out", "comparisons/tiny"]) == 0
     return tmp_path
 
 
@@ -45,6 +45,15 @@ def test_reproduce_is_compare(folder):
     a = (folder / "comparisons" / "tiny" / "runs.csv").read_text()
     assert a == (folder / "again" / "runs.csv").read_text()
     assert not list((folder / "comparisons" / "tiny").glob("timings.csv"))
+
+
+def test_compare_writes_to_results_unless_told_where(folder):
+    """The main job leaves the committed reports alone: its default folder is results/."""
+    committed = folder / "comparisons" / "tiny" / "runs.csv"
+    before = committed.stat().st_mtime_ns
+    assert cli.main(["compare", "tiny"]) == 0
+    assert (folder / "results" / "tiny" / "runs.csv").read_text() == committed.read_text()
+    assert committed.stat().st_mtime_ns == before
 
 
 def test_the_parser_has_every_command_and_one_scenario_to_run():

@@ -64,7 +64,9 @@ def test_report_files_and_tables(report):
                       if x["plant"] == r["plant"] and x["controller"] == r["controller"])
         assert float(r["median"]) == vals[1]
         assert float(r["frac<0.05"]) == sum(v < 0.05 for v in vals) / 3
-        assert float(r["failed"]) == sum(v == float("inf") for v in vals) / 3
+        assert float(r["diverged"]) == sum(v == float("inf") for v in vals) / 3
+        # failed: diverged, or an error above the sine's amplitude (1)
+        assert float(r["failed"]) == sum(not v <= 1.0 for v in vals) / 3
     lin = [x for x in rows if x["plant"] == "linear-oscillator"]
     assert all("index_final" in x and x["index_final"] != "" for x in lin)
     md = (out / "report.md").read_text()

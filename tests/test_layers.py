@@ -50,7 +50,7 @@ THIRD_PARTY: dict[str, tuple[str, ...]] = {
     "casadi": ("ideomotor_ctrl.controllers.nmpc", "ideomotor_ctrl.controllers.epsac",
                "ideomotor_ctrl.controllers.nmpc_ipopt",
                "ideomotor_ctrl.plants.casadi_form"),
-    "matplotlib": ("ideomotor_ctrl.compare.report", "ideomotor_ctrl.plotting"),
+    "matplotlib": ("ideomotor_ctrl.compare.figures", "ideomotor_ctrl.plotting"),
 }
 """Which modules (or packages) alone may import each heavy library."""
 

@@ -2,8 +2,9 @@
 
 ``ideomotor-ctrl compare [SCENARIO]``
     Run a scenario (a path, a name under ``comparisons/``, or an embedded name; none: the
-    embedded ``default``) into ``--out`` (default ``comparisons/<name>/``), skipping runs already
-    stored, and write its report there.
+    embedded ``default``) into ``--out`` (default ``results/<name>/``, a folder of the user's;
+    the committed reports are regenerated on purpose with ``--out comparisons/<name>``),
+    skipping runs already stored, and write its report there.
 ``ideomotor-ctrl compare --check [NAMES ...]``
     Which committed reports are stale (:mod:`.check`); exit status 1 if any is.
 ``ideomotor-ctrl reproduce [SCENARIO]``
@@ -63,7 +64,8 @@ def _add_compare(subparsers, name: str) -> None:
     p.add_argument("--scheduler", default=None,
                    help="address of a Dask scheduler (default: a local cluster for the run)")
     p.add_argument("--out", type=Path, default=None,
-                   help="output folder (default comparisons/<scenario name>/)")
+                   help="output folder (default results/<scenario name>/; the committed "
+                        "reports: --out comparisons/<scenario name>)")
     p.add_argument("--seeds", type=int, default=None,
                    help="use only the first N seeds of the scenario")
     p.add_argument("--overwrite", action="store_true",
@@ -135,7 +137,7 @@ def _compare(args: argparse.Namespace) -> int:
         scenario = replace(scenario, seeds=seeds, typical_seed=typical)
     executor = args.executor or ("dask" if args.scheduler else
                                  "serial" if args.jobs == 1 else "process")
-    out = args.out or Path("comparisons") / scenario.name
+    out = args.out or Path("results") / scenario.name
     parts = ["ideomotor-ctrl", "compare"] + ([args.scenario] if args.scenario else [])
     for flag, value in [("--seeds", args.seeds), ("--jobs", args.jobs if args.jobs != 1 else None),
                         ("--executor", args.executor), ("--scheduler", args.scheduler),
@@ -182,7 +184,9 @@ def _parse_params(items: list[str], what: str) -> dict:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .report import colours, trajectory_figure
+    from ..seeding import seed_streams
+    from .builders import build_plant
+    from .figures import colours, trajectory_figure
     from .runner import run_task
     from .scenario import METRICS_DEFAULT, ControllerSpec, PlantSpec, Scenario, Validator
     from .store import save_run
@@ -213,8 +217,11 @@ def _run(args: argparse.Namespace) -> int:
     path = save_run(args.out / f"{task['key']}.npz", result)
     meta = result["meta"]
     png = args.out / f"{task['key']}.png"
-    png.write_bytes(trajectory_figure(plant, {ctrl.label: (result["arrays"], meta)},
-                                      colours([ctrl.label])))
+    drawn = build_plant({"name": plant.name, "params": plant.params},
+                        seed_streams(args.seed)[0])
+    signals = (drawn.output_labels[0], drawn.input_labels[0], drawn.dt)
+    png.write_bytes(trajectory_figure(plant, {ctrl.label: (result["arrays"], meta, args.seed)},
+                                      colours([ctrl.label]), signals))
     print(f"{task['key']}: {meta['status']} after {meta['end_tick']} ticks "
           f"({meta['seconds_run']:.2f} s) {meta['message']}".rstrip())
     print(json.dumps(meta["metrics"], indent=1))

@@ -1,22 +1,21 @@
 """The report of a scenario: one self-contained HTML file, a Markdown file and CSVs.
 
-Per plant: the trajectories of every controller on a typical seed, the distribution of the
-primary metric across seeds (median, quartiles, success rates, failures), the paper's result
-beside ours where the paper gives one (the paper's figures are referenced by number and caption
-values: its image files are not available), and at the end each controller's settings as the
-runs recorded them.  One colour per controller throughout.  Figures are drawn with matplotlib's
-Agg backend, embedded in the HTML as base64 PNG (readable offline, no scripts) and written as
-PNG files for the Markdown.
-
-Typical seed: the scenario's ``typical_seed``, else the seed at which the first controller's
-primary metric is the median over its seeds (the lower median; failed runs count as the worst).
+First the standings (per plant the winner and every controller's error as a ratio to it, a
+ranking over the plants, a sentence on the first controller's standing); then per plant the
+trajectories of each controller on its median seed (:mod:`.figures`), the distribution of the
+primary metric across seeds, its table with every column explained under it, and the paper's
+result where the paper gives one (its figures are referenced by number and caption values);
+then the cost per tick of each controller (ratios within the sweep) and each controller's
+settings as the runs recorded them.  One colour per controller throughout.  Figures are
+embedded in the HTML as base64 PNG (readable offline, no scripts) and written as PNG files for
+the Markdown.
 
 Files: ``report.html``, ``report.md``, ``figures/*.png``, ``runs.csv`` (one row per run:
 status and every metric), ``summary.csv`` (per plant and controller, :mod:`.summary`),
 ``settings.csv`` and ``keys.csv`` (each run's configuration hash, which
 ``ideomotor-ctrl compare --check`` compares with the scenario's).  Wall times go to
 ``runs/timings.csv`` in the run store, never beside the report: they differ between two
-identical sweeps.
+identical sweeps (the cost table holds ratios of them only).
 """
 
 from __future__ import annotations
@@ -24,154 +23,26 @@ from __future__ import annotations
 import base64
 import csv
 import html
-import io
 import json
-import math
 from pathlib import Path
 
-import numpy as np
-
+from ..seeding import seed_streams
+from .builders import build_plant
+from .figures import colours, distribution_figure, trajectory_figure
 from .scenario import Scenario, metric_names
 from .store import ResultStore
 from .summary import (
     burst_threshold,
     cells,
     collect,
+    column_legend,
     header,
     runs_table,
+    shown_seeds,
     standings,
     summarise,
-    typical_seed,
+    tick_costs,
 )
-
-ZOOM = 300  # ticks shown in the close-up panel
-
-
-def colours(labels: list[str]) -> dict[str, str]:
-    """One colour per controller label, in scenario order (matplotlib's tab10)."""
-    tab10 = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
-             "#7f7f7f", "#bcbd22", "#17becf"]
-    return {lab: tab10[i % len(tab10)] for i, lab in enumerate(labels)}
-
-
-# --- figures ---------------------------------------------------------------------------------
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=80)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return buf.getvalue()
-
-
-def _stride(n: int, points: int = 2000) -> int:
-    return max(1, n // points)
-
-
-def trajectory_figure(plant, runs: dict[str, tuple[dict, dict]], cols: dict[str, str]) -> bytes:
-    """y and r (whole run and the last ticks), u, and the sliding index if the scenario has one."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    window = plant.metrics["window"]
-    n_panels = 4 if window > 0 else 3
-    fig, axes = plt.subplots(n_panels, 1, figsize=(8, 2.0 * n_panels + 0.6))
-    r_all = None
-    n_all = max(len(a["r"]) for a, _ in runs.values())
-    z = slice(max(0, n_all - ZOOM), n_all)
-    u_ok = []
-    for lab, (arrays, meta) in runs.items():
-        y, u, r = arrays["y"][:, 0], arrays["u"][:, 0], arrays["r"][:, 0]
-        s = _stride(len(y))
-        k = np.arange(len(y))
-        tag = lab if meta["status"] == "finished" else f"{lab} ({meta['status']} at {len(y)})"
-        axes[0].plot(k[::s], y[::s], color=cols[lab], lw=0.8, label=tag)
-        axes[1].plot(k[z], y[z], color=cols[lab], lw=1.0)
-        axes[2].plot(k[::s], u[::s], color=cols[lab], lw=0.6)
-        u_ok.append(u[np.isfinite(u)])
-        if window > 0 and meta["status"] == "finished":
-            d = plant.metrics["delay"]
-            e = np.abs(r[: len(r) - d] - y[d:]) if d else np.abs(r - y)
-            if len(e) >= window:
-                c = np.concatenate([[0.0], np.cumsum(e)])
-                idx = (c[window:] - c[:-window]) / window
-                ki = np.arange(window - 1 + d, window - 1 + d + len(idx))
-                si = _stride(len(idx))
-                axes[3].semilogy(ki[::si], np.maximum(idx[::si], 1e-12), color=cols[lab], lw=1)
-        if r_all is None or len(r) > len(r_all):
-            r_all = r
-    if r_all is not None:
-        k = np.arange(len(r_all))
-        s = _stride(len(r_all))
-        axes[0].plot(k[::s], r_all[::s], "k--", lw=0.7, label="reference")
-        axes[1].plot(k[z], r_all[z], "k--", lw=0.8)
-        axes[1].set_xlim(z.start, z.stop)
-        lo, hi = float(r_all.min()), float(r_all.max())
-        pad = max(0.5 * (hi - lo), 0.5)
-        for ax in axes[:2]:
-            ax.set_ylim(lo - pad, hi + pad)
-    u_ok = np.concatenate(u_ok) if u_ok else np.zeros(0)
-    if u_ok.size:
-        lo, hi = np.percentile(u_ok, [0.5, 99.5])
-        pad = max(0.2 * (hi - lo), 1e-3)
-        axes[2].set_ylim(lo - pad, hi + pad)
-    axes[0].set_ylabel("y")
-    axes[0].legend(fontsize=7, loc="upper right", ncol=2)
-    axes[1].set_ylabel(f"y, last {ZOOM} ticks")
-    axes[2].set_ylabel("u (applied)")
-    if window > 0:
-        axes[3].set_ylabel(f"index, {window} ticks")
-    axes[-1].set_xlabel("tick")
-    fig.tight_layout()
-    return _png(fig)
-
-
-def distribution_figure(plant, metas: list[dict], controllers, cols: dict[str, str]) -> bytes:
-    """The primary metric of every seed per controller (log scale), failures on top."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    primary = plant.metrics["primary"]
-    fig, ax = plt.subplots(figsize=(8, 3.2))
-    labels = [c.label for c in controllers if c.runs_on(plant.label)]
-    finite_all = [m["metrics"][primary] for m in metas
-                  if m["task"]["plant"]["label"] == plant.label
-                  and math.isfinite(m["metrics"][primary]) and m["metrics"][primary] > 0]
-    top = 10 * max(finite_all) if finite_all else 1.0
-    bottom = min(finite_all) / 10 if finite_all else 1e-3
-    for i, lab in enumerate(labels):
-        vals = np.array([m["metrics"][primary] for m in metas
-                         if m["task"]["plant"]["label"] == plant.label
-                         and m["task"]["controller"]["label"] == lab], dtype=float)
-        ok = vals[np.isfinite(vals)]
-        ok = np.maximum(ok, bottom)
-        jitter = np.linspace(-0.15, 0.15, max(len(ok), 1))[: len(ok)]
-        ax.scatter(i + jitter, ok, s=14, color=cols[lab], alpha=0.8, zorder=3)
-        if len(ok):
-            ax.boxplot([ok], positions=[i], widths=0.5, showfliers=False, zorder=2,
-                       medianprops={"color": "k"})
-        n_fail = int(np.sum(~np.isfinite(vals)))
-        if n_fail:
-            ax.scatter([i], [top], marker="x", s=40, color=cols[lab], zorder=3)
-            ax.annotate(f"{n_fail} failed", (i, top), textcoords="offset points",
-                        xytext=(6, -3), fontsize=7)
-    for thr in plant.metrics["success"]:
-        ax.axhline(thr, color="0.6", lw=0.6, ls=":")
-    if "value" in plant.paper:
-        ax.axhline(float(plant.paper["value"]), color="k", lw=0.8, ls="--",
-                   label=f"paper ({plant.paper.get('figure', '')}, one draw)")
-        ax.legend(fontsize=7, loc="lower right")
-    ax.set_yscale("log")
-    ax.set_ylim(bottom, top * 3)
-    ax.set_xticks(range(len(labels)), labels, fontsize=8)
-    ax.set_xlim(-0.6, len(labels) - 0.4)
-    ax.set_ylabel(primary)
-    fig.tight_layout()
-    return _png(fig)
 
 
 # --- writing ---------------------------------------------------------------------------------
@@ -209,31 +80,40 @@ def write_report(scenario: Scenario, store: ResultStore, *, out: str | Path | No
     sections_html, sections_md = [], []
     for p in scenario.plants:
         pm = [m for m in metas if m["task"]["plant"]["label"] == p.label]
-        seed = typical_seed(scenario, p.label, pm)
+        seeds = shown_seeds(scenario, p.label, pm)
+        by_key = {m["key"]: m for m in pm}
         runs = {}
         for c in scenario.controllers:
-            key = f"{p.label}--{c.label}--seed{seed:04d}" if seed is not None else None
-            if key and c.runs_on(p.label) and key in {m["key"] for m in pm}:
-                runs[c.label] = store.read(key)
+            key = f"{p.label}--{c.label}--seed{seeds.get(c.label, -1):04d}"
+            if c.runs_on(p.label) and key in by_key:
+                arrays, meta = store.read(key)
+                runs[c.label] = (arrays, meta, seeds[c.label])
+        drawn = build_plant({"name": p.name, "params": p.params}, seed_streams(0)[0])
+        signals = (drawn.output_labels[0], drawn.input_labels[0], drawn.dt)
         figs = []
         if runs:
-            figs.append((f"{p.label}-trajectories.png", trajectory_figure(p, runs, cols),
-                         f"{p.label}: every controller on seed {seed} (typical)"))
+            figs.append((f"{p.label}-trajectories.png",
+                         trajectory_figure(p, runs, cols, signals),
+                         f"{p.label}: each controller on its median seed"))
         if pm:
             figs.append((f"{p.label}-distribution.png",
-                         distribution_figure(p, pm, scenario.controllers, cols),
+                         distribution_figure(p, pm, scenario.controllers, cols, signals[0]),
                          f"{p.label}: {p.metrics['primary']} over {len(scenario.seeds)} seeds"))
         for name, data, _ in figs:
             (figdir / name).write_bytes(data)
             written.append(figdir / name)
         rows_p = [r for r in summary if r["plant"] == p.label]
         table = [header(scenario, p, rows_p), *(cells(scenario, p, r) for r in rows_p)]
-        sections_html.append(_plant_html(p, figs, table, seed, cols))
-        sections_md.append(_plant_md(p, figs, table, seed))
+        legend = column_legend(scenario, p)
+        sections_html.append(_plant_html(p, figs, table, legend, cols))
+        sections_md.append(_plant_md(p, figs, table, legend))
 
     ranking = standings(scenario, summary)
     sections_html.insert(0, _standings_html(scenario, *ranking))
     sections_md.insert(0, _standings_md(scenario, *ranking))
+    cost = tick_costs(scenario, metas)
+    sections_html.append(_table_html("Cost per tick", _COST_TEXT, *cost))
+    sections_md.append(_table_md("Cost per tick", _COST_TEXT, *cost))
     versions = metas[0]["versions"] if metas else {}
     written.append(_write(out / "report.html", _page_html(scenario, sections_html, settings,
                                                          missing, versions, command, len(metas))))
@@ -287,7 +167,7 @@ def _paper_text(p) -> str:
     return "Paper: " + "; ".join(parts)
 
 
-def _plant_html(p, figs, table, seed, cols) -> str:
+def _plant_html(p, figs, table, legend, cols) -> str:
     e = html.escape
     imgs = "".join(
         f'<figure><img alt="{e(cap)}" src="data:image/png;base64,'
@@ -300,54 +180,66 @@ def _plant_html(p, figs, table, seed, cols) -> str:
             if i == 0 else f"<td>{e(c)}</td>" for i, c in enumerate(r))
         + "</tr>" for r in rows)
     table = (f"<table><tr>{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{trs}</table>"
-             if rows else "<p>No finished runs yet.</p>")
+             f'<p class="meta">{e(legend)}</p>' if rows else "<p>No finished runs yet.</p>")
     return (f'<section><h2>{e(p.label)}</h2><p class="meta">plant <code>{e(p.name)}</code> '
             f"{e(json.dumps(p.params))}, {p.steps} ticks, reference {e(json.dumps(p.reference))},"
             f" metric <code>{e(p.metrics['primary'])}</code> "
-            f"(last={p.metrics['last']}, delay={p.metrics['delay']}){e(_burst_text(p))}; "
-            f"typical seed {seed}</p>"
+            f"(last={p.metrics['last']}, delay={p.metrics['delay']}){e(_burst_text(p))}</p>"
             f'<div class="paper">{e(_paper_text(p))}</div>{table}'
             f'<div class="figs">{imgs}</div></section>')
 
 
-_STANDINGS_TEXT = ("Per plant, the controller of the lowest median error (the winner) and each "
-                   "controller's median error divided by the winner's (1 for the winner, 2 for "
-                   "twice its error; fail: diverged on half its runs or more).")
-
-
-def _standings_html(scenario, head, rows, said) -> str:
-    e = html.escape
-    trs = "".join("<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in rows)
-    items = "".join(f"<li>{e(s)}</li>" for s in said)
-    return (f"<section><h2>Standings</h2><p>{e(_STANDINGS_TEXT)}</p><table><tr>"
-            f"{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{trs}</table>"
-            + (f"<ul>{items}</ul>" if items else "") + "</section>")
-
-
-def _standings_md(scenario, head, rows, said) -> str:
-    lines = ["## Standings", "", _STANDINGS_TEXT, ""]
-    if rows:
-        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(r) + " |" for r in rows]
-        lines.append("")
-    lines += [f"- {s}" for s in said]
-    return "\n".join(lines) + "\n"
-
-
-def _plant_md(p, figs, table, seed) -> str:
+def _plant_md(p, figs, table, legend) -> str:
     head, rows = table[0], table[1:]
     lines = [f"## {p.label}", "",
              f"Plant `{p.name}` {json.dumps(p.params)}, {p.steps} ticks, reference "
              f"`{json.dumps(p.reference)}`, metric `{p.metrics['primary']}` (last="
-             f"{p.metrics['last']}, delay={p.metrics['delay']}){_burst_text(p)}; typical seed "
-             f"{seed}.", "",
+             f"{p.metrics['last']}, delay={p.metrics['delay']}){_burst_text(p)}.", "",
              _paper_text(p), ""]
     if rows:
-        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(r) + " |" for r in rows]
-        lines.append("")
+        lines += _md_rows(head, rows) + ["", legend, ""]
     lines += [f"![{cap}](figures/{name})" for name, _, cap in figs]
     return "\n".join(lines) + "\n"
+
+
+_STANDINGS_TEXT = ("Per plant, the controller of the lowest median error (the winner) and each "
+                   "controller's median error divided by the winner's (1 for the winner, 2 for "
+                   "twice its error; fail: diverged on half its runs or more). The ranking: "
+                   "the geometric mean of a controller's ratios over the plants it runs on.")
+_COST_TEXT = ("Wall time of a tick (the controller's and the plant's step, and the runner's "
+              "bookkeeping) over every run of a controller: median and 95th percentile, each a "
+              "multiple of the median of the cheapest controller of this report, measured in "
+              "the same sweep (seconds depend on the machine and its load and are not kept).")
+
+
+def _md_rows(head, rows) -> list[str]:
+    return (["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+            + ["| " + " | ".join(r) + " |" for r in rows])
+
+
+def _table_html(title, text, head, rows, said=()) -> str:
+    e = html.escape
+    trs = "".join("<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in rows)
+    items = "".join(f"<li>{e(s)}</li>" for s in said)
+    return (f"<section><h2>{e(title)}</h2><p>{e(text)}</p><table><tr>"
+            f"{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{trs}</table>"
+            + (f"<ul>{items}</ul>" if items else "") + "</section>")
+
+
+def _table_md(title, text, head, rows, said=()) -> str:
+    lines = [f"## {title}", "", text, ""]
+    if rows:
+        lines += _md_rows(head, rows) + [""]
+    lines += [f"- {s}" for s in said]
+    return "\n".join(lines) + "\n"
+
+
+def _standings_html(scenario, head, rows, said) -> str:
+    return _table_html("Standings", _STANDINGS_TEXT, head, rows, said)
+
+
+def _standings_md(scenario, head, rows, said) -> str:
+    return _table_md("Standings", _STANDINGS_TEXT, head, rows, said)
 
 
 _CSS = """body{font-family:sans-serif;max-width:60em;margin:1em auto;padding:0 1em;color:#222}

@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from .. import metrics
+from .builders import make_reference
 from .scenario import Scenario
 from .store import ResultStore
 
@@ -93,8 +94,12 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
             if not c.runs_on(p.label) or not group:
                 continue
             vals = np.array([metric_of(m, primary) for m in group], dtype=float)
+            bad = [diverged(m, rule) for m in group]
+            worst = reference_amplitude(p) if primary == "mae_last" else math.inf
             row = {"plant": p.label, "controller": c.label, "metric": primary, "runs": vals.size,
-                   "failed": float(np.mean([diverged(m, rule) for m in group])),
+                   "diverged": float(np.mean(bad)),
+                   "failed": float(np.mean([b or not v <= worst for b, v in zip(bad, vals,
+                                                                               strict=True)])),
                    "median": quantile(vals, 50), "q1": quantile(vals, 25),
                    "q3": quantile(vals, 75), "p90": quantile(vals, 90, "higher")}
             for thr in p.metrics["success"]:
@@ -136,6 +141,7 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
     labels = [c.label for c in scenario.controllers]
     head = ["plant", "winner", "median", *labels]
     rows, said = [], []
+    ratios: dict[str, list[float]] = {}
     for p in scenario.plants:
         medians = {r["controller"]: r["median"] for r in summary if r["plant"] == p.label}
         finite = {c: v for c, v in medians.items() if math.isfinite(v)}
@@ -155,6 +161,9 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
             return fmt(medians[c] / best) if best > 0 else fmt(medians[c])
 
         rows.append([p.label, winner, fmt(best), *(ratio(c) for c in labels)])
+        for c in labels:
+            if c in medians:
+                ratios.setdefault(c, []).append(medians[c] / best if best > 0 else math.inf)
         first = labels[0]
         if first in medians:
             if first == winner:
@@ -168,7 +177,68 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
             elif best > 0:
                 said.append(f"{p.label}: {first} {ratio(first)} times the error of {winner} "
                             "(the winner).")
+    if len(rows) > 1 and ratios:
+        mean = {c: float(np.exp(np.mean(np.log(v)))) for c, v in ratios.items()}
+        order = sorted(mean, key=lambda c: (mean[c], labels.index(c)))
+        said.append("Ranking over all plants (geometric mean of the ratios): "
+                    + ", ".join(f"{c} {fmt(mean[c])}" for c in order) + ".")
     return head, rows, said
+
+
+def reference_amplitude(p) -> float:
+    """Half the range of plant ``p``'s reference over its run (its size where it is constant):
+    a run whose error exceeds it counts as failed, as if it had not tracked at all."""
+    r = make_reference(p.reference)(np.arange(p.steps))[:, 0]
+    half = float(np.ptp(r)) / 2
+    return half if half > 0 else float(np.max(np.abs(r)))
+
+
+def column_legend(scenario: Scenario, p) -> str:
+    """One sentence per column of plant ``p``'s summary table, in its order."""
+    m = p.metrics
+    said = {
+        "runs": "runs: seeds run",
+        "median": f"median: of {m['primary']} over the seeds (fail: half of them failed)",
+        "quartiles": "quartiles: the first and third",
+        "p90": "p90: the 90th percentile (the higher value)",
+        "success": "< t: the share of runs ending below t",
+        "failed": "failed: the share of runs that diverged, faulted, or ended with an error "
+                  "above the reference's amplitude"
+                  + (f" ({fmt(reference_amplitude(p))})" if m["primary"] == "mae_last" else ""),
+        "diverged": "diverged: the share that did not finish"
+                    + (" or whose output runs away at the end"
+                       if scenario.report["diverged"] == "running-away" else ""),
+        "burst": "burst: runs ending below the threshold whose worst window from tick "
+                 f"{m['settle']} on was above {m['burst_factor']:g} times it",
+        "paper": "paper: the paper's value for the plant",
+    }
+    parts = []
+    for col in scenario.report["columns"]:
+        if col in said:
+            parts.append(said[col])
+        elif col.startswith("median:"):
+            parts.append(f"{col[7:]}: median [lowest-highest] over the seeds")
+        elif col.startswith("setting:"):
+            parts.append(f"{col[8:]}: median of what the controller reports (- where it "
+                         "reports none)")
+    return "Columns: " + "; ".join(parts) + "."
+
+
+def tick_costs(scenario: Scenario, metas: list[dict]) -> tuple[list[str], list[list[str]]]:
+    """Per controller: runs, median and 95th percentile of the wall time per tick, each a
+    multiple of the cheapest controller's median (the report's cost table)."""
+    per = {}
+    for c in scenario.controllers:
+        t = [m["seconds_run"] / max(m["end_tick"], 1) for m in metas
+             if m["task"]["controller"]["label"] == c.label and "seconds_run" in m]
+        if t:
+            per[c.label] = (len(t), float(np.median(t)), float(np.percentile(t, 95)))
+    if not per:
+        return ["controller", "runs", "median", "p95"], []
+    floor = min(v[1] for v in per.values()) or 1.0
+    rows = [[c, str(n), f"{med / floor:.2g}", f"{p95 / floor:.2g}"]
+            for c, (n, med, p95) in per.items()]
+    return ["controller", "runs", "median", "p95"], rows
 
 
 def setting_median(metas: list[dict], name: str) -> float | None:
@@ -208,19 +278,35 @@ def _bursts(p, group, vals) -> tuple[int | str, int | str]:
     return metrics.count_bursts(vals, worst, threshold=t, factor=p.metrics["burst_factor"])
 
 
-def typical_seed(scenario: Scenario, plant_label: str, metas: list[dict]) -> int | None:
-    """The seed shown in a plant's trajectory figure: the scenario's ``typical_seed``, else
-    the (lower) median seed of the first controller's primary metric."""
-    if scenario.typical_seed is not None:
-        return scenario.typical_seed
+def shown_seeds(scenario: Scenario, plant_label: str, metas: list[dict]) -> dict[str, int]:
+    """The seed each controller's trajectory is shown on in a plant's figure: the scenario's
+    ``typical_seed`` for all, else each controller's own median seed of the primary metric
+    (the lower of the two middle ones).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> sc = NS(typical_seed=None, plants=[NS(label="p", metrics={"primary": "e"})])
+    >>> run = lambda c, s, e: {"task": {"plant": {"label": "p"}, "controller": {"label": c},
+    ...                                 "seed": s}, "status": "finished", "metrics": {"e": e}}
+    >>> shown_seeds(sc, "p", [run("a", 0, 3.0), run("a", 1, 1.0), run("a", 2, 2.0),
+    ...                       run("b", 0, 0.5), run("b", 1, 9.0)])
+    {'a': 2, 'b': 0}
+    """
     primary = next(p for p in scenario.plants if p.label == plant_label).metrics["primary"]
-    for c in scenario.controllers:
-        ms = [m for m in metas if m["task"]["plant"]["label"] == plant_label
-              and m["task"]["controller"]["label"] == c.label]
-        if ms:
-            ms.sort(key=lambda m: (metric_of(m, primary), m["task"]["seed"]))
-            return ms[(len(ms) - 1) // 2]["task"]["seed"]
-    return None
+    by: dict[str, list[dict]] = {}
+    for m in metas:
+        if m["task"]["plant"]["label"] == plant_label:
+            by.setdefault(m["task"]["controller"]["label"], []).append(m)
+    out = {}
+    for label, ms in by.items():
+        seeds = {m["task"]["seed"] for m in ms}
+        if scenario.typical_seed is not None and scenario.typical_seed in seeds:
+            out[label] = scenario.typical_seed
+            continue
+        ms = sorted(ms, key=lambda m: (metric_of(m, primary), m["task"]["seed"]))
+        out[label] = ms[(len(ms) - 1) // 2]["task"]["seed"]
+    return out
 
 
 def paper_cell(p) -> str:
@@ -259,7 +345,7 @@ def cells(scenario: Scenario, p, r: dict) -> list[str]:
         elif col == "success":
             out += [f"{r[f'frac<{t:g}']:.2f}" for t in p.metrics["success"]]
         elif col in ("failed", "diverged"):
-            out.append(f"{r['failed']:.2f}")
+            out.append(f"{r[col]:.2f}")
         elif col == "burst":
             out += [f"{r['burst']} of {r['burst_of']}"] if r["burst"] != "-" else []
         elif col == "paper":
@@ -275,5 +361,5 @@ def cells(scenario: Scenario, p, r: dict) -> list[str]:
 
 
 __all__ = ["burst_threshold", "cells", "collect", "diverged", "fmt", "header", "metric_of",
-           "paper_cell", "quantile", "runs_table", "setting_median", "standings", "summarise",
-           "typical_seed"]
+           "paper_cell", "quantile", "reference_amplitude", "runs_table", "setting_median",
+           "shown_seeds", "standings", "summarise", "tick_costs", "column_legend"]
