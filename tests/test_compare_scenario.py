@@ -118,3 +118,27 @@ def test_the_compare_modules_import_each_other_without_a_circle():
     for name in sorted(graph):
         visit(name)
     assert "scenario" not in graph["runner"] and "runner" not in graph["scenario"]
+
+
+def test_one_seed_on_runs_a_deterministic_controller_once_on_a_plant_without_a_draw():
+    from ideomotor_ctrl.compare.scenario import ScenarioError, loads
+
+    text = """
+[scenario]
+name = "o"
+steps = 60
+seeds = 3
+[[plants]]
+name = "rnn-converging"
+[[plants]]
+name = "first-order-lag"
+[[controllers]]
+name = "pid"
+one_seed_on = ["first-order-lag"]
+"""
+    tasks = loads(text).tasks()
+    seeds = {(t["plant"]["label"], t["seed"]) for t in tasks}
+    assert seeds == {("rnn-converging", 0), ("rnn-converging", 1), ("rnn-converging", 2),
+                     ("first-order-lag", 0)}
+    with pytest.raises(ScenarioError, match="one_seed_on: 'tank' is no plant label"):
+        loads(text.replace('["first-order-lag"]', '["tank"]'))

@@ -204,8 +204,8 @@ def _plant_md(p, figs, table, legend) -> str:
 
 _STANDINGS_TEXT = ("Per plant, the controller of the lowest median error (the winner) and each "
                    "controller's median error divided by the winner's (1 for the winner, 2 for "
-                   "twice its error; fail: diverged on half its runs or more). The ranking: "
-                   "the geometric mean of a controller's ratios over the plants it runs on.")
+                   "twice its error; fail: diverged on half its runs or more), then a ranking "
+                   "over the plants by each controller's mean place.")
 _COST_TEXT = ("Wall time of a tick (the controller's and the plant's step, and the runner's "
               "bookkeeping) over every run of a controller: median and 95th percentile, each a "
               "multiple of the median of the cheapest controller of this report, measured in "

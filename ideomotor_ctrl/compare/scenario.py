@@ -53,6 +53,9 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
     record = ["prediction"]           # controller signals to store
     seeds = 10                        # run on the first 10 of the scenario's seeds only (or a
                                       # list of them); 1 for a deterministic controller
+    one_seed_on = ["linear-oscillator"]  # plant labels where it runs the first seed only (a
+                                      # deterministic controller on a plant without a random
+                                      # draw: every seed would repeat the same run)
     seed_stream = 1                   # which stream of the run's seed draws the controller
     streams = { teacher_seed = 1 }    # factory keywords given further streams of the seed
     [controllers.per_plant.rnn-delayed]   # parameters for one plant label, over `params`
@@ -128,7 +131,7 @@ _SCENARIO_KEYS = {"name", "description", "steps", "seeds", "first_seed", "refere
                   "typical_seed"}
 _PLANT_KEYS = {"name", "label", "params", "steps", "reference", "metrics", "paper"}
 _CONTROLLER_KEYS = {"name", "label", "params", "per_plant", "plants", "plant_arg", "record",
-                    "description", "seeds", "seed_stream", "streams"}
+                    "description", "seeds", "one_seed_on", "seed_stream", "streams"}
 SEED_RULE = ("numpy.random.SeedSequence(seed).spawn(n): stream 0 the plant, stream "
              "seed_stream (default 1) the controller, the streams table's for its keywords")
 
@@ -158,6 +161,7 @@ class ControllerSpec:
     record: tuple[str, ...]
     description: str = ""
     seeds: tuple[int, ...] | None = None
+    one_seed_on: tuple[str, ...] = ()
     seed_stream: int = 1
     streams: dict = field(default_factory=dict)
 
@@ -169,9 +173,11 @@ class ControllerSpec:
         """True when the controller runs on the plant ``plant_label``."""
         return self.plants is None or plant_label in self.plants
 
-    def seeds_of(self, seeds: tuple[int, ...]) -> tuple[int, ...]:
-        """The scenario's ``seeds`` this controller runs on (its own ``seeds`` key)."""
-        return seeds if self.seeds is None else tuple(s for s in seeds if s in self.seeds)
+    def seeds_of(self, seeds: tuple[int, ...], plant_label: str = "") -> tuple[int, ...]:
+        """The scenario's ``seeds`` this controller runs on (its own ``seeds`` key; the first
+        of them on the plants of ``one_seed_on``)."""
+        own = seeds if self.seeds is None else tuple(s for s in seeds if s in self.seeds)
+        return own[:1] if plant_label in self.one_seed_on else own
 
 
 @dataclass(frozen=True)
@@ -203,7 +209,7 @@ class Scenario:
                 resolved = resolved_params({"name": c.name, "params": params,
                                             "plant_arg": c.plant_arg, "streams": c.streams},
                                            plant)
-                for s in c.seeds_of(self.seeds):
+                for s in c.seeds_of(self.seeds, p.label):
                     task = {
                         "scenario": self.name,
                         "key": f"{p.label}--{c.label}--seed{s:04d}",
@@ -336,6 +342,11 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             if not set(own) <= set(seeds):
                 v.fail(f"{where}.seeds", f"{sorted(set(own) - set(seeds))} are not seeds of "
                        f"the scenario: choose from {list(seeds)}")
+        one_seed_on = tuple(v.str_list(entry, "one_seed_on", where, []))
+        for lab in one_seed_on:
+            if lab not in plant_labels:
+                raise ScenarioError(f"{source}: {where}.one_seed_on: {lab!r} is no plant "
+                                    f"label: choose from {plant_labels}")
         streams = v.table(entry, "streams", where)
         for kw in streams:
             v.integer(streams, kw, f"{where}.streams", 1, low=1)
@@ -345,6 +356,7 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             plant_arg=v.typed(entry, "plant_arg", str, where, "auto"),
             record=tuple(v.str_list(entry, "record", where, [])),
             description=v.typed(entry, "description", str, where, ""), seeds=own,
+            one_seed_on=one_seed_on,
             seed_stream=v.integer(entry, "seed_stream", where, 1, low=1), streams=streams))
     v.unique([c.label for c in ctrl_specs], "[[controllers]]")
 

@@ -129,7 +129,7 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
     --------
     >>> from types import SimpleNamespace as NS
     >>> sc = NS(plants=[NS(label="p", metrics={"primary": "mae_last"})],
-    ...         controllers=[NS(label="a"), NS(label="b")])
+    ...         controllers=[NS(label="a"), NS(label="b")], report={"against": []})
     >>> head, rows, said = standings(sc, [
     ...     {"plant": "p", "controller": "a", "median": 0.3},
     ...     {"plant": "p", "controller": "b", "median": 0.1}])
@@ -141,7 +141,7 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
     labels = [c.label for c in scenario.controllers]
     head = ["plant", "winner", "median", *labels]
     rows, said = [], []
-    ratios: dict[str, list[float]] = {}
+    places: dict[str, list[int]] = {}
     for p in scenario.plants:
         medians = {r["controller"]: r["median"] for r in summary if r["plant"] == p.label}
         finite = {c: v for c, v in medians.items() if math.isfinite(v)}
@@ -161,27 +161,32 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
             return fmt(medians[c] / best) if best > 0 else fmt(medians[c])
 
         rows.append([p.label, winner, fmt(best), *(ratio(c) for c in labels)])
-        for c in labels:
-            if c in medians:
-                ratios.setdefault(c, []).append(medians[c] / best if best > 0 else math.inf)
+        order = sorted(medians, key=lambda c: (medians[c], labels.index(c)))
+        for place, c in enumerate(order, start=1):
+            places.setdefault(c, []).append(place)
         first = labels[0]
         if first in medians:
+            against = [c for c in scenario.report.get("against", ())
+                       if c in finite and c not in (first, winner)]
+            also = "".join(f"; {fmt(medians[first] / finite[c])} times {c}'s"
+                           for c in against if finite[c] > 0 and math.isfinite(medians[first]))
             if first == winner:
                 others = sorted((v / best, c) for c, v in finite.items() if c != first)
                 tail = (f", {fmt(others[0][0])} times better than the next, {others[0][1]}"
                         if others and best > 0 else "")
-                said.append(f"{p.label}: {first} wins{tail}.")
+                said.append(f"{p.label}: {first} wins{tail}{also}.")
             elif math.isinf(medians[first]):
                 said.append(f"{p.label}: {first} fails on half its runs or more; {winner} "
                             "wins.")
             elif best > 0:
                 said.append(f"{p.label}: {first} {ratio(first)} times the error of {winner} "
-                            "(the winner).")
-    if len(rows) > 1 and ratios:
-        mean = {c: float(np.exp(np.mean(np.log(v)))) for c, v in ratios.items()}
+                            f"(the winner){also}.")
+    if len(rows) > 1 and places:
+        mean = {c: float(np.mean(v)) for c, v in places.items()}
         order = sorted(mean, key=lambda c: (mean[c], labels.index(c)))
-        said.append("Ranking over all plants (geometric mean of the ratios): "
-                    + ", ".join(f"{c} {fmt(mean[c])}" for c in order) + ".")
+        said.append("Ranking over the plants (mean place by median error, 1 the best; the "
+                    "plants each controller runs on in brackets): "
+                    + ", ".join(f"{c} {mean[c]:.1f} ({len(places[c])})" for c in order) + ".")
     return head, rows, said
 
 
