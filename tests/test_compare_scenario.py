@@ -142,3 +142,28 @@ one_seed_on = ["first-order-lag"]
                      ("first-order-lag", 0)}
     with pytest.raises(ScenarioError, match="one_seed_on: 'tank' is no plant label"):
         loads(text.replace('["first-order-lag"]', '["tank"]'))
+
+
+def test_the_standings_subject_and_peers_must_be_controllers_of_the_scenario():
+    from ideomotor_ctrl.compare.scenario import ScenarioError, loads
+
+    text = """
+[scenario]
+name = "s"
+steps = 60
+seeds = 1
+[report]
+subject = "b"
+against = ["a"]
+[[plants]]
+name = "rnn-converging"
+[[controllers]]
+name = "pid"
+label = "a"
+[[controllers]]
+name = "pid"
+label = "b"
+"""
+    assert loads(text).report["subject"] == "b"
+    with pytest.raises(ScenarioError, match=r"\[report\].against: 'c' is no controller label"):
+        loads(text.replace('against = ["a"]', 'against = ["c"]'))

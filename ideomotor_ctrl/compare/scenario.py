@@ -359,10 +359,18 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             one_seed_on=one_seed_on,
             seed_stream=v.integer(entry, "seed_stream", where, 1, low=1), streams=streams))
     v.unique([c.label for c in ctrl_specs], "[[controllers]]")
+    report = v.report(v.table(doc, "report", "top level"))
+    labels = [c.label for c in ctrl_specs]
+    for key, named in (("subject", [report["subject"]] if report["subject"] else []),
+                       ("against", report["against"])):
+        for lab in named:
+            if lab not in labels:
+                raise ScenarioError(f"{source}: [report].{key}: {lab!r} is no controller "
+                                    f"label: choose from {labels}")
 
     sc = Scenario(name=name, description=description, source=source, text=text, seeds=seeds,
                   plants=tuple(plant_specs), controllers=tuple(ctrl_specs), imports=imports,
-                  typical_seed=typical, report=v.report(v.table(doc, "report", "top level")))
+                  typical_seed=typical, report=report)
     if check:
         _build_each_pair(sc)
     return sc

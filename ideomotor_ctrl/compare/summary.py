@@ -119,7 +119,8 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
                                                                  list[str]]:
     """The report's first table: per plant, the controller of the lowest median primary
     metric (the winner) and every controller's median as a ratio to the winner's, with one
-    sentence per plant on the standing of the scenario's first controller.
+    sentence per plant on the standing of the scenario's subject (``[report].subject``, else its
+    first controller).
 
     Returns the header, the rows and the sentences.  A ratio is ``fail`` where the
     controller's median is infinite (half its runs or more diverged), ``-`` where it does not
@@ -164,7 +165,7 @@ def standings(scenario: Scenario, summary: list[dict]) -> tuple[list[str], list[
         order = sorted(medians, key=lambda c: (medians[c], labels.index(c)))
         for place, c in enumerate(order, start=1):
             places.setdefault(c, []).append(place)
-        first = labels[0]
+        first = scenario.report.get("subject") or labels[0]
         if first in medians:
             against = [c for c in scenario.report.get("against", ())
                        if c in finite and c not in (first, winner)]

@@ -50,10 +50,11 @@ COLUMNS = {
 #: metrics infinite) or ``running-away`` (also the finished runs whose output runs away at the
 #: end, :func:`ideomotor_ctrl.metrics.running_away`; their metrics stay the ones measured).
 DIVERGED_RULES = ("ended-early", "running-away")
-#: ``against``: labels of controllers whose median the standings sentence of the first
-#: controller also compares with (beside the winner).
+#: ``subject``: the controller the standings sentences are about (default: the first);
+#: ``against``: labels of controllers whose median those sentences also compare it with
+#: (beside the winner).
 REPORT_DEFAULT = {"columns": ["runs", "median", "quartiles", "success", "failed", "burst"],
-                  "diverged": "ended-early", "against": []}
+                  "diverged": "ended-early", "subject": "", "against": []}
 _LABEL = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 
 
@@ -272,6 +273,8 @@ class Validator:
         if out["diverged"] not in DIVERGED_RULES:
             self.fail(f"{where}.diverged", f"{out['diverged']!r} is unknown: choose one of "
                                            f"{list(DIVERGED_RULES)}")
+        if not isinstance(out["subject"], str):
+            self.fail(f"{where}.subject", f"{out['subject']!r} must be a controller label")
         against = out["against"]
         if not isinstance(against, list) or not all(isinstance(c, str) for c in against):
             self.fail(f"{where}.against", f"{against!r} must be a list of controller labels")
