@@ -119,6 +119,22 @@ class Checkpoint(np.ndarray):
         return (Checkpoint, (np.asarray(self), self.fingerprint))
 
 
+def single_loop(who: str, y, r) -> tuple[float, float]:
+    """``y`` and ``r`` of a single-loop controller as two floats; a ``ValueError`` naming
+    ``who`` for any other size.
+
+    Examples
+    --------
+    >>> single_loop("PID", [0.5], 1.0)
+    (0.5, 1.0)
+    """
+    y = np.asarray(y, dtype=float).reshape(-1)
+    r = np.asarray(r, dtype=float).reshape(-1)
+    if y.size != 1 or r.size != 1:
+        raise ValueError(f"{who} is single-loop: got y of size {y.size} and r of size {r.size}")
+    return float(y[0]), float(r[0])
+
+
 def warn_if_short_of_dead_time(who: str, plant, delay: int, reach: int) -> None:
     """Warn where ``plant`` delays its input (``plant.delay`` ticks,
     :class:`~ideomotor_ctrl.plants.InputDelay`) past the output a controller relates its

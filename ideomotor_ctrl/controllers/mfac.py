@@ -24,7 +24,7 @@ import numpy as np
 from ..protocols import normalised_limits
 from ..state import StateVector
 from ..validation import check_real
-from .base import ControllerFault, StatefulController
+from .base import ControllerFault, StatefulController, single_loop
 from .mrac import action_limits
 
 
@@ -114,14 +114,6 @@ class MFAC(StatefulController):
         self.state.set("u_prev", self.u0)
         self._signals = {}
 
-    @staticmethod
-    def _scalars(y, r) -> tuple[float, float]:
-        y = np.asarray(y, dtype=float).reshape(-1)
-        r = np.asarray(r, dtype=float).reshape(-1)
-        if y.size != 1 or r.size != 1:
-            raise ValueError(f"MFAC is single-loop: got y of size {y.size} and r of size {r.size}")
-        return float(y[0]), float(r[0])
-
     def _estimate(self, y: float, learn: bool = True) -> float:
         """``phi[k]`` from ``y[k]`` (the PPD update and its reset)."""
         s = self.state
@@ -141,12 +133,12 @@ class MFAC(StatefulController):
 
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` would return for ``(y, r)``, without changing the state."""
-        y, r = self._scalars(y, r)
+        y, r = single_loop("MFAC", y, r)
         return np.array([self._action(self._estimate(y, self.learn), y, r)])
 
     def step(self, y, r) -> np.ndarray:
         """One tick: the PPD estimate from ``y[k]``, then ``u[k]`` toward ``r = y*[k+1]``."""
-        y, r = self._scalars(y, r)
+        y, r = single_loop("MFAC", y, r)
         if not (math.isfinite(y) and math.isfinite(r)):
             raise ControllerFault(f"MFAC got a non-finite input y={y}, r={r}")
         s = self.state

@@ -39,7 +39,7 @@ import numpy as np
 from ..protocols import normalised_limits
 from ..state import StateVector
 from ..validation import check_choice, check_real
-from .base import ControllerFault, StatefulController
+from .base import ControllerFault, StatefulController, single_loop
 
 RULES = ("mit", "lyapunov")
 REFERENCES = ("command", "model-output")
@@ -179,14 +179,6 @@ class MRAC(StatefulController):
         self.state.theta[:] = self.theta0
         self._signals = {}
 
-    @staticmethod
-    def _scalars(y, r) -> tuple[float, float]:
-        y = np.asarray(y, dtype=float).reshape(-1)
-        r = np.asarray(r, dtype=float).reshape(-1)
-        if y.size != 1 or r.size != 1:
-            raise ValueError(f"MRAC is single-loop: got y of size {y.size} and r of size {r.size}")
-        return float(y[0]), float(r[0])
-
     def _command_and_model(self, r: float) -> tuple[float, float]:
         """``(u_c[k], y_m[k])`` for the reference ``r`` shown at this tick."""
         s = self.state
@@ -216,13 +208,13 @@ class MRAC(StatefulController):
 
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` would return for ``(y, r)``, without changing the state."""
-        y, r = self._scalars(y, r)
+        y, r = single_loop("MRAC", y, r)
         uc, ym = self._command_and_model(r)
         return np.array([self._action(self._adapted(y, ym), uc, y)[1]])
 
     def step(self, y, r) -> np.ndarray:
         """One tick: adapt the parameters with ``e[k]``, then ``u[k]`` from ``y[k]``, ``r``."""
-        y, r = self._scalars(y, r)
+        y, r = single_loop("MRAC", y, r)
         if not (math.isfinite(y) and math.isfinite(r)):
             raise ControllerFault(f"MRAC got a non-finite input y={y}, r={r}")
         s = self.state

@@ -39,7 +39,7 @@ import numpy as np
 
 from ..state import StateVector
 from ..validation import check_choice, check_real
-from .base import ControllerFault, StatefulController
+from .base import ControllerFault, StatefulController, single_loop
 
 ANTI_WINDUP = ("back-calculation", "conditional", "none")
 
@@ -148,22 +148,14 @@ class PID(StatefulController):
         u = min(max(v, self.u_min), self.u_max)
         return p, d, v, u, yd
 
-    @staticmethod
-    def _scalars(y, r) -> tuple[float, float]:
-        y = np.asarray(y, dtype=float).reshape(-1)
-        r = np.asarray(r, dtype=float).reshape(-1)
-        if y.size != 1 or r.size != 1:
-            raise ValueError(f"PID is single-loop: got y of size {y.size} and r of size {r.size}")
-        return float(y[0]), float(r[0])
-
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` would return for ``(y, r)``, without changing the state."""
-        y, r = self._scalars(y, r)
+        y, r = single_loop("PID", y, r)
         return np.array([self._terms(y, r)[3]])
 
     def step(self, y, r) -> np.ndarray:
         """One tick: ``u[k]`` from ``y[k]`` and ``r[k]``; then the integral is updated."""
-        y, r = self._scalars(y, r)
+        y, r = single_loop("PID", y, r)
         if not (math.isfinite(y) and math.isfinite(r)):
             raise ControllerFault(f"PID got a non-finite input y={y}, r={r}")
         s = self.state
