@@ -285,16 +285,7 @@ def save_run(final: Path, result: dict) -> Path:
     members = {k: np.asarray(v) for k, v in result["arrays"].items()}
     members[META] = np.array(json.dumps(result["meta"], sort_keys=True))
     members[CHECKSUM] = np.array(checksum(members))
-    tmp = _temporary(final)
-    try:
-        with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, **members)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, final)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    _atomic_write(final, lambda fh: np.savez_compressed(fh, **members))
     _fsync_dir(final.parent)
     return final
 
@@ -330,18 +321,24 @@ def _signature(path: Path) -> tuple:
     return (st.st_ino, st.st_size, st.st_mtime_ns)
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
+def _atomic_write(path: Path, write) -> None:
+    """``write(fh)`` into a temporary file of this writer, flushed to disk, then renamed to
+    ``path``: a reader sees the whole file or none."""
     tmp = _temporary(path)
     try:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        with open(tmp, "wb") as fh:
+            write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _atomic_write(path, lambda fh: fh.write(text.encode("utf-8")))
 
 
 def _fsync_dir(path: Path) -> None:
