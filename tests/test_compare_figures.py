@@ -70,3 +70,16 @@ def test_the_trajectory_figure_renders_beside_a_controller_that_runs_away():
                             ("output y (V)", "drive voltage (V)", 0.1))
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
     assert metric_label(p, "output y (V)") == "mean |r - y| over the last 50 ticks (V)"
+
+
+def test_a_setting_column_shows_the_median_of_what_the_controllers_report():
+    sc = loads(SCENARIO.replace('columns = ["runs", "median", "failed", "diverged"]',
+                                'columns = ["runs", "median", "setting:fit_error"]'))
+    metas = [_meta(s, "finished", 0.1) | {"settings": {"settings": {"fit_error": f}}}
+             for s, f in enumerate((0.2, 0.4, 0.3))]
+    row = summarise(sc, metas)[0]
+    assert row["setting:fit_error"] == pytest.approx(0.3)
+    from ideomotor_ctrl.compare.summary import cells, header
+
+    p = sc.plants[0]
+    assert header(sc, p, [row])[-1] == "fit_error" and cells(sc, p, row)[-1] == "0.3"

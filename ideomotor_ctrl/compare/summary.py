@@ -248,18 +248,24 @@ def tick_costs(scenario: Scenario, metas: list[dict]) -> tuple[list[str], list[l
 
 
 def setting_median(metas: list[dict], name: str) -> float | None:
-    """The median of the number ``name`` in the runs' controller settings; ``None`` where no
+    """The median of the number ``name`` that the runs' controllers report (their
+    ``settings()``, ``tuning`` or ``params``, as the runner records them); ``None`` where no
     run reports one.
 
     Examples
     --------
-    >>> setting_median([{"settings": {"fit_error": 0.1}}, {"settings": {"fit_error": 0.3}},
-    ...                 {"settings": {}}], "fit_error")
+    >>> setting_median([{"settings": {"settings": {"fit_error": 0.1}}},
+    ...                 {"settings": {"settings": {"fit_error": 0.3}}}, {"settings": {}}],
+    ...                "fit_error")
     0.2
     """
-    vals = [m["settings"][name] for m in metas
-            if isinstance(m.get("settings", {}).get(name), (int, float))
-            and not isinstance(m["settings"][name], bool)]
+    vals = []
+    for m in metas:
+        for part in ("settings", "tuning", "params"):
+            v = m.get("settings", {}).get(part, {}).get(name)
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                vals.append(float(v))
+                break
     return float(np.median(vals)) if vals else None
 
 
