@@ -3,8 +3,9 @@ metric of every seed per controller.
 
 Axes carry the plant's signal labels and units (:attr:`Plant.output_labels
 <ideomotor_ctrl.plants.Plant>`, ``input_labels``) and time in seconds where the plant has a
-sample time.  The y and u ranges are those of the controllers that work (finished, output not
-running away); a failing controller is drawn clipped to them and marked in the legend.
+sample time.  The y and u ranges are those of the controllers that work; a failing one (the
+report's rule: it did not finish, its output runs away, or its error is above the reference's
+amplitude) is drawn dotted, clipped to them, and marked in the legend below the panels.
 Drawn with matplotlib's Agg backend, returned as PNG bytes.
 
 Examples
@@ -66,8 +67,10 @@ def _stride(n: int, points: int = 2000) -> int:
     return max(1, n // points)
 
 
-def _works(meta: dict) -> bool:
-    return meta["status"] == "finished" and not meta.get("running_away", False)
+def _works(meta: dict, primary: str, worst: float) -> bool:
+    """Finished, its output not running away and its error not above ``worst``."""
+    return (meta["status"] == "finished" and not meta.get("running_away", False)
+            and meta.get("metrics", {}).get(primary, 0.0) <= worst)
 
 
 def _range(values: list[np.ndarray], pad_share: float, floor: float) -> tuple[float, float]:
@@ -81,17 +84,18 @@ def _range(values: list[np.ndarray], pad_share: float, floor: float) -> tuple[fl
 
 
 def trajectory_figure(plant, runs: dict[str, tuple[dict, dict, int]], cols: dict[str, str],
-                      signals: tuple[str, str, object]) -> bytes:
+                      signals: tuple[str, str, object], worst: float = math.inf) -> bytes:
     """Output and reference (whole run and its last ticks), the applied action and, where the
     scenario has one, the sliding index, of each controller on its shown seed.
 
     ``runs`` maps a controller label to ``(arrays, meta, seed)``; ``signals`` is ``(output
-    label, action label, dt)`` of the plant."""
+    label, action label, dt)`` of the plant; a run whose primary metric exceeds ``worst``
+    fails (the report's rule) and is drawn clipped to the others' range."""
     plt = _pyplot()
     y_label, u_label, dt = signals
     window = plant.metrics["window"]
     n_panels = 4 if window > 0 else 3
-    fig, axes = plt.subplots(n_panels, 1, figsize=(8, 2.1 * n_panels + 0.8))
+    fig, axes = plt.subplots(n_panels, 1, figsize=(8, 2.1 * n_panels + 0.8 + 0.2 * len(runs)))
     n_all = max(len(a["r"]) for a, _, _ in runs.values())
     t_all = time_axis(dt, n_all)
     z = slice(max(0, n_all - ZOOM), n_all)
@@ -100,9 +104,10 @@ def trajectory_figure(plant, runs: dict[str, tuple[dict, dict, int]], cols: dict
         y, u, r = arrays["y"][:, 0], arrays["u"][:, 0], arrays["r"][:, 0]
         t = t_all[: len(y)]
         s = _stride(len(y))
-        fails = not _works(meta)
-        what = meta["status"] if meta["status"] != "finished" else "runs away"
-        tag = f"{lab} (seed {seed})" + (f": {what} at tick {len(y)}, clipped" if fails else "")
+        fails = not _works(meta, plant.metrics["primary"], worst)
+        what = (f"{meta['status']} at {len(y)}" if meta["status"] != "finished" else
+                "runs away" if meta.get("running_away") else "failed")
+        tag = f"{lab} (seed {seed}" + (f", {what}, dotted)" if fails else ")")
         style = {"color": cols[lab], "ls": ":" if fails else "-"}
         axes[0].plot(t[::s], y[::s], lw=0.8, label=tag, **style)
         axes[1].plot(t[z][: len(y[z])], y[z], lw=1.0, **style)
@@ -123,14 +128,16 @@ def trajectory_figure(plant, runs: dict[str, tuple[dict, dict, int]], cols: dict
         ax.set_ylim(lo, hi)
     axes[2].set_ylim(*_range(u_ok, 0.2, 1e-3))
     axes[0].set_ylabel(y_label)
-    axes[0].legend(fontsize=LEGEND_SIZE, loc="upper right", ncol=2, framealpha=0.8)
+    fig.legend(*axes[0].get_legend_handles_labels(), fontsize=LEGEND_SIZE, ncol=2,
+               loc="lower center", frameon=False)
     axes[1].set_ylabel(f"{y_label},\nlast {ZOOM} ticks")
     axes[2].set_ylabel(f"{u_label}, applied")
     if window > 0:
         axes[3].set_ylabel(f"index over {window} ticks\n(units of the output)")
     for ax in axes:
         ax.set_xlabel(time_label(dt))
-    fig.tight_layout()
+    rows = (len(runs) + 2) // 2
+    fig.tight_layout(rect=(0, 0.035 * rows + 0.01, 1, 1))
     return _png(fig)
 
 

@@ -36,6 +36,7 @@ from .summary import (
     cells,
     collect,
     column_legend,
+    failing_error,
     header,
     runs_table,
     shown_seeds,
@@ -93,7 +94,7 @@ def write_report(scenario: Scenario, store: ResultStore, *, out: str | Path | No
         figs = []
         if runs:
             figs.append((f"{p.label}-trajectories.png",
-                         trajectory_figure(p, runs, cols, signals),
+                         trajectory_figure(p, runs, cols, signals, failing_error(p)),
                          f"{p.label}: each controller on its median seed"))
         if pm:
             figs.append((f"{p.label}-distribution.png",

@@ -95,7 +95,7 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
                 continue
             vals = np.array([metric_of(m, primary) for m in group], dtype=float)
             bad = [diverged(m, rule) for m in group]
-            worst = reference_amplitude(p) if primary == "mae_last" else math.inf
+            worst = failing_error(p)
             row = {"plant": p.label, "controller": c.label, "metric": primary, "runs": vals.size,
                    "diverged": float(np.mean(bad)),
                    "failed": float(np.mean([b or not v <= worst for b, v in zip(bad, vals,
@@ -197,6 +197,12 @@ def reference_amplitude(p) -> float:
     r = make_reference(p.reference)(np.arange(p.steps))[:, 0]
     half = float(np.ptp(r)) / 2
     return half if half > 0 else float(np.max(np.abs(r)))
+
+
+def failing_error(p) -> float:
+    """The error above which a finished run of plant ``p`` counts as failed: the reference's
+    amplitude where the primary metric is the mean absolute error, else none (infinite)."""
+    return reference_amplitude(p) if p.metrics["primary"] == "mae_last" else math.inf
 
 
 def column_legend(scenario: Scenario, p) -> str:
@@ -372,6 +378,6 @@ def cells(scenario: Scenario, p, r: dict) -> list[str]:
     return out
 
 
-__all__ = ["burst_threshold", "cells", "collect", "diverged", "fmt", "header", "metric_of",
-           "paper_cell", "quantile", "reference_amplitude", "runs_table", "setting_median",
-           "shown_seeds", "standings", "summarise", "tick_costs", "column_legend"]
+__all__ = ["burst_threshold", "cells", "collect", "column_legend", "diverged", "failing_error",
+           "fmt", "header", "metric_of", "paper_cell", "quantile", "reference_amplitude",
+           "runs_table", "setting_median", "shown_seeds", "standings", "summarise", "tick_costs"]
