@@ -278,7 +278,7 @@ def _page_html(scenario, sections, settings, missing, versions, command, n_runs)
                     + "</tr>" for r in settings)
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>'
             f"{e(scenario.name)}: controller comparison</title><style>{_CSS}</style></head><body>"
-            f"<h1>{e(scenario.name)}</h1><p>{e(scenario.description)}</p>"
+            f"<h1>Controller comparison: {e(scenario.name)}</h1><p>{e(scenario.description)}</p>"
             + "".join(f"<p class='meta'>{e(n)}</p>" for n in notes)
             + "".join(sections)
             + "<section><h2>Controller settings</h2><table><tr><th>controller</th><th>plant"
@@ -290,7 +290,7 @@ def _page_html(scenario, sections, settings, missing, versions, command, n_runs)
 
 def _page_md(scenario, sections, settings, missing, versions, command, n_runs) -> str:
     vers, notes = _intro(scenario, missing, versions, command, n_runs)
-    lines = [f"# {scenario.name}", "", scenario.description, "", *notes, ""]
+    lines = [f"# Controller comparison: {scenario.name}", "", scenario.description, "", *notes, ""]
     lines += sections
     lines += ["## Controller settings", "", "| controller | plant | registry name | parameters |",
               "|---|---|---|---|"]
