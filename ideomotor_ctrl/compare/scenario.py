@@ -31,10 +31,14 @@ File layout (every key but the names optional; see ``comparisons/*.toml``)::
 
     [report]                  # how the summary tables read (every key optional)
     columns = ["runs", "median", "quartiles", "success", "failed", "burst"]   # the default;
-                              # also "p90", "diverged", "paper" and "median:<metric>"
+                              # also "p90", "diverged", "paper", "median:<metric>" and
+                              # "setting:<name>" (a number the controller reports)
     diverged = "ended-early"  # or "running-away": a finished run whose output runs away at
                               # the end (metrics.running_away) counts as diverged too (its
                               # error stays the one measured; a run that ended early: inf)
+    subject = "idrnn"         # whom the standings sentences are about (default: the first
+                              # controller)
+    against = ["nepsac"]      # labels those sentences also compare it with
 
     [[plants]]
     name = "rnn-delayed"              # a name of ideomotor_ctrl.plants
