@@ -22,8 +22,8 @@ def pyplot():
     return plt
 
 
-def plot_run(run, ax=None, *, states: bool = True, signals=(), title: str | None = None,
-             start: int = 0, stop: int | None = None):
+def plot_run(run, ax=None, *, plant=None, states: bool = True, signals=(),
+             title: str | None = None, start: int = 0, stop: int | None = None):
     """Plot one run like the paper's figures 2 to 6: states, ``y``, ``u`` and ``r``.
 
     Parameters
@@ -32,6 +32,11 @@ def plot_run(run, ax=None, *, states: bool = True, signals=(), title: str | None
         The run (its ``x`` is drawn when it was recorded and ``states`` is true).
     ax : matplotlib Axes, optional
         Where to draw (a new figure otherwise).
+    plant : Plant, optional
+        The plant of the run: its signal labels and units name the curves, and time is in
+        seconds where it has a sample time (ticks otherwise).
+    states : bool
+        Draw the recorded plant states (grey).
     signals : sequence of str
         Recorded controller signals to add (``"perception"``, ``"future"``).
     title : str, optional
@@ -42,23 +47,37 @@ def plot_run(run, ax=None, *, states: bool = True, signals=(), title: str | None
     Returns
     -------
     matplotlib Axes
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> plant = ic.plants.make("heating-tank")
+    >>> run = ic.simulate(plant, ic.PID(kp=0.2, ki=0.01, dt=plant.dt, direction=-1), 30.0, 50)
+    >>> ax = plot_run(run, plant=plant)
+    >>> ax.get_xlabel(), ax.get_legend().get_texts()[0].get_text()
+    ('time (s)', 'u: hot-water flow (L/min)')
     """
     plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3.2))
+    y_label = plant.output_labels[0] if plant is not None else "measurement"
+    u_label = plant.input_labels[0] if plant is not None else "action"
+    dt = getattr(plant, "dt", True)
+    step = 1.0 if dt is True or dt is None else float(dt)
     sl = slice(start, stop)
-    k = range(len(run.y))[sl]
+    k = np.arange(len(run.y))[sl] * step
     if states and run.x is not None:
         ax.plot(k, run.x[sl, : min(run.x.shape[1], 10)], color=COLOURS["x"], lw=0.6)
-    ax.plot(k, run.u[sl, 0], color=COLOURS["u"], lw=0.7, label="u (action)")
+    ax.plot(k, run.u[sl, 0], color=COLOURS["u"], lw=0.7, label=f"u: {u_label}")
     for name in signals:
         if name in run.signals and not np.isnan(run.signals[name]).all():
             ax.plot(k, run.signals[name][sl, 0], color=COLOURS.get(name, "k"), lw=0.8,
                     label=name)
-    ax.plot(k, run.r[sl, 0], color=COLOURS["r"], lw=1.0, ls="--", label="r (target)")
-    ax.plot(k, run.y[sl, 0], color=COLOURS["y"], lw=1.0, label="y (measurement)")
-    ax.set_xlabel("tick")
-    ax.legend(loc="upper right", fontsize=7, ncol=4)
+    ax.plot(k, run.r[sl, 0], color=COLOURS["r"], lw=1.0, ls="--", label="r: reference")
+    ax.plot(k, run.y[sl, 0], color=COLOURS["y"], lw=1.0, label=f"y: {y_label}")
+    ax.set_xlabel("tick" if step == 1.0 and (dt is True or dt is None) else "time (s)")
+    ax.set_ylabel("signal (units in the legend)")
+    ax.legend(loc="upper right", fontsize=8, ncol=2)
     if title:
         ax.set_title(title, fontsize=9)
     return ax
