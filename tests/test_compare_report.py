@@ -6,37 +6,13 @@ from __future__ import annotations
 import csv
 import json
 import re
-import shutil
-import subprocess
 
 import pytest
+from browser import browser_check
 from compare_helpers import tiny
 
 from ideomotor_ctrl.cli import main
 from ideomotor_ctrl.compare import load, run_scenario
-
-CHECK = """<script>
-window.__errors = [];
-window.addEventListener('error', e => window.__errors.push(
-  'error: ' + (e.message || (e.target && (e.target.src || e.target.tagName)))), true);
-window.addEventListener('load', () => {
-  const imgs = [...document.images];
-  const bad = imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.alt);
-  const sizes = imgs.map(i => [i.naturalWidth, i.naturalHeight]);
-  const d = document.createElement('pre'); d.id = '__check';
-  d.textContent = JSON.stringify({images: imgs.length, bad: bad, sizes: sizes,
-                                  errors: window.__errors});
-  document.body.appendChild(d);
-});
-</script>"""
-
-
-def _chromium():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
 
 
 @pytest.fixture(scope="module")
@@ -84,26 +60,11 @@ def test_report_files_and_tables(report):
 
 
 def test_report_renders_in_headless_chromium(report, tmp_path):
-    browser = _chromium()
-    if browser is None:
-        pytest.skip("Chromium is not installed (apt-get install chromium): the report's browser "
-                    "check is skipped")
     _, out, _ = report
-    page = tmp_path / "checked.html"
-    html = (out / "report.html").read_text()
-    page.write_text(html.replace("<head>", "<head>" + CHECK, 1))
-    cmd = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
-           "--v=0", f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=5000",
-           "--dump-dom", page.as_uri()]
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    found = re.search(r'<pre id="__check">(.*?)</pre>', done.stdout, re.S)
-    assert found, f"no check result: {done.stderr[-2000:]}"
-    check = json.loads(found.group(1).replace("&quot;", '"'))
+    check = browser_check(out / "report.html", tmp_path, "report")
     assert check["images"] == 4 and check["bad"] == [], check
     assert all(w >= 400 and h >= 200 for w, h in check["sizes"]), check
-    assert check["errors"] == []
-    console = [ln for ln in done.stderr.splitlines() if ":CONSOLE" in ln]
-    assert console == [], console
+    assert check["errors"] == [] and check["console"] == [], check
 
 
 def test_list_and_run_commands(tmp_path, capsys):

@@ -6,16 +6,15 @@ the docs resolves to a label that exists (the examples themselves are run by
 tests/test_examples.py)."""
 
 import inspect
-import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from browser import browser_check
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -82,50 +81,6 @@ def test_docs_build_without_warnings(site):
 
 
 # --- the pages in a browser --------------------------------------------------------------
-
-_CHECK = """<script>
-window.__errors = [];
-window.addEventListener('error', e => window.__errors.push(String(e.message || e.type)), true);
-window.addEventListener('load', () => {
-  const imgs = Array.from(document.images);
-  const bad = imgs.filter(i => !i.complete || i.naturalWidth === 0).map(i => i.src);
-  const sizes = imgs.map(i => [i.naturalWidth, i.naturalHeight]);
-  const d = document.createElement('pre'); d.id = '__check';
-  d.textContent = JSON.stringify({images: imgs.length, bad: bad, sizes: sizes,
-                                  title: document.title, text: document.body.innerText.length,
-                                  errors: window.__errors});
-  document.body.appendChild(d);
-});
-</script>"""
-
-
-def _chromium():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-def browser_check(page: Path, tmp_path: Path) -> dict:
-    """Load ``page`` in headless Chromium (its copy beside it, with a checking script): the
-    images it shows, those that did not load, its title, text length and script errors."""
-    browser = _chromium()
-    if browser is None:
-        pytest.skip("Chromium is not installed (apt-get install chromium): the docs' browser "
-                    "check is skipped")
-    checked = page.with_name(f"__checked_{page.name}")
-    checked.write_text(page.read_text().replace("<head>", "<head>" + _CHECK, 1))
-    cmd = [browser, "--headless", "--no-sandbox", "--disable-gpu",
-           "--disable-background-networking", "--enable-logging=stderr", "--v=0",
-           f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=5000",
-           "--dump-dom", checked.as_uri()]
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    checked.unlink()
-    found = re.search(r'<pre id="__check">(.*?)</pre>', done.stdout, re.S)
-    assert found, f"no check result: {done.stderr[-2000:]}"
-    return json.loads(found.group(1).replace("&quot;", '"').replace("&amp;", "&"))
-
 
 def test_index_and_an_example_page_load_in_chromium(site, tmp_path):
     proc, html = site
