@@ -119,6 +119,31 @@ class Checkpoint(np.ndarray):
         return (Checkpoint, (np.asarray(self), self.fingerprint))
 
 
+def action_limits(u_min, u_max) -> tuple[float, float]:
+    """``(u_min, u_max)`` of a single-action controller as floats, checked: real numbers or
+    infinities (no booleans, no strings), ``u_min <= u_max``.
+
+    Examples
+    --------
+    >>> action_limits(-1, math.inf)
+    (-1.0, inf)
+    """
+    out = []
+    for name, value in (("u_min", u_min), ("u_max", u_max)):
+        if isinstance(value, bool | str | bytes):
+            raise ValueError(f"{name}={value!r} is not a real number: give a number or +-inf")
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}={value!r} is not a real number") from None
+        if math.isnan(v):
+            raise ValueError(f"{name}={value!r} is NaN: give a real number or +-inf")
+        out.append(v)
+    if out[0] > out[1]:
+        raise ValueError(f"u_min={u_min} exceeds u_max={u_max}: need u_min <= u_max")
+    return out[0], out[1]
+
+
 def single_loop(who: str, y, r) -> tuple[float, float]:
     """``y`` and ``r`` of a single-loop controller as two floats; a ``ValueError`` naming
     ``who`` for any other size.

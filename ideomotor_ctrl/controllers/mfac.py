@@ -24,8 +24,7 @@ import numpy as np
 from ..protocols import normalised_limits
 from ..state import StateVector
 from ..validation import check_real
-from .base import ControllerFault, StatefulController, single_loop
-from .mrac import action_limits
+from .base import ControllerFault, StatefulController, action_limits, single_loop
 
 
 class MFAC(StatefulController):

@@ -39,7 +39,7 @@ import numpy as np
 from ..protocols import normalised_limits
 from ..state import StateVector
 from ..validation import check_choice, check_real
-from .base import ControllerFault, StatefulController, single_loop
+from .base import ControllerFault, StatefulController, action_limits, single_loop
 
 RULES = ("mit", "lyapunov")
 REFERENCES = ("command", "model-output")
@@ -57,28 +57,6 @@ def matching_parameters(pole: float, gain: float, *, model_time_constant: float,
     """
     phi = math.exp(-dt / model_time_constant)
     return (1.0 - phi) * model_gain / gain, (pole - phi) / gain
-
-
-def action_limits(u_min, u_max) -> tuple[float, float]:
-    """``(u_min, u_max)`` as floats, checked: real numbers or infinities, ``u_min <= u_max``.
-
-    Examples
-    --------
-    >>> action_limits(-1, math.inf)
-    (-1.0, inf)
-    """
-    out = []
-    for name, value in (("u_min", u_min), ("u_max", u_max)):
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"{name}={value!r} is not a real number") from None
-        if math.isnan(v):
-            raise ValueError(f"{name}={value!r} is NaN: give a real number or +-inf")
-        out.append(v)
-    if out[0] > out[1]:
-        raise ValueError(f"u_min={u_min} exceeds u_max={u_max}: need u_min <= u_max")
-    return out[0], out[1]
 
 
 class MRAC(StatefulController):
@@ -252,4 +230,4 @@ class MRAC(StatefulController):
                 f"model_time_constant={self.model_time_constant:g})")
 
 
-__all__ = ["MRAC", "REFERENCES", "RULES", "action_limits", "matching_parameters"]
+__all__ = ["MRAC", "REFERENCES", "RULES", "matching_parameters"]

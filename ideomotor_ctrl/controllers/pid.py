@@ -39,7 +39,7 @@ import numpy as np
 
 from ..state import StateVector
 from ..validation import check_choice, check_real
-from .base import ControllerFault, StatefulController, single_loop
+from .base import ControllerFault, StatefulController, action_limits, single_loop
 
 ANTI_WINDUP = ("back-calculation", "conditional", "none")
 
@@ -103,10 +103,7 @@ class PID(StatefulController):
         self.tf = check_real("tf", tf, low=0.0)
         self.b = check_real("b", b, low=0.0, high=1.0)
         self.c = check_real("c", c, low=0.0, high=1.0)
-        self.u_min = _limit("u_min", u_min)
-        self.u_max = _limit("u_max", u_max)
-        if self.u_min > self.u_max:
-            raise ValueError(f"u_min={u_min} exceeds u_max={u_max}: need u_min <= u_max")
+        self.u_min, self.u_max = action_limits(u_min, u_max)
         self.anti_windup = check_choice("anti_windup", anti_windup, ANTI_WINDUP)
         if tt is None:
             ti = self.kp / self.ki if self.ki > 0 and self.kp > 0 else self.dt
@@ -207,15 +204,3 @@ class PID(StatefulController):
     def __repr__(self) -> str:
         return (f"PID(kp={self.kp:.4g}, ki={self.ki:.4g}, kd={self.kd:.4g}, "
                 f"direction={self.direction}, anti_windup={self.anti_windup!r})")
-
-
-def _limit(name: str, value) -> float:
-    if isinstance(value, bool | str | bytes):
-        raise ValueError(f"{name}={value!r} is not a real number: give a number or +-inf")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is not a real number") from None
-    if math.isnan(v):
-        raise ValueError(f"{name}={value!r} is NaN: give a real number or +-inf")
-    return v
