@@ -41,6 +41,8 @@ VARIANTS = {
     "default": {},
     "delay=2": {"delay": 2},
     "delay=5": {"delay": 5},
+    "delay=10": {"delay": 10},
+    "delay=20": {"delay": 20},
     "u_start=1": {"u_start": 1.0},
     "du_max=0.05": {"du_max": 0.05},
     "lambda_a=0.99": {"lambda_a": 0.99},
@@ -103,13 +105,14 @@ class Shaped:
 
 
 def error(plant_name: str, reference, steps: int, controller: str, seed: int,
-          shaping: dict | None = None, **params) -> float:
-    """Mean absolute error over the last half of one run (``inf`` if it did not finish)."""
+          shaping: dict | None = None, params: dict | None = None) -> float:
+    """Mean absolute error over the last half of one run (``inf`` if it did not finish);
+    ``params``: the controller's keywords."""
     ss = seed_streams(seed)
     plant = ic.plants.make(plant_name, seed=ss[0])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        ctrl = ic.controllers.make(controller, seed=ss[1], plant=plant, **params)
+        ctrl = ic.controllers.make(controller, seed=ss[1], plant=plant, **(params or {}))
     if shaping:
         ctrl = Shaped(ctrl, **shaping)
     run = ic.simulate(plant, ctrl, reference, steps)
@@ -124,7 +127,7 @@ def scan(seeds: int) -> str:
     for label, params in VARIANTS.items():
         cells = []
         for plant, ref, steps in TASKS.values():
-            errs = [error(plant, ref, steps, "idrnn", s, **params) for s in use]
+            errs = [error(plant, ref, steps, "idrnn", s, params=params) for s in use]
             cells.append(f"{np.median(errs):.3g}")
         rows.append(f"| idrnn {label} | " + " | ".join(cells) + " |")
     for label, shaping in MECHANISMS.items():
@@ -141,7 +144,7 @@ def scan(seeds: int) -> str:
                 continue
             params = ({"reference": "model-output"} if peer == "mrac"
                       and isinstance(ref, ic.targets.Target) and "model" in ref.name else {})
-            cells.append(f"{error(plant, ref, steps, peer, use[0], **params):.3g}")
+            cells.append(f"{error(plant, ref, steps, peer, use[0], params=params):.3g}")
         rows.append(f"| {peer} | " + " | ".join(cells) + " |")
     return "\n".join(rows) + "\n"
 
