@@ -359,3 +359,18 @@ def test_runs_on_every_registered_plant(name):
     assert run.finished
     assert ctrl.report()["failures"] == 0
     assert np.all(run.signals["iterations"] >= 1)
+
+
+def test_a_time_varying_model_is_predicted_by_simulation_with_its_time():
+    """A load step at 50 s is in the plant's equations: the CasADi form would freeze them at
+    t = 0 (the oracle then settled 0.044 off the set point after the load), so NEPSAC predicts
+    by simulation, with the time of each tick, and is back on the set point."""
+    from ideomotor_ctrl.plants.casadi_form import casadi_functions
+
+    plant = ic.plants.make("first-order-lag", load=1.0, load_time=50.0)
+    with pytest.raises(TypeError, match="time-varying"):
+        casadi_functions(plant)
+    ctrl = NEPSAC(model=plant, N2=31, Nu=3)
+    run = ic.simulate(plant, ctrl, 0.5, steps=1200)
+    assert ctrl.simulated and run.finished
+    assert np.max(np.abs(run.y[900:, 0] - 0.5)) < 1e-3

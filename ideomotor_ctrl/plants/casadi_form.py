@@ -66,6 +66,9 @@ def casadi_functions(plant, symbol=ca.SX) -> tuple[ca.Function, ca.Function]:
     -------
     F, H : casadi.Function
     """
+    if getattr(plant, "time_varying", False):
+        raise TypeError(f"plant {plant.name!r} is time-varying: its equations read the time, "
+                        "which F(x, u) and H(x) would freeze at t = 0")
     x = symbol.sym("x", plant.n_x)
     u = symbol.sym("u", plant.n_u)
     try:
