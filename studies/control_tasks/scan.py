@@ -11,8 +11,8 @@ over the last half of the run, its median over the seeds, with the relay-tuned P
 
 Examples
 --------
->>> sorted(TASKS)[:2]
-['fopdt-steps', 'lag-reference-model']
+>>> sorted(TASKS)[:3]
+['fopdt-steps', 'integrator-steps', 'lag-reference-model']
 """
 
 from __future__ import annotations
@@ -35,6 +35,12 @@ TASKS = {
     "second-order-steps": ("second-order", ic.targets.random_steps(
         duration=250, amplitude=1.0, seed=1), 2000),
     "fopdt-steps": ("fopdt", ic.targets.random_steps(duration=250, amplitude=1.0, seed=1), 2000),
+    "integrator-steps": ("integrator-lag", ic.targets.random_steps(
+        duration=250, amplitude=1.0, seed=1), 2000),
+    "nmp-steps": ("non-minimum-phase", ic.targets.random_steps(
+        duration=250, amplitude=1.0, seed=1), 2000),
+    "tank-steps": ("tank", ic.targets.random_steps(
+        duration=250, amplitude=0.2, offset=0.5, seed=1), 2000),
 }
 #: IDRNN variants: existing parameters only (the code is not changed by this study).
 VARIANTS = {
