@@ -240,6 +240,7 @@ def test_the_algorithm_lines_table_names_functions_that_exist():
 # --- citations ---------------------------------------------------------------------------
 
 _CITING = [ROOT / "ideomotor_ctrl", ROOT / "comparisons", ROOT / "studies", ROOT / "tests",
+           ROOT / "benchmarks", ROOT / "docs" / "history", ROOT / "docs" / "examples",
            ROOT / "README.md"]
 _TEXT = {".py", ".md", ".toml", ".rst", ".txt", ".html", ".json", ".csv"}
 
@@ -267,16 +268,14 @@ _LIST = r"(\d+(?:\s*-\s*\d+)?(?:\s*(?:,|and)\s*\d+(?:\s*-\s*\d+)?)*)"
 
 def cited_labels(text: str) -> set[str]:
     """The docs labels a text cites: "reading N" of docs/readings.rst, "section N" of
-    docs/plants.rst, ``design-*`` of docs/design.rst, and the team's note forms these pages
-    replace ("PAPER-NOTES item N", "PLANTS.md section N")."""
+    docs/plants.rst and ``design-*`` of docs/design.rst, the pages of this repository a user
+    can read."""
     labels = set()
     flat = " ".join(text.split())
     if "readings.rst" in flat or "reading-" in flat:
         for group in re.findall(r"\breadings?[\s-]+" + _LIST, flat):
             labels |= {f"reading-{n}" for n in _numbers(group)}
-    for group in re.findall(r"PAPER-NOTES(?:\.md)?,? items?\s+" + _LIST, flat):
-        labels |= {f"reading-{n}" for n in _numbers(group)}
-    for group in re.findall(r"(?:plants\.rst|PLANTS\.md),? (?:sections?\s+)?" + _LIST, flat):
+    for group in re.findall(r"plants\.rst,? (?:sections?\s+)?" + _LIST, flat):
         labels |= {f"plants-{n}" for n in _numbers(group)}
     labels |= {f"plants-{n}" for n in re.findall(r"\bplants-(\d+)", flat)}
     if "design.rst" in flat or ":ref:`design-" in flat:
@@ -307,12 +306,24 @@ def test_every_repository_path_the_docs_name_exists():
 
 def test_citation_forms_are_recognised():
     cited = cited_labels("the paper's reading 9 (docs/readings.rst); readings 1 and 2;"
-                         " PAPER-NOTES item 3; PAPER-NOTES items 5, 6 and 8-9;"
-                         " docs/plants.rst section 3; PLANTS.md sections 1 and 2;"
-                         " docs/design.rst, design-rules")
-    assert cited == {"reading-9", "reading-1", "reading-2", "reading-3", "reading-5",
-                     "reading-6", "reading-8", "plants-3", "plants-1", "plants-2",
+                         " readings 5, 6 and 8-9; docs/plants.rst section 3;"
+                         " docs/plants.rst sections 1 and 2; docs/design.rst, design-rules")
+    assert cited == {"reading-9", "reading-1", "reading-2", "reading-5", "reading-6",
+                     "reading-8", "plants-3", "plants-1", "plants-2",
                      "design-rules"}
+
+
+#: The team's notes, kept outside this repository: a user cannot follow a citation of them.
+_OUTSIDE = re.compile(r"\b(?:PAPER-NOTES|PLANTS|DESIGN)(?:\.md\b|,? (?:items?|sections?) \d)")
+
+
+def test_no_text_cites_the_teams_notes_outside_the_repository():
+    here = Path(__file__).resolve()
+    citing = {path.relative_to(ROOT).as_posix(): _OUTSIDE.findall(text)
+              for path, text in _citing_texts() if path.resolve() != here}
+    assert _OUTSIDE.search("see PLANTS section 2") and _OUTSIDE.search("PAPER-NOTES.md")
+    assert not _OUTSIDE.search("_PLANTS = Registry('plant')")
+    assert not {path: found for path, found in citing.items() if found}
 
 
 def test_every_cited_docs_label_exists():
