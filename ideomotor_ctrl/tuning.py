@@ -52,7 +52,7 @@ TUNING_SEEDS = range(1000, 1100)
 TEST_SEEDS = range(0, 100)
 #: The paper's plant-specific settings (steps, IDRNN parameters) of the plants it names; the
 #: same as ``comparisons/random-networks.toml``'s default IDRNN.
-PAPER_PLANTS = {
+PAPER_SETTINGS = {
     "rnn-converging": (3000, {}),
     "rnn-oscillatory": (3000, {}),
     "rnn-diverging": (3000, {}),
@@ -140,7 +140,7 @@ class TuningPlant:
 
 
 def plant_for(plant: str, steps: int | None = None, delay: int | None = None) -> TuningPlant:
-    """The paper's settings of ``plant`` (:data:`PAPER_PLANTS`), else those of a registered
+    """The paper's settings of ``plant`` (:data:`PAPER_SETTINGS`), else those of a registered
     plant: the dead time it declares, which the default runs Algorithm 2 through (as
     ``IDRNN.for_plant``); ``steps`` overrides, and a ``delay`` runs Algorithm 3 with it.
 
@@ -149,8 +149,8 @@ def plant_for(plant: str, steps: int | None = None, delay: int | None = None) ->
     >>> plant_for("rnn-delayed").params, plant_for("rnn-delayed", delay=55).params
     ({'dead_time': 50}, {'delay': 55})
     """
-    if plant in PAPER_PLANTS:
-        n, params = PAPER_PLANTS[plant]
+    if plant in PAPER_SETTINGS:
+        n, params = PAPER_SETTINGS[plant]
     elif plant in plant_registry.names():
         dead = declared_dead_time(plant_registry.make(plant))
         n, params = 3000, ({"dead_time": dead} if dead else {})

@@ -15,7 +15,7 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl.iosys import controller_iosystem, reference_input, saturation, step_signal
 from ideomotor_ctrl.protocols import state_floats
 
-PLANTS = ["rnn-oscillatory", "linear-oscillator", "rnn-delayed"]
+PLANT_NAMES = ["rnn-oscillatory", "linear-oscillator", "rnn-delayed"]
 REF = ic.targets.sine(period=100)
 # motor learning starts at tick 100 (default warm-up 500 would leave 500 ticks of babbling)
 OVERRIDES = {"idrnn": {"warmup": 100}, "idrnn-delayed": {"warmup": 100, "delay": 20},
@@ -43,7 +43,7 @@ def _cases():
 
 
 @pytest.mark.parametrize("case", _cases())
-@pytest.mark.parametrize("plant_name", PLANTS)
+@pytest.mark.parametrize("plant_name", PLANT_NAMES)
 @pytest.mark.filterwarnings("ignore:(IDRNN|DRA).for_plant")  # the contract, not control
 def test_input_output_response_equals_simulate(case, plant_name):
     plant = ic.plants.make(plant_name, seed=3)

@@ -67,7 +67,7 @@ def test_a_registered_plant_runs_through_its_dead_time(monkeypatch):
     ``IDRNN.for_plant`` gives it; a ``delay`` given chooses Algorithm 3 instead."""
     from ideomotor_ctrl import plants
 
-    monkeypatch.setitem(plants._PLANTS._entries, "my-delayed", (
+    monkeypatch.setitem(plants._REGISTRY._entries, "my-delayed", (
         lambda seed=None: plants.InputDelay(plants.make("linear-oscillator"), delay=7), ""))
     assert plant_for("my-delayed").params == {"dead_time": 7}
     assert plant_for("my-delayed", delay=9).params == {"delay": 9}

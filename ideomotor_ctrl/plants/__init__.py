@@ -28,12 +28,12 @@ from .textbook import (
     fopdt,
 )
 
-_PLANTS = Registry("plant")
-register = _PLANTS.register
-names = _PLANTS.names
-describe = _PLANTS.describe
-factory = _PLANTS.factory
-make = _PLANTS.make
+_REGISTRY = Registry("plant")
+register = _REGISTRY.register
+names = _REGISTRY.names
+describe = _REGISTRY.describe
+factory = _REGISTRY.factory
+make = _REGISTRY.make
 
 
 def _rnn(leak: float, tau: float, name: str):
