@@ -22,6 +22,23 @@ def pyplot():
     return plt
 
 
+def time_axis(dt, n: int) -> np.ndarray:
+    """The times of ``n`` ticks: seconds where ``dt`` is a number, else tick numbers.
+
+    Examples
+    --------
+    >>> time_axis(2.0, 3).tolist(), time_label(2.0), time_label(True)
+    ([0.0, 2.0, 4.0], 'time (s)', 'tick')
+    """
+    step = 1.0 if dt is True or dt is None else float(dt)
+    return np.arange(n) * step
+
+
+def time_label(dt) -> str:
+    """The label of the time axis (:func:`time_axis`)."""
+    return "tick" if dt is True or dt is None else "time (s)"
+
+
 def plot_run(run, ax=None, *, plant=None, states: bool = True, signals=(),
              title: str | None = None, start: int = 0, stop: int | None = None):
     """Plot one run like the paper's figures 2 to 6: states, ``y``, ``u`` and ``r``.
@@ -63,9 +80,8 @@ def plot_run(run, ax=None, *, plant=None, states: bool = True, signals=(),
     y_label = plant.output_labels[0] if plant is not None else "measurement"
     u_label = plant.input_labels[0] if plant is not None else "action"
     dt = getattr(plant, "dt", True)
-    step = 1.0 if dt is True or dt is None else float(dt)
     sl = slice(start, stop)
-    k = np.arange(len(run.y))[sl] * step
+    k = time_axis(dt, len(run.y))[sl]
     if states and run.x is not None:
         ax.plot(k, run.x[sl, : min(run.x.shape[1], 10)], color=COLOURS["x"], lw=0.6)
     ax.plot(k, run.u[sl, 0], color=COLOURS["u"], lw=0.7, label=f"u: {u_label}")
@@ -75,7 +91,7 @@ def plot_run(run, ax=None, *, plant=None, states: bool = True, signals=(),
                     label=name)
     ax.plot(k, run.r[sl, 0], color=COLOURS["r"], lw=1.0, ls="--", label="r: reference")
     ax.plot(k, run.y[sl, 0], color=COLOURS["y"], lw=1.0, label=f"y: {y_label}")
-    ax.set_xlabel("tick" if step == 1.0 and (dt is True or dt is None) else "time (s)")
+    ax.set_xlabel(time_label(dt))
     ax.set_ylabel("signal (units in the legend)")
     ax.legend(loc="upper right", fontsize=8, ncol=2)
     if title:

@@ -364,10 +364,8 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
         yn = (y - scaling.y_offset) / scaling.y_scale if scaled else y
         try:
             un = np.asarray(controller.step(yn, Rn[k + preview]), dtype=float)
-        except ControllerFault as exc:
-            status = getattr(exc, "status", None)
-            status = status if isinstance(status, str) and status else "controller-fault"
-            message = str(exc)
+        except ControllerFault as exc:  # its own status ("controller-fault" by default)
+            status, message = exc.status, str(exc)
             break
         except Exception as exc:  # noqa: BLE001 - any controller failure ends the run, data kept
             status = "controller-error"

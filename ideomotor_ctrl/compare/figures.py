@@ -12,8 +12,6 @@ Examples
 --------
 >>> colours(["idrnn", "pid"])
 {'idrnn': '#1f77b4', 'pid': '#ff7f0e'}
->>> time_axis(2.0, 3).tolist(), time_label(2.0), time_label(True)
-([0.0, 2.0, 4.0], 'time (s)', 'tick')
 """
 
 from __future__ import annotations
@@ -22,6 +20,8 @@ import io
 import math
 
 import numpy as np
+
+from ..plotting import time_axis, time_label
 
 ZOOM = 300  # ticks shown in the close-up panel
 LEGEND_SIZE = 9
@@ -32,17 +32,6 @@ def colours(labels: list[str]) -> dict[str, str]:
     tab10 = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
              "#7f7f7f", "#bcbd22", "#17becf"]
     return {lab: tab10[i % len(tab10)] for i, lab in enumerate(labels)}
-
-
-def time_axis(dt, n: int) -> np.ndarray:
-    """The times of ``n`` ticks: seconds where ``dt`` is a number, else tick numbers."""
-    step = 1.0 if dt is True or dt is None else float(dt)
-    return np.arange(n) * step
-
-
-def time_label(dt) -> str:
-    """The label of the time axis (:func:`time_axis`)."""
-    return "tick" if dt is True or dt is None else "time (s)"
 
 
 def _png(fig) -> bytes:
@@ -206,5 +195,4 @@ def distribution_figure(plant, metas: list[dict], controllers, cols: dict[str, s
     return _png(fig)
 
 
-__all__ = ["ZOOM", "colours", "distribution_figure", "metric_label", "time_axis", "time_label",
-           "trajectory_figure"]
+__all__ = ["ZOOM", "colours", "distribution_figure", "metric_label", "trajectory_figure"]

@@ -110,8 +110,8 @@ def write_report(scenario: Scenario, store: ResultStore, *, out: str | Path | No
         sections_md.append(_plant_md(p, figs, table, legend))
 
     ranking = standings(scenario, summary)
-    sections_html.insert(0, _standings_html(scenario, *ranking))
-    sections_md.insert(0, _standings_md(scenario, *ranking))
+    sections_html.insert(0, _table_html("Standings", _STANDINGS_TEXT, *ranking))
+    sections_md.insert(0, _table_md("Standings", _STANDINGS_TEXT, *ranking))
     cost = tick_costs(scenario, metas)
     sections_html.append(_table_html("Cost per tick", _COST_TEXT, *cost))
     sections_md.append(_table_md("Cost per tick", _COST_TEXT, *cost))
@@ -233,14 +233,6 @@ def _table_md(title, text, head, rows, said=()) -> str:
         lines += _md_rows(head, rows) + [""]
     lines += [f"- {s}" for s in said]
     return "\n".join(lines) + "\n"
-
-
-def _standings_html(scenario, head, rows, said) -> str:
-    return _table_html("Standings", _STANDINGS_TEXT, head, rows, said)
-
-
-def _standings_md(scenario, head, rows, said) -> str:
-    return _table_md("Standings", _STANDINGS_TEXT, head, rows, said)
 
 
 _CSS = """body{font-family:sans-serif;max-width:60em;margin:1em auto;padding:0 1em;color:#222}

@@ -130,18 +130,13 @@ def scan(seeds: int) -> str:
     use = SEEDS[:seeds]
     head = "| variant | " + " | ".join(TASKS) + " |"
     rows = [head, "|" + "---|" * (len(TASKS) + 1)]
-    for label, params in VARIANTS.items():
-        cells = []
-        for plant, ref, steps in TASKS.values():
-            errs = [error(plant, ref, steps, "idrnn", s, params=params) for s in use]
-            cells.append(f"{np.median(errs):.3g}")
-        rows.append(f"| idrnn {label} | " + " | ".join(cells) + " |")
-    for label, shaping in MECHANISMS.items():
-        cells = []
-        for plant, ref, steps in TASKS.values():
-            errs = [error(plant, ref, steps, "idrnn", s, shaping=shaping) for s in use]
-            cells.append(f"{np.median(errs):.3g}")
-        rows.append(f"| idrnn + {label} | " + " | ".join(cells) + " |")
+    idrnn_rows = ([(f"idrnn {label}", {"params": params}) for label, params in VARIANTS.items()]
+                  + [(f"idrnn + {label}", {"shaping": shaping})
+                     for label, shaping in MECHANISMS.items()])
+    for label, how in idrnn_rows:
+        cells = [f"{np.median([error(plant, ref, steps, 'idrnn', s, **how) for s in use]):.3g}"
+                 for plant, ref, steps in TASKS.values()]
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
     for peer in ("pid-relay", "mrac", "mfac"):
         cells = []
         for plant, ref, steps in TASKS.values():

@@ -36,10 +36,11 @@ from ... import rls
 from ...reservoir import Reservoir
 
 
-def motor_gain(readout: np.ndarray, W_ra: np.ndarray) -> np.ndarray:
+def motor_gain(readout: np.ndarray, W_ra: np.ndarray,
+               out: np.ndarray | None = None) -> np.ndarray:
     """``M = W W_ra`` (``q x n_a``): the action's effect on the prediction ``W v_r`` per
     ``tau``, with ``W`` the controlled rows of ``W_pr`` [``W_fr``] (the derivation after
-    equation 4).
+    equation 4); into ``out`` if given.
 
     Examples
     --------
@@ -47,7 +48,7 @@ def motor_gain(readout: np.ndarray, W_ra: np.ndarray) -> np.ndarray:
     >>> motor_gain(np.ones((1, 2)), np.ones((2, 1)))
     array([[2.]])
     """
-    return np.dot(readout, W_ra)
+    return np.dot(readout, W_ra, out=out)
 
 
 def pseudo_inverse(M: np.ndarray) -> np.ndarray:

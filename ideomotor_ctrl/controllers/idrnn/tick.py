@@ -71,7 +71,7 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
         return MotorStep(MotorStatus.OFF, W_ar)
     buf = ctrl._buffers
     W = ctrl._readout()
-    M = np.dot(W, ctrl.W_ra, out=buf.M)  # steps.motor_gain
+    M = steps.motor_gain(W, ctrl.W_ra, out=buf.M)
     tau, beta = ctrl.reservoir.tau, ctrl.innovation if not ctrl.delay else 0.0
     free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=buf.free_state,
                                  into=buf.free)
