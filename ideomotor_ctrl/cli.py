@@ -58,39 +58,9 @@ def error_line(exc: BaseException) -> str:
     return "ideomotor-ctrl: error: " + " ".join(text.split())
 
 
-PARAM_FLAGS = ("-p", "--param", "--plant-param")
-
-
-def normalise_booleans(argv: list[str]) -> list[str]:
-    """``KEY=True``/``KEY=False`` (any case) after a parameter flag as TOML's ``true``/``false``,
-    so that ``-p symmetrize=False`` is the boolean and not the string ``"False"``.
-
-    Examples
-    --------
-    >>> normalise_booleans(["run", "a", "b", "-p", "symmetrize=False", "--param=learn=TRUE"])
-    ['run', 'a', 'b', '-p', 'symmetrize=false', '--param=learn=true']
-    """
-    out = list(argv)
-    for i, item in enumerate(out):
-        flag, eq, rest = item.partition("=")
-        if flag in PARAM_FLAGS[1:] and eq:
-            out[i] = f"{flag}={_lower_bool(rest)}"
-        elif i > 0 and out[i - 1] in PARAM_FLAGS:
-            out[i] = _lower_bool(item)
-    return out
-
-
-def _lower_bool(pair: str) -> str:
-    key, eq, value = pair.partition("=")
-    if eq and value.strip().lower() in ("true", "false"):
-        return f"{key}={value.strip().lower()}"
-    return pair
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (2 for an error, 130 when interrupted)."""
-    argv = normalise_booleans(sys.argv[1:] if argv is None else argv)
-    args = build_parser().parse_args(argv)
+    args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
     try:
         return int(args.func(args) or 0)
     except FORESEEABLE as exc:

@@ -33,6 +33,7 @@ from pathlib import Path
 import tomllib
 
 from .. import controllers, plants
+from ..validation import parse_bool_text
 
 
 def add_command(subparsers) -> None:
@@ -171,15 +172,26 @@ def _list(args: argparse.Namespace) -> int:
 
 
 def _parse_params(items: list[str], what: str) -> dict:
+    """``KEY=VALUE`` items as a dict: each value a TOML value where it reads as one, ``True`` and
+    ``False`` in any case the booleans, else the text.
+
+    Examples
+    --------
+    >>> _parse_params(["symmetrize=False", "delay=20", "kind=sine"], "-p")
+    {'symmetrize': False, 'delay': 20, 'kind': 'sine'}
+    """
     out = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
             raise ValueError(f"{what} {item!r} must look like KEY=VALUE")
-        try:
-            out[key.strip()] = tomllib.loads(f"v = {value}")["v"]
-        except tomllib.TOMLDecodeError:
-            out[key.strip()] = value
+        value = parse_bool_text(value)
+        if isinstance(value, str):
+            try:
+                value = tomllib.loads(f"v = {value}")["v"]
+            except tomllib.TOMLDecodeError:
+                pass
+        out[key.strip()] = value
     return out
 
 

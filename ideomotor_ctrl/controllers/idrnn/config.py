@@ -19,7 +19,7 @@ import numpy as np
 
 from ...reservoir import SCALES
 from ...rls import REGULARIZERS
-from ...validation import check_choice, check_int, check_real
+from ...validation import check_choice, check_indices, check_int, check_real
 
 MOTOR_TARGETS = ("derivation", "printed")
 ALGORITHMS = ("instantaneous", "delayed", "dead-time")
@@ -255,19 +255,12 @@ class IDRNNConfig:
         ctl = self.controlled
         if ctl is None:
             return
-        if isinstance(ctl, str | bytes) or not isinstance(ctl, tuple | list | np.ndarray):
-            raise TypeError(f"controlled={ctl!r} must be a sequence of integers or None")
-        items = list(np.asarray(ctl, dtype=object).ravel()) if isinstance(ctl, np.ndarray) \
-            else list(ctl)
-        if not all(isinstance(i, int | np.integer) and not isinstance(i, bool | np.bool_)
-                   for i in items):
-            raise TypeError(f"controlled={ctl!r} must hold integers only")
-        items = [int(i) for i in items]
-        if not items or len(set(items)) != len(items) or min(items) < 0 \
-                or max(items) >= self.n_y:
-            raise ValueError(f"controlled={ctl!r} must be distinct indices in "
+        items = np.asarray(ctl, dtype=object).ravel() if isinstance(ctl, np.ndarray) else ctl
+        out = check_indices("controlled", items, size=self.n_y)
+        if not out:
+            raise ValueError(f"controlled={ctl!r} must name at least one output: indices in "
                              f"[0, {self.n_y - 1}]")
-        object.__setattr__(self, "controlled", tuple(items))
+        object.__setattr__(self, "controlled", out)
 
     @property
     def algorithm(self) -> str:
