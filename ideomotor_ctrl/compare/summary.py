@@ -87,7 +87,7 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
     shown = [c.split(":", 1)[1] for c in scenario.report["columns"] if c.startswith("setting:")]
     out = []
     for p in scenario.plants:
-        primary = p.metrics["primary"]
+        primary, worst = p.metrics["primary"], failing_error(p)
         for c in scenario.controllers:
             group = [m for m in metas if m["task"]["plant"]["label"] == p.label
                      and m["task"]["controller"]["label"] == c.label]
@@ -95,7 +95,6 @@ def summarise(scenario: Scenario, metas: list[dict]) -> list[dict]:
                 continue
             vals = np.array([metric_of(m, primary) for m in group], dtype=float)
             bad = [diverged(m, rule) for m in group]
-            worst = failing_error(p)
             row = {"plant": p.label, "controller": c.label, "metric": primary, "runs": vals.size,
                    "diverged": float(np.mean(bad)),
                    "failed": float(np.mean([b or not v <= worst for b, v in zip(bad, vals,
