@@ -24,6 +24,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -83,28 +84,28 @@ def declared_dead_time(plant) -> int:
 MOVED = 1e-6
 
 
-def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
-    """The longest dead time ``plant`` shows open loop over its action range: from the plant's
-    ``x0`` (its default initial state, a steady state for the package's plants), with each
-    normalised action held at the low end, the middle and the high end of its range, the ticks
-    before an output first moves when that action is ``step`` higher instead.  An output has
-    moved once its change exceeds :data:`MOVED` of its largest change over ``window`` ticks
-    (round-off is no movement); the quickest action and output count (a plant with one output
-    that moves at once shows none); a level whose open-loop runs fail (the plant raises) is
-    skipped, and a response that never shows gives 0.
+def step_differences(plant, *, window: int, step: float = 0.1):
+    """The open-loop experiment behind :func:`measured_dead_time` and :func:`onset_ratio`:
+    from the plant's ``x0`` (its default initial state, a steady state for the package's
+    plants), with the normalised action held at the low end, the middle and the high end of its
+    range, ``|y(u + step e_j) - y(u)|`` over ``window + 1`` ticks for each action ``j``.
+
+    Yields, per level whose open-loop runs succeed (a level where the plant raises is
+    skipped), a list of ``n_u`` arrays of shape ``(window + 1, n_y)``; row 0 is ``x0``'s
+    output, so an action first shows in row 1.
 
     Examples
     --------
     >>> import ideomotor_ctrl as ic
-    >>> [measured_dead_time(ic.plants.make(name)) for name in ("first-order-lag", "heating-tank")]
-    [0, 12]
+    >>> levels = list(step_differences(ic.plants.make("first-order-lag"), window=2))
+    >>> len(levels), levels[0][0].shape, float(levels[0][0][0, 0])
+    (3, (3, 1), 0.0)
     """
     lo, hi = normalised_limits(plant)
     lo, hi = np.where(np.isfinite(lo), lo, -1.0), np.where(np.isfinite(hi), hi, 1.0)
-    sc, longest = plant.scaling, 0
+    sc = plant.scaling
     for level in (0.0, 0.5, 1.0):
         base_u = lo + level * (hi - lo - step)
-        first = np.full((plant.n_y, plant.n_u), window + 1)  # ticks to the first move
         try:
             with np.errstate(all="ignore"):
                 base = plant.free_response(window + 1, u=sc.physical_u(base_u))[1]
@@ -116,6 +117,26 @@ def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
                                                             u=sc.physical_u(u))[1] - base))
         except Exception:  # noqa: BLE001 - a plant that fails open loop shows nothing here
             continue
+        yield moves
+
+
+def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
+    """The longest dead time ``plant`` shows open loop over its action range
+    (:func:`step_differences`): the ticks before an output first moves when an action is
+    ``step`` higher.  An output has moved once its change exceeds :data:`MOVED` of its largest
+    change over ``window`` ticks (round-off is no movement); the quickest action and output
+    count (a plant with one output that moves at once shows none), and a response that never
+    shows gives 0.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [measured_dead_time(ic.plants.make(name)) for name in ("first-order-lag", "heating-tank")]
+    [0, 12]
+    """
+    longest = 0
+    for moves in step_differences(plant, window=window, step=step):
+        first = np.full((plant.n_y, plant.n_u), window + 1)  # ticks to the first move
         for j, d in enumerate(moves):
             for i in range(plant.n_y):
                 size = np.nanmax(d[:, i], initial=0.0)
@@ -127,6 +148,33 @@ def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
             longest = max(longest, quickest - 1)
     return longest
 
+
+def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1) -> float:
+    """How much of its early response ``plant`` shows in the first tick: the change of the
+    output one tick after an action is ``step`` higher, over its largest change in the first
+    ``horizon`` ticks (:func:`step_differences`).
+
+    The quickest action, output and level of the action range count (a network whose neurons
+    saturate at one end of the range still answers at once elsewhere).  For a continuous plant
+    sampled finely the step response's samples grow as ``k^r``, ``r`` the relative degree, so
+    the ratio is near ``1 / horizon`` or above for ``r = 1`` and near ``1 / horizon^2`` for
+    ``r = 2``; a dead time gives 0 and a plant that never moves in ``horizon`` ticks ``nan``.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [round(onset_ratio(ic.plants.make(name)), 3) for name in ("first-order-lag",
+    ...                                                            "second-order")]
+    [0.109, 0.012]
+    """
+    quickest = []
+    for moves in step_differences(plant, window=horizon, step=step):
+        with np.errstate(all="ignore"):
+            ratios = np.concatenate([d[1] / np.max(d[1:], axis=0) for d in moves])
+        ratios = ratios[np.isfinite(ratios)]
+        if ratios.size:
+            quickest.append(float(ratios.max()))
+    return max(quickest, default=math.nan)
 
 
 def signal_counts(ctrl) -> tuple[int, int, int]:

@@ -2,6 +2,7 @@
 and their scenario settings (issue 30 item 8 too: ``last`` above ``steps``, a bogus record)."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -161,3 +162,13 @@ def test_a_known_record_name_is_accepted():
     sc = loads(SCENARIO.format(metrics="", controller='record = ["p", "saturated"]'))
     assert sc.controllers[0].record == ("p", "saturated")
     assert ic.controllers.names()
+
+
+def test_the_committed_task_summary_is_that_of_the_committed_reports():
+    # studies/control_tasks/summary.md is generated from comparisons/tasks-*/summary.csv: a
+    # regenerated report needs a regenerated summary
+    summarise = pytest.importorskip("studies.control_tasks.summarise")
+    root = Path(__file__).resolve().parents[1]
+    committed = (root / "studies" / "control_tasks" / "summary.md").read_text(encoding="utf-8")
+    assert summarise.summary(root / "comparisons") == committed, (
+        "stale: python -m studies.control_tasks.summarise --out studies/control_tasks/summary.md")

@@ -13,13 +13,15 @@ imports python-control; this one only wraps the checked system.
 
 Which IDRNN.  A sampled continuous-time system of relative degree two or more moves its output
 mostly a tick or more after the action: its one-step gain (the first Markov parameter ``C B``)
-is small, and Algorithm 2's one-step inverse asks for large corrections of it.  Give it the
-delayed form, ``IDRNN(delay=d)``: the README's sampled second-order lag is tracked on the
-paper's sine by ``IDRNN(delay=2)`` and missed by the default Algorithm 2.  Algorithm 2 with the
-paper's slower reservoir (``tau=0.1``) tracks that lag within ``|u| <= 1`` on most controller
-seeds but within ``|u| <= 3`` on few: do not rely on it (``tests/test_docs.py`` counts each of
-these over 10 seeds; one seed's outcome can turn on round-off).  Where the action
-shows only ``d`` ticks on (a dead time), the delayed form is the one meant for it too.
+is small, and Algorithm 2's one-step inverse asks for large corrections of it.
+``IDRNN.for_plant`` measures this (:func:`~ideomotor_ctrl.protocols.onset_ratio`) and runs the
+delayed form, Algorithm 3, there: the README's sampled second-order lag is tracked on the
+paper's sine by ``IDRNN.for_plant(plant)`` (``delay`` 5) within ``|u| <= 1`` and ``|u| <= 3``
+and missed by Algorithm 2 (``delay=0``).  Algorithm 2 with the paper's slower reservoir
+(``tau=0.1``) tracks it within ``|u| <= 1`` on most controller seeds but within ``|u| <= 3``
+on few (``tests/test_docs.py`` counts each of these over 6 seeds; one seed's outcome can turn
+on round-off).  Where the action shows only ``d`` ticks on (a dead time), the delayed form is
+the one meant for it too.
 
 Time.  A nonlinear system's functions are called with ``t = k dt`` at tick ``k``, as
 ``control.input_output_response`` calls them (``dt = True`` counts ticks): the plant is

@@ -12,12 +12,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..base import declared_dead_time, measured_dead_time, normalised_limits
+from ..base import declared_dead_time, measured_dead_time, normalised_limits, onset_ratio
 from .config import IDRNNConfig, identifying_params, preset_config, through_dead_time
 
 #: Ticks of Algorithm 3's ``delay`` beyond a dead time the plant shows but does not declare
-#: (the paper's margin: ``delay`` 55 behind rnn-delayed's dead time of 50).
+#: (the paper's margin: ``delay`` 55 behind rnn-delayed's dead time of 50), and for a slow
+#: onset (no dead time: ``delay`` 5, the best of 5, 10 and 15 on the tuning tasks of
+#: studies/control_tasks/slow_onset.md).
 DEAD_TIME_MARGIN = 5
+#: Below this :func:`~ideomotor_ctrl.protocols.onset_ratio` an action shows too little in the
+#: next tick for line 8's one-step inverse (relative degree 2 or more, finely sampled: about
+#: 0.01), and Algorithm 3 runs instead; 7 of 3000 tuning draws of the paper's random networks,
+#: those of a tiny one-step gain, are below it (studies/control_tasks/slow_onset.md).
+SLOW_ONSET = 0.02
 
 
 def plant_params(plant, params: dict, preset: str = "default") -> dict:
@@ -26,8 +33,9 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     Algorithm 2 through the dead time the plant declares
     (:func:`~ideomotor_ctrl.controllers.idrnn.through_dead_time`), Algorithm 3 with ``delay``
     :data:`DEAD_TIME_MARGIN` ticks beyond a dead time it shows but does not declare
-    (:func:`~ideomotor_ctrl.protocols.measured_dead_time`: the heating tank's pipe), else
-    Algorithm 2.
+    (:func:`~ideomotor_ctrl.protocols.measured_dead_time`: the heating tank's pipe) or where
+    its action's onset is slow (:func:`~ideomotor_ctrl.protocols.onset_ratio` below
+    :data:`SLOW_ONSET`: the second-order plants), else Algorithm 2.
 
     Examples
     --------
@@ -36,6 +44,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     50
     >>> plant_params(ic.plants.make("heating-tank"), {})["delay"]
     17
+    >>> plant_params(ic.plants.make("second-order"), {})["delay"]
+    5
     """
     lo, hi = normalised_limits(plant)
     out = dict(params)
@@ -47,7 +57,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
         out["dead_time"] = dead
     elif not dead and preset == "default" and not ({"delay", "dead_time"} & set(params)):
         shown = measured_dead_time(plant)
-        if shown:  # a transport delay Algorithm 2 cannot see past: Algorithm 3 beyond it
+        # a transport delay or a slow onset Algorithm 2 cannot see past: Algorithm 3 beyond it
+        if shown or onset_ratio(plant) < SLOW_ONSET:
             out["delay"] = shown + DEAD_TIME_MARGIN
     return out
 

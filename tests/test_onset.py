@@ -1,0 +1,64 @@
+"""How much of its early response a plant shows one tick after an action
+(``protocols.onset_ratio``), from which ``IDRNN.for_plant`` runs Algorithm 3 on a plant of
+relative degree two."""
+
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.controllers.idrnn.sizing import DEAD_TIME_MARGIN, SLOW_ONSET, plant_params
+from ideomotor_ctrl.plants import InputDelay
+from ideomotor_ctrl.protocols import onset_ratio
+
+
+def test_a_sampled_first_order_lag_shows_its_closed_form():
+    # y[k] = K (1 - a^k) u from rest with a = exp(-dt / T): the ratio is (1 - a) / (1 - a^10)
+    plant = ic.plants.make("first-order-lag")
+    a = math.exp(-plant.dt_s / plant.time_constant)
+    assert onset_ratio(plant) == pytest.approx((1 - a) / (1 - a**10), rel=1e-9)
+
+
+@pytest.mark.parametrize("den, slow", [([1, 0.5, 1], True), ([1, 1, 0], True),
+                                       ([1, 3, 2], False), ([1, 30, 200], False)])
+def test_a_sampled_second_order_system_matches_python_controls_step_response(den, slow):
+    sys = control.sample_system(control.tf([1], den), 0.1)
+    plant = ic.plants.from_iosystem(control.ss(sys), u_min=-1, u_max=1)
+    y = control.step_response(sys, T=np.arange(11) * 0.1).outputs.ravel()
+    assert onset_ratio(plant) == pytest.approx(abs(y[1]) / np.abs(y[1:]).max(), rel=1e-9)
+    # relative degree two shows about 1 / 10^2 while its poles are slow against ten ticks
+    assert (onset_ratio(plant) < SLOW_ONSET) == slow
+
+
+def test_a_dead_time_shows_nothing_in_the_first_tick_and_no_move_gives_nan():
+    lag = ic.plants.make("first-order-lag")
+    assert onset_ratio(InputDelay(lag, 3)) == 0.0
+    assert math.isnan(onset_ratio(InputDelay(lag, 12)))  # no move within the 10 ticks
+
+
+def test_random_networks_answer_at_once_but_for_a_tiny_one_step_gain():
+    # y = c'x, x[k+1] = (1 - l tau) x[k] + tau W tanh(x[k]) + b u[k] moves in the next tick by
+    # c'b du; a draw whose c'b is tiny moves (a few in a thousand:
+    # studies/control_tasks/slow_onset.md)
+    for name in ("rnn-converging", "rnn-oscillatory", "rnn-diverging"):
+        for seed in range(1, 6):
+            assert onset_ratio(ic.plants.make(name, seed=seed)) > SLOW_ONSET, (name, seed)
+    tiny = ic.plants.make("rnn-converging", seed=329)
+    cb = abs(float((tiny.C @ tiny.B)[0, 0]))
+    assert cb < 1e-4 * np.linalg.norm(tiny.C) * np.linalg.norm(tiny.B)
+    assert onset_ratio(tiny) < 1e-3
+
+
+def test_for_plant_runs_algorithm_3_where_the_onset_is_slow():
+    for name in ("second-order", "integrator-lag", "aircraft-pitch"):
+        assert plant_params(ic.plants.make(name), {})["delay"] == DEAD_TIME_MARGIN, name
+    second = ic.plants.make("second-order")
+    assert plant_params(second, {"delay": 0})["delay"] == 0  # told: kept
+    assert "delay" not in plant_params(second, {}, "paper-literal")
+    for name in ("first-order-lag", "tank", "non-minimum-phase", "rnn-oscillatory"):
+        assert "delay" not in plant_params(ic.plants.make(name, seed=1), {}), name
+    assert ic.IDRNN.for_plant(second, seed=0).delay == DEAD_TIME_MARGIN
