@@ -88,7 +88,7 @@ def step_differences(plant, *, window: int, step: float = 0.1):
     """The open-loop experiment behind :func:`measured_dead_time` and :func:`onset_ratio`:
     from the plant's ``x0`` (its default initial state, a steady state for the package's
     plants), with the normalised action held at the low end, the middle and the high end of its
-    range, ``|y(u + step e_j) - y(u)|`` over ``window + 1`` ticks for each action ``j``.
+    range, ``y(u + step e_j) - y(u)`` over ``window + 1`` ticks for each action ``j``.
 
     Yields, per level whose open-loop runs succeed (a level where the plant raises is
     skipped), a list of ``n_u`` arrays of shape ``(window + 1, n_y)``; row 0 is ``x0``'s
@@ -113,8 +113,8 @@ def step_differences(plant, *, window: int, step: float = 0.1):
                 for j in range(plant.n_u):
                     u = base_u.copy()
                     u[j] += step
-                    moves.append(np.abs(plant.free_response(window + 1,
-                                                            u=sc.physical_u(u))[1] - base))
+                    moves.append(plant.free_response(window + 1, u=sc.physical_u(u))[1]
+                                 - base)
         except Exception:  # noqa: BLE001 - a plant that fails open loop shows nothing here
             continue
         yield moves
@@ -137,7 +137,7 @@ def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
     longest = 0
     for moves in step_differences(plant, window=window, step=step):
         first = np.full((plant.n_y, plant.n_u), window + 1)  # ticks to the first move
-        for j, d in enumerate(moves):
+        for j, d in enumerate(np.abs(m) for m in moves):
             for i in range(plant.n_y):
                 size = np.nanmax(d[:, i], initial=0.0)
                 moved = d[:, i] > MOVED * size  # round-off is no movement
@@ -170,7 +170,8 @@ def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1) -> float:
     quickest = []
     for moves in step_differences(plant, window=horizon, step=step):
         with np.errstate(all="ignore"):
-            ratios = np.concatenate([d[1] / np.max(d[1:], axis=0) for d in moves])
+            ratios = np.concatenate([np.abs(d[1]) / np.max(np.abs(d[1:]), axis=0)
+                                     for d in moves])
         ratios = ratios[np.isfinite(ratios)]
         if ratios.size:
             quickest.append(float(ratios.max()))
