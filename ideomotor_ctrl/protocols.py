@@ -178,6 +178,52 @@ def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1) -> float:
     return max(quickest, default=math.nan)
 
 
+#: :func:`inverse_response`: the least wrong-way excursion, as a share of the settled change,
+#: that counts (a non-minimum-phase zero's undershoot; round-off and the brief wrong-way
+#: wiggles of the paper's random networks stay below).
+UNDERSHOOT = 0.1
+
+
+def inverse_response(plant, *, window: int = 200, step: float = 0.1) -> int:
+    """The ticks before ``plant``'s step response (:func:`step_differences`) takes the sign it
+    settles at, where it first goes the wrong way by more than :data:`UNDERSHOOT` of its
+    settled change (the undershoot of a non-minimum-phase zero), else 0.
+
+    Settled: the mean of the last 20 ticks, varying by at most 1 % of itself over them and at
+    least 0.9 of the largest change.  The least over the levels of the action range and the
+    action-output pairs counts (a plant that answers the right way somewhere shows none).
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [inverse_response(ic.plants.make(name)) for name in ("non-minimum-phase",
+    ...                                                      "first-order-lag")]
+    [13, 0]
+    """
+    least = None
+    for moves in step_differences(plant, window=window, step=step):
+        for d in moves:
+            for y in d.T:
+                turn = _turning_tick(y)
+                least = turn if least is None else min(least, turn)
+    return least or 0
+
+
+def _turning_tick(d: np.ndarray) -> int:
+    """:func:`inverse_response` of one signed response ``d`` (0 where it does not count)."""
+    if not np.isfinite(d).all():
+        return 0
+    final = d[-20:].mean()
+    if not (abs(final) >= 0.9 * np.abs(d).max() and np.ptp(d[-20:]) <= 0.01 * abs(final)):
+        return 0
+    signed = d * np.sign(final)  # > 0: the settled way
+    moved = np.flatnonzero(signed)
+    if not moved.size or signed[moved[0]] > 0:  # it starts the settled way
+        return 0
+    turn = int(np.argmax(signed > 0))
+    return turn if -signed[:turn].min() > UNDERSHOOT * abs(final) else 0
+
+
 def signal_counts(ctrl) -> tuple[int, int, int]:
     """``(n_y, n_ref, n_u)`` of a controller: measured outputs, reference channels, actions.
 

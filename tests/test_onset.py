@@ -1,6 +1,7 @@
-"""How much of its early response a plant shows one tick after an action
-(``protocols.onset_ratio``), from which ``IDRNN.for_plant`` runs Algorithm 3 on a plant of
-relative degree two."""
+"""How a plant's step response starts: how much of it shows one tick after an action
+(``protocols.onset_ratio``) and whether it first goes the wrong way
+(``protocols.inverse_response``), from which ``IDRNN.for_plant`` runs Algorithm 3 on a plant of
+relative degree two or with a non-minimum-phase zero."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ import pytest
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn.sizing import DEAD_TIME_MARGIN, SLOW_ONSET, plant_params
 from ideomotor_ctrl.plants import InputDelay
-from ideomotor_ctrl.protocols import onset_ratio
+from ideomotor_ctrl.protocols import UNDERSHOOT, inverse_response, onset_ratio
 
 
 def test_a_sampled_first_order_lag_shows_its_closed_form():
@@ -59,6 +60,34 @@ def test_for_plant_runs_algorithm_3_where_the_onset_is_slow():
     second = ic.plants.make("second-order")
     assert plant_params(second, {"delay": 0})["delay"] == 0  # told: kept
     assert "delay" not in plant_params(second, {}, "paper-literal")
-    for name in ("first-order-lag", "tank", "non-minimum-phase", "rnn-oscillatory"):
+    for name in ("first-order-lag", "tank", "rnn-oscillatory"):
         assert "delay" not in plant_params(ic.plants.make(name, seed=1), {}), name
     assert ic.IDRNN.for_plant(second, seed=0).delay == DEAD_TIME_MARGIN
+
+
+@pytest.mark.parametrize("a", [1.0, 2.0])
+def test_an_inverse_response_turns_when_python_controls_step_response_does(a):
+    # G(s) = (1 - a s) / ((2 s + 1)(0.5 s + 1)) sampled at 0.1 s: the step response dips below
+    # 0 and takes the settled sign at the tick python-control's step_response first does
+    sys = control.sample_system(control.tf([-a, 1], [1, 2.5, 1]), 0.1)
+    plant = ic.plants.from_iosystem(control.ss(sys), u_min=-1, u_max=1)
+    y = control.step_response(sys, T=np.arange(201) * 0.1).outputs.ravel()
+    assert y[1] < 0 and y[-1] > 0
+    assert inverse_response(plant) == int(np.argmax(y > 0))
+
+
+def test_no_inverse_response_where_the_plant_starts_the_settled_way_or_barely_dips():
+    for name in ("first-order-lag", "second-order", "tank", "linear-oscillator"):
+        assert inverse_response(ic.plants.make(name)) == 0, name
+    # a dip of 7 % of the settled change is below UNDERSHOOT: the one-step inverse copes
+    sys = control.sample_system(control.tf([-0.5, 1], [1, 2.5, 1]), 0.1)
+    shallow = ic.plants.from_iosystem(control.ss(sys), u_min=-1, u_max=1)
+    y = control.step_response(sys, T=np.arange(201) * 0.1).outputs.ravel()
+    assert y[1] < 0 and -y.min() < UNDERSHOOT * y[-1]
+    assert inverse_response(shallow) == 0
+
+
+def test_for_plant_runs_algorithm_3_beyond_an_inverse_response():
+    nmp = ic.plants.make("non-minimum-phase")
+    assert plant_params(nmp, {})["delay"] == inverse_response(nmp) + DEAD_TIME_MARGIN
+    assert "delay" not in plant_params(nmp, {}, "paper-literal")

@@ -40,6 +40,7 @@ from ..protocols import (
     FORMS,
     Controller,
     declared_dead_time,
+    inverse_response,
     measured_dead_time,
     normalised_limits,
     onset_ratio,
@@ -395,7 +396,7 @@ def _version(name: str) -> str:
 
 __all__ = ["CHECKPOINT_FORMAT", "FORMS", "Checkpoint", "Controller", "ControllerFault",
            "IOSystemMixin", "StatefulController",
-           "declared_dead_time", "measured_dead_time", "normalised_limits", "onset_ratio",
-           "signal_counts",
+           "declared_dead_time", "inverse_response", "measured_dead_time", "normalised_limits",
+           "onset_ratio", "signal_counts",
            "state_floats",
            "warn_if_short_of_dead_time"]

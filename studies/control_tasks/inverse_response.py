@@ -1,20 +1,20 @@
-"""A rule measured and rejected: Algorithm 3 where a plant's step response starts the wrong
-way (the non-minimum-phase plant's inverse response), on TUNING draws and tasks only.
+"""The inverse-response rule (Algorithm 3 where a plant's step response starts the wrong way,
+the non-minimum-phase plant's undershoot), on TUNING draws and tasks only.
 
-The test: at every level of the action range (:func:`ideomotor_ctrl.protocols.step_differences`,
-200 ticks), the first tick's change has the opposite sign of the settled change (the mean of
-the last 20 ticks, within 1 % of its range and at least 0.9 of the largest change); the rule's
-``delay`` is the latest tick at which the response takes the settled sign, plus 5.  Part 1: the
-non-minimum-phase tuning task of :mod:`studies.control_tasks.scan` at several ``delay``; part
-2: the random-network tuning draws 1000-1999 the test moves, Algorithm 2 against the rule on the
-paper's sine.  Run from the repository's root::
+Part 1: the non-minimum-phase tuning task of :mod:`studies.control_tasks.scan` at several
+``delay``.  Part 2: the random-network tuning draws 1000-1999 whose response starts the wrong
+way at every level of the action range (:func:`starts_wrong_way`, the undershoot's size beside
+it), Algorithm 2 against Algorithm 3 with ``delay`` = the tick the response turns + 5 on the
+paper's sine; the rule (:func:`ideomotor_ctrl.protocols.inverse_response`) moves only those of
+an undershoot above :data:`~ideomotor_ctrl.protocols.UNDERSHOOT`.  Run from the repository's
+root::
 
     python -m studies.control_tasks.inverse_response --out studies/control_tasks/inverse_response.md
 
 Examples
 --------
->>> inverse_response(ic.plants.make("non-minimum-phase"))
-(True, 13)
+>>> starts_wrong_way(ic.plants.make("non-minimum-phase"))[1]
+13
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn.sizing import DEAD_TIME_MARGIN
-from ideomotor_ctrl.protocols import step_differences
+from ideomotor_ctrl.protocols import UNDERSHOOT, inverse_response, step_differences
 from studies.control_tasks.scan import TASKS, error
 from studies.control_tasks.slow_onset import REGIMES, TUNING_DRAWS, _sine_error
 
@@ -34,19 +34,23 @@ DELAYS = (0, 5, 10, 13, 18, 25)
 SEEDS = (1000, 1001, 1002)
 
 
-def inverse_response(plant, window: int = 200) -> tuple[bool, int]:
-    """Whether ``plant`` (one action, one output) starts the wrong way at every level, and the
-    latest tick at which its response takes the settled sign (0 where it does not)."""
-    flips, crossing = [], 0
+def starts_wrong_way(plant, window: int = 200) -> tuple[bool, int, float]:
+    """Whether ``plant`` (one action, one output) starts the wrong way at every level (a settled
+    response whose first move has the other sign), the latest tick at which it turns and the
+    least undershoot (the wrong-way excursion over the settled change)."""
+    flips, turn, under = [], 0, np.inf
     for moves in step_differences(plant, window=window):
         d = moves[0][:, 0]
         final = d[-20:].mean()
         settled = abs(final) >= 0.9 * np.abs(d).max() and np.ptp(d[-20:]) <= 0.01 * abs(final)
-        flips.append(bool(settled and np.sign(d[1]) == -np.sign(final)))
+        signed = d * np.sign(final)
+        moved = np.flatnonzero(signed)
+        flips.append(bool(settled and moved.size and signed[moved[0]] < 0))
         if flips[-1]:
-            crossing = max(crossing, 1 + int(np.argmax(np.sign(d[1:]) == np.sign(final))))
+            t = int(np.argmax(signed > 0))
+            turn, under = max(turn, t), min(under, -signed[:t].min() / abs(final))
     wrong_way = bool(flips) and all(flips)
-    return wrong_way, crossing if wrong_way else 0
+    return wrong_way, turn if wrong_way else 0, under if wrong_way else 0.0
 
 
 def nmp_rows() -> list[str]:
@@ -61,14 +65,18 @@ def nmp_rows() -> list[str]:
 
 
 def draw_rows() -> list[str]:
-    """Part 2's rows: the random-network tuning draws the test moves."""
-    rows = ["| regime | draw | rule's delay | Algorithm 2 | rule |", "|---|---|---|---|---|"]
+    """Part 2's rows: the random-network tuning draws that start the wrong way."""
+    rows = ["| regime | draw | undershoot | moved by the rule | delay | Algorithm 2 | "
+            "Algorithm 3 |", "|---|---|---|---|---|---|---|"]
     for name in REGIMES:
         for draw in TUNING_DRAWS:
-            moved, crossing = inverse_response(ic.plants.make(name, seed=draw))
-            if moved:
-                delay = crossing + DEAD_TIME_MARGIN
-                rows.append(f"| {name} | {draw} | {delay} | {_sine_error(name, draw, 0):.3g} | "
+            plant = ic.plants.make(name, seed=draw)
+            wrong, turn, under = starts_wrong_way(plant)
+            if wrong:
+                delay = turn + DEAD_TIME_MARGIN
+                moved = "yes" if inverse_response(plant) else "no"
+                rows.append(f"| {name} | {draw} | {under:.3g} | {moved} | {delay} | "
+                            f"{_sine_error(name, draw, 0):.3g} | "
                             f"{_sine_error(name, draw, delay):.3g} |")
     return rows
 
@@ -79,15 +87,16 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     with ic.single_blas_thread(), warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        lag = inverse_response(ic.plants.make("non-minimum-phase"))[1]
+        _, turn, under = starts_wrong_way(ic.plants.make("non-minimum-phase"))
         text = "\n".join(
-            ["The inverse-response rule on TUNING draws and tasks only: rejected.",
+            ["The inverse-response rule on TUNING draws and tasks only.",
              "Made by `python -m studies.control_tasks.inverse_response`.", "",
-             f"The non-minimum-phase plant starts the wrong way; its response takes the settled "
-             f"sign at tick {lag}.  Its tuning task (median over seeds 1000-1002, mean absolute "
-             "error over the last half):", ""] + nmp_rows()
-            + ["", "The random-network tuning draws the test moves (sine of period 100, mean "
-               "absolute error over the last 100 of 3000 ticks):", ""] + draw_rows()) + "\n"
+             f"The non-minimum-phase plant starts the wrong way by {under:.3g} of its settled "
+             f"change and turns at tick {turn}.  Its tuning task (median over seeds 1000-1002, "
+             "mean absolute error over the last half):", ""] + nmp_rows()
+            + ["", "The random-network tuning draws that start the wrong way (sine of period "
+               "100, mean absolute error over the last 100 of 3000 ticks); the rule moves those "
+               f"of an undershoot above {UNDERSHOOT}:", ""] + draw_rows()) + "\n"
     print(text)
     if args.out:
         with open(args.out, "w") as f:

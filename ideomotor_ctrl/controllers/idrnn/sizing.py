@@ -12,12 +12,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..base import declared_dead_time, measured_dead_time, normalised_limits, onset_ratio
+from ..base import (
+    declared_dead_time,
+    inverse_response,
+    measured_dead_time,
+    normalised_limits,
+    onset_ratio,
+)
 from .config import IDRNNConfig, identifying_params, preset_config, through_dead_time
 
-#: Ticks of Algorithm 3's ``delay`` beyond a dead time the plant shows but does not declare
-#: (the paper's margin: ``delay`` 55 behind rnn-delayed's dead time of 50), and for a slow
-#: onset (no dead time: ``delay`` 5, the best of 5, 10 and 15 on the tuning tasks of
+#: Ticks of Algorithm 3's ``delay`` beyond the ticks before the plant's response goes the way it
+#: settles (the paper's margin: ``delay`` 55 behind rnn-delayed's dead time of 50): beyond a
+#: dead time the plant shows but does not declare, an inverse response's turn, or 0 for a slow
+#: onset (``delay`` 5, the best of 5, 10 and 15 on the tuning tasks of
 #: studies/control_tasks/slow_onset.md).
 DEAD_TIME_MARGIN = 5
 #: Below this :func:`~ideomotor_ctrl.protocols.onset_ratio` an action shows too little in the
@@ -33,9 +40,11 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     Algorithm 2 through the dead time the plant declares
     (:func:`~ideomotor_ctrl.controllers.idrnn.through_dead_time`), Algorithm 3 with ``delay``
     :data:`DEAD_TIME_MARGIN` ticks beyond a dead time it shows but does not declare
-    (:func:`~ideomotor_ctrl.protocols.measured_dead_time`: the heating tank's pipe) or where
-    its action's onset is slow (:func:`~ideomotor_ctrl.protocols.onset_ratio` below
-    :data:`SLOW_ONSET`: the second-order plants), else Algorithm 2.
+    (:func:`~ideomotor_ctrl.protocols.measured_dead_time`: the heating tank's pipe) or beyond
+    the turn of an inverse response (:func:`~ideomotor_ctrl.protocols.inverse_response`: the
+    non-minimum-phase plant), or with ``delay`` :data:`DEAD_TIME_MARGIN` where its action's
+    onset is slow (:func:`~ideomotor_ctrl.protocols.onset_ratio` below :data:`SLOW_ONSET`:
+    the second-order plants), else Algorithm 2.
 
     Examples
     --------
@@ -46,6 +55,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     17
     >>> plant_params(ic.plants.make("second-order"), {})["delay"]
     5
+    >>> plant_params(ic.plants.make("non-minimum-phase"), {})["delay"]
+    18
     """
     lo, hi = normalised_limits(plant)
     out = dict(params)
@@ -56,8 +67,9 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     if through_dead_time(params, dead, preset):
         out["dead_time"] = dead
     elif not dead and preset == "default" and not ({"delay", "dead_time"} & set(params)):
-        shown = measured_dead_time(plant)
-        # a transport delay or a slow onset Algorithm 2 cannot see past: Algorithm 3 beyond it
+        # a transport delay, an inverse response or a slow onset, which Algorithm 2's
+        # one-step inverse cannot see past: Algorithm 3 beyond it
+        shown = measured_dead_time(plant) or inverse_response(plant)
         if shown or onset_ratio(plant) < SLOW_ONSET:
             out["delay"] = shown + DEAD_TIME_MARGIN
     return out
