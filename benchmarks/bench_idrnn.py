@@ -21,6 +21,7 @@ Run: ``python benchmarks/bench_idrnn.py [--sizes 50 100 200 400] [--ticks 600]``
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 import warnings
 from collections import Counter
@@ -34,11 +35,12 @@ from threadpoolctl import threadpool_limits
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
 
-#: (label, plant, IDRNN parameters) of each configuration measured: the paper's network (the
-#: action read from the reservoir alone), whose BLAS work :func:`count_work` counts; the
-#: default's fully connected read-out adds ``n_y`` rows and columns to ``P_a``.
+#: (label, plant, IDRNN parameters) of each configuration measured: the default (the fully
+#: connected network, whose ``P_a`` is ``n_r + n_y`` square) and the paper's network (the action
+#: read from the reservoir alone).
 PAPER_NETWORK = {"motor_from_perception": False}
 CASES: list[tuple[str, str, dict]] = [
+    ("default (fully connected, line 1 every 10 ticks)", "rnn-converging", {}),
     ("Algorithm 2 (line 1 every 10 ticks)", "rnn-converging", PAPER_NETWORK),
     ("Algorithm 2, line 1 every tick", "rnn-converging", PAPER_NETWORK | {"regularize_every": 1}),
     ("Algorithm 3 (delay 20)", "linear-oscillator", PAPER_NETWORK | {"delay": 20}),
@@ -51,11 +53,10 @@ BLOCK = 100  # ticks per timed block (a multiple of regularize_every)
 class Work:
     """The BLAS work of one tick, by kind: counts per tick (``line1`` forms per K ticks)."""
 
-    gemv: int  # n x n matrix-vector products
-    rank_one: int  # n x n rank-one downdates
+    sizes: tuple[int, ...]  # the side of each RLS matrix: one P v product and downdate each
     small: int  # 1 x n products and rank-one updates of the read-outs
     reservoir_steps: int  # tanh + W_rr gemv + input gemv (the rolled ones included)
-    line1: Counter  # form -> count over the run, per RLS matrix and regularising tick
+    line1: Counter  # (side, form) -> count over the run
     ticks: int
 
 
@@ -66,7 +67,7 @@ def count_work(make: Callable, plant_name: str, ticks: int) -> Work:
 
     def counting(P, mu, regularizer, work=None):
         form = original(P, mu, regularizer, work)
-        forms[form] += 1
+        forms[P.shape[0], form] += 1
         return form
 
     rls.line1_form = counting
@@ -79,11 +80,14 @@ def count_work(make: Callable, plant_name: str, ticks: int) -> Work:
     # line1_form runs once per RLS step with mu > 0 (rls.gain).  Small products: M, the free
     # prediction, the motor error, line 3 of W_ar, the action, W_ra v_a, the prediction, the
     # perception, line 3 of W_pr and y'g of both RLS steps; Algorithm 3 adds the future, the
-    # error, line 3 and y'g of W_fr; the dead-time form, W_pr v of each rolled reservoir step.
-    matrices = 3 if ctrl.delay else 2
+    # error, line 3 and y'g of W_fr; the dead-time form, W_pr v of each rolled reservoir step;
+    # the fully connected network, W_ap v_p.
+    n, n_a = ctrl.n_r, ctrl.state.P_a.shape[0]
+    sizes = (n_a, n) + ((n,) if ctrl.delay else ())
     rolled = max(ctrl.dead_time - 1, 0)
-    small = 11 + 4 * bool(ctrl.delay) + (rolled + 1 if ctrl.dead_time else 0)
-    return Work(gemv=matrices, rank_one=matrices, small=small,
+    small = (11 + 4 * bool(ctrl.delay) + (rolled + 1 if ctrl.dead_time else 0)
+             + bool(ctrl.motor_from_perception))
+    return Work(sizes=sizes, small=small,
                 reservoir_steps=1 + rolled + bool(ctrl.dead_time), line1=forms, ticks=ticks)
 
 
@@ -92,46 +96,50 @@ class Floor:
 
     def __init__(self, n: int, work: Work, regularize_every: int):
         rng = np.random.default_rng(0)
-        a = rng.normal(size=(n, n))
-        self.P = a @ a.T / n + np.eye(n)
         self.W = rng.normal(size=(n, n)) / n
         self.W_in, self.inputs = rng.normal(size=(n, 2)), rng.normal(size=2)
         self.w, self.v = rng.normal(size=(1, n)), rng.normal(size=n)
-        self.out, self.sq, self.one = np.empty(n), np.empty((n, n)), np.empty(1)
+        self.out, self.one = np.empty(n), np.empty(1)
         self.s, self.part = np.empty(n), np.empty(n)
         self.work, self.K = work, regularize_every
-        self.h = 1e-3 * rng.normal(size=n)
-        # RLS steps of each form of line 1 per regularising tick, carried as a running sum
+        # per side of an RLS matrix: P, a vector, an output, a square scratch and a downdate
+        self.matrices = {}
+        for m in sorted(set(work.sizes)):
+            a = rng.normal(size=(m, m))
+            self.matrices[m] = (a @ a.T / m + np.eye(m), rng.normal(size=m), np.empty(m),
+                                np.empty((m, m)), 1e-3 * rng.normal(size=m))
+        # RLS steps of each (side, form) of line 1 per regularising tick, as a running sum
         regularising_ticks = max(work.ticks // regularize_every, 1)
-        self.line1_per_tick = {f: c / regularising_ticks for f, c in work.line1.items()
-                               if f != "none"}
+        self.line1_per_tick = {key: c / regularising_ticks for key, c in work.line1.items()
+                               if key[1] != "none"}
         self.carried = dict.fromkeys(self.line1_per_tick, 0.0)
 
     def tick(self, regularising: bool) -> None:
-        w, P, v, out = self.work, self.P, self.v, self.out
+        w, v, out = self.work, self.v, self.out
         for _ in range(w.reservoir_steps):
             np.tanh(v, out=self.s)
             np.dot(self.W, self.s, out=out)
             np.dot(self.W_in, self.inputs, out=self.part)
-        for _ in range(w.gemv):
-            np.dot(P, v, out=out)
-        for _ in range(w.rank_one):  # the downdate as the RLS step does it (0 * P: P kept)
-            blas.dgemm(-1.0, self.h[:, None], self.h[None, :], beta=1.0, c=self.sq.T,
-                       overwrite_c=True)
+        for m in w.sizes:
+            P, x, y, sq, h = self.matrices[m]
+            np.dot(P, x, out=y)
+            # the downdate as the RLS step does it (into the scratch: P kept)
+            blas.dgemm(-1.0, h[:, None], h[None, :], beta=1.0, c=sq.T, overwrite_c=True)
         for _ in range(w.small):
             np.dot(self.w, v, out=self.one)
         if regularising:
-            for form, per_tick in self.line1_per_tick.items():
-                self.carried[form] += per_tick
-                steps = int(self.carried[form])
-                self.carried[form] -= steps
+            for (m, form), per_tick in self.line1_per_tick.items():
+                P, sq = self.matrices[m][0], self.matrices[m][3]
+                self.carried[m, form] += per_tick
+                steps = int(self.carried[m, form])
+                self.carried[m, form] -= steps
                 for _ in range(steps):
                     if form == "first-order":
-                        np.dot(P, P, out=self.sq)
+                        np.dot(P, P, out=sq)
                     else:  # exact: Cholesky, inverse of the factor, two products
                         c, _ = lapack.dpotrf(P.T, lower=False, clean=True)
                         inv, _ = lapack.dtrtri(c, lower=False)
-                        np.dot(inv, np.dot(inv.T, P), out=self.sq)
+                        np.dot(inv, np.dot(inv.T, P), out=sq)
 
     def block(self, ticks: int) -> float:
         t0 = time.perf_counter()
@@ -155,9 +163,10 @@ def old_floor_block(n: int, matrices: int, rolled: int, ticks: int) -> float:
     return (time.perf_counter() - t0) / ticks
 
 
-def controller_blocks(ctrl, plant, ticks: int):
+def controller_blocks(ctrl, plant, ticks: int, counter: CallCounter | None = None):
     """Generator of the mean time of ``ctrl.step`` per tick over each block of the closed loop
-    (the plant's output and update outside the timing)."""
+    (the plant's output and update outside the timing; with ``counter``, the calls of
+    ``ctrl.step`` alone are counted)."""
     ref = ic.targets.sine(period=100)(np.arange(ticks + ctrl.preview + BLOCK))
     x = plant.x0.copy()
     k = 0
@@ -166,12 +175,38 @@ def controller_blocks(ctrl, plant, ticks: int):
         for _ in range(BLOCK):
             y = plant.output(x)
             r = ref[(k + ctrl.preview) % len(ref)]
+            if counter is not None:
+                sys.setprofile(counter)
             t0 = time.perf_counter()
             u = ctrl.step(y, r)
             spent += time.perf_counter() - t0
+            if counter is not None:
+                sys.setprofile(None)
             x = plant.update(x, u)
             k += 1
         yield spent / BLOCK
+
+
+class CallCounter:
+    """A ``sys.setprofile`` hook counting Python and C function calls (each costs about a
+    microsecond, whatever ``n_r``: what a tick spends beyond its BLAS work)."""
+
+    def __init__(self):
+        self.count = 0
+
+    def __call__(self, frame, event, arg) -> None:
+        if event in ("call", "c_call"):
+            self.count += 1
+
+    def per_tick(self, run: Callable[[], None], ticks: int) -> float:
+        """Calls per tick of ``run`` (``ticks`` ticks), profiled as a whole."""
+        self.count = 0
+        sys.setprofile(self)
+        try:
+            run()
+        finally:
+            sys.setprofile(None)
+        return self.count / ticks
 
 
 def measure(label: str, plant_name: str, params: dict, n: int, ticks: int) -> dict:
@@ -186,7 +221,7 @@ def measure(label: str, plant_name: str, params: dict, n: int, ticks: int) -> di
     work = count_work(make, plant_name, ticks)
     ctrl = make()
     floor = Floor(n, work, ctrl.regularize_every)
-    matrices = 3 if ctrl.delay else 2
+    matrices = len(work.sizes)
     rolled = max(ctrl.dead_time - 1, 0)
     blocks = controller_blocks(ctrl, ic.plants.make(plant_name, seed=1), ticks)
     ratios, old_ratios = [], []
@@ -196,9 +231,14 @@ def measure(label: str, plant_name: str, params: dict, n: int, ticks: int) -> di
         old = old_floor_block(n, matrices, rolled, BLOCK // 10)
         ratios.append(tick / f)
         old_ratios.append(tick / old)
+    counter = CallCounter()
+    next(controller_blocks(make(), ic.plants.make(plant_name, seed=1), ticks, counter))
+    tick_calls = counter.count / BLOCK
+    floor_calls = counter.per_tick(lambda: floor.block(BLOCK), BLOCK)
     return {"configuration": label, "n_r": n, "ratio": float(np.median(ratios)),
             "old_ratio": float(np.median(old_ratios)),
-            "line1": dict(work.line1)}
+            "calls": (tick_calls, floor_calls),
+            "line1": {f"{m}:{f}": c for (m, f), c in work.line1.items()}}
 
 
 def run(sizes=(50, 100, 200, 400), ticks: int = 600) -> list[dict]:
@@ -216,10 +256,12 @@ def main(argv=None) -> None:
     parser.add_argument("--sizes", type=int, nargs="+", default=[50, 100, 200, 400])
     parser.add_argument("--ticks", type=int, default=600)
     args = parser.parse_args(argv)
-    print(f"{'configuration':48s} {'n_r':>4s} {'tick/floor':>10s} {'tick/old floor':>14s}")
+    print(f"{'configuration':48s} {'n_r':>4s} {'tick/floor':>10s} {'tick/old floor':>14s} "
+          f"{'calls a tick (tick, floor)':>27s}")
     for row in run(args.sizes, args.ticks):
+        tick_calls, floor_calls = row["calls"]
         print(f"{row['configuration']:48s} {row['n_r']:4d} {row['ratio']:10.2f} "
-              f"{row['old_ratio']:14.2f}")
+              f"{row['old_ratio']:14.2f} {tick_calls:19.0f}, {floor_calls:.0f}")
     print("floor: the bare BLAS calls of the configuration's ticks (module docstring); "
           "goal: tick/floor <= 1.5 at n_r = 100 and 400")
 

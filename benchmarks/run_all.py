@@ -61,16 +61,21 @@ def idrnn_section(quick: bool) -> str:
             ticks = 200 if quick else (600 if n <= 100 else 300)
             with bench_idrnn.threadpool_limits(limits=1):
                 r = bench_idrnn.measure(label, plant, params, n, ticks)
-            rows.append([label, str(n), f"{r['ratio']:.2f}", f"{r['old_ratio']:.2f}"])
+            calls = "{:.0f} / {:.0f}".format(*r["calls"])
+            rows.append([label, str(n), f"{r['ratio']:.2f}", f"{r['old_ratio']:.2f}", calls])
     return section("IDRNN per tick against its floor", (
         "``benchmarks/bench_idrnn.py``: the mean time of ``IDRNN.step`` per tick over blocks "
         "of 100 ticks of the closed loop, against the floor of the same configuration (the "
         "bare BLAS calls its ticks need: matrix-vector products, rank-one updates, "
         "``tanh``, the rolled reservoir steps of the dead-time form and line 1's share, in "
-        "the forms of line 1 the run took), and against the old floor (one ``n_r x n_r`` "
-        "product per RLS matrix every tick).  Medians over blocks; goal: at most 1.5 at "
-        "``n_r`` = 100 and 400.\n\n" + _table(
-            ["configuration", "n_r", "tick / floor", "tick / old floor"], rows)))
+        "the forms of line 1 the run took; the fully connected default's ``P_a`` is ``n_r + "
+        "n_y`` square), and against the old floor (one ``n_r x n_r`` product per RLS matrix "
+        "every tick).  Medians over blocks; goal: at most 1.5 at ``n_r`` = 100 and 400.  "
+        "The last column counts the Python and C function calls of a tick and of its floor "
+        "(``sys.setprofile``): each costs about a microsecond whatever ``n_r``, which is what "
+        "keeps the small networks above their floor.\n\n" + _table(
+            ["configuration", "n_r", "tick / floor", "tick / old floor",
+             "calls a tick (tick / floor)"], rows)))
 
 
 def iosys_section(quick: bool) -> str:
