@@ -74,6 +74,10 @@ def results_lines(root: Path = ROOT) -> list[str]:
     lines: list[str] = []
     for report in reports:
         lines += _table_section(report, report.parent.name, generating_command(report), "-")
+    summary = root / "studies" / "control_tasks" / "summary.md"
+    if summary.exists():  # the task suite on one page, from the tasks-* reports above
+        lines += _table_section(summary, "tasks-* summary", "python -m studies.control_tasks"
+                                ".summarise --out studies/control_tasks/summary.md", "-")
     others = sorted(p for p in comparisons.rglob("*.md") if p not in reports)
     if others:
         lines += ["Other generated tables", "-" * 22, ""]
