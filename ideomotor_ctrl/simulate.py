@@ -33,6 +33,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 import sys
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
@@ -341,29 +342,38 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
     x = np.array(plant.x0 if x0 is None else x0, dtype=float)
     if x.shape != plant.x0.shape:
         raise ValueError(f"x0 has shape {x.shape}: plant {plant.name!r} has {plant.x0.shape}")
+    n_u = plant.n_u
     Y = np.empty((steps, plant.n_y))
-    U = np.empty((steps, plant.n_u))
+    U = np.empty((steps, n_u))
     X = np.empty((steps, plant.n_x)) if record_states else None
     sig: dict[str, list] = {}
     clock = getattr(plant, "time_varying", False)
     tick = 1.0 if plant.dt is True else float(plant.dt)
+    # Bound once: the loop's own work per tick is a few small-array operations.
+    output, update, saturate, step = plant.output, plant.update, plant.saturate, controller.step
+    y_off, y_sc, u_off, u_sc = (scaling.y_offset, scaling.y_scale, scaling.u_offset,
+                                scaling.u_scale)
+    # With the identity scaling ``(y - 0) / 1`` and ``0 + 1 * u`` drop their exact factor.
+    unit = scaled and scaling.is_identity
+    bound = float(divergence)
     status, message, k = "finished", "", steps
     for k in range(steps):  # noqa: B007 (k is the end tick)
         try:
-            y = plant.output(x, t=k * tick) if clock else plant.output(x)
+            y = output(x, t=k * tick) if clock else output(x)
         except Exception as exc:  # noqa: BLE001 - any plant failure ends the run, data kept
             status, message = "plant-error", f"plant output raised {_describe(exc)} at tick {k}"
             break
-        if not np.isfinite(y).all() or not np.isfinite(x).all():
-            status, message = "invalid-measurement", f"non-finite measurement {y} at tick {k}"
-            break
-        if np.abs(y).max() > divergence:
-            status = "diverged"
-            message = f"|y| = {np.abs(y).max():.3g} > {divergence:g} at tick {k}"
-            break
-        yn = (y - scaling.y_offset) / scaling.y_scale if scaled else y
+        if not (_within(y, bound) and _finite(x)):  # fast tests; the exact ones decide
+            fault = _measurement_fault(y, x, k, divergence)
+            if fault is not None:
+                status, message = fault
+                break
+        if scaled:
+            yn = y - y_off if unit else (y - y_off) / y_sc
+        else:
+            yn = y
         try:
-            un = np.asarray(controller.step(yn, Rn[k + preview]), dtype=float)
+            un = np.asarray(step(yn, Rn[k + preview]), dtype=float)
         except ControllerFault as exc:  # its own status ("controller-fault" by default)
             status, message = exc.status, str(exc)
             break
@@ -371,7 +381,7 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
             status = "controller-error"
             message = f"controller step raised {_describe(exc)} at tick {k}"
             break
-        if un.size != plant.n_u or not np.isfinite(un).all():
+        if un.size != n_u or not (_finite(un) or np.isfinite(un).all()):
             status, message = "controller-fault", f"controller returned u={un} at tick {k}"
             break
         if (k + 1) % every == 0 or k + 1 == steps:
@@ -380,7 +390,10 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
                 status = "controller-fault"
                 message = f"non-finite controller state {fault} at tick {k}"
                 break
-        u = plant.saturate(scaling.u_offset + scaling.u_scale * un if scaled else un.ravel())
+        if scaled:
+            u = saturate(u_off + un if unit else u_off + u_sc * un)
+        else:
+            u = saturate(un.ravel())
         Y[k], U[k] = y, u
         if X is not None:
             X[k] = x
@@ -390,7 +403,7 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
             for name in names:
                 sig.setdefault(name, []).append(np.array(current.get(name, np.nan), float))
         try:
-            x = plant.update(x, u, t=k * tick) if clock else plant.update(x, u)
+            x = update(x, u, t=k * tick) if clock else update(x, u)
         except Exception as exc:  # noqa: BLE001 - any plant failure ends the run, data kept
             status, message = "plant-error", f"plant update raised {_describe(exc)} at tick {k}"
             k += 1  # tick k was recorded
@@ -404,6 +417,40 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
         y=Y[:n], u=U[:n], r=R[:n], x=None if X is None else X[:n], signals=signals,
         status=status, end_tick=n, message=message, steps=steps, dt=plant.dt,
         plant=plant.name, controller=type(controller).__name__)
+
+
+_F64 = np.dtype(float)
+
+
+def _within(y, bound: float) -> bool:
+    """True when ``y`` is a 1-D float array whose entries are all finite and at most
+    ``bound`` in magnitude (one Python comparison an entry: NaN fails it); False asks for
+    the exact tests of :func:`_measurement_fault`."""
+    if type(y) is not np.ndarray or y.dtype is not _F64 or y.ndim != 1:
+        return False
+    for v in y.tolist():
+        if not -bound <= v <= bound:
+            return False
+    return True
+
+
+def _finite(a) -> bool:
+    """True when ``a`` is a 1-D float array of finite entries, by one sum or dot product (a
+    NaN or infinity makes it non-finite); False also when it overflows, or ``a`` is of
+    another kind: then the exact test decides."""
+    if type(a) is not np.ndarray or a.dtype is not _F64 or a.ndim != 1:
+        return False
+    return math.isfinite(sum(a.tolist()) if a.size <= 16 else a.dot(a))
+
+
+def _measurement_fault(y, x, k: int, divergence: float) -> tuple[str, str] | None:
+    """The status and message of measurement ``y`` of state ``x`` at tick ``k``: a
+    non-finite one, then one beyond ``divergence``; None when it is neither."""
+    if not np.isfinite(y).all() or not np.isfinite(x).all():
+        return "invalid-measurement", f"non-finite measurement {y} at tick {k}"
+    if np.abs(y).max() > divergence:
+        return "diverged", f"|y| = {np.abs(y).max():.3g} > {divergence:g} at tick {k}"
+    return None
 
 
 def _describe(exc: BaseException) -> str:

@@ -118,8 +118,8 @@ class PID(StatefulController):
         self.seed = seed  # unused: the PID is deterministic; accepted for the registry
         self._ad = self.tf / (self.tf + self.dt)
         self._bd = self.kd / (self.tf + self.dt)
+        # The order of the layout is the one step() reads and writes the flat vector in.
         self.state = StateVector({"I": (), "D": (), "yd_prev": (), "started": (), "u": ()})
-        self._signals: dict[str, np.ndarray] = {}
         self.reset()
 
     @property
@@ -133,32 +133,34 @@ class PID(StatefulController):
     def reset(self) -> None:
         """Integral, filter and derivative memory back to zero."""
         self.state.flat[...] = 0.0
-        self._signals = {}
+        self._last: tuple[float, ...] | None = None
+        self._signals: dict[str, np.ndarray] = {}
 
-    def _terms(self, y: float, r: float):
-        s = self.state
+    def _terms(self, y: float, r: float, i: float, d_prev: float, yd_prev: float,
+               started: float):
+        """``p``, ``d``, ``v``, ``u`` and ``yd`` of the tick from the state's scalars."""
         yd = self.c * r - y
-        yd_prev = s.get("yd_prev") if s.get("started") else yd  # no kick at the first tick
+        yd_prev = yd_prev if started else yd  # no kick at the first tick
         p = self.kp * (self.b * r - y)
-        d = self._ad * s.get("D") + self._bd * (yd - yd_prev)
-        v = self.u0 + self.direction * (p + s.get("I") + d)
+        d = self._ad * d_prev + self._bd * (yd - yd_prev)
+        v = self.u0 + self.direction * (p + i + d)
         u = min(max(v, self.u_min), self.u_max)
         return p, d, v, u, yd
 
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` would return for ``(y, r)``, without changing the state."""
         y, r = single_loop("PID", y, r)
-        return np.array([self._terms(y, r)[3]])
+        return np.array([self._terms(y, r, *self.state.flat.tolist()[:4])[3]])
 
     def step(self, y, r) -> np.ndarray:
         """One tick: ``u[k]`` from ``y[k]`` and ``r[k]``; then the integral is updated."""
         y, r = single_loop("PID", y, r)
         if not (math.isfinite(y) and math.isfinite(r)):
             raise ControllerFault(f"PID got a non-finite input y={y}, r={r}")
-        s = self.state
-        p, d, v, u, yd = self._terms(y, r)
+        flat = self.state.flat
+        i_old, d_prev, yd_prev, started, _ = flat.tolist()  # the layout's order
+        p, d, v, u, yd = self._terms(y, r, i_old, d_prev, yd_prev, started)
         e = r - y
-        i_old = s.get("I")
         if self.anti_windup == "back-calculation":
             i_new = i_old + self.ki * self.dt * e + self.dt / self.tt * self.direction * (u - v)
         elif self.anti_windup == "conditional":
@@ -167,18 +169,18 @@ class PID(StatefulController):
             i_new = i_old if pushing else i_old + self.ki * self.dt * e
         else:
             i_new = i_old + self.ki * self.dt * e
-        s.set("I", i_new)
-        s.set("D", d)
-        s.set("yd_prev", yd)
-        s.set("started", 1.0)
-        s.set("u", u)
-        self._signals = {"p": np.array([p]), "i": np.array([i_old]), "d": np.array([d]),
-                         "v": np.array([v]), "saturated": np.array([float(u != v)])}
+        flat[:] = (i_new, d, yd, 1.0, u)  # I, D, yd_prev, started, u
+        self._last = (p, i_old, d, v, u)
+        self._signals = {}
         return np.array([u])
 
     def signals(self) -> dict[str, np.ndarray]:
         """The last tick's terms ``p``, ``i``, ``d`` (PID units), unsaturated output ``v`` and
         ``saturated`` (1 when the output limit was active)."""
+        if self._last is not None and not self._signals:  # made when asked for, once a tick
+            p, i_old, d, v, u = self._last
+            self._signals = {"p": np.array([p]), "i": np.array([i_old]), "d": np.array([d]),
+                             "v": np.array([v]), "saturated": np.array([float(u != v)])}
         return self._signals
 
     def frozen(self) -> PID:
