@@ -19,9 +19,15 @@ from types import SimpleNamespace
 
 import numpy as np
 
+_SCALARS = (float, int, np.generic)
+
 
 def _concat(parts):
-    return np.concatenate([np.atleast_1d(p) for p in parts])
+    # np.atleast_1d of each part, with its two commonest cases (an array, a scalar) inline:
+    # the plants' equations concatenate a few times a tick.
+    return np.concatenate([p if type(p) is np.ndarray and p.ndim else
+                           (p,) if isinstance(p, _SCALARS) else np.atleast_1d(p)
+                           for p in parts])
 
 
 def _clip(x, lo, hi):

@@ -351,3 +351,28 @@ def test_a_time_varying_user_system_gets_the_time_of_each_tick(dt):
     T, R = reference_input(loop, 1.0, 60)
     resp = control.input_output_response(loop, T, R, X0=loop.x0)
     np.testing.assert_allclose(resp.outputs[0], run.y[:, 0], rtol=0, atol=1e-12)
+
+
+def test_closed_loop_steps_the_controller_once_a_tick():
+    """The plant hands its measurement to the adapter: interconnect's provisional y = 0 costs
+    no step, and the response is still simulate's, bit for bit; with a sensor (the
+    controller's y is not the plant's) the adapter steps on what it is given."""
+    plant = ic.plants.make("rnn-oscillatory", seed=3)
+    loop = ic.closed_loop(plant, ic.IDRNN(seed=0, warmup=20))
+    scratch = next(s for s in loop.syslist if s.name == "controller").controller
+    calls, step = [], scratch.step
+    scratch.step = lambda y, r: calls.append(float(y[0])) or step(y, r)
+    T, R = reference_input(loop, REF, 60)
+    resp = control.input_output_response(loop, T, R, X0=loop.x0)
+    run = ic.simulate(plant, ic.IDRNN(seed=0, warmup=20), REF, steps=60)
+    assert len(calls) == 60 and calls == list(run.y[:, 0])
+    np.testing.assert_array_equal(resp.outputs[0], run.y[:, 0])
+    np.testing.assert_array_equal(resp.outputs[1], run.u[:, 0])
+    identity = control.ss([], [], [], np.eye(1), dt=True)  # a sensor passing y unchanged
+    loop = ic.closed_loop(plant, ic.IDRNN(seed=0, warmup=20), sensor=identity)
+    scratch = next(s for s in loop.syslist if s.name == "controller").controller
+    calls, step = [], scratch.step
+    scratch.step = lambda y, r: calls.append(float(y[0])) or step(y, r)
+    resp = control.input_output_response(loop, T, R, X0=loop.x0)
+    assert len(calls) == 120 and 0.0 in calls  # the provisional y = 0 of every tick
+    np.testing.assert_array_equal(resp.outputs[1], run.u[:, 0])

@@ -50,14 +50,16 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     response, ``ctrl.state.copy_from(x)`` loads a reached state into it.
 
     The output function is pure (a function of ``x``, ``y``, ``r`` alone), as ``interconnect``
-    needs: it calls it about four times a tick, twice with a provisional ``y = 0`` while it
+    needs: it calls it about four times a tick, first with a provisional ``y = 0`` while it
     resolves the loop.  With ``exact=True`` (default) it returns the action ``step`` returns
     for that ``(x, y, r)``: ``step`` runs on the private copy, reloaded at every call, and its
-    result is memoised so that the update of the same tick reuses it (two ``step`` runs a tick
-    in a closed loop).  This makes ``input_output_response`` and
-    :func:`~ideomotor_ctrl.simulate.simulate` agree bit for bit.  With ``exact=False`` it calls
-    the controller's cheaper ``output(y, r)``, which equals ``step``'s action to round-off only;
-    a learning loop amplifies round-off over the ticks.
+    result is memoised so that the update of the same tick reuses it.  In
+    :func:`~ideomotor_ctrl.iosys.closed_loop` the plant tells the adapter its measurement, so
+    that ``step`` runs once a tick, on the settled ``y``, and not on the provisional one.
+    This makes ``input_output_response`` and :func:`~ideomotor_ctrl.simulate.simulate` agree
+    bit for bit.  With ``exact=False`` it calls the controller's cheaper ``output(y, r)``,
+    which equals ``step``'s action to round-off only; a learning loop amplifies round-off over
+    the ticks.
 
     Parameters
     ----------
@@ -148,12 +150,20 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
 
     memo = _StepMemo(scratch, state)
 
+    def expect(y_shown) -> None:
+        # The measurement interconnect will deliver, ``y + 0`` (its connection sum turns a
+        # -0.0 into 0.0), in the units split gives.
+        memo.measured = split(np.concatenate([np.asarray(y_shown, float).reshape(-1) + 0.0,
+                                              np.zeros(n_ref)]))[0]
+
     def update(t, x, inp, params):
         return memo(x, *split(inp))[1]
 
     def output(t, x, inp, params):
         if exact:
-            u = memo(x, *split(inp))[0]
+            y, r = split(inp)
+            measured, memo.measured = memo.measured, None
+            u = memo(x, y if measured is None else measured, r)[0]
         else:
             state.copy_from(x)
             u = np.asarray(pure(*split(inp)), dtype=float)
@@ -164,6 +174,7 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     sys.x0 = state.flat.copy()
     sys.controller = scratch
     sys.preview = int(getattr(ctrl, "preview", 0) or 0)
+    sys._expect_measurement = expect if exact else None  # closed_loop's measurement path
     return sys
 
 
@@ -175,6 +186,7 @@ class _StepMemo:
     def __init__(self, scratch, state, size: int = 4):
         self.scratch, self.state, self.size = scratch, state, size
         self.entries: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+        self.measured: np.ndarray | None = None  # the plant's measurement, for the next output
 
     def __call__(self, x, y, r) -> tuple[np.ndarray, np.ndarray]:
         x = np.asarray(x, dtype=float)

@@ -107,6 +107,28 @@ def _as_block(sys, role: str, n_in: int | None, n_out: int, dt):
     return block
 
 
+def _measure_into(psys, csys) -> None:
+    """Let the plant's output function hand its measurement to the controller's adapter.
+
+    In the loop the controller's ``y`` is the plant's output by construction (no sensor, no
+    further connections or loop inputs that could reach it).  ``interconnect`` settles a tick
+    by evaluating the blocks' outputs again until the signals stop changing, the plant first
+    and the controller first on a provisional ``y = 0``.  Told the measurement, the adapter
+    runs ``step`` once a tick, on the ``y`` the settled loop gives it, instead of once more on
+    the provisional one; the settled signals, and so the response, are the same.
+    """
+    expect, shown = getattr(csys, "_expect_measurement", None), getattr(psys, "outfcn", None)
+    if expect is None or shown is None:
+        return
+
+    def outfcn(t, x, u, params):
+        y = shown(t, x, u, params)
+        expect(y)
+        return y
+
+    psys.outfcn = outfcn
+
+
 def _spec_name(spec) -> str:
     """Loop signal name for an extra ``inplist``/``outlist`` entry (``"sys.sig"`` -> ``sig``)."""
     if isinstance(spec, str):
@@ -260,6 +282,8 @@ def closed_loop(plant, controller, *, sensor=None, actuator=None, disturbance=No
         scaling = scaling if scaled and scaling is not None and not scaling.is_identity else None
         csys = controller_iosystem(controller, name="controller", dt=dt, form=form,
                                    scaling=scaling, exact=exact)
+        if sensor is None and not connections and not inplist:
+            _measure_into(psys, csys)
 
     syslist = [psys, csys]
     conn, inp, out = [], [], []
