@@ -57,6 +57,8 @@ Examples
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import rls
@@ -181,6 +183,7 @@ class DRA(StatefulController):
         self._inputs = np.empty(2 * self.n_y)
         self._h = np.empty(self.n_r)
         self._signals: dict[str, np.ndarray] = {}
+        self._last: tuple[np.ndarray, np.ndarray | None] | None = None
         self.signal_units = {"inverse_model": "u", "learned_action": "u"}
         self.reset()
 
@@ -233,7 +236,10 @@ class DRA(StatefulController):
     def _check(self, y, r) -> tuple[np.ndarray, np.ndarray]:
         y = np.asarray(y, dtype=float).reshape(self.n_y)
         r = np.asarray(r, dtype=float).reshape(self.n_y)
-        if not (np.isfinite(y).all() and np.isfinite(r).all()):
+        # One sum of a few floats is finite when every entry is (NaN and inf propagate);
+        # when it is not (or overflows), the exact test decides.
+        if not math.isfinite(sum(y.tolist()) + sum(r.tolist())) and not (
+                np.isfinite(y).all() and np.isfinite(r).all()):
             raise ControllerFault(f"DRA got a non-finite input y={y}, r={r} at tick {self.tick}")
         return y, r
 
@@ -300,8 +306,8 @@ class DRA(StatefulController):
             s.y_past[tick % (d + 1)] = y
             res.advance(s.v_t, res.drive(s.v_t, inputs, out=self._h), out=s.v_t)
             phi = self._features(s.v_t, inputs, self._phi)
-            self._signals = {"inverse_model": s.W @ phi,
-                             "learned_action": np.full(self.n_u, np.nan)}
+            self._last = (s.W @ phi, None)  # the signals, made when asked for
+            self._signals = {}
             if tick >= d:
                 applied = s.u_past[tick % d]
                 try:
@@ -310,7 +316,7 @@ class DRA(StatefulController):
                                  work=self._work)
                 except rls.NumericalFault as exc:
                     raise ControllerFault(f"DRA at tick {tick}: {exc}") from exc
-                self._signals["learned_action"] = applied.copy()
+                self._last = (self._last[0], applied.copy())
         inputs = self._inputs_of(y, r)
         res.advance(s.v_c, res.drive(s.v_c, inputs, out=self._h), out=s.v_c)
         u = self._emit(self.W @ self._features(s.v_c, inputs, self._phi), tick)
@@ -324,6 +330,10 @@ class DRA(StatefulController):
         """Internal signals of the last tick: ``inverse_model`` (``W v_t`` before the RLS step,
         the estimate of ``u[k - delta]``) and ``learned_action`` (the applied ``u[k - delta]``
         it was trained on; NaN before ``k = delta``)."""
+        if self._last is not None and not self._signals:
+            inverse_model, learned = self._last
+            self._signals = {"inverse_model": inverse_model, "learned_action": (
+                np.full(self.n_u, np.nan) if learned is None else learned)}
         return self._signals
 
     def frozen(self) -> DRA:
