@@ -6,9 +6,12 @@ same ticks by ``simulate`` and by ``input_output_response`` of ``closed_loop(pla
 process with one BLAS thread, alternated.  The trajectories are checked equal (to 1e-10, as
 ``tests/test_iosystem.py`` does), and the profile of one python-control run is split into
 python-control's own code, the adapters (``ideomotor_ctrl/iosys``) and the controller's
-``step``, to say where the time goes.
+``step``, to say where the time goes, with the number of ``step`` runs a tick (1: the adapter
+plans each tick once).  simulate's own share: the same loop with a constant action in place of
+the IDRNN, against the IDRNN's loop (the part of simulate's tick spent outside the controller).
 
-Printed: ratios only (python-control / simulate; shares of the python-control run).
+Printed: ratios only (python-control / simulate; shares of the python-control run; steps a
+tick; constant-action loop / IDRNN loop).
 
 Run: ``python benchmarks/bench_iosys.py [--ticks 500] [--repeats 3]``
 """
@@ -52,8 +55,36 @@ def time_iosys(ticks: int) -> tuple[float, object]:
     return time.process_time() - t0, resp
 
 
-def shares(ticks: int) -> dict[str, float]:
-    """Shares of one ``input_output_response`` run's time (cumulative, by where it runs)."""
+class Constant:
+    """A controller that always answers the same action: simulate's loop alone."""
+
+    n_y = n_u = 1
+    preview = 0
+
+    def __init__(self):
+        self.u = np.zeros(1)
+
+    def step(self, y, r):
+        return self.u
+
+
+def loop_share(ticks: int, repeats: int = 3) -> float:
+    """simulate with a constant action / simulate with the IDRNN, same plant and reference
+    (best of ``repeats`` each, process time)."""
+    best = {"constant": np.inf, "idrnn": np.inf}
+    for _ in range(repeats):
+        for name in best:
+            plant = ic.plants.make("rnn-oscillatory", seed=3)
+            ctrl = Constant() if name == "constant" else ic.IDRNN(seed=0)
+            t0 = time.process_time()
+            ic.simulate(plant, ctrl, REF, steps=ticks)
+            best[name] = min(best[name], time.process_time() - t0)
+    return best["constant"] / best["idrnn"]
+
+
+def shares(ticks: int) -> tuple[dict[str, float], float]:
+    """Shares of one ``input_output_response`` run's time (cumulative, by where it runs), and
+    the IDRNN's ``step`` runs a tick in it."""
     _, _, loop, T, R = _pair(ticks)
     prof = cProfile.Profile()
     prof.enable()
@@ -65,13 +96,14 @@ def shares(ticks: int) -> dict[str, float]:
     def own(pred) -> float:
         return sum(v[2] for k, v in stats.items() if pred(k[0], k[2])) / total
 
+    step = max((v for k, v in stats.items() if k[2] == "step" and "idrnn" in k[0]),
+               key=lambda v: v[3])
     return {
-        "IDRNN step (cumulative)": max(v[3] for k, v in stats.items()
-                                       if k[2] == "step" and "idrnn" in k[0]) / total,
+        "IDRNN step (cumulative)": step[3] / total,
         "adapters, own code (ideomotor_ctrl/iosys)": own(lambda f, n: "ideomotor_ctrl/iosys" in f),
         "python-control, own code": own(lambda f, n: "/control/" in f),
         "state vector copies (state.py)": own(lambda f, n: f.endswith("ideomotor_ctrl/state.py")),
-    }
+    }, step[1] / ticks
 
 
 def run(ticks: int = 500, repeats: int = 3) -> dict:
@@ -84,8 +116,10 @@ def run(ticks: int = 500, repeats: int = 3) -> dict:
             ratios.append(t_ios / t_sim)
         equal = bool(np.allclose(resp.outputs[1], sim.u[:, 0], rtol=0, atol=1e-10)
                      and np.allclose(resp.outputs[0], sim.y[:, 0], rtol=0, atol=1e-10))
+        parts, steps = shares(ticks)
         return {"ticks": ticks, "ratio": float(np.median(ratios)), "equal": equal,
-                "shares": shares(ticks)}
+                "shares": parts, "steps_per_tick": steps,
+                "loop_share": loop_share(ticks, repeats)}
 
 
 def main(argv=None) -> None:
@@ -98,6 +132,9 @@ def main(argv=None) -> None:
           f"simulate = {out['ratio']:.1f} (goal >= 20); trajectories equal: {out['equal']}")
     for name, share in out["shares"].items():
         print(f"  {name:45s} {share:6.1%} of the python-control run")
+    print(f"  IDRNN step runs a tick in the python-control run: {out['steps_per_tick']:.2f}")
+    print(f"  simulate with a constant action / with the IDRNN: {out['loop_share']:.3f} "
+          "(simulate's own share of its tick)")
 
 
 if __name__ == "__main__":

@@ -325,12 +325,12 @@ class PumpedTank(Plant):
         """Level in m at rest under the constant pump voltage ``u``."""
         return float((self.q_max * np.tanh(u / self.u_half) / self.c_out) ** 2)
 
-    def _rate(self, h, u, ops):
-        inflow = self.q_max * ops.tanh(u / self.u_half)
+    def _rate(self, h, inflow, ops):
         return (inflow - self.c_out * ops.sqrt(ops.fmax(h, 0.0))) / self.area
 
     def _dynamics(self, x, u, ops):
-        return rk4(lambda h, q: self._rate(h, q, ops), x, u, self.dt_s / self.substeps,
+        inflow = self.q_max * ops.tanh(u / self.u_half)  # the action is held over the tick
+        return rk4(lambda h, q: self._rate(h, q, ops), x, inflow, self.dt_s / self.substeps,
                    self.substeps, clip=lambda h: ops.fmax(h, 0.0))
 
     def _measure(self, x, ops):
