@@ -201,3 +201,57 @@ def test_simulate_runs_with_one_blas_thread_unless_told_otherwise():
     assert inside == {1} and after == {2}
     with pytest.raises(ValueError, match="blas_threads"):
         ic.simulate(plant, _BlasProbe(), 0.0, steps=3, blas_threads=0)
+
+
+class Shown:
+    """A user's plant: ``x[k+1] = x[k] + step``, showing ``x[0]`` as ``kind`` makes it."""
+
+    dt, name, time_varying = True, "shown", False
+    n_y = n_u = 1
+
+    def __init__(self, x0, step, kind=np.asarray, n_u=1):
+        self.x0, self.step, self.kind = np.asarray(x0, float), step, kind
+        self.n_x, self.n_u = self.x0.size, n_u
+        self.scaling = ic.plants.Scaling.identity(1, n_u)
+
+    def output(self, x):
+        return self.kind([x[0]])
+
+    def update(self, x, u):
+        return x + self.step
+
+    def saturate(self, u):
+        return u
+
+
+@pytest.mark.parametrize("step, status, tick", [
+    ([0.0, np.nan], "invalid-measurement", 1),  # a NaN state the output does not show
+    ([0.0, np.inf], "invalid-measurement", 1),
+    ([0.0, 0.0], "finished", 6),  # finite states whose sum of squares overflows
+    ([4e5, 0.0], "diverged", 3),  # |y| = 1.2e6 > 1e6 at tick 3
+])
+def test_the_fast_measurement_tests_end_a_run_exactly_where_numpys_do(step, status, tick):
+    plant = Shown([0.0, 1e200], np.array(step))
+    run = ic.simulate(plant, Echo(), 0.0, steps=6, record_states=True)
+    assert (run.status, run.end_tick) == (status, tick)
+    assert np.isfinite(run.y).all() and len(run.x) == tick
+
+
+@pytest.mark.parametrize("kind", [list, lambda v: np.asarray(v, np.float32),
+                                  lambda v: np.asarray(v).reshape(1, 1)])
+def test_measurements_of_other_kinds_take_the_exact_tests(kind):
+    plant = Shown([0.0], np.array([3e5]), kind=kind)
+    run = ic.simulate(plant, Echo(gain=0.0), 0.0, steps=10)
+    assert (run.status, run.end_tick) == ("diverged", 4)
+    np.testing.assert_array_equal(run.y[:, 0], [0.0, 3e5, 6e5, 9e5])
+
+
+def test_a_huge_but_finite_action_is_not_a_fault():
+    class Huge(Echo):
+        def step(self, y, r):
+            return np.array([1e308, 1e308])  # their sum overflows: the exact test decides
+
+    run = ic.simulate(Shown([0.0], np.array([0.0]), n_u=2), Huge(), 0.0, steps=3)
+    assert run.status == "finished" and (run.u == 1e308).all()
+    run = ic.simulate(Shown([0.0], np.array([0.0]), n_u=2), Huge(), 0.0, steps=3, scaled=False)
+    assert run.status == "finished"
