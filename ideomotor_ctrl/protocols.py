@@ -120,13 +120,15 @@ def step_differences(plant, *, window: int, step: float = 0.1):
         yield moves
 
 
-def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
+def measured_dead_time(plant, *, window: int = 200, step: float = 0.1,
+                       differences: list | None = None) -> int:
     """The longest dead time ``plant`` shows open loop over its action range
     (:func:`step_differences`): the ticks before an output first moves when an action is
     ``step`` higher.  An output has moved once its change exceeds :data:`MOVED` of its largest
     change over ``window`` ticks (round-off is no movement); the quickest action and output
     count (a plant with one output that moves at once shows none), and a response that never
-    shows gives 0.
+    shows gives 0.  ``differences``: :func:`step_differences` of this ``window`` and ``step``,
+    when the caller has them.
 
     Examples
     --------
@@ -135,7 +137,9 @@ def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
     [0, 12]
     """
     longest = 0
-    for moves in step_differences(plant, window=window, step=step):
+    if differences is None:
+        differences = list(step_differences(plant, window=window, step=step))
+    for moves in differences:
         first = np.full((plant.n_y, plant.n_u), window + 1)  # ticks to the first move
         for j, d in enumerate(np.abs(m) for m in moves):
             for i in range(plant.n_y):
@@ -149,7 +153,8 @@ def measured_dead_time(plant, *, window: int = 200, step: float = 0.1) -> int:
     return longest
 
 
-def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1) -> float:
+def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1,
+                differences: list | None = None) -> float:
     """How much of its early response ``plant`` shows in the first tick: the change of the
     output one tick after an action is ``step`` higher, over its largest change in the first
     ``horizon`` ticks (:func:`step_differences`).
@@ -159,6 +164,9 @@ def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1) -> float:
     sampled finely the step response's samples grow as ``k^r``, ``r`` the relative degree, so
     the ratio is near ``1 / horizon`` or above for ``r = 1`` and near ``1 / horizon^2`` for
     ``r = 2``; a dead time gives 0 and a plant that never moves in ``horizon`` ticks ``nan``.
+    ``differences``: :func:`step_differences` of this ``step`` over ``horizon`` ticks or more,
+    when the caller has them (a longer run skips a level where the plant raises after
+    ``horizon`` ticks).
 
     Examples
     --------
@@ -168,9 +176,11 @@ def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1) -> float:
     [0.109, 0.012]
     """
     quickest = []
-    for moves in step_differences(plant, window=horizon, step=step):
+    if differences is None:
+        differences = list(step_differences(plant, window=horizon, step=step))
+    for moves in differences:
         with np.errstate(all="ignore"):
-            ratios = np.concatenate([np.abs(d[1]) / np.max(np.abs(d[1:]), axis=0)
+            ratios = np.concatenate([np.abs(d[1]) / np.max(np.abs(d[1:horizon + 1]), axis=0)
                                      for d in moves])
         ratios = ratios[np.isfinite(ratios)]
         if ratios.size:
@@ -184,7 +194,8 @@ def onset_ratio(plant, *, horizon: int = 10, step: float = 0.1) -> float:
 UNDERSHOOT = 0.1
 
 
-def inverse_response(plant, *, window: int = 200, step: float = 0.1) -> int:
+def inverse_response(plant, *, window: int = 200, step: float = 0.1,
+                     differences: list | None = None) -> int:
     """The ticks before ``plant``'s step response (:func:`step_differences`) takes the sign it
     settles at, where it first goes the wrong way by more than :data:`UNDERSHOOT` of its
     settled change (the undershoot of a non-minimum-phase zero), else 0.
@@ -192,6 +203,8 @@ def inverse_response(plant, *, window: int = 200, step: float = 0.1) -> int:
     Settled: the mean of the last 20 ticks, varying by at most 1 % of itself over them and at
     least 0.9 of the largest change.  The least over the levels of the action range and the
     action-output pairs counts (a plant that answers the right way somewhere shows none).
+    ``differences``: :func:`step_differences` of this ``window`` and ``step``, when the caller
+    has them.
 
     Examples
     --------
@@ -201,7 +214,9 @@ def inverse_response(plant, *, window: int = 200, step: float = 0.1) -> int:
     [13, 0]
     """
     least = None
-    for moves in step_differences(plant, window=window, step=step):
+    if differences is None:
+        differences = list(step_differences(plant, window=window, step=step))
+    for moves in differences:
         for d in moves:
             for y in d.T:
                 turn = _turning_tick(y)

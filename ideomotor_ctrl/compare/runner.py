@@ -35,6 +35,7 @@ Examples
 from __future__ import annotations
 
 import dataclasses
+import functools
 import importlib
 import platform
 import sys
@@ -79,7 +80,13 @@ def controller_settings(ctrl) -> dict:
 
 
 def versions() -> dict[str, str]:
-    """Python, platform, and the versions of the package and its dependencies."""
+    """Python, platform, and the versions of the package and its dependencies (read once a
+    process: reading the installed metadata took a third of a 60-tick run)."""
+    return dict(_versions())
+
+
+@functools.cache
+def _versions() -> dict[str, str]:
     out = {"python": sys.version.split()[0], "platform": platform.platform()}
     for name in VERSIONED:
         try:

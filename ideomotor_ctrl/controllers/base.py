@@ -46,6 +46,7 @@ from ..protocols import (
     onset_ratio,
     signal_counts,
     state_floats,
+    step_differences,
 )
 
 ADAPTER_NAMES = ("controller_iosystem", "plant_iosystem", "time_response")
@@ -397,6 +398,6 @@ def _version(name: str) -> str:
 __all__ = ["CHECKPOINT_FORMAT", "FORMS", "Checkpoint", "Controller", "ControllerFault",
            "IOSystemMixin", "StatefulController",
            "declared_dead_time", "inverse_response", "measured_dead_time", "normalised_limits",
-           "onset_ratio", "signal_counts",
+           "onset_ratio", "signal_counts", "step_differences",
            "state_floats",
            "warn_if_short_of_dead_time"]

@@ -18,6 +18,7 @@ from ..base import (
     measured_dead_time,
     normalised_limits,
     onset_ratio,
+    step_differences,
 )
 from .config import IDRNNConfig, identifying_params, preset_config, through_dead_time
 
@@ -69,8 +70,11 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     elif not dead and preset == "default" and not ({"delay", "dead_time"} & set(params)):
         # a transport delay, an inverse response or a slow onset, which Algorithm 2's
         # one-step inverse cannot see past: Algorithm 3 beyond it
-        shown = measured_dead_time(plant) or inverse_response(plant)
-        if shown or onset_ratio(plant) < SLOW_ONSET:
+        seen = list(step_differences(plant, window=200))  # one experiment, two readings
+        shown = (measured_dead_time(plant, differences=seen)
+                 or inverse_response(plant, differences=seen))
+        if shown or onset_ratio(plant) < SLOW_ONSET:  # its own 10 ticks (a plant may fall
+            # over in 200 ticks, and a level whose run raises is skipped)
             out["delay"] = shown + DEAD_TIME_MARGIN
     return out
 
