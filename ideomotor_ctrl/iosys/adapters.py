@@ -150,11 +150,11 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
 
     memo = _StepMemo(scratch, state)
 
-    def expect(y_shown) -> None:
-        # The measurement interconnect will deliver, ``y + 0`` (its connection sum turns a
-        # -0.0 into 0.0), in the units split gives.
-        memo.measured = split(np.concatenate([np.asarray(y_shown, float).reshape(-1) + 0.0,
-                                              np.zeros(n_ref)]))[0]
+    def expect(t, y_shown) -> None:
+        # The measurement interconnect will deliver at time ``t``, ``y + 0`` (its connection
+        # sum turns a -0.0 into 0.0), in the units split gives.
+        memo.measured = t, split(np.concatenate([np.asarray(y_shown, float).reshape(-1) + 0.0,
+                                                 np.zeros(n_ref)]))[0]
 
     def update(t, x, inp, params):
         return memo(x, *split(inp))[1]
@@ -163,7 +163,9 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
         if exact:
             y, r = split(inp)
             measured, memo.measured = memo.measured, None
-            u = memo(x, y if measured is None else measured, r)[0]
+            # only the plant's measurement of this very time (never one of an earlier tick,
+            # whatever order python-control evaluates the blocks in)
+            u = memo(x, measured[1] if measured is not None and measured[0] == t else y, r)[0]
         else:
             state.copy_from(x)
             u = np.asarray(pure(*split(inp)), dtype=float)
@@ -186,7 +188,8 @@ class _StepMemo:
     def __init__(self, scratch, state, size: int = 4):
         self.scratch, self.state, self.size = scratch, state, size
         self.entries: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
-        self.measured: np.ndarray | None = None  # the plant's measurement, for the next output
+        # the plant's measurement and its time, for the next output
+        self.measured: tuple[float, np.ndarray] | None = None
 
     def __call__(self, x, y, r) -> tuple[np.ndarray, np.ndarray]:
         x = np.asarray(x, dtype=float)

@@ -123,7 +123,7 @@ def _measure_into(psys, csys) -> None:
 
     def outfcn(t, x, u, params):
         y = shown(t, x, u, params)
-        expect(y)
+        expect(t, y)
         return y
 
     psys.outfcn = outfcn
