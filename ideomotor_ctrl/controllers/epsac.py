@@ -1,7 +1,8 @@
-"""The dead time of a model (structurally in CasADi, or by simulation) and EPSAC's prediction
-by simulation: the base and step responses of any model with numpy
-``update``/``output`` functions (a user's nonlinear python-control plant, an identified model),
-for :class:`~ideomotor_ctrl.controllers.nmpc.NEPSAC` where the model has no CasADi form.
+"""The dead time of a model (structurally in CasADi, or by simulation) and one iteration of
+:class:`~ideomotor_ctrl.controllers.nmpc.NEPSAC`: the prediction and its QP, on the model's
+CasADi form (:class:`CasadiStep`) or by simulation (:class:`SimulatedStep`: the base and step
+responses of any model with numpy ``update``/``output`` functions, a user's nonlinear
+python-control plant, where the model has no CasADi form).
 
 The original EPSAC scheme (De Keyser 2003, as docs/plants.rst section 5 reads it): the base
 response ``Y_base`` is the model's output under the base moves ``U_base``; the step responses
@@ -15,6 +16,11 @@ on a smooth one.
 A time-varying model (``time_varying``) is called with ``t = (k + j) dt`` at prediction step
 ``j`` of tick ``k``, as ``simulate`` calls the plant.
 
+On the CasADi form each piece is a CasADi Function built once and evaluated in place on numpy
+buffers (:class:`~ideomotor_ctrl.plants.casadi_form.Evaluator`); the QP's Hessian, a function
+of ``G`` alone, is evaluated again only when ``G`` changes (on a linear model without active
+clipping, never after the first tick).
+
 Examples
 --------
 >>> import ideomotor_ctrl as ic
@@ -25,9 +31,10 @@ Examples
 
 from __future__ import annotations
 
+import casadi as ca
 import numpy as np
 
-from ..plants.casadi_form import casadi_functions
+from ..plants.casadi_form import Evaluator, casadi_functions
 
 FD_STEP = 1e-6
 """Finite-difference step of the step responses, as a fraction of the action's scale."""
@@ -191,10 +198,121 @@ class SimulatedPrediction:
         return Y, G
 
 
+def rated_moves(du_max, Nu: int, qp_solver: str) -> np.ndarray:
+    """Indices of the moves whose rate constraint ``|u[k+i] - u[k+i-1]| <= du_max`` the QP
+    holds: all ``Nu * n_u``, or with ``daqp`` those of a finite ``du_max`` (a row whose bounds
+    are both infinite can never bind, and daqp's dual active-set iterations never read it: the
+    solution is the same bit for bit, measured; the other solvers' numbers would change).
+
+    Examples
+    --------
+    >>> rated_moves(np.array([np.inf, 0.1]), 2, "daqp").tolist()
+    [1, 3]
+    >>> rated_moves(np.array([np.inf]), 2, "qrqp").tolist()
+    [0, 1]
+    """
+    rated = np.tile(np.isfinite(np.asarray(du_max, dtype=float)), Nu)
+    return np.flatnonzero(rated if qp_solver == "daqp" else np.ones_like(rated))
+
+
+def move_qp(qp_solver: str, n_v: int, A) -> ca.Function:
+    """NEPSAC's bounded QP in ``dU`` (``casadi.conic`` of ``qp_solver``, dense Hessian) with
+    the constraint matrix ``A`` (the rows of the move matrix the QP holds, dense).
+
+    Examples
+    --------
+    >>> move_qp("daqp", 2, np.eye(2)[:1]).name_in()[:3]
+    ['h', 'g', 'a']
+    """
+    opts = {"error_on_fail": False}
+    if qp_solver == "qrqp":
+        opts |= {"print_iter": False, "print_header": False, "print_info": False}
+    elif qp_solver == "osqp":
+        opts |= {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10}}
+    elif qp_solver == "qpoases":
+        opts |= {"printLevel": "none"}
+    A = np.asarray(A, dtype=float)
+    a = ca.DM(A) if A.shape[0] else ca.DM(0, n_v)
+    return ca.conic("nepsac_qp", qp_solver, {"h": ca.Sparsity.dense(n_v, n_v),
+                                             "a": a.sparsity()}, opts)
+
+
+class CasadiStep:
+    """One NEPSAC linearisation and QP on a model's CasADi form: ``Y_base`` and ``G = dY/dU``
+    from CasADi's derivatives of ``rollout`` (the stacked outputs ``N1 .. N2``), then the
+    criterion and bounds of ``ctrl`` (a :class:`~ideomotor_ctrl.controllers.nmpc.NEPSAC`) and
+    ``qp`` (:func:`move_qp`, constraints the rows ``rated`` of the move matrix ``D``).
+
+    Calling it with ``(x, U, target, u_prev, t0)`` gives ``(Y_base, G, dU, ok)`` as
+    ``NEPSAC._call`` does (``t0`` unused: the CasADi form is time-invariant).
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> from ideomotor_ctrl.controllers.nmpc import NEPSAC
+    >>> ctrl = NEPSAC(ic.plants.make("linear-oscillator"), N2=10)
+    >>> Y, G, dU, ok = ctrl._step(np.zeros(2), np.zeros(3), np.ones(10), np.zeros(1))
+    >>> Y.shape, G.shape, dU.shape, ok
+    ((10,), (10, 3), (3,), True)
+    """
+
+    def __init__(self, rollout, ctrl, qp, D, rated):
+        nu, nv, n_out = ctrl.n_u, D.shape[0], (ctrl.N2 - ctrl.N1 + 1) * ctrl.n_y
+        x, U = ca.SX.sym("x", ctrl.n_x), ca.SX.sym("U", nv)
+        Y = rollout(x, U)
+        pred = ca.Function("nepsac_prediction", [x, U], [ca.densify(Y), ca.jacobian(Y, U)],
+                           {"cse": True})
+        self.pred = Evaluator(pred)
+        sp = pred.sparsity_out(1)
+        rows, cols = sp.get_triplet()
+        self.G_index = np.asarray(rows, dtype=int) * nv + np.asarray(cols, dtype=int)
+        self.n_v = nv
+        wy = np.tile(1.0 / ctrl._ys**2, ctrl.N2 - ctrl.N1 + 1)
+        wu = ctrl.lam * np.tile(1.0 / ctrl._us**2, ctrl.Nu)
+        self.qp = Evaluator(qp)
+        self.a = np.asarray(ca.DM(D[rated]).nonzeros()) if len(rated) else np.zeros(0)
+        self.qp_rest = [np.zeros(qp.nnz_in(i)) for i in range(7, qp.n_in())]  # x0 .. p: 0
+        Dm = ca.DM(D)
+        Um, Gm, Ym = ca.MX.sym("U", nv), ca.MX.sym("G", sp), ca.MX.sym("Y", n_out)
+        target, u_prev = ca.MX.sym("target", n_out), ca.MX.sym("u_prev", nu)
+        first = np.zeros((nv, nu))
+        first[:nu] = np.eye(nu)
+        mv = ca.mtimes(Dm, Um) - ca.mtimes(ca.DM(first), u_prev)
+        Gw = ca.mtimes(Gm.T, ca.diag(ca.DM(wy)))
+        DtWu = ca.DM(D.T * wu)
+        Hm = 2.0 * (ca.mtimes(Gw, Gm) + ca.DM(DtWu @ D))
+        Hm = Hm + 1e-10 * ca.fmax(ca.mmax(ca.diag(Hm)), 1e-300) * ca.DM.eye(nv)
+        self.hessian = Evaluator(ca.Function("nepsac_hessian", [Gm], [ca.densify(Hm)]),
+                                 memo=True)
+        g = 2.0 * (-ca.mtimes(Gw, target - Ym) + ca.mtimes(DtWu, mv))
+        lo, hi = np.tile(ctrl._lo, ctrl.Nu), np.tile(ctrl._hi, ctrl.Nu)
+        dmax = np.tile(ctrl.du_max, ctrl.Nu)
+        bounds = [(ca.DM(-dmax) - mv)[rated], (ca.DM(dmax) - mv)[rated], ca.DM(lo) - Um,
+                  ca.DM(hi) - Um]
+        self.gradient = Evaluator(ca.Function("nepsac_gradient", [Gm, Ym, Um, target, u_prev],
+                                              [ca.densify(e) for e in (g, *bounds)]))
+
+    def __call__(self, x, U, target, u_prev, t0: float = 0.0):
+        Y, G_nz = self.pred(x, U)
+        H = self.hessian(G_nz)[0]
+        g, lba, uba, lbx, ubx = self.gradient(G_nz, Y, U, target, u_prev)
+        try:
+            dU = self.qp(H, g, self.a, lba, uba, lbx, ubx, *self.qp_rest)[0]
+        except RuntimeError:  # an ill-posed QP (cannot happen with feasible bounds)
+            return None, None, None, False
+        if self.qp.status != 0:
+            return None, None, None, False
+        G = np.zeros((Y.size, self.n_v))
+        G.flat[self.G_index] = G_nz
+        ok = bool(self.qp.stats().get("success", True)) and bool(np.isfinite(dU).all())
+        return Y.copy(), G, dU.copy(), ok
+
+
 class SimulatedStep:
     """One NEPSAC linearisation and QP with :class:`SimulatedPrediction`: the criterion and
     bounds of ``ctrl`` (a :class:`~ideomotor_ctrl.controllers.nmpc.NEPSAC`) in numpy, solved
-    by its ``qp`` (a ``casadi.conic`` with the move matrix ``D``'s sparsity).
+    by its ``qp`` (a ``casadi.conic`` whose constraints are the rows ``rated`` of the move
+    matrix ``D``, all of them by default: ``NEPSAC._rated_moves``).
 
     Calling it with ``(x, U, target, u_prev, t0)`` gives ``(Y_base, G, dU, ok)`` as
     ``NEPSAC._call`` does.
@@ -204,12 +322,14 @@ class SimulatedStep:
     >>> import ideomotor_ctrl as ic
     >>> from ideomotor_ctrl.controllers.nmpc import NEPSAC
     >>> ctrl = NEPSAC(ic.plants.make("linear-oscillator"), N2=10, prediction="simulation")
-    >>> isinstance(ctrl._sim, SimulatedStep)
+    >>> isinstance(ctrl._step, SimulatedStep)
     True
     """
 
-    def __init__(self, model, ctrl, qp, D):
+    def __init__(self, model, ctrl, qp, D, rated=None):
         self.qp, self.D, self.n_u = qp, D, ctrl.n_u
+        self.rated = np.arange(D.shape[0]) if rated is None else np.asarray(rated, dtype=int)
+        self.A = D[self.rated]
         self.predict = SimulatedPrediction(model, ctrl.N1, ctrl.N2, ctrl.Nu, ctrl._lo, ctrl._hi)
         self.wy = np.tile(1.0 / ctrl._ys**2, ctrl.N2 - ctrl.N1 + 1)
         self.DtWu = D.T * (ctrl.lam * np.tile(1.0 / ctrl._us**2, ctrl.Nu))
@@ -228,8 +348,9 @@ class SimulatedStep:
         H = H + 1e-10 * max(float(np.max(np.diag(H))), 1e-300) * self.eye
         g = 2.0 * (-Gw @ (target - Y) + self.DtWu @ mv)
         try:
-            sol = self.qp(h=H, g=g, a=self.D, lbx=self.lo - U, ubx=self.hi - U,
-                          lba=-self.dmax - mv, uba=self.dmax - mv)
+            rated = self.rated
+            sol = self.qp(h=H, g=g, a=self.A, lbx=self.lo - U, ubx=self.hi - U,
+                          lba=-self.dmax[rated] - mv[rated], uba=self.dmax[rated] - mv[rated])
         except RuntimeError:
             return None, None, None, False
         dU = np.asarray(sol["x"]).ravel()
@@ -237,5 +358,5 @@ class SimulatedStep:
         return Y, G, dU, ok
 
 
-__all__ = ["FD_STEP", "SimulatedPrediction", "SimulatedStep", "dead_time", "model_time",
-           "simulated_dead_time"]
+__all__ = ["FD_STEP", "CasadiStep", "SimulatedPrediction", "SimulatedStep", "dead_time",
+           "model_time", "move_qp", "rated_moves", "simulated_dead_time"]

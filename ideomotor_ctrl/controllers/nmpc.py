@@ -65,7 +65,15 @@ from ..plants.casadi_form import casadi_functions
 from ..state import StateVector
 from ..validation import check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController
-from .epsac import SimulatedStep, dead_time, model_time, simulated_dead_time
+from .epsac import (
+    CasadiStep,
+    SimulatedStep,
+    dead_time,
+    model_time,
+    move_qp,
+    rated_moves,
+    simulated_dead_time,
+)
 
 QP_SOLVERS = ("daqp", "qrqp", "osqp", "qpoases", "proxqp")
 PREDICTIONS = ("auto", "casadi", "simulation")
@@ -256,57 +264,16 @@ class NEPSAC(StatefulController):
         return ca.vertcat(*ys)
 
     def _build(self) -> None:
-        """One CasADi function per NEPSAC iteration: prediction, Jacobian and the bounded QP
-        (by simulation: the QP alone, :meth:`_build_simulated`)."""
-        nu, nv = self.n_u, self.n_v
+        """The step of one NEPSAC iteration, built once: on the CasADi form
+        (:class:`.epsac.CasadiStep`) or by simulation (:class:`.epsac.SimulatedStep`), with
+        the bounded QP of ``qp_solver`` (:func:`.epsac.move_qp`)."""
+        D = np.eye(self.n_v) - np.eye(self.n_v, k=-self.n_u)  # U_i - U_{i-1}, U_{-1} = u_prev
+        rated = rated_moves(self.du_max, self.Nu, self.qp_solver)
+        qp = move_qp(self.qp_solver, self.n_v, D[rated])
         if self.simulated:
-            return self._build_simulated()
-        x = ca.SX.sym("x", self.n_x)
-        U = ca.SX.sym("U", nv)
-        Y = self._rollout(x, U)
-        self._pred = ca.Function("nepsac_prediction", [x, U], [Y, ca.jacobian(Y, U)],
-                                 {"cse": True})
-        D = np.eye(nv) - np.eye(nv, k=-nu)  # move i: U_i - U_{i-1} (U_{-1} = u_prev)
-        self._D = D
-        n_out = (self.N2 - self.N1 + 1) * self.n_y
-        wy = np.tile(1.0 / self._ys**2, self.N2 - self.N1 + 1)
-        wu = self.lam * np.tile(1.0 / self._us**2, self.Nu)
-        Dm = ca.DM(D)
-        qp = self._conic(Dm)
-        xm, Um = ca.MX.sym("x", self.n_x), ca.MX.sym("U", nv)
-        target, u_prev = ca.MX.sym("target", n_out), ca.MX.sym("u_prev", nu)
-        Ym, Gm = self._pred(xm, Um)
-        first = np.zeros((nv, nu))
-        first[:nu] = np.eye(nu)
-        mv = ca.mtimes(Dm, Um) - ca.mtimes(ca.DM(first), u_prev)
-        Gw = ca.mtimes(Gm.T, ca.diag(ca.DM(wy)))
-        DtWu = ca.DM(D.T * wu)
-        Hm = 2.0 * (ca.mtimes(Gw, Gm) + ca.DM(DtWu @ D))
-        Hm = Hm + 1e-10 * ca.fmax(ca.mmax(ca.diag(Hm)), 1e-300) * ca.DM.eye(nv)
-        g = 2.0 * (-ca.mtimes(Gw, target - Ym) + ca.mtimes(DtWu, mv))
-        lo, hi = np.tile(self._lo, self.Nu), np.tile(self._hi, self.Nu)
-        dlo, dhi = np.tile(-self.du_max, self.Nu), np.tile(self.du_max, self.Nu)
-        sol = qp(h=Hm, g=g, a=Dm, lbx=ca.DM(lo) - Um, ubx=ca.DM(hi) - Um,
-                 lba=ca.DM(dlo) - mv, uba=ca.DM(dhi) - mv)
-        self._iterate = ca.Function("nepsac_iteration", [xm, Um, target, u_prev],
-                                    [Ym, Gm, sol["x"]])
-
-    def _conic(self, Dm):
-        """The bounded QP in ``dU`` (``casadi.conic`` of ``qp_solver``)."""
-        opts = {"error_on_fail": False}
-        if self.qp_solver == "qrqp":
-            opts |= {"print_iter": False, "print_header": False, "print_info": False}
-        elif self.qp_solver == "osqp":
-            opts |= {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10}}
-        elif self.qp_solver == "qpoases":
-            opts |= {"printLevel": "none"}
-        return ca.conic("nepsac_qp", self.qp_solver,
-                        {"h": ca.Sparsity.dense(self.n_v, self.n_v), "a": Dm.sparsity()}, opts)
-
-    def _build_simulated(self) -> None:
-        """The QP with ``Y_base`` and ``G`` by simulation (:class:`.epsac.SimulatedStep`)."""
-        D = np.eye(self.n_v) - np.eye(self.n_v, k=-self.n_u)
-        self._sim = SimulatedStep(self.model, self, self._conic(ca.DM(D)), D)
+            self._step = SimulatedStep(self.model, self, qp, D, rated)
+        else:
+            self._step = CasadiStep(self._rollout, self, qp, D, rated)
 
     def _time(self) -> float:
         """The model's time at this tick (``ticks * dt``)."""
@@ -379,15 +346,7 @@ class NEPSAC(StatefulController):
 
     def _call(self, x, U, target, u_prev):
         """One linearisation and QP: ``(Y_base, G, dU, ok)``."""
-        if self.simulated:
-            return self._sim(x, U, target, u_prev, self._time())
-        try:
-            Y, G, dU = self._iterate(x, U, target, u_prev)
-        except RuntimeError:  # an ill-posed QP (cannot happen with feasible bounds)
-            return None, None, None, False
-        dU = dU.full().ravel()
-        ok = bool(self._iterate.stats().get("success", True)) and bool(np.isfinite(dU).all())
-        return Y.full().ravel(), G.full(), dU, ok
+        return self._step(x, U, target, u_prev, self._time())
 
     def _optimise(self, x, U, target, u_prev):
         """NEPSAC iterations from the warm start ``U``: ``(U, solver_ok, iterations, converged)``.

@@ -94,3 +94,73 @@ def _check_against_numpy(plant, F, H) -> None:
         if cas.shape != num.shape or not np.allclose(cas, num, rtol=1e-9, atol=1e-9):
             raise TypeError(f"plant {plant.name!r} has no CasADi form: its equations evaluate "
                             "differently on CasADi symbols (they are not written against ops)")
+
+
+class Evaluator:
+    """A CasADi Function evaluated in place on numpy arrays (``Function.buffer``): each input
+    and output is a preallocated vector of its nonzeros (column-major), so a call converts
+    nothing; the numbers are the Function's own.  With ``memo``, a call whose inputs equal the
+    last evaluated ones bit for bit returns the stored outputs without evaluating.
+
+    A copy (``copy.deepcopy``, pickling) gets its own buffers and an empty memo.
+
+    Parameters
+    ----------
+    fn : casadi.Function
+        The function.
+    memo : bool
+        Skip the evaluation when the inputs are those of the last one; default False.
+
+    Examples
+    --------
+    >>> x = ca.SX.sym("x", 2)
+    >>> f = Evaluator(ca.Function("f", [x], [2 * x, ca.sum1(x)]))
+    >>> [r.tolist() for r in f(np.array([1.0, 3.0]))], f.status
+    ([[2.0, 6.0], [4.0]], 0)
+    """
+
+    def __init__(self, fn: ca.Function, memo: bool = False):
+        self.fn, self.memo = fn, bool(memo)
+        self._setup()
+
+    def _setup(self) -> None:
+        fn = self.fn
+        self._buffer, self._eval = fn.buffer()
+        self.args = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
+        self.res = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
+        for i, a in enumerate(self.args):
+            self._buffer.set_arg(i, memoryview(a))
+        for i, r in enumerate(self.res):
+            self._buffer.set_res(i, memoryview(r))
+        self._fresh = False
+        self.status = 0
+
+    def __getstate__(self) -> dict:
+        return {"fn": self.fn, "memo": self.memo}
+
+    def __setstate__(self, state: dict) -> None:
+        self.fn, self.memo = state["fn"], state["memo"]
+        self._setup()
+
+    def __call__(self, *args) -> list[np.ndarray]:
+        """Evaluate at ``args`` (one per input: its nonzeros, any shape of that size); the
+        outputs' nonzeros, overwritten by the next call.  ``status`` is the evaluation's
+        return flag (nonzero: it failed)."""
+        same = self.memo and self._fresh
+        for a, v in zip(self.args, args, strict=True):
+            v = np.asarray(v, dtype=float).reshape(a.shape)
+            if same and not np.array_equal(a.view(np.int64), v.view(np.int64)):
+                same = False  # compared bit for bit (a NaN, a signed zero included)
+            a[...] = v
+        if not same:
+            self._eval()
+            self.status = self._buffer.ret()
+            self._fresh = self.memo and self.status == 0
+        return self.res
+
+    def stats(self) -> dict:
+        """The last evaluation's statistics (``Function.stats`` of its memory)."""
+        return self._buffer.stats()
+
+
+__all__ = ["CASADI", "Evaluator", "casadi_functions"]
