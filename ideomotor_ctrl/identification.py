@@ -173,13 +173,16 @@ class NARXModel:
         self.orders = (na, nb, nk, degree)
         self.terms = _monomials(na + nb, degree)
         self.theta = np.asarray(theta, dtype=float).ravel()
+        self._theta = self.theta.tolist()
         if self.theta.size != len(self.terms):
             raise ValueError(f"theta has {self.theta.size} entries: orders {self.orders} need "
                              f"{len(self.terms)}")
         self.centre, self.spread = np.asarray(centre, float), np.asarray(spread, float)
+        self._norm = tuple(float(v) for v in (*self.centre, *self.spread))  # cy, cu, sy, su
         self.n_past = nk + nb - 2
         self.x0 = np.zeros(na + self.n_past)
         self.u_min, self.u_max = np.array([u_min], float), np.array([u_max], float)
+        self._clipped = bool(np.isfinite(self.u_min).any() or np.isfinite(self.u_max).any())
         self.scaling = UnitScaling() if scaling is None else scaling
         self.dt, self.name = dt, name
         self.n_u = self.n_y = 1
@@ -195,7 +198,7 @@ class NARXModel:
     def _regressors(self, x, u):
         """``phi`` scaled, as a list of scalars (numpy floats or CasADi symbols)."""
         na, nb, nk, _ = self.orders
-        (cy, cu), (sy, su) = (float(v) for v in self.centre), (float(v) for v in self.spread)
+        cy, cu, sy, su = self._norm
         ys = [(x[i] - cy) / sy for i in range(na)]
         us = []
         for lag in range(nk - 1, nk + nb - 1):
@@ -212,18 +215,18 @@ class NARXModel:
             inside = [ops.fmin(ops.fmax(p, lo), hi) for p, lo, hi in zip(phi, low, high,
                                                                           strict=True)]
         total = 0.0
-        for coef, term in zip(self.theta.tolist(), self.terms, strict=True):
+        for coef, term in zip(self._theta, self.terms, strict=True):
             value = coef
             factors = phi if len(term) == 1 else inside
             for i in term:
                 value = value * factors[i]
             total = total + value
-        return float(self.centre[0]) + float(self.spread[0]) * total
+        return self._norm[0] + self._norm[2] * total
 
     def update(self, x, u, ops=NUMPY, t: float = 0.0):
         """Next state from ``x[k]`` and ``u[k]`` (clipped to the limits)."""
         na = self.orders[0]
-        if np.isfinite(self.u_min).any() or np.isfinite(self.u_max).any():
+        if self._clipped:
             u = ops.clip(u, self.u_min, self.u_max)
         parts = [self.predict_next(x, u, ops)]
         parts += [x[i] for i in range(na - 1)]

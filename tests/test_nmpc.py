@@ -381,3 +381,87 @@ def test_a_time_varying_model_is_predicted_by_simulation_with_its_time():
     run = ic.simulate(plant, ctrl, 0.5, steps=1200)
     assert ctrl.simulated and run.finished
     assert np.max(np.abs(run.y[900:, 0] - 0.5)) < 1e-3
+
+
+def _one_function_iteration(ctrl):
+    """The iteration as one CasADi Function (prediction, Jacobian, criterion and QP with every
+    move row): the formulation the buffered, split step must reproduce bit for bit."""
+    import casadi as ca
+
+    nu, nv, n_out = ctrl.n_u, ctrl.n_v, (ctrl.N2 - ctrl.N1 + 1) * ctrl.n_y
+    x, U = ca.SX.sym("x", ctrl.n_x), ca.SX.sym("U", nv)
+    Y = ctrl._rollout(x, U)
+    pred = ca.Function("p", [x, U], [Y, ca.jacobian(Y, U)], {"cse": True})
+    D = np.eye(nv) - np.eye(nv, k=-nu)
+    Dm = ca.DM(D)
+    qp = ca.conic("q", "daqp", {"h": ca.Sparsity.dense(nv, nv), "a": Dm.sparsity()},
+                  {"error_on_fail": False})
+    xm, Um = ca.MX.sym("x", ctrl.n_x), ca.MX.sym("U", nv)
+    target, u_prev = ca.MX.sym("t", n_out), ca.MX.sym("u", nu)
+    Ym, Gm = pred(xm, Um)
+    first = np.zeros((nv, nu))
+    first[:nu] = np.eye(nu)
+    mv = ca.mtimes(Dm, Um) - ca.mtimes(ca.DM(first), u_prev)
+    Gw = ca.mtimes(Gm.T, ca.diag(ca.DM(np.tile(1.0 / ctrl._ys**2, ctrl.N2 - ctrl.N1 + 1))))
+    DtWu = ca.DM(D.T * (ctrl.lam * np.tile(1.0 / ctrl._us**2, ctrl.Nu)))
+    Hm = 2.0 * (ca.mtimes(Gw, Gm) + ca.DM(DtWu @ D))
+    Hm = Hm + 1e-10 * ca.fmax(ca.mmax(ca.diag(Hm)), 1e-300) * ca.DM.eye(nv)
+    g = 2.0 * (-ca.mtimes(Gw, target - Ym) + ca.mtimes(DtWu, mv))
+    lo, hi = np.tile(ctrl._lo, ctrl.Nu), np.tile(ctrl._hi, ctrl.Nu)
+    dmax = np.tile(ctrl.du_max, ctrl.Nu)
+    sol = qp(h=Hm, g=g, a=Dm, lbx=ca.DM(lo) - Um, ubx=ca.DM(hi) - Um,
+             lba=ca.DM(-dmax) - mv, uba=ca.DM(dmax) - mv)
+    return ca.Function("it", [xm, Um, target, u_prev], [Ym, Gm, sol["x"]])
+
+
+@pytest.mark.parametrize(("name", "kw"), [
+    ("rnn-oscillatory", {"N2": 12, "Nu": 4, "u_min": -0.4, "u_max": 0.4}),  # G moves
+    ("linear-oscillator", {"N2": 40, "Nu": 40, "lam": 1.0}),  # G fixed: the Hessian reused
+])
+def test_the_split_buffered_step_is_the_one_function_iteration_bit_for_bit(name, kw):
+    plant = ic.plants.make(name, seed=2)
+    ctrl = NEPSAC(model=plant, **kw)
+    ref = _one_function_iteration(ctrl)
+    rng = np.random.default_rng(0)
+    n_out = ctrl.N2 - ctrl.N1 + 1
+    cases = [(rng.normal(size=ctrl.n_x), rng.uniform(-0.5, 0.5, ctrl.n_v),
+              rng.normal(size=n_out), rng.normal(size=1)) for _ in range(4)]
+    for x, U, target, u_prev in cases + cases[:2]:  # a repeated G after another one
+        Y, G, dU, ok = ctrl._step(x, U, target, u_prev)
+        Y0, G0, dU0 = (np.asarray(v) for v in ref(x, U, target, u_prev))
+        assert ok
+        np.testing.assert_array_equal(Y, Y0.ravel())
+        np.testing.assert_array_equal(G, G0)
+        np.testing.assert_array_equal(dU, dU0.ravel())
+
+
+def test_daqp_reads_no_move_row_whose_bounds_are_infinite():
+    """The ground for rated_moves: daqp's solution is the same bit for bit with the rows of
+    infinite bounds left out, limits active or not."""
+    import casadi as ca
+
+    from ideomotor_ctrl.controllers.epsac import move_qp, rated_moves
+
+    nv = 8
+    D = np.eye(nv) - np.eye(nv, k=-1)
+    every, none = move_qp("daqp", nv, D), move_qp("daqp", nv, D[[]])
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        M = rng.normal(size=(nv, nv))
+        H, g, bound = M.T @ M + 0.1 * np.eye(nv), 5 * rng.normal(size=nv), rng.uniform(0.05, 1)
+        a = every(h=H, g=g, a=D, lbx=-bound, ubx=bound, lba=-np.inf, uba=np.inf)["x"]
+        b = none(h=H, g=g, lbx=-bound, ubx=bound)["x"]
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    assert rated_moves(np.array([np.inf]), nv, "daqp").size == 0
+    assert isinstance(none, ca.Function)
+
+
+def test_a_copy_steps_as_the_original_on_buffers_of_its_own():
+    import copy
+
+    ctrl = NEPSAC(model=ic.plants.make("rnn-converging", seed=1), N2=15)
+    ctrl.step([0.2], [0.5])
+    twin = copy.deepcopy(ctrl)
+    assert twin._step.pred.args[0] is not ctrl._step.pred.args[0]
+    for y in (0.3, 0.1, -0.2):
+        np.testing.assert_array_equal(twin.step([y], [0.5]), ctrl.step([y], [0.5]))

@@ -243,8 +243,12 @@ class CasadiStep:
     criterion and bounds of ``ctrl`` (a :class:`~ideomotor_ctrl.controllers.nmpc.NEPSAC`) and
     ``qp`` (:func:`move_qp`, constraints the rows ``rated`` of the move matrix ``D``).
 
-    Calling it with ``(x, U, target, u_prev, t0)`` gives ``(Y_base, G, dU, ok)`` as
-    ``NEPSAC._call`` does (``t0`` unused: the CasADi form is time-invariant).
+    Four CasADi Functions built once, each reading the one before where it lies (numpy
+    buffers, :class:`~ideomotor_ctrl.plants.casadi_form.Evaluator`): the prediction, the
+    Hessian (with ``G' W_y``; evaluated again only when ``G`` changes bit for bit), the
+    gradient and bounds, and the QP.  Calling it with ``(x, U, target, u_prev, t0)`` gives
+    ``(Y_base, G, dU, ok)`` as ``NEPSAC._call`` does (``t0`` unused: the form is
+    time-invariant).
 
     Examples
     --------
@@ -262,49 +266,78 @@ class CasadiStep:
         Y = rollout(x, U)
         pred = ca.Function("nepsac_prediction", [x, U], [ca.densify(Y), ca.jacobian(Y, U)],
                            {"cse": True})
-        self.pred = Evaluator(pred)
         sp = pred.sparsity_out(1)
         rows, cols = sp.get_triplet()
         self.G_index = np.asarray(rows, dtype=int) * nv + np.asarray(cols, dtype=int)
         self.n_v = nv
         wy = np.tile(1.0 / ctrl._ys**2, ctrl.N2 - ctrl.N1 + 1)
         wu = ctrl.lam * np.tile(1.0 / ctrl._us**2, ctrl.Nu)
-        self.qp = Evaluator(qp)
-        self.a = np.asarray(ca.DM(D[rated]).nonzeros()) if len(rated) else np.zeros(0)
-        self.qp_rest = [np.zeros(qp.nnz_in(i)) for i in range(7, qp.n_in())]  # x0 .. p: 0
         Dm = ca.DM(D)
         Um, Gm, Ym = ca.MX.sym("U", nv), ca.MX.sym("G", sp), ca.MX.sym("Y", n_out)
         target, u_prev = ca.MX.sym("target", n_out), ca.MX.sym("u_prev", nu)
         first = np.zeros((nv, nu))
         first[:nu] = np.eye(nu)
-        mv = ca.mtimes(Dm, Um) - ca.mtimes(ca.DM(first), u_prev)
+        # the move products over the nonzeros alone: the same sums in the same order (a
+        # product 0 * v of a finite v adds nothing, and a sum started at +0 stays +0)
+        mv = ca.mtimes(ca.sparsify(Dm), Um) - ca.mtimes(ca.sparsify(ca.DM(first)), u_prev)
         Gw = ca.mtimes(Gm.T, ca.diag(ca.DM(wy)))
         DtWu = ca.DM(D.T * wu)
         Hm = 2.0 * (ca.mtimes(Gw, Gm) + ca.DM(DtWu @ D))
         Hm = Hm + 1e-10 * ca.fmax(ca.mmax(ca.diag(Hm)), 1e-300) * ca.DM.eye(nv)
-        self.hessian = Evaluator(ca.Function("nepsac_hessian", [Gm], [ca.densify(Hm)]),
-                                 memo=True)
-        g = 2.0 * (-ca.mtimes(Gw, target - Ym) + ca.mtimes(DtWu, mv))
+        hessian = ca.Function("nepsac_hessian", [Gm], [ca.densify(Hm), Gw])
+        Gw = ca.MX.sym("Gw", Gw.sparsity())
+        g = 2.0 * (-ca.mtimes(Gw, target - Ym) + ca.mtimes(ca.sparsify(DtWu), mv))
         lo, hi = np.tile(ctrl._lo, ctrl.Nu), np.tile(ctrl._hi, ctrl.Nu)
         dmax = np.tile(ctrl.du_max, ctrl.Nu)
         bounds = [(ca.DM(-dmax) - mv)[rated], (ca.DM(dmax) - mv)[rated], ca.DM(lo) - Um,
                   ca.DM(hi) - Um]
-        self.gradient = Evaluator(ca.Function("nepsac_gradient", [Gm, Ym, Um, target, u_prev],
-                                              [ca.densify(e) for e in (g, *bounds)]))
+        gradient = ca.Function("nepsac_gradient", [Gw, Ym, Um, target, u_prev],
+                               [ca.densify(e) for e in (g, *bounds)])
+        a = np.asarray(ca.DM(D[rated]).nonzeros()) if len(rated) else np.zeros(0)
+        self._functions = (pred, hessian, gradient, qp, a)
+        self._wire()
+
+    def _wire(self) -> None:
+        """The buffers: each Function reads its inputs where the one before wrote them."""
+        pred, hessian, gradient, qp, a = self._functions
+        self.pred = Evaluator(pred)
+        self.hessian = Evaluator(hessian)
+        self.gradient = Evaluator(gradient, {0: self.hessian.res[1], 1: self.pred.res[0],
+                                             2: self.pred.args[1]})
+        H, (g, lba, uba, lbx, ubx) = self.hessian.res[0], self.gradient.res
+        self.qp = Evaluator(qp, {0: H, 1: g, 2: np.array(a, dtype=float), 3: lba, 4: uba,
+                                 5: lbx, 6: ubx})  # x0, lam_x0, lam_a0, q, p: zeros
+        self._hessian_fresh = False
+
+    def __getstate__(self) -> dict:
+        return {"G_index": self.G_index, "n_v": self.n_v, "_functions": self._functions}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._wire()
 
     def __call__(self, x, U, target, u_prev, t0: float = 0.0):
-        Y, G_nz = self.pred(x, U)
-        H = self.hessian(G_nz)[0]
-        g, lba, uba, lbx, ubx = self.gradient(G_nz, Y, U, target, u_prev)
+        pred, hessian, gradient, qp = self.pred, self.hessian, self.gradient, self.qp
+        pred.args[0][...] = x
+        pred.args[1][...] = U
+        Y, G_nz = pred.evaluate()
+        G_last = hessian.args[0]
+        if not (self._hessian_fresh and (G_last.view(np.int64) == G_nz.view(np.int64)).all()):
+            G_last[...] = G_nz  # G changed (compared bit for bit): the Hessian again
+            hessian.evaluate()
+            self._hessian_fresh = hessian.status == 0
+        gradient.args[3][...] = target
+        gradient.args[4][...] = u_prev
+        gradient.evaluate()
         try:
-            dU = self.qp(H, g, self.a, lba, uba, lbx, ubx, *self.qp_rest)[0]
+            dU = qp.evaluate()[0]
         except RuntimeError:  # an ill-posed QP (cannot happen with feasible bounds)
             return None, None, None, False
-        if self.qp.status != 0:
-            return None, None, None, False
+        if pred.status or hessian.status or gradient.status or qp.status:
+            return None, None, None, False  # an evaluation failed (as the call raising)
         G = np.zeros((Y.size, self.n_v))
-        G.flat[self.G_index] = G_nz
-        ok = bool(self.qp.stats().get("success", True)) and bool(np.isfinite(dU).all())
+        G.ravel()[self.G_index] = G_nz
+        ok = bool(qp.stats().get("success", True)) and bool(np.isfinite(dU).all())
         return Y.copy(), G, dU.copy(), ok
 
 

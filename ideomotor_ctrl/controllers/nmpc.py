@@ -214,6 +214,9 @@ class NEPSAC(StatefulController):
         self._hi = np.where(np.isfinite(self.u_max), self.u_max - margin, np.inf)
         self._hi = np.maximum(self._hi, self._lo)
         self.n_v = self.Nu * self.n_u
+        self._us_moves = np.tile(self._us, self.Nu)  # the action scale of each free move
+        self._horizon = np.arange(self.N1, self.N2 + 1)  # j = N1 .. N2
+        self._ahead_index = np.minimum(self._horizon, max(self.preview, 1)) - 1
         self._build()
         layout = {"x_model": (self.n_x,), "u_prev": (self.n_u,), "U": (self.Nu, self.n_u),
                   "n_f": (self.n_y,), "started": (), "ticks": (), "failures": (),
@@ -336,9 +339,9 @@ class NEPSAC(StatefulController):
     def _reference(self, y, r, ahead) -> np.ndarray:
         """``R[k + j]``, ``j = N1 .. N2`` (stacked): ``r`` held, or the look-ahead's
         ``r[k + min(j, p)]``, approached from ``y[k]`` with ``ref_filter``."""
-        j = np.arange(self.N1, self.N2 + 1)[:, None]
+        j = self._horizon[:, None]
         R = (np.broadcast_to(r, (j.size, self.n_y)) if ahead is None
-             else ahead[np.minimum(j[:, 0], self.preview) - 1])
+             else ahead[self._ahead_index])
         if self.ref_filter == 0.0:
             return np.ravel(R)
         a = self.ref_filter ** j
@@ -361,7 +364,7 @@ class NEPSAC(StatefulController):
         while True:
             U = U + dU
             its += 1
-            if np.max(np.abs(dU).reshape(self.Nu, self.n_u) / self._us) <= self.tol:
+            if np.max(np.abs(dU) / self._us_moves) <= self.tol:
                 return U, True, its, True
             if its >= self.max_iter:
                 return U, True, its, False
@@ -386,7 +389,8 @@ class NEPSAC(StatefulController):
         r_phys = sc.physical_y(r)
         x = s.x_model.copy()
         u_prev = s.u_prev.copy()
-        n = y_phys - np.asarray(self.model.output(x, **self._time_kw()), dtype=float).ravel()
+        prediction = np.asarray(self.model.output(x, **self._time_kw()), dtype=float).ravel()
+        n = y_phys - prediction
         started = s.get("started") > 0
         n_f = self.noise_filter * s.n_f + (1 - self.noise_filter) * n if started else n
         ahead = self._ahead(r_phys)
@@ -397,7 +401,8 @@ class NEPSAC(StatefulController):
         u = U[: self.n_u].copy() if ok else u_prev.copy()
         if not np.isfinite(u).all():
             u, ok = u_prev.copy(), False
-        result = (u, U.reshape(self.Nu, self.n_u), n_f, n, ok, iters, converged, ahead)
+        result = (u, U.reshape(self.Nu, self.n_u), n_f, n, ok, iters, converged, ahead,
+                  prediction)
         if len(self._cache) >= 4:
             self._cache.pop(next(iter(self._cache)))
         self._cache[key] = result
@@ -419,13 +424,11 @@ class NEPSAC(StatefulController):
     def step(self, y, r) -> np.ndarray:
         """One tick: solve (or reuse the cached solution), advance the model, return ``u[k]``."""
         y, r = self._inputs(y, r, self.n_y)
-        u, U, n_f, n, ok, iters, converged, ahead = self._solve(y, r)
+        u, U, n_f, n, ok, iters, converged, ahead, prediction = self._solve(y, r)
         s = self.state
         if ahead is not None:
             s.r_ahead[...] = ahead
-        timed = self._time_kw()
-        prediction = np.asarray(self.model.output(s.x_model, **timed), dtype=float).ravel()
-        s.x_model[...] = self.model.update(s.x_model.copy(), u, **timed)
+        s.x_model[...] = self.model.update(s.x_model.copy(), u, **self._time_kw())
         s.u_prev[...] = u
         s.U[...] = U if ok else u
         s.n_f[...] = n_f

@@ -98,18 +98,18 @@ def _check_against_numpy(plant, F, H) -> None:
 
 class Evaluator:
     """A CasADi Function evaluated in place on numpy arrays (``Function.buffer``): each input
-    and output is a preallocated vector of its nonzeros (column-major), so a call converts
-    nothing; the numbers are the Function's own.  With ``memo``, a call whose inputs equal the
-    last evaluated ones bit for bit returns the stored outputs without evaluating.
+    and output is a preallocated vector of its nonzeros (column-major), so an evaluation
+    converts nothing; the numbers are the Function's own.  An input may be given an array of
+    the caller's (another Evaluator's output, say), read where it lies.
 
-    A copy (``copy.deepcopy``, pickling) gets its own buffers and an empty memo.
+    A copy (``copy.deepcopy``, pickling) gets buffers of its own.
 
     Parameters
     ----------
     fn : casadi.Function
         The function.
-    memo : bool
-        Skip the evaluation when the inputs are those of the last one; default False.
+    args : dict of int to ndarray, optional
+        Input ``i`` read from the given float64 vector of its nonzeros (kept alive here).
 
     Examples
     --------
@@ -117,46 +117,51 @@ class Evaluator:
     >>> f = Evaluator(ca.Function("f", [x], [2 * x, ca.sum1(x)]))
     >>> [r.tolist() for r in f(np.array([1.0, 3.0]))], f.status
     ([[2.0, 6.0], [4.0]], 0)
+    >>> f.args[0][0] = 2.0  # set an input in place, then evaluate
+    >>> f.evaluate()[1].tolist()
+    [5.0]
     """
 
-    def __init__(self, fn: ca.Function, memo: bool = False):
-        self.fn, self.memo = fn, bool(memo)
-        self._setup()
+    def __init__(self, fn: ca.Function, args: dict | None = None):
+        self.fn = fn
+        self._setup(args or {})
 
-    def _setup(self) -> None:
+    def _setup(self, given: dict) -> None:
         fn = self.fn
         self._buffer, self._eval = fn.buffer()
-        self.args = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
+        self.args = [given[i] if i in given else np.zeros(fn.nnz_in(i))
+                     for i in range(fn.n_in())]
         self.res = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
         for i, a in enumerate(self.args):
+            if a.dtype != np.float64 or a.shape != (fn.nnz_in(i),) or not a.flags.c_contiguous:
+                raise ValueError(f"args[{i}] of {fn.name()!r} must be a contiguous float64 "
+                                 f"vector of {fn.nnz_in(i)} values, not {a.dtype} {a.shape}")
             self._buffer.set_arg(i, memoryview(a))
         for i, r in enumerate(self.res):
             self._buffer.set_res(i, memoryview(r))
-        self._fresh = False
         self.status = 0
 
     def __getstate__(self) -> dict:
-        return {"fn": self.fn, "memo": self.memo}
+        return {"fn": self.fn}
 
     def __setstate__(self, state: dict) -> None:
-        self.fn, self.memo = state["fn"], state["memo"]
-        self._setup()
+        self.fn = state["fn"]
+        self._setup({})
+
+    def evaluate(self) -> list[np.ndarray]:
+        """Evaluate at the inputs as they are; the outputs' nonzeros (overwritten by the next
+        evaluation).  ``status`` is the evaluation's return flag (nonzero: it failed)."""
+        self._eval()
+        self.status = self._buffer.ret()
+        return self.res
 
     def __call__(self, *args) -> list[np.ndarray]:
-        """Evaluate at ``args`` (one per input: its nonzeros, any shape of that size); the
-        outputs' nonzeros, overwritten by the next call.  ``status`` is the evaluation's
-        return flag (nonzero: it failed)."""
-        same = self.memo and self._fresh
+        """Set the inputs (one per input: its nonzeros, or anything that broadcasts to them;
+        ``None`` keeps an input as it is), then :meth:`evaluate`."""
         for a, v in zip(self.args, args, strict=True):
-            v = np.asarray(v, dtype=float).reshape(a.shape)
-            if same and not np.array_equal(a.view(np.int64), v.view(np.int64)):
-                same = False  # compared bit for bit (a NaN, a signed zero included)
-            a[...] = v
-        if not same:
-            self._eval()
-            self.status = self._buffer.ret()
-            self._fresh = self.memo and self.status == 0
-        return self.res
+            if v is not None:
+                a[...] = v
+        return self.evaluate()
 
     def stats(self) -> dict:
         """The last evaluation's statistics (``Function.stats`` of its memory)."""
