@@ -65,7 +65,15 @@ from ..plants.casadi_form import casadi_functions
 from ..state import StateVector
 from ..validation import check_choice, check_int, check_real
 from .base import ControllerFault, StatefulController
-from .epsac import SimulatedStep, dead_time, model_time, simulated_dead_time
+from .epsac import (
+    CasadiStep,
+    SimulatedStep,
+    dead_time,
+    model_time,
+    move_qp,
+    rated_moves,
+    simulated_dead_time,
+)
 
 QP_SOLVERS = ("daqp", "qrqp", "osqp", "qpoases", "proxqp")
 PREDICTIONS = ("auto", "casadi", "simulation")
@@ -206,6 +214,9 @@ class NEPSAC(StatefulController):
         self._hi = np.where(np.isfinite(self.u_max), self.u_max - margin, np.inf)
         self._hi = np.maximum(self._hi, self._lo)
         self.n_v = self.Nu * self.n_u
+        self._us_moves = np.tile(self._us, self.Nu)  # the action scale of each free move
+        self._horizon = np.arange(self.N1, self.N2 + 1)  # j = N1 .. N2
+        self._ahead_index = np.minimum(self._horizon, max(self.preview, 1)) - 1
         self._build()
         layout = {"x_model": (self.n_x,), "u_prev": (self.n_u,), "U": (self.Nu, self.n_u),
                   "n_f": (self.n_y,), "started": (), "ticks": (), "failures": (),
@@ -256,57 +267,16 @@ class NEPSAC(StatefulController):
         return ca.vertcat(*ys)
 
     def _build(self) -> None:
-        """One CasADi function per NEPSAC iteration: prediction, Jacobian and the bounded QP
-        (by simulation: the QP alone, :meth:`_build_simulated`)."""
-        nu, nv = self.n_u, self.n_v
+        """The step of one NEPSAC iteration, built once: on the CasADi form
+        (:class:`.epsac.CasadiStep`) or by simulation (:class:`.epsac.SimulatedStep`), with
+        the bounded QP of ``qp_solver`` (:func:`.epsac.move_qp`)."""
+        D = np.eye(self.n_v) - np.eye(self.n_v, k=-self.n_u)  # U_i - U_{i-1}, U_{-1} = u_prev
+        rated = rated_moves(self.du_max, self.Nu, self.qp_solver)
+        qp = move_qp(self.qp_solver, self.n_v, D[rated])
         if self.simulated:
-            return self._build_simulated()
-        x = ca.SX.sym("x", self.n_x)
-        U = ca.SX.sym("U", nv)
-        Y = self._rollout(x, U)
-        self._pred = ca.Function("nepsac_prediction", [x, U], [Y, ca.jacobian(Y, U)],
-                                 {"cse": True})
-        D = np.eye(nv) - np.eye(nv, k=-nu)  # move i: U_i - U_{i-1} (U_{-1} = u_prev)
-        self._D = D
-        n_out = (self.N2 - self.N1 + 1) * self.n_y
-        wy = np.tile(1.0 / self._ys**2, self.N2 - self.N1 + 1)
-        wu = self.lam * np.tile(1.0 / self._us**2, self.Nu)
-        Dm = ca.DM(D)
-        qp = self._conic(Dm)
-        xm, Um = ca.MX.sym("x", self.n_x), ca.MX.sym("U", nv)
-        target, u_prev = ca.MX.sym("target", n_out), ca.MX.sym("u_prev", nu)
-        Ym, Gm = self._pred(xm, Um)
-        first = np.zeros((nv, nu))
-        first[:nu] = np.eye(nu)
-        mv = ca.mtimes(Dm, Um) - ca.mtimes(ca.DM(first), u_prev)
-        Gw = ca.mtimes(Gm.T, ca.diag(ca.DM(wy)))
-        DtWu = ca.DM(D.T * wu)
-        Hm = 2.0 * (ca.mtimes(Gw, Gm) + ca.DM(DtWu @ D))
-        Hm = Hm + 1e-10 * ca.fmax(ca.mmax(ca.diag(Hm)), 1e-300) * ca.DM.eye(nv)
-        g = 2.0 * (-ca.mtimes(Gw, target - Ym) + ca.mtimes(DtWu, mv))
-        lo, hi = np.tile(self._lo, self.Nu), np.tile(self._hi, self.Nu)
-        dlo, dhi = np.tile(-self.du_max, self.Nu), np.tile(self.du_max, self.Nu)
-        sol = qp(h=Hm, g=g, a=Dm, lbx=ca.DM(lo) - Um, ubx=ca.DM(hi) - Um,
-                 lba=ca.DM(dlo) - mv, uba=ca.DM(dhi) - mv)
-        self._iterate = ca.Function("nepsac_iteration", [xm, Um, target, u_prev],
-                                    [Ym, Gm, sol["x"]])
-
-    def _conic(self, Dm):
-        """The bounded QP in ``dU`` (``casadi.conic`` of ``qp_solver``)."""
-        opts = {"error_on_fail": False}
-        if self.qp_solver == "qrqp":
-            opts |= {"print_iter": False, "print_header": False, "print_info": False}
-        elif self.qp_solver == "osqp":
-            opts |= {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10}}
-        elif self.qp_solver == "qpoases":
-            opts |= {"printLevel": "none"}
-        return ca.conic("nepsac_qp", self.qp_solver,
-                        {"h": ca.Sparsity.dense(self.n_v, self.n_v), "a": Dm.sparsity()}, opts)
-
-    def _build_simulated(self) -> None:
-        """The QP with ``Y_base`` and ``G`` by simulation (:class:`.epsac.SimulatedStep`)."""
-        D = np.eye(self.n_v) - np.eye(self.n_v, k=-self.n_u)
-        self._sim = SimulatedStep(self.model, self, self._conic(ca.DM(D)), D)
+            self._step = SimulatedStep(self.model, self, qp, D, rated)
+        else:
+            self._step = CasadiStep(self._rollout, self, qp, D, rated)
 
     def _time(self) -> float:
         """The model's time at this tick (``ticks * dt``)."""
@@ -369,9 +339,9 @@ class NEPSAC(StatefulController):
     def _reference(self, y, r, ahead) -> np.ndarray:
         """``R[k + j]``, ``j = N1 .. N2`` (stacked): ``r`` held, or the look-ahead's
         ``r[k + min(j, p)]``, approached from ``y[k]`` with ``ref_filter``."""
-        j = np.arange(self.N1, self.N2 + 1)[:, None]
+        j = self._horizon[:, None]
         R = (np.broadcast_to(r, (j.size, self.n_y)) if ahead is None
-             else ahead[np.minimum(j[:, 0], self.preview) - 1])
+             else ahead[self._ahead_index])
         if self.ref_filter == 0.0:
             return np.ravel(R)
         a = self.ref_filter ** j
@@ -379,15 +349,7 @@ class NEPSAC(StatefulController):
 
     def _call(self, x, U, target, u_prev):
         """One linearisation and QP: ``(Y_base, G, dU, ok)``."""
-        if self.simulated:
-            return self._sim(x, U, target, u_prev, self._time())
-        try:
-            Y, G, dU = self._iterate(x, U, target, u_prev)
-        except RuntimeError:  # an ill-posed QP (cannot happen with feasible bounds)
-            return None, None, None, False
-        dU = dU.full().ravel()
-        ok = bool(self._iterate.stats().get("success", True)) and bool(np.isfinite(dU).all())
-        return Y.full().ravel(), G.full(), dU, ok
+        return self._step(x, U, target, u_prev, self._time())
 
     def _optimise(self, x, U, target, u_prev):
         """NEPSAC iterations from the warm start ``U``: ``(U, solver_ok, iterations, converged)``.
@@ -402,7 +364,7 @@ class NEPSAC(StatefulController):
         while True:
             U = U + dU
             its += 1
-            if np.max(np.abs(dU).reshape(self.Nu, self.n_u) / self._us) <= self.tol:
+            if np.max(np.abs(dU) / self._us_moves) <= self.tol:
                 return U, True, its, True
             if its >= self.max_iter:
                 return U, True, its, False
@@ -427,7 +389,8 @@ class NEPSAC(StatefulController):
         r_phys = sc.physical_y(r)
         x = s.x_model.copy()
         u_prev = s.u_prev.copy()
-        n = y_phys - np.asarray(self.model.output(x, **self._time_kw()), dtype=float).ravel()
+        prediction = np.asarray(self.model.output(x, **self._time_kw()), dtype=float).ravel()
+        n = y_phys - prediction
         started = s.get("started") > 0
         n_f = self.noise_filter * s.n_f + (1 - self.noise_filter) * n if started else n
         ahead = self._ahead(r_phys)
@@ -438,7 +401,8 @@ class NEPSAC(StatefulController):
         u = U[: self.n_u].copy() if ok else u_prev.copy()
         if not np.isfinite(u).all():
             u, ok = u_prev.copy(), False
-        result = (u, U.reshape(self.Nu, self.n_u), n_f, n, ok, iters, converged, ahead)
+        result = (u, U.reshape(self.Nu, self.n_u), n_f, n, ok, iters, converged, ahead,
+                  prediction)
         if len(self._cache) >= 4:
             self._cache.pop(next(iter(self._cache)))
         self._cache[key] = result
@@ -460,13 +424,11 @@ class NEPSAC(StatefulController):
     def step(self, y, r) -> np.ndarray:
         """One tick: solve (or reuse the cached solution), advance the model, return ``u[k]``."""
         y, r = self._inputs(y, r, self.n_y)
-        u, U, n_f, n, ok, iters, converged, ahead = self._solve(y, r)
+        u, U, n_f, n, ok, iters, converged, ahead, prediction = self._solve(y, r)
         s = self.state
         if ahead is not None:
             s.r_ahead[...] = ahead
-        timed = self._time_kw()
-        prediction = np.asarray(self.model.output(s.x_model, **timed), dtype=float).ravel()
-        s.x_model[...] = self.model.update(s.x_model.copy(), u, **timed)
+        s.x_model[...] = self.model.update(s.x_model.copy(), u, **self._time_kw())
         s.u_prev[...] = u
         s.U[...] = U if ok else u
         s.n_f[...] = n_f
