@@ -19,14 +19,12 @@ Examples
 
 from __future__ import annotations
 
-import argparse
-import warnings
-
 import numpy as np
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn.sizing import DEAD_TIME_MARGIN
 from ideomotor_ctrl.protocols import UNDERSHOOT, inverse_response, step_differences
+from studies.command import run_study
 from studies.control_tasks.scan import TASKS, error
 from studies.control_tasks.slow_onset import REGIMES, TUNING_DRAWS, _sine_error
 
@@ -81,26 +79,22 @@ def draw_rows() -> list[str]:
     return rows
 
 
+def report(args) -> str:
+    """The study's Markdown."""
+    _, turn, under = starts_wrong_way(ic.plants.make("non-minimum-phase"))
+    return "\n".join(
+        ["The inverse-response rule on TUNING draws and tasks only.",
+         "Made by `python -m studies.control_tasks.inverse_response`.", "",
+         f"The non-minimum-phase plant starts the wrong way by {under:.3g} of its settled "
+         f"change and turns at tick {turn}.  Its tuning task (median over seeds 1000-1002, "
+         "mean absolute error over the last half):", ""] + nmp_rows()
+        + ["", "The random-network tuning draws that start the wrong way (sine of period "
+           "100, mean absolute error over the last 100 of 3000 ticks); the rule moves those "
+           f"of an undershoot above {UNDERSHOOT}:", ""] + draw_rows()) + "\n"
+
+
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", help="write the tables here (Markdown)")
-    args = parser.parse_args(argv)
-    with ic.single_blas_thread(), warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        _, turn, under = starts_wrong_way(ic.plants.make("non-minimum-phase"))
-        text = "\n".join(
-            ["The inverse-response rule on TUNING draws and tasks only.",
-             "Made by `python -m studies.control_tasks.inverse_response`.", "",
-             f"The non-minimum-phase plant starts the wrong way by {under:.3g} of its settled "
-             f"change and turns at tick {turn}.  Its tuning task (median over seeds 1000-1002, "
-             "mean absolute error over the last half):", ""] + nmp_rows()
-            + ["", "The random-network tuning draws that start the wrong way (sine of period "
-               "100, mean absolute error over the last 100 of 3000 ticks); the rule moves those "
-               f"of an undershoot above {UNDERSHOOT}:", ""] + draw_rows()) + "\n"
-    print(text)
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
+    run_study(__doc__, report, argv)
 
 
 if __name__ == "__main__":

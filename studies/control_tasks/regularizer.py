@@ -25,13 +25,11 @@ Examples
 
 from __future__ import annotations
 
-import argparse
-import warnings
-
 import numpy as np
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.seeding import seed_streams
+from studies.command import run_study
 from studies.control_tasks.scan import TASKS, error
 
 VARIANTS = {
@@ -123,22 +121,18 @@ def table() -> str:
         "keep the default." if chosen == "default" else f"adopt {chosen}.")
 
 
+def report(args) -> str:
+    """The study's Markdown."""
+    return ("The regulariser mu against RLS estimator windup, TUNING seeds and draws only.\n"
+            "Made by `python -m studies.control_tasks.regularizer`.  Last column: the "
+            "geometric mean over the eight control tasks of the error over the default's. "
+            "The rule (module docstring): the lowest of these whose random-network medians "
+            "stay within 1.5 times the default's and shares below 0.01 within 0.05.\n\n"
+            + table() + "\n")
+
+
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", help="write the table here (Markdown)")
-    args = parser.parse_args(argv)
-    with ic.single_blas_thread(), warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        text = ("The regulariser mu against RLS estimator windup, TUNING seeds and draws only.\n"
-                "Made by `python -m studies.control_tasks.regularizer`.  Last column: the "
-                "geometric mean over the eight control tasks of the error over the default's. "
-                "The rule (module docstring): the lowest of these whose random-network medians "
-                "stay within 1.5 times the default's and shares below 0.01 within 0.05.\n\n"
-                + table() + "\n")
-    print(text)
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
+    run_study(__doc__, report, argv)
 
 
 if __name__ == "__main__":

@@ -20,14 +20,12 @@ Examples
 
 from __future__ import annotations
 
-import argparse
-import warnings
-
 import numpy as np
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn.sizing import DEAD_TIME_MARGIN, SLOW_ONSET
 from ideomotor_ctrl.protocols import onset_ratio
+from studies.command import run_study
 from studies.control_tasks.scan import TASKS, error
 
 REGIMES = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
@@ -88,25 +86,21 @@ def delays() -> list[str]:
     return rows
 
 
+def report(args) -> str:
+    """The study's Markdown."""
+    rows, moved = ratios()
+    return "\n".join(
+        ["The slow-onset rule on TUNING draws and tasks only.",
+         "Made by `python -m studies.control_tasks.slow_onset`.", "",
+         "Onset ratio (first tick's change over the largest of the first 10 ticks, "
+         "quickest level of the action range):", ""] + rows
+        + ["", "The draws it moves:", ""] + moved
+        + ["", "Algorithm 3's delay on the moved tuning tasks (median over seeds "
+           "1000-1002, mean absolute error over the last half):", ""] + delays()) + "\n"
+
+
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", help="write the tables here (Markdown)")
-    args = parser.parse_args(argv)
-    with ic.single_blas_thread(), warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        rows, moved = ratios()
-        text = "\n".join(
-            ["The slow-onset rule on TUNING draws and tasks only.",
-             "Made by `python -m studies.control_tasks.slow_onset`.", "",
-             "Onset ratio (first tick's change over the largest of the first 10 ticks, "
-             "quickest level of the action range):", ""] + rows
-            + ["", "The draws it moves:", ""] + moved
-            + ["", "Algorithm 3's delay on the moved tuning tasks (median over seeds "
-               "1000-1002, mean absolute error over the last half):", ""] + delays()) + "\n"
-    print(text)
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
+    run_study(__doc__, report, argv)
 
 
 if __name__ == "__main__":
