@@ -85,10 +85,11 @@ MOVED = 1e-6
 
 
 def step_differences(plant, *, window: int, step: float = 0.1):
-    """The open-loop experiment behind :func:`measured_dead_time` and :func:`onset_ratio`:
-    from the plant's ``x0`` (its default initial state, a steady state for the package's
-    plants), with the normalised action held at the low end, the middle and the high end of its
-    range, ``y(u + step e_j) - y(u)`` over ``window + 1`` ticks for each action ``j``.
+    """The open-loop experiment behind :func:`measured_dead_time`, :func:`onset_ratio` and
+    :func:`inverse_response`: from the plant's ``x0`` (its default initial state, a steady
+    state for the package's plants), with the normalised action held at the low end, the
+    middle and the high end of its range, ``y(u + step e_j) - y(u)`` over ``window + 1`` ticks
+    for each action ``j``.
 
     Yields, per level whose open-loop runs succeed (a level where the plant raises is
     skipped), a list of ``n_u`` arrays of shape ``(window + 1, n_y)``; row 0 is ``x0``'s

@@ -73,8 +73,9 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
         seen = list(step_differences(plant, window=200))  # one experiment, two readings
         shown = (measured_dead_time(plant, differences=seen)
                  or inverse_response(plant, differences=seen))
-        if shown or onset_ratio(plant) < SLOW_ONSET:  # its own 10 ticks (a plant may fall
-            # over in 200 ticks, and a level whose run raises is skipped)
+        # the onset from 10 ticks of its own: a level where the plant falls over within 200
+        # ticks is skipped in ``seen``
+        if shown or onset_ratio(plant) < SLOW_ONSET:
             out["delay"] = shown + DEAD_TIME_MARGIN
     return out
 
