@@ -166,8 +166,10 @@ motor_damping
     @classmethod
     def for_plant(cls, plant, **params) -> IDRNN:
         """An IDRNN sized for ``plant``, with the plant's actuator limits (normalised units);
-        where the plant declares a dead time and neither ``delay`` nor ``dead_time`` is given,
-        the default preset runs Algorithm 2 through it (``dead_time = plant.delay``).
+        where neither ``delay`` nor ``dead_time`` is given, the default preset runs Algorithm 2
+        through a dead time the plant declares (``dead_time = plant.delay``), and Algorithm 3
+        where the plant's step response shows a dead time, an inverse response or a slow onset
+        (:func:`~.sizing.plant_params`).
 
         Warns
         -----
