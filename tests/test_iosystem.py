@@ -376,3 +376,18 @@ def test_closed_loop_steps_the_controller_once_a_tick():
     resp = control.input_output_response(loop, T, R, X0=loop.x0)
     assert len(calls) == 120 and 0.0 in calls  # the provisional y = 0 of every tick
     np.testing.assert_array_equal(resp.outputs[1], run.u[:, 0])
+
+
+def test_the_adapter_never_takes_a_measurement_of_another_time():
+    """The plant's measurement reaches the adapter tagged with its time: an output evaluated
+    at another time uses the input it is given, whatever order interconnect evaluates in."""
+    plant = ic.plants.make("rnn-oscillatory", seed=3)
+    loop = ic.closed_loop(plant, ic.IDRNN(seed=0, warmup=0))
+    csys = next(s for s in loop.syslist if s.name == "controller")
+    x = csys.x0 if hasattr(csys, "x0") else np.zeros(csys.nstates)
+    given = np.array([0.3, 0.1])  # y, r
+    fresh = csys.output(5.0, x, given)
+    csys._expect_measurement(4.0, np.array([-2.0]))  # a measurement of an earlier tick
+    np.testing.assert_array_equal(csys.output(5.0, x, given), fresh)
+    csys._expect_measurement(5.0, np.array([0.3]))  # this tick's: the same y, the same action
+    np.testing.assert_array_equal(csys.output(5.0, x, np.array([0.0, 0.1])), fresh)
