@@ -33,7 +33,6 @@ Examples
 
 from __future__ import annotations
 
-import math
 import sys
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
@@ -44,7 +43,7 @@ import numpy as np
 from . import metrics
 from .controllers.base import ControllerFault
 from .targets import as_array
-from .validation import check_fits_in_memory, check_int, check_real
+from .validation import all_finite, check_fits_in_memory, check_int, check_real
 
 STATUSES = ("finished", "diverged", "invalid-measurement", "controller-fault", "plant-error",
             "controller-error", "solver-failed")
@@ -363,7 +362,7 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
         except Exception as exc:  # noqa: BLE001 - any plant failure ends the run, data kept
             status, message = "plant-error", f"plant output raised {_describe(exc)} at tick {k}"
             break
-        if not (_within(y, bound) and _finite(x)):  # fast tests; the exact ones decide
+        if not (_within(y, bound) and all_finite(x)):  # fast tests; the exact ones decide
             fault = _measurement_fault(y, x, k, divergence)
             if fault is not None:
                 status, message = fault
@@ -381,7 +380,7 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
             status = "controller-error"
             message = f"controller step raised {_describe(exc)} at tick {k}"
             break
-        if un.size != n_u or not (_finite(un) or np.isfinite(un).all()):
+        if un.size != n_u or not all_finite(un):
             status, message = "controller-fault", f"controller returned u={un} at tick {k}"
             break
         if (k + 1) % every == 0 or k + 1 == steps:
@@ -432,15 +431,6 @@ def _within(y, bound: float) -> bool:
         if not -bound <= v <= bound:
             return False
     return True
-
-
-def _finite(a) -> bool:
-    """True when ``a`` is a 1-D float array of finite entries, by one sum or dot product (a
-    NaN or infinity makes it non-finite); False also when it overflows, or ``a`` is of
-    another kind: then the exact test decides."""
-    if type(a) is not np.ndarray or a.dtype is not _F64 or a.ndim != 1:
-        return False
-    return math.isfinite(sum(a.tolist()) if a.size <= 16 else a.dot(a))
 
 
 def _measurement_fault(y, x, k: int, divergence: float) -> tuple[str, str] | None:

@@ -1,5 +1,5 @@
 """Parameter checks shared by every constructor: each error names the parameter, the value and
-what is allowed.
+what is allowed; and :func:`all_finite`, the finiteness test of the per-tick loops.
 
 Examples
 --------
@@ -19,6 +19,28 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
+
+_F64 = np.dtype(float)
+
+
+def all_finite(a) -> bool:
+    """Whether every entry of ``a`` is finite, exactly, and quickly for a float vector: a NaN or
+    an infinity makes one sum of its entries (up to 16) or its dot product with itself
+    non-finite, so that test decides when it passes; ``np.isfinite`` when it does not (an
+    overflow of finite entries included) or ``a`` is of another kind.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> all_finite(np.array([1.0, 2.0])), all_finite(np.array([1.0, np.nan]))
+    (True, False)
+    >>> all_finite(np.array([1e308, 1e308]))  # the sum overflows: the exact test decides
+    True
+    """
+    if type(a) is np.ndarray and a.dtype == _F64 and a.ndim == 1 and math.isfinite(
+            sum(a.tolist()) if a.size <= 16 else float(a.dot(a))):
+        return True
+    return bool(np.isfinite(a).all())
 
 
 def check_real(

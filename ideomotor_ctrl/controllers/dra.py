@@ -57,14 +57,19 @@ Examples
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .. import rls
 from ..reservoir import SCALES, Reservoir
 from ..state import StateVector
-from ..validation import check_array, check_bool, check_choice, check_int, check_real
+from ..validation import (
+    all_finite,
+    check_array,
+    check_bool,
+    check_choice,
+    check_int,
+    check_real,
+)
 from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
 from .idrnn.config import BY_ALGORITHM, PRESETS
 
@@ -236,10 +241,7 @@ class DRA(StatefulController):
     def _check(self, y, r) -> tuple[np.ndarray, np.ndarray]:
         y = np.asarray(y, dtype=float).reshape(self.n_y)
         r = np.asarray(r, dtype=float).reshape(self.n_y)
-        # One sum of a few floats is finite when every entry is (NaN and inf propagate);
-        # when it is not (or overflows), the exact test decides.
-        if not math.isfinite(sum(y.tolist()) + sum(r.tolist())) and not (
-                np.isfinite(y).all() and np.isfinite(r).all()):
+        if not (all_finite(y) and all_finite(r)):
             raise ControllerFault(f"DRA got a non-finite input y={y}, r={r} at tick {self.tick}")
         return y, r
 

@@ -16,6 +16,7 @@ import numpy as np
 from ... import rls
 from ...reservoir import Reservoir
 from ...state import StateVector
+from ...validation import all_finite
 from ..base import (
     ControllerFault,
     StatefulController,
@@ -290,7 +291,7 @@ motor_damping
         """
         y, r = self._inputs(y, r)
         s, tick = self.state, self.tick
-        if not (_all_finite(y) and _all_finite(r)):
+        if not (all_finite(y) and all_finite(r)):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
         try:
@@ -424,8 +425,3 @@ def _as_vector(a, n: int) -> np.ndarray:
     if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (n,):
         return a
     return np.asarray(a, dtype=float).reshape(n)
-
-
-def _all_finite(a: np.ndarray) -> bool:
-    """Whether every entry of the small vector ``a`` is finite."""
-    return all(map(math.isfinite, a.tolist()))
