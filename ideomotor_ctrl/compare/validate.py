@@ -252,22 +252,18 @@ class Validator:
             if at and "recovery_threshold" not in m:
                 self.fail(f"{where}.recovery_at", "needs recovery_threshold > 0: the error "
                                                   "the output must get back under")
-        if "u_limits" in m:
-            lim = m["u_limits"]
-            if (not isinstance(lim, list) or len(lim) != 2
-                    or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
-                               for x in lim) or not lim[0] < lim[1]):
-                self.fail(f"{where}.u_limits", f"{lim!r} must be [low, high] with low < high "
-                                               "(the plant's action limits, physical units)")
-            m["u_limits"] = [float(x) for x in lim]
-        if "band" in m:
-            band = m["band"]
-            if (not isinstance(band, list) or len(band) != 2
-                    or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
-                               for x in band) or not band[0] < band[1]):
-                self.fail(f"{where}.band", f"{band!r} must be [low, high] with low < high "
-                                           "(a band of the first output, physical units)")
-            m["band"] = [float(x) for x in band]
+        for key, meaning in (("u_limits", "the plant's action limits, physical units"),
+                             ("band", "a band of the first output, physical units")):
+            if key in m:
+                m[key] = self._interval(m[key], f"{where}.{key}", meaning)
+
+    def _interval(self, value, where: str, meaning: str) -> list[float]:
+        """``value`` as ``[low, high]`` floats with ``low < high``, else a failure naming it."""
+        if (not isinstance(value, list) or len(value) != 2
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                           for x in value) or not value[0] < value[1]):
+            self.fail(where, f"{value!r} must be [low, high] with low < high ({meaning})")
+        return [float(x) for x in value]
 
     def report(self, table: dict, where: str = "[report]") -> dict:
         """The ``[report]`` options, defaults filled in (:data:`REPORT_DEFAULT`)."""
