@@ -18,12 +18,11 @@ Examples
 
 from __future__ import annotations
 
-import argparse
-
 import numpy as np
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.seeding import seed_streams
+from studies.command import run_study
 from studies.control_tasks.scan import SEEDS, TASKS, error
 
 REGIMES = ("rnn-converging", "rnn-oscillatory", "rnn-diverging")
@@ -102,14 +101,9 @@ def control_tasks(seeds: int) -> list[str]:
     return rows
 
 
-def main(argv=None) -> None:
-    """Command line: ``--seeds N`` (random-network draws; the tasks take at most 3 of
-    ``scan.SEEDS``), ``--out FILE``."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=30)
-    ap.add_argument("--out", default="")
-    args = ap.parse_args(argv)
-    text = "\n".join([
+def report(args) -> str:
+    """The study's Markdown for the command line's ``args``."""
+    return "\n".join([
         "The measured-lag rule (Algorithm 3 with delay = the step response's lag where it is "
         "at least 2) against Algorithm 2, TUNING seeds and tasks only.",
         f"Made by `python -m studies.control_tasks.response_lag --seeds {args.seeds}`.", "",
@@ -119,10 +113,12 @@ def main(argv=None) -> None:
         f"Control tasks of `scan.py` (median over seeds {SEEDS[0]}-"
         f"{SEEDS[min(args.seeds, 3) - 1]}, mean absolute error over the last half):", "",
         *control_tasks(min(args.seeds, 3)), ""])
-    if args.out:
-        with open(args.out, "w", encoding="utf-8") as fh:
-            fh.write(text)
-    print(text)
+
+
+def main(argv=None) -> None:
+    """Command line: ``--seeds N`` (random-network draws; the tasks take at most 3 of
+    ``scan.SEEDS``), ``--out FILE``."""
+    run_study(__doc__, report, argv, lambda ap: ap.add_argument("--seeds", type=int, default=30))
 
 
 if __name__ == "__main__":

@@ -17,13 +17,13 @@ Examples
 
 from __future__ import annotations
 
-import argparse
 import warnings
 
 import numpy as np
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.seeding import seed_streams
+from studies.command import run_study
 
 #: Tuning tasks: (plant, reference, ticks).  The test scenarios use other reference seeds and
 #: periods (random steps seed 7, reference-model period 400, sine period 300).
@@ -159,20 +159,17 @@ def _median_cell(plant, ref, steps, seeds, how) -> str:
         return "-"
 
 
-def main(argv=None) -> None:
-    """Command line: ``--seeds N`` (first N tuning seeds), ``--out FILE`` (the table)."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=2)
-    ap.add_argument("--out", default="")
-    args = ap.parse_args(argv)
+def report(args) -> str:
+    """The study's Markdown for the command line's ``args``."""
     table = scan(args.seeds)
-    text = (f"Median over tuning seeds {SEEDS[0]}-{SEEDS[args.seeds - 1]} of the mean absolute "
+    return (f"Median over tuning seeds {SEEDS[0]}-{SEEDS[args.seeds - 1]} of the mean absolute "
             "error over the last half of each run (PID, MRAC, MFAC: deterministic, one run).\n"
             f"Made by `python -m studies.control_tasks.scan --seeds {args.seeds}`.\n\n" + table)
-    if args.out:
-        with open(args.out, "w", encoding="utf-8") as fh:
-            fh.write(text)
-    print(text)
+
+
+def main(argv=None) -> None:
+    """Command line: ``--seeds N`` (first N tuning seeds), ``--out FILE`` (the table)."""
+    run_study(__doc__, report, argv, lambda ap: ap.add_argument("--seeds", type=int, default=2))
 
 
 if __name__ == "__main__":

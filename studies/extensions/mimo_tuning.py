@@ -17,13 +17,13 @@ Examples
 
 from __future__ import annotations
 
-import argparse
 import warnings
 
 import numpy as np
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.seeding import seed_streams
+from studies.command import run_study
 
 #: Tuning references, as offsets from the plant's resting output: (ticks, offsets) of
 #: set-point steps, and the run's length.  The test scenario steps y1 at 1000 and y2 at 2500.
@@ -85,14 +85,10 @@ def table(seeds) -> list[str]:
     return rows
 
 
-def main(argv=None) -> None:
-    """Print (or write to ``--out``) the table over the first ``--seeds`` tuning seeds."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=2)
-    ap.add_argument("--out", default="")
-    args = ap.parse_args(argv)
+def report(args) -> str:
+    """The study's Markdown for the command line's ``args``."""
     seeds = SEEDS[: args.seeds]
-    text = "\n".join([
+    return "\n".join([
         "# MIMO settings on tuning references and seeds",
         "",
         f"Made by `python -m studies.extensions.mimo_tuning --seeds {args.seeds}` "
@@ -100,10 +96,11 @@ def main(argv=None) -> None:
         f"of the mean |r - y| over both outputs from tick {TUNING_STEPS[0][1]} to {TICKS}.",
         "",
         *table(seeds), ""])
-    if args.out:
-        with open(args.out, "w", encoding="utf-8") as fh:
-            fh.write(text)
-    print(text)
+
+
+def main(argv=None) -> None:
+    """Print (or write to ``--out``) the table over the first ``--seeds`` tuning seeds."""
+    run_study(__doc__, report, argv, lambda ap: ap.add_argument("--seeds", type=int, default=2))
 
 
 if __name__ == "__main__":
