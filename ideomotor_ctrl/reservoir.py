@@ -27,6 +27,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import repeat
 
 import numpy as np
 
@@ -63,6 +64,10 @@ class Reservoir:
         n = self.n_r
         self._s, self._inputs_part, self._scaled = np.empty(n), np.empty(n), np.empty(n)
         self._drive = np.empty(n)
+        # the constants of equation (1) as vectors: an array operand costs a ufunc less than a
+        # Python float does, and gives the same products and sums
+        self._bias, self._tau, self._decay = (np.full(n, c) for c in (self.bias, self.tau,
+                                                                     self.decay))
 
     @classmethod
     def random(cls, n_r: int, input_sizes: Sequence[int], *, input_std: Sequence[float],
@@ -113,8 +118,53 @@ class Reservoir:
 
     def step(self, v_r: np.ndarray, inputs: np.ndarray, out=None) -> np.ndarray:
         """One update of equation (1) from ``v_r`` with ``inputs`` (new array unless ``out``,
-        which may be ``v_r``)."""
-        return self.advance(v_r, self.drive(v_r, inputs, out=self._drive), out=out)
+        which may be ``v_r``): :meth:`roll` through one row."""
+        if out is None:
+            out = np.array(v_r, dtype=float)
+        elif out is not v_r:
+            np.copyto(out, v_r)
+        return self.roll(out, np.reshape(inputs, (1, -1)))
+
+    def roll(self, v_r: np.ndarray, inputs: np.ndarray,
+             readout: np.ndarray | None = None) -> np.ndarray:
+        """Equation (1) on ``v_r``, in place, with each row of ``inputs`` (``T x n_in``) in turn;
+        with ``readout`` (``q x n_r``), each step writes its prediction ``readout v_r`` over the
+        first ``q`` inputs of the next row (the stimuli of the next step), so ``T - 1`` steps
+        run and the last row receives the last prediction.  Returns ``v_r``.
+
+        Each step is ``advance(v_r, drive(v_r, x))``, operation for operation (the same bits);
+        this loop is that step with the Python layers and scalar operands taken out.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> res = Reservoir(np.zeros((2, 2)), np.ones((2, 2)), tau=0.5, bias=0.0)
+        >>> inputs = np.array([[0.0, 1.0], [0.0, 1.0], [0.0, 0.0]])
+        >>> res.roll(np.zeros(2), inputs, np.ones((1, 2))).tolist(), inputs[1:, 0].tolist()
+        ([1.25, 1.25], [1.0, 2.5])
+        """
+        if inputs.ndim != 2 or inputs.shape[1] != self.n_in:
+            raise ValueError(f"inputs has shape {inputs.shape}: expected (T, {self.n_in})")
+        s, h, part = self._s, self._drive, self._inputs_part
+        bias, tau, decay = self._bias, self._tau, self._decay
+        recurrent, feed = self.W_rr.dot, self.W_in.dot
+        add, multiply, tanh = np.add, np.multiply, np.tanh
+        if readout is None:
+            rows, predict, predictions = inputs, None, repeat(None, len(inputs))
+        else:
+            rows, predict, predictions = inputs[:-1], readout.dot, inputs[1:, : readout.shape[0]]
+        for x, prediction in zip(rows, predictions, strict=True):
+            add(v_r, bias, s)  # s(v_r) = tanh(v_r + bias)
+            tanh(s, s)
+            recurrent(s, h)  # the drive W_rr s(v_r) + W_in x
+            feed(x, part)
+            add(h, part, h)
+            multiply(h, tau, h)  # (1 - l tau) v_r + tau drive
+            multiply(v_r, decay, v_r)
+            add(v_r, h, v_r)
+            if predict is not None:
+                predict(v_r, prediction)
+        return v_r
 
     def spectral_radius(self) -> float:
         """Largest eigenvalue modulus of ``W_rr``."""

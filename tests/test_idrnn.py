@@ -6,7 +6,8 @@ from contract_helpers import assert_output_is_the_pure_action_of_step
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
-from ideomotor_ctrl.controllers.idrnn import IDRNN
+from ideomotor_ctrl.controllers.idrnn import IDRNN, steps
+from ideomotor_ctrl.reservoir import Reservoir
 
 
 def manual_tick(c, y, r):
@@ -95,6 +96,39 @@ def test_dead_time_form_reservoir_sees_the_action_the_plant_acts_on():
         np.testing.assert_array_equal(c.state.v_r, expected)
         np.testing.assert_array_equal(c.state.pipeline[:, 0], [
             actions[j][0] if j >= 0 else 0.0 for j in range(k - D, k)])
+
+
+def test_the_fused_roll_is_a_loop_of_reservoir_steps_bit_for_bit():
+    """roll_through_dead_time (Reservoir.roll) against the roll written out tick by tick:
+    Reservoir.step (itself checked against equation (1) written out), then W_pr v."""
+    n_y, n_u, D, n_r, alpha = 2, 1, 7, 40, 0.3
+    res = Reservoir.random(n_r, [n_y, n_u], input_std=[0.3, 3.0], seed=5, leak=0.8, tau=0.15)
+    rng = np.random.default_rng(3)
+    v_r, v_p, y = rng.normal(size=n_r), rng.normal(size=n_y), rng.normal(size=n_y)
+    pipeline, W_pr = rng.normal(size=(D, n_u)), 0.3 * rng.normal(size=(n_y, n_r))
+    given = [a.copy() for a in (v_r, v_p, pipeline, W_pr, y)]
+
+    def step(v, stimuli, u):  # Reservoir.step, checked against equation (1) written out
+        x = np.concatenate([stimuli, u])
+        drive = np.dot(res.W_rr, np.tanh(v + res.bias)) + np.dot(res.W_in, x)
+        v_new = res.step(v, x)
+        assert np.array_equal(v_new, (1.0 - res.leak * res.tau) * v + res.tau * drive)
+        return v_new
+
+    v_now = step(v_r, v_p, pipeline[0])
+    prediction = np.dot(W_pr, v_now)
+    v, stimuli = v_now, (1.0 - alpha) * prediction + alpha * y  # line 15
+    for u in pipeline[1:]:
+        v = step(v, stimuli, u)
+        stimuli = np.dot(W_pr, v)
+    work = steps.RollWorkspace(n_r, n_y, n_u, D)
+    for _ in range(2):  # the second call on the same workspace too
+        got = steps.roll_through_dead_time(res, v_r, v_p, pipeline, W_pr, y, alpha=alpha,
+                                           work=work)
+        for a, b in zip(got, (v, stimuli, v_now, prediction), strict=True):
+            assert np.array_equal(a, b)
+    assert all(np.array_equal(a, b) for a, b in zip((v_r, v_p, pipeline, W_pr, y), given,
+                                                    strict=True))  # pure
 
 
 def test_dead_time_form_tracks_a_delayed_draw_and_predicts_through_the_dead_time():

@@ -157,7 +157,7 @@ motor_damping
         self._work = rls.RLSWorkspace(cfg.n_r)
         q = self.controlled.size
         self._controls_all = bool(np.array_equal(self.controlled, np.arange(cfg.n_y)))
-        self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q)
+        self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q, cfg.dead_time)
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
         self._signals, self._cond = {}, math.nan
         self.signal_units = {"prediction": "y", "perception": "y", "future": "y",

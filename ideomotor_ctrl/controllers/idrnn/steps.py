@@ -384,10 +384,12 @@ def action(W_ar: np.ndarray, v_r: np.ndarray, out: np.ndarray | None = None) -> 
 
 class RollWorkspace:
     """Buffers of :func:`roll_through_dead_time` for a reservoir of ``n_r`` neurons, ``n_y``
-    stimuli and ``n_u`` actions, allocated once."""
+    stimuli, ``n_u`` actions and a dead time of ``dead_time`` ticks, allocated once: ``inputs``
+    holds the inputs of every step of the roll, a row a step (the stimuli, then the action on
+    its way), and a last row for the last prediction."""
 
-    def __init__(self, n_r: int, n_y: int, n_u: int):
-        self.inputs = np.empty(n_y + n_u)
+    def __init__(self, n_r: int, n_y: int, n_u: int, dead_time: int):
+        self.inputs = np.empty((dead_time + 1, n_y + n_u))
         self.v_now, self.v = np.empty(n_r), np.empty(n_r)
         self.prediction, self.v_p = np.empty(n_y), np.empty(n_y)
 
@@ -398,7 +400,8 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The dead-time form's activity: equation (1) on ``v_r`` with the action the plant acts on
     now (``pipeline[0]``), line 15 with ``y[k]``, then equation (1) again with each action on
-    its way and the perception's own prediction as stimuli.
+    its way and the perception's own prediction as stimuli
+    (:meth:`~ideomotor_ctrl.reservoir.Reservoir.roll`).
 
     Returns ``(v_rolled, v_p_rolled, v_now, prediction)``: the activity lines 8-9 and 16 run
     from, the reservoir of tick ``k`` and its prediction ``W_pr v_now`` of ``y[k]`` (arrays of
@@ -413,20 +416,19 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
     >>> [a.tolist() for a in out]
     [[1.25, 1.25], [2.5], [0.5, 0.5], [1.0]]
     """
-    n = v_p.size
+    n, dead_time = v_p.size, len(pipeline)
     if work is None:
-        work = RollWorkspace(v_r.size, n, pipeline.shape[1])
+        work = RollWorkspace(v_r.size, n, pipeline.shape[1], dead_time)
     inputs = work.inputs
-    inputs[:n], inputs[n:] = v_p, pipeline[0]
-    v_now = reservoir.step(v_r, inputs, out=work.v_now)
-    prediction = np.dot(W_pr, v_now, out=work.prediction)
-    perception(prediction, y, alpha=alpha, out=inputs[:n])
-    v, v_p_rolled = work.v, inputs[:n]  # a view: the stimuli of each rolled tick
+    inputs[0, :n] = v_p
+    inputs[:dead_time, n:] = pipeline
+    v_now, v, prediction = work.v_now, work.v, work.prediction
+    np.copyto(v_now, v_r)
+    reservoir.roll(v_now, inputs[:2], W_pr)  # tick k's reservoir, W_pr v_now into inputs[1]
+    stimuli = inputs[1, :n]
+    np.copyto(prediction, stimuli)
+    perception(prediction, y, alpha=alpha, out=stimuli)
     np.copyto(v, v_now)
-    stimuli, action_part = inputs[:n], inputs[n:]
-    for u in pipeline[1:]:
-        np.copyto(action_part, u)
-        reservoir.step(v, inputs, out=v)
-        np.dot(W_pr, v, out=stimuli)
-    np.copyto(work.v_p, v_p_rolled)
+    reservoir.roll(v, inputs[1:], W_pr)  # through the actions on their way
+    np.copyto(work.v_p, inputs[dead_time, :n])
     return v, work.v_p, v_now, prediction

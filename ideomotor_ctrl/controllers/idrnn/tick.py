@@ -31,13 +31,13 @@ class TickBuffers:
     """Every array a tick of an IDRNN writes outside its state, allocated once
     (:func:`plan` and :meth:`~.controller.IDRNN.step` allocate nothing else of size ``n_r``)."""
 
-    def __init__(self, n_r: int, n_y: int, n_u: int, q: int):
+    def __init__(self, n_r: int, n_y: int, n_u: int, q: int, dead_time: int = 0):
         self.drive, self.free_state, self.v_act = np.empty(n_r), np.empty(n_r), np.empty(n_r)
         self.free, self.M = np.empty(q), np.empty((q, n_u))
         self.W_ar, self.motor_error = np.empty((n_u, n_r)), np.empty(n_u)
         self.u = np.empty(n_u)
         self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
-        self.roll = steps.RollWorkspace(n_r, n_y, n_u)
+        self.roll = steps.RollWorkspace(n_r, n_y, n_u, dead_time)
 
 
 @dataclass(slots=True)
