@@ -63,11 +63,13 @@ class Reservoir:
         self.decay = 1.0 - self.leak * self.tau
         n = self.n_r
         self._s, self._inputs_part, self._scaled = np.empty(n), np.empty(n), np.empty(n)
-        self._drive = np.empty(n)
-        # the constants of equation (1) as vectors: an array operand costs a ufunc less than a
-        # Python float does, and gives the same products and sums
-        self._bias, self._tau, self._decay = (np.full(n, c) for c in (self.bias, self.tau,
-                                                                     self.decay))
+        # roll's buffers: the drive and the activity side by side, so that one product by
+        # (tau, 1 - l tau) scales both; the constants as vectors (an array operand costs a
+        # ufunc call less time than a Python float, for the same products and sums)
+        hv = np.empty(2 * n)
+        scale = np.concatenate([np.full(n, self.tau), np.full(n, self.decay)])
+        self._roll_buffers = (self._s, self._inputs_part, np.full(n, self.bias), hv, scale,
+                              hv[:n], hv[n:])
 
     @classmethod
     def random(cls, n_r: int, input_sizes: Sequence[int], *, input_std: Sequence[float],
@@ -119,21 +121,18 @@ class Reservoir:
     def step(self, v_r: np.ndarray, inputs: np.ndarray, out=None) -> np.ndarray:
         """One update of equation (1) from ``v_r`` with ``inputs`` (new array unless ``out``,
         which may be ``v_r``): :meth:`roll` through one row."""
-        if out is None:
-            out = np.array(v_r, dtype=float)
-        elif out is not v_r:
-            np.copyto(out, v_r)
-        return self.roll(out, np.reshape(inputs, (1, -1)))
+        return self.roll(v_r, np.reshape(inputs, (1, -1)), out=out)
 
-    def roll(self, v_r: np.ndarray, inputs: np.ndarray,
-             readout: np.ndarray | None = None) -> np.ndarray:
-        """Equation (1) on ``v_r``, in place, with each row of ``inputs`` (``T x n_in``) in turn;
-        with ``readout`` (``q x n_r``), each step writes its prediction ``readout v_r`` over the
+    def roll(self, v_r: np.ndarray, inputs: np.ndarray, readout: np.ndarray | None = None,
+             out: np.ndarray | None = None) -> np.ndarray:
+        """Equation (1) from ``v_r`` with each row of ``inputs`` (``T x n_in``) in turn; with
+        ``readout`` (``q x n_r``), each step writes its prediction ``readout v_r`` over the
         first ``q`` inputs of the next row (the stimuli of the next step), so ``T - 1`` steps
-        run and the last row receives the last prediction.  Returns ``v_r``.
+        run and the last row receives the last prediction.  The activity reached goes into
+        ``out`` (new array unless given; it may be ``v_r``).
 
-        Each step is ``advance(v_r, drive(v_r, x))``, operation for operation (the same bits);
-        this loop is that step with the Python layers and scalar operands taken out.
+        Each step is ``advance(v_r, drive(v_r, x))``, operation for operation (the same bits):
+        that step with the Python layers and scalar operands taken out.
 
         Examples
         --------
@@ -145,26 +144,28 @@ class Reservoir:
         """
         if inputs.ndim != 2 or inputs.shape[1] != self.n_in:
             raise ValueError(f"inputs has shape {inputs.shape}: expected (T, {self.n_in})")
-        s, h, part = self._s, self._drive, self._inputs_part
-        bias, tau, decay = self._bias, self._tau, self._decay
+        s, part, bias, hv, scale, h, v = self._roll_buffers
         recurrent, feed = self.W_rr.dot, self.W_in.dot
         add, multiply, tanh = np.add, np.multiply, np.tanh
         if readout is None:
             rows, predict, predictions = inputs, None, repeat(None, len(inputs))
         else:
             rows, predict, predictions = inputs[:-1], readout.dot, inputs[1:, : readout.shape[0]]
+        v[...] = v_r
         for x, prediction in zip(rows, predictions, strict=True):
-            add(v_r, bias, s)  # s(v_r) = tanh(v_r + bias)
+            add(v, bias, s)  # s(v_r) = tanh(v_r + bias)
             tanh(s, s)
             recurrent(s, h)  # the drive W_rr s(v_r) + W_in x
             feed(x, part)
             add(h, part, h)
-            multiply(h, tau, h)  # (1 - l tau) v_r + tau drive
-            multiply(v_r, decay, v_r)
-            add(v_r, h, v_r)
+            multiply(hv, scale, hv)  # (1 - l tau) v_r + tau drive
+            add(v, h, v)
             if predict is not None:
-                predict(v_r, prediction)
-        return v_r
+                predict(v, prediction)
+        if out is None:
+            return v.copy()
+        out[...] = v
+        return out
 
     def spectral_radius(self) -> float:
         """Largest eigenvalue modulus of ``W_rr``."""

@@ -422,13 +422,11 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
     inputs = work.inputs
     inputs[0, :n] = v_p
     inputs[:dead_time, n:] = pipeline
-    v_now, v, prediction = work.v_now, work.v, work.prediction
-    np.copyto(v_now, v_r)
-    reservoir.roll(v_now, inputs[:2], W_pr)  # tick k's reservoir, W_pr v_now into inputs[1]
-    stimuli = inputs[1, :n]
+    # tick k's reservoir, its prediction W_pr v_now into inputs[1]
+    v_now = reservoir.roll(v_r, inputs[:2], W_pr, out=work.v_now)
+    stimuli, prediction = inputs[1, :n], work.prediction
     np.copyto(prediction, stimuli)
     perception(prediction, y, alpha=alpha, out=stimuli)
-    np.copyto(v, v_now)
-    reservoir.roll(v, inputs[1:], W_pr)  # through the actions on their way
+    v = reservoir.roll(v_now, inputs[1:], W_pr, out=work.v)  # through the actions on their way
     np.copyto(work.v_p, inputs[dead_time, :n])
     return v, work.v_p, v_now, prediction

@@ -108,7 +108,8 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray) -> TickPlan:
         v_r, v_p, v_now, prediction = steps.roll_through_dead_time(
             ctrl.reservoir, s.v_r, s.v_p, s.pipeline, ctrl._weights.W_pr, y,
             alpha=ctrl.alpha, work=buf.roll)
-        error = y[ctrl.controlled] - prediction[ctrl.controlled]
+        error = (y - prediction if ctrl._controls_all
+                 else y[ctrl.controlled] - prediction[ctrl.controlled])
     drive = ctrl.reservoir.drive(v_r, v_p, ctrl.W_rp, out=buf.drive)
     motor = motor_step(ctrl, y, r, tick, v_r, drive, error)
     v_act = steps.reservoir_with_action(ctrl.reservoir, v_r, drive, ctrl.W_ra, s.v_a,
