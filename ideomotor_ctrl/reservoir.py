@@ -27,7 +27,6 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Sequence
-from itertools import repeat
 
 import numpy as np
 
@@ -121,15 +120,15 @@ class Reservoir:
     def step(self, v_r: np.ndarray, inputs: np.ndarray, out=None) -> np.ndarray:
         """One update of equation (1) from ``v_r`` with ``inputs`` (new array unless ``out``,
         which may be ``v_r``): :meth:`roll` through one row."""
-        return self.roll(v_r, np.reshape(inputs, (1, -1)), out=out)
+        return self.roll(v_r, np.asarray(inputs).reshape(1, -1), out=out)
 
     def roll(self, v_r: np.ndarray, inputs: np.ndarray, readout: np.ndarray | None = None,
              out: np.ndarray | None = None) -> np.ndarray:
-        """Equation (1) from ``v_r`` with each row of ``inputs`` (``T x n_in``) in turn; with
-        ``readout`` (``q x n_r``), each step writes its prediction ``readout v_r`` over the
-        first ``q`` inputs of the next row (the stimuli of the next step), so ``T - 1`` steps
-        run and the last row receives the last prediction.  The activity reached goes into
-        ``out`` (new array unless given; it may be ``v_r``).
+        """Equation (1) from ``v_r`` with each row of ``inputs`` (``T x n_in``, C order) in
+        turn; with ``readout`` (``q x n_r``), each step writes its prediction ``readout v_r``
+        over the first ``q`` inputs of the next row (the stimuli of the next step), so
+        ``T - 1`` steps run and the last row receives the last prediction.  The activity
+        reached goes into ``out`` (new array unless given; it may be ``v_r``).
 
         Each step is ``advance(v_r, drive(v_r, x))``, operation for operation (the same bits):
         that step with the Python layers and scalar operands taken out.
@@ -148,11 +147,13 @@ class Reservoir:
         recurrent, feed = self.W_rr.dot, self.W_in.dot
         add, multiply, tanh = np.add, np.multiply, np.tanh
         if readout is None:
-            rows, predict, predictions = inputs, None, repeat(None, len(inputs))
+            steps, predict, predictions = len(inputs), None, None
         else:
-            rows, predict, predictions = inputs[:-1], readout.dot, inputs[1:, : readout.shape[0]]
+            steps, predict = len(inputs) - 1, readout.dot
+            predictions = inputs[1:, : readout.shape[0]]
         v[...] = v_r
-        for x, prediction in zip(rows, predictions, strict=True):
+        for k in range(steps):
+            x = inputs[k]
             add(v, bias, s)  # s(v_r) = tanh(v_r + bias)
             tanh(s, s)
             recurrent(s, h)  # the drive W_rr s(v_r) + W_in x
@@ -161,7 +162,7 @@ class Reservoir:
             multiply(hv, scale, hv)  # (1 - l tau) v_r + tau drive
             add(v, h, v)
             if predict is not None:
-                predict(v, prediction)
+                predict(v, predictions[k])
         if out is None:
             return v.copy()
         out[...] = v

@@ -2,7 +2,8 @@
 
 Algorithm 2, Algorithm 3 and the dead-time form all call these functions; the line numbers
 are Algorithm 2's, Algorithm 3's in brackets.  Equation (1) itself is
-:meth:`~ideomotor_ctrl.reservoir.Reservoir.step`, and Algorithm 1 (one RLS step)
+:meth:`~ideomotor_ctrl.reservoir.Reservoir.step` (through a sequence of inputs,
+:meth:`~ideomotor_ctrl.reservoir.Reservoir.roll`), and Algorithm 1 (one RLS step)
 :func:`~ideomotor_ctrl.rls.rls_step`.
 
 ==============================  ==============================================
