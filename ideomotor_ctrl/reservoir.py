@@ -64,11 +64,11 @@ class Reservoir:
         self._s, self._inputs_part, self._scaled = np.empty(n), np.empty(n), np.empty(n)
         # roll's buffers: the drive and the activity side by side, so that one product by
         # (tau, 1 - l tau) scales both; the constants as vectors (an array operand costs a
-        # ufunc call less time than a Python float, for the same products and sums)
-        hv = np.empty(2 * n)
+        # ufunc call less time than a Python float, for the same products and sums).  No
+        # views kept: a deep copy or a pickle would part them from their base.
         scale = np.concatenate([np.full(n, self.tau), np.full(n, self.decay)])
-        self._roll_buffers = (self._s, self._inputs_part, np.full(n, self.bias), hv, scale,
-                              hv[:n], hv[n:])
+        self._roll_buffers = (self._s, self._inputs_part, np.full(n, self.bias),
+                              np.empty(2 * n), scale)
 
     @classmethod
     def random(cls, n_r: int, input_sizes: Sequence[int], *, input_std: Sequence[float],
@@ -143,7 +143,8 @@ class Reservoir:
         """
         if inputs.ndim != 2 or inputs.shape[1] != self.n_in:
             raise ValueError(f"inputs has shape {inputs.shape}: expected (T, {self.n_in})")
-        s, part, bias, hv, scale, h, v = self._roll_buffers
+        s, part, bias, hv, scale = self._roll_buffers
+        h, v = hv[: s.size], hv[s.size :]
         recurrent, feed = self.W_rr.dot, self.W_in.dot
         add, multiply, tanh = np.add, np.multiply, np.tanh
         if readout is None:

@@ -1,5 +1,8 @@
 """The IDRNN (Algorithms 2 and 3): one tick by hand, presets, purity, checkpoints, bad input."""
 
+import copy
+import pickle
+
 import numpy as np
 import pytest
 from contract_helpers import assert_output_is_the_pure_action_of_step
@@ -122,8 +125,9 @@ def test_the_fused_roll_is_a_loop_of_reservoir_steps_bit_for_bit():
         v = step(v, stimuli, u)
         stimuli = np.dot(W_pr, v)
     work = steps.RollWorkspace(n_r, n_y, n_u, D)
-    for _ in range(2):  # the second call on the same workspace too
-        got = steps.roll_through_dead_time(res, v_r, v_p, pipeline, W_pr, y, alpha=alpha,
+    # the second call on the same workspace too, and copies (their buffers their own)
+    for r in (res, res, copy.deepcopy(res), pickle.loads(pickle.dumps(res))):
+        got = steps.roll_through_dead_time(r, v_r, v_p, pipeline, W_pr, y, alpha=alpha,
                                            work=work)
         for a, b in zip(got, (v, stimuli, v_now, prediction), strict=True):
             assert np.array_equal(a, b)
