@@ -36,8 +36,8 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
 
 #: (label, plant, IDRNN parameters) of each configuration measured: the default (the fully
-#: connected network, whose ``P_a`` is ``n_r + n_y`` square) and the paper's network (the action
-#: read from the reservoir alone).
+#: connected network with its goal read-out, whose ``P_a`` is ``n_r + n_y + q`` square) and the
+#: paper's network (the action read from the reservoir alone).
 PAPER_NETWORK = {"motor_from_perception": False}
 CASES: list[tuple[str, str, dict]] = [
     ("default (fully connected, line 1 every 10 ticks)", "rnn-converging", {}),
@@ -81,12 +81,12 @@ def count_work(make: Callable, plant_name: str, ticks: int) -> Work:
     # prediction, the motor error, line 3 of W_ar, the action, W_ra v_a, the prediction, the
     # perception, line 3 of W_pr and y'g of both RLS steps; Algorithm 3 adds the future, the
     # error, line 3 and y'g of W_fr; the dead-time form, W_pr v of each rolled reservoir step;
-    # the fully connected network, W_ap v_p.
+    # the fully connected network, W_ap v_p; its goal read-out, W_ag r.
     n, n_a = ctrl.n_r, ctrl.state.P_a.shape[0]
     sizes = (n_a, n) + ((n,) if ctrl.delay else ())
     rolled = max(ctrl.dead_time - 1, 0)
     small = (11 + 4 * bool(ctrl.delay) + (rolled + 1 if ctrl.dead_time else 0)
-             + bool(ctrl.motor_from_perception))
+             + bool(ctrl.motor_from_perception) + bool(ctrl.motor_from_goal))
     return Work(sizes=sizes, small=small,
                 reservoir_steps=1 + rolled + bool(ctrl.dead_time), line1=forms, ticks=ticks)
 

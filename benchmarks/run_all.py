@@ -68,9 +68,10 @@ def idrnn_section(quick: bool) -> str:
         "of 100 ticks of the closed loop, against the floor of the same configuration (the "
         "bare BLAS calls its ticks need: matrix-vector products, rank-one updates, "
         "``tanh``, the rolled reservoir steps of the dead-time form and line 1's share, in "
-        "the forms of line 1 the run took; the fully connected default's ``P_a`` is ``n_r + "
-        "n_y`` square), and against the old floor (one ``n_r x n_r`` product per RLS matrix "
-        "every tick).  Medians over blocks; goal: at most 1.5 at ``n_r`` = 100 and 400.  "
+        "the forms of line 1 the run took; the default's ``P_a`` is ``n_r + n_y + q`` square, "
+        "the fully connected network with its goal read-out), and against the old floor "
+        "(one ``n_r x n_r`` product per RLS matrix every tick).  Medians over blocks; goal: "
+        "at most 1.5 at ``n_r`` = 100 and 400.  "
         "The last column counts the Python and C function calls of a tick and of its floor "
         "(``sys.setprofile``): each costs about a microsecond whatever ``n_r``, which is what "
         "keeps the small networks above their floor.\n\n" + _table(

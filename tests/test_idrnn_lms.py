@@ -173,7 +173,7 @@ def test_fully_connected_motor_step_is_rls_on_the_stacked_observation():
     """Line 9 of the variant: Algorithm 1 on x = [v_r; v_p] towards line 8's target (the
     default's: the motor gain M = W_pr| W_ra is unchanged), [W_ar W_ap] its weights; line 16
     reads line 15's perception of the tick."""
-    ctrl = IDRNN(seed=0, n_r=10, warmup=0, motor_from_perception=True)
+    ctrl = IDRNN(seed=0, n_r=10, warmup=0, motor_from_perception=True, motor_from_goal=False)
     _drive(ctrl, 15)
     s = ctrl.state
     assert s.P_a.shape == (11, 11) and s.W_ap.shape == (1, 1)
@@ -190,6 +190,61 @@ def test_fully_connected_motor_step_is_rls_on_the_stacked_observation():
     np.testing.assert_allclose(np.hstack([s.W_ar, s.W_ap]), W, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(s.P_a, P, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(u, s.W_ar @ s.v_r + s.W_ap @ s.v_p, rtol=1e-12)
+
+
+def test_goal_read_out_is_rls_on_the_observation_with_the_goal():
+    """``motor_from_goal``: line 9 is Algorithm 1 on x = [v_r; v_p; g], g the goal the
+    previous action was read with, [W_ar W_ap W_ag] its weights; line 16 adds W_ag r for the
+    goal r shown this tick, which the state keeps for the next line 9."""
+    ctrl = IDRNN(seed=0, n_r=10, warmup=0)
+    assert ctrl.motor_from_goal and ctrl.motor_from_perception  # Algorithm 2's default
+    _drive(ctrl, 15)
+    s = ctrl.state
+    assert s.P_a.shape == (12, 12) and s.W_ag.shape == (1, 1)
+    assert np.any(s.W_ag != 0.0) and s.v_g[0] != 0.0
+    y, r = np.array([0.1]), np.array([0.3])
+    planned = plan(ctrl, y, r)
+    target = planned.motor.target.copy()
+    x = np.concatenate([s.v_r, s.v_p, s.v_g])
+    P, W = s.P_a.copy(), np.hstack([s.W_ar, s.W_ap, s.W_ag])
+    rls.rls_step(P, W, target, x, mu=ctrl._mu(ctrl.mu_a, ctrl.tick), lam=ctrl.lambda_a,
+                 regularizer=ctrl.regularizer, symmetrize=ctrl.symmetrize,
+                 trace_max=ctrl.p_a_trace_max)
+    u = ctrl.step(y, r)
+    np.testing.assert_allclose(np.hstack([s.W_ar, s.W_ap, s.W_ag]), W, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(s.P_a, P, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(u, s.W_ar @ s.v_r + s.W_ap @ s.v_p + s.W_ag @ r, rtol=1e-12)
+    np.testing.assert_array_equal(s.v_g, r)
+
+
+def test_goal_read_out_needs_the_fully_connected_network():
+    """Where the action does not read the perception, the goal is not read either, and asking
+    for it names both parameters."""
+    assert not IDRNN(seed=0, delay=3).motor_from_goal  # Algorithm 3's default
+    assert not IDRNN(seed=0, dead_time=3).motor_from_goal
+    assert not IDRNN(seed=0, preset="paper-literal").motor_from_goal
+    assert "W_ag" not in IDRNN(seed=0, motor_from_perception=False).state.layout
+    with pytest.raises(ValueError, match="motor_from_goal=True needs motor_from_perception"):
+        IDRNN(seed=0, motor_from_goal=True, motor_from_perception=False)
+
+
+def test_goal_read_out_follows_a_reference_model_on_the_lag():
+    """The control task the goal read-out was built for: the first-order lag following a
+    first-order reference model driven by a square wave (tuning seed 1000, as
+    ``studies/control_tasks/goal_read_out.py``): below 0.02 over the last 200 s with it,
+    above without (about 0.004 and 0.03)."""
+    from ideomotor_ctrl.seeding import seed_streams
+
+    ss = seed_streams(1000)
+    ref = ic.targets.reference_model(period=400, amplitude=1.0, time_constant=10.0)
+    errors = {}
+    for goal in (True, False):
+        plant = ic.plants.make("first-order-lag", seed=ss[0])
+        ctrl = IDRNN.for_plant(plant, seed=ss[1], motor_from_goal=goal)
+        run = ic.simulate(plant, ctrl, ref, steps=4000)
+        assert run.status == "finished"
+        errors[goal] = run.mae(last=2000)
+    assert errors[True] < 0.02 < errors[False]
 
 
 def test_fully_connected_learns_a_random_network():

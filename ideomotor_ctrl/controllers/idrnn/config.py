@@ -36,11 +36,11 @@ _FULLY_CONNECTED = {"motor_from_perception": True}  # not through a dead time: u
 #: (``"instantaneous"``), Algorithm 3 (``"delayed"``, ``delay > 0``) and Algorithm 2 through a
 #: dead time (``"dead-time"``, ``dead_time > 0``).  Why: ``docs/idrnn-defaults.md``.
 BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
-    "instantaneous": _INSTANTANEOUS | _PERCEPTION | _FULLY_CONNECTED,
+    "instantaneous": _INSTANTANEOUS | _PERCEPTION | _FULLY_CONNECTED | {"motor_from_goal": True},
     "delayed": ({"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION
-                | _FULLY_CONNECTED),
+                | _FULLY_CONNECTED | {"motor_from_goal": False}),
     "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999,
-                                   "motor_from_perception": False},
+                                   "motor_from_perception": False, "motor_from_goal": False},
 }
 
 Limit = float | tuple[float, ...]
@@ -66,16 +66,17 @@ _REALS = {
 }
 _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
          "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0}
-_BOOLS = ("learn", "symmetrize", "p_reset", "motor_from_perception")
+_BOOLS = ("learn", "symmetrize", "p_reset", "motor_from_perception", "motor_from_goal")
 _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
             "regularizer": REGULARIZERS, "learning": LEARNING_RULES, "motor_goal": MOTOR_GOALS}
 #: The fields added after the first run keys were made: left out of
 #: :func:`identifying_params` where they change nothing, so every earlier run keeps its key.
 EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_perception",
-                    "motor_goal", "reward_index", "reward_step", "motor_damping")
+                    "motor_goal", "reward_index", "reward_step", "motor_damping",
+                    "motor_from_goal")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
-                 "preview", "motor_from_perception")
+                 "preview", "motor_from_perception", "motor_from_goal")
 
 
 def _is_real(value) -> bool:
@@ -192,6 +193,12 @@ class IDRNNConfig:
         ``None`` (default): True for RLS tracking by Algorithms 2 and 3 (where it measured
         better, ``docs/idrnn-defaults.md``), False through a dead time, under LMS and for the
         reward form (the paper-literal preset: False).
+    motor_from_goal : bool, optional
+        The fully connected variant's motor area also reads the goal it is shown,
+        ``v_a = W_ar v_r + W_ap v_p + W_ag r`` (:mod:`.variants`); needs
+        ``motor_from_perception``.  ``None`` (default): True for Algorithm 2 where the action
+        reads the perception, False for Algorithm 3 and otherwise (where it measured better,
+        ``docs/idrnn-defaults.md``; the paper-literal preset: False).
     motor_goal : {"track", "reward"}
         What motor learning pursues: the target ``r`` (lines 8-9) or, ``"reward"``, a higher
         predicted reward, the stimulus ``reward_index`` (:mod:`.reward`; ``r`` is not read).
@@ -265,6 +272,7 @@ class IDRNNConfig:
     reward_index: int | None = None
     reward_step: float = 1.0
     motor_damping: float = 0.0
+    motor_from_goal: bool | None = None
 
     def __post_init__(self) -> None:
         for name, low in _INTS.items():
@@ -317,6 +325,9 @@ class IDRNNConfig:
             raise ValueError(f"motor_from_perception=True needs dead_time=0, got dead_time="
                              f"{self.dead_time}: the perception the action would read through "
                              f"a dead time is not defined; use delay (Algorithm 3) instead")
+        if self.motor_from_goal and self.motor_from_perception is False:
+            raise ValueError("motor_from_goal=True needs motor_from_perception=True: the goal "
+                             "is read by the fully connected variant's motor area")
 
     def _check_reward(self) -> None:
         """The reward form's fields: ``reward_index`` a stimulus, given with the reward form
@@ -391,6 +402,10 @@ class IDRNNConfig:
         if self.motor_from_perception is None and (self.learning != "rls"
                                                    or self.motor_goal != "track"):
             fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
+        if self.motor_from_goal is None:
+            fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
+                                           and fill.get("motor_from_perception",
+                                                        self.motor_from_perception))
         cfg = dataclasses.replace(self, **fill) if fill else self
         late = {}
         if cfg.lambda_f is None:
@@ -436,6 +451,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     unused = {"learning", "lms_rate_p", "lms_rate_a"} if cfg.learning == "rls" else set()
     if not cfg.motor_from_perception:
         unused.add("motor_from_perception")
+    if not cfg.motor_from_goal:
+        unused.add("motor_from_goal")
     if cfg.motor_goal == "track":
         unused |= {"motor_goal", "reward_index", "reward_step"}
     if cfg.motor_damping == 0.0:
@@ -459,7 +476,8 @@ PAPER_LITERAL = IDRNNConfig(
     sigma=1.5, kappa=0.1, gamma=0.1, tau=0.1, alpha=0.5, lambda_p=0.99, reservoir_scale="literal",
     motor_target="printed", symmetrize=False, regularizer="first-order", mu_p=1e-6, mu_a=1e-3,
     mu_f=None, p_a_trace_max=math.inf, u_start=math.inf, widen_after=0, innovation=0.0,
-    warmup=0, preview=0, p_reset=False, regularize_every=1, motor_from_perception=False)
+    warmup=0, preview=0, p_reset=False, regularize_every=1, motor_from_perception=False,
+    motor_from_goal=False)
 
 #: The presets: the default (the best measured, docs/idrnn-defaults.md) and the paper's.
 PRESETS: dict[str, IDRNNConfig] = {"default": IDRNNConfig(), "paper-literal": PAPER_LITERAL}

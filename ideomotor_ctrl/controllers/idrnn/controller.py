@@ -53,8 +53,9 @@ lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, 
 regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
-motor_damping
-        As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``:
+motor_damping, motor_from_goal
+        As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception`` and
+        ``motor_from_goal``:
         :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`).
 
     Examples
@@ -87,7 +88,7 @@ motor_damping
                  lms_rate_p: float | None = None, lms_rate_a: float | None = None,
                  motor_from_perception: bool | None = None, motor_goal: str | None = None,
                  reward_index: int | None = None, reward_step: float | None = None,
-                 motor_damping: float | None = None):
+                 motor_damping: float | None = None, motor_from_goal: bool | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
@@ -329,6 +330,8 @@ motor_damping
             s.pipeline[:-1] = s.pipeline[1:]
             s.pipeline[-1] = s.v_a
         s.v_a[...] = planned.u  # line 16 [19]
+        if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9
+            s.v_g[...] = r
         if self.actuation.widening and tick >= self.warmup:
             self.actuation.widen(s.v_a, s.u_low, s.u_high, s.u_held)
         if self.learn:

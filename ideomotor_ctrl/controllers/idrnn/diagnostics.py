@@ -33,8 +33,8 @@ def diagnose(ctrl: IDRNN, tick: int) -> None:
     >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
     >>> ctrl = IDRNN(seed=0, diagnostics=10)
     >>> _ = ctrl.step([0.0], [0.5])
-    >>> float(ctrl.signals()["p_a_trace"][0])
-    101.0
+    >>> float(ctrl.signals()["p_a_trace"][0])  # eta I over [v_r; v_p; r]: 100 + 1 + 1
+    102.0
     """
     s, W = ctrl.state, ctrl._weights
     sig = ctrl._signals
@@ -42,6 +42,8 @@ def diagnose(ctrl: IDRNN, tick: int) -> None:
     sig["action_raw"] = W.W_ar @ s.v_r
     if ctrl.motor_from_perception:  # the fully connected variant reads v_p too
         sig["action_raw"] += W.W_ap @ s.v_p
+    if ctrl.motor_from_goal and ctrl.learn:  # and the goal it was shown
+        sig["action_raw"] += W.W_ag @ s.v_g
     sig["action_range"] = np.concatenate(ctrl._bounds())
     sig["reservoir"] = s.v_r.copy()
     if not ctrl.learn or "P_a" not in s.layout:  # frozen, or LMS

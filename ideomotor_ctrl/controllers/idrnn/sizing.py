@@ -120,10 +120,13 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
     layout |= {"tick": (), "W_pr": (cfg.n_y, n), "W_ar": (n_u, n)}
     if cfg.motor_from_perception:
         layout["W_ap"] = (n_u, cfg.n_y)
+    if cfg.motor_from_goal:  # its weights, and the goal the previous action was read with
+        layout |= {"W_ag": (n_u, q), "v_g": (q,)}
     if cfg.delay:
         layout["W_fr"] = (q, n)
     if cfg.learning == "rls":
-        n_a = n + cfg.n_y if cfg.motor_from_perception else n
+        n_a = n + (cfg.n_y if cfg.motor_from_perception else 0) + (q if cfg.motor_from_goal
+                                                                   else 0)
         layout |= {"P_p": (n, n), "P_a": (n_a, n_a)}
         if cfg.delay:
             layout["P_f"] = (n, n)

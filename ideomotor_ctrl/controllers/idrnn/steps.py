@@ -187,24 +187,31 @@ def learn_readout_lms(W: np.ndarray, x: np.ndarray, v: np.ndarray, *, rate: floa
     rls.lms_step(W, x, v, lms_rate(rate, v, normalised=normalised))
 
 
-def motor_observation(v_r: np.ndarray, v_p: np.ndarray, out: np.ndarray) -> np.ndarray:
+def motor_observation(v_r: np.ndarray, v_p: np.ndarray, out: np.ndarray,
+                      goal: np.ndarray | None = None) -> np.ndarray:
     """Line 9 [9]'s observation in the fully connected variant, ``[v_r; v_p]`` (into ``out``,
-    ``n_r + n_y``): the activity the previous action ``W_ar v_r + W_ap v_p`` was read from.
+    ``n_r + n_y``), with ``motor_from_goal`` ``[v_r; v_p; goal]``: what the previous action
+    ``W_ar v_r + W_ap v_p (+ W_ag goal)`` was read from.
 
     Examples
     --------
     >>> import numpy as np
     >>> motor_observation(np.ones(2), np.zeros(1), np.empty(3))
     array([1., 1., 0.])
+    >>> motor_observation(np.ones(2), np.zeros(1), np.empty(4), goal=np.array([5.0]))
+    array([1., 1., 0., 5.])
     """
-    n = v_r.size
-    out[:n], out[n:] = v_r, v_p
+    n, m = v_r.size, v_r.size + v_p.size
+    out[:n], out[n:m] = v_r, v_p
+    if goal is not None:
+        out[m:] = goal
     return out
 
 
 def add_perception_action(u: np.ndarray, W_ap: np.ndarray, v_p: np.ndarray) -> np.ndarray:
     """Line 16 [19] in the fully connected variant: ``u <- u + W_ap v_p`` in place, ``u`` the
-    action ``W_ar v_r`` (:func:`action`) and ``v_p`` line 15 [17]'s perception.
+    action ``W_ar v_r`` (:func:`action`) and ``v_p`` line 15 [17]'s perception (with
+    ``motor_from_goal`` also ``u <- u + W_ag r``, the goal ``r`` shown).
 
     Examples
     --------
@@ -230,7 +237,8 @@ class MotorStep:
     target, the RLS gain, the motor weights after the step (``W_ar`` when not learning) and
     the error ``target - W_ar v_r`` they were learned from; under LMS or in the fully
     connected variant (:mod:`.variants`) also the observation learned on, the learned matrix
-    of that observation (``W_ar``, or ``[W_ar W_ap]``) and ``W_ap`` (a view of it)."""
+    of that observation (``W_ar``, ``[W_ar W_ap]`` or ``[W_ar W_ap W_ag]``) and ``W_ap``,
+    ``W_ag`` (views of it)."""
 
     status: MotorStatus
     W_ar: np.ndarray
@@ -240,6 +248,7 @@ class MotorStep:
     observation: np.ndarray | None = None
     weights: np.ndarray | None = None
     W_ap: np.ndarray | None = None
+    W_ag: np.ndarray | None = None
 
 
 def motor_gain_of_rls(P_a: np.ndarray, v_r: np.ndarray, *, mu: float, lam: float,

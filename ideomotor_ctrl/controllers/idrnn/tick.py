@@ -122,6 +122,6 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray) -> TickPlan:
         u = steps.action(motor.W_ar, v_act, out=buf.u)
         if ctrl.motor_from_perception:  # line 16 + W_ap v_p, v_p of lines 13 and 15
             perceived = variants.plan_perception(ctrl, y, v_act, tick)
-            variants.add_perception(ctrl, u, motor, perceived)
+            variants.add_perception(ctrl, u, motor, perceived, r)
         u = ctrl.actuation.limit(u, ctrl._bounds(), s.v_a)
     return TickPlan(v_r, v_act, v_now, prediction, motor, u, perceived)

@@ -19,7 +19,10 @@ perceptive to motor area").  The motor area also reads the perceptive area::
     v_a[t] = W_ar v_r[t] + W_ap v_p[t]  =  W_a x[t],   W_a = [W_ar W_ap],  x = [v_r; v_p]
 
 with ``v_p[t]`` line 15's perception (so the action sees the stimuli ``y[t]`` directly, through
-``alpha W_ap``).  Unravelling equation (1) one tick, as after equation (4), with this action::
+``alpha W_ap``).  With ``motor_from_goal`` the motor area also reads the goal ``r[t]`` it is
+shown, ``v_a[t] = W_ar v_r[t] + W_ap v_p[t] + W_ag r[t]``, and line 9 learns on
+``x = [v_r; v_p; r]``: a hindsight target then teaches the action for that goal, not only for
+that activity.  Unravelling equation (1) one tick, as after equation (4), with this action::
 
     z_t - W v_r[t] = tau (y_t - W W_ra W_a x[t-1])
 
@@ -40,7 +43,7 @@ Examples
 >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
 >>> ctrl = IDRNN(seed=0, learning="nlms", motor_from_perception=True, warmup=0)
 >>> sorted(k for k in ctrl.state.layout if k.startswith(("W_", "P_")))
-['W_ap', 'W_ar', 'W_pr']
+['W_ag', 'W_ap', 'W_ar', 'W_pr']
 >>> bool(np.array_equal(ctrl.output([0.1], [0.2]), ctrl.step([0.1], [0.2])))
 True
 """
@@ -79,7 +82,8 @@ class VariantBuffers:
 
     def __init__(self, cfg: IDRNNConfig):
         n, n_y, n_u = cfg.n_r, cfg.n_y, cfg.n_u
-        m = n + n_y if cfg.motor_from_perception else n
+        q = n_y if cfg.controlled is None else len(cfg.controlled)
+        m = n + (n_y if cfg.motor_from_perception else 0) + (q if cfg.motor_from_goal else 0)
         self.observation = np.empty(m)
         self.weights, self.stacked = np.empty((n_u, m)), np.empty((n_u, m))
         self.error = np.empty(n_u)
@@ -114,11 +118,14 @@ def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, tick: int) 
     ('learn', [[0.5, 0.5, 0.5]])
     """
     buf, w = ctrl._variant, ctrl._weights
-    n = v_r.size
+    n, m = v_r.size, v_r.size + ctrl.n_y
     if ctrl.motor_from_perception:
-        x = steps.motor_observation(v_r, ctrl.state.v_p, buf.observation)
+        goal = ctrl.state.v_g if ctrl.motor_from_goal else None
+        x = steps.motor_observation(v_r, ctrl.state.v_p, buf.observation, goal=goal)
         W = buf.stacked
-        W[:, :n], W[:, n:] = w.W_ar, w.W_ap
+        W[:, :n], W[:, n:m] = w.W_ar, w.W_ap
+        if goal is not None:
+            W[:, m:] = w.W_ag
     else:
         x, W = v_r, w.W_ar
     if ctrl.learning == "rls":
@@ -126,7 +133,7 @@ def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, tick: int) 
                                     lam=ctrl.lambda_a, regularizer=ctrl.regularizer,
                                     work=buf.work_a, p_reset=ctrl.p_reset)
         if k is None:
-            return MotorStep(MotorStatus.RESET, w.W_ar, W_ap=_w_ap(ctrl))
+            return MotorStep(MotorStatus.RESET, w.W_ar, W_ap=_w_ap(ctrl), W_ag=_w_ag(ctrl))
         W_new = steps.learned_motor_weights(W, target, x, k, out=buf.weights, error=buf.error)
     else:
         k, W_new = None, buf.weights
@@ -134,12 +141,18 @@ def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, tick: int) 
         np.subtract(target, np.dot(W, x), out=buf.error)
         steps.learn_readout_lms(W_new, target, x, rate=ctrl.lms_rate_a,
                                 normalised=ctrl.learning == "nlms")
-    W_ap = W_new[:, n:] if ctrl.motor_from_perception else None
-    return MotorStep(MotorStatus.LEARN, W_new[:, :n], target, k, buf.error, x, W_new, W_ap)
+    W_ap = W_new[:, n:m] if ctrl.motor_from_perception else None
+    W_ag = W_new[:, m:] if ctrl.motor_from_goal else None
+    return MotorStep(MotorStatus.LEARN, W_new[:, :n], target, k, buf.error, x, W_new, W_ap,
+                     W_ag)
 
 
 def _w_ap(ctrl: IDRNN) -> np.ndarray | None:
     return ctrl._weights.W_ap if ctrl.motor_from_perception else None
+
+
+def _w_ag(ctrl: IDRNN) -> np.ndarray | None:
+    return ctrl._weights.W_ag if ctrl.motor_from_goal else None
 
 
 def plan_perception(ctrl: IDRNN, y: np.ndarray, v_r: np.ndarray, tick: int
@@ -174,9 +187,10 @@ def plan_perception(ctrl: IDRNN, y: np.ndarray, v_r: np.ndarray, tick: int
 
 
 def add_perception(ctrl: IDRNN, u: np.ndarray, motor: MotorStep,
-                   perceived: PlannedPerception) -> np.ndarray:
-    """Line 16 [19] of the fully connected variant: ``u = W_ar v_r`` plus ``W_ap v_p``, with
-    the motor weights of this tick and the planned perception, in place.
+                   perceived: PlannedPerception, goal: np.ndarray | None = None) -> np.ndarray:
+    """Line 16 [19] of the fully connected variant: ``u = W_ar v_r`` plus ``W_ap v_p`` (and
+    ``W_ag goal`` with ``motor_from_goal``, ``goal`` the target shown this tick), with the
+    motor weights of this tick and the planned perception, in place.
 
     Examples
     --------
@@ -184,11 +198,15 @@ def add_perception(ctrl: IDRNN, u: np.ndarray, motor: MotorStep,
     >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
     >>> ctrl = IDRNN(seed=0, motor_from_perception=True)
     >>> add_perception(ctrl, np.array([1.0]), MotorStep(MotorStatus.OFF, ctrl.state.W_ar),
-    ...                PlannedPerception(np.array([2.0])))
+    ...                PlannedPerception(np.array([2.0])), np.array([0.5]))
     array([1.])
     """
     W_ap = motor.W_ap if motor.W_ap is not None else ctrl._weights.W_ap
-    return steps.add_perception_action(u, W_ap, perceived.v_p)
+    steps.add_perception_action(u, W_ap, perceived.v_p)
+    if ctrl.motor_from_goal:
+        W_ag = motor.W_ag if motor.W_ag is not None else ctrl._weights.W_ag
+        steps.add_perception_action(u, W_ag, goal)
+    return u
 
 
 def commit_motor(ctrl: IDRNN, motor: MotorStep, tick: int) -> None:
@@ -215,6 +233,8 @@ def commit_motor(ctrl: IDRNN, motor: MotorStep, tick: int) -> None:
     s.W_ar[...] = motor.W_ar
     if motor.W_ap is not None:
         s.W_ap[...] = motor.W_ap
+    if motor.W_ag is not None:
+        s.W_ag[...] = motor.W_ag
 
 
 def learn_readout(ctrl: IDRNN, p_name: str, W: np.ndarray, x: np.ndarray, v: np.ndarray, *,

@@ -1,0 +1,160 @@
+"""The goal read-out (``motor_from_goal``): the fully connected motor area also reads the goal it
+is shown, ``v_a = W_ar v_r + W_ap v_p + W_ag r``, on TUNING seeds and draws only.  Line 8's
+hindsight targets then teach the action for the goal as well as for the activity, so a new
+set point needs no relearning of the whole read-out.
+
+Variants: without the goal (the default before), the goal in Algorithm 2 only (where the action
+reads the perception), and the goal in Algorithms 2 and 3.  Figures are medians over seeds
+1000-1002 of the mean absolute error over the last half of each control task of
+:mod:`studies.control_tasks.scan`, and over the 500 ticks after a 1 V input load on five
+textbook plants (:data:`LOADS`), and over random-network tuning draws 1000-1059 of the last 100
+of 3000 ticks on the paper's sine (with the share below 0.01).  The rule: that of
+:mod:`studies.control_tasks.regularizer` (:func:`~studies.control_tasks.regularizer.verdict`,
+the lowest geometric mean over the eight control tasks of the error over the baseline's, the
+random-network medians within 1.5 times and shares below 0.01 within 0.05 of the baseline's),
+with a veto written after a first prototype had been run on these tasks: a variant that fails
+a tuning task (an error above the reference's amplitude) where the baseline does not is out,
+as the control-task issue asks for no failure.  Run from the repository's root::
+
+    python -m studies.control_tasks.goal_read_out --out studies/control_tasks/goal_read_out.md
+
+Examples
+--------
+>>> sorted(VARIANTS)
+['goal, Algorithm 2', 'goal, Algorithms 2 and 3', 'without the goal']
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import ideomotor_ctrl as ic
+from ideomotor_ctrl.seeding import seed_streams
+from studies.command import run_study
+from studies.control_tasks.regularizer import REGIMES, verdict
+from studies.control_tasks.scan import TASKS
+
+#: ``motor_from_goal`` per variant; ``"3"`` also for Algorithm 3 (never through a dead time).
+VARIANTS = {"without the goal": False, "goal, Algorithm 2": None,
+            "goal, Algorithms 2 and 3": True}
+SEEDS = (1000, 1001, 1002)
+DRAWS = tuple(range(1000, 1060))
+#: Plants of the load task: a step of 1 V at the input at 250 s on a square wave (+-0.5, the
+#: tank 0.5 +- 0.2), as ``comparisons/tasks-disturbance.toml``.
+LOADS = ("first-order-lag", "second-order", "integrator-lag", "non-minimum-phase", "tank")
+BASELINE = "without the goal"
+
+
+def controller(plant, seed, goal: bool | None):
+    """The registry's ``idrnn`` for ``plant`` with ``motor_from_goal = goal`` where the form
+    reads the perception (``None``: the default)."""
+    params = {}
+    if goal is not None and ic.IDRNN.resolve({}, plant=plant).get("motor_from_perception"):
+        params["motor_from_goal"] = goal
+    return ic.controllers.make("idrnn", seed=seed, plant=plant, **params)
+
+
+def error(plant_name: str, reference, steps: int, seed: int, goal, *, last: int,
+          plant_params: dict | None = None) -> float:
+    """Mean absolute error over the last ``last`` ticks (``inf`` if the run did not finish)."""
+    ss = seed_streams(seed)
+    plant = ic.plants.make(plant_name, seed=ss[0], **(plant_params or {}))
+    run = ic.simulate(plant, controller(plant, ss[1], goal), reference, steps)
+    return run.mae(last=last) if run.finished else float("inf")
+
+
+def load_reference(plant_name: str):
+    """The load task's square wave."""
+    if plant_name == "tank":
+        return ic.targets.square_wave(period=2000, amplitude=0.2, offset=0.5)
+    return ic.targets.square_wave(period=2000, amplitude=0.5)
+
+
+def measure(goal) -> dict[str, list[float]]:
+    """Each task's errors over the seeds and each regime's over the draws."""
+    out = {name: [error(p, ref, n, s, goal, last=n // 2) for s in SEEDS]
+           for name, (p, ref, n) in TASKS.items()}
+    for p in LOADS:
+        out[f"{p}-load"] = [error(p, load_reference(p), 3000, s, goal, last=500,
+                                  plant_params={"load": 1.0, "load_time": 250.0})
+                            for s in SEEDS]
+    for regime in REGIMES:
+        out[regime] = [error(regime, ic.targets.sine(period=100), 3000, d, goal, last=100)
+                       for d in DRAWS]
+    return out
+
+
+def amplitude(task: str) -> float:
+    """The reference's amplitude of a task (the failure threshold)."""
+    return 0.2 if task.startswith("tank") else (0.5 if task.endswith("-load") else 1.0)
+
+
+def fails(errors: list[float], task: str) -> bool:
+    """Whether the median error of a task is above its reference's amplitude."""
+    return float(np.median(errors)) > amplitude(task)
+
+
+def choose(results: dict[str, dict[str, list[float]]]) -> str:
+    """The module's rule on ``{variant: measure(...)}``.
+
+    Examples
+    --------
+    >>> base = {"a": [1.0], "b-load": [0.1], "rnn-converging": [0.0]}
+    >>> choose({"without the goal": base, "x": base | {"a": [0.5], "b-load": [0.9]}})
+    'without the goal'
+    """
+    rule_tasks = list(TASKS) + ["first-order-lag-load"]
+    base = results[BASELINE]
+    kept = {label: r for label, r in results.items()
+            if label == BASELINE or not any(fails(r[t], t) and not fails(base[t], t)
+                                            for t in r if t not in REGIMES)}
+    summary = {}
+    for label, r in kept.items():
+        tasks = [float(np.median(r[t])) for t in rule_tasks if t in r]
+        regimes = [(float(np.median(r[g])), float(np.mean(np.array(r[g]) < 0.01)))
+                   for g in REGIMES if g in r]
+        summary["default" if label == BASELINE else label] = (tasks, regimes)
+    chosen = verdict(summary)
+    return BASELINE if chosen == "default" else chosen
+
+
+def table() -> str:
+    """The study's table and verdict (Markdown)."""
+    results = {label: measure(goal) for label, goal in VARIANTS.items()}
+    names = list(results[BASELINE])
+    rows = ["| task | " + " | ".join(VARIANTS) + " |", "|---" * (len(VARIANTS) + 1) + "|"]
+    for t in names:
+        cells = []
+        for label in VARIANTS:
+            e = results[label][t]
+            cell = f"{np.median(e):.3g}"
+            if t in REGIMES:
+                cell += f" ({np.mean(np.array(e) < 0.01):.2f})"
+            elif fails(e, t):
+                cell += " (fails)"
+            cells.append(cell)
+        rows.append(f"| {t} | " + " | ".join(cells) + " |")
+    base = results[BASELINE]
+    rule_tasks = list(TASKS) + ["first-order-lag-load"]
+    ratios = [np.exp(np.mean(np.log([np.median(results[label][t]) / np.median(base[t])
+                                     for t in rule_tasks]))) for label in VARIANTS]
+    rows.append("| geometric mean over the eight rule tasks, against the baseline | "
+                + " | ".join(f"{r:.2f}" for r in ratios) + " |")
+    return "\n".join(rows) + f"\n\nBy the rule: {choose(results)}.\n"
+
+
+def report(args) -> str:
+    """The study's Markdown."""
+    return ("The goal read-out (`motor_from_goal`), TUNING seeds and draws only.\n"
+            "Made by `python -m studies.control_tasks.goal_read_out`.  Medians over seeds "
+            "1000-1002 (the random regimes: draws 1000-1059, with the share below 0.01); "
+            "the eight rule tasks are the seven of the scan and the first-order-lag load.  "
+            "The rule and its veto: the module docstring.\n\n" + table())
+
+
+def main(argv=None) -> None:
+    run_study(__doc__, report, argv)
+
+
+if __name__ == "__main__":
+    main()
