@@ -225,6 +225,44 @@ def inverse_response(plant, *, window: int = 200, step: float = 0.1,
     return least or 0
 
 
+#: :func:`apparent_lag`: the share of the change at the window's end that the response has
+#: reached at the end of the lag (the 63 % point of a first-order lag, ``1 - 1/e``).
+LAG_POINT = 1.0 - math.exp(-1.0)
+
+
+def apparent_lag(plant, *, dead_time: int, window: int = 200, step: float = 0.1,
+                 differences: list | None = None) -> int:
+    """The lag ``T`` of ``plant``'s step response beyond its ``dead_time`` (ticks): the first
+    tick at which the response reaches :data:`LAG_POINT` of its change at the end of
+    ``window``, less ``dead_time`` (the apparent time constant of a first-order-plus-dead-time
+    fit by the 63 % point, Astrom and Hagglund 2006, section 2.7).
+
+    The quickest level of the action range and action-output pair counts, as in
+    :func:`onset_ratio`; a response that does not change gives ``window``.  With ``T >
+    dead_time`` the plant's normalised dead time ``dead_time / (dead_time + T)`` is below 0.5:
+    lag-dominated.  ``differences``: :func:`step_differences` of this ``window`` and ``step``,
+    when the caller has them.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> apparent_lag(ic.plants.make("fopdt"), dead_time=10)  # 5 s behind 1 s, ticks of 0.1 s
+    49
+    """
+    quickest = window
+    if differences is None:
+        differences = list(step_differences(plant, window=window, step=step))
+    for moves in differences:
+        for d in moves:
+            for y in np.abs(d).T:
+                final = y[-1]
+                if not (np.isfinite(y).all() and final > 0.0):
+                    continue
+                reached = int(np.argmax(y >= LAG_POINT * final))
+                quickest = min(quickest, max(reached - dead_time, 0))
+    return quickest
+
+
 def _turning_tick(d: np.ndarray) -> int:
     """:func:`inverse_response` of one signed response ``d`` (0 where it does not count)."""
     if not np.isfinite(d).all():

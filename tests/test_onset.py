@@ -1,7 +1,8 @@
 """How a plant's step response starts: how much of it shows one tick after an action
-(``protocols.onset_ratio``) and whether it first goes the wrong way
-(``protocols.inverse_response``), from which ``IDRNN.for_plant`` runs Algorithm 3 on a plant of
-relative degree two or with a non-minimum-phase zero."""
+(``protocols.onset_ratio``), whether it first goes the wrong way
+(``protocols.inverse_response``) and how long it lags behind a dead time
+(``protocols.apparent_lag``), from which ``IDRNN.for_plant`` runs Algorithm 3 on a plant of
+relative degree two, with a non-minimum-phase zero, or whose lag dominates its dead time."""
 
 from __future__ import annotations
 
@@ -14,7 +15,13 @@ import pytest
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn.sizing import DEAD_TIME_MARGIN, SLOW_ONSET, plant_params
 from ideomotor_ctrl.plants import InputDelay
-from ideomotor_ctrl.protocols import UNDERSHOOT, inverse_response, onset_ratio
+from ideomotor_ctrl.protocols import (
+    LAG_POINT,
+    UNDERSHOOT,
+    apparent_lag,
+    inverse_response,
+    onset_ratio,
+)
 
 
 def test_a_sampled_first_order_lag_shows_its_closed_form():
@@ -91,3 +98,30 @@ def test_for_plant_runs_algorithm_3_beyond_an_inverse_response():
     nmp = ic.plants.make("non-minimum-phase")
     assert plant_params(nmp, {})["delay"] == inverse_response(nmp) + DEAD_TIME_MARGIN
     assert "delay" not in plant_params(nmp, {}, "paper-literal")
+
+
+@pytest.mark.parametrize("time_constant, dead_time", [(5.0, 1.0), (2.0, 3.0), (0.5, 8.0)])
+def test_the_lag_behind_a_dead_time_is_the_63_percent_point_of_the_sampled_step(time_constant,
+                                                                                 dead_time):
+    # python-control's step response of K / (T s + 1) sampled at 0.1 s, delayed L ticks: the
+    # first tick at 1 - 1/e of its value at the window's end, less L
+    plant = ic.plants.make("fopdt", time_constant=time_constant, dead_time=dead_time)
+    L, window = plant.delay, 200
+    sys = control.sample_system(control.tf([2.0], [time_constant, 1.0]), 0.1)
+    y = control.step_response(sys, T=np.arange(window + 1) * 0.1).outputs.ravel()
+    delayed = np.concatenate([np.zeros(L), y[:window + 1 - L]])
+    expected = int(np.argmax(delayed >= LAG_POINT * delayed[-1])) - L
+    assert apparent_lag(plant, dead_time=L) == expected
+    assert abs(expected - time_constant / 0.1) <= 2  # about T in ticks
+
+
+def test_behind_a_declared_dead_time_the_lag_chooses_the_algorithm():
+    # lag-dominated (T > L): Algorithm 3 beyond the dead time; else Algorithm 2 through it
+    lagging = ic.plants.make("fopdt", time_constant=5.0, dead_time=1.0)   # L 10, T 49
+    delayed = ic.plants.make("fopdt", time_constant=0.5, dead_time=8.0)   # L 80, T 5
+    assert plant_params(lagging, {})["delay"] == 10 + DEAD_TIME_MARGIN
+    assert "delay" not in plant_params(delayed, {})
+    assert plant_params(delayed, {})["dead_time"] == 80
+    # a choice given by the caller, or the paper's preset, is left alone
+    assert plant_params(lagging, {"dead_time": 10})["dead_time"] == 10
+    assert "dead_time" not in plant_params(lagging, {}, preset="paper-literal")

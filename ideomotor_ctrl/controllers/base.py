@@ -39,6 +39,7 @@ import numpy as np
 from ..protocols import (
     FORMS,
     Controller,
+    apparent_lag,
     declared_dead_time,
     inverse_response,
     measured_dead_time,
@@ -396,7 +397,7 @@ def _version(name: str) -> str:
 
 
 __all__ = ["CHECKPOINT_FORMAT", "FORMS", "Checkpoint", "Controller", "ControllerFault",
-           "IOSystemMixin", "StatefulController",
+           "IOSystemMixin", "StatefulController", "apparent_lag",
            "declared_dead_time", "inverse_response", "measured_dead_time", "normalised_limits",
            "onset_ratio", "signal_counts", "step_differences",
            "state_floats",

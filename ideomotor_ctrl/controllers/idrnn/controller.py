@@ -169,8 +169,9 @@ motor_damping, motor_from_goal
     def for_plant(cls, plant, **params) -> IDRNN:
         """An IDRNN sized for ``plant``, with the plant's actuator limits (normalised units);
         where neither ``delay`` nor ``dead_time`` is given, the default preset runs Algorithm 2
-        through a dead time the plant declares (``dead_time = plant.delay``), and Algorithm 3
-        where the plant's step response shows a dead time, an inverse response or a slow onset
+        through a dead time the plant declares (``dead_time = plant.delay``) unless the plant's
+        lag is longer, and Algorithm 3 where the plant's step response shows a dead time, an
+        inverse response, a slow onset or a lag longer than its declared dead time
         (:func:`~.sizing.plant_params`).
 
         Warns

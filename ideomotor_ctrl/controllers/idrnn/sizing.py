@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..base import (
+    apparent_lag,
     declared_dead_time,
     inverse_response,
     measured_dead_time,
@@ -39,7 +40,9 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     """``params`` for ``plant``: its sizes, its actuator limits where ``params`` give none, and
     the algorithm where the default preset is given neither ``delay`` nor ``dead_time``:
     Algorithm 2 through the dead time the plant declares
-    (:func:`~ideomotor_ctrl.controllers.idrnn.through_dead_time`), Algorithm 3 with ``delay``
+    (:func:`~ideomotor_ctrl.controllers.idrnn.through_dead_time`) where it dominates, Algorithm 3
+    with ``delay`` :data:`DEAD_TIME_MARGIN` ticks beyond it where the plant's lag is longer
+    (:func:`~ideomotor_ctrl.protocols.apparent_lag`: the fopdt plant), Algorithm 3 with ``delay``
     :data:`DEAD_TIME_MARGIN` ticks beyond a dead time it shows but does not declare
     (:func:`~ideomotor_ctrl.protocols.measured_dead_time`: the heating tank's pipe) or beyond
     the turn of an inverse response (:func:`~ideomotor_ctrl.protocols.inverse_response`: the
@@ -52,6 +55,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     >>> import ideomotor_ctrl as ic
     >>> plant_params(ic.plants.make("rnn-delayed"), {})["dead_time"]
     50
+    >>> plant_params(ic.plants.make("fopdt"), {})["delay"]
+    15
     >>> plant_params(ic.plants.make("heating-tank"), {})["delay"]
     17
     >>> plant_params(ic.plants.make("second-order"), {})["delay"]
@@ -66,7 +71,10 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     out["n_y"], out["n_u"] = plant.n_y, plant.n_u
     dead = declared_dead_time(plant)
     if through_dead_time(params, dead, preset):
-        out["dead_time"] = dead
+        if apparent_lag(plant, dead_time=dead) > dead:  # lag-dominated: Algorithm 3 beyond it
+            out["delay"] = dead + DEAD_TIME_MARGIN
+        else:
+            out["dead_time"] = dead
     elif not dead and preset == "default" and not ({"delay", "dead_time"} & set(params)):
         # a transport delay, an inverse response or a slow onset, which Algorithm 2's
         # one-step inverse cannot see past: Algorithm 3 beyond it
