@@ -197,12 +197,13 @@ def test_readme_code_runs():
     assert namespace["user_run"].mae(last=100) < 0.01
     ic, user_plant = namespace["ic"], namespace["user_plant"]  # from_iosystem's "Which IDRNN"
     wide = ic.plants.from_iosystem(namespace["lag"], u_min=-3, u_max=3)
-    # per seed these depend on round-off (the BLAS kernel, its threads): count 6 seeds; at
-    # 2000 ticks the claims hold with a wider margin than at 3000 (6, 6, 0, 5 and 0 of 6 here)
+    # per seed these depend on round-off (the BLAS kernel, its threads): count 6 seeds (6 of 6
+    # each here); Algorithm 2 missed this plant before mu_a = 1e-4 bounded P_a, so count that
+    # too with the old mu_a (0 of 6 here)
     for plant, kw, low, high in [(user_plant, {}, 5, 6), (wide, {}, 5, 6),
-                                 (user_plant, {"delay": 0}, 0, 1),
-                                 (user_plant, {"delay": 0, "tau": 0.1}, 4, 6),
-                                 (wide, {"delay": 0, "tau": 0.1}, 0, 1)]:
+                                 (user_plant, {"delay": 0}, 5, 6),
+                                 (wide, {"delay": 0}, 5, 6),
+                                 (user_plant, {"delay": 0, "mu_a": 1e-10}, 0, 1)]:
         errors = [ic.simulate(plant, ic.IDRNN.for_plant(plant, seed=s, **kw),
                               ic.targets.sine(period=100), steps=2000).mae(last=100)
                   for s in range(6)]

@@ -334,11 +334,12 @@ def test_unknown_parameter_is_named_and_the_config_lists_the_allowed_ones():
 
 def test_p_a_trace_max_bounds_motor_learning_s_P_a():
     plant = ic.plants.make("rnn-oscillatory", seed=3)
-    c = IDRNN(seed=0, warmup=50, p_a_trace_max=1e4, diagnostics=1)
+    # mu_a = 1e-10: no line 1 to bound P_a (the default's 1e-4 keeps it near 2e5 here)
+    c = IDRNN(seed=0, warmup=50, p_a_trace_max=1e4, diagnostics=1, mu_a=1e-10)
     run = ic.simulate(plant, c, ic.targets.sine(period=100), 400, record=("p_a_trace",))
     trace = run.signals["p_a_trace"].ravel()
     assert trace.max() <= 1e4 * (1 + 1e-12) and trace.max() > 0.99e4  # it winds up to the cap
-    free = IDRNN(seed=0, warmup=50, p_a_trace_max=float("inf"), diagnostics=1)
+    free = IDRNN(seed=0, warmup=50, p_a_trace_max=float("inf"), diagnostics=1, mu_a=1e-10)
     run = ic.simulate(plant, free, ic.targets.sine(period=100), 400, record=("p_a_trace",))
     assert run.signals["p_a_trace"].max() > 1e6  # unbounded it winds up beyond
     assert IDRNN(seed=0).p_a_trace_max == 1e10

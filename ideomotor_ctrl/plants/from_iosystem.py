@@ -16,12 +16,12 @@ mostly a tick or more after the action: its one-step gain (the first Markov para
 is small, and Algorithm 2's one-step inverse asks for large corrections of it.
 ``IDRNN.for_plant`` measures this (:func:`~ideomotor_ctrl.protocols.onset_ratio`) and runs the
 delayed form, Algorithm 3, there: the README's sampled second-order lag is tracked on the
-paper's sine by ``IDRNN.for_plant(plant)`` (``delay`` 5) within ``|u| <= 1`` and ``|u| <= 3``
-and missed by Algorithm 2 (``delay=0``).  Algorithm 2 with the paper's slower reservoir
-(``tau=0.1``) tracks it within ``|u| <= 1`` on most controller seeds but within ``|u| <= 3``
-on few (``tests/test_docs.py`` counts each of these over 6 seeds; one seed's outcome can turn
-on round-off).  Where the action shows only ``d`` ticks on (a dead time), the delayed form is
-the one meant for it too.
+paper's sine by ``IDRNN.for_plant(plant)`` (``delay`` 5) within ``|u| <= 1`` and ``|u| <= 3``.
+Since the default bounds ``P_a`` (``mu_a = 1e-4``) Algorithm 2 (``delay=0``) tracks it too,
+more closely, on every one of 6 controller seeds in both ranges; with ``mu_a = 1e-10`` it
+missed it (``tests/test_docs.py`` counts these over 6 seeds; one seed's outcome can turn on
+round-off).  Where the action shows only ``d`` ticks on (a dead time), the delayed form is the
+one meant for it.
 
 Time.  A nonlinear system's functions are called with ``t = k dt`` at tick ``k``, as
 ``control.input_output_response`` calls them (``dt = True`` counts ticks): the plant is

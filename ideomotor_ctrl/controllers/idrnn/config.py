@@ -76,7 +76,7 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
                     "motor_from_goal")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
-                 "preview", "motor_from_perception", "motor_from_goal")
+                 "preview", "motor_from_perception", "motor_from_goal", "mu_a")
 
 
 def _is_real(value) -> bool:
@@ -134,7 +134,8 @@ class IDRNNConfig:
         ``lambda_f=None``: ``lambda_p``.  ``lambda_a`` default 0.9.
     mu_p, mu_a, mu_f : float, optional
         Non-fading regularisation ``>= 0`` (Algorithm 1, line 1); ``mu_f=None``: ``mu_p``.
-        Defaults 1e-10, 1e-10, 1e-3.
+        Defaults 1e-10, ``None``: 1e-4 (1e-10 for the reward form, which was not measured
+        with it), 1e-3.
     p_a_trace_max : float
         ``> 0``: after line 9 a ``P_a`` of larger trace is scaled down to it; ``inf``: off.
         Default 1e10.
@@ -243,7 +244,7 @@ class IDRNNConfig:
     lambda_a: float = 0.9
     lambda_f: float | None = None
     mu_p: float = 1e-10
-    mu_a: float = 1e-10
+    mu_a: float | None = None
     mu_f: float | None = 1e-3
     p_a_trace_max: float = 1e10
     reservoir_scale: str = "sqrt_n"
@@ -390,8 +391,9 @@ class IDRNNConfig:
 
     def resolved(self) -> IDRNNConfig:
         """This configuration with no ``None`` left: :data:`BY_ALGORITHM`'s values for its
-        algorithm, ``lambda_f = lambda_p``, ``mu_f = mu_p``, ``preview = delay + dead_time``;
-        the reward form's ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
+        algorithm, ``lambda_f = lambda_p``, ``mu_f = mu_p``, ``preview = delay + dead_time``,
+        ``mu_a`` 1e-4 (the reward form's 1e-10); the reward form's ``reward_index``
+        (``n_y - 1``) and ``controlled = (reward_index,)``.
 
         Examples
         --------
@@ -414,6 +416,8 @@ class IDRNNConfig:
             late["mu_f"] = cfg.mu_p
         if cfg.preview is None:
             late["preview"] = cfg.delay + cfg.dead_time
+        if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md; the reward form's steps
+            late["mu_a"] = 1e-10 if cfg.motor_goal == "reward" else 1e-4  # were chosen at 1e-10
         if cfg.motor_goal == "reward":  # the reward is the one output motor learning drives
             idx = cfg.n_y - 1 if cfg.reward_index is None else cfg.reward_index
             late |= {"reward_index": idx, "controlled": (idx,)}
