@@ -106,8 +106,8 @@ class Reservoir:
         """``W_rr s(v_r) + W_in inputs`` (``W_in`` may be a column block of the input weights),
         into ``out`` if given (no other allocation)."""
         s = self.activation(v_r, out=self._s)
-        h = np.dot(self.W_rr, s, out=out)
-        part = np.dot(self.W_in if W_in is None else W_in, inputs, out=self._inputs_part)
+        h = self.W_rr.dot(s, out)  # ndarray.dot: np.dot without its dispatch layer
+        part = (self.W_in if W_in is None else W_in).dot(inputs, self._inputs_part)
         return np.add(h, part, out=h)
 
     def advance(self, v_r: np.ndarray, drive: np.ndarray, out=None) -> np.ndarray:

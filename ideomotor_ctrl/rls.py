@@ -160,7 +160,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
     """
     form = "none" if mu == 0.0 else line1_form(P, mu, regularizer,
                                                None if work is None else work.square)
-    g = np.dot(P, y, out=None if work is None else work.g)
+    # ndarray.dot is np.dot without its dispatch layer (both PyArray_MatrixProduct2)
+    g = P.dot(y, None if work is None else work.g)
     factor = None
     if form == "exact":
         factor = cholesky_of_regularizer(P, mu, None if work is None else
@@ -171,8 +172,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
         # raises NumericalFault on it, so numpy's warning would only repeat the fault.  (Only
         # on this branch, a tick in regularize_every: errstate costs about 2 us a call.)
         with np.errstate(over="ignore", invalid="ignore"):
-            g -= mu * np.dot(P, g, out=None if work is None else work.pg)
-    return Gain(g, lam + float(np.dot(y, g)), form, factor)
+            g -= mu * P.dot(g, None if work is None else work.pg)
+    return Gain(g, lam + float(y.dot(g)), form, factor)
 
 
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
@@ -241,11 +242,12 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         g, denom, form, factor = gain(P, y, mu, lam, regularizer, work)
     if was_reset:
         new_weights = None
-    err = x - np.dot(W, y) if error is None else error
+    err = x - W.dot(y) if error is None else error
     # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
     if not (denom > 0.0 and math.isfinite(denom)):
         raise NumericalFault(f"RLS denominator lambda + y'Py = {denom!r} (must be finite > 0)")
-    if not all(map(math.isfinite, np.ravel(err).tolist())):
+    entries = err if type(err) is np.ndarray and err.ndim == 1 else np.ravel(err)
+    if not all(map(math.isfinite, entries.tolist())):
         raise NumericalFault(f"RLS prediction error is not finite: {err!r}")
     # Lines 1-2, checked before they replace P.  The factors 1/lambda (line 2) and 1/2
     # (symmetrisation, P = (S + S') / 2) are folded into the BLAS calls.  Only line 1 can break
@@ -260,49 +262,39 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         # Fortran view).  P is positive semi-definite with a finite trace far from overflow and
         # h is finite (denom was checked), so the result is finite.
         blas.dgemm(-1.0, h[:, None], h[None, :], beta=scale, c=P.T, overwrite_c=True)
-        _bound_trace(P, trace_max)
-        _write_weights(W, err, g, denom, new_weights)
-        return was_reset
-    sq = work.square
-    if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
-        sq[...] = P
-        blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
-    elif form == "exact":  # S = scale (I + mu P)^-1 P
-        np.multiply(_exact(factor, P, out=sq, scratch=work.factor_buffers[1]), scale, out=sq)
     else:
-        np.multiply(P, scale, out=sq)
-    # Line 2: rank-one downdate in place (dger on the transposed view keeps C order intact).
-    blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
-    # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace suffices.
-    if not math.isfinite(sq.trace()):
-        raise NumericalFault("RLS inverse correlation matrix would become non-finite")
-    if symmetrize:
-        np.add(sq, sq.T, out=P)
-    else:
-        P[...] = sq
-    _bound_trace(P, trace_max)
-    _write_weights(W, err, g, denom, new_weights)
-    return was_reset
-
-
-def _write_weights(W: np.ndarray, err, g: np.ndarray, denom: float,
-                   new_weights: np.ndarray | None) -> None:
-    """Line 3 in place: :func:`update_weights`, or ``new_weights`` copied where the caller
-    formed them."""
+        sq = work.square
+        if form == "first-order":  # S = scale (P - mu P P), one fused GEMM
+            sq[...] = P
+            blas.dgemm(-mu * scale, P.T, P.T, beta=scale, c=sq.T, overwrite_c=True)
+        elif form == "exact":  # S = scale (I + mu P)^-1 P
+            np.multiply(_exact(factor, P, out=sq, scratch=work.factor_buffers[1]), scale,
+                        out=sq)
+        else:
+            np.multiply(P, scale, out=sq)
+        # Line 2: rank-one downdate in place (dger on the transposed view keeps C order).
+        blas.dger(-1.0, h, h, a=sq.T, overwrite_a=True)
+        # For a positive semi-definite matrix |P_ij| <= sqrt(P_ii P_jj): a finite trace
+        # suffices.
+        if not math.isfinite(sq.trace()):
+            raise NumericalFault("RLS inverse correlation matrix would become non-finite")
+        if symmetrize:
+            np.add(sq, sq.T, out=P)
+        else:
+            P[...] = sq
+    # Bounded gain: P <- P trace_max / trace(P) where trace(P) > trace_max (O(n) to test;
+    # not even that for the unbounded steps, trace_max = inf: the perception's and the future
+    # read-out's).
+    if trace_max != math.inf:
+        t = P.trace()
+        if t > trace_max:
+            P *= trace_max / t
+    # Line 3 in place, or the caller's new_weights of this very step copied.
     if new_weights is None:
         update_weights(W, err, g, denom)
     else:
         W[...] = new_weights
-
-
-def _bound_trace(P: np.ndarray, trace_max: float) -> None:
-    """``P <- P trace_max / trace(P)`` where ``trace(P) > trace_max`` (O(n) to test; nothing
-    for the unbounded steps, ``trace_max = inf``: the perception's and the future read-out's)."""
-    if trace_max == math.inf:
-        return
-    t = P.trace()
-    if t > trace_max:
-        P *= trace_max / t
+    return was_reset
 
 
 def update_weights(W: np.ndarray, err, g: np.ndarray, denom: float) -> None:

@@ -156,15 +156,15 @@ def test_fully_connected_with_w_ap_zero_frozen_is_the_default_bit_for_bit():
     ic.simulate(plant, base, SINE, steps=300)
     frozen = base.frozen()
     twin = IDRNN.from_config(frozen.config.replace(motor_from_perception=True), seed=4)
-    twin._frozen_weights = type(frozen._frozen_weights)(
-        frozen._frozen_weights.layout | {"W_ap": (1, 1)})
+    twin._weights = type(frozen._weights)(
+        frozen._weights.layout | {"W_ap": (1, 1)})
     for name in ("W_pr", "W_ar"):
-        getattr(twin._frozen_weights, name)[...] = getattr(frozen._frozen_weights, name)
+        getattr(twin._weights, name)[...] = getattr(frozen._weights, name)
     twin.state.flat[...] = frozen.state.flat
     runs = [ic.simulate(ic.plants.make("rnn-converging", seed=2), c, SINE, steps=200)
             for c in (frozen, twin)]
     np.testing.assert_array_equal(runs[0].u, runs[1].u)
-    twin._frozen_weights.W_ap[...] = 0.5  # and W_ap does act
+    twin._weights.W_ap[...] = 0.5  # and W_ap does act
     assert not np.array_equal(ic.simulate(ic.plants.make("rnn-converging", seed=2), twin,
                                           SINE, steps=200).u, runs[0].u)
 
@@ -183,7 +183,7 @@ def test_fully_connected_motor_step_is_rls_on_the_stacked_observation():
     target = planned.motor.target.copy()
     x = np.concatenate([s.v_r, s.v_p])
     P, W = s.P_a.copy(), np.hstack([s.W_ar, s.W_ap])
-    rls.rls_step(P, W, target, x, mu=ctrl._mu(ctrl.mu_a, ctrl.tick), lam=ctrl.lambda_a,
+    rls.rls_step(P, W, target, x, mu=ctrl._mus(ctrl.tick)[0], lam=ctrl.lambda_a,
                  regularizer=ctrl.regularizer, symmetrize=ctrl.symmetrize,
                  trace_max=ctrl.p_a_trace_max)
     u = ctrl.step(y, r)
@@ -207,7 +207,7 @@ def test_goal_read_out_is_rls_on_the_observation_with_the_goal():
     target = planned.motor.target.copy()
     x = np.concatenate([s.v_r, s.v_p, s.v_g])
     P, W = s.P_a.copy(), np.hstack([s.W_ar, s.W_ap, s.W_ag])
-    rls.rls_step(P, W, target, x, mu=ctrl._mu(ctrl.mu_a, ctrl.tick), lam=ctrl.lambda_a,
+    rls.rls_step(P, W, target, x, mu=ctrl._mus(ctrl.tick)[0], lam=ctrl.lambda_a,
                  regularizer=ctrl.regularizer, symmetrize=ctrl.symmetrize,
                  trace_max=ctrl.p_a_trace_max)
     u = ctrl.step(y, r)

@@ -130,7 +130,7 @@ def test_frozen_form_linearize_matches_analytic_jacobian():
     J = np.zeros((102, 102))
     Jr = np.hstack([res.decay * np.eye(n) + res.tau * ctrl.W_rr * ds, res.tau * ctrl.W_rp,
                     res.tau * ctrl.W_ra])
-    W_pr, W_ar = frozen._frozen_weights.W_pr, frozen._frozen_weights.W_ar
+    W_pr, W_ar = frozen._weights.W_pr, frozen._weights.W_ar
     J[:n] = Jr
     J[n:n + 1] = (1 - ctrl.alpha) * W_pr @ Jr
     v_new = res.step(v_r, np.concatenate([v_p, v_a]))

@@ -155,6 +155,11 @@ motor_damping, motor_from_goal
                                        amplitude=cfg.babble_amplitude,
                                        coefficient=cfg.babble_coefficient, bounds=act.start)
         self.state = StateVector(state_layout(cfg, widening=act.widening))
+        # the learned weights a tick reads: the state's, the frozen form's own (frozen())
+        self._weights: StateVector | None = self.state if cfg.learn else None
+        # mu K of line 1 (mu_a, mu_p, mu_f), every K = regularize_every ticks (_mus)
+        K = cfg.regularize_every
+        self._line1_mus = (cfg.mu_a * K, cfg.mu_p * K, cfg.mu_f * K)
         self._work = rls.RLSWorkspace(cfg.n_r)
         q = self.controlled.size
         self._controls_all = bool(np.array_equal(self.controlled, np.arange(cfg.n_y)))
@@ -215,13 +220,9 @@ motor_damping, motor_from_goal
 
     # --- the algorithm ----------------------------------------------------------------------
     @property
-    def _weights(self) -> StateVector:
-        return self.state if self.learn else self._frozen_weights
-
-    @property
     def tick(self) -> int:
         """Number of ticks run since the last reset (0 for the frozen form, which has no clock)."""
-        return int(self.state.get("tick")) if self.learn else 0
+        return int(self.state.tick[()]) if self.learn else 0
 
     @property
     def action_range(self) -> tuple[np.ndarray, np.ndarray]:
@@ -248,12 +249,10 @@ motor_damping, motor_from_goal
             return w.W_fr
         return w.W_pr if self._controls_all else w.W_pr[self.controlled]
 
-    def _mu(self, mu: float, tick: int) -> float:
-        """``mu * K`` every ``K = regularize_every`` ticks, else 0 (line 1 of Algorithm 1)."""
-        K = self.regularize_every
-        if K == 1:
-            return mu
-        return mu * K if tick % K == 0 else 0.0
+    def _mus(self, tick: int) -> tuple[float, float, float]:
+        """``(mu_a, mu_p, mu_f)`` of line 1 of Algorithm 1 at ``tick``: ``mu K`` every
+        ``K = regularize_every`` ticks, else 0."""
+        return self._line1_mus if tick % self.regularize_every == 0 else _NO_LINE1
 
     def _inputs(self, y, r) -> tuple[np.ndarray, np.ndarray]:
         return _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
@@ -297,15 +296,15 @@ motor_damping, motor_from_goal
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
         try:
-            planned = plan(self, y, r)
-            motor = planned.motor
+            planned = plan(self, y, r, tick)
+            motor, mus = planned.motor, planned.mus
             if motor.status is MotorStatus.RESET:
                 self._reset_p("P_a")
             elif motor.observation is not None:  # line 9 of LMS, or fully connected
-                variants.commit_motor(self, motor, tick)
+                variants.commit_motor(self, motor, mus[0])
             elif motor.status is MotorStatus.LEARN:  # line 9: the step plan() formed
                 rls.rls_step(s.P_a, s.W_ar, motor.target, planned.v_r,
-                             mu=self._mu(self.mu_a, tick), lam=self.lambda_a,
+                             mu=mus[0], lam=self.lambda_a,
                              regularizer=self.regularizer, symmetrize=self.symmetrize,
                              work=self._work, precomputed=motor.gain,
                              trace_max=self.p_a_trace_max, error=motor.error,
@@ -316,16 +315,16 @@ motor_damping, motor_from_goal
                 prediction[...] = planned.prediction
             else:
                 s.v_r[...] = planned.v_act
-                np.dot(W.W_pr, s.v_r, out=prediction)
+                W.W_pr.dot(s.v_r, prediction)
             if self.learn:
-                self._learn_perception(y, tick, prediction, planned.perception)
+                self._learn_perception(y, tick, prediction, mus, planned.perception)
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
         if planned.perception is not None:  # line 15 as the fully connected plan formed it,
             v_p = s.v_p                       # on the weights line 13 has just written
-            np.copyto(v_p, planned.perception.v_p)
+            v_p[...] = planned.perception.v_p
         else:
-            v_p = steps.perception(np.dot(W.W_pr, s.v_r, out=s.v_p), y, alpha=self.alpha,
+            v_p = steps.perception(W.W_pr.dot(s.v_r, s.v_p), y, alpha=self.alpha,
                                    out=s.v_p)  # line 15 [17]
         if self.dead_time:  # u[k-1] joins the actions on their way
             s.pipeline[:-1] = s.pipeline[1:]
@@ -341,7 +340,7 @@ motor_damping, motor_from_goal
         if self.delay:
             self._signals["future"] = steps.future(W.W_fr, s.v_r)  # [18]
         elif self.dead_time:  # the prediction of y[k + dead_time] the action was chosen on
-            self._signals["future"] = np.dot(W.W_pr, planned.v_act)
+            self._signals["future"] = W.W_pr.dot(planned.v_act)
         # NaN while motor learning is off (warm-up, reset), so a record keeps its shape
         self._signals["motor_target"] = (motor.target if motor.target is not None
                                          else np.full(self.n_u, math.nan))
@@ -350,13 +349,14 @@ motor_damping, motor_from_goal
         return s.v_a.copy()
 
     def _learn_perception(self, y: np.ndarray, tick: int, prediction: np.ndarray,
+                          mus: tuple[float, float, float],
                           planned: variants.PlannedPerception | None = None) -> None:
         """Line 13 [14] on the new reservoir (``prediction = W_pr v_r``; ``planned``: the
-        step the fully connected plan formed), and [15] on the one of ``delay`` ticks ago."""
+        step the fully connected plan formed), and [15] on the one of ``delay`` ticks ago
+        (``mus``: :meth:`_mus` of ``tick``)."""
         s = self.state
         error = np.subtract(y, prediction, out=self._buffers.perception_error)
-        self.p_resets += variants.learn_readout(self, "P_p", s.W_pr, y, s.v_r,
-                                                mu=self._mu(self.mu_p, tick),
+        self.p_resets += variants.learn_readout(self, "P_p", s.W_pr, y, s.v_r, mu=mus[1],
                                                 lam=self.lambda_p, error=error, planned=planned)
         d = self.delay
         if d:
@@ -364,8 +364,8 @@ motor_damping, motor_from_goal
             if tick >= d:
                 past = s.history[(tick + 1) % (d + 1)]
                 self.p_resets += variants.learn_readout(
-                    self, "P_f", s.W_fr, y[self.controlled], past,
-                    mu=self._mu(self.mu_f, tick), lam=self.lambda_f)
+                    self, "P_f", s.W_fr, y[self.controlled], past, mu=mus[2],
+                    lam=self.lambda_f)
 
     def _reset_p(self, name: str) -> None:
         """``P <- eta I`` (the ``p_reset`` remedy); counted in ``p_resets``."""
@@ -420,8 +420,12 @@ motor_damping, motor_from_goal
         for target, source in ((frozen, self._weights), (twin.state, self.state)):
             for name in target.layout:
                 getattr(target, name)[...] = getattr(source, name)
-        twin._frozen_weights = frozen
+        twin._weights = frozen
         return twin
+
+
+#: The mus of a tick without line 1 (:meth:`IDRNN._mus`).
+_NO_LINE1 = (0.0, 0.0, 0.0)
 
 
 def _as_vector(a, n: int) -> np.ndarray:

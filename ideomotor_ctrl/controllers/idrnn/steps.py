@@ -38,6 +38,9 @@ import numpy as np
 from ... import rls
 from ...reservoir import Reservoir
 
+# Products are ndarray.dot: np.dot without its dispatch layer, the same C function
+# (PyArray_MatrixProduct2), so the same kernel and bits.
+
 
 def motor_gain(readout: np.ndarray, W_ra: np.ndarray,
                out: np.ndarray | None = None) -> np.ndarray:
@@ -51,7 +54,7 @@ def motor_gain(readout: np.ndarray, W_ra: np.ndarray,
     >>> motor_gain(np.ones((1, 2)), np.ones((2, 1)))
     array([[2.]])
     """
-    return np.dot(readout, W_ra, out=out)
+    return readout.dot(W_ra, out)
 
 
 def pseudo_inverse(M: np.ndarray, damping: float = 0.0) -> np.ndarray:
@@ -103,7 +106,7 @@ def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
     >>> free_prediction(np.ones((1, 1)), res, np.ones(1), np.ones(1))
     array([1.])
     """
-    return np.dot(readout, reservoir.advance(v_r, drive, out=out), out=into)
+    return readout.dot(reservoir.advance(v_r, drive, out=out), into)
 
 
 def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,
@@ -131,7 +134,7 @@ def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,
         resid -= innovation * error
     if divide_by_tau:
         resid /= tau
-    return np.dot(pseudo_inverse(M, damping), resid)
+    return pseudo_inverse(M, damping).dot(resid)
 
 
 def prediction_error(y_controlled: np.ndarray, free: np.ndarray, M: np.ndarray,
@@ -147,7 +150,7 @@ def prediction_error(y_controlled: np.ndarray, free: np.ndarray, M: np.ndarray,
     ...                  tau=0.5)
     array([0.5])
     """
-    return y_controlled - (free + tau * np.dot(M, v_a))
+    return y_controlled - (free + tau * M.dot(v_a))
 
 
 #: ``eps`` of the normalised LMS step ``rate / (eps + |v|^2)`` (:func:`lms_rate`).
@@ -219,7 +222,7 @@ def add_perception_action(u: np.ndarray, W_ap: np.ndarray, v_p: np.ndarray) -> n
     >>> add_perception_action(np.array([1.0]), np.array([[2.0]]), np.array([0.5]))
     array([2.])
     """
-    u += np.dot(W_ap, v_p)
+    u += W_ap.dot(v_p)
     return u
 
 
@@ -295,8 +298,8 @@ def learned_motor_weights(W_ar: np.ndarray, target: np.ndarray, v_r: np.ndarray,
         W = W_ar.copy()
     else:
         W = out
-        np.copyto(W, W_ar)
-    err = np.subtract(target, np.dot(W_ar, v_r), out=error)
+        W[...] = W_ar
+    err = np.subtract(target, W_ar.dot(v_r), out=error)
     rls.update_weights(W, err, k.g, k.denom)
     return W
 
@@ -315,7 +318,7 @@ def reservoir_with_action(reservoir: Reservoir, v_r: np.ndarray, drive: np.ndarr
     >>> reservoir_with_action(res, np.zeros(1), np.zeros(1), np.ones((1, 1)), np.ones(1))
     array([0.5])
     """
-    np.add(drive, np.dot(W_ra, v_a), out=drive)
+    np.add(drive, W_ra.dot(v_a), out=drive)
     return reservoir.advance(v_r, drive, out=out)
 
 
@@ -377,7 +380,7 @@ def future(W_fr: np.ndarray, v_r: np.ndarray) -> np.ndarray:
     >>> future(np.ones((1, 2)), np.ones(2))
     array([2.])
     """
-    return np.dot(W_fr, v_r)
+    return W_fr.dot(v_r)
 
 
 def action(W_ar: np.ndarray, v_r: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -389,7 +392,7 @@ def action(W_ar: np.ndarray, v_r: np.ndarray, out: np.ndarray | None = None) -> 
     >>> action(np.ones((1, 2)), np.array([1.0, 2.0]))
     array([3.])
     """
-    return np.dot(W_ar, v_r, out=out)
+    return W_ar.dot(v_r, out)
 
 
 class RollWorkspace:

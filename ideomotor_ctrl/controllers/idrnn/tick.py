@@ -51,12 +51,15 @@ class TickPlan:
     motor: MotorStep
     u: np.ndarray
     perception: variants.PlannedPerception | None = None  # the fully connected variant's
+    mus: tuple[float, float, float] = (0.0, 0.0, 0.0)  # line 1's (mu_a, mu_p, mu_f)
 
 
 def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.ndarray,
-               drive: np.ndarray, error: np.ndarray | None) -> MotorStep:
+               drive: np.ndarray, error: np.ndarray | None, mu: float,
+               bounds: tuple[np.ndarray, np.ndarray]) -> MotorStep:
     """Lines 8-9 of ``ctrl`` at ``tick`` from the activity ``v_r``, its ``drive`` and the
-    perception's ``error`` (the dead-time form's, else ``None``), ``P_a`` untouched (O(n_r^2)).
+    perception's ``error`` (the dead-time form's, else ``None``), ``P_a`` untouched (O(n_r^2));
+    ``mu``: line 1's ``mu_a`` at ``tick`` (``ctrl._mus``), ``bounds``: the action range in use.
 
     Examples
     --------
@@ -64,7 +67,7 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
     >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
     >>> ctrl = IDRNN(seed=0)
     >>> motor_step(ctrl, np.zeros(1), np.zeros(1), 0, ctrl.state.v_r, np.zeros(100),
-    ...            None).status.value
+    ...            None, 0.0, ctrl.action_range).status.value
     'off'
     """
     W_ar = ctrl._weights.W_ar
@@ -86,10 +89,10 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
                                     divide_by_tau=ctrl.motor_target == "derivation",
                                     innovation=beta, error=error,
                                     damping=ctrl.motor_damping)
-    target = ctrl.actuation.limit(target, ctrl._bounds())
+    target = ctrl.actuation.limit(target, bounds)
     if ctrl._variant is not None:  # LMS or the fully connected variant
-        return variants.motor_learning(ctrl, target, v_r, tick)
-    k = steps.motor_gain_of_rls(ctrl.state.P_a, v_r, mu=ctrl._mu(ctrl.mu_a, tick),
+        return variants.motor_learning(ctrl, target, v_r, mu)
+    k = steps.motor_gain_of_rls(ctrl.state.P_a, v_r, mu=mu,
                                 lam=ctrl.lambda_a, regularizer=ctrl.regularizer,
                                 work=ctrl._work, p_reset=ctrl.p_reset)
     if k is None:
@@ -99,10 +102,14 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
     return MotorStep(MotorStatus.LEARN, W_new, target, k, buf.motor_error)
 
 
-def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray) -> TickPlan:
+def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> TickPlan:
     """``ctrl``'s tick from ``(y, r)``: motor learning and the action, the state untouched
-    (the arrays of the plan are ``ctrl``'s buffers, overwritten by the next plan)."""
-    s, tick, buf = ctrl.state, ctrl.tick, ctrl._buffers
+    (the arrays of the plan are ``ctrl``'s buffers, overwritten by the next plan); ``tick``:
+    ``ctrl.tick``, when the caller has it."""
+    s, buf = ctrl.state, ctrl._buffers
+    if tick is None:
+        tick = ctrl.tick
+    mus, bounds = ctrl._mus(tick), ctrl._bounds()
     v_r, v_p, error, v_now, prediction = s.v_r, s.v_p, None, None, None
     if ctrl.dead_time:
         v_r, v_p, v_now, prediction = steps.roll_through_dead_time(
@@ -111,17 +118,17 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray) -> TickPlan:
         error = (y - prediction if ctrl._controls_all
                  else y[ctrl.controlled] - prediction[ctrl.controlled])
     drive = ctrl.reservoir.drive(v_r, v_p, ctrl.W_rp, out=buf.drive)
-    motor = motor_step(ctrl, y, r, tick, v_r, drive, error)
+    motor = motor_step(ctrl, y, r, tick, v_r, drive, error, mus[0], bounds)
     v_act = steps.reservoir_with_action(ctrl.reservoir, v_r, drive, ctrl.W_ra, s.v_a,
                                         out=buf.v_act)
     perceived = None
     if ctrl.learn and tick < ctrl.warmup:
         u = buf.u
-        np.copyto(u, ctrl._babble[tick])
+        u[...] = ctrl._babble[tick]
     else:
         u = steps.action(motor.W_ar, v_act, out=buf.u)
         if ctrl.motor_from_perception:  # line 16 + W_ap v_p, v_p of lines 13 and 15
-            perceived = variants.plan_perception(ctrl, y, v_act, tick)
+            perceived = variants.plan_perception(ctrl, y, v_act, mus[1])
             variants.add_perception(ctrl, u, motor, perceived, r)
-        u = ctrl.actuation.limit(u, ctrl._bounds(), s.v_a)
-    return TickPlan(v_r, v_act, v_now, prediction, motor, u, perceived)
+        u = ctrl.actuation.limit(u, bounds, s.v_a)
+    return TickPlan(v_r, v_act, v_now, prediction, motor, u, perceived, mus)

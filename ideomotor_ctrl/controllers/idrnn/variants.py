@@ -103,17 +103,17 @@ class PlannedPerception:
     gain: rls.Gain | None = None
 
 
-def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, tick: int) -> MotorStep:
+def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, mu: float) -> MotorStep:
     """Line 9 [9] of a variant towards the (clipped) motor ``target`` from the activity
-    ``v_r``, the state untouched: RLS on ``[v_r; v_p]`` (fully connected) or LMS on ``v_r``
-    or ``[v_r; v_p]``.
+    ``v_r``, the state untouched: RLS on ``[v_r; v_p]`` (fully connected, line 1's ``mu`` of
+    this tick) or LMS on ``v_r`` or ``[v_r; v_p]``.
 
     Examples
     --------
     >>> import numpy as np
     >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
     >>> ctrl = IDRNN(seed=0, learning="lms", n_r=3, lms_rate_a=0.5)
-    >>> m = motor_learning(ctrl, np.array([1.0]), np.ones(3), 600)
+    >>> m = motor_learning(ctrl, np.array([1.0]), np.ones(3), 0.0)
     >>> m.status.value, m.W_ar.tolist()
     ('learn', [[0.5, 0.5, 0.5]])
     """
@@ -129,7 +129,7 @@ def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, tick: int) 
     else:
         x, W = v_r, w.W_ar
     if ctrl.learning == "rls":
-        k = steps.motor_gain_of_rls(ctrl.state.P_a, x, mu=ctrl._mu(ctrl.mu_a, tick),
+        k = steps.motor_gain_of_rls(ctrl.state.P_a, x, mu=mu,
                                     lam=ctrl.lambda_a, regularizer=ctrl.regularizer,
                                     work=buf.work_a, p_reset=ctrl.p_reset)
         if k is None:
@@ -137,8 +137,8 @@ def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, tick: int) 
         W_new = steps.learned_motor_weights(W, target, x, k, out=buf.weights, error=buf.error)
     else:
         k, W_new = None, buf.weights
-        np.copyto(W_new, W)
-        np.subtract(target, np.dot(W, x), out=buf.error)
+        W_new[...] = W
+        np.subtract(target, W.dot(x), out=buf.error)
         steps.learn_readout_lms(W_new, target, x, rate=ctrl.lms_rate_a,
                                 normalised=ctrl.learning == "nlms")
     W_ap = W_new[:, n:m] if ctrl.motor_from_perception else None
@@ -155,34 +155,34 @@ def _w_ag(ctrl: IDRNN) -> np.ndarray | None:
     return ctrl._weights.W_ag if ctrl.motor_from_goal else None
 
 
-def plan_perception(ctrl: IDRNN, y: np.ndarray, v_r: np.ndarray, tick: int
+def plan_perception(ctrl: IDRNN, y: np.ndarray, v_r: np.ndarray, mu: float
                     ) -> PlannedPerception:
     """Lines 13 and 15 of the fully connected variant's tick on the new reservoir ``v_r``,
-    the state untouched: the weights line 13 will write (the RLS gain from ``P_p``, or the LMS
-    step) and the perception the action reads.
+    the state untouched: the weights line 13 will write (the RLS gain from ``P_p``, line 1's
+    ``mu`` of this tick, or the LMS step) and the perception the action reads.
 
     Examples
     --------
     >>> import numpy as np
     >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
     >>> ctrl = IDRNN(seed=0, motor_from_perception=True, n_r=3).frozen()
-    >>> plan_perception(ctrl, np.array([1.0]), np.zeros(3), 0).v_p
+    >>> plan_perception(ctrl, np.array([1.0]), np.zeros(3), 0.0).v_p
     array([0.5])
     """
     buf, w = ctrl._variant, ctrl._weights
     W, k = w.W_pr, None
     if ctrl.learn and ctrl.learning == "rls":
-        k = steps.motor_gain_of_rls(ctrl.state.P_p, v_r, mu=ctrl._mu(ctrl.mu_p, tick),
+        k = steps.motor_gain_of_rls(ctrl.state.P_p, v_r, mu=mu,
                                     lam=ctrl.lambda_p, regularizer=ctrl.regularizer,
                                     work=buf.work_p, p_reset=ctrl.p_reset)
         if k is not None:  # else line 13 resets P_p and keeps W_pr
             W = steps.learned_motor_weights(w.W_pr, y, v_r, k, out=buf.W_pr)
     elif ctrl.learn:
         W = buf.W_pr
-        np.copyto(W, w.W_pr)
+        W[...] = w.W_pr
         steps.learn_readout_lms(W, y, v_r, rate=ctrl.lms_rate_p,
                                 normalised=ctrl.learning == "nlms")
-    v_p = steps.perception(np.dot(W, v_r, out=buf.v_p), y, alpha=ctrl.alpha, out=buf.v_p)
+    v_p = steps.perception(W.dot(v_r, buf.v_p), y, alpha=ctrl.alpha, out=buf.v_p)
     return PlannedPerception(v_p, W if W is not w.W_pr else None, k)
 
 
@@ -209,23 +209,24 @@ def add_perception(ctrl: IDRNN, u: np.ndarray, motor: MotorStep,
     return u
 
 
-def commit_motor(ctrl: IDRNN, motor: MotorStep, tick: int) -> None:
+def commit_motor(ctrl: IDRNN, motor: MotorStep, mu: float) -> None:
     """Line 9 [9] of a variant: the step :func:`motor_learning` formed, written to the state
-    (for RLS also the update of ``P_a``, :func:`~ideomotor_ctrl.rls.rls_step`).
+    (for RLS also the update of ``P_a``, :func:`~ideomotor_ctrl.rls.rls_step`, with the
+    ``mu`` it was formed with).
 
     Examples
     --------
     >>> import numpy as np
     >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
     >>> ctrl = IDRNN(seed=0, learning="lms", n_r=3, lms_rate_a=0.5)
-    >>> commit_motor(ctrl, motor_learning(ctrl, np.array([1.0]), np.ones(3), 600), 600)
+    >>> commit_motor(ctrl, motor_learning(ctrl, np.array([1.0]), np.ones(3), 0.0), 0.0)
     >>> ctrl.state.W_ar.tolist()
     [[0.5, 0.5, 0.5]]
     """
     s = ctrl.state
     if ctrl.learning == "rls":
         rls.rls_step(s.P_a, motor.weights, motor.target, motor.observation,
-                     mu=ctrl._mu(ctrl.mu_a, tick), lam=ctrl.lambda_a,
+                     mu=mu, lam=ctrl.lambda_a,
                      regularizer=ctrl.regularizer, symmetrize=ctrl.symmetrize,
                      work=ctrl._variant.work_a, precomputed=motor.gain,
                      trace_max=ctrl.p_a_trace_max, error=motor.error,
@@ -264,7 +265,7 @@ def learn_readout(ctrl: IDRNN, p_name: str, W: np.ndarray, x: np.ndarray, v: np.
                                    error=error, precomputed=planned.gain if fresh else None,
                                    new_weights=planned.W_pr if fresh else None)
     if planned is not None and planned.W_pr is not None:
-        np.copyto(W, planned.W_pr)
+        W[...] = planned.W_pr
     else:
         steps.learn_readout_lms(W, x, v, rate=ctrl.lms_rate_p,
                                 normalised=ctrl.learning == "nlms")
