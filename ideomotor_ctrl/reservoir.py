@@ -67,8 +67,9 @@ class Reservoir:
         # ufunc call less time than a Python float, for the same products and sums).  No
         # views kept: a deep copy or a pickle would part them from their base.
         scale = np.concatenate([np.full(n, self.tau), np.full(n, self.decay)])
-        self._roll_buffers = (self._s, self._inputs_part, np.full(n, self.bias),
-                              np.empty(2 * n), scale)
+        self._bias_n, self._tau_n, self._decay_n = (np.full(n, c) for c in
+                                                    (self.bias, self.tau, self.decay))
+        self._roll_buffers = (self._s, self._inputs_part, self._bias_n, np.empty(2 * n), scale)
 
     @classmethod
     def random(cls, n_r: int, input_sizes: Sequence[int], *, input_std: Sequence[float],
@@ -99,7 +100,7 @@ class Reservoir:
 
     def activation(self, v_r: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """``s(v_r) = tanh(v_r + bias)``."""
-        out = np.add(v_r, self.bias, out=out)
+        out = np.add(v_r, self._bias_n, out=out)  # the constants as vectors: as in roll
         return np.tanh(out, out=out)
 
     def drive(self, v_r: np.ndarray, inputs: np.ndarray, W_in=None, out=None) -> np.ndarray:
@@ -113,8 +114,8 @@ class Reservoir:
     def advance(self, v_r: np.ndarray, drive: np.ndarray, out=None) -> np.ndarray:
         """Equation (1): ``(1 - l tau) v_r + tau drive``, into ``out`` if given (which may be
         ``v_r``; ``drive`` is left as it is)."""
-        scaled = np.multiply(drive, self.tau, out=self._scaled)
-        out = np.multiply(v_r, self.decay, out=out)
+        scaled = np.multiply(drive, self._tau_n, out=self._scaled)
+        out = np.multiply(v_r, self._decay_n, out=out)
         return np.add(out, scaled, out=out)
 
     def step(self, v_r: np.ndarray, inputs: np.ndarray, out=None) -> np.ndarray:

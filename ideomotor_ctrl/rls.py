@@ -289,10 +289,11 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
         t = P.trace()
         if t > trace_max:
             P *= trace_max / t
-    # Line 3 in place, or the caller's new_weights of this very step copied.
+    # Line 3 in place, or the caller's new_weights of this very step copied (unless they are
+    # W itself).
     if new_weights is None:
         update_weights(W, err, g, denom)
-    else:
+    elif new_weights is not W:
         W[...] = new_weights
     return was_reset
 

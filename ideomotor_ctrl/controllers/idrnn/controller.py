@@ -254,9 +254,6 @@ motor_damping, motor_from_goal
         ``K = regularize_every`` ticks, else 0."""
         return self._line1_mus if tick % self.regularize_every == 0 else _NO_LINE1
 
-    def _inputs(self, y, r) -> tuple[np.ndarray, np.ndarray]:
-        return _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
-
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` returns for ``(y, r)``, bit for bit, without changing the
         state (O(n_r^2); python-control's output function calls it).
@@ -269,7 +266,7 @@ motor_damping, motor_from_goal
         >>> bool(np.array_equal(u, ctrl.step([0.1], [0.2])))
         True
         """
-        y, r = self._inputs(y, r)
+        y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
         try:
             return plan(self, y, r).u.copy()
         except rls.NumericalFault as exc:
@@ -290,7 +287,7 @@ motor_damping, motor_from_goal
         >>> ctrl.step([0.0], [0.5]).shape, ctrl.tick
         ((1,), 1)
         """
-        y, r = self._inputs(y, r)
+        y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
         s, tick = self.state, self.tick
         if not (all_finite(y) and all_finite(r)):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
@@ -364,7 +361,8 @@ motor_damping, motor_from_goal
             if tick >= d:
                 past = s.history[(tick + 1) % (d + 1)]
                 self.p_resets += variants.learn_readout(
-                    self, "P_f", s.W_fr, y[self.controlled], past, mu=mus[2],
+                    self, "P_f", s.W_fr, y if self._controls_all else y[self.controlled],
+                    past, mu=mus[2],
                     lam=self.lambda_f)
 
     def _reset_p(self, name: str) -> None:
