@@ -306,10 +306,13 @@ motor_damping, motor_from_goal
                              work=self._work, precomputed=motor.gain,
                              trace_max=self.p_a_trace_max, error=motor.error,
                              new_weights=motor.W_ar)
-            prediction = self._buffers.prediction
+            prediction, perceived = self._buffers.prediction, planned.perception
             if self.dead_time:  # the state's reservoir is tick k's
                 s.v_r[...] = planned.v_now
                 prediction[...] = planned.prediction
+            elif perceived is not None and perceived.prediction is not None:
+                s.v_r[...] = planned.v_act  # W_pr v_r as the fully connected plan formed it
+                prediction[...] = perceived.prediction
             else:
                 s.v_r[...] = planned.v_act
                 W.W_pr.dot(s.v_r, prediction)
@@ -352,7 +355,10 @@ motor_damping, motor_from_goal
         step the fully connected plan formed), and [15] on the one of ``delay`` ticks ago
         (``mus``: :meth:`_mus` of ``tick``)."""
         s = self.state
-        error = np.subtract(y, prediction, out=self._buffers.perception_error)
+        if planned is not None and planned.error is not None:  # y - W_pr v_r, as planned
+            error = planned.error
+        else:
+            error = np.subtract(y, prediction, out=self._buffers.perception_error)
         self.p_resets += variants.learn_readout(self, "P_p", s.W_pr, y, s.v_r, mu=mus[1],
                                                 lam=self.lambda_p, error=error, planned=planned)
         d = self.delay

@@ -282,10 +282,12 @@ def motor_gain_of_rls(P_a: np.ndarray, v_r: np.ndarray, *, mu: float, lam: float
 
 def learned_motor_weights(W_ar: np.ndarray, target: np.ndarray, v_r: np.ndarray,
                           k: rls.Gain, out: np.ndarray | None = None,
-                          error: np.ndarray | None = None) -> np.ndarray:
+                          error: np.ndarray | None = None,
+                          product: np.ndarray | None = None) -> np.ndarray:
     """Line 9 [9]'s new ``W_ar`` (a copy, ``n_a x n_r``, into ``out`` if given): line 3 of
     Algorithm 1 with the gain ``k``, the same operation :func:`~ideomotor_ctrl.rls.rls_step`
-    applies in place; ``error`` (``n_a``), if given, receives ``target - W_ar v_r``.
+    applies in place; ``error`` (``n_a``), if given, receives ``target - W_ar v_r``, and
+    ``product`` (``n_a``) ``W_ar v_r``.
 
     Examples
     --------
@@ -299,7 +301,7 @@ def learned_motor_weights(W_ar: np.ndarray, target: np.ndarray, v_r: np.ndarray,
     else:
         W = out
         W[...] = W_ar
-    err = np.subtract(target, W_ar.dot(v_r), out=error)
+    err = np.subtract(target, W_ar.dot(v_r, product), out=error)
     rls.update_weights(W, err, k.g, k.denom)
     return W
 

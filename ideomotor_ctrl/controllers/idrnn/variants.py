@@ -88,6 +88,7 @@ class VariantBuffers:
         self.weights, self.stacked = np.empty((n_u, m)), np.empty((n_u, m))
         self.error = np.empty(n_u)
         self.W_pr, self.v_p = np.empty((n_y, n)), np.empty(n_y)
+        self.prediction, self.error_p = np.empty(n_y), np.empty(n_y)
         self.work_a = rls.RLSWorkspace(m)
         self.work_p = rls.RLSWorkspace(n)
 
@@ -96,11 +97,14 @@ class VariantBuffers:
 class PlannedPerception:
     """Lines 13 and 15 of a tick, formed by the plan of the fully connected variant: the
     weights after line 13 (``None`` where the plan left them, as a reset of ``P_p`` does), the
-    RLS gain they came from and line 15's perception."""
+    RLS gain they came from, line 15's perception and, with the RLS step, the prediction
+    ``W_pr v_r`` and error ``y - W_pr v_r`` it was formed from (with the weights before it)."""
 
     v_p: np.ndarray
     W_pr: np.ndarray | None = None
     gain: rls.Gain | None = None
+    prediction: np.ndarray | None = None
+    error: np.ndarray | None = None
 
 
 def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, mu: float) -> MotorStep:
@@ -170,20 +174,22 @@ def plan_perception(ctrl: IDRNN, y: np.ndarray, v_r: np.ndarray, mu: float
     array([0.5])
     """
     buf, w = ctrl._variant, ctrl._weights
-    W, k = w.W_pr, None
+    W, k, prediction, error = w.W_pr, None, None, None
     if ctrl.learn and ctrl.learning == "rls":
         k = steps.motor_gain_of_rls(ctrl.state.P_p, v_r, mu=mu,
                                     lam=ctrl.lambda_p, regularizer=ctrl.regularizer,
                                     work=buf.work_p, p_reset=ctrl.p_reset)
         if k is not None:  # else line 13 resets P_p and keeps W_pr
-            W = steps.learned_motor_weights(w.W_pr, y, v_r, k, out=buf.W_pr)
+            prediction, error = buf.prediction, buf.error_p
+            W = steps.learned_motor_weights(w.W_pr, y, v_r, k, out=buf.W_pr, error=error,
+                                            product=prediction)
     elif ctrl.learn:
         W = buf.W_pr
         W[...] = w.W_pr
         steps.learn_readout_lms(W, y, v_r, rate=ctrl.lms_rate_p,
                                 normalised=ctrl.learning == "nlms")
     v_p = steps.perception(W.dot(v_r, buf.v_p), y, alpha=ctrl.alpha, out=buf.v_p)
-    return PlannedPerception(v_p, W if W is not w.W_pr else None, k)
+    return PlannedPerception(v_p, W if W is not w.W_pr else None, k, prediction, error)
 
 
 def add_perception(ctrl: IDRNN, u: np.ndarray, motor: MotorStep,
