@@ -110,7 +110,8 @@ class PlannedPerception:
 def motor_learning(ctrl: IDRNN, target: np.ndarray, v_r: np.ndarray, mu: float) -> MotorStep:
     """Line 9 [9] of a variant towards the (clipped) motor ``target`` from the activity
     ``v_r``, the state untouched: RLS on ``[v_r; v_p]`` (fully connected, line 1's ``mu`` of
-    this tick) or LMS on ``v_r`` or ``[v_r; v_p]``.
+    this tick; ``[v_r; v_p; v_g]`` with the goal read-out, ``v_g`` the goal the previous action
+    was read with) or LMS on the same observation or on ``v_r``.
 
     Examples
     --------
