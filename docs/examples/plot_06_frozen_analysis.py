@@ -8,7 +8,10 @@ a fixed nonlinear system whose state is only the network's activity, 102 numbers
 (reservoir ``v_r``, perception ``v_p``, action ``v_a``), and python-control's tools apply.
 The network here is the paper's, whose action reads the reservoir alone
 (``motor_from_perception=False``; the package's default also reads the perception,
-docs/learning-variants.rst).
+docs/learning-variants.rst), with Algorithm 1's line 1 all but off (``mu_a=1e-10``, the
+default until ``mu_a = 1e-4`` was chosen to bound ``P_a``: docs/idrnn-defaults.md).  That
+wound-up network is the case this page analyses; frozen with today's default, the same
+network is stable on its own (run the page without ``mu_a`` to see it).
 
 The steps:
 
@@ -48,7 +51,8 @@ import ideomotor_ctrl as ic
 TRAIN, HOLD, LEVEL = 3000, 1000, 0.5
 LOADS = (1e-5, 1e-4, 1e-3)  # steps of load added to the plant's input
 plant = ic.plants.make("rnn-oscillatory", seed=3)
-ctrl = ic.IDRNN.for_plant(plant, seed=0, motor_from_perception=False)  # the paper's network
+ctrl = ic.IDRNN.for_plant(plant, seed=0, motor_from_perception=False,  # the paper's network
+                          mu_a=1e-10)  # line 1 all but off: P_a winds up
 reference = ic.targets.Target(
     lambda k: np.where(k < TRAIN, np.sin(2 * np.pi * k / 100), LEVEL), "sine, then 0.5")
 run = ic.simulate(plant, ctrl, reference, steps=TRAIN + HOLD, record_states=True)
