@@ -33,7 +33,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.controllers.idrnn.config import PRESETS, field_names
+from ideomotor_ctrl.controllers.idrnn.config import field_names
+from ideomotor_ctrl.controllers.idrnn.presets import PRESETS
 
 default, literal = PRESETS["default"].resolved(), PRESETS["paper-literal"].resolved()
 switched = [f for f in field_names() if getattr(default, f) != getattr(literal, f)]

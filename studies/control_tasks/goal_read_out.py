@@ -26,6 +26,8 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 import ideomotor_ctrl as ic
@@ -43,6 +45,8 @@ DRAWS = tuple(range(1000, 1060))
 #: tank 0.5 +- 0.2), as ``comparisons/tasks-disturbance.toml``.
 LOADS = ("first-order-lag", "second-order", "integrator-lag", "non-minimum-phase", "tank")
 BASELINE = "without the goal"
+#: The tasks of the rule: the seven of the scan and the first-order-lag load.
+RULE_TASKS = list(TASKS) + ["first-order-lag-load"]
 
 
 def controller(plant, seed, goal: bool | None):
@@ -54,12 +58,13 @@ def controller(plant, seed, goal: bool | None):
     return ic.controllers.make("idrnn", seed=seed, plant=plant, **params)
 
 
-def error(plant_name: str, reference, steps: int, seed: int, goal, *, last: int,
+def error(plant_name: str, reference, steps: int, seed: int, make: Callable, *, last: int,
           plant_params: dict | None = None) -> float:
-    """Mean absolute error over the last ``last`` ticks (``inf`` if the run did not finish)."""
+    """Mean absolute error over the last ``last`` ticks (``inf`` if the run did not finish)
+    of ``make(plant, controller_seed)``."""
     ss = seed_streams(seed)
     plant = ic.plants.make(plant_name, seed=ss[0], **(plant_params or {}))
-    run = ic.simulate(plant, controller(plant, ss[1], goal), reference, steps)
+    run = ic.simulate(plant, make(plant, ss[1]), reference, steps)
     return run.mae(last=last) if run.finished else float("inf")
 
 
@@ -70,18 +75,46 @@ def load_reference(plant_name: str):
     return ic.targets.square_wave(period=2000, amplitude=0.5)
 
 
-def measure(goal) -> dict[str, list[float]]:
-    """Each task's errors over the seeds and each regime's over the draws."""
-    out = {name: [error(p, ref, n, s, goal, last=n // 2) for s in SEEDS]
+def measure(make: Callable) -> dict[str, list[float]]:
+    """Each task's errors over the seeds and each regime's over the draws, for the controller
+    ``make(plant, seed)`` makes."""
+    out = {name: [error(p, ref, n, s, make, last=n // 2) for s in SEEDS]
            for name, (p, ref, n) in TASKS.items()}
     for p in LOADS:
-        out[f"{p}-load"] = [error(p, load_reference(p), 3000, s, goal, last=500,
+        out[f"{p}-load"] = [error(p, load_reference(p), 3000, s, make, last=500,
                                   plant_params={"load": 1.0, "load_time": 250.0})
                             for s in SEEDS]
     for regime in REGIMES:
-        out[regime] = [error(regime, ic.targets.sine(period=100), 3000, d, goal, last=100)
+        out[regime] = [error(regime, ic.targets.sine(period=100), 3000, d, make, last=100)
                        for d in DRAWS]
     return out
+
+
+def score(results: dict, label: str, baseline: str) -> float:
+    """The geometric mean over :data:`RULE_TASKS` of ``label``'s median error over
+    ``baseline``'s."""
+    return float(np.exp(np.mean(np.log([np.median(results[label][t])
+                                        / np.median(results[baseline][t])
+                                        for t in RULE_TASKS]))))
+
+
+def task_rows(results: dict[str, dict[str, list[float]]]) -> list[str]:
+    """The table's head and one row per task: each variant's median (a random regime's with
+    its share below 0.01, a failed task marked)."""
+    labels = list(results)
+    rows = ["| task | " + " | ".join(labels) + " |", "|---" * (len(labels) + 1) + "|"]
+    for t in results[labels[0]]:
+        cells = []
+        for label in labels:
+            e = results[label][t]
+            cell = f"{np.median(e):.3g}"
+            if t in REGIMES:
+                cell += f" ({np.mean(np.array(e) < 0.01):.2f})"
+            elif fails(e, t):
+                cell += " (fails)"
+            cells.append(cell)
+        rows.append(f"| {t} | " + " | ".join(cells) + " |")
+    return rows
 
 
 def amplitude(task: str) -> float:
@@ -103,14 +136,13 @@ def choose(results: dict[str, dict[str, list[float]]]) -> str:
     >>> choose({"without the goal": base, "x": base | {"a": [0.5], "b-load": [0.9]}})
     'without the goal'
     """
-    rule_tasks = list(TASKS) + ["first-order-lag-load"]
     base = results[BASELINE]
     kept = {label: r for label, r in results.items()
             if label == BASELINE or not any(fails(r[t], t) and not fails(base[t], t)
                                             for t in r if t not in REGIMES)}
     summary = {}
     for label, r in kept.items():
-        tasks = [float(np.median(r[t])) for t in rule_tasks if t in r]
+        tasks = [float(np.median(r[t])) for t in RULE_TASKS if t in r]
         regimes = [(float(np.median(r[g])), float(np.mean(np.array(r[g]) < 0.01)))
                    for g in REGIMES if g in r]
         summary["default" if label == BASELINE else label] = (tasks, regimes)
@@ -120,26 +152,12 @@ def choose(results: dict[str, dict[str, list[float]]]) -> str:
 
 def table() -> str:
     """The study's table and verdict (Markdown)."""
-    results = {label: measure(goal) for label, goal in VARIANTS.items()}
-    names = list(results[BASELINE])
-    rows = ["| task | " + " | ".join(VARIANTS) + " |", "|---" * (len(VARIANTS) + 1) + "|"]
-    for t in names:
-        cells = []
-        for label in VARIANTS:
-            e = results[label][t]
-            cell = f"{np.median(e):.3g}"
-            if t in REGIMES:
-                cell += f" ({np.mean(np.array(e) < 0.01):.2f})"
-            elif fails(e, t):
-                cell += " (fails)"
-            cells.append(cell)
-        rows.append(f"| {t} | " + " | ".join(cells) + " |")
-    base = results[BASELINE]
-    rule_tasks = list(TASKS) + ["first-order-lag-load"]
-    ratios = [np.exp(np.mean(np.log([np.median(results[label][t]) / np.median(base[t])
-                                     for t in rule_tasks]))) for label in VARIANTS]
+    results = {label: measure(lambda plant, seed, goal=goal: controller(plant, seed, goal))
+               for label, goal in VARIANTS.items()}
+    rows = task_rows(results)
     rows.append("| geometric mean over the eight rule tasks, against the baseline | "
-                + " | ".join(f"{r:.2f}" for r in ratios) + " |")
+                + " | ".join(f"{score(results, label, BASELINE):.2f}" for label in VARIANTS)
+                + " |")
     return "\n".join(rows) + f"\n\nBy the rule: {choose(results)}.\n"
 
 

@@ -29,53 +29,32 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.seeding import seed_streams
 from studies.command import run_study
-from studies.control_tasks.goal_read_out import LOADS, SEEDS, fails, load_reference
+from studies.control_tasks import goal_read_out
+from studies.control_tasks.goal_read_out import fails, measure, task_rows
 from studies.control_tasks.regularizer import REGIMES
-from studies.control_tasks.scan import TASKS
 
 VARIANTS = {"default": {}, "mu_a 1e-6": {"mu_a": 1e-6}, "mu_a 1e-4": {"mu_a": 1e-4},
             "mu_a 1e-3": {"mu_a": 1e-3}, "mu_a 1e-2": {"mu_a": 1e-2}}
-DRAWS = tuple(range(1000, 1060))
 #: The paper's figures (its Figs. 2-4) for the random regimes, as comparisons/random-networks
 #: shows them.
 PAPER = {"rnn-converging": 0.0006, "rnn-oscillatory": 0.0046, "rnn-diverging": 0.0017}
-RULE_TASKS = list(TASKS) + ["first-order-lag-load"]
 
 
-def error(plant_name: str, reference, steps: int, seed: int, params: dict, *, last: int,
-          plant_params: dict | None = None) -> float:
-    """Mean absolute error over the last ``last`` ticks (``inf`` if the run did not finish)."""
-    ss = seed_streams(seed)
-    plant = ic.plants.make(plant_name, seed=ss[0], **(plant_params or {}))
-    ctrl = ic.controllers.make("idrnn", seed=ss[1], plant=plant, **params)
-    run = ic.simulate(plant, ctrl, reference, steps)
-    return run.mae(last=last) if run.finished else float("inf")
-
-
-def measure(params: dict) -> dict[str, list[float]]:
-    """Each task's errors over the seeds and each regime's over the draws."""
-    out = {name: [error(p, ref, n, s, params, last=n // 2) for s in SEEDS]
-           for name, (p, ref, n) in TASKS.items()}
-    for p in LOADS:
-        out[f"{p}-load"] = [error(p, load_reference(p), 3000, s, params, last=500,
-                                  plant_params={"load": 1.0, "load_time": 250.0})
-                            for s in SEEDS]
-    for regime in REGIMES:
-        out[regime] = [error(regime, ic.targets.sine(period=100), 3000, d, params, last=100)
-                       for d in DRAWS]
-    return out
+def idrnn_with(params: dict) -> Callable:
+    """The registry's ``idrnn`` for a plant and a seed, given ``params``."""
+    return lambda plant, seed: ic.controllers.make("idrnn", seed=seed, plant=plant, **params)
 
 
 def score(results: dict, label: str) -> float:
-    """The geometric mean over :data:`RULE_TASKS` of ``label``'s median over the default's."""
-    return float(np.exp(np.mean(np.log([np.median(results[label][t])
-                                        / np.median(results["default"][t])
-                                        for t in RULE_TASKS]))))
+    """The geometric mean over the rule tasks (``goal_read_out.RULE_TASKS``) of ``label``'s
+    median over the default's."""
+    return goal_read_out.score(results, label, "default")
 
 
 def admissible(results: dict, label: str) -> bool:
@@ -93,6 +72,7 @@ def choose(results: dict) -> str:
 
     Examples
     --------
+    >>> from studies.control_tasks.goal_read_out import RULE_TASKS
     >>> base = {t: [1.0] for t in RULE_TASKS} | {g: [1e-6] for g in REGIMES}
     >>> better = {t: [0.5] for t in RULE_TASKS} | {g: [1e-3] for g in REGIMES}
     >>> choose({"default": base, "x": better})
@@ -111,20 +91,8 @@ def choose(results: dict) -> str:
 
 def report(args) -> str:
     """The study's Markdown: each task's median per variant, the scores and the verdict."""
-    results = {label: measure(params) for label, params in VARIANTS.items()}
-    names = list(results["default"])
-    rows = ["| task | " + " | ".join(VARIANTS) + " |", "|---" * (len(VARIANTS) + 1) + "|"]
-    for t in names:
-        cells = []
-        for label in VARIANTS:
-            e = results[label][t]
-            cell = f"{np.median(e):.3g}"
-            if t in REGIMES:
-                cell += f" ({np.mean(np.array(e) < 0.01):.2f})"
-            elif fails(e, t):
-                cell += " (fails)"
-            cells.append(cell)
-        rows.append(f"| {t} | " + " | ".join(cells) + " |")
+    results = {label: measure(idrnn_with(params)) for label, params in VARIANTS.items()}
+    rows = task_rows(results)
     rows.append("| geometric mean over the eight rule tasks, against the default | "
                 + " | ".join(f"{score(results, label):.2f}" for label in VARIANTS) + " |")
     rows.append("| admissible (regimes below the paper's figures, shares, no new failure) | "

@@ -19,8 +19,9 @@ Examples
 ('delayed', 20)
 """
 
-from .config import BY_ALGORITHM, PRESETS, IDRNNConfig, field_names, through_dead_time
+from .config import BY_ALGORITHM, IDRNNConfig, field_names
 from .controller import IDRNN
+from .presets import PRESETS, through_dead_time
 from .steps import MotorStatus, MotorStep
 
 __all__ = ["BY_ALGORITHM", "IDRNN", "PRESETS", "IDRNNConfig", "MotorStatus", "MotorStep",

@@ -25,8 +25,9 @@ from ..base import (
 )
 from . import steps, variants
 from .actuation import Actuation, babble_sequence
-from .config import IDRNNConfig, field_names, identifying_params, preset_config
+from .config import IDRNNConfig, field_names, identifying_params
 from .diagnostics import diagnose
+from .presets import preset_config
 from .sizing import plant_params, resolve_params, state_layout
 from .steps import MotorStatus
 from .tick import TickBuffers, plan
@@ -45,7 +46,7 @@ class IDRNN(StatefulController):
     dead_time : int
         ``D > 0``: Algorithm 2 through the plant's dead time of ``D`` ticks; 0 (default): off.
     preset : {"default", "paper-literal"}
-        The values the other parameters default to (:data:`~.config.PRESETS`).
+        The values the other parameters default to (:data:`~.presets.PRESETS`).
     seed : int, SeedSequence or Generator, optional
         Fixes the random weights and the babbling.
     n_y, n_u, controlled, learn, n_r, sigma, kappa, gamma, leak, tau, bias, alpha, eta, \

@@ -21,7 +21,8 @@ from ..base import (
     onset_ratio,
     step_differences,
 )
-from .config import IDRNNConfig, identifying_params, preset_config, through_dead_time
+from .config import IDRNNConfig, identifying_params
+from .presets import preset_config, through_dead_time
 
 #: Ticks of Algorithm 3's ``delay`` beyond the ticks before the plant's response goes the way it
 #: settles (the paper's margin: ``delay`` 55 behind rnn-delayed's dead time of 50): beyond a
