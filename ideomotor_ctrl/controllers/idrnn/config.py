@@ -76,7 +76,7 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
                     "motor_from_goal")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
-                 "preview", "motor_from_perception", "motor_from_goal", "mu_a")
+                 "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p")
 
 
 def _is_real(value) -> bool:
@@ -134,8 +134,8 @@ class IDRNNConfig:
         ``lambda_f=None``: ``lambda_p``.  ``lambda_a`` default 0.9.
     mu_p, mu_a, mu_f : float, optional
         Non-fading regularisation ``>= 0`` (Algorithm 1, line 1); ``mu_f=None``: ``mu_p``.
-        Defaults 1e-10, ``None``: 1e-4 (1e-10 for the reward form, which was not measured
-        with it), 1e-3.
+        Defaults ``None``: ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (both 1e-10 for the reward form,
+        which was not measured with them); ``mu_f`` 1e-3.
     p_a_trace_max : float
         ``> 0``: after line 9 a ``P_a`` of larger trace is scaled down to it; ``inf``: off.
         Default 1e10.
@@ -243,7 +243,7 @@ class IDRNNConfig:
     lambda_p: float | None = None
     lambda_a: float = 0.9
     lambda_f: float | None = None
-    mu_p: float = 1e-10
+    mu_p: float | None = None
     mu_a: float | None = None
     mu_f: float | None = 1e-3
     p_a_trace_max: float = 1e10
@@ -391,9 +391,9 @@ class IDRNNConfig:
 
     def resolved(self) -> IDRNNConfig:
         """This configuration with no ``None`` left: :data:`BY_ALGORITHM`'s values for its
-        algorithm, ``lambda_f = lambda_p``, ``mu_f = mu_p``, ``preview = delay + dead_time``,
-        ``mu_a`` 1e-4 (the reward form's 1e-10); the reward form's ``reward_index``
-        (``n_y - 1``) and ``controlled = (reward_index,)``.
+        algorithm, ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (the reward form's 1e-10), ``lambda_f =
+        lambda_p``, ``mu_f = mu_p``, ``preview = delay + dead_time``; the reward form's
+        ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
         Examples
         --------
@@ -410,15 +410,19 @@ class IDRNNConfig:
                                                         self.motor_from_perception))
         cfg = dataclasses.replace(self, **fill) if fill else self
         late = {}
+        reward = cfg.motor_goal == "reward"  # the reward form's steps were chosen at 1e-10
+        mu_p = cfg.mu_p  # studies/control_tasks/mu_perception.md
+        if mu_p is None:
+            mu_p = late["mu_p"] = 1e-10 if reward else 1e-7
         if cfg.lambda_f is None:
             late["lambda_f"] = cfg.lambda_p
         if cfg.mu_f is None:
-            late["mu_f"] = cfg.mu_p
+            late["mu_f"] = mu_p
         if cfg.preview is None:
             late["preview"] = cfg.delay + cfg.dead_time
-        if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md; the reward form's steps
-            late["mu_a"] = 1e-10 if cfg.motor_goal == "reward" else 1e-4  # were chosen at 1e-10
-        if cfg.motor_goal == "reward":  # the reward is the one output motor learning drives
+        if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md
+            late["mu_a"] = 1e-10 if reward else 1e-4
+        if reward:  # the reward is the one output motor learning drives
             idx = cfg.n_y - 1 if cfg.reward_index is None else cfg.reward_index
             late |= {"reward_index": idx, "controlled": (idx,)}
         return dataclasses.replace(cfg, **late) if late else cfg
