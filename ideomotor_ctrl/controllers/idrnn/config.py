@@ -66,14 +66,15 @@ _REALS = {
 }
 _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
          "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0}
-_BOOLS = ("learn", "symmetrize", "p_reset", "motor_from_perception", "motor_from_goal")
+_BOOLS = ("learn", "symmetrize", "p_reset", "motor_from_perception", "motor_from_goal",
+          "future_from_perception")
 _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
             "regularizer": REGULARIZERS, "learning": LEARNING_RULES, "motor_goal": MOTOR_GOALS}
 #: The fields added after the first run keys were made: left out of
 #: :func:`identifying_params` where they change nothing, so every earlier run keeps its key.
 EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_perception",
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
-                    "motor_from_goal")
+                    "motor_from_goal", "future_from_perception")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "preview", "motor_from_perception", "motor_from_goal", "mu_a")
@@ -214,6 +215,10 @@ class IDRNNConfig:
         s_max(M)``, bounded where ``M`` is (nearly) singular
         (:func:`~ideomotor_ctrl.controllers.idrnn.steps.pseudo_inverse`; not in the paper);
         0 (default): the pseudo-inverse.
+    future_from_perception : bool
+        Algorithm 3's future read-out also reads the perception, ``v_f = W_fr v_r + W_fp
+        v_p`` with ``v_p`` the perception that drove ``v_r`` (:mod:`.variants`; not in the
+        paper); changes nothing without ``delay``.  Default False.
 
     Examples
     --------
@@ -274,6 +279,7 @@ class IDRNNConfig:
     reward_step: float = 1.0
     motor_damping: float = 0.0
     motor_from_goal: bool | None = None
+    future_from_perception: bool = False
 
     def __post_init__(self) -> None:
         for name, low in _INTS.items():
@@ -438,7 +444,8 @@ class IDRNNConfig:
 def identifying_params(cfg: IDRNNConfig) -> dict:
     """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
     ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
-    reward form's fields while tracking, ``motor_damping`` at 0.  The parameters a run's key
+    reward form's fields while tracking, ``motor_damping`` at 0, ``future_from_perception``
+    off or without ``delay``.  The parameters a run's key
     and a checkpoint's fingerprint are made of.
 
     Examples
@@ -461,6 +468,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused |= {"motor_goal", "reward_index", "reward_step"}
     if cfg.motor_damping == 0.0:
         unused.add("motor_damping")
+    if not (cfg.future_from_perception and cfg.delay):
+        unused.add("future_from_perception")
     return {k: v for k, v in cfg.as_dict().items() if k not in unused}
 
 

@@ -54,9 +54,9 @@ lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, 
 regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
-motor_damping, motor_from_goal
-        As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception`` and
-        ``motor_from_goal``:
+motor_damping, motor_from_goal, future_from_perception
+        As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
+        ``motor_from_goal`` and ``future_from_perception``:
         :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`).
 
     Examples
@@ -89,7 +89,8 @@ motor_damping, motor_from_goal
                  lms_rate_p: float | None = None, lms_rate_a: float | None = None,
                  motor_from_perception: bool | None = None, motor_goal: str | None = None,
                  reward_index: int | None = None, reward_step: float | None = None,
-                 motor_damping: float | None = None, motor_from_goal: bool | None = None):
+                 motor_damping: float | None = None, motor_from_goal: bool | None = None,
+                 future_from_perception: bool | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
@@ -166,6 +167,7 @@ motor_damping, motor_from_goal
         self._controls_all = bool(np.array_equal(self.controlled, np.arange(cfg.n_y)))
         self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q, cfg.dead_time)
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
+        self._future = variants.FutureBuffers(cfg) if "history_p" in self.state.layout else None
         self._signals, self._cond = {}, math.nan
         self.signal_units = {"prediction": "y", "perception": "y", "future": "y",
                              "motor_target": "u"}
@@ -321,6 +323,9 @@ motor_damping, motor_from_goal
                 self._learn_perception(y, tick, prediction, mus, planned.perception)
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
+        future = None
+        if self.delay:  # [18], on v_r and the perception that drove it ([17] writes the next)
+            future = steps.future(W.W_fr, s.v_r, variants.future_perception(self), s.v_p)
         if planned.perception is not None:  # line 15 as the fully connected plan formed it,
             v_p = s.v_p                       # on the weights line 13 has just written
             v_p[...] = planned.perception.v_p
@@ -339,7 +344,7 @@ motor_damping, motor_from_goal
             s.tick[()] = tick + 1
         self._signals = {"prediction": prediction, "perception": v_p}
         if self.delay:
-            self._signals["future"] = steps.future(W.W_fr, s.v_r)  # [18]
+            self._signals["future"] = future
         elif self.dead_time:  # the prediction of y[k + dead_time] the action was chosen on
             self._signals["future"] = W.W_pr.dot(planned.v_act)
         # NaN while motor learning is off (warm-up, reset), so a record keeps its shape
@@ -354,7 +359,8 @@ motor_damping, motor_from_goal
                           planned: variants.PlannedPerception | None = None) -> None:
         """Line 13 [14] on the new reservoir (``prediction = W_pr v_r``; ``planned``: the
         step the fully connected plan formed), and [15] on the one of ``delay`` ticks ago
-        (``mus``: :meth:`_mus` of ``tick``)."""
+        (with ``future_from_perception`` on it and the perception that drove it; ``mus``:
+        :meth:`_mus` of ``tick``)."""
         s = self.state
         if planned is not None and planned.error is not None:  # y - W_pr v_r, as planned
             error = planned.error
@@ -365,12 +371,17 @@ motor_damping, motor_from_goal
         d = self.delay
         if d:
             s.history[tick % (d + 1)] = s.v_r
+            if self._future is not None:  # the perception that drove v_r (line [11])
+                s.history_p[tick % (d + 1)] = s.v_p
             if tick >= d:
-                past = s.history[(tick + 1) % (d + 1)]
-                self.p_resets += variants.learn_readout(
-                    self, "P_f", s.W_fr, y if self._controls_all else y[self.controlled],
-                    past, mu=mus[2],
-                    lam=self.lambda_f)
+                past, x = (tick + 1) % (d + 1), y if self._controls_all else y[self.controlled]
+                if self._future is not None:
+                    self.p_resets += variants.learn_future(self, x, s.history[past],
+                                                           s.history_p[past], mus[2])
+                else:
+                    self.p_resets += variants.learn_readout(self, "P_f", s.W_fr, x,
+                                                            s.history[past], mu=mus[2],
+                                                            lam=self.lambda_f)
 
     def _reset_p(self, name: str) -> None:
         """``P <- eta I`` (the ``p_reset`` remedy); counted in ``p_resets``."""

@@ -112,7 +112,9 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
     the activity ``v_r, v_p, v_a`` (and the actions on their way, ``pipeline``, through a dead
     time); learning, also the clock, read-outs (``W_ap`` in the fully connected variant), RLS
     matrices (none under LMS; ``P_a`` over ``[v_r; v_p]`` in the fully connected variant), the
-    history of ``v_r`` for Algorithm 3 and the range in use where it widens (``widening``).
+    history of ``v_r`` for Algorithm 3 (with ``future_from_perception`` also ``W_fp``, ``P_f``
+    over ``[v_r; v_p]`` and the history of ``v_p``) and the range in use where it widens
+    (``widening``).
 
     Examples
     --------
@@ -131,16 +133,21 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         layout["W_ap"] = (n_u, cfg.n_y)
     if cfg.motor_from_goal:  # its weights, and the goal the previous action was read with
         layout |= {"W_ag": (n_u, q), "v_g": (q,)}
+    fp = cfg.n_y if cfg.delay and cfg.future_from_perception else 0
     if cfg.delay:
         layout["W_fr"] = (q, n)
+    if fp:
+        layout["W_fp"] = (q, fp)
     if cfg.learning == "rls":
         n_a = n + (cfg.n_y if cfg.motor_from_perception else 0) + (q if cfg.motor_from_goal
                                                                    else 0)
         layout |= {"P_p": (n, n), "P_a": (n_a, n_a)}
         if cfg.delay:
-            layout["P_f"] = (n, n)
+            layout["P_f"] = (n + fp, n + fp)
     if cfg.delay:
         layout["history"] = (cfg.delay + 1, n)
+    if fp:
+        layout["history_p"] = (cfg.delay + 1, fp)
     if widening:  # the range in use, and ticks held at each limit
         layout |= {"u_low": (n_u,), "u_high": (n_u,), "u_held": (2, n_u)}
     return layout

@@ -94,10 +94,12 @@ def pseudo_inverse(M: np.ndarray, damping: float = 0.0) -> np.ndarray:
 
 def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
                     drive: np.ndarray, out: np.ndarray | None = None,
-                    into: np.ndarray | None = None) -> np.ndarray:
+                    into: np.ndarray | None = None, W_fp: np.ndarray | None = None,
+                    v_p: np.ndarray | None = None) -> np.ndarray:
     """``W ((1 - l tau) v_r + tau drive)``: line 8's prediction of the next output without the
     action's part, ``drive = W_rr s(v_r) + W_rp v_p`` (``out``: a scratch buffer of ``n_r``,
-    ``into``: one for the prediction).
+    ``into``: one for the prediction); with ``W_fp``, the :func:`future` read-out of that
+    reservoir and of ``v_p``, the perception that drives it.
 
     Examples
     --------
@@ -105,8 +107,11 @@ def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
     >>> res = Reservoir(np.zeros((1, 1)), np.eye(1), tau=0.5, bias=0.0)
     >>> free_prediction(np.ones((1, 1)), res, np.ones(1), np.ones(1))
     array([1.])
+    >>> free_prediction(np.ones((1, 1)), res, np.ones(1), np.ones(1), W_fp=np.ones((1, 1)),
+    ...                 v_p=np.array([2.0]))
+    array([3.])
     """
-    return readout.dot(reservoir.advance(v_r, drive, out=out), into)
+    return future(readout, reservoir.advance(v_r, drive, out=out), W_fp, v_p, out=into)
 
 
 def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,
@@ -372,17 +377,25 @@ def perception(prediction: np.ndarray, y: np.ndarray, *, alpha: float,
     return out
 
 
-def future(W_fr: np.ndarray, v_r: np.ndarray) -> np.ndarray:
+def future(W_fr: np.ndarray, v_r: np.ndarray, W_fp: np.ndarray | None = None,
+           v_p: np.ndarray | None = None, out: np.ndarray | None = None) -> np.ndarray:
     """[18]: ``v_f = W_fr v_r``, the prediction of ``y[k + delay]`` (printed ``W_f v_f``, the
-    paper's reading 11 in docs/readings.rst).
+    paper's reading 11 in docs/readings.rst); with ``future_from_perception`` (``W_fp``
+    given) ``v_f = W_fr v_r + W_fp v_p``, ``v_p`` the perception that drove ``v_r`` (into
+    ``out`` if given).
 
     Examples
     --------
     >>> import numpy as np
     >>> future(np.ones((1, 2)), np.ones(2))
     array([2.])
+    >>> future(np.ones((1, 2)), np.ones(2), np.full((1, 1), 3.0), np.array([0.5]))
+    array([3.5])
     """
-    return W_fr.dot(v_r)
+    v_f = W_fr.dot(v_r, out)
+    if W_fp is not None:
+        v_f += W_fp.dot(v_p)
+    return v_f
 
 
 def action(W_ar: np.ndarray, v_r: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:

@@ -81,7 +81,8 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
     else:
         tau, beta = ctrl.reservoir.tau, ctrl.innovation if not ctrl.delay else 0.0
         free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=buf.free_state,
-                                     into=buf.free)
+                                     into=buf.free, W_fp=variants.future_perception(ctrl),
+                                     v_p=ctrl.state.v_p)  # the perception driving it
         if beta and error is None:
             y_c = y if ctrl._controls_all else y[ctrl.controlled]
             error = steps.prediction_error(y_c, free, M, ctrl.state.v_a, tau=tau)

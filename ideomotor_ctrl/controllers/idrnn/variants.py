@@ -1,4 +1,5 @@
-"""The IDRNN's two learning variants: LMS read-outs and the fully connected network.
+"""The IDRNN's learning variants: LMS read-outs, the fully connected network, the future
+read-out of the perception.
 
 **LMS** (``learning="lms"`` or ``"nlms"``; the paper's discussion, equation LMS algo).  Each
 read-out takes the gradient step of its criterion of equation (RLS pple) instead of the RLS
@@ -37,6 +38,20 @@ very weights, so :meth:`~.controller.IDRNN.output` and :meth:`~.controller.IDRNN
 bit for bit.  Not with a dead time (the perception paired with the rolled reservoir is not
 defined).
 
+**Future from perception** (``future_from_perception=True``, Algorithm 3; not in the paper).
+The future read-out [18] also reads the perception, as the fully connected motor area does::
+
+    v_f[t] = W_fr v_r[t] + W_fp v_p[t-1]  =  W_f x[t],   W_f = [W_fr W_fp],  x = [v_r; v_p]
+
+with ``v_p[t-1]`` the perception that drove ``v_r[t]`` (line [11] reads it; line [17] then
+forms ``v_p[t]``), so ``y`` reaches the prediction of ``y[t + delta]`` through ``W_fp`` and
+not only through the reservoir's weak input ``W_rp``.  [15] learns ``W_f`` on the stacked
+observation of ``delta`` ticks ago, ``x[t - delta]`` (the history keeps ``v_p`` too, and
+``P_f`` is ``(n_r + n_y)``-square): exactly what [18] read then.  Line 8 predicts the future
+read-out of the next reservoir, which line [11] drives with the perception held now, so its
+free prediction is ``W_fr ((1 - l tau) v_r + tau drive) + W_fp v_p`` and the action still
+enters through ``v_r`` alone: ``M = W_fr W_ra`` as before (:func:`~.steps.free_prediction`).
+
 Examples
 --------
 >>> import numpy as np
@@ -74,6 +89,58 @@ def needed(cfg: IDRNNConfig) -> bool:
     (False, True)
     """
     return cfg.learning != "rls" or bool(cfg.motor_from_perception)
+
+
+def future_perception(ctrl: IDRNN) -> np.ndarray | None:
+    """``W_fp`` of the future read-out [18] (of the weights a tick reads) with
+    ``future_from_perception`` in Algorithm 3, else ``None``.
+
+    Examples
+    --------
+    >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
+    >>> future_perception(IDRNN(seed=0, delay=5, future_from_perception=True)).shape
+    (1, 1)
+    >>> future_perception(IDRNN(seed=0, future_from_perception=True)) is None
+    True
+    """
+    return ctrl._weights.W_fp if ctrl.delay and ctrl.future_from_perception else None
+
+
+class FutureBuffers:
+    """Arrays [15] writes with ``future_from_perception``, allocated once: the stacked
+    observation ``[v_r; v_p]``, weights ``[W_fr W_fp]`` and their RLS workspace."""
+
+    def __init__(self, cfg: IDRNNConfig):
+        m = cfg.n_r + cfg.n_y
+        q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
+        self.observation, self.weights = np.empty(m), np.empty((q, m))
+        self.work = rls.RLSWorkspace(m)
+
+
+def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray,
+                 mu: float) -> bool:
+    """[15] with ``future_from_perception``: ``[W_fr W_fp]`` to ``x = y[k]|`` on the stacked
+    observation ``[v_r; v_p]`` of ``delay`` ticks ago, ``v_p`` the perception that drove
+    ``v_r`` (:func:`learn_readout`, line 1's ``mu``), in place.  True on a reset of ``P_f``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
+    >>> ctrl = IDRNN(seed=0, delay=2, n_r=2, future_from_perception=True, pr_init_std=0.0,
+    ...             lambda_f=1.0)
+    >>> learn_future(ctrl, np.array([3.0]), np.array([1.0, 0.0]), np.array([1.0]), 0.0)
+    False
+    >>> ctrl.state.W_fr.tolist(), ctrl.state.W_fp.tolist()
+    ([[1.0, 0.0]], [[1.0]])
+    """
+    s, buf, n = ctrl.state, ctrl._future, v_r.size
+    v = steps.motor_observation(v_r, v_p, buf.observation)
+    W = buf.weights
+    W[:, :n], W[:, n:] = s.W_fr, s.W_fp
+    reset = learn_readout(ctrl, "P_f", W, x, v, mu=mu, lam=ctrl.lambda_f, work=buf.work)
+    s.W_fr[...], s.W_fp[...] = W[:, :n], W[:, n:]
+    return reset
 
 
 class VariantBuffers:
@@ -247,11 +314,12 @@ def commit_motor(ctrl: IDRNN, motor: MotorStep, mu: float) -> None:
 
 def learn_readout(ctrl: IDRNN, p_name: str, W: np.ndarray, x: np.ndarray, v: np.ndarray, *,
                   mu: float, lam: float, error: np.ndarray | None = None,
-                  planned: PlannedPerception | None = None) -> bool:
+                  planned: PlannedPerception | None = None,
+                  work: rls.RLSWorkspace | None = None) -> bool:
     """Line 13 [14] or [15] of ``ctrl``: the RLS step on ``P`` named ``p_name``
-    (:func:`~.steps.learn_readout`) or the LMS step (:func:`~.steps.learn_readout_lms`); where
-    the fully connected plan formed the step (``planned``), its weights.  True on a reset of
-    ``P``.
+    (:func:`~.steps.learn_readout`; ``work``: an RLS workspace of ``v``'s size, default
+    ``ctrl``'s of ``n_r``) or the LMS step (:func:`~.steps.learn_readout_lms`); where the fully
+    connected plan formed the step (``planned``), its weights.  True on a reset of ``P``.
 
     Examples
     --------
@@ -268,7 +336,8 @@ def learn_readout(ctrl: IDRNN, p_name: str, W: np.ndarray, x: np.ndarray, v: np.
         fresh = planned is not None and planned.W_pr is not None
         return steps.learn_readout(getattr(ctrl.state, p_name), W, x, v, mu=mu, lam=lam,
                                    regularizer=ctrl.regularizer, symmetrize=ctrl.symmetrize,
-                                   work=ctrl._work, eta=ctrl.eta, p_reset=ctrl.p_reset,
+                                   work=ctrl._work if work is None else work, eta=ctrl.eta,
+                                   p_reset=ctrl.p_reset,
                                    error=error, precomputed=planned.gain if fresh else None,
                                    new_weights=planned.W_pr if fresh else None)
     if planned is not None and planned.W_pr is not None:
