@@ -47,7 +47,8 @@ def test_the_state_holds_w_fp_a_stacked_p_f_and_the_history_of_the_perception():
     assert layout["history_p"] == (D + 1, 2) and layout["history"] == (D + 1, N_R)
     assert np.trace(ctrl.state.P_f) == ctrl.eta * (N_R + 2)
     assert not ctrl.state.W_fp.any()  # W_fp starts at 0, W_fr at its random draw
-    assert "W_fp" not in IDRNN(seed=1, delay=D, n_r=N_R).state.layout
+    assert "W_fp" not in IDRNN(seed=1, delay=D, n_r=N_R,
+                               future_from_perception=False).state.layout
 
 
 def test_15_learns_on_the_reservoir_and_the_perception_that_drove_it_delay_ticks_ago():
@@ -118,22 +119,28 @@ def same_run(a: IDRNN, b: IDRNN, ticks: int = 300) -> bool:
         and np.array_equal(runs[0].signals["future"], runs[1].signals["future"])
 
 
-def test_off_it_is_the_run_without_it_bit_for_bit_and_keeps_the_run_keys():
-    plant = ic.plants.make("second-order", seed=2)
+def test_it_is_on_where_rls_tracks_in_algorithm_3_and_changes_nothing_without_delay():
+    plant = ic.plants.make("second-order", seed=2)  # for_plant: Algorithm 3, delay 5
     base = {"n_r": 30, "warmup": 50}
-    assert same_run(IDRNN.for_plant(plant, seed=3, **base),
-                    IDRNN.for_plant(plant, seed=3, future_from_perception=False, **base))
-    assert "future_from_perception" not in IDRNN.resolve(base, plant=plant)
-    assert IDRNN.resolve(base | {"future_from_perception": True},
-                         plant=plant)["future_from_perception"] is True
+    assert IDRNN.for_plant(plant, seed=3, **base).future_from_perception is True
+    for off in ({"learning": "lms"}, {"learning": "nlms"}, {"preset": "paper-literal", "delay": 5},
+                {"future_from_perception": False}):
+        ctrl = IDRNN.for_plant(plant, seed=3, **base, **off)
+        assert ctrl.delay and ctrl.future_from_perception is False, off
+        assert "W_fp" not in ctrl.state.layout and "history_p" not in ctrl.state.layout
+    assert IDRNN.resolve(base, plant=plant)["future_from_perception"] is True
+    assert "future_from_perception" not in IDRNN.resolve(  # off: the key of the run without
+        base | {"future_from_perception": False}, plant=plant)
     # without delay (Algorithm 2, and through a dead time) it changes nothing, key included
     for name in ("first-order-lag", "rnn-delayed"):
         p = ic.plants.make(name, seed=0)
         on = IDRNN.for_plant(p, seed=3, future_from_perception=True, **base)
         assert on.params == IDRNN.for_plant(p, seed=3, **base).params
+        assert on.params == IDRNN.for_plant(p, seed=3, future_from_perception=False,
+                                            **base).params
         assert "W_fp" not in on.state.layout
     assert not same_run(IDRNN.for_plant(plant, seed=3, **base),
-                        IDRNN.for_plant(plant, seed=3, future_from_perception=True, **base))
+                        IDRNN.for_plant(plant, seed=3, future_from_perception=False, **base))
 
 
 def test_output_is_step_and_copies_pickles_and_checkpoints_run_on_the_same():
@@ -167,7 +174,7 @@ def test_the_frozen_form_reads_w_fp_too():
                                ctrl.state.W_fr @ f.state.v_r + ctrl.state.W_fp @ v_p)
 
 
-@pytest.mark.parametrize("value", ["yes", 1, None])
+@pytest.mark.parametrize("value", ["yes", 1, 0.5])
 def test_it_is_a_validated_bool(value):
     with pytest.raises(TypeError, match=r"^future_from_perception="):
         IDRNNConfig(future_from_perception=value)

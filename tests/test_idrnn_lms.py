@@ -66,7 +66,8 @@ def test_an_lms_tick_is_lms_step_on_the_same_vectors(learning, delay):
 def test_lms_keeps_no_p_matrix_and_resumes_from_a_checkpoint_bit_for_bit():
     ctrl = IDRNN(seed=0, n_r=20, warmup=5, delay=3, learning="nlms", motor_from_perception=False)
     assert not any(name.startswith("P_") for name in ctrl.state.layout)
-    assert ctrl.state.flat.size == IDRNN(seed=0, n_r=20, delay=3, motor_from_perception=False
+    assert ctrl.state.flat.size == IDRNN(seed=0, n_r=20, delay=3, motor_from_perception=False,
+                                         future_from_perception=False
                                          ).state.flat.size - 3 * 400
     full = _drive(ctrl, 40)
     first = IDRNN(seed=0, n_r=20, warmup=5, delay=3, learning="nlms", motor_from_perception=False)

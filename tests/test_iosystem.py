@@ -109,6 +109,8 @@ def test_memory_per_tick_is_the_state_size():
     n, d = ctrl.n_r, ctrl.delay
     # v_r, W_pr, W_ar, W_fr, history; v_p, v_a, tick; the action range and its hold counts
     expected = 3 * n * n + (d + 5) * n + 3 + 4
+    # the future read-out of the perception: W_fp, P_f on [v_r; v_p], the history of v_p
+    expected += 1 + (2 * n + 1) + (d + 1)
     assert state_floats(ctrl) == expected == ctrl.to_iosystem().nstates
     assert state_floats(ctrl, "frozen") == n + 2
 

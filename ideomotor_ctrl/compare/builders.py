@@ -187,11 +187,12 @@ def resolved_params(spec: Mapping, plant) -> dict:
 def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
                    ticks: int = 3000, teacher_delay: int = 20, ridge: float = 1e-4,
                    washout: int = 100, p_a: float = 0.002, **params) -> Continuation:
-    """An IDRNN (``IDRNN(seed=seed, **params)``, the paper's network unless ``params`` say
-    ``motor_from_perception``) initialised from ``ticks`` ticks of the DRA
-    ``DRA.for_plant(plant, seed=teacher_seed, delay=teacher_delay)`` controlling ``plant``
-    (``initialise_from`` with ``ridge``, ``washout`` and ``P_a <- p_a I``); the teacher is
-    shown ``reference[k]`` at tick ``k`` (the announced timing).
+    """An IDRNN (``IDRNN(seed=seed, **params)``, the paper's network: ``params`` may not
+    make ``motor_from_perception`` or ``future_from_perception`` true) initialised from
+    ``ticks`` ticks of the DRA ``DRA.for_plant(plant, seed=teacher_seed,
+    delay=teacher_delay)`` controlling ``plant`` (``initialise_from`` with ``ridge``,
+    ``washout`` and ``P_a <- p_a I``); the teacher is shown ``reference[k]`` at tick ``k``
+    (the announced timing).
 
     Examples
     --------
@@ -209,6 +210,7 @@ def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
         raise ValueError("idrnn-from-dra needs plant=... and reference=...: it records a DRA "
                          "controlling the plant")
     params.setdefault("motor_from_perception", False)  # the fit is the paper's network's
+    params.setdefault("future_from_perception", False)
     idrnn = controllers.IDRNN(seed=seed, **params)
     teacher = controllers.DRA.for_plant(plant, seed=teacher_seed, delay=teacher_delay)
     preview = int(getattr(teacher, "preview", 0) or 0)

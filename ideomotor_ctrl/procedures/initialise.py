@@ -171,7 +171,7 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
     >>> from ideomotor_ctrl.controllers.dra import DRA
     >>> plant = ic.plants.make("heating-tank")
     >>> idrnn = ic.IDRNN(seed=1, delay=20, warmup=0, u_min=-1, u_max=1,
-    ...                  motor_from_perception=False)
+    ...                  motor_from_perception=False, future_from_perception=False)
     >>> init = initialise_from(DRA.for_plant(plant, seed=0), plant,
     ...                        ic.targets.heating_tank_profile(), idrnn, ticks=400)
     >>> init.controller.tick, sorted(init.fit_error)
@@ -187,11 +187,14 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
                          f"the IDRNN's delay={d}")
     if not idrnn.learn:
         raise ValueError("idrnn is a frozen form (learn=False): initialise a learning IDRNN")
-    if idrnn.motor_from_perception or idrnn.learning != "rls":
+    if (idrnn.motor_from_perception or idrnn.learning != "rls"
+            or (idrnn.delay and idrnn.future_from_perception)):
         raise ValueError(f"idrnn has motor_from_perception={idrnn.motor_from_perception}, "
+                         f"future_from_perception={idrnn.future_from_perception}, "
                          f"learning={idrnn.learning!r}: the fit initialises the paper's network "
-                         "(RLS, the action read from the reservoir alone); make it with "
-                         "motor_from_perception=False, learning='rls'")
+                         "(RLS, the action and the future read from the reservoir alone); make "
+                         "it with motor_from_perception=False, future_from_perception=False, "
+                         "learning='rls'")
     if idrnn.warmup > ticks:
         raise ValueError(f"idrnn has warmup={idrnn.warmup} > ticks={ticks}: it would babble "
                          "after the initialisation; make it with warmup=0")

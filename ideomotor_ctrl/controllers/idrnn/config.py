@@ -36,11 +36,13 @@ _FULLY_CONNECTED = {"motor_from_perception": True}  # not through a dead time: u
 #: (``"instantaneous"``), Algorithm 3 (``"delayed"``, ``delay > 0``) and Algorithm 2 through a
 #: dead time (``"dead-time"``, ``dead_time > 0``).  Why: ``docs/idrnn-defaults.md``.
 BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
-    "instantaneous": _INSTANTANEOUS | _PERCEPTION | _FULLY_CONNECTED | {"motor_from_goal": True},
+    "instantaneous": (_INSTANTANEOUS | _PERCEPTION | _FULLY_CONNECTED
+                      | {"motor_from_goal": True, "future_from_perception": False}),
     "delayed": ({"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION
-                | _FULLY_CONNECTED | {"motor_from_goal": False}),
+                | _FULLY_CONNECTED | {"motor_from_goal": False, "future_from_perception": True}),
     "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999,
-                                   "motor_from_perception": False, "motor_from_goal": False},
+                                   "motor_from_perception": False, "motor_from_goal": False,
+                                   "future_from_perception": False},
 }
 
 Limit = float | tuple[float, ...]
@@ -77,7 +79,8 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
                     "motor_from_goal", "future_from_perception")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
-                 "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p")
+                 "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p",
+                 "future_from_perception")
 
 
 def _is_real(value) -> bool:
@@ -215,10 +218,11 @@ class IDRNNConfig:
         s_max(M)``, bounded where ``M`` is (nearly) singular
         (:func:`~ideomotor_ctrl.controllers.idrnn.steps.pseudo_inverse`; not in the paper);
         0 (default): the pseudo-inverse.
-    future_from_perception : bool
+    future_from_perception : bool, optional
         Algorithm 3's future read-out also reads the perception, ``v_f = W_fr v_r + W_fp
         v_p`` with ``v_p`` the perception that drove ``v_r`` (:mod:`.variants`; not in the
-        paper); changes nothing without ``delay``.  Default False.
+        paper); changes nothing without ``delay``.  Default ``None``: on in Algorithm 3 where
+        RLS tracks (``studies/control_tasks/future_perception.md``), else off.
 
     Examples
     --------
@@ -279,7 +283,7 @@ class IDRNNConfig:
     reward_step: float = 1.0
     motor_damping: float = 0.0
     motor_from_goal: bool | None = None
-    future_from_perception: bool = False
+    future_from_perception: bool | None = None
 
     def __post_init__(self) -> None:
         for name, low in _INTS.items():
@@ -410,6 +414,9 @@ class IDRNNConfig:
         if self.motor_from_perception is None and (self.learning != "rls"
                                                    or self.motor_goal != "track"):
             fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
+        if self.future_from_perception is None and (self.learning != "rls"
+                                                    or self.motor_goal != "track"):
+            fill["future_from_perception"] = False  # measured with RLS tracking only
         if self.motor_from_goal is None:
             fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
                                            and fill.get("motor_from_perception",

@@ -38,7 +38,8 @@ very weights, so :meth:`~.controller.IDRNN.output` and :meth:`~.controller.IDRNN
 bit for bit.  Not with a dead time (the perception paired with the rolled reservoir is not
 defined).
 
-**Future from perception** (``future_from_perception=True``, Algorithm 3; not in the paper).
+**Future from perception** (``future_from_perception``, Algorithm 3's default while RLS
+tracks; not in the paper).
 The future read-out [18] also reads the perception, as the fully connected motor area does::
 
     v_f[t] = W_fr v_r[t] + W_fp v_p[t-1]  =  W_f x[t],   W_f = [W_fr W_fp],  x = [v_r; v_p]
