@@ -81,12 +81,14 @@ def count_work(make: Callable, plant_name: str, ticks: int) -> Work:
     # prediction, the motor error, line 3 of W_ar, the action, W_ra v_a, the prediction, the
     # perception, line 3 of W_pr and y'g of both RLS steps; Algorithm 3 adds the future, the
     # error, line 3 and y'g of W_fr; the dead-time form, W_pr v of each rolled reservoir step;
-    # the fully connected network, W_ap v_p; its goal read-out, W_ag r.
+    # the fully connected network, W_ap v_p; its goal read-out, W_ag r; the future read-out
+    # of the perception, W_fp v_p in [18] and in line 8's free prediction.
     n, n_a = ctrl.n_r, ctrl.state.P_a.shape[0]
-    sizes = (n_a, n) + ((n,) if ctrl.delay else ())
+    sizes = (n_a, n) + ((ctrl.state.P_f.shape[0],) if ctrl.delay else ())
     rolled = max(ctrl.dead_time - 1, 0)
     small = (11 + 4 * bool(ctrl.delay) + (rolled + 1 if ctrl.dead_time else 0)
-             + bool(ctrl.motor_from_perception) + bool(ctrl.motor_from_goal))
+             + bool(ctrl.motor_from_perception) + bool(ctrl.motor_from_goal)
+             + 2 * bool(ctrl.delay and ctrl.future_from_perception))
     return Work(sizes=sizes, small=small,
                 reservoir_steps=1 + rolled + bool(ctrl.dead_time), line1=forms, ticks=ticks)
 
