@@ -60,6 +60,11 @@ class StateVector:
         memo[id(self)] = twin
         return twin
 
+    def __reduce__(self):
+        """Pickle as the layout and the flat vector, so the views of the unpickled copy are
+        views of its own flat vector (pickling the views would detach them from ``flat``)."""
+        return (_from_flat, (self.layout, self.flat))
+
     def copy_from(self, flat) -> None:
         """Load a whole state (a checkpoint or python-control's state vector)."""
         flat = np.asarray(flat, dtype=float)
@@ -76,3 +81,10 @@ class StateVector:
             else:
                 out.extend(f"{name}[{','.join(map(str, idx))}]" for idx in np.ndindex(*shape))
         return out
+
+
+def _from_flat(layout: dict[str, tuple[int, ...]], flat: np.ndarray) -> StateVector:
+    """A :class:`StateVector` of ``layout`` holding ``flat`` (what pickle rebuilds)."""
+    state = StateVector(layout)
+    state.flat[...] = flat
+    return state

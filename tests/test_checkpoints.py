@@ -121,3 +121,17 @@ def test_a_checkpoint_keeps_its_fingerprint_through_copy_and_pickle():
         assert twin.fingerprint == state.fingerprint
     with pytest.raises(ValueError, match="another configuration or seed"):
         MAKERS["dra"](seed=3).set_state(pickle.loads(pickle.dumps(state)))
+
+
+def test_an_unpickled_idrnn_keeps_its_state_views_on_its_flat_vector():
+    ctrl = ic.IDRNN(seed=0, n_r=20, warmup=5)
+    ic.simulate(ic.plants.make("rnn-converging", seed=0), ctrl, ic.targets.sine(period=100), 30)
+    twin = pickle.loads(pickle.dumps(ctrl))
+    s = twin.state
+    assert twin._weights is s  # the weights a tick reads are still the state's
+    for name in s.layout:
+        assert np.shares_memory(getattr(s, name), s.flat), name
+    np.testing.assert_array_equal(s.flat, ctrl.state.flat)
+    y, r = np.array([0.1]), np.array([0.2])
+    ctrl.step(y, r), twin.step(y, r)
+    np.testing.assert_array_equal(twin.get_state(), ctrl.get_state())  # get_state follows
