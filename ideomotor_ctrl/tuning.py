@@ -103,11 +103,12 @@ class Uniform:
         return float(rng.uniform(self.low, self.high))
 
 
-#: The default search space: hyper-parameters of the IDRNN's default preset.
+#: The default search space: hyper-parameters of the IDRNN's default preset, each range
+#: centred (in log) on the default (``mu_a`` 1e-4, ``mu_p`` 1e-7).
 DEFAULT_SPACE = {
     "sigma": Choice([0.8, 0.9, 1.0, 1.2]),
-    "mu_a": LogUniform(1e-12, 1e-8),
-    "mu_p": LogUniform(1e-12, 1e-8),
+    "mu_a": LogUniform(1e-6, 1e-2),
+    "mu_p": LogUniform(1e-10, 1e-4),
     "lambda_a": Choice([0.8, 0.9, 0.95]),
     "lambda_p": Choice([0.98, 0.99, 0.995]),
     "warmup": Choice([250, 500, 1000]),
