@@ -32,8 +32,8 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from studies.command import run_study
-from studies.control_tasks.goal_read_out import LOADS, measure, task_rows
-from studies.control_tasks.mu_with_goal import admissible, idrnn_with
+from studies.control_tasks.goal_read_out import LOADS, measure
+from studies.control_tasks.mu_with_goal import admissible, idrnn_with, score_rows
 from studies.control_tasks.scan import TASKS as SCAN_TASKS
 
 VARIANTS = {"default": {}, "mu_p 1e-9": {"mu_p": 1e-9}, "mu_p 1e-8": {"mu_p": 1e-8},
@@ -84,15 +84,9 @@ def measure_all(variants: dict[str, dict], jobs: int) -> dict[str, dict[str, lis
 
 
 def rows(results: dict[str, dict[str, list[float]]]) -> list[str]:
-    """The table: each task's median per variant, then each variant's score and whether it
-    is admissible."""
-    out = task_rows(results)
-    out.append("| geometric mean over the twelve control tasks, against the default | "
-               + " | ".join(f"{score(results, label):.2f}" for label in results) + " |")
-    out.append("| admissible (regimes below the paper's figures, shares, no new failure) | "
-               + " | ".join("yes" if label == "default" or admissible(results, label)
-                            else "no" for label in results) + " |")
-    return out
+    """The table: each task's median per variant, then each variant's score over the twelve
+    control tasks and whether it is admissible (``mu_with_goal.score_rows``)."""
+    return score_rows(results, score, "the twelve control tasks")
 
 
 def report(args) -> str:

@@ -89,15 +89,24 @@ def choose(results: dict) -> str:
     return best
 
 
+def score_rows(results: dict[str, dict[str, list[float]]], score_of: Callable,
+               tasks: str) -> list[str]:
+    """The table: each task's median per variant (``task_rows``), then each variant's score
+    ``score_of(results, label)`` over ``tasks`` (their name in the row) and whether it is
+    :func:`admissible`."""
+    rows = task_rows(results)
+    rows.append(f"| geometric mean over {tasks}, against the default | "
+                + " | ".join(f"{score_of(results, label):.2f}" for label in results) + " |")
+    rows.append("| admissible (regimes below the paper's figures, shares, no new failure) | "
+                + " | ".join("yes" if label == "default" or admissible(results, label)
+                             else "no" for label in results) + " |")
+    return rows
+
+
 def report(args) -> str:
     """The study's Markdown: each task's median per variant, the scores and the verdict."""
     results = {label: measure(idrnn_with(params)) for label, params in VARIANTS.items()}
-    rows = task_rows(results)
-    rows.append("| geometric mean over the eight rule tasks, against the default | "
-                + " | ".join(f"{score(results, label):.2f}" for label in VARIANTS) + " |")
-    rows.append("| admissible (regimes below the paper's figures, shares, no new failure) | "
-                + " | ".join("yes" if label == "default" or admissible(results, label)
-                             else "no" for label in VARIANTS) + " |")
+    rows = score_rows(results, score, "the eight rule tasks")
     return ("The regulariser mu_a with the goal read-out, TUNING seeds and draws only.\n"
             "Made by `python -m studies.control_tasks.mu_with_goal`.  Medians over seeds "
             "1000-1002 (the random regimes: draws 1000-1059, with the share below 0.01; the "

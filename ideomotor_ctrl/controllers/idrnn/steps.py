@@ -111,7 +111,10 @@ def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
     ...                 v_p=np.array([2.0]))
     array([3.])
     """
-    return future(readout, reservoir.advance(v_r, drive, out=out), W_fp, v_p, out=into)
+    advanced = reservoir.advance(v_r, drive, out=out)
+    if W_fp is None:
+        return readout.dot(advanced, into)
+    return future(readout, advanced, W_fp, v_p, out=into)
 
 
 def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,

@@ -80,8 +80,9 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
         target = reward.reward_motor_target(M, ctrl.state.v_a, step=ctrl.reward_step)
     else:
         tau, beta = ctrl.reservoir.tau, ctrl.innovation if not ctrl.delay else 0.0
+        W_fp = variants.future_perception(ctrl) if ctrl.delay else None  # Algorithm 3's
         free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=buf.free_state,
-                                     into=buf.free, W_fp=variants.future_perception(ctrl),
+                                     into=buf.free, W_fp=W_fp,
                                      v_p=ctrl.state.v_p)  # the perception driving it
         if beta and error is None:
             y_c = y if ctrl._controls_all else y[ctrl.controlled]
