@@ -143,6 +143,23 @@ def test_it_is_on_where_rls_tracks_in_algorithm_3_and_changes_nothing_without_de
                         IDRNN.for_plant(plant, seed=3, future_from_perception=False, **base))
 
 
+def test_by_default_it_and_mu_f_1e_4_hold_at_short_horizons_only():
+    # studies/control_tasks/short_horizon.md: a delay of at most SHORT_HORIZON is short
+    from ideomotor_ctrl.controllers.idrnn.config import SHORT_HORIZON, IDRNNConfig
+    def fp_mu_f(**kw):
+        cfg = IDRNNConfig(**kw).resolved()
+        return cfg.future_from_perception, cfg.mu_f
+    assert fp_mu_f(delay=5) == fp_mu_f(delay=SHORT_HORIZON) == (True, 1e-4)
+    assert fp_mu_f(delay=SHORT_HORIZON + 1) == fp_mu_f(delay=55) == (False, 1e-3)
+    assert fp_mu_f(delay=18, future_from_perception=True) == (True, 1e-3)
+    assert fp_mu_f(delay=5, future_from_perception=False) == (False, 1e-3)
+    assert fp_mu_f(delay=5, mu_f=0.01) == (True, 0.01)
+    assert fp_mu_f(delay=5, learning="lms") == (False, 1e-3)
+    assert fp_mu_f() == (False, 1e-3) == fp_mu_f(dead_time=50)
+    assert IDRNN.for_plant(ic.plants.make("non-minimum-phase", seed=0),  # delay 18
+                           seed=3).future_from_perception is False
+
+
 def test_output_is_step_and_copies_pickles_and_checkpoints_run_on_the_same():
     ctrl = controller(warmup=5)
     ys, rs = stimuli(60, seed=4)

@@ -39,11 +39,15 @@ BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
     "instantaneous": (_INSTANTANEOUS | _PERCEPTION | _FULLY_CONNECTED
                       | {"motor_from_goal": True, "future_from_perception": False}),
     "delayed": ({"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION
-                | _FULLY_CONNECTED | {"motor_from_goal": False, "future_from_perception": True}),
+                | _FULLY_CONNECTED | {"motor_from_goal": False}),
     "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999,
                                    "motor_from_perception": False, "motor_from_goal": False,
                                    "future_from_perception": False},
 }
+
+#: The longest ``delay`` at which Algorithm 3's future read-out, by default, reads the
+#: perception and is regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
+SHORT_HORIZON = 10
 
 Limit = float | tuple[float, ...]
 
@@ -137,9 +141,10 @@ class IDRNNConfig:
         Forgetting factors in ``(0, 1]`` (Algorithm 1); ``lambda_p=None``: by algorithm,
         ``lambda_f=None``: ``lambda_p``.  ``lambda_a`` default 0.9.
     mu_p, mu_a, mu_f : float, optional
-        Non-fading regularisation ``>= 0`` (Algorithm 1, line 1); ``mu_f=None``: ``mu_p``.
-        Defaults ``None``: ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (both 1e-10 for the reward form,
-        which was not measured with them); ``mu_f`` 1e-3.
+        Non-fading regularisation ``>= 0`` (Algorithm 1, line 1).  Defaults ``None``:
+        ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (both 1e-10 for the reward form, which was not
+        measured with them); ``mu_f`` 1e-4 where the future read-out reads the perception
+        with a ``delay`` of at most :data:`SHORT_HORIZON`, else 1e-3.
     p_a_trace_max : float
         ``> 0``: after line 9 a ``P_a`` of larger trace is scaled down to it; ``inf``: off.
         Default 1e10.
@@ -222,7 +227,8 @@ class IDRNNConfig:
         Algorithm 3's future read-out also reads the perception, ``v_f = W_fr v_r + W_fp
         v_p`` with ``v_p`` the perception that drove ``v_r`` (:mod:`.variants`; not in the
         paper); changes nothing without ``delay``.  Default ``None``: on in Algorithm 3 where
-        RLS tracks (``studies/control_tasks/future_perception.md``), else off.
+        RLS tracks with a ``delay`` of at most :data:`SHORT_HORIZON`
+        (``studies/control_tasks/short_horizon.md``), else off.
 
     Examples
     --------
@@ -254,7 +260,7 @@ class IDRNNConfig:
     lambda_f: float | None = None
     mu_p: float | None = None
     mu_a: float | None = None
-    mu_f: float | None = 1e-3
+    mu_f: float | None = None
     p_a_trace_max: float = 1e10
     reservoir_scale: str = "sqrt_n"
     motor_target: str = "derivation"
@@ -286,26 +292,19 @@ class IDRNNConfig:
     future_from_perception: bool | None = None
 
     def __post_init__(self) -> None:
-        for name, low in _INTS.items():
-            value = getattr(self, name)
-            if value is None and name in RESOLVED_LATE:
-                continue
+        for name, value in self._given(_INTS):
+            low = _INTS[name]
             if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
                 raise TypeError(f"{name}={value!r} must be an integer")
             object.__setattr__(self, name, check_int(name, value, low=low))
-        for name, (low, high, low_open, high_open, allow_inf) in _REALS.items():
-            value = getattr(self, name)
-            if value is None and name in RESOLVED_LATE:
-                continue
+        for name, value in self._given(_REALS):
+            low, high, low_open, high_open, allow_inf = _REALS[name]
             if not _is_real(value):
                 raise TypeError(f"{name}={value!r} must be a real number")
             object.__setattr__(self, name, check_real(name, value, low=low, high=high,
                                                       low_open=low_open, high_open=high_open,
                                                       allow_inf=allow_inf))
-        for name in _BOOLS:
-            value = getattr(self, name)
-            if value is None and name in RESOLVED_LATE:
-                continue
+        for name, value in self._given(_BOOLS):
             if not isinstance(value, bool | np.bool_):
                 raise TypeError(f"{name}={value!r} must be True or False")
             object.__setattr__(self, name, bool(value))
@@ -325,6 +324,11 @@ class IDRNNConfig:
             raise ValueError(f"dead_time={self.dead_time} runs Algorithm 2 through the plant's "
                              f"dead time: it needs delay=0, got delay={self.delay}")
         self._check_extensions()
+
+    def _given(self, names) -> list[tuple[str, object]]:
+        """``(name, value)`` of ``names`` but the ``None`` that :meth:`resolved` fills."""
+        return [(n, v) for n in names
+                if (v := getattr(self, n)) is not None or n not in RESOLVED_LATE]
 
     def _check_extensions(self) -> None:
         """The LMS steps' range under NLMS, and the fully connected variant's algorithm."""
@@ -402,7 +406,7 @@ class IDRNNConfig:
     def resolved(self) -> IDRNNConfig:
         """This configuration with no ``None`` left: :data:`BY_ALGORITHM`'s values for its
         algorithm, ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (the reward form's 1e-10), ``lambda_f =
-        lambda_p``, ``mu_f = mu_p``, ``preview = delay + dead_time``; the reward form's
+        lambda_p``, ``mu_f`` by horizon, ``preview = delay + dead_time``; the reward form's
         ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
         Examples
@@ -414,9 +418,9 @@ class IDRNNConfig:
         if self.motor_from_perception is None and (self.learning != "rls"
                                                    or self.motor_goal != "track"):
             fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
-        if self.future_from_perception is None and (self.learning != "rls"
-                                                    or self.motor_goal != "track"):
-            fill["future_from_perception"] = False  # measured with RLS tracking only
+        if self.future_from_perception is None:  # measured with RLS tracking only
+            tracks = self.learning == "rls" and self.motor_goal == "track"
+            fill["future_from_perception"] = tracks and 0 < self.delay <= SHORT_HORIZON
         if self.motor_from_goal is None:
             fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
                                            and fill.get("motor_from_perception",
@@ -429,8 +433,9 @@ class IDRNNConfig:
             mu_p = late["mu_p"] = 1e-10 if reward else 1e-7
         if cfg.lambda_f is None:
             late["lambda_f"] = cfg.lambda_p
-        if cfg.mu_f is None:
-            late["mu_f"] = mu_p
+        if cfg.mu_f is None:  # studies/control_tasks/short_horizon.md
+            late["mu_f"] = (1e-4 if cfg.future_from_perception and 0 < cfg.delay <= SHORT_HORIZON
+                            else 1e-3)
         if cfg.preview is None:
             late["preview"] = cfg.delay + cfg.dead_time
         if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md

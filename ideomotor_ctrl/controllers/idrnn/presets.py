@@ -17,7 +17,7 @@ from .config import IDRNNConfig
 PAPER_LITERAL = IDRNNConfig(
     sigma=1.5, kappa=0.1, gamma=0.1, tau=0.1, alpha=0.5, lambda_p=0.99, reservoir_scale="literal",
     motor_target="printed", symmetrize=False, regularizer="first-order", mu_p=1e-6, mu_a=1e-3,
-    mu_f=None, p_a_trace_max=math.inf, u_start=math.inf, widen_after=0, innovation=0.0,
+    mu_f=1e-6, p_a_trace_max=math.inf, u_start=math.inf, widen_after=0, innovation=0.0,
     warmup=0, preview=0, p_reset=False, regularize_every=1, motor_from_perception=False,
     motor_from_goal=False, future_from_perception=False)
 
