@@ -243,8 +243,9 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     if was_reset:
         new_weights = None
     err = x - W.dot(y) if error is None else error
-    # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite).
-    if not (denom > 0.0 and math.isfinite(denom)):
+    # A non-finite entry of g makes denom = lambda + y'g non-finite (y is finite); a NaN
+    # fails both comparisons.
+    if not 0.0 < denom < math.inf:
         raise NumericalFault(f"RLS denominator lambda + y'Py = {denom!r} (must be finite > 0)")
     entries = err if type(err) is np.ndarray and err.ndim == 1 else np.ravel(err)
     if not all(map(math.isfinite, entries.tolist())):

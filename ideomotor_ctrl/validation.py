@@ -23,11 +23,12 @@ import numpy as np
 _F64 = np.dtype(float)
 
 
-def all_finite(a) -> bool:
-    """Whether every entry of ``a`` is finite, exactly, and quickly for a float vector: a NaN or
-    an infinity makes one sum of its entries (up to 16) or its dot product with itself
-    non-finite, so that test decides when it passes; ``np.isfinite`` when it does not (an
-    overflow of finite entries included) or ``a`` is of another kind.
+def all_finite(*arrays) -> bool:
+    """Whether every entry of each of ``arrays`` is finite, exactly, and quickly for float
+    vectors: a NaN or an infinity makes one running sum of their entries (a vector of up to 16)
+    or of their squares (a longer one) non-finite, so that test decides when it passes;
+    ``np.isfinite`` when it does not (an overflow of finite entries included) or an array is
+    of another kind.
 
     Examples
     --------
@@ -36,11 +37,18 @@ def all_finite(a) -> bool:
     (True, False)
     >>> all_finite(np.array([1e308, 1e308]))  # the sum overflows: the exact test decides
     True
+    >>> all_finite(np.array([1.0]), np.array([np.inf])), all_finite(np.zeros(2), np.ones(3))
+    (False, True)
     """
-    if type(a) is np.ndarray and a.dtype == _F64 and a.ndim == 1 and math.isfinite(
-            sum(a.tolist()) if a.size <= 16 else float(a.dot(a))):
-        return True
-    return bool(np.isfinite(a).all())
+    total = 0.0
+    for a in arrays:
+        if type(a) is not np.ndarray or a.dtype != _F64 or a.ndim != 1:
+            break
+        total = sum(a.tolist(), total) if a.size <= 16 else total + float(a.dot(a))
+    else:
+        if total - total == 0.0:  # finite: inf - inf and NaN - NaN are NaN
+            return True
+    return all(bool(np.isfinite(a).all()) for a in arrays)
 
 
 def check_real(

@@ -292,7 +292,7 @@ motor_damping, motor_from_goal, future_from_perception
         """
         y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
         s, tick = self.state, self.tick
-        if not (all_finite(y) and all_finite(r)):
+        if not all_finite(y, r):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
         try:

@@ -283,7 +283,7 @@ def motor_gain_of_rls(P_a: np.ndarray, v_r: np.ndarray, *, mu: float, lam: float
         if not p_reset:
             raise
         return None
-    if p_reset and not (k.denom > 0.0 and math.isfinite(k.denom)):
+    if p_reset and not 0.0 < k.denom < math.inf:  # NaN fails both comparisons
         return None
     return k
 
