@@ -53,7 +53,7 @@ array([[0.98, 1.96]])
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Iterator
 
 import numpy as np
 from scipy.linalg import blas, lapack
@@ -66,12 +66,14 @@ class NumericalFault(ArithmeticError):
 
 
 class RLSWorkspace:
-    """Scratch buffers for :func:`rls_step`, allocated once so the hot loop allocates nothing."""
+    """Scratch buffers for :func:`rls_step`, allocated once so the hot loop allocates nothing
+    (the :class:`Gain` that :func:`gain` returns included)."""
 
     def __init__(self, n: int):
         self.square = np.empty((n, n))
         self.g = np.empty(n)
         self.pg = np.empty(n)
+        self.gain = Gain(self.g, math.nan, "none")
         self._factor_buffers: tuple[np.ndarray, np.ndarray] | None = None
 
     @property
@@ -83,14 +85,19 @@ class RLSWorkspace:
         return self._factor_buffers
 
 
-class Gain(NamedTuple):
+class Gain:
     """Line 3's gain ``k = g / denom`` (``g = P1 y``), the form of line 1 it was made with, and
-    for the exact form the Cholesky factor of ``I + mu P`` (shared with line 1)."""
+    for the exact form the Cholesky factor of ``I + mu P`` (shared with line 1); unpacks as
+    ``g, denom, form, factor``."""
 
-    g: np.ndarray
-    denom: float
-    form: str
-    factor: np.ndarray | None = None
+    __slots__ = ("g", "denom", "form", "factor")
+
+    def __init__(self, g: np.ndarray, denom: float, form: str,
+                 factor: np.ndarray | None = None):
+        self.g, self.denom, self.form, self.factor = g, denom, form, factor
+
+    def __iter__(self) -> Iterator:
+        return iter((self.g, self.denom, self.form, self.factor))
 
 
 def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
@@ -156,7 +163,8 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
     y' P1 y``, formed from the ``P`` before line 1 without forming ``P1`` (O(n^2); for the
     exact form one Cholesky solve).  Pure: ``P`` is not modified.
 
-    ``g`` is a workspace buffer when ``work`` is given.
+    With ``work``, ``g`` and the :class:`Gain` itself are the workspace's (overwritten by its
+    next gain).
     """
     form = "none" if mu == 0.0 else line1_form(P, mu, regularizer,
                                                None if work is None else work.square)
@@ -173,7 +181,12 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
         # on this branch, a tick in regularize_every: errstate costs about 2 us a call.)
         with np.errstate(over="ignore", invalid="ignore"):
             g -= mu * P.dot(g, None if work is None else work.pg)
-    return Gain(g, lam + float(y.dot(g)), form, factor)
+    denom = lam + float(y.dot(g))
+    if work is None:
+        return Gain(g, denom, form, factor)
+    k = work.gain  # the workspace's: no object made a tick
+    k.g, k.denom, k.form, k.factor = g, denom, form, factor
+    return k
 
 
 def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: float,
@@ -234,12 +247,14 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     """
     if work is None:
         work = RLSWorkspace(P.shape[0])
-    g, denom, form, factor = precomputed or gain(P, y, mu, lam, regularizer, work)
+    k = precomputed or gain(P, y, mu, lam, regularizer, work)
+    g, denom, form, factor = k.g, k.denom, k.form, k.factor
     was_reset = reset_to is not None and not (denom >= lam and math.isfinite(denom))
     if was_reset:
         P[...] = 0.0
         P.flat[:: P.shape[0] + 1] = reset_to
-        g, denom, form, factor = gain(P, y, mu, lam, regularizer, work)
+        k = gain(P, y, mu, lam, regularizer, work)
+        g, denom, form, factor = k.g, k.denom, k.form, k.factor
     if was_reset:
         new_weights = None
     err = x - W.dot(y) if error is None else error
