@@ -159,7 +159,7 @@ motor_damping, motor_from_goal, future_from_perception
         self.state = StateVector(state_layout(cfg, widening=act.widening))
         # the learned weights a tick reads: the state's, the frozen form's own (frozen())
         self._weights: StateVector | None = self.state if cfg.learn else None
-        # mu K of line 1 (mu_a, mu_p, mu_f), every K = regularize_every ticks (_mus)
+        # mu K of line 1 (mu_a, mu_p, mu_f), every K = regularize_every ticks (tick.plan)
         K = cfg.regularize_every
         self._line1_mus = (cfg.mu_a * K, cfg.mu_p * K, cfg.mu_f * K)
         self._work = rls.RLSWorkspace(cfg.n_r)
@@ -251,11 +251,6 @@ motor_damping, motor_from_goal, future_from_perception
         if self.delay:
             return w.W_fr
         return w.W_pr if self._controls_all else w.W_pr[self.controlled]
-
-    def _mus(self, tick: int) -> tuple[float, float, float]:
-        """``(mu_a, mu_p, mu_f)`` of line 1 of Algorithm 1 at ``tick``: ``mu K`` every
-        ``K = regularize_every`` ticks, else 0."""
-        return self._line1_mus if tick % self.regularize_every == 0 else _NO_LINE1
 
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` returns for ``(y, r)``, bit for bit, without changing the
@@ -360,7 +355,7 @@ motor_damping, motor_from_goal, future_from_perception
         """Line 13 [14] on the new reservoir (``prediction = W_pr v_r``; ``planned``: the
         step the fully connected plan formed), and [15] on the one of ``delay`` ticks ago
         (with ``future_from_perception`` on it and the perception that drove it; ``mus``:
-        :meth:`_mus` of ``tick``)."""
+        those of ``tick``, :attr:`~.tick.TickPlan.mus`)."""
         s = self.state
         if planned is not None and planned.error is not None:  # y - W_pr v_r, as planned
             error = planned.error
@@ -438,10 +433,6 @@ motor_damping, motor_from_goal, future_from_perception
                 getattr(target, name)[...] = getattr(source, name)
         twin._weights = frozen
         return twin
-
-
-#: The mus of a tick without line 1 (:meth:`IDRNN._mus`).
-_NO_LINE1 = (0.0, 0.0, 0.0)
 
 
 def _as_vector(a, n: int) -> np.ndarray:

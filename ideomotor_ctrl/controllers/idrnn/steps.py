@@ -219,18 +219,25 @@ def motor_observation(v_r: np.ndarray, v_p: np.ndarray, out: np.ndarray,
     return out
 
 
-def add_perception_action(u: np.ndarray, W_ap: np.ndarray, v_p: np.ndarray) -> np.ndarray:
+def add_perception_action(u: np.ndarray, W_ap: np.ndarray, v_p: np.ndarray,
+                          W_ag: np.ndarray | None = None,
+                          goal: np.ndarray | None = None) -> np.ndarray:
     """Line 16 [19] in the fully connected variant: ``u <- u + W_ap v_p`` in place, ``u`` the
     action ``W_ar v_r`` (:func:`action`) and ``v_p`` line 15 [17]'s perception (with
-    ``motor_from_goal`` also ``u <- u + W_ag r``, the goal ``r`` shown).
+    ``motor_from_goal``, ``W_ag`` given, then also ``u <- u + W_ag goal``, the goal shown).
 
     Examples
     --------
     >>> import numpy as np
     >>> add_perception_action(np.array([1.0]), np.array([[2.0]]), np.array([0.5]))
     array([2.])
+    >>> add_perception_action(np.array([1.0]), np.array([[2.0]]), np.array([0.5]),
+    ...                       np.array([[1.0]]), np.array([3.0]))
+    array([5.])
     """
     u += W_ap.dot(v_p)
+    if W_ag is not None:
+        u += W_ag.dot(goal)
     return u
 
 

@@ -27,6 +27,10 @@ if TYPE_CHECKING:
     from .controller import IDRNN
 
 
+#: The mus of a tick without line 1 (:func:`plan`).
+NO_LINE1 = (0.0, 0.0, 0.0)
+
+
 class TickBuffers:
     """Every array a tick of an IDRNN writes outside its state, allocated once
     (:func:`plan` and :meth:`~.controller.IDRNN.step` allocate nothing else of size ``n_r``)."""
@@ -59,7 +63,8 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
                bounds: tuple[np.ndarray, np.ndarray]) -> MotorStep:
     """Lines 8-9 of ``ctrl`` at ``tick`` from the activity ``v_r``, its ``drive`` and the
     perception's ``error`` (the dead-time form's, else ``None``), ``P_a`` untouched (O(n_r^2));
-    ``mu``: line 1's ``mu_a`` at ``tick`` (``ctrl._mus``), ``bounds``: the action range in use.
+    ``mu``: line 1's ``mu_a`` at ``tick`` (:attr:`TickPlan.mus`), ``bounds``: the action range
+    in use.
 
     Examples
     --------
@@ -111,7 +116,9 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> 
     s, buf = ctrl.state, ctrl._buffers
     if tick is None:
         tick = ctrl.tick
-    mus, bounds = ctrl._mus(tick), ctrl._bounds()
+    # line 1's (mu_a, mu_p, mu_f) at tick: mu K every K = regularize_every ticks, else 0
+    mus = ctrl._line1_mus if tick % ctrl.regularize_every == 0 else NO_LINE1
+    bounds = ctrl._bounds()
     v_r, v_p, error, v_now, prediction = s.v_r, s.v_p, None, None, None
     if ctrl.dead_time:
         v_r, v_p, v_now, prediction = steps.roll_through_dead_time(

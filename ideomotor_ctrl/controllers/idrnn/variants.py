@@ -277,11 +277,10 @@ def add_perception(ctrl: IDRNN, u: np.ndarray, motor: MotorStep,
     array([1.])
     """
     W_ap = motor.W_ap if motor.W_ap is not None else ctrl._weights.W_ap
-    steps.add_perception_action(u, W_ap, perceived.v_p)
+    W_ag = None
     if ctrl.motor_from_goal:
         W_ag = motor.W_ag if motor.W_ag is not None else ctrl._weights.W_ag
-        steps.add_perception_action(u, W_ag, goal)
-    return u
+    return steps.add_perception_action(u, W_ap, perceived.v_p, W_ag, goal)
 
 
 def commit_motor(ctrl: IDRNN, motor: MotorStep, mu: float) -> None:
