@@ -170,6 +170,12 @@ def test_fully_connected_with_w_ap_zero_frozen_is_the_default_bit_for_bit():
                                           SINE, steps=200).u, runs[0].u)
 
 
+def _line1_mu_a(ctrl) -> float:
+    """Line 1's mu_a at the controller's tick: mu_a K every K = regularize_every ticks."""
+    K = ctrl.regularize_every
+    return ctrl.mu_a * K if ctrl.tick % K == 0 else 0.0
+
+
 def test_fully_connected_motor_step_is_rls_on_the_stacked_observation():
     """Line 9 of the variant: Algorithm 1 on x = [v_r; v_p] towards line 8's target (the
     default's: the motor gain M = W_pr| W_ra is unchanged), [W_ar W_ap] its weights; line 16
@@ -184,7 +190,7 @@ def test_fully_connected_motor_step_is_rls_on_the_stacked_observation():
     target = planned.motor.target.copy()
     x = np.concatenate([s.v_r, s.v_p])
     P, W = s.P_a.copy(), np.hstack([s.W_ar, s.W_ap])
-    rls.rls_step(P, W, target, x, mu=ctrl._mus(ctrl.tick)[0], lam=ctrl.lambda_a,
+    rls.rls_step(P, W, target, x, mu=_line1_mu_a(ctrl), lam=ctrl.lambda_a,
                  regularizer=ctrl.regularizer, symmetrize=ctrl.symmetrize,
                  trace_max=ctrl.p_a_trace_max)
     u = ctrl.step(y, r)
@@ -208,7 +214,7 @@ def test_goal_read_out_is_rls_on_the_observation_with_the_goal():
     target = planned.motor.target.copy()
     x = np.concatenate([s.v_r, s.v_p, s.v_g])
     P, W = s.P_a.copy(), np.hstack([s.W_ar, s.W_ap, s.W_ag])
-    rls.rls_step(P, W, target, x, mu=ctrl._mus(ctrl.tick)[0], lam=ctrl.lambda_a,
+    rls.rls_step(P, W, target, x, mu=_line1_mu_a(ctrl), lam=ctrl.lambda_a,
                  regularizer=ctrl.regularizer, symmetrize=ctrl.symmetrize,
                  trace_max=ctrl.p_a_trace_max)
     u = ctrl.step(y, r)

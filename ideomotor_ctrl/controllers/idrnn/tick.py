@@ -42,20 +42,23 @@ class TickBuffers:
         self.u = np.empty(n_u)
         self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
         self.roll = steps.RollWorkspace(n_r, n_y, n_u, dead_time)
+        self.plan = TickPlan()  # what plan() returns, filled anew by each plan
 
 
 @dataclass(slots=True)
 class TickPlan:
-    """A planned tick: the activity it ran from, motor learning, the action."""
+    """A planned tick: the activity it ran from, motor learning, the action (one object per
+    controller, :attr:`TickBuffers.plan`, overwritten by the next plan)."""
 
-    v_r: np.ndarray  # the activity lines 8-9 and 11 ran from (rolled through the dead time)
-    v_act: np.ndarray  # line 11's reservoir, from which the action is read
-    v_now: np.ndarray | None  # the dead-time form: the reservoir of tick k
-    prediction: np.ndarray | None  # the dead-time form: W_pr v_now
-    motor: MotorStep
-    u: np.ndarray
+    v_r: np.ndarray | None = None  # the activity lines 8-9 and 11 ran from (rolled through the
+    #                                dead time)
+    v_act: np.ndarray | None = None  # line 11's reservoir, from which the action is read
+    v_now: np.ndarray | None = None  # the dead-time form: the reservoir of tick k
+    prediction: np.ndarray | None = None  # the dead-time form: W_pr v_now
+    motor: MotorStep | None = None
+    u: np.ndarray | None = None
     perception: variants.PlannedPerception | None = None  # the fully connected variant's
-    mus: tuple[float, float, float] = (0.0, 0.0, 0.0)  # line 1's (mu_a, mu_p, mu_f)
+    mus: tuple[float, float, float] = NO_LINE1  # line 1's (mu_a, mu_p, mu_f)
 
 
 def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.ndarray,
@@ -111,7 +114,7 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
 
 def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> TickPlan:
     """``ctrl``'s tick from ``(y, r)``: motor learning and the action, the state untouched
-    (the arrays of the plan are ``ctrl``'s buffers, overwritten by the next plan); ``tick``:
+    (the plan and its arrays are ``ctrl``'s buffers, overwritten by the next plan); ``tick``:
     ``ctrl.tick``, when the caller has it."""
     s, buf = ctrl.state, ctrl._buffers
     if tick is None:
@@ -140,4 +143,7 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> 
             perceived = variants.plan_perception(ctrl, y, v_act, mus[1])
             variants.add_perception(ctrl, u, motor, perceived, r)
         u = ctrl.actuation.limit(u, bounds, s.v_a)
-    return TickPlan(v_r, v_act, v_now, prediction, motor, u, perceived, mus)
+    p = buf.plan
+    p.v_r, p.v_act, p.v_now, p.prediction = v_r, v_act, v_now, prediction
+    p.motor, p.u, p.perception, p.mus = motor, u, perceived, mus
+    return p

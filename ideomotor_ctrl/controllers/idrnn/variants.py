@@ -159,6 +159,7 @@ class VariantBuffers:
         self.prediction, self.error_p = np.empty(n_y), np.empty(n_y)
         self.work_a = rls.RLSWorkspace(m)
         self.work_p = rls.RLSWorkspace(n)
+        self.planned = PlannedPerception(self.v_p)  # what plan_perception fills each tick
 
 
 @dataclass(slots=True)
@@ -166,7 +167,8 @@ class PlannedPerception:
     """Lines 13 and 15 of a tick, formed by the plan of the fully connected variant: the
     weights after line 13 (``None`` where the plan left them, as a reset of ``P_p`` does), the
     RLS gain they came from, line 15's perception and, with the RLS step, the prediction
-    ``W_pr v_r`` and error ``y - W_pr v_r`` it was formed from (with the weights before it)."""
+    ``W_pr v_r`` and error ``y - W_pr v_r`` it was formed from (with the weights before it);
+    :func:`plan_perception` fills one per controller anew each tick."""
 
     v_p: np.ndarray
     W_pr: np.ndarray | None = None
@@ -258,7 +260,10 @@ def plan_perception(ctrl: IDRNN, y: np.ndarray, v_r: np.ndarray, mu: float
         steps.learn_readout_lms(W, y, v_r, rate=ctrl.lms_rate_p,
                                 normalised=ctrl.learning == "nlms")
     v_p = steps.perception(W.dot(v_r, buf.v_p), y, alpha=ctrl.alpha, out=buf.v_p)
-    return PlannedPerception(v_p, W if W is not w.W_pr else None, k, prediction, error)
+    planned = buf.planned
+    planned.v_p, planned.W_pr, planned.gain = v_p, W if W is not w.W_pr else None, k
+    planned.prediction, planned.error = prediction, error
+    return planned
 
 
 def add_perception(ctrl: IDRNN, u: np.ndarray, motor: MotorStep,
