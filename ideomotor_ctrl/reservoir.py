@@ -143,16 +143,16 @@ class Reservoir:
         >>> res.roll(np.zeros(2), inputs, np.ones((1, 2))).tolist(), inputs[1:, 0].tolist()
         ([1.25, 1.25], [1.0, 2.5])
         """
-        if inputs.ndim != 2 or inputs.shape[1] != self.n_in:
+        if inputs.ndim != 2 or inputs.shape[1] != self.W_in.shape[1]:
             raise ValueError(f"inputs has shape {inputs.shape}: expected (T, {self.n_in})")
         s, part, bias, hv, scale = self._roll_buffers
         h, v = hv[: s.size], hv[s.size :]
         recurrent, feed = self.W_rr.dot, self.W_in.dot
         add, multiply, tanh = np.add, np.multiply, np.tanh
         if readout is None:
-            steps, predict, predictions = len(inputs), None, None
+            steps, predict, predictions = inputs.shape[0], None, None
         else:
-            steps, predict = len(inputs) - 1, readout.dot
+            steps, predict = inputs.shape[0] - 1, readout.dot
             predictions = inputs[1:, : readout.shape[0]]
         v[...] = v_r
         for k in range(steps):

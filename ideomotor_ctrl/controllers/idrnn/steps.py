@@ -454,7 +454,7 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
     >>> [a.tolist() for a in out]
     [[1.25, 1.25], [2.5], [0.5, 0.5], [1.0]]
     """
-    n, dead_time = v_p.size, len(pipeline)
+    n, dead_time = v_p.size, pipeline.shape[0]
     if work is None:
         work = RollWorkspace(v_r.size, n, pipeline.shape[1], dead_time)
     inputs = work.inputs
@@ -463,8 +463,8 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
     # tick k's reservoir, its prediction W_pr v_now into inputs[1]
     v_now = reservoir.roll(v_r, inputs[:2], W_pr, out=work.v_now)
     stimuli, prediction = inputs[1, :n], work.prediction
-    np.copyto(prediction, stimuli)
+    prediction[...] = stimuli
     perception(prediction, y, alpha=alpha, out=stimuli)
     v = reservoir.roll(v_now, inputs[1:], W_pr, out=work.v)  # through the actions on their way
-    np.copyto(work.v_p, inputs[dead_time, :n])
+    work.v_p[...] = inputs[dead_time, :n]
     return v, work.v_p, v_now, prediction
