@@ -169,6 +169,9 @@ motor_damping, motor_from_goal, future_from_perception
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
         self._future = variants.FutureBuffers(cfg) if "history_p" in self.state.layout else None
         self._signals, self._cond = {}, math.nan
+        # the motor target signal while motor learning is off (read-only: one for every tick)
+        self._no_motor_target = np.full(cfg.n_u, math.nan)
+        self._no_motor_target.flags.writeable = False
         self.signal_units = {"prediction": "y", "perception": "y", "future": "y",
                              "motor_target": "u"}
         self.reset()
@@ -344,7 +347,7 @@ motor_damping, motor_from_goal, future_from_perception
             self._signals["future"] = W.W_pr.dot(planned.v_act)
         # NaN while motor learning is off (warm-up, reset), so a record keeps its shape
         self._signals["motor_target"] = (motor.target if motor.target is not None
-                                         else np.full(self.n_u, math.nan))
+                                         else self._no_motor_target)
         if self.diagnostics:
             diagnose(self, tick)
         return s.v_a.copy()
