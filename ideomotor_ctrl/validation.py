@@ -25,10 +25,9 @@ _F64 = np.dtype(float)
 
 def all_finite(*arrays) -> bool:
     """Whether every entry of each of ``arrays`` is finite, exactly, and quickly for float
-    vectors: a NaN or an infinity makes one running sum of their entries (a vector of up to 16)
-    or of their squares (a longer one) non-finite, so that test decides when it passes;
-    ``np.isfinite`` when it does not (an overflow of finite entries included) or an array is
-    of another kind.
+    vectors: a NaN or an infinity makes the running sum of their entries non-finite, so that
+    test decides when it passes; ``np.isfinite`` when it does not (an overflow of finite
+    entries included, without a warning) or an array is of another kind.
 
     Examples
     --------
@@ -44,7 +43,7 @@ def all_finite(*arrays) -> bool:
     for a in arrays:
         if type(a) is not np.ndarray or a.dtype != _F64 or a.ndim != 1:
             break
-        total = sum(a.tolist(), total) if a.size <= 16 else total + float(a.dot(a))
+        total = sum(a.tolist(), total)
     else:
         if total - total == 0.0:  # finite: inf - inf and NaN - NaN are NaN
             return True

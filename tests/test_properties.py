@@ -218,3 +218,19 @@ def test_simulate_arguments(steps, divergence, rows, cols, spoil, record):
     assert good_steps and good_div and good_record, (steps, divergence, record)
     assert run.status in STATUSES
     assert np.isfinite(run.y).all() and np.isfinite(run.u).all()
+
+
+_ENTRIES = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
+                     st.sampled_from([1e308, -1e308, 1e200, math.nan, math.inf, -math.inf]))
+
+
+@FAST
+@given(st.lists(st.lists(_ENTRIES, max_size=40), min_size=1, max_size=3))
+def test_all_finite_of_several_arrays_is_numpys_isfinite(entries):
+    """The fast test of validation.all_finite (a running sum of the entries) decides as
+    np.isfinite does, vectors whose sum overflows included, without a warning."""
+    from ideomotor_ctrl.validation import all_finite
+
+    CASES["count"] += 1
+    arrays = [np.array(e, dtype=float) for e in entries]
+    assert all_finite(*arrays) == all(bool(np.isfinite(a).all()) for a in arrays)

@@ -96,6 +96,23 @@ def test_gain_is_pure_and_matches_the_step():
     np.testing.assert_allclose(W, expect, rtol=1e-12)
 
 
+def test_gain_of_a_workspace_is_its_own_object_with_the_pure_gain_s_values():
+    """With a workspace, gain() fills the workspace's Gain (no object a tick), whose values are
+    those of the pure gain() bit for bit, for each form of line 1; it unpacks like a tuple."""
+    rng = np.random.default_rng(6)
+    A = rng.normal(size=(8, 8))
+    P = A @ A.T / 8 + np.eye(8)
+    y = rng.normal(size=8)
+    work = rls.RLSWorkspace(8)
+    for mu, regularizer in [(0.0, "safe"), (1e-3, "first-order"), (0.5, "exact")]:
+        pure = rls.gain(P, y, mu, 0.9, regularizer)
+        k = rls.gain(P, y, mu, 0.9, regularizer, work)
+        assert k is work.gain and k.g is work.g and k.form == pure.form
+        assert k.denom == pure.denom and np.array_equal(k.g, pure.g)
+        g, denom, form, factor = k
+        assert (g, denom, form, factor) == (k.g, k.denom, k.form, k.factor)
+
+
 def test_non_finite_target_writes_nothing():
     P, W = np.eye(3), np.ones((1, 3))
     with pytest.raises(rls.NumericalFault):
