@@ -159,7 +159,7 @@ motor_damping, motor_from_goal, future_from_perception
         self.state = StateVector(state_layout(cfg, widening=act.widening))
         # the learned weights a tick reads: the state's, the frozen form's own (frozen())
         self._weights: StateVector | None = self.state if cfg.learn else None
-        # mu K of line 1 (mu_a, mu_p, mu_f), every K = regularize_every ticks (_mus)
+        # mu K of line 1 (mu_a, mu_p, mu_f), every K = regularize_every ticks (tick.plan)
         K = cfg.regularize_every
         self._line1_mus = (cfg.mu_a * K, cfg.mu_p * K, cfg.mu_f * K)
         self._work = rls.RLSWorkspace(cfg.n_r)
@@ -169,6 +169,9 @@ motor_damping, motor_from_goal, future_from_perception
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
         self._future = variants.FutureBuffers(cfg) if "history_p" in self.state.layout else None
         self._signals, self._cond = {}, math.nan
+        # the motor target signal while motor learning is off (read-only: one for every tick)
+        self._no_motor_target = np.full(cfg.n_u, math.nan)
+        self._no_motor_target.flags.writeable = False
         self.signal_units = {"prediction": "y", "perception": "y", "future": "y",
                              "motor_target": "u"}
         self.reset()
@@ -252,11 +255,6 @@ motor_damping, motor_from_goal, future_from_perception
             return w.W_fr
         return w.W_pr if self._controls_all else w.W_pr[self.controlled]
 
-    def _mus(self, tick: int) -> tuple[float, float, float]:
-        """``(mu_a, mu_p, mu_f)`` of line 1 of Algorithm 1 at ``tick``: ``mu K`` every
-        ``K = regularize_every`` ticks, else 0."""
-        return self._line1_mus if tick % self.regularize_every == 0 else _NO_LINE1
-
     def output(self, y, r) -> np.ndarray:
         """The action :meth:`step` returns for ``(y, r)``, bit for bit, without changing the
         state (O(n_r^2); python-control's output function calls it).
@@ -292,7 +290,7 @@ motor_damping, motor_from_goal, future_from_perception
         """
         y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
         s, tick = self.state, self.tick
-        if not (all_finite(y) and all_finite(r)):
+        if not all_finite(y, r):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
         try:
@@ -349,7 +347,7 @@ motor_damping, motor_from_goal, future_from_perception
             self._signals["future"] = W.W_pr.dot(planned.v_act)
         # NaN while motor learning is off (warm-up, reset), so a record keeps its shape
         self._signals["motor_target"] = (motor.target if motor.target is not None
-                                         else np.full(self.n_u, math.nan))
+                                         else self._no_motor_target)
         if self.diagnostics:
             diagnose(self, tick)
         return s.v_a.copy()
@@ -360,7 +358,7 @@ motor_damping, motor_from_goal, future_from_perception
         """Line 13 [14] on the new reservoir (``prediction = W_pr v_r``; ``planned``: the
         step the fully connected plan formed), and [15] on the one of ``delay`` ticks ago
         (with ``future_from_perception`` on it and the perception that drove it; ``mus``:
-        :meth:`_mus` of ``tick``)."""
+        those of ``tick``, :attr:`~.tick.TickPlan.mus`)."""
         s = self.state
         if planned is not None and planned.error is not None:  # y - W_pr v_r, as planned
             error = planned.error
@@ -438,10 +436,6 @@ motor_damping, motor_from_goal, future_from_perception
                 getattr(target, name)[...] = getattr(source, name)
         twin._weights = frozen
         return twin
-
-
-#: The mus of a tick without line 1 (:meth:`IDRNN._mus`).
-_NO_LINE1 = (0.0, 0.0, 0.0)
 
 
 def _as_vector(a, n: int) -> np.ndarray:

@@ -219,18 +219,25 @@ def motor_observation(v_r: np.ndarray, v_p: np.ndarray, out: np.ndarray,
     return out
 
 
-def add_perception_action(u: np.ndarray, W_ap: np.ndarray, v_p: np.ndarray) -> np.ndarray:
+def add_perception_action(u: np.ndarray, W_ap: np.ndarray, v_p: np.ndarray,
+                          W_ag: np.ndarray | None = None,
+                          goal: np.ndarray | None = None) -> np.ndarray:
     """Line 16 [19] in the fully connected variant: ``u <- u + W_ap v_p`` in place, ``u`` the
     action ``W_ar v_r`` (:func:`action`) and ``v_p`` line 15 [17]'s perception (with
-    ``motor_from_goal`` also ``u <- u + W_ag r``, the goal ``r`` shown).
+    ``motor_from_goal``, ``W_ag`` given, then also ``u <- u + W_ag goal``, the goal shown).
 
     Examples
     --------
     >>> import numpy as np
     >>> add_perception_action(np.array([1.0]), np.array([[2.0]]), np.array([0.5]))
     array([2.])
+    >>> add_perception_action(np.array([1.0]), np.array([[2.0]]), np.array([0.5]),
+    ...                       np.array([[1.0]]), np.array([3.0]))
+    array([5.])
     """
     u += W_ap.dot(v_p)
+    if W_ag is not None:
+        u += W_ag.dot(goal)
     return u
 
 
@@ -283,7 +290,7 @@ def motor_gain_of_rls(P_a: np.ndarray, v_r: np.ndarray, *, mu: float, lam: float
         if not p_reset:
             raise
         return None
-    if p_reset and not (k.denom > 0.0 and math.isfinite(k.denom)):
+    if p_reset and not 0.0 < k.denom < math.inf:  # NaN fails both comparisons
         return None
     return k
 
@@ -447,7 +454,7 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
     >>> [a.tolist() for a in out]
     [[1.25, 1.25], [2.5], [0.5, 0.5], [1.0]]
     """
-    n, dead_time = v_p.size, len(pipeline)
+    n, dead_time = v_p.size, pipeline.shape[0]
     if work is None:
         work = RollWorkspace(v_r.size, n, pipeline.shape[1], dead_time)
     inputs = work.inputs
@@ -456,8 +463,8 @@ def roll_through_dead_time(reservoir: Reservoir, v_r: np.ndarray, v_p: np.ndarra
     # tick k's reservoir, its prediction W_pr v_now into inputs[1]
     v_now = reservoir.roll(v_r, inputs[:2], W_pr, out=work.v_now)
     stimuli, prediction = inputs[1, :n], work.prediction
-    np.copyto(prediction, stimuli)
+    prediction[...] = stimuli
     perception(prediction, y, alpha=alpha, out=stimuli)
     v = reservoir.roll(v_now, inputs[1:], W_pr, out=work.v)  # through the actions on their way
-    np.copyto(work.v_p, inputs[dead_time, :n])
+    work.v_p[...] = inputs[dead_time, :n]
     return v, work.v_p, v_now, prediction
