@@ -145,7 +145,8 @@ def test_it_is_on_where_rls_tracks_in_algorithm_3_and_changes_nothing_without_de
 
 def test_by_default_it_and_mu_f_1e_4_hold_at_short_horizons_only():
     # studies/control_tasks/short_horizon.md: a delay of at most SHORT_HORIZON is short
-    from ideomotor_ctrl.controllers.idrnn.config import SHORT_HORIZON, IDRNNConfig
+    from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
+    from ideomotor_ctrl.controllers.idrnn.defaults import SHORT_HORIZON
     def fp_mu_f(**kw):
         cfg = IDRNNConfig(**kw).resolved()
         return cfg.future_from_perception, cfg.mu_f

@@ -71,7 +71,7 @@ from ..validation import (
     check_real,
 )
 from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
-from .idrnn.config import BY_ALGORITHM
+from .idrnn.defaults import BY_ALGORITHM
 from .idrnn.presets import PRESETS
 
 _IDRNN = PRESETS["default"]

@@ -8,6 +8,7 @@ the learned read-outs, ``W_rr``, ``W_rp``, ``W_ra`` the fixed weights, ``P_p``, 
 ``P_f`` the RLS matrices.
 
 - :mod:`.config`: the parameters (:class:`IDRNNConfig`) and the presets (:data:`PRESETS`);
+- :mod:`.defaults`: the values their ``None`` take, by algorithm and horizon;
 - :mod:`.steps`: one function per step of the algorithms (lines 8, 9, 11, 13, 15, 16);
 - :mod:`.actuation`: action range, widening, rate limit and babbling;
 - :mod:`.controller`: :class:`IDRNN`, which runs them.
@@ -19,8 +20,9 @@ Examples
 ('delayed', 20)
 """
 
-from .config import BY_ALGORITHM, IDRNNConfig, field_names
+from .config import IDRNNConfig, field_names
 from .controller import IDRNN
+from .defaults import BY_ALGORITHM
 from .presets import PRESETS, through_dead_time
 from .steps import MotorStatus, MotorStep
 

@@ -20,6 +20,7 @@ import numpy as np
 from ...reservoir import SCALES
 from ...rls import REGULARIZERS
 from ...validation import check_choice, check_indices, check_int, check_real
+from .defaults import resolve
 from .reward import MOTOR_GOALS
 
 MOTOR_TARGETS = ("derivation", "printed")
@@ -27,27 +28,6 @@ MOTOR_TARGETS = ("derivation", "printed")
 #: that equation with the step normalised by the observation's energy (NLMS).
 LEARNING_RULES = ("rls", "lms", "nlms")
 ALGORITHMS = ("instantaneous", "delayed", "dead-time")
-
-_PERCEPTION = {"alpha": 0.5, "lambda_p": 0.99}  # the paper's
-_INSTANTANEOUS = {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0, "tau": 0.15}
-_FULLY_CONNECTED = {"motor_from_perception": True}  # not through a dead time: undefined there
-
-#: The value each ``None`` field of a preset takes, by algorithm: Algorithm 2
-#: (``"instantaneous"``), Algorithm 3 (``"delayed"``, ``delay > 0``) and Algorithm 2 through a
-#: dead time (``"dead-time"``, ``dead_time > 0``).  Why: ``docs/idrnn-defaults.md``.
-BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
-    "instantaneous": (_INSTANTANEOUS | _PERCEPTION | _FULLY_CONNECTED
-                      | {"motor_from_goal": True, "future_from_perception": False}),
-    "delayed": ({"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION
-                | _FULLY_CONNECTED | {"motor_from_goal": False}),
-    "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999,
-                                   "motor_from_perception": False, "motor_from_goal": False,
-                                   "future_from_perception": False},
-}
-
-#: The longest ``delay`` at which Algorithm 3's future read-out, by default, reads the
-#: perception and is regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
-SHORT_HORIZON = 10
 
 Limit = float | tuple[float, ...]
 
@@ -111,7 +91,7 @@ class IDRNNConfig:
     """Every parameter of an :class:`~ideomotor_ctrl.controllers.idrnn.IDRNN`.
 
     The field defaults are the ``"default"`` preset; a ``None`` is filled for the algorithm by
-    :meth:`resolved` (:data:`BY_ALGORITHM`).  Why each default: ``docs/idrnn-defaults.md``.
+    :meth:`resolved` (:mod:`.defaults`).  Why each default: ``docs/idrnn-defaults.md``.
 
     Parameters
     ----------
@@ -144,7 +124,7 @@ class IDRNNConfig:
         Non-fading regularisation ``>= 0`` (Algorithm 1, line 1).  Defaults ``None``:
         ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (both 1e-10 for the reward form, which was not
         measured with them); ``mu_f`` 1e-4 where the future read-out reads the perception
-        with a ``delay`` of at most :data:`SHORT_HORIZON`, else 1e-3.
+        with a ``delay`` of at most :data:`~.defaults.SHORT_HORIZON`, else 1e-3.
     p_a_trace_max : float
         ``> 0``: after line 9 a ``P_a`` of larger trace is scaled down to it; ``inf``: off.
         Default 1e10.
@@ -227,7 +207,7 @@ class IDRNNConfig:
         Algorithm 3's future read-out also reads the perception, ``v_f = W_fr v_r + W_fp
         v_p`` with ``v_p`` the perception that drove ``v_r`` (:mod:`.variants`; not in the
         paper); changes nothing without ``delay``.  Default ``None``: on in Algorithm 3 where
-        RLS tracks with a ``delay`` of at most :data:`SHORT_HORIZON`
+        RLS tracks with a ``delay`` of at most :data:`~.defaults.SHORT_HORIZON`
         (``studies/control_tasks/short_horizon.md``), else off.
 
     Examples
@@ -378,7 +358,8 @@ class IDRNNConfig:
 
     @property
     def algorithm(self) -> str:
-        """The :data:`BY_ALGORITHM` key: ``"delayed"``, ``"dead-time"`` or ``"instantaneous"``.
+        """The :data:`~.defaults.BY_ALGORITHM` key: ``"delayed"``, ``"dead-time"`` or
+        ``"instantaneous"``.
 
         Examples
         --------
@@ -404,46 +385,14 @@ class IDRNNConfig:
         return dataclasses.replace(self, **changes)
 
     def resolved(self) -> IDRNNConfig:
-        """This configuration with no ``None`` left: :data:`BY_ALGORITHM`'s values for its
-        algorithm, ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (the reward form's 1e-10), ``lambda_f =
-        lambda_p``, ``mu_f`` by horizon, ``preview = delay + dead_time``; the reward form's
-        ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
+        """This configuration with no ``None`` left (:func:`~.defaults.resolve`).
 
         Examples
         --------
         >>> IDRNNConfig(dead_time=50).resolved().alpha, IDRNNConfig().resolved().alpha
         (0.0, 0.5)
         """
-        fill = {k: v for k, v in BY_ALGORITHM[self.algorithm].items() if getattr(self, k) is None}
-        if self.motor_from_perception is None and (self.learning != "rls"
-                                                   or self.motor_goal != "track"):
-            fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
-        if self.future_from_perception is None:  # measured with RLS tracking only
-            tracks = self.learning == "rls" and self.motor_goal == "track"
-            fill["future_from_perception"] = tracks and 0 < self.delay <= SHORT_HORIZON
-        if self.motor_from_goal is None:
-            fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
-                                           and fill.get("motor_from_perception",
-                                                        self.motor_from_perception))
-        cfg = dataclasses.replace(self, **fill) if fill else self
-        late = {}
-        reward = cfg.motor_goal == "reward"  # the reward form's steps were chosen at 1e-10
-        mu_p = cfg.mu_p  # studies/control_tasks/mu_perception.md
-        if mu_p is None:
-            mu_p = late["mu_p"] = 1e-10 if reward else 1e-7
-        if cfg.lambda_f is None:
-            late["lambda_f"] = cfg.lambda_p
-        if cfg.mu_f is None:  # studies/control_tasks/short_horizon.md
-            late["mu_f"] = (1e-4 if cfg.future_from_perception and 0 < cfg.delay <= SHORT_HORIZON
-                            else 1e-3)
-        if cfg.preview is None:
-            late["preview"] = cfg.delay + cfg.dead_time
-        if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md
-            late["mu_a"] = 1e-10 if reward else 1e-4
-        if reward:  # the reward is the one output motor learning drives
-            idx = cfg.n_y - 1 if cfg.reward_index is None else cfg.reward_index
-            late |= {"reward_index": idx, "controlled": (idx,)}
-        return dataclasses.replace(cfg, **late) if late else cfg
+        return resolve(self)
 
     def as_dict(self) -> dict:
         """The fields as a plain dict (JSON-friendly: tuples as lists).

@@ -1,0 +1,83 @@
+"""The values the ``None`` fields of an IDRNN's configuration take: by algorithm, by horizon and
+by learning rule (why each: ``docs/idrnn-defaults.md``).
+
+Examples
+--------
+>>> from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
+>>> cfg = resolve(IDRNNConfig(delay=5))
+>>> cfg.tau, cfg.future_from_perception, cfg.mu_f
+(0.1, True, 0.0001)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .config import IDRNNConfig
+
+_PERCEPTION = {"alpha": 0.5, "lambda_p": 0.99}  # the paper's
+_INSTANTANEOUS = {"kappa": 0.3, "gamma": 0.3, "sigma": 1.0, "tau": 0.15}
+_FULLY_CONNECTED = {"motor_from_perception": True}  # not through a dead time: undefined there
+
+#: The value each ``None`` field of a preset takes, by algorithm: Algorithm 2
+#: (``"instantaneous"``), Algorithm 3 (``"delayed"``, ``delay > 0``) and Algorithm 2 through a
+#: dead time (``"dead-time"``, ``dead_time > 0``).  Why: ``docs/idrnn-defaults.md``.
+BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
+    "instantaneous": (_INSTANTANEOUS | _PERCEPTION | _FULLY_CONNECTED
+                      | {"motor_from_goal": True, "future_from_perception": False}),
+    "delayed": ({"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION
+                | _FULLY_CONNECTED | {"motor_from_goal": False}),
+    "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999,
+                                   "motor_from_perception": False, "motor_from_goal": False,
+                                   "future_from_perception": False},
+}
+
+#: The longest ``delay`` at which Algorithm 3's future read-out, by default, reads the
+#: perception and is regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
+SHORT_HORIZON = 10
+
+
+def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
+    """``cfg`` with no ``None`` left: :data:`BY_ALGORITHM`'s values for its algorithm, the
+    read-outs of the fully connected variant and of the perception only where RLS tracks,
+    ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (the reward form's 1e-10), ``lambda_f = lambda_p``,
+    ``mu_f`` by horizon, ``preview = delay + dead_time``; the reward form's ``reward_index``
+    (``n_y - 1``) and ``controlled = (reward_index,)``.
+
+    Examples
+    --------
+    >>> from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
+    >>> resolve(IDRNNConfig(dead_time=50)).alpha, resolve(IDRNNConfig()).alpha
+    (0.0, 0.5)
+    """
+    fill = {k: v for k, v in BY_ALGORITHM[cfg.algorithm].items() if getattr(cfg, k) is None}
+    tracks = cfg.learning == "rls" and cfg.motor_goal == "track"
+    if cfg.motor_from_perception is None and not tracks:
+        fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
+    if cfg.future_from_perception is None:  # measured with RLS tracking only
+        fill["future_from_perception"] = tracks and 0 < cfg.delay <= SHORT_HORIZON
+    if cfg.motor_from_goal is None:
+        fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
+                                       and fill.get("motor_from_perception",
+                                                    cfg.motor_from_perception))
+    cfg = dataclasses.replace(cfg, **fill) if fill else cfg
+    late = {}
+    reward = cfg.motor_goal == "reward"  # the reward form's steps were chosen at 1e-10
+    mu_p = cfg.mu_p  # studies/control_tasks/mu_perception.md
+    if mu_p is None:
+        late["mu_p"] = 1e-10 if reward else 1e-7
+    if cfg.lambda_f is None:
+        late["lambda_f"] = cfg.lambda_p
+    if cfg.mu_f is None:  # studies/control_tasks/short_horizon.md
+        late["mu_f"] = (1e-4 if cfg.future_from_perception and 0 < cfg.delay <= SHORT_HORIZON
+                        else 1e-3)
+    if cfg.preview is None:
+        late["preview"] = cfg.delay + cfg.dead_time
+    if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md
+        late["mu_a"] = 1e-10 if reward else 1e-4
+    if reward:  # the reward is the one output motor learning drives
+        idx = cfg.n_y - 1 if cfg.reward_index is None else cfg.reward_index
+        late |= {"reward_index": idx, "controlled": (idx,)}
+    return dataclasses.replace(cfg, **late) if late else cfg
