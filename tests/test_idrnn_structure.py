@@ -166,3 +166,21 @@ def test_motor_learning_says_what_it_does_on_a_tick():
     assert ctrl.p_resets == 1 and np.array_equal(ctrl.state.P_a, np.eye(ctrl.n_r))
     assert np.array_equal(ctrl.state.W_ar, W_ar)  # no motor step on a reset
     assert np.isnan(ctrl.signals()["motor_target"]).all()
+
+
+def test_line_8_gains_by_algorithm_and_horizon():
+    # studies/control_tasks/line8_gains.md: Algorithm 2's innovation 1 where RLS tracks without
+    # a dead time; Algorithm 3 at Algorithm 2's tau at short horizons only
+    from ideomotor_ctrl.controllers.idrnn.defaults import SHORT_HORIZON
+
+    def gains(**kw):
+        cfg = IDRNNConfig(**kw).resolved()
+        return cfg.tau, cfg.innovation
+    assert gains() == (0.15, 1.0)
+    assert gains(dead_time=50) == (0.15, 0.5)
+    assert gains(learning="lms") == gains(motor_goal="reward") == (0.15, 0.5)
+    assert gains(delay=5) == gains(delay=SHORT_HORIZON) == (0.15, 0.5)
+    assert gains(delay=SHORT_HORIZON + 1) == gains(delay=20, learning="lms") == (0.1, 0.5)
+    assert gains(delay=5, tau=0.1, innovation=0.2) == (0.1, 0.2)
+    assert PRESETS["paper-literal"].replace(delay=5).resolved().tau == 0.1
+    assert PRESETS["paper-literal"].resolved().innovation == 0.0

@@ -63,6 +63,7 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
                     "motor_from_goal", "future_from_perception")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
+                 "innovation",
                  "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p",
                  "future_from_perception")
 
@@ -112,7 +113,7 @@ class IDRNNConfig:
         Stds of ``W_rr``, ``W_rp``, ``W_ra`` (equation 1), ``>= 0``; ``None``: by algorithm.
     leak, tau, bias : float
         ``l >= 0``, ``tau > 0`` and the offset of ``s(x) = tanh(x + bias)`` (equation 1).
-        Defaults 1, ``None`` (by algorithm), 0.01.
+        Defaults 1, ``None`` (by algorithm and horizon), 0.01.
     alpha : float, optional
         Weight of the stimuli in the perception (line 15), in ``[0, 1]``; ``None``: by algorithm.
     eta : float
@@ -150,9 +151,9 @@ class IDRNNConfig:
         the range stays.  Default 50.
     du_max : float or tuple of float
         Rate limit ``|u[k] - u[k-1]| <= du_max``, ``> 0``; ``inf`` (default): none.
-    innovation : float
+    innovation : float, optional
         ``beta`` in ``[0, 1]``, Algorithm 2 only: line 8 aims at ``r - beta (y[k] - yhat[k])``.
-        Default 0.5.
+        Default ``None``: 1 where RLS tracks without a dead time, else 0.5.
     warmup : int
         Ticks ``>= 0`` of motor learning off with AR(1) babbling actions.  Default 500.
     babble_amplitude, babble_coefficient : float
@@ -252,7 +253,7 @@ class IDRNNConfig:
     u_start: Limit = 10.0
     widen_after: int = 50
     du_max: Limit = math.inf
-    innovation: float = 0.5
+    innovation: float | None = None
     warmup: int = 500
     babble_amplitude: float = 1.0
     babble_coefficient: float = 0.9

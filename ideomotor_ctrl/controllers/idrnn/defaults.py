@@ -6,7 +6,9 @@ Examples
 >>> from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
 >>> cfg = resolve(IDRNNConfig(delay=5))
 >>> cfg.tau, cfg.future_from_perception, cfg.mu_f
-(0.1, True, 0.0001)
+(0.15, True, 0.0001)
+>>> resolve(IDRNNConfig(delay=20)).tau, resolve(IDRNNConfig()).innovation
+(0.1, 1.0)
 """
 
 from __future__ import annotations
@@ -34,17 +36,18 @@ BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
                                    "future_from_perception": False},
 }
 
-#: The longest ``delay`` at which Algorithm 3's future read-out, by default, reads the
-#: perception and is regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
+#: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's
+#: ``tau`` (``studies/control_tasks/line8_gains.md``) and its future read-out reads the
+#: perception, regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
 SHORT_HORIZON = 10
 
 
 def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
-    """``cfg`` with no ``None`` left: :data:`BY_ALGORITHM`'s values for its algorithm, the
-    read-outs of the fully connected variant and of the perception only where RLS tracks,
-    ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (the reward form's 1e-10), ``lambda_f = lambda_p``,
-    ``mu_f`` by horizon, ``preview = delay + dead_time``; the reward form's ``reward_index``
-    (``n_y - 1``) and ``controlled = (reward_index,)``.
+    """``cfg`` with no ``None`` left: :data:`BY_ALGORITHM`'s values for its algorithm, and where
+    RLS tracks the fully connected variant, Algorithm 2's ``innovation`` 1 and the short
+    horizon's ``tau``, future read-out and ``mu_f``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (the reward
+    form's 1e-10), ``lambda_f = lambda_p``, ``preview = delay + dead_time``; the reward form's
+    ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
     Examples
     --------
@@ -56,8 +59,13 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     tracks = cfg.learning == "rls" and cfg.motor_goal == "track"
     if cfg.motor_from_perception is None and not tracks:
         fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
+    short = tracks and 0 < cfg.delay <= SHORT_HORIZON
     if cfg.future_from_perception is None:  # measured with RLS tracking only
-        fill["future_from_perception"] = tracks and 0 < cfg.delay <= SHORT_HORIZON
+        fill["future_from_perception"] = short
+    if cfg.tau is None and short:  # studies/control_tasks/line8_gains.md
+        fill["tau"] = _INSTANTANEOUS["tau"]
+    if cfg.innovation is None:  # studies/control_tasks/line8_gains.md
+        fill["innovation"] = 1.0 if tracks and cfg.algorithm == "instantaneous" else 0.5
     if cfg.motor_from_goal is None:
         fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
                                        and fill.get("motor_from_perception",
