@@ -259,23 +259,33 @@ def time_to_learn(y, r, *, threshold: float, window: int = 1, dt: float = 1.0) -
     return np.inf if tick is None else float(tick * dt)
 
 
-def recovery_time(y, r, *, at: int, threshold: float, dt: float = 1.0) -> float:
+def recovery_time(y, r, *, at: int, threshold: float, dt: float = 1.0,
+                  lookahead: int = 0) -> float:
     """Time (s) from a disturbance at tick ``at`` to the first tick after which
     ``|r - y|`` (the largest over the channels) stays under ``threshold`` until the reference
     (any channel of it) next changes (or the run ends); ``inf`` if it does not recover.
+
+    A controller shown the reference ``lookahead`` ticks ahead (a preview) answers its next
+    change that much early, and may answer one just beyond the run: the window then ends
+    ``lookahead`` ticks before the change, or before the run's end.
 
     Examples
     --------
     >>> y = np.array([0.0, 0.0, 0.5, 0.2, 0.05, 0.0])
     >>> recovery_time(y, np.zeros(6), at=2, threshold=0.1, dt=0.1)
     0.2
+    >>> y_ahead = np.array([0.0, 0.0, 0.5, 0.05, 0.0, 0.3])  # moves a tick before the end
+    >>> recovery_time(y_ahead, np.zeros(6), at=2, threshold=0.1, dt=0.1, lookahead=1)
+    0.1
     """
     e = _abs_err(y, r)
     if not 0 <= at < len(e):
         raise ValueError(f"at={at} is outside the run's {len(e)} ticks")
+    if isinstance(lookahead, bool) or int(lookahead) != lookahead or lookahead < 0:
+        raise ValueError(f"lookahead={lookahead!r} must be a non-negative integer (ticks)")
     R = _columns(r)
     changes = sorted(k for j in range(R.shape[1]) for k, *_ in set_point_steps(R[:, j]))
-    end = next((k for k in changes if k > at), len(e))
+    end = next((k for k in changes if k > at), len(e)) - int(lookahead)
     outside = np.flatnonzero(e[at:end] >= threshold)
     if not outside.size:
         return 0.0

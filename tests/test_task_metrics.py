@@ -75,6 +75,22 @@ def test_recovery_is_read_up_to_the_next_set_point_change():
     assert metrics.recovery_time(y, r, at=20, threshold=0.1) == 10.0
 
 
+def test_recovery_of_a_previewing_controller_ends_its_preview_before_the_next_change():
+    # shown r[k + p], a controller moves p ticks before a change (here one at the run's end)
+    p, k = 5, np.arange(300)
+    y = np.where(k >= 100, 0.5 * np.exp(-(k - 100) / 10.0), 0.0)
+    y[-p:] = 0.4  # it answers the change at tick 300 it is already shown
+    assert metrics.recovery_time(y, np.zeros(300), at=100, threshold=0.05) == math.inf
+    assert metrics.recovery_time(y, np.zeros(300), at=100, threshold=0.05, lookahead=p) == 24.0
+    r = np.concatenate([np.zeros(200), np.ones(100)])  # a change inside the run, answered early
+    y2 = np.where(k >= 200 - p, r + 0.0, np.where(k >= 100, 0.5 * np.exp(-(k - 100) / 10.0), 0))
+    y2[200 - p:200] = 0.5
+    assert metrics.recovery_time(y2, r, at=100, threshold=0.05) == math.inf
+    assert metrics.recovery_time(y2, r, at=100, threshold=0.05, lookahead=p) == 24.0
+    with pytest.raises(ValueError, match="lookahead"):
+        metrics.recovery_time(y, np.zeros(300), at=100, threshold=0.05, lookahead=-1)
+
+
 def test_total_variation_limit_share_and_failure():
     u = np.array([0.0, 10.0, 10.0, -10.0, 5.0])
     assert metrics.total_variation(u) == 45.0

@@ -145,7 +145,9 @@ def _run_task(task: Mapping) -> dict:
         "status": res.status,
         "end_tick": res.end_tick,
         "message": res.message,
-        "metrics": compute_metrics(res, task["metrics"]),
+        # a controller shown r[k + preview] answers a reference change that much early
+        "metrics": compute_metrics(res, task["metrics"], lookahead=preview
+                                   if ref.get("timing", "ahead") == "ahead" else 0),
         "seconds_build": built - t0,
         "seconds_run": done - built,
         "versions": versions(),

@@ -18,8 +18,9 @@ import numpy as np
 from .. import metrics
 
 
-def compute_metrics(res, m: Mapping) -> dict[str, float]:
-    """The metrics of a run under the metrics settings ``m`` (``inf`` for a failed run)."""
+def compute_metrics(res, m: Mapping, *, lookahead: int = 0) -> dict[str, float]:
+    """The metrics of a run under the metrics settings ``m`` (``inf`` for a failed run), of a
+    controller shown the reference ``lookahead`` ticks ahead (:func:`task_metrics`)."""
     inf = math.inf
     base = res.metrics(last=m["last"])
     out = {"mae_last": res.mae(last=m["last"], delay=m["delay"]),
@@ -42,11 +43,11 @@ def compute_metrics(res, m: Mapping) -> dict[str, float]:
     if m["settle"] > 0:
         out["worst_window"] = res.worst_window(window=m["last"], start=m["settle"],
                                                delay=m["delay"])
-    out |= task_metrics(res, m)
+    out |= task_metrics(res, m, lookahead=lookahead)
     return {k: float(v) for k, v in out.items()}
 
 
-def task_metrics(res, m: Mapping) -> dict[str, float]:
+def task_metrics(res, m: Mapping, *, lookahead: int = 0) -> dict[str, float]:
     """The metrics of an ordinary control task that the settings ``m`` ask for (none unless
     ``control``, ``learn_threshold``, ``recovery_at`` or ``u_limits`` is set), times in s.
 
@@ -56,7 +57,8 @@ def task_metrics(res, m: Mapping) -> dict[str, float]:
     the action and ``failed`` (1 for a run that did not finish or whose error over the last
     ``last`` ticks is above the reference's amplitude) with ``control``; ``learn_time`` with
     ``learn_threshold`` (window ``learn_window``, default ``last``); ``recovery_time`` (the
-    longest over the ticks ``recovery_at``, threshold ``recovery_threshold``);
+    longest over the ticks ``recovery_at``, threshold ``recovery_threshold``, read up to
+    ``lookahead`` ticks before the reference's next change);
     ``limit_share`` with ``u_limits``; with ``band = [low, high]`` (of the first output),
     ``band_share`` and ``band_distance`` from tick ``learn_after`` on and ``band_time`` (s, the
     first tick inside).  A run that did not finish gives ``inf`` (``failed``: 1, ``band_share``:
@@ -93,7 +95,8 @@ def task_metrics(res, m: Mapping) -> dict[str, float]:
     if m.get("recovery_at"):
         out["recovery_time"] = (max(metrics.recovery_time(y, r, at=t,
                                                           threshold=m["recovery_threshold"],
-                                                          dt=dt) for t in m["recovery_at"])
+                                                          dt=dt, lookahead=lookahead)
+                                    for t in m["recovery_at"])
                                 if ok else inf)
     if m.get("u_limits"):
         lo, hi = m["u_limits"]
