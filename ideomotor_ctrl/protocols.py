@@ -340,9 +340,9 @@ def state_floats(ctrl, form: str = "learning") -> int:
     ``2 n_r^2 + (n_y + n_u + 1) n_r + n_y + n_u + 1`` floats (Algorithm 2), plus
     ``n_r^2 + (q + delay + 1) n_r`` for Algorithm 3 (``P_f``, ``W_fr`` and the ``delay + 1``
     reservoir states it learns from) and ``(2 n_r + n_y + q + delay + 1) n_y`` more for its
-    default future read-out of the perception (``P_f`` on ``[v_r; v_p]``, ``W_fp`` and the
-    ``delay + 1`` perceptions), ``4 n_u`` for a widening action range (``u_start``,
-    ``widen_after``), ``(2 n_r + n_y + n_u) n_y`` for the fully connected network (the
+    future read-out of the perception (the default at short horizons: ``P_f`` on ``[v_r;
+    v_p]``, ``W_fp`` and the ``delay + 1`` perceptions), ``4 n_u`` for a widening action range
+    (``u_start``, ``widen_after``), ``(2 n_r + n_y + n_u) n_y`` for the fully connected network (the
     default: ``P_a`` on ``[v_r; v_p]`` and ``W_ap``) and ``(2 n_r + 2 n_y + q + n_u + 1) q``
     more for its goal read-out (Algorithm 2's default: ``P_a`` on ``[v_r; v_p; r]``, ``W_ag``
     and the goal kept).  The frozen form stores the activity only.
@@ -354,7 +354,9 @@ def state_floats(ctrl, form: str = "learning") -> int:
     >>> state_floats(ctrl), state_floats(ctrl) * 8 / 1e3, state_floats(ctrl, "frozen")
     (20714, 165.712, 102)
     >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3
-    263.456
+    261.672
+    >>> state_floats(ic.IDRNN(seed=0, delay=5)) * 8 / 1e3  # reading the perception too
+    251.336
     """
     check_form(form)
     target = ctrl.frozen() if form == "frozen" else ctrl
