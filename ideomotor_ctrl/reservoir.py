@@ -106,8 +106,7 @@ class Reservoir:
     def drive(self, v_r: np.ndarray, inputs: np.ndarray, W_in=None, out=None) -> np.ndarray:
         """``W_rr s(v_r) + W_in inputs`` (``W_in`` may be a column block of the input weights),
         into ``out`` if given (no other allocation)."""
-        s = np.add(v_r, self._bias_n, out=self._s)  # s(v_r), as activation() forms it
-        np.tanh(s, out=s)
+        s = self.activation(v_r, out=self._s)
         h = self.W_rr.dot(s, out)  # ndarray.dot: np.dot without its dispatch layer
         part = (self.W_in if W_in is None else W_in).dot(inputs, self._inputs_part)
         return np.add(h, part, out=h)

@@ -59,7 +59,8 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     tracks = cfg.learning == "rls" and cfg.motor_goal == "track"
     if cfg.motor_from_perception is None and not tracks:
         fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
-    short = tracks and 0 < cfg.delay <= SHORT_HORIZON
+    short_horizon = 0 < cfg.delay <= SHORT_HORIZON
+    short = tracks and short_horizon
     if cfg.future_from_perception is None:  # measured with RLS tracking only
         fill["future_from_perception"] = short
     if cfg.tau is None and short:  # studies/control_tasks/line8_gains.md
@@ -73,14 +74,12 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     cfg = dataclasses.replace(cfg, **fill) if fill else cfg
     late = {}
     reward = cfg.motor_goal == "reward"  # the reward form's steps were chosen at 1e-10
-    mu_p = cfg.mu_p  # studies/control_tasks/mu_perception.md
-    if mu_p is None:
+    if cfg.mu_p is None:  # studies/control_tasks/mu_perception.md
         late["mu_p"] = 1e-10 if reward else 1e-7
     if cfg.lambda_f is None:
         late["lambda_f"] = cfg.lambda_p
     if cfg.mu_f is None:  # studies/control_tasks/short_horizon.md
-        late["mu_f"] = (1e-4 if cfg.future_from_perception and 0 < cfg.delay <= SHORT_HORIZON
-                        else 1e-3)
+        late["mu_f"] = 1e-4 if cfg.future_from_perception and short_horizon else 1e-3
     if cfg.preview is None:
         late["preview"] = cfg.delay + cfg.dead_time
     if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md

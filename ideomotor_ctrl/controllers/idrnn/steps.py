@@ -111,10 +111,7 @@ def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
     ...                 v_p=np.array([2.0]))
     array([3.])
     """
-    advanced = reservoir.advance(v_r, drive, out=out)
-    if W_fp is None:
-        return readout.dot(advanced, into)
-    return future(readout, advanced, W_fp, v_p, out=into)
+    return future(readout, reservoir.advance(v_r, drive, out=out), W_fp, v_p, out=into)
 
 
 def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,
