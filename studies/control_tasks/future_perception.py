@@ -32,26 +32,20 @@ from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
 
-import numpy as np
-
-import ideomotor_ctrl as ic
 from studies.command import run_study
-from studies.control_tasks.goal_read_out import DRAWS, error
+from studies.control_tasks.goal_read_out import check_rows, oscillator_errors
 from studies.control_tasks.mu_perception import MARGIN, arguments, choose, measure_all, rows
+from studies.control_tasks.mu_with_goal import idrnn_with
 
 #: ``"default"``: the default before this study, without (pinned, so the study reruns as run).
 VARIANTS = {"default": {"future_from_perception": False},
             "future from perception": {"future_from_perception": True}}
 
 
-def oscillator_errors(params: dict) -> list[float]:
-    """The linear oscillator's errors over the last 100 of 3000 ticks of the paper's sine on
-    :data:`~studies.control_tasks.goal_read_out.DRAWS`, Algorithm 3 as the paper runs it."""
-    def make(plant, seed):
-        return ic.controllers.make("idrnn", seed=seed, plant=plant, delay=20, lambda_f=0.995,
-                                   **params)
-    return [error("linear-oscillator", ic.targets.sine(period=100), 3000, d, make, last=100)
-            for d in DRAWS]
+def _oscillator(params: dict) -> list[float]:
+    """The linear oscillator's errors (``goal_read_out.oscillator_errors``), Algorithm 3 as
+    the paper runs it (``delay`` 20, ``lambda_f`` 0.995)."""
+    return oscillator_errors(idrnn_with(params | {"delay": 20, "lambda_f": 0.995}))
 
 
 def report(args) -> str:
@@ -59,12 +53,8 @@ def report(args) -> str:
     the linear oscillator's check."""
     results = measure_all(VARIANTS, args.jobs)
     with ProcessPoolExecutor(args.jobs) as pool:
-        oscillator = list(pool.map(oscillator_errors, VARIANTS.values()))
-    check = ["| linear oscillator (draws 1000-1059) | median | below 0.01 | largest |",
-             "|---|---|---|---|"]
-    for label, e in zip(VARIANTS, oscillator, strict=True):
-        check.append(f"| {label} | {np.median(e):.3g} | {np.mean(np.array(e) < 0.01):.2f} | "
-                     f"{max(e):.3g} |")
+        oscillator = dict(zip(VARIANTS, pool.map(_oscillator, VARIANTS.values()), strict=True))
+    check = check_rows("linear oscillator (draws 1000-1059)", 0.01, oscillator)
     return ("Algorithm 3's future read-out reading the perception, TUNING seeds and draws only.\n"
             "Made by `python -m studies.control_tasks.future_perception`.  Medians over seeds "
             "1000-1002 (the random regimes: draws 1000-1059, with the share below 0.01; the "

@@ -90,6 +90,42 @@ def measure(make: Callable) -> dict[str, list[float]]:
     return out
 
 
+class ByPlant:
+    """The registry's ``idrnn`` for a plant and a seed with ``given`` and the parameters
+    ``rule(label, resolved)`` gives for ``resolved``, the plant's resolved parameters with
+    ``given`` (so a variant can depend on the algorithm or the ``delay`` a plant runs with)."""
+
+    def __init__(self, rule: Callable[[str, dict], dict], label: str, **given):
+        self.rule, self.label, self.given = rule, label, given
+
+    def __call__(self, plant, seed):
+        resolved = ic.IDRNN.resolve(self.given, plant=plant)
+        return ic.controllers.make("idrnn", seed=seed, plant=plant,
+                                   **(self.rule(self.label, resolved) | self.given))
+
+
+def oscillator_errors(make: Callable) -> list[float]:
+    """The linear oscillator's errors over the last 100 of 3000 ticks of the paper's sine on
+    :data:`DRAWS`, of the controller ``make(plant, seed)`` makes."""
+    return [error("linear-oscillator", ic.targets.sine(period=100), 3000, d, make, last=100)
+            for d in DRAWS]
+
+
+def check_rows(title: str, threshold: float, errors: dict[str, list[float]]) -> list[str]:
+    """A check's table: each variant's median, share below ``threshold`` and largest error.
+
+    Examples
+    --------
+    >>> check_rows("x", 0.01, {"a": [0.001, 0.02]})[2]
+    '| a | 0.0105 | 0.50 | 0.02 |'
+    """
+    lines = [f"| {title} | median | below {threshold} | largest |", "|---|---|---|---|"]
+    for label, e in errors.items():
+        lines.append(f"| {label} | {np.median(e):.3g} | {np.mean(np.array(e) < threshold):.2f}"
+                     f" | {max(e):.3g} |")
+    return lines
+
+
 def score(results: dict, label: str, baseline: str) -> float:
     """The geometric mean over :data:`RULE_TASKS` of ``label``'s median error over
     ``baseline``'s."""

@@ -45,10 +45,10 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-import ideomotor_ctrl as ic
 from studies.command import run_study
-from studies.control_tasks.goal_read_out import DRAWS, error, measure
+from studies.control_tasks.goal_read_out import ByPlant, check_rows, measure, oscillator_errors
 from studies.control_tasks.mu_perception import MARGIN, arguments, choose, rows
+from studies.control_tasks.short_horizon import SHORT_HORIZON
 
 _TAU, _INNOVATION = {"tau": 0.15}, {"innovation": 1.0}
 #: Each variant's parameters by algorithm (``IDRNNConfig.algorithm``); ``"default"``: the
@@ -60,8 +60,6 @@ VARIANTS = {"default": {"delayed": {"tau": 0.1}, "instantaneous": {"innovation":
             "both": {"delayed": _TAU, "instantaneous": _INNOVATION},
             "both, tau at short horizons": {"delayed": _TAU, "instantaneous": _INNOVATION,
                                             "long": {"tau": 0.1}}}
-#: The longest ``delay`` of a short horizon (:mod:`studies.control_tasks.short_horizon`).
-SHORT_HORIZON = 10
 #: The most the linear oscillator's median may rise over the default's, for a variant chosen.
 PAPER_MARGIN = 1.1
 
@@ -81,32 +79,20 @@ def keeps_the_paper(oscillator: dict[str, list[float]], label: str) -> bool:
     return np.median(oscillator[label]) <= PAPER_MARGIN * np.median(oscillator["default"])
 
 
-class Maker:
-    """The registry's ``idrnn`` for a plant and a seed under variant ``label``, for the
-    algorithm it runs with ``given``."""
-
-    def __init__(self, label: str, **given):
-        self.label, self.given = label, given
-
-    def __call__(self, plant, seed):
-        resolved = ic.IDRNN.resolve(self.given, plant=plant)
-        algorithm = ("delayed" if resolved["delay"] else
-                     "dead-time" if resolved["dead_time"] else "instantaneous")
-        return ic.controllers.make("idrnn", seed=seed, plant=plant,
-                                   **(params(self.label, algorithm, resolved["delay"])
-                                      | self.given))
+def _rule(label: str, resolved: dict) -> dict:
+    algorithm = ("delayed" if resolved["delay"] else
+                 "dead-time" if resolved["dead_time"] else "instantaneous")
+    return params(label, algorithm, resolved["delay"])
 
 
 def _measure(label: str) -> dict[str, list[float]]:
-    return measure(Maker(label))
+    return measure(ByPlant(_rule, label))
 
 
-def oscillator_errors(label: str) -> list[float]:
-    """The linear oscillator's errors over the last 100 of 3000 ticks of the paper's sine on
-    :data:`~studies.control_tasks.goal_read_out.DRAWS`, Algorithm 3 as the paper runs it."""
-    make = Maker(label, delay=20, lambda_f=0.995)
-    return [error("linear-oscillator", ic.targets.sine(period=100), 3000, d, make, last=100)
-            for d in DRAWS]
+def _oscillator(label: str) -> list[float]:
+    """The linear oscillator's errors (``goal_read_out.oscillator_errors``), Algorithm 3 as
+    the paper runs it (``delay`` 20, ``lambda_f`` 0.995)."""
+    return oscillator_errors(ByPlant(_rule, label, delay=20, lambda_f=0.995))
 
 
 def report(args) -> str:
@@ -114,12 +100,8 @@ def report(args) -> str:
     the linear oscillator's check."""
     with ProcessPoolExecutor(args.jobs) as pool:
         results = dict(zip(VARIANTS, pool.map(_measure, VARIANTS), strict=True))
-        oscillator = dict(zip(VARIANTS, pool.map(oscillator_errors, VARIANTS), strict=True))
-    check = ["| linear oscillator, delay 20 (draws 1000-1059) | median | below 0.01 | largest |",
-             "|---|---|---|---|"]
-    for label, e in oscillator.items():
-        check.append(f"| {label} | {np.median(e):.3g} | {np.mean(np.array(e) < 0.01):.2f} | "
-                     f"{max(e):.3g} |")
+        oscillator = dict(zip(VARIANTS, pool.map(_oscillator, VARIANTS), strict=True))
+    check = check_rows("linear oscillator, delay 20 (draws 1000-1059)", 0.01, oscillator)
     kept = {label: results[label] for label in VARIANTS if keeps_the_paper(oscillator, label)}
     return ("Line 8's gains by algorithm, TUNING seeds and draws only.\n"
             "Made by `python -m studies.control_tasks.line8_gains`.  Medians over seeds "

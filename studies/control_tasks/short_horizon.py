@@ -37,11 +37,16 @@ from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
 
-import numpy as np
-
 import ideomotor_ctrl as ic
 from studies.command import run_study
-from studies.control_tasks.goal_read_out import DRAWS, error, measure
+from studies.control_tasks.goal_read_out import (
+    DRAWS,
+    ByPlant,
+    check_rows,
+    error,
+    measure,
+    oscillator_errors,
+)
 from studies.control_tasks.mu_perception import MARGIN, arguments, choose, rows
 
 #: The longest ``delay`` the candidates treat as short.
@@ -63,45 +68,26 @@ def params(label: str, delay: int) -> dict:
     return dict(short if delay <= SHORT_HORIZON else long)
 
 
-class Maker:
-    """The registry's ``idrnn`` for a plant and a seed under variant ``label`` (its ``delay``
-    the given one, else the one ``for_plant`` derives)."""
-
-    def __init__(self, label: str, **given):
-        self.label, self.given = label, given
-
-    def __call__(self, plant, seed):
-        delay = self.given.get("delay", ic.IDRNN.resolve({}, plant=plant)["delay"])
-        return ic.controllers.make("idrnn", seed=seed, plant=plant,
-                                   **(params(self.label, delay) | self.given))
+def _rule(label: str, resolved: dict) -> dict:
+    return params(label, resolved["delay"])
 
 
 def _measure(label: str) -> dict[str, list[float]]:
-    return measure(Maker(label))
+    return measure(ByPlant(_rule, label))
 
 
-def oscillator_errors(label: str) -> list[float]:
-    """The linear oscillator's errors over the last 100 of 3000 ticks of the paper's sine on
-    :data:`~studies.control_tasks.goal_read_out.DRAWS`, Algorithm 3 as the paper runs it."""
-    make = Maker(label, delay=20, lambda_f=0.995)
-    return [error("linear-oscillator", ic.targets.sine(period=100), 3000, d, make, last=100)
-            for d in DRAWS]
+def _oscillator(label: str) -> list[float]:
+    """The linear oscillator's errors (``goal_read_out.oscillator_errors``), Algorithm 3 as
+    the paper runs it (``delay`` 20, ``lambda_f`` 0.995)."""
+    return oscillator_errors(ByPlant(_rule, label, delay=20, lambda_f=0.995))
 
 
 def delayed_errors(label: str) -> list[float]:
     """``rnn-delayed``'s errors over the last 100 of 6000 ticks of the paper's sine on draws
     1000-1019, Algorithm 3 with ``delta`` 55."""
-    make = Maker(label, delay=55, dead_time=0)
+    make = ByPlant(_rule, label, delay=55, dead_time=0)
     return [error("rnn-delayed", ic.targets.sine(period=100), 6000, d, make, last=100)
             for d in DRAWS[:20]]
-
-
-def _check(title: str, threshold: float, results: list[list[float]]) -> list[str]:
-    lines = [f"| {title} | median | below {threshold} | largest |", "|---|---|---|---|"]
-    for label, e in zip(VARIANTS, results, strict=True):
-        lines.append(f"| {label} | {np.median(e):.3g} | {np.mean(np.array(e) < threshold):.2f}"
-                     f" | {max(e):.3g} |")
-    return lines
 
 
 def report(args) -> str:
@@ -109,8 +95,8 @@ def report(args) -> str:
     the two long-horizon checks."""
     with ProcessPoolExecutor(args.jobs) as pool:
         results = dict(zip(VARIANTS, pool.map(_measure, VARIANTS), strict=True))
-        oscillator = list(pool.map(oscillator_errors, VARIANTS))
-        delayed = list(pool.map(delayed_errors, VARIANTS))
+        oscillator = dict(zip(VARIANTS, pool.map(_oscillator, VARIANTS), strict=True))
+        delayed = dict(zip(VARIANTS, pool.map(delayed_errors, VARIANTS), strict=True))
     return ("Algorithm 3's future read-out at short and long horizons, TUNING seeds and draws "
             "only.\nMade by `python -m studies.control_tasks.short_horizon`.  Medians over "
             "seeds 1000-1002 (the random regimes: draws 1000-1059, with the share below 0.01; "
@@ -118,10 +104,10 @@ def report(args) -> str:
             f"{SHORT_HORIZON} is short.  The rule: that of `mu_perception.py` (chosen only at "
             f"a score of at most {MARGIN}).\n\n"
             + "\n".join(rows(results)) + f"\n\nBy the rule: {choose(results)}.\n\n"
-            + "\n".join(_check("linear oscillator, delay 20 (draws 1000-1059)", 0.01,
-                               oscillator)) + "\n\n"
-            + "\n".join(_check("rnn-delayed, Algorithm 3 with delta 55 (draws 1000-1019)",
-                               0.05, delayed)) + "\n")
+            + "\n".join(check_rows("linear oscillator, delay 20 (draws 1000-1059)", 0.01,
+                                    oscillator)) + "\n\n"
+            + "\n".join(check_rows("rnn-delayed, Algorithm 3 with delta 55 (draws 1000-1019)",
+                                    0.05, delayed)) + "\n")
 
 
 def main(argv=None) -> None:
