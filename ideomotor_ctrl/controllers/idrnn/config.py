@@ -49,6 +49,7 @@ _REALS = {
     "lms_rate_p": (0.0, math.inf, True, False, False),
     "lms_rate_a": (0.0, math.inf, True, False, False),
     "motor_damping": (0.0, math.inf, False, False, False),
+    "trajectory_pole": (0.0, 1.0, False, True, False),
 }
 _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
          "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0}
@@ -60,7 +61,7 @@ _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
 #: :func:`identifying_params` where they change nothing, so every earlier run keeps its key.
 EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_perception",
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
-                    "motor_from_goal", "future_from_perception")
+                    "motor_from_goal", "future_from_perception", "trajectory_pole")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "innovation",
@@ -210,6 +211,12 @@ class IDRNNConfig:
         paper); changes nothing without ``delay``.  Default ``None``: on in Algorithm 3 where
         RLS tracks with a ``delay`` of at most :data:`~.defaults.SHORT_HORIZON`
         (``studies/control_tasks/short_horizon.md``), else off.
+    trajectory_pole : float
+        ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at
+        ``r - a^h (r - y[k])`` for the output ``h`` ticks ahead (1, or ``delay``), instead of
+        at ``r`` (:func:`~ideomotor_ctrl.controllers.idrnn.steps.reference_trajectory`; not in
+        the paper).  Default 0: ``r``; ``for_plant`` gives a plant with an inverse response
+        :data:`~.sizing.INVERSE_RESPONSE_POLE`.
 
     Examples
     --------
@@ -271,6 +278,7 @@ class IDRNNConfig:
     motor_damping: float = 0.0
     motor_from_goal: bool | None = None
     future_from_perception: bool | None = None
+    trajectory_pole: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in self._given(_INTS):
@@ -410,8 +418,8 @@ class IDRNNConfig:
 def identifying_params(cfg: IDRNNConfig) -> dict:
     """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
     ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
-    reward form's fields while tracking, ``motor_damping`` at 0, ``future_from_perception``
-    off or without ``delay``.  The parameters a run's key
+    reward form's fields while tracking, ``motor_damping`` and ``trajectory_pole`` at 0,
+    ``future_from_perception`` off or without ``delay``.  The parameters a run's key
     and a checkpoint's fingerprint are made of.
 
     Examples
@@ -434,6 +442,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused |= {"motor_goal", "reward_index", "reward_step"}
     if cfg.motor_damping == 0.0:
         unused.add("motor_damping")
+    if cfg.trajectory_pole == 0.0:
+        unused.add("trajectory_pole")
     if not (cfg.future_from_perception and cfg.delay):
         unused.add("future_from_perception")
     return {k: v for k, v in cfg.as_dict().items() if k not in unused}

@@ -54,7 +54,7 @@ lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, 
 regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
-motor_damping, motor_from_goal, future_from_perception
+motor_damping, motor_from_goal, future_from_perception, trajectory_pole
         As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
         ``motor_from_goal`` and ``future_from_perception``:
         :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`).
@@ -90,7 +90,8 @@ motor_damping, motor_from_goal, future_from_perception
                  motor_from_perception: bool | None = None, motor_goal: str | None = None,
                  reward_index: int | None = None, reward_step: float | None = None,
                  motor_damping: float | None = None, motor_from_goal: bool | None = None,
-                 future_from_perception: bool | None = None):
+                 future_from_perception: bool | None = None,
+                 trajectory_pole: float | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())

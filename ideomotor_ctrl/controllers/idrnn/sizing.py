@@ -35,6 +35,10 @@ DEAD_TIME_MARGIN = 5
 #: 0.01), and Algorithm 3 runs instead; 7 of 3000 tuning draws of the paper's random networks,
 #: those of a tiny one-step gain, are below it (studies/control_tasks/slow_onset.md).
 SLOW_ONSET = 0.02
+#: The pole per tick of line 8's reference trajectory (``trajectory_pole``) on a plant with an
+#: inverse response: halves the non-minimum-phase plant's error on set-point steps, at three
+#: times its error on a sine (studies/control_tasks/reference_trajectory.md).
+INVERSE_RESPONSE_POLE = 0.9
 
 
 def plant_params(plant, params: dict, preset: str = "default") -> dict:
@@ -47,7 +51,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     :data:`DEAD_TIME_MARGIN` ticks beyond a dead time it shows but does not declare
     (:func:`~ideomotor_ctrl.protocols.measured_dead_time`: the heating tank's pipe) or beyond
     the turn of an inverse response (:func:`~ideomotor_ctrl.protocols.inverse_response`: the
-    non-minimum-phase plant), or with ``delay`` :data:`DEAD_TIME_MARGIN` where its action's
+    non-minimum-phase plant, whose line 8 then aims along a reference trajectory of pole
+    :data:`INVERSE_RESPONSE_POLE`), or with ``delay`` :data:`DEAD_TIME_MARGIN` where its action's
     onset is slow (:func:`~ideomotor_ctrl.protocols.onset_ratio` below :data:`SLOW_ONSET`:
     the second-order plants), else Algorithm 2.
 
@@ -62,8 +67,9 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     17
     >>> plant_params(ic.plants.make("second-order"), {})["delay"]
     5
-    >>> plant_params(ic.plants.make("non-minimum-phase"), {})["delay"]
-    18
+    >>> p = plant_params(ic.plants.make("non-minimum-phase"), {})
+    >>> p["delay"], p["trajectory_pole"]
+    (18, 0.9)
     """
     lo, hi = normalised_limits(plant)
     out = dict(params)
@@ -80,12 +86,14 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
         # a transport delay, an inverse response or a slow onset, which Algorithm 2's
         # one-step inverse cannot see past: Algorithm 3 beyond it
         seen = list(step_differences(plant, window=200))  # one experiment, two readings
-        shown = (measured_dead_time(plant, differences=seen)
-                 or inverse_response(plant, differences=seen))
+        dead_shown = measured_dead_time(plant, differences=seen)
+        turn = 0 if dead_shown else inverse_response(plant, differences=seen)
         # the onset from 10 ticks of its own: a level where the plant falls over within 200
         # ticks is skipped in ``seen``
-        if shown or onset_ratio(plant) < SLOW_ONSET:
-            out["delay"] = shown + DEAD_TIME_MARGIN
+        if dead_shown or turn or onset_ratio(plant) < SLOW_ONSET:
+            out["delay"] = (dead_shown or turn) + DEAD_TIME_MARGIN
+        if turn:
+            out.setdefault("trajectory_pole", INVERSE_RESPONSE_POLE)
     return out
 
 

@@ -114,6 +114,22 @@ def free_prediction(readout: np.ndarray, reservoir: Reservoir, v_r: np.ndarray,
     return future(readout, reservoir.advance(v_r, drive, out=out), W_fp, v_p, out=into)
 
 
+def reference_trajectory(r: np.ndarray, y: np.ndarray, pole: float,
+                         horizon: int) -> np.ndarray:
+    """``r - a^h (r - y)``: where a reference trajectory of pole ``a`` per tick from the output
+    ``y[k]`` towards ``r`` stands ``h = horizon`` ticks ahead, the output line 8 aims at in
+    place of ``r`` (not in the paper: the reference trajectory of predictive control, as in
+    EPSAC, De Keyser 2003; ``a = 0`` is ``r``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> reference_trajectory(np.array([1.0]), np.array([0.0]), 0.5, 2)
+    array([0.75])
+    """
+    return r - pole ** horizon * (r - y)
+
+
 def motor_target(M: np.ndarray, free: np.ndarray, r: np.ndarray, *, tau: float,
                  divide_by_tau: bool, innovation: float = 0.0,
                  error: np.ndarray | None = None, damping: float = 0.0) -> np.ndarray:

@@ -92,9 +92,12 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
         free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=buf.free_state,
                                      into=buf.free, W_fp=W_fp,
                                      v_p=ctrl.state.v_p)  # the perception driving it
+        y_c = y if ctrl._controls_all else y[ctrl.controlled]
         if beta and error is None:
-            y_c = y if ctrl._controls_all else y[ctrl.controlled]
             error = steps.prediction_error(y_c, free, M, ctrl.state.v_a, tau=tau)
+        if ctrl.trajectory_pole:  # the output line 8 aims at, delay (or 1 + dead_time) ahead
+            r = steps.reference_trajectory(r, y_c, ctrl.trajectory_pole,
+                                           ctrl.delay or 1 + ctrl.dead_time)
         target = steps.motor_target(M, free, r, tau=tau,
                                     divide_by_tau=ctrl.motor_target == "derivation",
                                     innovation=beta, error=error,
