@@ -11,8 +11,10 @@ response starts the wrong way is the textbook case for a slower closed loop.
 
 Each of the six textbook plants runs three task kinds of the test families with other seeds:
 set-point steps every 30 s (reference seeds 11 and 12; the test table's is 7), the sine of
-``tasks-tracking`` and the input load of ``tasks-disturbance``; plant and controller seeds
-1000-1004.  Beside them the relay-tuned PID on the same tasks.
+``tasks-tracking`` and the input load of ``tasks-disturbance`` (not on the fopdt plant, whose
+load is a test task only: the tuning loads are those of
+:data:`studies.control_tasks.goal_read_out.LOADS`); plant and controller seeds 1000-1004.
+Beside them the relay-tuned PID on the same tasks.
 
 A prototype run on the non-minimum-phase plant's tasks came first (scratch, the poles 0.8 to
 0.95): the poles 0.9 and above halve its set-point error, cost its sine, and from 0.926 on
@@ -41,7 +43,7 @@ import numpy as np
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.seeding import seed_streams
 from studies.command import run_study
-from studies.control_tasks.goal_read_out import load_reference
+from studies.control_tasks.goal_read_out import LOADS, load_reference
 from studies.control_tasks.mu_perception import MARGIN
 
 PLANTS = ("first-order-lag", "second-order", "integrator-lag", "fopdt", "non-minimum-phase",
@@ -51,6 +53,11 @@ TASK_KINDS = ("steps-11", "steps-12", "sine", "load")
 SEEDS = tuple(range(1000, 1005))
 #: The plant whose tuning tasks decide (the one of the suite with an inverse response).
 DECIDING = "non-minimum-phase"
+
+
+def kinds(plant_name: str) -> tuple[str, ...]:
+    """The task kinds run on ``plant_name``: a load only where it is a tuning task."""
+    return TASK_KINDS if plant_name in LOADS else TASK_KINDS[:-1]
 
 
 def task(plant_name: str, kind: str):
@@ -82,9 +89,9 @@ def error(args: tuple) -> float:
 def measure(jobs: int) -> dict[tuple, float]:
     """Each (plant, kind, variant)'s median over :data:`SEEDS`; variants are the poles and
     ``"pid-relay"``."""
-    cases = [(p, k, s, "idrnn", a) for p in PLANTS for k in TASK_KINDS for s in SEEDS
+    cases = [(p, k, s, "idrnn", a) for p in PLANTS for k in kinds(p) for s in SEEDS
              for a in POLES]
-    cases += [(p, k, s, "pid-relay", 0.0) for p in PLANTS for k in TASK_KINDS for s in SEEDS]
+    cases += [(p, k, s, "pid-relay", 0.0) for p in PLANTS for k in kinds(p) for s in SEEDS]
     with ProcessPoolExecutor(jobs) as pool:
         errors = list(pool.map(error, cases, chunksize=4))
     out: dict[tuple, list[float]] = {}
@@ -94,9 +101,11 @@ def measure(jobs: int) -> dict[tuple, float]:
 
 
 def score(medians: dict[tuple, float], plant_name: str, pole: float) -> float:
-    """The geometric mean over :data:`TASK_KINDS` of ``pole``'s median over the default's."""
+    """The geometric mean over the plant's :func:`kinds` of ``pole``'s median over the
+    default's."""
     return float(np.exp(np.mean([np.log(medians[plant_name, k, pole]
-                                        / medians[plant_name, k, 0.0]) for k in TASK_KINDS])))
+                                        / medians[plant_name, k, 0.0])
+                                 for k in kinds(plant_name)])))
 
 
 def choose(medians: dict[tuple, float]) -> float:
@@ -124,10 +133,10 @@ def rows(medians: dict[tuple, float]) -> list[str]:
     out = [f"| plant | task | {head} | pid-relay |",
            "|---|---|" + "---|" * (len(POLES) + 1)]
     for p in PLANTS:
-        for k in TASK_KINDS:
+        for k in kinds(p):
             cells = " | ".join(f"{medians[p, k, a]:.3g}" for a in POLES)
             out.append(f"| {p} | {k} | {cells} | {medians[p, k, 'pid-relay']:.3g} |")
-    out += ["", "Score (geometric mean over the four tasks of the median over pole 0's):", "",
+    out += ["", "Score (geometric mean over the plant's tasks of the median over pole 0's):", "",
             "| plant | " + " | ".join(f"pole {a:g}" for a in POLES[1:]) + " |",
             "|---|" + "---|" * (len(POLES) - 1)]
     for p in PLANTS:
