@@ -73,17 +73,23 @@ def task(plant_name: str, kind: str):
     return load_reference(plant_name), 3000, 500, {"load": 1.0, "load_time": 250.0}
 
 
-def error(args: tuple) -> float:
-    """The mean absolute error of one run (``inf`` if it did not finish): ``(plant name, task
-    kind, seed, controller name, pole)``."""
-    plant_name, kind, seed, controller, pole = args
+def run_error(plant_name: str, kind: str, seed: int, controller: str = "idrnn",
+              params: dict | None = None) -> float:
+    """The mean absolute error (``inf`` if the run did not finish) of the registry's
+    ``controller`` with ``params`` on a task kind, for ``seed``'s plant and controller."""
     ref, ticks, last, plant_params = task(plant_name, kind)
     ss = seed_streams(seed)
     plant = ic.plants.make(plant_name, seed=ss[0], **plant_params)
-    params = {"trajectory_pole": pole} if controller == "idrnn" else {}
-    ctrl = ic.controllers.make(controller, seed=ss[1], plant=plant, **params)
+    ctrl = ic.controllers.make(controller, seed=ss[1], plant=plant, **(params or {}))
     run = ic.simulate(plant, ctrl, ref, ticks)
     return run.mae(last=last) if run.finished else float("inf")
+
+
+def error(args: tuple) -> float:
+    """:func:`run_error` of ``(plant name, task kind, seed, controller name, pole)``."""
+    plant_name, kind, seed, controller, pole = args
+    params = {"trajectory_pole": pole} if controller == "idrnn" else {}
+    return run_error(plant_name, kind, seed, controller, params)
 
 
 def measure(jobs: int) -> dict[tuple, float]:
