@@ -60,3 +60,12 @@ def test_for_plant_gives_a_plant_with_an_inverse_response_its_pole():
 def test_a_pole_outside_zero_to_one_is_refused_by_name(value):
     with pytest.raises(ValueError, match="trajectory_pole="):
         IDRNN(trajectory_pole=value)
+
+
+def test_innovation_given_to_algorithm_3_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"innovation=1.0 is read by Algorithm 2 only"):
+        IDRNN(delay=5, innovation=1.0)
+    with pytest.raises(ValueError, match="innovation=0.5"):
+        ic.controllers.make("idrnn", plant=ic.plants.make("fopdt"), delay=20, innovation=0.5)
+    assert IDRNN(delay=5, innovation=0.0, n_r=10).delay == 5
+    assert IDRNN(dead_time=3, innovation=1.0, n_r=10).innovation == 1.0

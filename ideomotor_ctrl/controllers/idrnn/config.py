@@ -153,8 +153,9 @@ class IDRNNConfig:
     du_max : float or tuple of float
         Rate limit ``|u[k] - u[k-1]| <= du_max``, ``> 0``; ``inf`` (default): none.
     innovation : float, optional
-        ``beta`` in ``[0, 1]``, Algorithm 2 only: line 8 aims at ``r - beta (y[k] - yhat[k])``.
-        Default ``None``: 1 where RLS tracks without a dead time, else 0.5.
+        ``beta`` in ``[0, 1]``, Algorithm 2 only (refused above 0 with ``delay``): line 8
+        aims at ``r - beta (y[k] - yhat[k])``.  Default ``None``: 1 where RLS tracks without a
+        dead time, else 0.5.
     warmup : int
         Ticks ``>= 0`` of motor learning off with AR(1) babbling actions.  Default 500.
     babble_amplitude, babble_coefficient : float

@@ -93,6 +93,9 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole
                  future_from_perception: bool | None = None,
                  trajectory_pole: float | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
+        if delay and innovation:  # tick.motor_step: Algorithm 3's line 8 has no innovation
+            raise ValueError(f"innovation={innovation!r} is read by Algorithm 2 only: with "
+                             f"delay={delay!r} (Algorithm 3) leave it None or 0")
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
         elif isinstance(controlled, list):
