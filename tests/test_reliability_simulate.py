@@ -187,3 +187,35 @@ def test_nepsac_refuses_a_non_finite_model_state_and_ends_a_run_of_failed_solves
     run = ic.simulate(plant, ctrl, ic.targets.sine(), steps=50)
     assert run.status == "solver-failed" and run.end_tick == 4
     assert ctrl.report()["failures"] == 5
+
+
+def test_a_run_of_the_runner_that_overflows_ends_with_its_status_and_no_numpy_warning(tmp_path):
+    # the paper's Algorithm 2 as printed loses P's definiteness on this draw (a NaN
+    # denominator): the status says so, numpy's warnings are not printed beside it
+    import csv
+    import warnings
+
+    from ideomotor_ctrl.compare import loads, run_scenario
+
+    text = """
+[scenario]
+name = "overflow"
+steps = 3000
+seeds = [36]
+reference = { kind = "sine", period = 100 }
+[metrics]
+last = 100
+[[plants]]
+name = "rnn-diverging"
+[[controllers]]
+name = "idrnn-paper-literal"
+plant_arg = ""
+params = { eta = 1.0 }
+"""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        run_scenario(loads(text), tmp_path / "out", executor="serial", jobs=1)
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
+    with open(tmp_path / "out" / "runs.csv", encoding="utf-8") as f:
+        (row,) = list(csv.DictReader(f))
+    assert row["status"] == "controller-fault"

@@ -127,7 +127,10 @@ def _run_task(task: Mapping) -> dict:
     preview = int(getattr(ctrl, "preview", 0) or 0)
     plain = start == 0 and ref.get("timing", "ahead") == "ahead"
     shown = make_reference(ref) if plain else shown_reference(ref, steps, start, preview)
-    res = simulate(plant, ctrl, shown, steps, x0=x0, record=task.get("record", ()))
+    # A run that overflows ends with a status and its message (simulate's faults), which
+    # numpy's floating-point warnings, printed by every worker, would only repeat.
+    with np.errstate(over="ignore", invalid="ignore"):
+        res = simulate(plant, ctrl, shown, steps, x0=x0, record=task.get("record", ()))
     if not plain:  # score against the goal r[k] of the run's own ticks (builders.TIMINGS)
         goal = make_reference(ref)(np.arange(start, start + res.end_tick))
         res = dataclasses.replace(res, r=goal.reshape(res.end_tick, -1)[:, : res.r.shape[1]])
