@@ -36,8 +36,7 @@ DEAD_TIME_MARGIN = 5
 #: those of a tiny one-step gain, are below it (studies/control_tasks/slow_onset.md).
 SLOW_ONSET = 0.02
 #: The pole per tick of line 8's reference trajectory (``trajectory_pole``) on a plant with an
-#: inverse response: halves the non-minimum-phase plant's error on set-point steps, at three
-#: times its error on a sine (studies/control_tasks/reference_trajectory.md).
+#: inverse response (studies/control_tasks/reference_trajectory.md).
 INVERSE_RESPONSE_POLE = 0.9
 
 
