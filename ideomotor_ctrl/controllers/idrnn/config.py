@@ -50,6 +50,7 @@ _REALS = {
     "lms_rate_a": (0.0, math.inf, True, False, False),
     "motor_damping": (0.0, math.inf, False, False, False),
     "trajectory_pole": (0.0, 1.0, False, True, False),
+    "future_innovation": (0.0, 1.0, False, False, False),
 }
 _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
          "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0}
@@ -61,12 +62,13 @@ _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
 #: :func:`identifying_params` where they change nothing, so every earlier run keeps its key.
 EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_perception",
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
-                    "motor_from_goal", "future_from_perception", "trajectory_pole")
+                    "motor_from_goal", "future_from_perception", "trajectory_pole",
+                    "future_innovation")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "innovation",
                  "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p",
-                 "future_from_perception")
+                 "future_from_perception", "future_innovation")
 
 
 def _is_real(value) -> bool:
@@ -153,9 +155,9 @@ class IDRNNConfig:
     du_max : float or tuple of float
         Rate limit ``|u[k] - u[k-1]| <= du_max``, ``> 0``; ``inf`` (default): none.
     innovation : float, optional
-        ``beta`` in ``[0, 1]``, Algorithm 2 only (refused above 0 with ``delay``): line 8
-        aims at ``r - beta (y[k] - yhat[k])``.  Default ``None``: 1 where RLS tracks without a
-        dead time, else 0.5.
+        ``beta`` in ``[0, 1]``, Algorithm 2 only (refused above 0 with ``delay``; Algorithm
+        3's is ``future_innovation``): line 8 aims at ``r - beta (y[k] - yhat[k])``.
+        Default ``None``: 1 where RLS tracks without a dead time, else 0.5.
     warmup : int
         Ticks ``>= 0`` of motor learning off with AR(1) babbling actions.  Default 500.
     babble_amplitude, babble_coefficient : float
@@ -218,6 +220,12 @@ class IDRNNConfig:
         at ``r`` (:func:`~ideomotor_ctrl.controllers.idrnn.steps.reference_trajectory`; not in
         the paper).  Default 0: ``r``; ``for_plant`` gives a plant with an inverse response
         :data:`~.sizing.INVERSE_RESPONSE_POLE`.
+    future_innovation : float, optional
+        ``beta`` in ``[0, 1]`` of Algorithm 3: line 8 aims at ``r - beta (y[k] - yhat[k])``
+        with ``yhat[k]`` the future read-out's prediction of ``y[k]`` from ``delay`` ticks
+        before (:func:`~ideomotor_ctrl.controllers.idrnn.steps.horizon_error`; not in the
+        paper).  Default ``None``: 0.5 where RLS tracks with a ``delay`` of at most
+        :data:`~.defaults.SHORT_HORIZON`, else 0.
 
     Examples
     --------
@@ -280,6 +288,7 @@ class IDRNNConfig:
     motor_from_goal: bool | None = None
     future_from_perception: bool | None = None
     trajectory_pole: float = 0.0
+    future_innovation: float | None = None
 
     def __post_init__(self) -> None:
         for name, value in self._given(_INTS):
@@ -420,8 +429,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
     ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
     reward form's fields while tracking, ``motor_damping`` and ``trajectory_pole`` at 0,
-    ``future_from_perception`` off or without ``delay``.  The parameters a run's key
-    and a checkpoint's fingerprint are made of.
+    ``future_from_perception`` and ``future_innovation`` off or without ``delay``.  The
+    parameters a run's key and a checkpoint's fingerprint are made of.
 
     Examples
     --------
@@ -445,6 +454,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused.add("motor_damping")
     if cfg.trajectory_pole == 0.0:
         unused.add("trajectory_pole")
+    if not (cfg.future_innovation and cfg.delay):
+        unused.add("future_innovation")
     if not (cfg.future_from_perception and cfg.delay):
         unused.add("future_from_perception")
     return {k: v for k, v in cfg.as_dict().items() if k not in unused}

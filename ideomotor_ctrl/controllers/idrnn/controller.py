@@ -54,7 +54,7 @@ lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, 
 regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
-motor_damping, motor_from_goal, future_from_perception, trajectory_pole
+motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_innovation
         As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
         ``motor_from_goal`` and ``future_from_perception``:
         :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`).
@@ -91,11 +91,12 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole
                  reward_index: int | None = None, reward_step: float | None = None,
                  motor_damping: float | None = None, motor_from_goal: bool | None = None,
                  future_from_perception: bool | None = None,
-                 trajectory_pole: float | None = None):
+                 trajectory_pole: float | None = None,
+                 future_innovation: float | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
         if delay and innovation:  # tick.motor_step: Algorithm 3's line 8 has no innovation
             raise ValueError(f"innovation={innovation!r} is read by Algorithm 2 only: with "
-                             f"delay={delay!r} (Algorithm 3) leave it None or 0")
+                             f"delay={delay!r} (Algorithm 3) give future_innovation")
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
         elif isinstance(controlled, list):
@@ -376,7 +377,8 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole
             if self._future is not None:  # the perception that drove v_r (line [11])
                 s.history_p[tick % (d + 1)] = s.v_p
             if tick >= d:
-                past, x = (tick + 1) % (d + 1), y if self._controls_all else y[self.controlled]
+                past = steps.oldest_slot(tick, d)
+                x = y if self._controls_all else y[self.controlled]
                 if self._future is not None:
                     self.p_resets += variants.learn_future(self, x, s.history[past],
                                                            s.history_p[past], mus[2])

@@ -67,6 +67,8 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
         fill["tau"] = _INSTANTANEOUS["tau"]
     if cfg.innovation is None:  # studies/control_tasks/line8_gains.md
         fill["innovation"] = 1.0 if tracks and cfg.algorithm == "instantaneous" else 0.5
+    if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md
+        fill["future_innovation"] = 0.5 if short else 0.0
     if cfg.motor_from_goal is None:
         fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
                                        and fill.get("motor_from_perception",

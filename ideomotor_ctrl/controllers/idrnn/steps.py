@@ -421,6 +421,37 @@ def future(W_fr: np.ndarray, v_r: np.ndarray, W_fp: np.ndarray | None = None,
     return v_f
 
 
+def oldest_slot(tick: int, delay: int) -> int:
+    """The row of Algorithm 3's history of ``delay + 1`` activities (written at row ``tick %
+    (delay + 1)``) that holds the activity of tick ``tick - delay``, the observation [15]
+    learns ``y[tick]`` on.
+
+    Examples
+    --------
+    >>> oldest_slot(7, 3), 7 % 4
+    (0, 3)
+    """
+    return (tick + 1) % (delay + 1)
+
+
+def horizon_error(y_controlled: np.ndarray, W_fr: np.ndarray, v_past: np.ndarray,
+                  W_fp: np.ndarray | None = None,
+                  v_p_past: np.ndarray | None = None) -> np.ndarray:
+    """``y[k] - yhat[k]``, ``yhat[k]`` the :func:`future` read-out of the activity of
+    ``delay`` ticks before (and of the perception that drove it): the error of the
+    prediction line 8 of Algorithm 3 inverts, the innovation of ``future_innovation`` (not in
+    the paper: the output disturbance of dynamic matrix control, Cutler and Ramaker 1980,
+    read over the horizon).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> horizon_error(np.array([1.0]), np.ones((1, 2)), np.array([0.25, 0.25]))
+    array([0.5])
+    """
+    return y_controlled - future(W_fr, v_past, W_fp, v_p_past)
+
+
 def action(W_ar: np.ndarray, v_r: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """Line 16 [19]: ``v_a = W_ar v_r``, before the action limits.
 

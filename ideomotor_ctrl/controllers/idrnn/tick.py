@@ -93,7 +93,12 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
                                      into=buf.free, W_fp=W_fp,
                                      v_p=ctrl.state.v_p)  # the perception driving it
         y_c = y if ctrl._controls_all else y[ctrl.controlled]
-        if beta and error is None:
+        if ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay:
+            beta, s = ctrl.future_innovation, ctrl.state
+            past = steps.oldest_slot(tick, ctrl.delay)  # the activity of tick - delay
+            error = steps.horizon_error(y_c, W, s.history[past], W_fp,
+                                        None if W_fp is None else s.history_p[past])
+        elif beta and error is None:
             error = steps.prediction_error(y_c, free, M, ctrl.state.v_a, tau=tau)
         if ctrl.trajectory_pole:  # the output line 8 aims at, delay (or 1 + dead_time) ahead
             r = steps.reference_trajectory(r, y_c, ctrl.trajectory_pole,
