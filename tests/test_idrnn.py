@@ -9,7 +9,7 @@ from contract_helpers import assert_output_is_the_pure_action_of_step
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
-from ideomotor_ctrl.controllers.idrnn import IDRNN, steps
+from ideomotor_ctrl.controllers.idrnn import IDRNN, dead_time
 from ideomotor_ctrl.reservoir import Reservoir
 
 
@@ -124,10 +124,10 @@ def test_the_fused_roll_is_a_loop_of_reservoir_steps_bit_for_bit():
     for u in pipeline[1:]:
         v = step(v, stimuli, u)
         stimuli = np.dot(W_pr, v)
-    work = steps.RollWorkspace(n_r, n_y, n_u, D)
+    work = dead_time.RollWorkspace(n_r, n_y, n_u, D)
     # the second call on the same workspace too, and copies (their buffers their own)
     for r in (res, res, copy.deepcopy(res), pickle.loads(pickle.dumps(res))):
-        got = steps.roll_through_dead_time(r, v_r, v_p, pipeline, W_pr, y, alpha=alpha,
+        got = dead_time.roll_through_dead_time(r, v_r, v_p, pipeline, W_pr, y, alpha=alpha,
                                            work=work)
         for a, b in zip(got, (v, stimuli, v_now, prediction), strict=True):
             assert np.array_equal(a, b)

@@ -10,6 +10,7 @@ the learned read-outs, ``W_rr``, ``W_rp``, ``W_ra`` the fixed weights, ``P_p``, 
 - :mod:`.config`: the parameters (:class:`IDRNNConfig`) and the presets (:data:`PRESETS`);
 - :mod:`.defaults`: the values their ``None`` take, by algorithm and horizon;
 - :mod:`.steps`: one function per step of the algorithms (lines 8, 9, 11, 13, 15, 16);
+- :mod:`.dead_time`: the dead-time form's roll through the plant's dead time;
 - :mod:`.actuation`: action range, widening, rate limit and babbling;
 - :mod:`.controller`: :class:`IDRNN`, which runs them.
 

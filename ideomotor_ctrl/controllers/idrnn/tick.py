@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import reward, steps, variants
+from .dead_time import RollWorkspace, roll_through_dead_time
 from .steps import MotorStatus, MotorStep
 
 if TYPE_CHECKING:
@@ -41,7 +42,7 @@ class TickBuffers:
         self.W_ar, self.motor_error = np.empty((n_u, n_r)), np.empty(n_u)
         self.u = np.empty(n_u)
         self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
-        self.roll = steps.RollWorkspace(n_r, n_y, n_u, dead_time)
+        self.roll = RollWorkspace(n_r, n_y, n_u, dead_time)
         self.plan = TickPlan()  # what plan() returns, filled anew by each plan
 
 
@@ -132,7 +133,7 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> 
     bounds = ctrl._bounds()
     v_r, v_p, error, v_now, prediction = s.v_r, s.v_p, None, None, None
     if ctrl.dead_time:
-        v_r, v_p, v_now, prediction = steps.roll_through_dead_time(
+        v_r, v_p, v_now, prediction = roll_through_dead_time(
             ctrl.reservoir, s.v_r, s.v_p, s.pipeline, ctrl._weights.W_pr, y,
             alpha=ctrl.alpha, work=buf.roll)
         error = (y - prediction if ctrl._controls_all
