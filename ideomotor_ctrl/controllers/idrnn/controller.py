@@ -94,7 +94,7 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
                  trajectory_pole: float | None = None,
                  future_innovation: float | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
-        if delay and innovation:  # tick.motor_step: Algorithm 3's line 8 has no innovation
+        if delay and innovation:  # Algorithm 3 reads future_innovation (tick.motor_step)
             raise ValueError(f"innovation={innovation!r} is read by Algorithm 2 only: with "
                              f"delay={delay!r} (Algorithm 3) give future_innovation")
         if isinstance(controlled, np.ndarray):
