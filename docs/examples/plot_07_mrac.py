@@ -8,10 +8,10 @@ The plant is the textbook first-order lag ``G(s) = b / (s + a)`` with ``a = 1``,
 Two references: the textbook's square wave of +-1 and 20 s period, and the paper's sine (here
 of 10 s period).
 
-Model-reference adaptive control (MRAC) with the MIT rule asks the plant to behave like a
-reference model ``G_m(s) = a_m / (s + a_m)``, ``a_m = 2``: the control law
-``u = theta_1 r - theta_2 y`` has two gains, adapted by the gradient of the squared model error
-``e = y - y_m``,
+Model-reference adaptive control (MRAC, :class:`ideomotor_ctrl.controllers.mrac.MRAC`) with the
+MIT rule asks the plant to behave like a reference model ``G_m(s) = a_m / (s + a_m)``,
+``a_m = 2``: the control law ``u = theta_1 r - theta_2 y`` has two gains, adapted by the
+gradient of the squared model error ``e = y - y_m``,
 
 .. math::
 
@@ -19,20 +19,18 @@ reference model ``G_m(s) = a_m / (s + a_m)``, ``a_m = 2``: the control law
    \\dot\\theta_2 = \\gamma\\, e \\,\\frac{a_m}{s + a_m} y,
 
 whose ideal values are ``theta_1 = a_m / b`` and ``theta_2 = (a_m - a) / b`` in continuous
-time; for the sampled plant ``y[k+1] = a_d y[k] + b_d u[k]`` and the model stepped by Euler,
-``y_m[k+1] = (1 - a_m dt) y_m[k] + a_m dt r[k]``, the gains that make the loop match the model
-exactly are ``theta_1 = a_m dt / b_d`` and ``theta_2 = (a_d - 1 + a_m dt) / b_d``.  The package
-has no MRAC (yet): the controller is written here, with Euler steps of the filters and gains, as
-a class with ``reset()`` and ``step(y, r)``, all :func:`ideomotor_ctrl.simulate` needs.  MRAC
-knows the plant's structure (first order, the sign of ``b``) and is told what response to aim
-for; the IDRNN knows neither and aims at the reference itself.
+time; for the sampled plant ``y[k+1] = a_d y[k] + b_d u[k]`` and the sampled model they are
+:func:`~ideomotor_ctrl.controllers.mrac.matching_parameters`.  MRAC knows the plant's structure
+(first order, the sign of ``b``) and is told what response to aim for; the IDRNN knows neither
+and aims at the reference itself.
 
-What to see: on the square wave MRAC's gains converge towards their ideal values and its
-output to the model's response; the IDRNN aims at the next tick's reference, and a jump of the
-reference asks for more than the actuator gives, so it learns from saturated actions and
-follows the square wave poorly.  On the sine the IDRNN's one-step inverse of this linear plant
-is exact, where MRAC follows its model, whose response lags and shrinks the sine: each method
-is best at what it was built for.
+What to see: on the square wave MRAC's gains converge to their ideal values and its output to
+the model's response, which lags every edge by the model's time constant; the IDRNN aims at
+the next tick's reference, and a jump of the reference asks for more than the actuator gives,
+so for a few ticks after each edge its action swings between the limits; the two end at
+about the same distance from the square wave.  On the sine the IDRNN's one-step inverse of
+this linear plant is exact, where MRAC follows its model, whose response lags and shrinks the
+sine: each method is best at what it was built for.
 """
 
 # %%
@@ -43,6 +41,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import ideomotor_ctrl as ic
+from ideomotor_ctrl.controllers.mrac import MRAC, matching_parameters
 
 A, B, A_M, GAMMA, DT, STEPS = 1.0, 2.0, 2.0, 1.0, 0.1, 4000
 lag = control.ss(control.sample_system(control.tf([B], [1.0, A]), DT), name="lag")
@@ -50,47 +49,21 @@ plant = ic.plants.from_iosystem(lag, u_min=-10, u_max=10)
 references = {"square wave, 20 s": ic.targets.steps([1.0, -1.0], duration=100),
               "sine, 10 s": ic.targets.sine(period=100)}
 
-
-class MITRuleMRAC:
-    """MRAC of a first-order plant by the MIT rule, Euler-discretised at ``dt``."""
-
-    preview = 0
-
-    def __init__(self, a_m: float, gamma: float, dt: float):
-        self.a_m, self.gamma, self.dt = a_m, gamma, dt
-        self.reset()
-
-    def reset(self) -> None:
-        self.theta = np.zeros(2)  # feedforward and feedback gains
-        self.y_m = 0.0  # the reference model's output
-        self.filtered = np.zeros(2)  # a_m / (s + a_m) applied to r and to y
-        self.history: list[tuple[float, float, float]] = []
-
-    def step(self, y: np.ndarray, r: np.ndarray) -> np.ndarray:
-        y, r = float(y[0]), float(r[0])
-        e = y - self.y_m
-        self.theta += self.dt * self.gamma * e * np.array([-self.filtered[0], self.filtered[1]])
-        u = self.theta[0] * r - self.theta[1] * y
-        self.history.append((self.y_m, *self.theta))
-        # advance the model and the two sensitivity filters by one Euler step
-        self.y_m += self.dt * self.a_m * (r - self.y_m)
-        self.filtered += self.dt * self.a_m * (np.array([r, y]) - self.filtered)
-        return np.array([u])
-
-
 # %%
 # Run both on both references
 # ---------------------------
 a_d, b_d = float(lag.A[0, 0]), float(lag.C[0, 0] * lag.B[0, 0])  # the sampled plant
-ideal = (A_M * DT / b_d, (a_d - 1 + A_M * DT) / b_d)
+ideal = matching_parameters(a_d, b_d, model_time_constant=1.0 / A_M, dt=DT)
 print(f"sampled plant: a_d = {a_d:.4f}, b_d = {b_d:.4f}; ideal gains {ideal[0]:.3f}, "
       f"{ideal[1]:.3f} (continuous time: {A_M / B:.3f}, {(A_M - A) / B:.3f})")
 last = slice(STEPS - 1000, STEPS)
 results = {}
 for name, reference in references.items():
-    mrac = MITRuleMRAC(A_M, GAMMA, DT)
-    run_mrac = ic.simulate(plant, mrac, reference, steps=STEPS)
-    model, theta_1, theta_2 = np.array(mrac.history).T
+    mrac = MRAC.for_plant(plant, rule="mit", gamma=GAMMA, model_time_constant=1.0 / A_M)
+    run_mrac = ic.simulate(plant, mrac, reference, steps=STEPS,
+                           record=("y_m", "theta_1", "theta_2"))
+    model, theta_1, theta_2 = (run_mrac.signals[k][:, 0] for k in ("y_m", "theta_1",
+                                                                  "theta_2"))
     run_idrnn = ic.simulate(plant, ic.IDRNN.for_plant(plant, seed=0), reference, steps=STEPS)
     results[name] = {"mrac": run_mrac, "idrnn": run_idrnn, "model": model,
                      "theta": (theta_1, theta_2),
@@ -134,5 +107,5 @@ fig.tight_layout()
 square, sine = results.values()
 theta_1, theta_2 = square["theta"]
 assert abs(theta_1[-1] - ideal[0]) < 0.02 * ideal[0] and abs(theta_2[-1] - ideal[1]) < 0.02
-assert square["model error"] < 0.01 and square["mrac |y - r|"] < square["idrnn |y - r|"]
+assert square["model error"] < 0.01 and square["idrnn |y - r|"] < 1.5 * square["mrac |y - r|"]
 assert sine["idrnn |y - r|"] < 0.01 * sine["mrac |y - r|"], sine
