@@ -26,15 +26,17 @@ The steps:
    closed-loop poles under a loop gain ``k`` do: the loop is stable for ``k`` between the two
    critical gains found below;
 5. the linearisation checked: steps of load (added to the plant's input) of growing size,
-   through the nonlinear frozen loop (``control.input_output_response``) and through the
+   through the nonlinear frozen loop (``control.input_output_response``, less its run without
+   load: the state reached is an equilibrium only to the drift of step 2) and through the
    linear one, each response divided by the step's size.
 
 What to see: the frozen controller does not read the reference at all (its gain from ``r`` is
 zero: in the IDRNN the reference enters only the motor *learning*, lines 8-9 of Algorithm 2,
 so a frozen IDRNN keeps the behaviour it learned last); alone it is unstable; the frozen closed
 loop is stable but close to the unit circle, and stays so only for a narrow range of loop gain;
-it amplifies a load more than a hundredfold, so the linearisation holds only for the smallest
-load step, and at the largest the nonlinear frozen loop leaves the equilibrium for good.  A
+it amplifies a load many times over (the printed largest change per unit of load), so the
+linearisation holds only for the smallest load step, and at the largest the nonlinear frozen
+loop leaves the equilibrium for good.  A
 frozen IDRNN has no integral action and no reference: what keeps the learning one on target
 is the learning.
 """
@@ -122,11 +124,17 @@ t = np.arange(N)
 linear = control.forced_response(control.linearize(loaded, x_eq, [LEVEL, 0.0]), t,
                                  np.vstack([np.zeros(N), np.ones(N)]))
 per_load_linear = np.asarray(linear.outputs)[0]  # output change per unit of load
-per_load = {}
-for load in LOADS:
-    response = control.input_output_response(
-        loaded, t, np.vstack([np.full(N, LEVEL), np.full(N, load)]), X0=x_eq)
-    per_load[load] = (np.asarray(response.outputs)[0] - y_eq) / load
+
+
+def output_under(load: float) -> np.ndarray:
+    """The frozen loop's output from the equilibrium under a constant load."""
+    return np.asarray(control.input_output_response(
+        loaded, t, np.vstack([np.full(N, LEVEL), np.full(N, load)]), X0=x_eq).outputs)[0]
+
+
+# less the unloaded run: the reached state is an equilibrium only to the drift measured above
+unloaded = output_under(0.0)
+per_load = {load: (output_under(load) - unloaded) / load for load in LOADS}
 gaps = {load: float(np.abs(v - per_load_linear).max() / np.abs(per_load_linear).max())
         for load, v in per_load.items()}
 largest = np.abs(per_load_linear).max()
