@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .validation import check_int
+
 
 def _err(y, r, delay: int = 0) -> np.ndarray:
     y = np.asarray(y, dtype=float)
@@ -281,11 +283,10 @@ def recovery_time(y, r, *, at: int, threshold: float, dt: float = 1.0,
     e = _abs_err(y, r)
     if not 0 <= at < len(e):
         raise ValueError(f"at={at} is outside the run's {len(e)} ticks")
-    if isinstance(lookahead, bool) or int(lookahead) != lookahead or lookahead < 0:
-        raise ValueError(f"lookahead={lookahead!r} must be a non-negative integer (ticks)")
+    lookahead = check_int("lookahead", lookahead, low=0)
     R = _columns(r)
     changes = sorted(k for j in range(R.shape[1]) for k, *_ in set_point_steps(R[:, j]))
-    end = next((k for k in changes if k > at), len(e)) - int(lookahead)
+    end = next((k for k in changes if k > at), len(e)) - lookahead
     outside = np.flatnonzero(e[at:end] >= threshold)
     if not outside.size:
         return 0.0

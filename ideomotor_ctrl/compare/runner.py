@@ -125,7 +125,8 @@ def _run_task(task: Mapping) -> dict:
         x0, start, details, ctrl = ctrl.x0, ctrl.start_tick, ctrl.details, ctrl.controller
     built = time.perf_counter()
     preview = int(getattr(ctrl, "preview", 0) or 0)
-    plain = start == 0 and ref.get("timing", "ahead") == "ahead"
+    ahead = ref.get("timing", "ahead") == "ahead"  # shown r[k + preview] (builders.TIMINGS)
+    plain = start == 0 and ahead
     shown = make_reference(ref) if plain else shown_reference(ref, steps, start, preview)
     # A run that overflows ends with a status and its message (simulate's faults), which
     # numpy's floating-point warnings, printed by every worker, would only repeat.
@@ -149,8 +150,7 @@ def _run_task(task: Mapping) -> dict:
         "end_tick": res.end_tick,
         "message": res.message,
         # a controller shown r[k + preview] answers a reference change that much early
-        "metrics": compute_metrics(res, task["metrics"], lookahead=preview
-                                   if ref.get("timing", "ahead") == "ahead" else 0),
+        "metrics": compute_metrics(res, task["metrics"], lookahead=preview if ahead else 0),
         "seconds_build": built - t0,
         "seconds_run": done - built,
         "versions": versions(),

@@ -47,10 +47,9 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn.defaults import SHORT_HORIZON
 from studies.command import run_study
 from studies.control_tasks.goal_read_out import (
-    DRAWS,
     ByPlant,
-    check_rows,
-    error,
+    delayed_errors,
+    long_horizon_rows,
     measure,
     oscillator_errors,
 )
@@ -85,9 +84,7 @@ def _oscillator(label: str) -> list[float]:
 
 
 def _delayed(label: str) -> list[float]:
-    make = ByPlant(_rule, label, delay=55, dead_time=0)
-    return [error("rnn-delayed", ic.targets.sine(period=100), 6000, d, make, last=100)
-            for d in DRAWS[:20]]
+    return delayed_errors(ByPlant(_rule, label, delay=55, dead_time=0))
 
 
 def _short_check(label: str) -> dict[str, float]:
@@ -137,10 +134,7 @@ def report(args) -> str:
             + "\n".join(rows(results)) + "\n\n" + "\n".join(check_table)
             + f"\n\nBy the rule, among the variants within the check's margin of "
             f"{CHECK_MARGIN}: {choose(kept)}.\n\n"
-            + "\n".join(check_rows("linear oscillator, delay 20 (draws 1000-1059)", 0.01,
-                                    oscillator)) + "\n\n"
-            + "\n".join(check_rows("rnn-delayed, Algorithm 3 with delta 55 (draws 1000-1019)",
-                                    0.05, delayed)) + "\n")
+            + "\n".join(long_horizon_rows(oscillator, delayed)) + "\n")
 
 
 def main(argv=None) -> None:

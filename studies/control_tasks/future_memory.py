@@ -27,7 +27,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from studies.command import run_study
-from studies.control_tasks.mu_perception import MARGIN
+from studies.control_tasks.mu_perception import MARGIN, arguments
 from studies.control_tasks.reference_trajectory import SEEDS, kinds, run_error
 
 PLANTS = ("fopdt", "non-minimum-phase")
@@ -90,11 +90,6 @@ def report(args) -> str:
             f"docstring (a score of at most {MARGIN}).\n\n" + "\n".join(lines)
             + f"\n\nScores (geometric mean of the median over lambda_f 0.99's): {scores}.\n\n"
             f"By the rule: lambda_f {choose(m):g}.\n")
-
-
-def arguments(parser) -> None:
-    """The study's own option, ``--jobs``."""
-    parser.add_argument("--jobs", type=int, default=2, help="processes (default 2)")
 
 
 def main(argv=None) -> None:

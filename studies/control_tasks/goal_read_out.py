@@ -111,6 +111,24 @@ def oscillator_errors(make: Callable) -> list[float]:
             for d in DRAWS]
 
 
+def delayed_errors(make: Callable) -> list[float]:
+    """``rnn-delayed``'s errors over the last 100 of 6000 ticks of the paper's sine on draws
+    1000-1019, of the controller ``make(plant, seed)`` makes (Algorithm 3 with ``delta`` 55 in
+    the studies' checks)."""
+    return [error("rnn-delayed", ic.targets.sine(period=100), 6000, d, make, last=100)
+            for d in DRAWS[:20]]
+
+
+def long_horizon_rows(oscillator: dict[str, list[float]],
+                      delayed: dict[str, list[float]]) -> list[str]:
+    """The two long-horizon checks' tables (:func:`check_rows`): the linear oscillator at
+    ``delay`` 20 (:func:`oscillator_errors`) and ``rnn-delayed`` with ``delta`` 55
+    (:func:`delayed_errors`), a blank line between them."""
+    return (check_rows("linear oscillator, delay 20 (draws 1000-1059)", 0.01, oscillator)
+            + [""] + check_rows("rnn-delayed, Algorithm 3 with delta 55 (draws 1000-1019)",
+                                0.05, delayed))
+
+
 def check_rows(title: str, threshold: float, errors: dict[str, list[float]]) -> list[str]:
     """A check's table: each variant's median, share below ``threshold`` and largest error.
 

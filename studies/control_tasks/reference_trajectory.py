@@ -44,7 +44,7 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl.seeding import seed_streams
 from studies.command import run_study
 from studies.control_tasks.goal_read_out import LOADS, load_reference
-from studies.control_tasks.mu_perception import MARGIN
+from studies.control_tasks.mu_perception import MARGIN, arguments
 
 PLANTS = ("first-order-lag", "second-order", "integrator-lag", "fopdt", "non-minimum-phase",
           "tank")
@@ -163,11 +163,6 @@ def report(args) -> str:
             "1000 of 2000 ticks; load: the last 500 of 3000, the load at tick 2500).  The "
             f"rule: the module docstring (on {DECIDING}, a score of at most {MARGIN}).\n\n"
             + "\n".join(rows(medians)) + f"\n\nBy the rule: {verdict}.\n")
-
-
-def arguments(parser) -> None:
-    """The study's own option, ``--jobs``."""
-    parser.add_argument("--jobs", type=int, default=2, help="processes (default 2)")
 
 
 def main(argv=None) -> None:

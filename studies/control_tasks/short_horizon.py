@@ -37,13 +37,11 @@ from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
 
-import ideomotor_ctrl as ic
 from studies.command import run_study
 from studies.control_tasks.goal_read_out import (
-    DRAWS,
     ByPlant,
-    check_rows,
-    error,
+    delayed_errors,
+    long_horizon_rows,
     measure,
     oscillator_errors,
 )
@@ -82,12 +80,10 @@ def _oscillator(label: str) -> list[float]:
     return oscillator_errors(ByPlant(_rule, label, delay=20, lambda_f=0.995))
 
 
-def delayed_errors(label: str) -> list[float]:
-    """``rnn-delayed``'s errors over the last 100 of 6000 ticks of the paper's sine on draws
-    1000-1019, Algorithm 3 with ``delta`` 55."""
-    make = ByPlant(_rule, label, delay=55, dead_time=0)
-    return [error("rnn-delayed", ic.targets.sine(period=100), 6000, d, make, last=100)
-            for d in DRAWS[:20]]
+def _delayed(label: str) -> list[float]:
+    """``rnn-delayed``'s errors (``goal_read_out.delayed_errors``), Algorithm 3 with
+    ``delta`` 55."""
+    return delayed_errors(ByPlant(_rule, label, delay=55, dead_time=0))
 
 
 def report(args) -> str:
@@ -96,7 +92,7 @@ def report(args) -> str:
     with ProcessPoolExecutor(args.jobs) as pool:
         results = dict(zip(VARIANTS, pool.map(_measure, VARIANTS), strict=True))
         oscillator = dict(zip(VARIANTS, pool.map(_oscillator, VARIANTS), strict=True))
-        delayed = dict(zip(VARIANTS, pool.map(delayed_errors, VARIANTS), strict=True))
+        delayed = dict(zip(VARIANTS, pool.map(_delayed, VARIANTS), strict=True))
     return ("Algorithm 3's future read-out at short and long horizons, TUNING seeds and draws "
             "only.\nMade by `python -m studies.control_tasks.short_horizon`.  Medians over "
             "seeds 1000-1002 (the random regimes: draws 1000-1059, with the share below 0.01; "
@@ -104,10 +100,7 @@ def report(args) -> str:
             f"{SHORT_HORIZON} is short.  The rule: that of `mu_perception.py` (chosen only at "
             f"a score of at most {MARGIN}).\n\n"
             + "\n".join(rows(results)) + f"\n\nBy the rule: {choose(results)}.\n\n"
-            + "\n".join(check_rows("linear oscillator, delay 20 (draws 1000-1059)", 0.01,
-                                    oscillator)) + "\n\n"
-            + "\n".join(check_rows("rnn-delayed, Algorithm 3 with delta 55 (draws 1000-1019)",
-                                    0.05, delayed)) + "\n")
+            + "\n".join(long_horizon_rows(oscillator, delayed)) + "\n")
 
 
 def main(argv=None) -> None:
