@@ -43,7 +43,7 @@ import numpy as np
 from . import metrics
 from .controllers.base import ControllerFault
 from .targets import as_array
-from .validation import all_finite, check_fits_in_memory, check_int, check_real
+from .validation import all_finite, check_fits_in_memory, check_int, check_plant, check_real
 
 STATUSES = ("finished", "diverged", "invalid-measurement", "controller-fault", "plant-error",
             "controller-error", "solver-failed")
@@ -258,6 +258,7 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
     >>> run.status, round(float(run.y[-1, 0]), 3)
     ('finished', 1.0)
     """
+    check_plant("plant", plant)
     steps = _check_steps(steps)
     divergence = check_real("divergence", divergence, low=0.0, low_open=True)
     if blas_threads is not None:
@@ -333,6 +334,10 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
          every, preview):
     R = as_array(reference, steps + preview)
     n_r = R.shape[1]
+    if n_r > plant.n_y:
+        raise ValueError(f"reference has {n_r} channels but plant {plant.name!r} has "
+                         f"{plant.n_y} output(s): give at most {plant.n_y}, one per output "
+                         "tracked (the first ones)")
     scaling = plant.scaling
     if scaled:
         Rn = (R - scaling.y_offset[:n_r]) / scaling.y_scale[:n_r]

@@ -40,6 +40,8 @@ class Target:
 
     def __call__(self, ticks) -> np.ndarray:
         k = np.atleast_1d(np.asarray(ticks))
+        if k.size == 0:  # no tick: the channels of tick 0
+            return self(np.zeros(1, dtype=int))[:0]
         out = np.asarray(self.fn(k), dtype=float)
         return out.reshape(len(k), -1)
 
@@ -277,13 +279,17 @@ def as_array(reference, steps: int, n_r: int | None = None) -> np.ndarray:
     if isinstance(reference, Target):
         out = reference(np.arange(steps))
     elif callable(reference):
-        out = np.array([np.atleast_1d(reference(k)) for k in range(steps)], dtype=float)
-        out = out.reshape(steps, -1)
+        ticks = range(steps) if steps else range(1)  # no tick: the channels of tick 0
+        out = np.array([np.atleast_1d(reference(k)) for k in ticks], dtype=float)
+        out = out.reshape(len(ticks), -1)[:steps]
     else:
         arr = np.asarray(reference, dtype=float)
         if arr.ndim == 0:
             arr = np.full((steps, 1), float(arr))
-        arr = arr.reshape(arr.shape[0], -1)
+        if arr.ndim == 1:
+            arr = arr[:, None]
+        elif arr.ndim > 2:
+            arr = arr.reshape(arr.shape[0], -1)
         if arr.shape[0] < steps:
             raise ValueError(f"reference has {arr.shape[0]} ticks: {steps} are needed "
                              "(the run's steps plus the controller's preview)")

@@ -177,6 +177,30 @@ def check_array(
     return arr
 
 
+#: What every plant of the package has (:class:`~ideomotor_ctrl.plants.base.Plant`): what a
+#: controller built for a plant, or a run, reads of it.
+PLANT_ATTRIBUTES = ("update", "output", "scaling", "x0", "n_x", "n_u", "n_y", "dt")
+
+
+def check_plant(name: str, value) -> None:
+    """Raise a ``TypeError`` naming ``name`` when ``value`` lacks one of
+    :data:`PLANT_ATTRIBUTES` (it is not a plant of the package).
+
+    Examples
+    --------
+    >>> check_plant("plant", "first-order-lag")
+    Traceback (most recent call last):
+    ...
+    TypeError: plant='first-order-lag' is not a plant of the package (it has no 'update'): \
+make one with ideomotor_ctrl.plants.make(name) or ideomotor_ctrl.plants.from_iosystem(sys)
+    """
+    missing = [a for a in PLANT_ATTRIBUTES if not hasattr(value, a)]
+    if missing:
+        raise TypeError(f"{name}={value!r} is not a plant of the package (it has no "
+                        f"{missing[0]!r}): make one with ideomotor_ctrl.plants.make(name) or "
+                        "ideomotor_ctrl.plants.from_iosystem(sys)")
+
+
 def available_memory() -> int:
     """Bytes of memory available now (Linux ``MemAvailable``, else the physical memory).
 

@@ -117,7 +117,8 @@ def test_idrnn_real_parameters(name, data):
     if value is None:
         return
     inside = is_real(value, low, high, low_open, high_open, allow_inf)
-    check_case(lambda: ic.IDRNN(seed=0, **SMALL, **{name: value}), name, inside)
+    algorithm = {"delay": 2} if name == "future_innovation" else {}  # read by Algorithm 3 only
+    check_case(lambda: ic.IDRNN(seed=0, **SMALL, **algorithm, **{name: value}), name, inside)
 
 
 @settings(FAST, max_examples=100)

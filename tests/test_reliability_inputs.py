@@ -119,3 +119,36 @@ def test_known_signals_are_still_recorded():
     arrays = run_task(task)["arrays"]
     assert arrays["signal.prediction"].shape[0] == 60
     assert np.isfinite(arrays["signal.prediction"]).all()
+
+
+@pytest.mark.parametrize("make", [
+    lambda: ic.simulate("first-order-lag", ic.IDRNN(seed=0), 0.0, 10),
+    lambda: ic.IDRNN.for_plant("first-order-lag"),
+    *[(lambda name=name: ic.controllers.make(name, plant="first-order-lag"))
+      for name in ("dra", "mfac", "mrac", "pid-relay", "pid-optimised", "nepsac")],
+])
+def test_a_plant_name_where_a_plant_is_wanted_is_refused_by_name(make):
+    with pytest.raises(TypeError, match=r"(plant|model)='first-order-lag' is not a plant of the "
+                                        r"package .*plants\.make\(name\)"):
+        make()
+
+
+def test_a_run_of_no_tick_is_an_empty_finished_run():
+    plant = ic.plants.make("first-order-lag")
+    for reference in (ic.targets.sine(period=100), lambda k: 0.5, 0.5):
+        run = ic.simulate(plant, ic.PID(kp=1.0), reference, 0)
+        assert run.status == "finished"
+        assert run.y.shape == (0, 1) and run.u.shape == (0, 1) and run.r.shape == (0, 1)
+
+
+def test_a_reference_with_more_channels_than_the_plant_has_outputs_is_refused():
+    plant = ic.plants.make("first-order-lag")
+    with pytest.raises(ValueError, match=r"reference has 3 channels but plant "
+                                         r"'first-order-lag' has 1 output\(s\): give at most 1"):
+        ic.simulate(plant, ic.IDRNN(seed=0), np.zeros((100, 3)), 100)
+
+
+def test_future_innovation_without_delay_is_refused_not_ignored():
+    with pytest.raises(ValueError, match=r"future_innovation=0\.5 is read by Algorithm 3 only"):
+        ic.IDRNN(future_innovation=0.5)
+    assert ic.IDRNN(future_innovation=0.0, n_r=5).future_innovation == 0.0

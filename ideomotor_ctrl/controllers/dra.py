@@ -68,6 +68,7 @@ from ..validation import (
     check_bool,
     check_choice,
     check_int,
+    check_plant,
     check_real,
 )
 from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
@@ -205,6 +206,7 @@ class DRA(StatefulController):
             :class:`~ideomotor_ctrl.plants.InputDelay`) by ``delay`` ticks or more: the
             inverse model then relates ``u[k - delay]`` to a ``y[k]`` it has not reached.
         """
+        check_plant("plant", plant)
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", np.where(np.isfinite(lo), lo, DEFAULTS["u_min"]))
         params.setdefault("u_max", np.where(np.isfinite(hi), hi, DEFAULTS["u_max"]))

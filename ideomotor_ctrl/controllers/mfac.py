@@ -23,7 +23,7 @@ import numpy as np
 
 from ..protocols import normalised_limits
 from ..state import StateVector
-from ..validation import check_real
+from ..validation import check_plant, check_real
 from .base import ControllerFault, StatefulController, action_limits, single_loop
 
 
@@ -92,6 +92,7 @@ class MFAC(StatefulController):
     def for_plant(cls, plant, **params) -> MFAC:
         """An MFAC with the plant's action limits (normalised units); ``u0`` their middle where
         both are finite."""
+        check_plant("plant", plant)
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", float(lo[0]))
         params.setdefault("u_max", float(hi[0]))

@@ -38,7 +38,7 @@ import numpy as np
 
 from ..protocols import normalised_limits
 from ..state import StateVector
-from ..validation import check_choice, check_real
+from ..validation import check_choice, check_plant, check_real
 from .base import ControllerFault, StatefulController, action_limits, single_loop
 
 RULES = ("mit", "lyapunov")
@@ -132,6 +132,7 @@ class MRAC(StatefulController):
     @classmethod
     def for_plant(cls, plant, **params) -> MRAC:
         """An MRAC with the plant's sampling time and action limits (normalised units)."""
+        check_plant("plant", plant)
         lo, hi = normalised_limits(plant)
         params.setdefault("u_min", float(lo[0]))
         params.setdefault("u_max", float(hi[0]))

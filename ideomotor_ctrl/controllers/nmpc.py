@@ -63,7 +63,7 @@ import numpy as np
 
 from ..plants.casadi_form import casadi_functions
 from ..state import StateVector
-from ..validation import check_choice, check_int, check_real
+from ..validation import check_choice, check_int, check_plant, check_real
 from .base import ControllerFault, StatefulController
 from .epsac import (
     CasadiStep,
@@ -154,9 +154,7 @@ class NEPSAC(StatefulController):
                  noise_filter: float = 0.0, preview: int | None = None,
                  look_ahead: bool = False, prediction: str = "auto", max_failures: int = 20,
                  x0=None, u0=None, seed=None):
-        for attr in ("update", "output", "scaling", "n_x", "n_u", "n_y"):
-            if not hasattr(model, attr):
-                raise TypeError(f"model={model!r} is not a plant of the package (no {attr!r})")
+        check_plant("model", model)
         self.prediction = check_choice("prediction", prediction, PREDICTIONS)
         self.max_failures = check_int("max_failures", max_failures, low=1)
         self.F = self.H = None

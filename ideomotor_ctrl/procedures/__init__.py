@@ -27,6 +27,7 @@ Examples
 from __future__ import annotations
 
 from .. import controllers
+from ..validation import check_plant
 from .initialise import initialise_from
 from .pair_tuning import LoopView, relay_autotune_pair
 from .pid_tuning import TuningResult, optimize_tuning, relay_autotune
@@ -54,6 +55,7 @@ def pid_relay(seed=None, plant=None, rule: str = "ziegler-nichols", **params):
     """
     if plant is None:
         raise ValueError("pid-relay needs plant=...: it is tuned by an experiment on the plant")
+    check_plant("plant", plant)
     return relay_autotune(plant, rule=rule).pid(**params)
 
 
@@ -87,6 +89,7 @@ def pid_optimised(seed=None, plant=None, reference=None, *, steps: int = 1000,
     """
     if plant is None:
         raise ValueError("pid-optimised needs plant=...: it is tuned by runs on a copy of it")
+    check_plant("plant", plant)
     start = relay_autotune(plant)
     target = start.record.get("r0", 0.0) if reference is None else reference
     return optimize_tuning(plant, target, steps=steps, effort=effort, maxfev=maxfev,

@@ -225,7 +225,8 @@ class IDRNNConfig:
         with ``yhat[k]`` the future read-out's prediction of ``y[k]`` from ``delay`` ticks
         before (:func:`~ideomotor_ctrl.controllers.idrnn.steps.horizon_error`; not in the
         paper).  Default ``None``: 0.5 where RLS tracks with a ``delay`` of at most
-        :data:`~.defaults.SHORT_HORIZON`, else 0.
+        :data:`~.defaults.SHORT_HORIZON`, else 0.  Given above 0 without ``delay`` it is
+        refused: Algorithm 2 reads ``innovation``.
 
     Examples
     --------

@@ -16,7 +16,7 @@ import numpy as np
 from ... import rls
 from ...reservoir import Reservoir
 from ...state import StateVector
-from ...validation import all_finite
+from ...validation import all_finite, check_plant
 from ..base import (
     ControllerFault,
     StatefulController,
@@ -97,6 +97,9 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
         if delay and innovation:  # Algorithm 3 reads future_innovation (tick.motor_step)
             raise ValueError(f"innovation={innovation!r} is read by Algorithm 2 only: with "
                              f"delay={delay!r} (Algorithm 3) give future_innovation")
+        if future_innovation and not delay:  # Algorithm 2 reads innovation (tick.motor_step)
+            raise ValueError(f"future_innovation={future_innovation!r} is read by Algorithm 3 "
+                             f"only: give delay (Algorithm 3), or innovation for Algorithm 2")
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
         elif isinstance(controlled, list):
@@ -203,6 +206,7 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
         >>> [a.tolist() for a in ctrl.action_range]
         [[-1.0], [1.0]]
         """
+        check_plant("plant", plant)
         params = plant_params(plant, params, params.get("preset", "default"))
         ctrl = cls(**params)
         dead = declared_dead_time(plant)
