@@ -72,6 +72,8 @@ def test_a_boolean_given_on_the_command_line_as_false_is_false(tmp_path, capsys)
     (["-p", "controlled=[0.7]"], "controlled"),
     (["-p", "symmetrize='no'"], "symmetrize"),
     (["--steps", "1000000000000"], "steps=1000000000000"),
+    (["--steps", "0"], "--steps=0 is out of range: allowed integers >= 1"),
+    (["--seed", "-1"], "--seed=-1 is out of range: allowed integers >= 0"),
 ])
 def test_foreseeable_errors_of_run_are_one_line(tmp_path, capsys, argv, match):
     """Item 8: each is one `ideomotor-ctrl: error:` line naming the culprit (main: tracebacks
@@ -152,3 +154,19 @@ def test_future_innovation_without_delay_is_refused_not_ignored():
     with pytest.raises(ValueError, match=r"future_innovation=0\.5 is read by Algorithm 3 only"):
         ic.IDRNN(future_innovation=0.5)
     assert ic.IDRNN(future_innovation=0.0, n_r=5).future_innovation == 0.0
+
+
+def test_a_reference_of_the_wrong_width_for_a_loop_is_refused():
+    from ideomotor_ctrl.iosys import reference_input
+    loop = ic.closed_loop(ic.plants.make("first-order-lag"), ic.IDRNN(seed=0, n_r=5))
+    with pytest.raises(ValueError, match=r"reference has 2 channels: the system's reference "
+                                         r"inputs are \['r\[0\]'\]"):
+        reference_input(loop, np.zeros((10, 2)), 10)
+    assert reference_input(loop, np.zeros((10, 1)), 10)[1].shape == (1, 10)
+
+
+def test_a_system_name_that_is_not_a_string_is_refused_by_name():
+    with pytest.raises(TypeError, match=r"name=3 must be a string"):
+        ic.IDRNN(seed=0, n_r=5).to_iosystem(name=3)
+    with pytest.raises(TypeError, match=r"name=3 must be a string"):
+        ic.plants.make("first-order-lag").to_iosystem(name=3)

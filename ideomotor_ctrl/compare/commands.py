@@ -209,8 +209,10 @@ def _run(args: argparse.Namespace) -> int:
     if args.controller not in controllers.names():
         raise ValueError(f"controller {args.controller!r} is unknown: choose one of "
                          f"{sorted(controllers.names())}")
-    if args.steps < 1 or args.seed < 0:
-        raise ValueError(f"--steps={args.steps} must be >= 1 and --seed={args.seed} >= 0")
+    if args.steps < 1:
+        raise ValueError(f"--steps={args.steps} is out of range: allowed integers >= 1")
+    if args.seed < 0:
+        raise ValueError(f"--seed={args.seed} is out of range: allowed integers >= 0")
     kind = args.reference or ("heating-tank" if args.plant == "heating-tank" else "sine")
     ref = {"kind": kind} | ({"period": 100} if kind == "sine" else {})
     v = Validator("command line")

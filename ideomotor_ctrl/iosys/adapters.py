@@ -25,6 +25,11 @@ if TYPE_CHECKING:
     import control
 
 
+def _check_name(name) -> None:
+    if name is not None and not isinstance(name, str):
+        raise TypeError(f"name={name!r} must be a string (the system's name) or None")
+
+
 def _labels(given, default: list[str], what: str, sysname: str) -> list[str]:
     if given is None:
         return default
@@ -129,6 +134,7 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
         scratch = copy.deepcopy(ctrl)
     state = explicit_state(scratch)
     n_y, n_ref, n_u = signal_counts(ctrl)
+    _check_name(name)
     sysname = name or type(ctrl).__name__.lower()
     in_labels = _labels(inputs, [f"y[{i}]" for i in range(n_y)] +
                         [f"r[{j}]" for j in range(n_ref)], "inputs", sysname)
@@ -227,6 +233,7 @@ def plant_iosystem(plant, name: str | None = None, dt=None,
     >>> np.allclose(sys.dynamics(0, [1.0, 0.0], [2.0]), plant.update(np.array([1.0, 0.0]), [2.0]))
     True
     """
+    _check_name(name)
     import control
 
     if getattr(plant, "time_varying", False):

@@ -382,6 +382,11 @@ def reference_input(loop_or_controller, reference, steps: int, *, dt=None):
     steps = check_int("steps", steps, low=1)
     preview = int(getattr(loop_or_controller, "preview", 0) or 0)
     R = as_array(reference, steps + preview)[preview:preview + steps]
+    wanted = [name for name in getattr(loop_or_controller, "input_labels", ())
+              if name.startswith("r[")]
+    if wanted and R.shape[1] != len(wanted):
+        raise ValueError(f"reference has {R.shape[1]} channels: the system's reference inputs "
+                         f"are {wanted}, one channel each")
     if dt is None:
         dt = getattr(loop_or_controller, "dt", True)
     step = 1.0 if dt is True or dt is None else float(dt)
