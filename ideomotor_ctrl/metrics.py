@@ -35,8 +35,15 @@ def _err(y, r, delay: int = 0) -> np.ndarray:
 
 
 def mae(y, r, *, last: int | None = None, start: int = 0, delay: int = 0) -> float:
-    """Mean ``|r[k] - y[k + delay]|`` over ticks ``start ..`` (or the ``last`` ones)."""
+    """Mean ``|r[k] - y[k + delay]|`` over ticks ``start ..`` (or the ``last`` ones, ``1`` to
+    as many as there are)."""
     e = np.abs(_err(y, r, delay))
+    if last is not None:
+        last = check_int("last", last, low=1)
+        if last > len(e):
+            raise ValueError(f"last={last} is longer than the {len(e)} ticks of errors (the "
+                             f"run's, less delay={delay}): allowed 1 to {len(e)}, or None for "
+                             "the whole run")
     e = e[-last:] if last else e[start:]
     if e.size == 0:
         raise ValueError("mae over an empty window: the run is shorter than the window")

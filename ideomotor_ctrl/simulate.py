@@ -42,6 +42,7 @@ import numpy as np
 
 from . import metrics
 from .controllers.base import ControllerFault
+from .protocols import signal_counts
 from .targets import as_array
 from .validation import all_finite, check_fits_in_memory, check_int, check_plant, check_real
 
@@ -125,11 +126,12 @@ class SimulationResult:
                                     delay=delay)
 
     def metrics(self, *, last: int = 100) -> dict[str, float]:
-        """The standard metrics: MAE over the last ``last`` ticks, IAE, ISE, control effort."""
+        """The standard metrics: MAE over the last ``last`` ticks (the whole of a shorter run),
+        IAE, ISE, control effort."""
         ok = self.finished
         inf = float("inf")
         out = {
-            "mae_last": self.mae(last=last),
+            "mae_last": self.mae(last=min(last, len(self.r))) if len(self.r) else inf,
             "iae": metrics.iae(self.tracked, self.r) if ok else inf,
             "ise": metrics.ise(self.tracked, self.r) if ok else inf,
         }
@@ -271,6 +273,16 @@ def simulate(plant, controller, reference, steps: int, *, x0=None, record: Itera
     bad = [w for w in wanted if not isinstance(w, str)]
     if bad:
         raise TypeError(f"record={list(wanted)!r} must hold signal names (str): got {bad!r}")
+    if "all" in wanted and len(wanted) > 1:
+        raise ValueError(f"record={list(wanted)!r}: give ('all',) alone or signal names")
+    if not callable(getattr(controller, "step", None)):
+        raise TypeError(f"controller={controller!r} has no step(y, r): give a controller of "
+                        "the package (ideomotor_ctrl.IDRNN(...), "
+                        "ideomotor_ctrl.controllers.make(name, plant=plant)) or any object with "
+                        "step(y, r) -> u")
+    if wanted and not callable(getattr(controller, "signals", None)):
+        raise ValueError(f"record={list(wanted)!r}: {type(controller).__name__} records no "
+                         "signals (it has no signals())")
     preview = _check_preview(getattr(controller, "preview", 0))
     _check_signal_counts(plant, controller)
     _check_memory(plant, steps, preview, record_states, len(wanted))
@@ -309,6 +321,34 @@ def _check_signal_counts(plant, controller) -> None:
                              f"{attr}={have} (or for_plant(plant) where it has one)")
 
 
+def _check_recorded(controller, wanted: tuple[str, ...], current: dict) -> None:
+    """Each name of ``wanted`` is a signal the controller gave at its first tick."""
+    unknown = [name for name in wanted if name != "all" and name not in current]
+    if unknown:
+        raise ValueError(f"record={list(wanted)!r}: {unknown!r} "
+                         f"{'is not a signal' if len(unknown) == 1 else 'are not signals'} of "
+                         f"{type(controller).__name__}: choose from {sorted(current)} or "
+                         "('all',)")
+
+
+def _check_reference_channels(plant, controller, n_r: int) -> None:
+    """One reference channel per output the controller tracks (where it declares its signal
+    counts), and at least one, at most one per output of the plant."""
+    if 1 <= n_r <= plant.n_y:
+        if not all(isinstance(getattr(controller, a, None), int | np.integer)
+                   for a in ("n_y", "n_u")):
+            return
+        wanted = signal_counts(controller)[1]
+        if n_r == wanted:
+            return
+        raise ValueError(f"reference has {n_r} channel(s) but {type(controller).__name__} "
+                         f"tracks {wanted} output(s) of plant {plant.name!r}: give {wanted} "
+                         "channels (one per tracked output), or a controller that tracks "
+                         f"{n_r} (the IDRNN: controlled=[...])")
+    raise ValueError(f"reference has {n_r} channel(s) but plant {plant.name!r} has "
+                     f"{plant.n_y} output(s): give 1 to {plant.n_y}, one per output tracked")
+
+
 def _check_memory(plant, steps, preview, record_states, n_signals) -> None:
     """Refuse a run whose recorded arrays (y, u, r, states, one float per recorded signal at
     the least) exceed the memory available, before anything is allocated."""
@@ -334,10 +374,7 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
          every, preview):
     R = as_array(reference, steps + preview)
     n_r = R.shape[1]
-    if n_r > plant.n_y:
-        raise ValueError(f"reference has {n_r} channels but plant {plant.name!r} has "
-                         f"{plant.n_y} output(s): give at most {plant.n_y}, one per output "
-                         "tracked (the first ones)")
+    _check_reference_channels(plant, controller, n_r)
     scaling = plant.scaling
     if scaled:
         Rn = (R - scaling.y_offset[:n_r]) / scaling.y_scale[:n_r]
@@ -403,6 +440,8 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
             X[k] = x
         if wanted:
             current = controller.signals()
+            if k == 0:
+                _check_recorded(controller, wanted, current)
             names = current if wanted == ("all",) else wanted
             for name in names:
                 sig.setdefault(name, []).append(np.array(current.get(name, np.nan), float))

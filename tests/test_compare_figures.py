@@ -72,6 +72,14 @@ def test_the_trajectory_figure_renders_beside_a_controller_that_runs_away():
     assert metric_label(p, "output y (V)") == "mean |r - y| over the last 50 ticks (V)"
 
 
+def test_the_trajectory_figure_says_so_when_no_run_recorded_a_tick():
+    p = loads(SCENARIO).plants[0]
+    empty = {"y": np.zeros((0, 1)), "u": np.zeros((0, 1)), "r": np.zeros((0, 1))}
+    png = trajectory_figure(p, {"pid": (empty, {"status": "controller-error"}, 0)},
+                            {"pid": "#1f77b4"}, ("output y (V)", "drive voltage (V)", 0.1))
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_a_setting_column_shows_the_median_of_what_the_controllers_report():
     sc = loads(SCENARIO.replace('columns = ["runs", "median", "failed", "diverged"]',
                                 'columns = ["runs", "median", "setting:fit_error"]'))

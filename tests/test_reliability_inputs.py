@@ -143,11 +143,38 @@ def test_a_run_of_no_tick_is_an_empty_finished_run():
         assert run.y.shape == (0, 1) and run.u.shape == (0, 1) and run.r.shape == (0, 1)
 
 
-def test_a_reference_with_more_channels_than_the_plant_has_outputs_is_refused():
+def test_a_reference_of_the_wrong_width_is_refused_before_the_run():
     plant = ic.plants.make("first-order-lag")
-    with pytest.raises(ValueError, match=r"reference has 3 channels but plant "
-                                         r"'first-order-lag' has 1 output\(s\): give at most 1"):
+    with pytest.raises(ValueError, match=r"reference has 3 channel\(s\) but plant "
+                                         r"'first-order-lag' has 1 output\(s\): give 1 to 1"):
         ic.simulate(plant, ic.IDRNN(seed=0), np.zeros((100, 3)), 100)
+    with pytest.raises(ValueError, match=r"reference has 0 channel\(s\)"):
+        ic.simulate(plant, ic.IDRNN(seed=0), lambda k: np.array([]), 100)
+    tanks = ic.plants.make("quadruple-tank-min-phase")  # the IDRNN tracks both levels
+    with pytest.raises(ValueError, match=r"reference has 1 channel\(s\) but IDRNN tracks 2 "
+                                         r"output\(s\) of plant 'quadruple-tank-min-phase'"):
+        ic.simulate(tanks, ic.IDRNN.for_plant(tanks, seed=0), ic.targets.sine(period=100), 10)
+
+
+def test_recording_an_unknown_signal_or_running_no_controller_is_refused():
+    plant = ic.plants.make("first-order-lag")
+    with pytest.raises(ValueError, match=r"\['nonexistent'\] is not a signal of IDRNN: "
+                                         r"choose from \['motor_target', 'perception', "
+                                         r"'prediction'\]"):
+        ic.simulate(plant, ic.IDRNN(seed=0, n_r=5), 0.5, 10, record=["nonexistent"])
+    with pytest.raises(ValueError, match=r"give \('all',\) alone"):
+        ic.simulate(plant, ic.IDRNN(seed=0, n_r=5), 0.5, 10, record=("all", "bogus"))
+    with pytest.raises(TypeError, match=r"controller=None has no step\(y, r\)"):
+        ic.simulate(plant, None, 0.5, 10)
+
+
+def test_an_error_window_outside_the_run_is_refused_not_shrunk():
+    run = ic.simulate(ic.plants.make("first-order-lag"), ic.PID(kp=1.0), 0.5, 200)
+    for last in (5000, 0, -5):
+        with pytest.raises(ValueError, match=f"last={last}"):
+            run.mae(last=last)
+    assert run.mae(last=200) == run.mae()
+    assert run.metrics(last=5000)["mae_last"] == run.mae()  # the whole of a shorter run
 
 
 def test_future_innovation_without_delay_is_refused_not_ignored():

@@ -82,10 +82,17 @@ def trajectory_figure(plant, runs: dict[str, tuple[dict, dict, int]], cols: dict
     fails (the report's rule) and is drawn clipped to the others' range."""
     plt = _pyplot()
     y_label, u_label, dt = signals
+    n_all = max(len(a["r"]) for a, _, _ in runs.values())
+    if n_all == 0:  # every run ended before its first tick was recorded: its status says why
+        fig, ax = plt.subplots(1, 1, figsize=(8, 1.0))
+        ax.axis("off")
+        ax.text(0.5, 0.5, "no run recorded a tick: "
+                + "; ".join(f"{lab} {meta['status']}" for lab, (_, meta, _) in runs.items()),
+                ha="center", va="center", fontsize=LEGEND_SIZE, wrap=True)
+        return _png(fig)
     window = plant.metrics["window"]
     n_panels = 4 if window > 0 else 3
     fig, axes = plt.subplots(n_panels, 1, figsize=(8, 2.1 * n_panels + 0.8 + 0.2 * len(runs)))
-    n_all = max(len(a["r"]) for a, _, _ in runs.values())
     t_all = time_axis(dt, n_all)
     z = slice(max(0, n_all - ZOOM), n_all)
     y_ok, u_ok, refs = [], [], []

@@ -23,7 +23,9 @@ def compute_metrics(res, m: Mapping, *, lookahead: int = 0) -> dict[str, float]:
     controller shown the reference ``lookahead`` ticks ahead (:func:`task_metrics`)."""
     inf = math.inf
     base = res.metrics(last=m["last"])
-    out = {"mae_last": res.mae(last=m["last"], delay=m["delay"]),
+    # the scenario's default window covers the whole of a shorter run (a given one is checked)
+    last = max(min(m["last"], len(res.r) - m["delay"]), 1)
+    out = {"mae_last": res.mae(last=last, delay=m["delay"]),
            "iae": base["iae"], "ise": base["ise"],
            "u_mean_square": base.get("u_mean_square", inf),
            "u_mean_abs_change": base.get("u_mean_abs_change", inf)}
@@ -86,7 +88,8 @@ def task_metrics(res, m: Mapping, *, lookahead: int = 0) -> dict[str, float]:
                                                           band=m.get("settling_band", 0.02))
                                     if ok else inf)
         out["total_variation"] = metrics.total_variation(res.u) if ok else inf
-        out["failed"] = float(metrics.failed(y, r, status=res.status, last=m["last"])
+        out["failed"] = float(metrics.failed(y, r, status=res.status,
+                                             last=max(min(m["last"], len(r)), 1))
                               if ok else True)
     if m.get("learn_threshold", 0) > 0:
         out["learn_time"] = (metrics.time_to_learn(y, r, threshold=m["learn_threshold"],

@@ -24,6 +24,7 @@ import inspect
 import numpy as np
 
 from .. import controllers
+from ..protocols import signal_counts
 
 
 class WithoutReward:
@@ -50,6 +51,9 @@ class WithoutReward:
         self.n_own = int(n_own)
         self.n_y = self.n_own + 1
         self.n_u = getattr(controller, "n_u", 1)
+        # the references it tracks: the wrapped controller's (one per own output by default)
+        counts = all(isinstance(getattr(controller, a, None), int) for a in ("n_y", "n_u"))
+        self.n_ref = signal_counts(controller)[1] if counts else self.n_own
         self.preview = getattr(controller, "preview", 0)
 
     @property
