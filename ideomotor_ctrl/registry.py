@@ -210,7 +210,7 @@ class Registry:
                 defaults[pname] = param.default
         return defaults | dict(params)
 
-    def make(self, name: str, seed=None, **params):
+    def make(self, name: str, /, seed=None, **params):
         """Make ``name`` with ``seed`` and ``params`` (an unknown parameter: ``ValueError``).
 
         Examples

@@ -30,6 +30,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .seeding import generator
 from .validation import check_array, check_choice, check_int, check_real
 
 SCALES = ("sqrt_n", "literal")
@@ -81,7 +82,7 @@ class Reservoir:
         if len(input_std) != len(input_sizes):
             raise ValueError(f"input_std={list(input_std)} needs one std per input group "
                              f"({len(input_sizes)})")
-        rng = np.random.default_rng(seed)
+        rng = generator(seed)
         std = sigma / np.sqrt(n_r) if scale == "sqrt_n" else sigma
         W_rr = rng.normal(0.0, std, (n_r, n_r))
         blocks = [rng.normal(0.0, check_real("input_std", s, low=0.0), (n_r, check_int(

@@ -27,6 +27,32 @@ import numpy as np
 from .validation import check_int
 
 STREAMS = ("plant", "controller")
+_RANDOM = (np.random.SeedSequence, np.random.BitGenerator, np.random.Generator)
+
+
+def generator(seed, name: str = "seed") -> np.random.Generator:
+    """``numpy.random.default_rng(seed)`` of an allowed ``seed`` (``None``, an integer
+    ``>= 0`` or a sequence of them, a ``SeedSequence``, a ``BitGenerator`` or a ``Generator``);
+    anything else is refused naming ``name``.
+
+    Examples
+    --------
+    >>> float(generator(3).normal()) == float(np.random.default_rng(3).normal())
+    True
+    >>> generator(-1)
+    Traceback (most recent call last):
+    ...
+    ValueError: seed=-1 is out of range: allowed integers in [0, inf]
+    """
+    if seed is None or isinstance(seed, _RANDOM):
+        return np.random.default_rng(seed)
+    entropy = list(seed) if isinstance(seed, list | tuple) else [seed]
+    for value in entropy:
+        if isinstance(value, bool) or not isinstance(value, int | np.integer):
+            raise TypeError(f"{name}={seed!r} must be None, an integer >= 0 (or a sequence of "
+                            "them), a numpy SeedSequence or a Generator")
+        check_int(name, value, low=0)
+    return np.random.default_rng(seed)
 
 
 def seed_streams(seed: int, n: int = 2) -> tuple[np.random.SeedSequence, ...]:

@@ -197,3 +197,39 @@ def test_a_system_name_that_is_not_a_string_is_refused_by_name():
         ic.IDRNN(seed=0, n_r=5).to_iosystem(name=3)
     with pytest.raises(TypeError, match=r"name=3 must be a string"):
         ic.plants.make("first-order-lag").to_iosystem(name=3)
+
+
+@pytest.mark.parametrize("seed, error", [(-1, ValueError), (1.5, TypeError), ("x", TypeError),
+                                          (True, TypeError)])
+def test_a_bad_seed_is_refused_by_name(seed, error):
+    for make in (lambda: ic.plants.make("rnn-oscillatory", seed=seed),
+                 lambda: ic.IDRNN(seed=seed, n_r=5),
+                 lambda: ic.controllers.make("dra", plant=ic.plants.make("first-order-lag"),
+                                             seed=seed)):
+        with pytest.raises(error, match=f"seed={seed!r}"):
+            make()
+
+
+def test_a_plant_parameter_called_name_reaches_the_plant():
+    assert ic.plants.make("first-order-lag", name="my-lag").name == "my-lag"
+
+
+@pytest.mark.parametrize("change, match", [
+    ("learn_threshold = 0.05\nlearn_window = 5000",
+     r"metrics.learn_window: 5000 ticks is longer than the 300-tick run"),
+    ('[report]\ncolumns = ["runs", "median", "median:overshot"]',
+     r"'median:overshot': 'overshot' is a metric no plant computes"),
+])
+def test_scenario_windows_and_columns_that_cannot_be_computed_are_refused(change, match):
+    text = SCENARIO.format(steps=300, last=100, record="[]")
+    if change.startswith("[report]"):
+        text = text.replace("[[plants]]", change + "\n[[plants]]", 1)
+    else:
+        text = text.replace("[metrics]", "[metrics]\n" + change, 1)
+    with pytest.raises(ScenarioError, match=match):
+        loads(text)
+
+
+def test_check_takes_the_path_of_a_scenario_file(capsys):
+    assert main(["compare", "comparisons/tasks-setpoint.toml", "--check"]) == 0
+    assert "tasks-setpoint.toml: fresh" in capsys.readouterr().out

@@ -62,21 +62,29 @@ def stale_runs(scenario: Scenario, folder: str | Path) -> list[str]:
 
 def check(names: list[str] | None = None, folder: str | Path = "comparisons") -> list[Staleness]:
     """The staleness of the reports of ``names`` (default: every scenario in ``folder`` that
-    has a report folder ``folder/<name>/``)."""
+    has a report folder ``folder/<name>/``); a name may also be the path of a scenario file,
+    whose report is the folder of its name beside it."""
     found = available(folder)
     if names:
-        unknown = [n for n in names if n not in found]
+        unknown = [n for n in names if n not in found and not _is_file(n)]
         if unknown:
-            raise ValueError(f"scenario {unknown[0]!r} is unknown: choose from {sorted(found)}")
+            raise ValueError(f"scenario {unknown[0]!r} is unknown: choose from {sorted(found)} "
+                             f"(the scenarios of {Path(folder).resolve()}) or give the path of "
+                             "a .toml file")
     else:
         names = [n for n in found if (Path(folder) / n).is_dir()]
     out = []
     for name in names:
-        sc = load(found[name], check=False)
-        report = Path(folder) / sc.name
+        path = Path(name) if name not in found else found[name]
+        sc = load(path, check=False)
+        report = (Path(folder) if name in found else path.parent) / sc.name
         out.append(Staleness(name=name, folder=report, runs=len(sc.tasks()),
                              stale=tuple(stale_runs(sc, report))))
     return out
+
+
+def _is_file(name: str) -> bool:
+    return name.endswith(".toml") and Path(name).is_file()
 
 
 __all__ = ["Staleness", "check", "stale_runs", "stored_keys"]

@@ -66,7 +66,9 @@ def find(name_or_path: str | None, folder: str | Path = "comparisons") -> Path:
     known = available(folder)
     if name_or_path not in known:
         raise ScenarioError(f"scenario {name_or_path!r} is unknown: choose one of "
-                            f"{sorted(known)} or give a path to a .toml file")
+                            f"{sorted(known)} (the package's and those of "
+                            f"{Path(folder).resolve()}; the published comparisons are in the "
+                            "repository's comparisons/) or give a path to a .toml file")
     return known[name_or_path]
 
 

@@ -371,6 +371,11 @@ def loads(text: str, *, source: str = "<string>", check: bool = True) -> Scenari
             if lab not in labels:
                 raise ScenarioError(f"{source}: [report].{key}: {lab!r} is no controller "
                                     f"label: choose from {labels}")
+    computed = sorted({n for p in plant_specs for n in metric_names(p.metrics)})
+    for col in report["columns"]:
+        if col.startswith("median:") and col[7:] not in computed:
+            raise ScenarioError(f"{source}: [report].columns: {col!r}: {col[7:]!r} is a metric "
+                                f"no plant computes: choose from {computed}")
 
     sc = Scenario(name=name, description=description, source=source, text=text, seeds=seeds,
                   plants=tuple(plant_specs), controllers=tuple(ctrl_specs), imports=imports,
@@ -415,6 +420,9 @@ def _check_windows(v: Validator, p: PlantSpec, where: str, given_last: bool) -> 
     if given_last and m["last"] + m["delay"] > steps:
         v.fail(f"{where}.metrics.last", f"last={m['last']} (delay {m['delay']}) is longer "
                f"than the {steps}-tick run: allowed 1 to {max(steps - m['delay'], 1)}")
+    if m.get("learn_window", 0) > steps:
+        v.fail(f"{where}.metrics.learn_window", f"{m['learn_window']} ticks is longer than "
+               f"the {steps}-tick run: allowed 0 (the error window last) to {steps}")
     if m.get("learn_after", 0) >= steps:
         v.fail(f"{where}.metrics.learn_after", f"{m['learn_after']} is not a tick of the "
                f"{steps}-tick run: allowed 0 to {steps - 1}")

@@ -59,7 +59,8 @@ register("idrnn-paper-literal", _for_plant(IDRNN, preset="paper-literal"),
          "ideomotor RNN exactly as printed (fails on the paper's plants)",
          resolve=_resolve_idrnn(preset="paper-literal"))
 register("dra", _for_plant(DRA),
-         "double reservoir architecture (Waegeman et al. 2012), delta=20, lambda=0.9999, mu=1e-6")
+         "double reservoir architecture (Waegeman et al. 2012), delay=20 (the paper's delta), "
+         "lam=0.9999, mu=1e-6")
 register("pid", lambda seed=None, **p: PID(**p),
          "discrete PID, parallel form, derivative on the measurement, anti-windup")
 register("mrac", _for_plant(MRAC),
@@ -68,7 +69,8 @@ register("mrac", _for_plant(MRAC),
 register("mrac-lyapunov", _for_plant(MRAC, rule="lyapunov"),
          "model-reference adaptive control of a first-order plant, Lyapunov rule, gamma=0.5")
 register("mfac", _for_plant(MFAC),
-         "model-free adaptive control, compact-form dynamic linearisation (Hou), lambda=200")
+         "model-free adaptive control, compact-form dynamic linearisation (Hou), "
+         "lam=200 (its lambda)")
 
 
 def _nmpc(cls_name):

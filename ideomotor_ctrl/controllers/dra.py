@@ -61,6 +61,7 @@ import numpy as np
 
 from .. import rls
 from ..reservoir import SCALES, Reservoir
+from ..seeding import generator
 from ..state import StateVector
 from ..validation import (
     all_finite,
@@ -170,7 +171,7 @@ class DRA(StatefulController):
         self.noise_ticks = check_int("noise_ticks", p["noise_ticks"], low=0)
         self.params = p | {"delay": self.delay}
 
-        rng = np.random.default_rng(seed)
+        rng = generator(seed)
         std = check_real("input_std", p["input_std"], low=0.0)
         self.reservoir = Reservoir.random(
             check_int("n_r", p["n_r"], low=1), [self.n_y, self.n_y], input_std=[std, std],

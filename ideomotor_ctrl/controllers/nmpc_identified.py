@@ -21,6 +21,7 @@ import numpy as np
 
 from ..identification import EXCITATIONS, identify
 from ..identification import excitation as excitation_signal
+from ..seeding import generator
 from ..validation import check_choice, check_int
 from .base import ControllerFault
 from .nmpc import NEPSAC
@@ -90,7 +91,7 @@ class IdentifiedNEPSAC:
         self.nepsac_params = dict(nepsac)
         self.preview = int(nepsac.get("preview") or 0)
         self.seed = seed
-        self._signal = excitation_signal(self.excitation, self.ticks, np.random.default_rng(seed),
+        self._signal = excitation_signal(self.excitation, self.ticks, generator(seed),
                                          **self.signal_params)
         self.reset()
 

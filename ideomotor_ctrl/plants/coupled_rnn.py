@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..seeding import generator
 from ..validation import check_real
 from .base import Plant
 from .random_rnn import RandomRNN
@@ -60,7 +61,7 @@ class CoupledRNN(Plant):
                              "each (their own action and the other's)")
         params.setdefault("leak", 1.0)
         params.setdefault("tau", 0.1)
-        streams = np.random.default_rng(seed).spawn(2)
+        streams = generator(seed).spawn(2)
         self.networks = tuple(RandomRNN(seed=s, n_u=2, name=f"{name}[{i}]", **params)
                               for i, s in enumerate(streams))
         self._n = self.networks[0].n_x

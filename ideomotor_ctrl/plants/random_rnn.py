@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..seeding import generator
 from ..validation import check_int, check_real
 from .base import InputDelay, Plant
 
@@ -74,7 +75,7 @@ class RandomRNN(Plant):
         self.gamma = check_real("gamma", gamma, low=0.0)
         n_u = check_int("n_u", n_u, low=1)
         x0_std = check_real("x0_std", x0_std, low=0.0)
-        rng = np.random.default_rng(seed)
+        rng = generator(seed)
         self.W = rng.normal(0.0, self.sigma, (self.n, self.n))
         self.B = rng.normal(0.0, self.kappa, (self.n, n_u))
         self.C = rng.normal(0.0, self.gamma, (1, self.n))

@@ -15,6 +15,7 @@ import numpy as np
 
 from ... import rls
 from ...reservoir import Reservoir
+from ...seeding import generator
 from ...state import StateVector
 from ...validation import all_finite, check_plant
 from ..base import (
@@ -152,7 +153,7 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
         self.u_min, self.u_max, self.u_start, self.du_max = act.u_min, act.u_max, act.u_start, \
             act.du_max
         self.lookahead, self.p_resets = cfg.delay, 0
-        rng = np.random.default_rng(seed)
+        rng = generator(seed)
         self.reservoir = Reservoir.random(
             cfg.n_r, [cfg.n_y, cfg.n_u], input_std=[cfg.kappa, cfg.gamma], sigma=cfg.sigma,
             scale=cfg.reservoir_scale, seed=rng, leak=cfg.leak, tau=cfg.tau, bias=cfg.bias)
