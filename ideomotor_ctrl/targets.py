@@ -42,7 +42,10 @@ class Target:
         k = np.atleast_1d(np.asarray(ticks))
         if k.size == 0:  # no tick: the channels of tick 0
             return self(np.zeros(1, dtype=int))[:0]
-        out = np.asarray(self.fn(k), dtype=float)
+        out = _numbers(self.fn(k), f"reference {self!r}")
+        if out.ndim == 0 or len(out) != len(k) or out.ndim > 2:
+            raise ValueError(f"reference {self!r} gave values of shape {out.shape} for "
+                             f"{len(k)} ticks: one value, or one row of values, per tick")
         return out.reshape(len(k), -1)
 
     def __repr__(self) -> str:
@@ -250,7 +253,11 @@ def set_points(times: Sequence[int], values: Sequence[Sequence[float]]) -> Targe
     if not t or any(b <= a for a, b in zip(t, t[1:], strict=False)):
         raise ValueError(f"times={list(times)!r} must be a non-empty strictly increasing "
                          "sequence of ticks")
-    v = check_array("values", np.array(values, dtype=float).reshape(len(t), -1))
+    v = check_array("values", values)
+    if v.ndim == 0 or len(v) != len(t) or v.ndim > 2:
+        raise ValueError(f"values has shape {v.shape}: give one value (or one row of values, "
+                         f"one per channel) for each of the {len(t)} times")
+    v = v.reshape(len(t), -1)
     starts = np.array(t)
 
     def fn(k):
@@ -269,6 +276,19 @@ TASK_REFERENCES = {
 }
 
 
+def _numbers(value, what: str) -> np.ndarray:
+    """``value`` as a float array, or a ``ValueError`` saying what a reference may be."""
+    try:
+        if isinstance(value, str | bytes) or np.asarray(value).dtype.kind in "USVO":
+            raise TypeError
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} = {value!r:.80} is not numbers: give a number, an array of "
+                         "shape (ticks,) or (ticks, channels), a Target of "
+                         "ideomotor_ctrl.targets or a callable of the tick returning "
+                         "numbers of one shape") from None
+
+
 def as_array(reference, steps: int, n_r: int | None = None) -> np.ndarray:
     """The reference for ticks ``0`` to ``steps - 1`` as an array of shape ``(steps, n_r)``.
 
@@ -280,10 +300,11 @@ def as_array(reference, steps: int, n_r: int | None = None) -> np.ndarray:
         out = reference(np.arange(steps))
     elif callable(reference):
         ticks = range(steps) if steps else range(1)  # no tick: the channels of tick 0
-        out = np.array([np.atleast_1d(reference(k)) for k in ticks], dtype=float)
+        out = _numbers([np.atleast_1d(reference(k)) for k in ticks],
+                       "reference (a callable of the tick)")
         out = out.reshape(len(ticks), -1)[:steps]
     else:
-        arr = np.asarray(reference, dtype=float)
+        arr = _numbers(reference, "reference")
         if arr.ndim == 0:
             arr = np.full((steps, 1), float(arr))
         if arr.ndim == 1:

@@ -75,8 +75,18 @@ def test_list_and_run_commands(tmp_path, capsys):
                  str(tmp_path), "-p", "n_r=15"]) == 0
     text = capsys.readouterr().out
     assert "rnn-converging--idrnn--seed0002: finished after 80 ticks" in text
-    assert (tmp_path / "rnn-converging--idrnn--seed0002.png").stat().st_size > 1000
-    assert (tmp_path / "rnn-converging--idrnn--seed0002.npz").exists()
+    stem = "rnn-converging--idrnn--seed0002--"  # and the configuration's hash
+    assert next(tmp_path.glob(f"{stem}*.png")).stat().st_size > 1000
+    assert next(tmp_path.glob(f"{stem}*.npz")).exists()
+    assert main(["run", "rnn-converging", "idrnn", "--steps", "80", "--seed", "2", "--out",
+                 str(tmp_path), "-p", "n_r=15", "--reference", "constant", "-r",
+                 "value=0.5"]) == 0
+    assert len(list(tmp_path.glob(f"{stem}*.npz"))) == 2  # another reference: another file
+    assert main(["run", "rnn-converging", "idrnn", "--out", str(tmp_path), "--reference",
+                 "ramp"]) == 2
+    assert "kind 'ramp' needs ['start', 'stop', 'duration']" in capsys.readouterr().err
+    assert main(["list", "--folder", str(tmp_path / "none")]) == 2
+    assert "is not a folder" in capsys.readouterr().err
     assert main(["run", "rnn-nope", "idrnn", "--out", str(tmp_path)]) == 2
     assert "choose one of" in capsys.readouterr().err
 

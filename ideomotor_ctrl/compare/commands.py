@@ -79,8 +79,8 @@ def _add_list_and_run(subparsers) -> None:
     p = subparsers.add_parser("list", help="list plants, controllers and scenarios",
                               description="The registered plants and controllers, and the "
                                           "scenarios under comparisons/ and embedded ones.")
-    p.add_argument("--folder", type=Path, default=Path("comparisons"),
-                   help="where to look for scenario files (default comparisons/)")
+    p.add_argument("--folder", type=Path, default=None,
+                   help="where to look for scenario files (default comparisons/, where it is)")
     p.set_defaults(func=_list)
 
     p = subparsers.add_parser(
@@ -99,6 +99,9 @@ def _add_list_and_run(subparsers) -> None:
                    help="controller parameter (TOML value), repeatable, e.g. -p delay=20")
     p.add_argument("--plant-param", action="append", default=[], metavar="KEY=VALUE",
                    help="plant parameter (TOML value), repeatable")
+    p.add_argument("-r", "--reference-param", action="append", default=[], metavar="KEY=VALUE",
+                   help="reference parameter (TOML value), repeatable, e.g. --reference "
+                        "constant -r value=0.5 (a scenario's reference keys)")
     p.set_defaults(func=_run)
 
 
@@ -165,8 +168,11 @@ def _list(args: argparse.Namespace) -> int:
     print("controllers:")
     for name in sorted(controllers.names()):
         print(f"  {name:22s} {controllers.describe(name)}")
+    if args.folder is not None and not args.folder.is_dir():
+        raise ValueError(f"--folder={str(args.folder)!r} is not a folder: give one that holds "
+                         "scenario files (.toml)")
     print("scenarios:")
-    for name, path in sorted(available(args.folder).items()):
+    for name, path in sorted(available(args.folder or Path("comparisons")).items()):
         print(f"  {name:22s} {description_of(path)}  [{path}]")
     return 0
 
@@ -214,7 +220,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise ValueError(f"--seed={args.seed} is out of range: allowed integers >= 0")
     kind = args.reference or ("heating-tank" if args.plant == "heating-tank" else "sine")
-    ref = {"kind": kind} | ({"period": 100} if kind == "sine" else {})
+    given = _parse_params(args.reference_param, "--reference-param")
+    ref = {"kind": kind} | ({"period": 100} if kind == "sine" else {}) | given
     v = Validator("command line")
     ref = v.reference(ref, "--reference")
     metrics = v.metrics({}, "metrics", METRICS_DEFAULT)
@@ -228,9 +235,11 @@ def _run(args: argparse.Namespace) -> int:
                   seeds=(args.seed,), plants=(plant,), controllers=(ctrl,))
     task = sc.tasks()[0]
     result = run_task(task)
-    path = save_run(args.out / f"{task['key']}.npz", result)
+    # the configuration's hash in the name: runs of other parameters or references stay apart
+    stem = f"{task['key']}--{task['config_hash'][:8]}"
+    path = save_run(args.out / f"{stem}.npz", result)
     meta = result["meta"]
-    png = args.out / f"{task['key']}.png"
+    png = args.out / f"{stem}.png"
     drawn = build_plant({"name": plant.name, "params": plant.params},
                         seed_streams(args.seed)[0])
     signals = (drawn.output_labels[0], drawn.input_labels[0], drawn.dt)

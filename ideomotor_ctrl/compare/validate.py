@@ -192,6 +192,10 @@ class Validator:
         bad = sorted(set(params) - set(allowed))
         if bad:
             self.fail(f"{where}.{bad[0]}", f"unknown for kind {kind!r}: allowed {allowed}")
+        needed = [n for n, q in inspect.signature(fn).parameters.items()
+                  if q.default is inspect.Parameter.empty and n not in params]
+        if needed:
+            self.fail(where, f"kind {kind!r} needs {needed} (its keys: {allowed})")
         try:
             fn(**params)
         except (TypeError, ValueError) as exc:

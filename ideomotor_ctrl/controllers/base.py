@@ -254,7 +254,10 @@ class StatefulController(IOSystemMixin):
         return Checkpoint(self.state.flat, self.fingerprint())
 
     def set_state(self, flat) -> None:
-        """Resume from :meth:`get_state`'s vector, bit for bit.
+        """Resume from :meth:`get_state`'s vector, bit for bit.  A :class:`Checkpoint` is
+        checked against this controller's configuration and seed; a plain vector (a
+        checkpoint saved with ``np.save``, a state of a python-control response) only for its
+        shape and finiteness: :meth:`save` and :meth:`load` keep the check.
 
         Raises
         ------
