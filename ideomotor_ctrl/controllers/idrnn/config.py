@@ -51,6 +51,8 @@ _REALS = {
     "motor_damping": (0.0, math.inf, False, False, False),
     "trajectory_pole": (0.0, 1.0, False, True, False),
     "future_innovation": (0.0, 1.0, False, False, False),
+    "integral_gain": (0.0, math.inf, False, False, False),
+    "integral_zone": (0.0, math.inf, True, False, False),
 }
 _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
          "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0}
@@ -63,7 +65,7 @@ _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
 EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_perception",
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
                     "motor_from_goal", "future_from_perception", "trajectory_pole",
-                    "future_innovation")
+                    "future_innovation", "integral_gain", "integral_zone")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "innovation",
@@ -227,6 +229,11 @@ class IDRNNConfig:
         paper).  Default ``None``: 0.5 where RLS tracks with a ``delay`` of at most
         :data:`~.defaults.SHORT_HORIZON`, else 0.  Given above 0 without ``delay`` it is
         refused: Algorithm 2 reads ``innovation``.
+    integral_gain, integral_zone : float
+        Integral action (not in the paper): the tick is run on ``r + z`` in place of ``r``,
+        and after warm-up ``z += integral_gain (r - y)`` on each tick whose error is below
+        ``integral_zone`` in every channel (normalised units), so transients never wind it up
+        (:mod:`~ideomotor_ctrl.controllers.idrnn.integral`).  Default 0 (off) and 0.01.
 
     Examples
     --------
@@ -290,6 +297,8 @@ class IDRNNConfig:
     future_from_perception: bool | None = None
     trajectory_pole: float = 0.0
     future_innovation: float | None = None
+    integral_gain: float = 0.0
+    integral_zone: float = 0.01
 
     def __post_init__(self) -> None:
         for name, value in self._given(_INTS):
@@ -430,7 +439,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
     ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
     reward form's fields while tracking, ``motor_damping`` and ``trajectory_pole`` at 0,
-    ``future_from_perception`` and ``future_innovation`` off or without ``delay``.  The
+    ``future_from_perception`` and ``future_innovation`` off or without ``delay``, the
+    integral action off.  The
     parameters a run's key and a checkpoint's fingerprint are made of.
 
     Examples
@@ -459,6 +469,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused.add("future_innovation")
     if not (cfg.future_from_perception and cfg.delay):
         unused.add("future_from_perception")
+    if not (cfg.integral_gain and cfg.learn):
+        unused |= {"integral_gain", "integral_zone"}
     return {k: v for k, v in cfg.as_dict().items() if k not in unused}
 
 

@@ -24,7 +24,7 @@ from ..base import (
     declared_dead_time,
     warn_if_short_of_dead_time,
 )
-from . import steps, variants
+from . import integral, steps, variants
 from .actuation import Actuation, babble_sequence
 from .config import IDRNNConfig, field_names, identifying_params
 from .diagnostics import diagnose
@@ -55,10 +55,12 @@ lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, 
 regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
-motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_innovation
+motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_innovation, \
+integral_gain, integral_zone
         As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
         ``motor_from_goal`` and ``future_from_perception``:
-        :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`).
+        :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`;
+        ``integral_gain`` and ``integral_zone``: :mod:`.integral`).
 
     Examples
     --------
@@ -93,7 +95,8 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
                  motor_damping: float | None = None, motor_from_goal: bool | None = None,
                  future_from_perception: bool | None = None,
                  trajectory_pole: float | None = None,
-                 future_innovation: float | None = None):
+                 future_innovation: float | None = None,
+                 integral_gain: float | None = None, integral_zone: float | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
         if delay and innovation:  # Algorithm 3 reads future_innovation (tick.motor_step)
             raise ValueError(f"innovation={innovation!r} is read by Algorithm 2 only: with "
@@ -174,6 +177,7 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
         self._work = rls.RLSWorkspace(cfg.n_r)
         q = self.controlled.size
         self._controls_all = bool(np.array_equal(self.controlled, np.arange(cfg.n_y)))
+        self._integral = bool(cfg.integral_gain and cfg.learn)  # module .integral
         self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q, cfg.dead_time)
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
         self._future = variants.FutureBuffers(cfg) if "history_p" in self.state.layout else None
@@ -278,6 +282,8 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
         True
         """
         y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
+        if self._integral:
+            r = integral.shifted(r, self.state.integral)
         try:
             return plan(self, y, r).u.copy()
         except rls.NumericalFault as exc:
@@ -303,8 +309,9 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
         if not all_finite(y, r):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
+        shown = integral.shifted(r, s.integral) if self._integral else r
         try:
-            planned = plan(self, y, r, tick)
+            planned = plan(self, y, shown, tick)
             motor, mus = planned.motor, planned.mus
             if motor.status is MotorStatus.RESET:
                 self._reset_p("P_a")
@@ -345,7 +352,10 @@ motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_
             s.pipeline[-1] = s.v_a
         s.v_a[...] = planned.u  # line 16 [19]
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9
-            s.v_g[...] = r
+            s.v_g[...] = shown
+        if self._integral and tick >= self.warmup:
+            integral.integrate(s.integral, r, y if self._controls_all else y[self.controlled],
+                               gain=self.integral_gain, zone=self.integral_zone)
         if self.actuation.widening and tick >= self.warmup:
             self.actuation.widen(s.v_a, s.u_low, s.u_high, s.u_held)
         if self.learn:
