@@ -149,8 +149,9 @@ def discretize(sys, dt: float, *, method: str = "rk4", substeps: int = 1,
 
     Parameters
     ----------
-    sys : control.NonlinearIOSystem or StateSpace
-        Continuous-time.
+    sys : control.NonlinearIOSystem, StateSpace or TransferFunction
+        Continuous-time (a transfer function is converted to state space).  Its ``params``
+        are the sampled system's, and a run's ``params`` reach its functions.
     dt : float
         Sampling time (> 0).
     method : {"rk4", "euler"}
@@ -175,6 +176,13 @@ def discretize(sys, dt: float, *, method: str = "rk4", substeps: int = 1,
     """
     import control
 
+    if not is_iosystem(sys):
+        raise TypeError(f"sys={sys!r} ({type(sys).__name__}) is not a python-control system: "
+                        "give a continuous-time control.NonlinearIOSystem, StateSpace or "
+                        "TransferFunction")
+    if isinstance(sys, control.TransferFunction):
+        sys = control.ss(sys)
+    _check_name(name)
     dt = check_real("dt", dt, low=0.0, low_open=True)
     check_choice("method", method, METHODS)
     substeps = check_int("substeps", substeps, low=1)
@@ -183,28 +191,73 @@ def discretize(sys, dt: float, *, method: str = "rk4", substeps: int = 1,
                          "continuous-time system (dt=0)")
     h = dt / substeps
 
-    def f(t, x, u):
-        return np.asarray(sys.dynamics(t, x, u), dtype=float).reshape(-1)
+    # a linear system has no params (python-control warns when given some)
+    linear = isinstance(sys, control.StateSpace)
 
     def update(t, x, u, params):
+        # ``params``: the sampled system's (a copy of ``sys.params``) updated by the run's
+        extra = () if linear else (params,)
+
+        def f(s, x):
+            return np.asarray(sys.dynamics(s, x, u, *extra), dtype=float).reshape(-1)
+
         x = np.asarray(x, dtype=float)
         for i in range(substeps):
             s = t + i * h
             if method == "euler":
-                x = x + h * f(s, x, u)
+                x = x + h * f(s, x)
             else:
-                k1 = f(s, x, u)
-                k2 = f(s + 0.5 * h, x + 0.5 * h * k1, u)
-                k3 = f(s + 0.5 * h, x + 0.5 * h * k2, u)
-                k4 = f(s + h, x + h * k3, u)
+                k1 = f(s, x)
+                k2 = f(s + 0.5 * h, x + 0.5 * h * k1)
+                k3 = f(s + 0.5 * h, x + 0.5 * h * k2)
+                k4 = f(s + h, x + h * k3)
                 x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         return x
 
     def output(t, x, u, params):
-        return np.asarray(sys.output(t, x, u), dtype=float).reshape(-1)
+        return np.asarray(sys.output(t, x, u, *(() if linear else (params,))),
+                          dtype=float).reshape(-1)
 
     return control.nlsys(update, output, inputs=sys.input_labels, outputs=sys.output_labels,
-                         states=sys.state_labels, dt=dt, name=name or f"{sys.name}$sampled")
+                         states=sys.state_labels, dt=dt, name=name or f"{sys.name}$sampled",
+                         params={} if linear else dict(sys.params))
+
+
+def _check_name(name) -> None:
+    if name is not None and not isinstance(name, str):
+        raise TypeError(f"name={name!r} must be a string (the system's name) or None, not "
+                        f"{type(name).__name__}")
+
+
+def check_timebase(name: str, dt) -> float | bool:
+    """Return ``dt`` if it is a discrete timebase: ``True`` (unspecified sampling time) or a
+    finite sampling time above 0; ``0`` (continuous time), ``None``, NaN and the rest are a
+    ``ValueError`` naming ``name``.
+
+    Examples
+    --------
+    >>> check_timebase("dt", True), check_timebase("dt", 0.1)
+    (True, 0.1)
+    >>> check_timebase("dt", 0)
+    Traceback (most recent call last):
+    ...
+    ValueError: dt=0 is not a discrete timebase: allowed True (unspecified sampling time) or \
+a finite sampling time > 0
+    """
+    if dt is True:
+        return True
+    ok = not isinstance(dt, bool | str | bytes) and dt is not None
+    if ok:
+        try:
+            v = float(dt)
+        except (TypeError, ValueError):
+            ok = False
+        else:
+            ok = np.isfinite(v) and v > 0
+    if not ok:
+        raise ValueError(f"{name}={dt!r} is not a discrete timebase: allowed True (unspecified "
+                         "sampling time) or a finite sampling time > 0")
+    return dt
 
 
 def pid_transfer_function(kp: float, ki: float, kd: float, tf: float, dt: float,

@@ -117,6 +117,19 @@ def rk4(rate, x, u, step: float, substeps: int, clip=None):
     return x
 
 
+def _limit(name: str, value, n_u: int, default: float) -> np.ndarray:
+    """An input limit as ``n_u`` floats: none (``default``), one for all inputs, or one each."""
+    if value is None:
+        return np.full(n_u, default)
+    arr = check_array(name, value, allow_inf=True)
+    if arr.shape in ((), (1,)):
+        return np.full(n_u, arr.reshape(-1)[0])
+    if arr.shape != (n_u,):
+        raise ValueError(f"{name} has shape {arr.shape}: the plant has {n_u} inputs; give one "
+                         f"limit for all or one per input (shape ({n_u},))")
+    return arr
+
+
 class Plant:
     """A discrete-time plant without direct feedthrough.
 
@@ -168,14 +181,15 @@ class Plant:
         input_labels: list[str] | None = None,
         output_labels: list[str] | None = None,
     ) -> None:
+        if not isinstance(name, str):
+            raise TypeError(f"name={name!r} must be a string (the plant's name), not "
+                            f"{type(name).__name__}")
         self.name = name
         self.dt = dt
         self.x0 = check_array("x0", np.atleast_1d(x0))
         n_x = self.x0.size
-        lo = np.full(n_u, -np.inf) if u_min is None else np.broadcast_to(u_min, (n_u,))
-        hi = np.full(n_u, np.inf) if u_max is None else np.broadcast_to(u_max, (n_u,))
-        self.u_min = check_array("u_min", lo, (n_u,), allow_inf=True)
-        self.u_max = check_array("u_max", hi, (n_u,), allow_inf=True)
+        self.u_min = _limit("u_min", u_min, n_u, -np.inf)
+        self.u_max = _limit("u_max", u_max, n_u, np.inf)
         if np.any(self.u_min > self.u_max):
             raise ValueError(f"u_min={self.u_min} exceeds u_max={self.u_max}: need u_min <= u_max")
         self.u_min.flags.writeable = self.u_max.flags.writeable = False  # _limited stays true
