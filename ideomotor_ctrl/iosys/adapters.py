@@ -20,14 +20,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..protocols import check_form, explicit_state, signal_counts
+from ..validation import check_bool
+from .systems import _check_name, check_timebase
 
 if TYPE_CHECKING:
     import control
-
-
-def _check_name(name) -> None:
-    if name is not None and not isinstance(name, str):
-        raise TypeError(f"name={name!r} must be a string (the system's name) or None")
 
 
 def _labels(given, default: list[str], what: str, sysname: str) -> list[str]:
@@ -35,7 +32,13 @@ def _labels(given, default: list[str], what: str, sysname: str) -> list[str]:
         return default
     if isinstance(given, str):
         given = [given]
+    if not hasattr(given, "__iter__") or any(not isinstance(g, str) for g in given):
+        raise TypeError(f"{what}={given!r} of system {sysname!r} must be a list of signal "
+                        "names (strings)")
     given = list(given)
+    if len(set(given)) != len(given):
+        raise ValueError(f"{what}={given} of system {sysname!r} repeats a name: each signal "
+                         "needs a name of its own")
     if len(given) != len(default):
         raise ValueError(f"{what} of system {sysname!r}: {len(given)} names given "
                          f"({given}), the controller has {len(default)} ({default})")
@@ -74,7 +77,8 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     name : str, optional
         System name (default: the class name, lower case).
     dt : True or float
-        Sampling time (``True``: unspecified, python-control's discrete default); in
+        Sampling time, finite and above 0 (``True``: unspecified, python-control's discrete
+        default; ``0``, continuous time, is refused: the update is a tick, never a rate); in
         :func:`~ideomotor_ctrl.iosys.closed_loop` the plant's.
     inputs, outputs : list of str, optional
         Signal names replacing ``y[i]``, ``r[j]`` and ``u[i]`` (same counts).
@@ -125,6 +129,15 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     import control
 
     check_form(form)
+    _check_name(name)
+    dt = check_timebase("dt", dt)
+    exact = check_bool("exact", exact)
+    if params is not None and not isinstance(params, dict):
+        raise TypeError(f"params={params!r} must be a dict of parameter values or None, not "
+                        f"{type(params).__name__}")
+    n_y, n_ref, n_u = signal_counts(ctrl)
+    if scaling is not None:
+        _check_scaling(scaling, n_y, n_u)
     if form == "frozen":
         if not hasattr(ctrl, "frozen"):
             raise ValueError(f"controller {type(ctrl).__name__} has no frozen() form: use "
@@ -133,8 +146,6 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     else:
         scratch = copy.deepcopy(ctrl)
     state = explicit_state(scratch)
-    n_y, n_ref, n_u = signal_counts(ctrl)
-    _check_name(name)
     sysname = name or type(ctrl).__name__.lower()
     in_labels = _labels(inputs, [f"y[{i}]" for i in range(n_y)] +
                         [f"r[{j}]" for j in range(n_ref)], "inputs", sysname)
@@ -184,6 +195,22 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     sys.preview = int(getattr(ctrl, "preview", 0) or 0)
     sys._expect_measurement = expect if exact else None  # closed_loop's measurement path
     return sys
+
+
+def _check_scaling(scaling, n_y: int, n_u: int) -> None:
+    """A scaling is ``None`` or a :class:`~ideomotor_ctrl.plants.Scaling` (any object with its
+    four arrays) whose entries are one per signal, or one for all."""
+    sizes = {"y_offset": n_y, "y_scale": n_y, "u_offset": n_u, "u_scale": n_u}
+    missing = [a for a in sizes if not hasattr(scaling, a)]
+    if missing:
+        raise TypeError(f"scaling={scaling!r} ({type(scaling).__name__}) is not a scaling: "
+                        "allowed None or an ideomotor_ctrl.plants.Scaling (a plant's "
+                        f"plant.scaling; it has no {missing[0]!r})")
+    for attr, n in sizes.items():
+        size = np.asarray(getattr(scaling, attr)).size
+        if size not in (1, n):
+            raise ValueError(f"scaling.{attr} has {size} entries: the controller has {n} "
+                             f"{'measurements' if attr[0] == 'y' else 'actions'}")
 
 
 class _StepMemo:

@@ -45,9 +45,9 @@ import numpy as np
 
 from ..protocols import signal_counts
 from ..targets import as_array
-from ..validation import check_int, check_real
+from ..validation import check_array, check_int
 from .adapters import controller_iosystem
-from .systems import is_iosystem, plant_system
+from .systems import _check_name, check_timebase, is_iosystem, plant_system
 
 PLANT_MEMBERS = ("name", "dt", "n_y", "n_u", "x0", "u_min", "u_max", "scaling", "to_iosystem")
 """What :func:`closed_loop` reads of a plant that is not a python-control system."""
@@ -81,6 +81,16 @@ def _as_plant(plant):
     return plant
 
 
+def _check_block_timebase(sys, label: str, dt) -> None:
+    """A block's timebase must be discrete and, where both are given, the plant's."""
+    if sys.dt is None or (sys.dt is not True and sys.dt == 0):
+        raise ValueError(f"{label} is continuous-time (dt={sys.dt}): discretise it with "
+                         "control.sample_system(sys, Ts) (linear) or "
+                         "ideomotor_ctrl.plants.discretize(sys, Ts) (nonlinear)")
+    if dt is not True and sys.dt is not True and not np.isclose(sys.dt, dt):
+        raise ValueError(f"{label} has sampling time dt={sys.dt}: the plant's is dt={dt}")
+
+
 def _as_block(sys, role: str, n_in: int | None, n_out: int, dt):
     """Check a block's signal counts and timebase against the loop; a renamed copy."""
     import control
@@ -96,12 +106,7 @@ def _as_block(sys, role: str, n_in: int | None, n_out: int, dt):
     if sys.noutputs != n_out:
         raise ValueError(f"{label} has {sys.noutputs} outputs {sys.output_labels}: "
                          f"the loop needs {n_out}")
-    if sys.dt is None or (sys.dt is not True and sys.dt == 0):
-        raise ValueError(f"{label} is continuous-time (dt={sys.dt}): discretise it with "
-                         "control.sample_system(sys, Ts) (linear) or "
-                         "ideomotor_ctrl.plants.discretize(sys, Ts) (nonlinear)")
-    if dt is not True and sys.dt is not True and not np.isclose(sys.dt, dt):
-        raise ValueError(f"{label} has sampling time dt={sys.dt}: the plant's is dt={dt}")
+    _check_block_timebase(sys, label, dt)
     block = sys.copy(name=role, use_prefix_suffix=False)
     block.x0 = np.array(getattr(sys, "x0", np.zeros(sys.nstates)), dtype=float)
     return block
@@ -148,9 +153,11 @@ def saturation(u_min, u_max, *, name: str = "limits", dt=True):
     """
     import control
 
-    lo = np.atleast_1d(np.asarray(u_min, dtype=float))
-    hi = np.atleast_1d(np.asarray(u_max, dtype=float))
-    if lo.shape != hi.shape or np.any(lo > hi):
+    _check_name(name)
+    dt = check_timebase("dt", dt)
+    lo = np.atleast_1d(check_array("u_min", u_min, allow_inf=True))
+    hi = np.atleast_1d(check_array("u_max", u_max, allow_inf=True))
+    if lo.ndim != 1 or lo.shape != hi.shape or np.any(lo > hi):
         raise ValueError(f"u_min={lo} and u_max={hi} must have the same size, u_min <= u_max")
     n = lo.size
     sys = control.nlsys(None, lambda t, x, u, params: np.minimum(np.maximum(u, lo), hi),
@@ -176,9 +183,11 @@ def step_signal(amplitude, at: int, *, name: str = "step", dt=True):
     """
     import control
 
-    amp = np.atleast_1d(np.asarray(amplitude, dtype=float))
-    for a in amp:
-        check_real("amplitude", a)
+    _check_name(name)
+    dt = check_timebase("dt", dt)
+    amp = np.atleast_1d(check_array("amplitude", amplitude))
+    if amp.ndim != 1:
+        raise ValueError(f"amplitude has shape {amp.shape}: give a number or a vector")
     at = check_int("at", at, low=0)
     sys = control.nlsys(lambda t, x, u, params: x + 1.0,
                         lambda t, x, u, params: amp * float(x[0] >= at),
@@ -239,8 +248,12 @@ def closed_loop(plant, controller, *, sensor=None, actuator=None, disturbance=No
     Raises
     ------
     ValueError
-        Signal counts that do not match (naming the system and signal), a continuous-time or
-        feedthrough plant or block, sampling times that differ.
+        Signal counts that do not match (naming the system and signal), a continuous-time
+        plant or block, a plant with feedthrough, sampling times that differ, a non-finite
+        ``x0``.  Blocks (sensor, actuator, disturbance) may have feedthrough: a static
+        identity sensor gives the loop of no sensor.
+    TypeError
+        A ``name`` that is not a string.
 
     Examples
     --------
@@ -251,15 +264,17 @@ def closed_loop(plant, controller, *, sensor=None, actuator=None, disturbance=No
     """
     import control
 
+    _check_name(name)
     given, plant = plant, _as_plant(plant)
     dt, n_y, n_u = plant.dt, plant.n_y, plant.n_u
     psys = plant.to_iosystem(name="plant")
     if x0 is not None:
-        psys.x0 = np.array(x0, dtype=float)
-        if psys.x0.shape != plant.x0.shape:
+        psys.x0 = check_array("x0", x0)
+        if psys.x0.shape != np.shape(plant.x0):
             raise ValueError(f"x0 has shape {psys.x0.shape}: plant {plant.name!r} has "
-                             f"{plant.x0.shape}")
+                             f"{np.shape(plant.x0)}")
     if is_iosystem(controller):
+        _check_block_timebase(controller, f"controller {controller.name!r}", dt)
         csys = controller.copy(name="controller", use_prefix_suffix=False)
         csys.x0 = np.array(getattr(controller, "x0", np.zeros(controller.nstates)), float)
         csys.preview = int(getattr(controller, "preview", 0))
@@ -364,8 +379,9 @@ def reference_input(loop_or_controller, reference, steps: int, *, dt=None):
         As for :func:`~ideomotor_ctrl.simulate.simulate` (physical units).
     steps : int
         Ticks.
-    dt : float, optional
-        Sampling time for the time vector (default the loop's, 1 for ``dt=True``).
+    dt : True or float, optional
+        Sampling time for the time vector, finite and above 0 (default the loop's; ``True``
+        counts ticks, 1 apart).
 
     Returns
     -------
@@ -389,5 +405,7 @@ def reference_input(loop_or_controller, reference, steps: int, *, dt=None):
                          f"are {wanted}, one channel each")
     if dt is None:
         dt = getattr(loop_or_controller, "dt", True)
-    step = 1.0 if dt is True or dt is None else float(dt)
+        dt = True if dt is None else dt
+    dt = check_timebase("dt", dt)
+    step = 1.0 if dt is True else float(dt)
     return np.arange(steps) * step, R.T.copy()
