@@ -47,6 +47,7 @@ from .compare.executors import EXECUTORS, execute
 from .compare.scenario import METRICS_DEFAULT, ControllerSpec, PlantSpec, Scenario
 from .compare.store import ResultStore
 from .controllers.base import declared_dead_time
+from .validation import check_int, check_real
 
 TUNING_SEEDS = range(1000, 1100)
 TEST_SEEDS = range(0, 100)
@@ -63,11 +64,26 @@ REFERENCE = {"kind": "sine", "period": 100}
 
 
 # --- search spaces --------------------------------------------------------------------------
+def _check_bounds(kind: str, low, high) -> None:
+    for name, v in (("low", low), ("high", high)):
+        try:
+            check_real(name, v)
+        except ValueError as exc:
+            raise ValueError(f"{kind}({low!r}, {high!r}): {exc}") from None
+
+
 @dataclass(frozen=True)
 class Choice:
-    """One of ``values``, uniformly."""
+    """One of ``values`` (a non-empty list or tuple), uniformly."""
 
     values: Sequence
+
+    def __post_init__(self):
+        if isinstance(self.values, str | bytes) or not isinstance(self.values, list | tuple):
+            raise TypeError(f"Choice({self.values!r}): give the values as a list or tuple, "
+                            f"not {type(self.values).__name__}")
+        if not self.values:
+            raise ValueError("Choice([]): give at least one value")
 
     def draw(self, rng: np.random.Generator):
         return self.values[int(rng.integers(len(self.values)))]
@@ -81,6 +97,7 @@ class LogUniform:
     high: float
 
     def __post_init__(self):
+        _check_bounds("LogUniform", self.low, self.high)
         if not 0 < self.low < self.high:
             raise ValueError(f"LogUniform({self.low}, {self.high}): need 0 < low < high")
 
@@ -96,8 +113,11 @@ class Uniform:
     high: float
 
     def __post_init__(self):
+        _check_bounds("Uniform", self.low, self.high)
         if not self.low < self.high:
             raise ValueError(f"Uniform({self.low}, {self.high}): need low < high")
+        if not math.isfinite(self.high - self.low):
+            raise ValueError(f"Uniform({self.low}, {self.high}): high - low overflows")
 
     def draw(self, rng: np.random.Generator) -> float:
         return float(rng.uniform(self.low, self.high))
@@ -114,6 +134,31 @@ DEFAULT_SPACE = {
     "warmup": Choice([250, 500, 1000]),
     "pr_init_std": Choice([0.3, 1.0, 3.0]),
 }
+
+
+def check_space(space) -> dict:
+    """Return ``space`` if it is a dict of parameter names to :class:`Choice`,
+    :class:`LogUniform` or :class:`Uniform` (anything with ``draw(rng)``); a ``TypeError``
+    naming the entry otherwise.
+
+    Examples
+    --------
+    >>> check_space({"sigma": [0.9, 1.0]})
+    Traceback (most recent call last):
+    ...
+    TypeError: space['sigma']=[0.9, 1.0] is not a search space: give Choice([...]), \
+LogUniform(low, high) or Uniform(low, high)
+    """
+    if not isinstance(space, dict):
+        raise TypeError(f"space={space!r} must be a dict of parameter name -> Choice, "
+                        f"LogUniform or Uniform, not {type(space).__name__}")
+    for name, dist in space.items():
+        if not isinstance(name, str):
+            raise TypeError(f"space key {name!r} must be a parameter name (a string)")
+        if not callable(getattr(dist, "draw", None)):
+            raise TypeError(f"space[{name!r}]={dist!r} is not a search space: give "
+                            "Choice([...]), LogUniform(low, high) or Uniform(low, high)")
+    return space
 
 
 def sample(space: dict, rng: np.random.Generator) -> dict:
@@ -150,6 +195,10 @@ def plant_for(plant: str, steps: int | None = None, delay: int | None = None) ->
     >>> plant_for("rnn-delayed").params, plant_for("rnn-delayed", delay=55).params
     ({'dead_time': 50}, {'delay': 55})
     """
+    if steps is not None:
+        steps = check_int("steps", steps, low=1)
+    if delay is not None:
+        delay = check_int("delay", delay, low=0)
     if plant in PAPER_SETTINGS:
         n, params = PAPER_SETTINGS[plant]
     elif plant in plant_registry.names():
@@ -171,11 +220,12 @@ def label_of(params: dict) -> str:
 
 
 def check_params(params: dict) -> None:
-    """Raise ``ValueError`` naming the parameters the IDRNN does not accept."""
+    """Raise ``ValueError`` naming the parameter the IDRNN does not accept (an unknown name or
+    a value of the wrong kind), from the IDRNN's own checks."""
     try:
         controllers.make("idrnn", seed=0, **params)
     except TypeError as exc:
-        raise ValueError(f"unknown IDRNN parameters in {sorted(params)}: {exc}") from None
+        raise ValueError(f"IDRNN parameters {params} refused: {exc}") from None
 
 
 def trial_scenario(plants: Sequence[TuningPlant], params: dict, seeds: Sequence[int]) -> Scenario:
@@ -282,11 +332,18 @@ def tune(plants: Sequence[TuningPlant], *, space: dict | None = None, trials: in
     >>> len(res), res[0].seeds
     (2, 1)
     """
-    space = DEFAULT_SPACE if space is None else space
+    space = check_space(DEFAULT_SPACE if space is None else space)
+    if base is not None and not isinstance(base, dict):
+        raise TypeError(f"base={base!r} must be a dict of IDRNN parameters or None, not "
+                        f"{type(base).__name__}")
     base = {} if base is None else dict(base)
-    if trials < 0 or reduction < 2:
-        raise ValueError(f"trials={trials} must be >= 0 and reduction={reduction} >= 2")
-    seeds = list(seeds)
+    if isinstance(plants, str | TuningPlant) or not plants or any(
+            not isinstance(p, TuningPlant) for p in plants):
+        raise TypeError(f"plants={plants!r} must be a non-empty list of TuningPlant "
+                        "(plant_for(name) makes one of a registered plant name)")
+    trials = check_int("trials", trials, low=0)
+    reduction = check_int("reduction", reduction, low=2)
+    seeds = [check_int("seed", s, low=0) for s in seeds]
     if not seeds:
         raise ValueError("tune needs at least one tuning seed")
     rng = np.random.default_rng(rng)
@@ -326,8 +383,13 @@ def parse_seeds(text: str) -> list[int]:
     try:
         for part in text.split(","):
             lo, _, hi = part.partition("-")
+            if hi and int(hi) < int(lo):
+                raise ValueError(f"--seeds={text!r}: the range {part!r} is empty (give "
+                                 "low-high, low <= high)")
             out += list(range(int(lo), int(hi) + 1)) if hi else [int(lo)]
-    except ValueError:
+    except ValueError as exc:
+        if "is empty" in str(exc):
+            raise
         out = []
     if not out or min(out) < 0:
         raise ValueError(f"--seeds={text!r}: give non-negative seeds like 1000-1049 or 1,2,5")
@@ -361,15 +423,37 @@ def add_command(subparsers) -> None:
     p.set_defaults(func=_run)
 
 
+def _json_object(option: str, text: str, example: str) -> dict:
+    """The JSON object given to ``option``, or a ``ValueError`` naming it and the form."""
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{option}={text!r} is not JSON ({exc}): give an object like "
+                         f"{example}") from None
+    if not isinstance(value, dict):
+        raise ValueError(f"{option}={text!r} is not a JSON object: give one like {example}")
+    return value
+
+
 def _run(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise ValueError(f"--jobs={args.jobs} must be >= 1")
+    for option, low in (("trials", 0), ("rng", 0), ("steps", 1), ("delay", 0)):
+        if getattr(args, option) is not None:
+            check_int(f"--{option}", getattr(args, option), low=low)
     seeds = parse_seeds(args.seeds)
     plants = [plant_for(p, args.steps, args.delay) for p in args.plants]
-    space = None if args.space is None else {
-        k: Choice(list(v)) for k, v in json.loads(args.space).items()}
+    space = None
+    if args.space is not None:
+        space = _json_object("--space", args.space, '{"sigma": [0.9, 1.0]}')
+        for k, v in space.items():
+            if not isinstance(v, list) or not v:
+                raise ValueError(f"--space: {k}={json.dumps(v)} must be a non-empty list of "
+                                 f"values (the choices), like {{\"{k}\": [0.9, 1.0]}}")
+        space = {k: Choice(v) for k, v in space.items()}
+    base = _json_object("--base", args.base, '{"warmup": 500}')
     executor = args.executor or ("serial" if args.jobs == 1 else "process")
-    res = tune(plants, space=space, trials=args.trials, seeds=seeds, base=json.loads(args.base),
+    res = tune(plants, space=space, trials=args.trials, seeds=seeds, base=base,
                executor=executor, jobs=args.jobs, store=ResultStore(args.store), rng=args.rng,
                progress=print)
     print("\n| score | seeds | " + " | ".join(f"{p.name} median / <0.01" for p in plants)

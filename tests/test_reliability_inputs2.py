@@ -1,11 +1,14 @@
 """Bad input refused by name (probe42): each test gives the probe's input and checks the
 message names the parameter and what is allowed, and that a good input still works."""
 
+import re
+
 import numpy as np
 import pytest
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl import iosys
+from ideomotor_ctrl import iosys, tuning
+from ideomotor_ctrl.cli import main as cli_main
 
 control = pytest.importorskip("control")
 
@@ -158,3 +161,84 @@ def test_saturation_and_step_signal_refuse_bad_values():
     with pytest.raises(ValueError, match=r"amplitude has non-finite entries"):
         iosys.step_signal([np.inf], 3)
     assert iosys.saturation([-np.inf], [1.0]).output(0, [], [5.0]).tolist() == [1.0]
+
+
+# --- tuning -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("make, error, message", [
+    (lambda: tuning.Uniform("a", "b"), ValueError, r"Uniform\('a', 'b'\): low='a' is not a real"),
+    (lambda: tuning.Uniform(0, np.inf), ValueError, r"Uniform\(0, inf\): high=inf is not a "
+                                                     r"finite real"),
+    (lambda: tuning.Uniform(-1e308, 1e308), ValueError, r"high - low overflows"),
+    (lambda: tuning.LogUniform(1e-3, np.inf), ValueError, r"LogUniform\(0.001, inf\)"),
+    (lambda: tuning.Choice([]), ValueError, r"Choice\(\[\]\): give at least one value"),
+    (lambda: tuning.Choice(5), TypeError, r"Choice\(5\): give the values as a list or tuple"),
+    (lambda: tuning.Choice("abc"), TypeError, r"Choice\('abc'\): give the values as a list"),
+])
+def test_search_spaces_are_checked_at_construction(make, error, message):
+    with pytest.raises(error, match=message):
+        make()
+
+
+def test_search_spaces_draw_inside_their_bounds():
+    rng = np.random.default_rng(0)
+    assert 1e-3 <= tuning.LogUniform(1e-3, 1e-1).draw(rng) <= 1e-1
+    assert tuning.Choice(("x",)).draw(rng) == "x"
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    ({"space": {"sigma": [0.9, 1.0]}}, TypeError, r"space\['sigma'\]=\[0.9, 1.0\] is not a "
+                                                  r"search space: give Choice"),
+    ({"space": {"sigma": 0.9}}, TypeError, r"space\['sigma'\]=0.9 is not a search space"),
+    ({"space": [1, 2]}, TypeError, r"space=\[1, 2\] must be a dict"),
+    ({"base": [1]}, TypeError, r"base=\[1\] must be a dict"),
+    ({"seeds": [1.5]}, ValueError, r"seed=1.5 is not an integer"),
+    ({"trials": -1}, ValueError, r"trials=-1 is out of range"),
+    ({"reduction": 1}, ValueError, r"reduction=1 is out of range"),
+])
+def test_tune_arguments_are_checked_before_any_run(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        tuning.tune([tuning.plant_for("rnn-converging", steps=10)], **kwargs)
+
+
+@pytest.mark.parametrize("plants", [["rnn-converging"], [], "rnn-converging"])
+def test_tune_wants_tuning_plants(plants):
+    with pytest.raises(TypeError, match=r"plants=.* must be a non-empty list of TuningPlant"):
+        tuning.tune(plants)
+
+
+def test_plant_for_and_parse_seeds_refuse_nonsense():
+    with pytest.raises(ValueError, match=r"steps=-1 is out of range"):
+        tuning.plant_for("rnn-converging", steps=-1)
+    with pytest.raises(ValueError, match=r"delay=nan is not an integer"):
+        tuning.plant_for("rnn-converging", delay=float("nan"))
+    with pytest.raises(ValueError, match=r"the range '3-1' is empty"):
+        tuning.parse_seeds("3-1,5")
+    assert tuning.parse_seeds("1-3,5") == [1, 2, 3, 5]
+
+
+def test_check_params_names_a_bad_value_as_such():
+    with pytest.raises(ValueError, match=r"refused: sigma='abc' must be a real number"):
+        tuning.check_params({"sigma": "abc"})
+    with pytest.raises(ValueError, match=r"unexpected keyword argument 'sigmaa'"):
+        tuning.check_params({"sigmaa": 1.0})
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--space", "[1,2]"], r"--space='\[1,2\]' is not a JSON object"),
+    (["--space", '{"sigma": []}'], r"--space: sigma=\[\] must be a non-empty list of values"),
+    (["--space", '{"sigma": 5}'], r"--space: sigma=5 must be a non-empty list"),
+    (["--space", '{"sigma": "abc"}'], r"--space: sigma=\"abc\" must be a non-empty list"),
+    (["--space", "notjson"], r"--space='notjson' is not JSON \(Expecting value"),
+    (["--base", "[1]"], r"--base='\[1\]' is not a JSON object"),
+    (["--base", "null"], r"--base='null' is not a JSON object"),
+    (["--rng", "-1"], r"--rng=-1 is out of range"),
+    (["--steps", "0"], r"--steps=0 is out of range"),
+    (["--trials", "-1"], r"--trials=-1 is out of range"),
+])
+def test_the_tune_command_names_the_option(tmp_path, capsys, extra, message):
+    argv = ["tune", "rnn-converging", "--store", str(tmp_path), "--seeds", "1000", *extra]
+    assert cli_main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert re.search(message, err), err
