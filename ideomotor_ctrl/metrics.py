@@ -19,7 +19,25 @@ from __future__ import annotations
 
 import numpy as np
 
-from .validation import check_int
+from .validation import check_int, check_real
+
+
+def _check_dt(dt) -> None:
+    check_real("dt", dt, low=0.0, low_open=True)
+
+
+def _check_band(low, high) -> None:
+    check_real("low", low, allow_inf=True)
+    check_real("high", high, allow_inf=True)
+    if not low <= high:
+        raise ValueError(f"low={low} and high={high}: need low <= high")
+
+
+def _rows(name: str, x) -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    if x.ndim == 0 or len(x) == 0:
+        raise ValueError(f"{name} has no ticks (shape {x.shape}): give at least one")
+    return x
 
 
 def _err(y, r, delay: int = 0) -> np.ndarray:
@@ -57,6 +75,7 @@ def sliding_l1(y, r, *, window: int = 900, delay: int = 0) -> np.ndarray:
     ``i + window - 1 + delay``).  The paper says "L1 distance"; we report the mean so that
     the index is in the units of ``y``.
     """
+    check_int("window", window, low=1)
     e = np.abs(_err(y, r, delay))
     e = e.reshape(len(e), -1).mean(axis=1)
     if len(e) < window:
@@ -77,6 +96,7 @@ def worst_window(y, r, *, window: int = 100, start: int = 0, delay: int = 0) -> 
     >>> worst_window(e, np.zeros(12), window=4, start=2), worst_window(e, 0 * e, window=4, start=8)
     (1.5, 0.0)
     """
+    check_int("start", start, low=0)
     idx = sliding_l1(y, r, window=window, delay=delay)[start:]
     if idx.size == 0:
         raise ValueError(f"worst_window: no window of {window} ticks begins at start={start} "
@@ -93,6 +113,8 @@ def count_bursts(errors, worst, *, threshold: float, factor: float = 10.0) -> tu
     >>> count_bursts([0.001, 0.002, 0.5], [0.5, 0.02, 0.9], threshold=0.01)
     (1, 2)
     """
+    check_real("threshold", threshold, low=0.0, low_open=True)
+    check_real("factor", factor, low=0.0, low_open=True)
     ended = np.asarray(errors, dtype=float) < threshold
     burst = ended & (np.asarray(worst, dtype=float) > factor * threshold)
     return int(burst.sum()), int(ended.sum())
@@ -100,17 +122,20 @@ def count_bursts(errors, worst, *, threshold: float, factor: float = 10.0) -> tu
 
 def iae(y, r, *, dt: float = 1.0) -> float:
     """Integral of the absolute error, ``dt * sum |r - y|``."""
+    _check_dt(dt)
     return float(dt * np.abs(_err(y, r)).sum())
 
 
 def ise(y, r, *, dt: float = 1.0) -> float:
     """Integral of the squared error, ``dt * sum (r - y)^2``."""
+    _check_dt(dt)
     return float(dt * np.square(_err(y, r)).sum())
 
 
 def control_effort(u) -> dict[str, float]:
     """Mean square action and mean absolute action change (total variation per tick)."""
-    u = np.asarray(u, dtype=float).reshape(len(u), -1)
+    u = _rows("u", u)
+    u = u.reshape(len(u), -1)
     du = np.abs(np.diff(u, axis=0)).sum(axis=1) if len(u) > 1 else np.zeros(1)
     return {"mean_square": float(np.mean(u * u)), "mean_abs_change": float(du.mean())}
 
@@ -118,6 +143,7 @@ def control_effort(u) -> dict[str, float]:
 def time_to_converge(y, r, *, tol: float, window: int = 100, delay: int = 0) -> int | None:
     """First tick from which the ``window``-tick mean absolute error stays below ``tol`` to the
     end of the run (``None`` if it never does)."""
+    check_real("tol", tol, low=0.0)
     idx = sliding_l1(y, r, window=window, delay=delay)
     if idx.size == 0 or idx[-1] >= tol:
         return None
@@ -143,6 +169,9 @@ def running_away(y, r, *, window: int = 250, windows: int = 4, factor: float = 1
     >>> running_away(0.5 * k, np.sin(k)), running_away(np.sin(k), np.sin(k))
     (True, False)
     """
+    check_int("window", window, low=1)
+    check_int("windows", windows, low=1)
+    check_real("factor", factor, low=0.0)
     y = np.abs(np.asarray(y, dtype=float)).reshape(len(y), -1).max(axis=1)
     if len(y) < window * windows:
         return False
@@ -193,6 +222,8 @@ def iae_after(y, r, *, start: int = 0, dt: float = 1.0) -> float:
     >>> iae_after([0.0, 0.0, 0.5], [1.0, 1.0, 1.0], start=1, dt=0.1)
     0.15
     """
+    check_int("start", start, low=0)
+    _check_dt(dt)
     e = np.abs(_err(y, r))[start:]
     if e.size == 0:
         raise ValueError(f"start={start} is past the run's {len(np.asarray(y))} ticks")
@@ -212,6 +243,7 @@ def overshoot(y, r, *, start: int = 0) -> float:
     >>> overshoot(np.array([0.0, 0.5, 1.2, 1.1, 1.0]), r)
     0.2
     """
+    check_int("start", start, low=0)
     Y, R = _columns(y), _columns(r)
     worst = np.nan
     for j in range(R.shape[1]):
@@ -238,6 +270,9 @@ def settling_time(y, r, *, band: float = 0.02, start: int = 0, dt: float = 1.0) 
     >>> settling_time(np.array([0.0, 0.5, 0.9, 0.99, 1.0, 1.0]), r, band=0.02)
     2.0
     """
+    check_real("band", band, low=0.0)
+    check_int("start", start, low=0)
+    _check_dt(dt)
     Y, R = _columns(y), _columns(r)
     worst = np.nan
     for j in range(R.shape[1]):
@@ -264,6 +299,8 @@ def time_to_learn(y, r, *, threshold: float, window: int = 1, dt: float = 1.0) -
     >>> time_to_learn(e, np.zeros(5), threshold=0.1, dt=0.5)
     1.0
     """
+    check_real("threshold", threshold, low=0.0)
+    _check_dt(dt)
     tick = time_to_converge(y, r, tol=threshold, window=window)
     return np.inf if tick is None else float(tick * dt)
 
@@ -291,6 +328,8 @@ def recovery_time(y, r, *, at: int, threshold: float, dt: float = 1.0,
     if not 0 <= at < len(e):
         raise ValueError(f"at={at} is outside the run's {len(e)} ticks")
     lookahead = check_int("lookahead", lookahead, low=0)
+    check_real("threshold", threshold, low=0.0)
+    _check_dt(dt)
     R = _columns(r)
     changes = sorted(k for j in range(R.shape[1]) for k, *_ in set_point_steps(R[:, j]))
     end = next((k for k in changes if k > at), len(e)) - lookahead
@@ -326,6 +365,9 @@ def limit_share(u, u_min: float, u_max: float, *, rtol: float = 1e-6) -> float:
     >>> limit_share([[-1.0, 0.0], [0.0, 0.0]], -1.0, 1.0)
     0.25
     """
+    check_real("u_min", u_min)
+    check_real("u_max", u_max)
+    check_real("rtol", rtol, low=0.0)
     if not u_min < u_max:
         raise ValueError(f"u_min={u_min} and u_max={u_max}: need u_min < u_max")
     u = _columns(u)
@@ -343,6 +385,8 @@ def band_share(y, low: float, high: float, *, start: int = 0) -> float:
     ...                                                           start=2)
     (0.5, 0.5)
     """
+    _check_band(low, high)
+    check_int("start", start, low=0)
     y = _channel(y)[start:]
     if y.size == 0:
         raise ValueError(f"start={start} is past the run's ticks")
@@ -358,6 +402,8 @@ def band_distance(y, low: float, high: float, *, start: int = 0) -> float:
     >>> band_distance([0.0, 1.0, 1.5, 3.0], 1.0, 2.0)
     0.5
     """
+    _check_band(low, high)
+    check_int("start", start, low=0)
     y = _channel(y)[start:]
     if y.size == 0:
         raise ValueError(f"start={start} is past the run's ticks")
@@ -373,6 +419,8 @@ def time_to_band(y, low: float, high: float, *, dt: float = 1.0) -> float:
     >>> time_to_band([0.0, 0.5, 1.2, 3.0], 1.0, 2.0, dt=0.5), time_to_band([0.0], 1.0, 2.0)
     (1.0, inf)
     """
+    _check_band(low, high)
+    _check_dt(dt)
     inside = np.flatnonzero((_channel(y) >= low) & (_channel(y) <= high))
     return float(inside[0] * dt) if inside.size else np.inf
 
@@ -385,7 +433,7 @@ def reference_amplitude(r) -> float:
     >>> reference_amplitude([-1.0, 3.0]), reference_amplitude([2.0, 2.0])
     (2.0, 2.0)
     """
-    r = _channel(r)
+    r = _channel(_rows("r", r))
     half = float(np.ptp(r)) / 2.0
     return half if half > 0 else float(np.abs(r).max())
 
@@ -402,6 +450,9 @@ def failed(y, r, *, status: str = "finished", last: int = 100) -> bool:
     >>> failed(np.zeros(4), np.ones(4), status="diverged")
     True
     """
+    if not isinstance(status, str):
+        raise TypeError(f"status={status!r} must be a run's status (a string such as "
+                        "'finished' or 'diverged')")
     if status != "finished":
         return True
     Y, R = _columns(y), _columns(r)

@@ -58,7 +58,35 @@ from collections.abc import Iterator
 import numpy as np
 from scipy.linalg import blas, lapack
 
+from .validation import check_choice, check_real
+
 REGULARIZERS = ("first-order", "safe", "exact")
+
+
+def _fast_ok(mu, lam, regularizer) -> bool:
+    # The per-tick test of the step's parameters: three comparisons (anything that cannot
+    # be compared is refused by check_step's messages).
+    try:
+        return 0.0 <= mu < math.inf and 0.0 < lam <= 1.0 and regularizer in REGULARIZERS
+    except TypeError:
+        return False
+
+
+def check_step(mu, lam, regularizer: str = "first-order") -> None:
+    """Raise a ``ValueError`` naming the parameter when ``mu`` is not a finite real ``>= 0``,
+    ``lam`` not in ``(0, 1]`` or ``regularizer`` not one of :data:`REGULARIZERS` (the checks
+    of :func:`gain` and :func:`rls_step`).
+
+    Examples
+    --------
+    >>> check_step(1e-6, 2.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: lam=2.0 is out of range: allowed (0.0, 1.0]
+    """
+    check_real("mu", mu, low=0.0)
+    check_real("lam", lam, low=0.0, high=1.0, low_open=True)
+    check_choice("regularizer", regularizer, REGULARIZERS)
 
 
 class NumericalFault(ArithmeticError):
@@ -102,6 +130,8 @@ class Gain:
 
 def infinity_norm(P: np.ndarray, work: np.ndarray | None = None) -> float:
     """``max_i sum_j |P_ij|``, an upper bound of ``lambda_max(P)`` for symmetric ``P``."""
+    if P.ndim != 2:
+        raise ValueError(f"P has shape {P.shape}: infinity_norm takes a matrix")
     return float(np.abs(P, out=work).sum(axis=1).max())
 
 
@@ -164,8 +194,11 @@ def gain(P: np.ndarray, y: np.ndarray, mu: float, lam: float, regularizer: str =
     exact form one Cholesky solve).  Pure: ``P`` is not modified.
 
     With ``work``, ``g`` and the :class:`Gain` itself are the workspace's (overwritten by its
-    next gain).
+    next gain).  ``mu``, ``lam`` and ``regularizer`` as for :func:`rls_step`
+    (:func:`check_step`).
     """
+    if not _fast_ok(mu, lam, regularizer):
+        check_step(mu, lam, regularizer)
     form = "none" if mu == 0.0 else line1_form(P, mu, regularizer,
                                                None if work is None else work.square)
     # ndarray.dot is np.dot without its dispatch layer (both PyArray_MatrixProduct2)
@@ -244,7 +277,11 @@ def rls_step(P: np.ndarray, W: np.ndarray, x: np.ndarray, y: np.ndarray, *, mu: 
     NumericalFault
         When the step would write non-finite values or ``P`` is not positive definite along
         ``y``; ``P`` and ``W`` are then left unchanged.
+    ValueError
+        For ``mu``, ``lam`` or ``regularizer`` outside their ranges (:func:`check_step`).
     """
+    if not _fast_ok(mu, lam, regularizer):
+        check_step(mu, lam, regularizer)
     if work is None:
         work = RLSWorkspace(P.shape[0])
     k = precomputed or gain(P, y, mu, lam, regularizer, work)
@@ -349,4 +386,7 @@ def lms_step(W: np.ndarray, x: np.ndarray, y: np.ndarray, rate: float) -> None:
     err = x - np.dot(W, y)
     if not np.all(np.isfinite(err)):
         raise NumericalFault(f"LMS prediction error is not finite: {err!r}")
+    if not 0.0 <= rate < math.inf:  # one comparison a tick (a NaN fails it)
+        check_real("rate", rate, low=0.0)
+        raise ValueError(f"rate={rate!r} must be a finite real >= 0")
     W += rate * np.multiply.outer(np.atleast_1d(err), y).reshape(W.shape)

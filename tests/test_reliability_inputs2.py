@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl import iosys, tuning
+from ideomotor_ctrl import iosys, metrics, rls, tuning
 from ideomotor_ctrl.cli import main as cli_main
 
 control = pytest.importorskip("control")
@@ -242,3 +242,83 @@ def test_the_tune_command_names_the_option(tmp_path, capsys, extra, message):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
     assert re.search(message, err), err
+
+
+# --- metrics ----------------------------------------------------------------------------------
+
+_Y, _R = np.linspace(0.0, 1.0, 201), np.ones(201)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: metrics.sliding_l1(_Y, _R, window=-3), r"window=-3 is out of range"),
+    (lambda: metrics.sliding_l1(_Y, _R, window=0), r"window=0 is out of range"),
+    (lambda: metrics.worst_window(_Y, _R, window=-1), r"window=-1 is out of range"),
+    (lambda: metrics.worst_window(_Y, _R, start=-5), r"start=-5 is out of range"),
+    (lambda: metrics.time_to_converge(_Y, _R, tol=0.1, window=0), r"window=0 is out of range"),
+    (lambda: metrics.time_to_converge(_Y, _R, tol=np.nan), r"tol=nan is not a finite real"),
+    (lambda: metrics.iae(_Y, _R, dt=-1), r"dt=-1 is out of range"),
+    (lambda: metrics.ise(_Y, _R, dt=np.nan), r"dt=nan is not a finite real"),
+    (lambda: metrics.iae_after(_Y, _R, start=-1), r"start=-1 is out of range"),
+    (lambda: metrics.time_to_learn(_Y, _R, threshold=np.nan), r"threshold=nan is not"),
+    (lambda: metrics.settling_time(_Y, _R, band=-1), r"band=-1 is out of range"),
+    (lambda: metrics.overshoot(_Y, _R, start=-1), r"start=-1 is out of range"),
+    (lambda: metrics.band_share(_Y, 1, -1), r"low=1 and high=-1: need low <= high"),
+    (lambda: metrics.band_distance(_Y, 1, -1), r"low=1 and high=-1: need low <= high"),
+    (lambda: metrics.band_share(_Y, np.nan, 1), r"low=nan is not a real"),
+    (lambda: metrics.time_to_band(_Y, 0, 1, dt=0), r"dt=0 is out of range"),
+    (lambda: metrics.running_away(_Y, _R, windows=0), r"windows=0 is out of range"),
+    (lambda: metrics.running_away(_Y, _R, window=0), r"window=0 is out of range"),
+    (lambda: metrics.count_bursts([0.1], [0.2], threshold=np.nan), r"threshold=nan is not"),
+    (lambda: metrics.control_effort([]), r"u has no ticks"),
+    (lambda: metrics.reference_amplitude([]), r"r has no ticks"),
+    (lambda: metrics.recovery_time(_Y, _R, at=3, threshold=-1.0), r"threshold=-1.0 is out"),
+    (lambda: metrics.limit_share(_Y, np.nan, 1.0), r"u_min=nan is not a finite real"),
+])
+def test_metrics_refuse_bad_windows_and_bounds(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_metrics_still_give_their_closed_forms():
+    # the error falls linearly from 1 to 0: its mean over the first 2 ticks is (1 + 0.995) / 2
+    assert metrics.sliding_l1(_Y, _R, window=2)[0] == pytest.approx(0.9975)
+    assert metrics.iae(_Y, _R, dt=0.5) == pytest.approx(0.5 * 100.5)
+    assert metrics.band_share([0.0, 1.0, 1.5, 3.0], 1.0, np.inf) == 0.75
+    with pytest.raises(TypeError, match=r"status=1 must be a run's status"):
+        metrics.failed(_Y, _R, status=1)
+
+
+def test_a_runs_worst_window_names_the_window_and_start():
+    run = ic.simulate(ic.plants.make("linear-oscillator"), ic.PID(kp=0.5), 0.5, 50)
+    with pytest.raises(ValueError, match=r"window=0 is out of range"):
+        run.worst_window(window=0)
+    with pytest.raises(ValueError, match=r"start=-5 is out of range"):
+        run.worst_window(window=10, start=-5)
+
+
+# --- rls --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"mu": 1e-6, "lam": 2.0}, r"lam=2.0 is out of range: allowed \(0.0, 1.0\]"),
+    ({"mu": 1e-6, "lam": 0.0}, r"lam=0.0 is out of range"),
+    ({"mu": -1.0, "lam": 0.9}, r"mu=-1.0 is out of range"),
+    ({"mu": np.nan, "lam": 0.9}, r"mu=nan is not a finite real"),
+    ({"mu": 0.0, "lam": 0.9, "regularizer": "zzz"}, r"regularizer='zzz' is not allowed"),
+])
+def test_rls_step_and_gain_refuse_parameters_outside_their_ranges(kwargs, message):
+    P, W = np.eye(3), np.zeros((1, 3))
+    with pytest.raises(ValueError, match=message):
+        rls.rls_step(P, W, np.ones(1), np.ones(3), **kwargs)
+    assert np.array_equal(P, np.eye(3)) and not W.any()  # nothing written
+    with pytest.raises(ValueError, match=message):
+        rls.gain(P, np.ones(3), kwargs["mu"], kwargs["lam"], kwargs.get("regularizer", "safe"))
+
+
+def test_lms_step_refuses_a_nan_rate_and_infinity_norm_a_vector():
+    W = np.zeros((1, 2))
+    with pytest.raises(ValueError, match=r"rate=nan is not a finite real"):
+        rls.lms_step(W, np.array([1.0]), np.array([1.0, 0.0]), float("nan"))
+    assert not W.any()
+    with pytest.raises(ValueError, match=r"P has shape \(3,\): infinity_norm takes a matrix"):
+        rls.infinity_norm(np.ones(3))
+    assert rls.infinity_norm(np.array([[1.0, -2.0], [0.5, 0.5]])) == 3.0
