@@ -322,3 +322,41 @@ def test_lms_step_refuses_a_nan_rate_and_infinity_norm_a_vector():
     with pytest.raises(ValueError, match=r"P has shape \(3,\): infinity_norm takes a matrix"):
         rls.infinity_norm(np.ones(3))
     assert rls.infinity_norm(np.array([[1.0, -2.0], [0.5, 0.5]])) == 3.0
+
+
+# --- benchmarks/run_all.py --------------------------------------------------------------------
+
+def _run_all():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "benchmarks" / "run_all.py"
+    spec = importlib.util.spec_from_file_location("run_all_probe", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_run_all_quick_does_not_overwrite_the_committed_page(capsys):
+    run_all = _run_all()
+    before = run_all.PAGE.read_text()
+    for argv in (["--quick"], ["--only", "iosys_section"],
+                 ["--quick", "--out", str(run_all.PAGE)]):
+        with pytest.raises(SystemExit) as exc:
+            run_all.main(argv)
+        assert exc.value.code == 2
+        assert "give --out PATH other than the committed" in capsys.readouterr().err
+    assert run_all.PAGE.read_text() == before
+
+
+def test_run_all_refuses_an_unknown_section_listing_the_valid_ones(capsys):
+    with pytest.raises(SystemExit):
+        _run_all().main(["--quick", "--only", "nosuch", "--out", "unused.rst"])
+    err = capsys.readouterr().err
+    assert "invalid choice: 'nosuch'" in err and "'iosys_section'" in err
+
+
+def test_run_all_quick_page_says_its_command_in_one_literal(tmp_path):
+    out = tmp_path / "b.rst"
+    assert _run_all().main(["--quick", "--only", "iosys_section", "--out", str(out)]) == 0
+    assert "Regenerate with ``python benchmarks/run_all.py --quick``." in out.read_text()
