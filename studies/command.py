@@ -35,3 +35,28 @@ def run_study(doc: str, make_text: Callable[[argparse.Namespace], str], argv=Non
         with open(args.out, "w", encoding="utf-8") as f:
             f.write(text)
     return text
+
+
+def library_help(doc: str, module: str, argv=None) -> None:
+    """The command line of a library module of the studies (``python -m studies.roundoff``):
+    it runs nothing, so ``--help``, or no argument, prints the module's docstring and says so.
+
+    Examples
+    --------
+    >>> library_help("A library.", "studies.x", argv=[])  # doctest: +NORMALIZE_WHITESPACE
+    usage: python -m studies.x [-h]
+    <BLANKLINE>
+    A library.
+    <BLANKLINE>
+    options:
+      -h, --help  show this help message and exit
+    <BLANKLINE>
+    A library module of the studies: import its functions (above); it runs nothing by itself.
+    """
+    parser = argparse.ArgumentParser(
+        prog=f"python -m {module}", description=doc,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="A library module of the studies: import its functions (above); it runs "
+               "nothing by itself.")
+    parser.parse_args(argv)
+    parser.print_help()

@@ -236,3 +236,9 @@ def nepsac_error(plant, steps: int, u_limit: float | None, *, horizon: int = 30)
     with threadpool_limits(limits=1):
         run = simulate(plant, ctrl, sine(period=100), steps)
     return run.mae(last=100), float(np.abs(run.u).max())
+
+
+if __name__ == "__main__":
+    from studies.command import library_help
+
+    library_help(__doc__, "studies.oracles")

@@ -61,3 +61,9 @@ def run_with_kernel(fn: Callable, args: Sequence, kernel: str, jobs: int = 2) ->
             del os.environ["OPENBLAS_CORETYPE"]
         else:
             os.environ["OPENBLAS_CORETYPE"] = before
+
+
+if __name__ == "__main__":
+    from studies.command import library_help
+
+    library_help(__doc__, "studies.roundoff")

@@ -360,3 +360,46 @@ def test_run_all_quick_page_says_its_command_in_one_literal(tmp_path):
     out = tmp_path / "b.rst"
     assert _run_all().main(["--quick", "--only", "iosys_section", "--out", str(out)]) == 0
     assert "Regenerate with ``python benchmarks/run_all.py --quick``." in out.read_text()
+
+
+# --- studies' command lines -------------------------------------------------------------------
+
+def test_run_toml_reports_bad_input_in_one_line(tmp_path, capsys):
+    from studies import run_toml
+
+    toml = tmp_path / "tiny.toml"
+    toml.write_text('[scenario]\nname = "tiny"\nsteps = 20\nseeds = 2\n'
+                    'reference = { kind = "constant", value = 0.5 }\n'
+                    '[[plants]]\nname = "first-order-lag"\n'
+                    '[[controllers]]\nname = "pid-relay"\n')
+    for argv, message in (([str(tmp_path / "none.toml")], "No such file"),
+                          ([str(toml), "--jobs", "0"], "--jobs=0 must be >= 1"),
+                          ([str(toml)], "runs seeds [0, 1] below 1000: a study runs TUNING")):
+        with pytest.raises(SystemExit) as exc:
+            run_toml.main(argv)
+        err = capsys.readouterr().err
+        assert exc.value.code == 2 and err.count("\n") == 1 and message in err, err
+    assert not toml.with_suffix(".md").exists()
+
+
+def test_run_toml_help_is_whole(capsys):
+    from studies import run_toml
+
+    with pytest.raises(SystemExit):
+        run_toml.main(["--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "through the package's one runner" in out and "TUNING_SEEDS" in out
+
+
+@pytest.mark.parametrize("module", ["studies.roundoff", "studies.oracles"])
+def test_library_modules_of_the_studies_print_help(module):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    done = subprocess.run([sys.executable, "-m", module, "--help"], cwd=root, text=True,
+                          capture_output=True, env={"PYTHONPATH": str(root), "PATH": ""},
+                          timeout=60)
+    assert done.returncode == 0 and f"usage: python -m {module}" in done.stdout
+    assert "it runs nothing by itself" in done.stdout
