@@ -403,3 +403,10 @@ def test_library_modules_of_the_studies_print_help(module):
                           timeout=60)
     assert done.returncode == 0 and f"usage: python -m {module}" in done.stdout
     assert "it runs nothing by itself" in done.stdout
+
+
+def test_a_plants_system_takes_a_discrete_timebase_only():
+    plant = ic.plants.make("first-order-lag")
+    with pytest.raises(ValueError, match=r"dt=0 is not a discrete timebase"):
+        plant.to_iosystem(dt=0)
+    assert plant.to_iosystem(dt=0.5).dt == 0.5 and plant.to_iosystem().dt == plant.dt

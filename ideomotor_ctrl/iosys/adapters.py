@@ -261,6 +261,8 @@ def plant_iosystem(plant, name: str | None = None, dt=None,
     True
     """
     _check_name(name)
+    if dt is not None:
+        dt = check_timebase("dt", dt)
     import control
 
     if getattr(plant, "time_varying", False):
