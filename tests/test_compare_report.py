@@ -109,7 +109,8 @@ def test_the_burst_column_counts_the_runs_ending_tracked_that_burst(tmp_path):
     path.write_text('[scenario]\nname = "settled"\nsteps = 400\nseeds = 3\n'
                     '[metrics]\nlast = 50\nsettle = 150\nburst_factor = 2\nsuccess = [0.05]\n'
                     '[[plants]]\nname = "rnn-converging"\n'
-                    '[[controllers]]\nname = "idrnn"\nparams = { n_r = 20, warmup = 20 }\n')
+                    '[[controllers]]\nname = "idrnn"\n'
+                    'params = { n_r = 20, warmup = 20, integral_gain = 0.0 }\n')  # both kinds
     out = tmp_path / "out"
     run_scenario(load(path), out, command="pytest")
     runs = list(csv.DictReader(open(out / "runs.csv")))

@@ -1,8 +1,8 @@
 """Integral action (``integral_gain``, ``integral_zone``): the tick runs on ``r + z``, so an
 IDRNN with it acts as its twin without it shown ``r + z``, bit for bit; ``z`` sums
-``gain (r - y)`` over the ticks after warm-up whose error lies within the zone; off it is the
-IDRNN without the option and keeps run keys; it resumes from a checkpoint; bad values are
-refused by name; on the drifting lag it removes the offset the default leaves."""
+``gain (r - y)`` over the ticks after warm-up whose error lies within the zone; it is on where
+RLS tracks by Algorithm 2 or 3 and leaves no trace off; it resumes from a checkpoint; bad values
+are refused by name; on the drifting lag it lowers the offset the IDRNN without it leaves."""
 
 import numpy as np
 import pytest
@@ -24,7 +24,7 @@ def stimuli(ticks: int = 60, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
 def test_the_tick_is_the_twin_shown_r_plus_the_sum_of_small_errors(extra):
     gain, zone = 0.3, 0.005
     ctrl = IDRNN(seed=2, integral_gain=gain, integral_zone=zone, **KW, **extra)
-    twin = IDRNN(seed=2, **KW, **extra)
+    twin = IDRNN(seed=2, integral_gain=0.0, **KW, **extra)
     ys, rs = stimuli()
     z, inside = np.zeros(1), 0
     for k, (y, r) in enumerate(zip(ys, rs, strict=True)):
@@ -37,14 +37,16 @@ def test_the_tick_is_the_twin_shown_r_plus_the_sum_of_small_errors(extra):
     assert 10 < inside < len(ys) - KW["warmup"]  # the zone both held and refused ticks
 
 
-def test_off_it_is_the_idrnn_without_it_and_keeps_run_keys():
-    a, b = IDRNN(seed=1, integral_gain=0.0, **KW), IDRNN(seed=1, **KW)
-    assert "integral" not in a.state.layout and a.params == b.params
-    assert not {"integral_gain", "integral_zone"} & set(ic.controllers.resolve("idrnn", {}))
-    for y, r in zip(*stimuli(), strict=True):
-        assert np.array_equal(a.step(y, r), b.step(y, r))
-    on = ic.controllers.resolve("idrnn", {"integral_gain": 0.1})
-    assert on["integral_gain"] == 0.1 and on["integral_zone"] == 0.01
+def test_on_where_rls_tracks_by_algorithm_2_or_3_and_off_it_leaves_no_trace():
+    names = {"integral_gain", "integral_zone"}
+    for kw in ({}, {"delay": 5}, {"delay": 20}):  # studies/control_tasks/integral_action.md
+        p = ic.controllers.resolve("idrnn", kw)
+        assert (p["integral_gain"], p["integral_zone"]) == (0.03, 0.01)
+    for kw in ({"dead_time": 5}, {"learning": "lms"}, {"learn": False}):  # not measured there
+        assert not names & set(ic.controllers.resolve("idrnn", kw))
+    assert not names & set(ic.controllers.resolve("idrnn-paper-literal", {}))
+    a, b = IDRNN(seed=1, integral_gain=0.0, **KW), IDRNN(seed=1, dead_time=0, **KW)
+    assert "integral" not in a.state.layout and "integral" in b.state.layout
 
 
 def test_it_resumes_from_a_checkpoint_bit_for_bit():
@@ -67,12 +69,12 @@ def test_bad_values_are_refused_by_name(kw, match):
         IDRNN(**kw)
 
 
-def test_it_removes_the_offset_the_default_leaves_on_the_drifting_lag():
+def test_it_lowers_the_offset_on_the_drifting_lag():
     ss = seed_streams(1000)  # a tuning seed
     errors = []
-    for kw in ({}, {"integral_gain": 0.1, "integral_zone": 0.005}):
+    for kw in ({"integral_gain": 0.0}, {}):
         plant = ic.plants.make("first-order-lag", seed=ss[0], gain_drift=0.002)
         ctrl = ic.controllers.make("idrnn", seed=ss[1], plant=plant, **kw)
         run = ic.simulate(plant, ctrl, ic.targets.square_wave(period=2000, amplitude=0.5), 3000)
         errors.append(run.mae(last=500))
-    assert errors[1] < errors[0] / 3
+    assert errors[1] < errors[0] / 1.5

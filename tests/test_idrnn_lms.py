@@ -67,7 +67,7 @@ def test_lms_keeps_no_p_matrix_and_resumes_from_a_checkpoint_bit_for_bit():
     ctrl = IDRNN(seed=0, n_r=20, warmup=5, delay=3, learning="nlms", motor_from_perception=False)
     assert not any(name.startswith("P_") for name in ctrl.state.layout)
     assert ctrl.state.flat.size == IDRNN(seed=0, n_r=20, delay=3, motor_from_perception=False,
-                                         future_from_perception=False
+                                         future_from_perception=False, integral_gain=0.0
                                          ).state.flat.size - 3 * 400
     full = _drive(ctrl, 40)
     first = IDRNN(seed=0, n_r=20, warmup=5, delay=3, learning="nlms", motor_from_perception=False)
@@ -180,7 +180,8 @@ def test_fully_connected_motor_step_is_rls_on_the_stacked_observation():
     """Line 9 of the variant: Algorithm 1 on x = [v_r; v_p] towards line 8's target (the
     default's: the motor gain M = W_pr| W_ra is unchanged), [W_ar W_ap] its weights; line 16
     reads line 15's perception of the tick."""
-    ctrl = IDRNN(seed=0, n_r=10, warmup=0, motor_from_perception=True, motor_from_goal=False)
+    ctrl = IDRNN(seed=0, n_r=10, warmup=0, motor_from_perception=True, motor_from_goal=False,
+                 integral_gain=0.0)  # plan() below is shown r itself
     _drive(ctrl, 15)
     s = ctrl.state
     assert s.P_a.shape == (11, 11) and s.W_ap.shape == (1, 1)
@@ -203,7 +204,7 @@ def test_goal_read_out_is_rls_on_the_observation_with_the_goal():
     """``motor_from_goal``: line 9 is Algorithm 1 on x = [v_r; v_p; g], g the goal the
     previous action was read with, [W_ar W_ap W_ag] its weights; line 16 adds W_ag r for the
     goal r shown this tick, which the state keeps for the next line 9."""
-    ctrl = IDRNN(seed=0, n_r=10, warmup=0)
+    ctrl = IDRNN(seed=0, n_r=10, warmup=0, integral_gain=0.0)  # plan() below is shown r itself
     assert ctrl.motor_from_goal and ctrl.motor_from_perception  # Algorithm 2's default
     _drive(ctrl, 15)
     s = ctrl.state

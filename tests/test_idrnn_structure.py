@@ -179,8 +179,9 @@ def test_line_8_gains_by_algorithm_and_horizon():
     assert gains() == (0.15, 1.0)
     assert gains(dead_time=50) == (0.15, 0.5)
     assert gains(learning="lms") == gains(motor_goal="reward") == (0.15, 0.5)
-    assert gains(delay=5) == gains(delay=SHORT_HORIZON) == (0.15, 0.5)
-    assert gains(delay=SHORT_HORIZON + 1) == gains(delay=20, learning="lms") == (0.1, 0.5)
+    # Algorithm 3 reads future_innovation, not innovation: 0
+    assert gains(delay=5) == gains(delay=SHORT_HORIZON) == (0.15, 0.0)
+    assert gains(delay=SHORT_HORIZON + 1) == gains(delay=20, learning="lms") == (0.1, 0.0)
     assert gains(delay=5, tau=0.1, innovation=0.2) == (0.1, 0.2)
     assert PRESETS["paper-literal"].replace(delay=5).resolved().tau == 0.1
     assert PRESETS["paper-literal"].resolved().innovation == 0.0

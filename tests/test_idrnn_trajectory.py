@@ -22,8 +22,9 @@ def stimuli(ticks: int = 60, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
                                            ({"dead_time": 3}, 4)])
 def test_the_pole_is_the_idrnn_shown_the_trajectory(form, horizon):
     pole = 0.8
-    shaped, plain = (IDRNN(seed=3, trajectory_pole=pole, **SMALL, **form),
-                     IDRNN(seed=3, **SMALL, **form))
+    off = {"integral_gain": 0.0}  # the twin is shown the trajectory alone
+    shaped, plain = (IDRNN(seed=3, trajectory_pole=pole, **SMALL, **form, **off),
+                     IDRNN(seed=3, **SMALL, **form, **off))
     for y, r in zip(*stimuli(), strict=True):
         shown = r - pole ** horizon * (r - y)
         assert np.array_equal(shaped.output(y, r), plain.output(y, shown))

@@ -70,7 +70,7 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "innovation",
                  "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p",
-                 "future_from_perception", "future_innovation")
+                 "future_from_perception", "future_innovation", "integral_gain")
 
 
 def _is_real(value) -> bool:
@@ -233,7 +233,9 @@ class IDRNNConfig:
         Integral action (not in the paper): the tick is run on ``r + z`` in place of ``r``,
         and after warm-up ``z += integral_gain (r - y)`` on each tick whose error is below
         ``integral_zone`` in every channel (normalised units), so transients never wind it up
-        (:mod:`~ideomotor_ctrl.controllers.idrnn.integral`).  Default 0 (off) and 0.01.
+        (:mod:`~ideomotor_ctrl.controllers.idrnn.integral`).  Default ``None``: 0.03 where RLS
+        tracks with Algorithm 2 or 3 (``studies/control_tasks/integral_action.md``), else 0
+        (off); zone 0.01.
 
     Examples
     --------
@@ -297,7 +299,7 @@ class IDRNNConfig:
     future_from_perception: bool | None = None
     trajectory_pole: float = 0.0
     future_innovation: float | None = None
-    integral_gain: float = 0.0
+    integral_gain: float | None = None
     integral_zone: float = 0.01
 
     def __post_init__(self) -> None:

@@ -36,6 +36,10 @@ BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
                                    "future_from_perception": False},
 }
 
+#: The integral action's gain per tick where RLS tracks with Algorithm 2 or 3 (its zone: the
+#: field's default, 0.01; studies/control_tasks/integral_action.md).
+INTEGRAL_GAIN = 0.03
+
 #: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's
 #: ``tau`` (``studies/control_tasks/line8_gains.md``) and its future read-out reads the
 #: perception, regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
@@ -44,10 +48,11 @@ SHORT_HORIZON = 10
 
 def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     """``cfg`` with no ``None`` left: :data:`BY_ALGORITHM`'s values for its algorithm, and where
-    RLS tracks the fully connected variant, Algorithm 2's ``innovation`` 1 and the short
-    horizon's ``tau``, future read-out and ``mu_f``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (the reward
-    form's 1e-10), ``lambda_f = lambda_p``, ``preview = delay + dead_time``; the reward form's
-    ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
+    RLS tracks the fully connected variant, Algorithm 2's ``innovation`` 1 (Algorithm 3's 0:
+    it reads ``future_innovation``), the integral action (not through a dead time) and the
+    short horizon's ``tau``, future read-out and ``mu_f``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
+    (the reward form's 1e-10), ``lambda_f = lambda_p``, ``preview = delay + dead_time``; the
+    reward form's ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
     Examples
     --------
@@ -65,8 +70,11 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
         fill["future_from_perception"] = short
     if cfg.tau is None and short:  # studies/control_tasks/line8_gains.md
         fill["tau"] = _INSTANTANEOUS["tau"]
-    if cfg.innovation is None:  # studies/control_tasks/line8_gains.md
-        fill["innovation"] = 1.0 if tracks and cfg.algorithm == "instantaneous" else 0.5
+    if cfg.innovation is None:  # studies/control_tasks/line8_gains.md; Algorithm 3 has its own
+        fill["innovation"] = (1.0 if tracks and cfg.algorithm == "instantaneous" else
+                              0.0 if cfg.algorithm == "delayed" else 0.5)
+    if cfg.integral_gain is None:  # studies/control_tasks/integral_action.md
+        fill["integral_gain"] = INTEGRAL_GAIN if tracks and not cfg.dead_time else 0.0
     if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md
         fill["future_innovation"] = 0.5 if short else 0.0
     if cfg.motor_from_goal is None:
