@@ -47,7 +47,7 @@ def integrate(z: np.ndarray, r: np.ndarray, y: np.ndarray, *, gain: float,
     [0.25, 0.0]
     """
     error = r - y
-    if np.all(np.abs(error) < zone):
+    if np.maximum.reduce(np.abs(error)) < zone:  # every channel (one C call, not np.all's)
         z += gain * error
     return z
 
