@@ -53,7 +53,8 @@ import ideomotor_ctrl as ic
 TRAIN, HOLD, LEVEL = 3000, 1000, 0.5
 LOADS = (1e-5, 1e-4, 1e-3)  # steps of load added to the plant's input
 plant = ic.plants.make("rnn-oscillatory", seed=3)
-ctrl = ic.IDRNN.for_plant(plant, seed=0, motor_from_perception=False,  # the paper's network
+ctrl = ic.IDRNN.for_plant(plant, seed=0, motor_from_perception=False,  # the paper's network,
+                          integral_gain=0.0,  # without the default's integral action,
                           mu_a=1e-10)  # line 1 all but off: P_a winds up
 reference = ic.targets.Target(
     lambda k: np.where(k < TRAIN, np.sin(2 * np.pi * k / 100), LEVEL), "sine, then 0.5")
