@@ -9,8 +9,8 @@ reaches 1e-6.  :mod:`ideomotor_ctrl.controllers.idrnn.integral` runs the tick on
 (scratch; the reference shifted outside it, integrating from tick 0) came first, on the tasks of
 :mod:`studies.control_tasks.reference_trajectory` and the drift task, seeds 1000-1004: with a
 zone of 0.005-0.01 and gains 0.01-0.1 the drift's error fell 2 to 50-fold and the other 23
-tasks moved by a few per cent; without a zone (:mod:`studies.control_tasks.scan`'s outer
-integral) every set-point task was several times worse.
+tasks moved by at most 12 %; without a zone (:mod:`studies.control_tasks.scan`'s outer
+integral, gains 0.003-0.03) every set-point task was 1.4 to over 1000 times worse.
 
 The rule, written before this study's first run: a variant is admissible when it meets
 :func:`studies.control_tasks.mu_with_goal.admissible`'s conditions on the random regimes and on
