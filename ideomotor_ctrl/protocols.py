@@ -302,6 +302,56 @@ def signal_counts(ctrl) -> tuple[int, int, int]:
     return n_y, n_ref, n_u
 
 
+def check_recorded(controller, wanted: tuple[str, ...], current: dict) -> None:
+    """Raise a ``ValueError`` when a name of ``wanted`` (a run's ``record``, ``"all"`` apart)
+    is not a signal of ``current``, the controller's ``signals()`` of its first tick.
+
+    Examples
+    --------
+    >>> check_recorded(object(), ("u",), {"u": 0.0, "v": 1.0})
+    >>> check_recorded(object(), ("w",), {"u": 0.0})
+    Traceback (most recent call last):
+    ...
+    ValueError: record=['w']: ['w'] is not a signal of object: choose from ['u'] or ('all',)
+    """
+    unknown = [name for name in wanted if name != "all" and name not in current]
+    if unknown:
+        raise ValueError(f"record={list(wanted)!r}: {unknown!r} "
+                         f"{'is not a signal' if len(unknown) == 1 else 'are not signals'} of "
+                         f"{type(controller).__name__}: choose from {sorted(current)} or "
+                         "('all',)")
+
+
+def check_reference_channels(plant, controller, n_r: int) -> None:
+    """Raise a ``ValueError`` unless a reference of ``n_r`` channels has one per output the
+    controller tracks (where it declares its signal counts, :func:`signal_counts`), and at
+    least one, at most one per output of ``plant``.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> tanks = ic.plants.make("quadruple-tank-min-phase")
+    >>> check_reference_channels(tanks, ic.IDRNN(n_y=2, n_u=2, n_r=5), 2)
+    >>> check_reference_channels(tanks, ic.IDRNN(n_y=2, n_u=2, n_r=5), 1)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: reference has 1 channel(s) but IDRNN tracks 2 output(s) of plant ...
+    """
+    if 1 <= n_r <= plant.n_y:
+        if not all(isinstance(getattr(controller, a, None), int | np.integer)
+                   for a in ("n_y", "n_u")):
+            return
+        wanted = signal_counts(controller)[1]
+        if n_r == wanted:
+            return
+        raise ValueError(f"reference has {n_r} channel(s) but {type(controller).__name__} "
+                         f"tracks {wanted} output(s) of plant {plant.name!r}: give {wanted} "
+                         "channels (one per tracked output), or a controller that tracks "
+                         f"{n_r} (the IDRNN: controlled=[...])")
+    raise ValueError(f"reference has {n_r} channel(s) but plant {plant.name!r} has "
+                     f"{plant.n_y} output(s): give 1 to {plant.n_y}, one per output tracked")
+
+
 def check_form(form: str) -> str:
     """``form`` if it is one of :data:`FORMS`, else a ``ValueError`` naming it.
 

@@ -42,7 +42,7 @@ import numpy as np
 
 from . import metrics
 from .controllers.base import ControllerFault
-from .protocols import signal_counts
+from .protocols import check_recorded, check_reference_channels
 from .targets import as_array
 from .validation import all_finite, check_fits_in_memory, check_int, check_plant, check_real
 
@@ -321,34 +321,6 @@ def _check_signal_counts(plant, controller) -> None:
                              f"{attr}={have} (or for_plant(plant) where it has one)")
 
 
-def _check_recorded(controller, wanted: tuple[str, ...], current: dict) -> None:
-    """Each name of ``wanted`` is a signal the controller gave at its first tick."""
-    unknown = [name for name in wanted if name != "all" and name not in current]
-    if unknown:
-        raise ValueError(f"record={list(wanted)!r}: {unknown!r} "
-                         f"{'is not a signal' if len(unknown) == 1 else 'are not signals'} of "
-                         f"{type(controller).__name__}: choose from {sorted(current)} or "
-                         "('all',)")
-
-
-def _check_reference_channels(plant, controller, n_r: int) -> None:
-    """One reference channel per output the controller tracks (where it declares its signal
-    counts), and at least one, at most one per output of the plant."""
-    if 1 <= n_r <= plant.n_y:
-        if not all(isinstance(getattr(controller, a, None), int | np.integer)
-                   for a in ("n_y", "n_u")):
-            return
-        wanted = signal_counts(controller)[1]
-        if n_r == wanted:
-            return
-        raise ValueError(f"reference has {n_r} channel(s) but {type(controller).__name__} "
-                         f"tracks {wanted} output(s) of plant {plant.name!r}: give {wanted} "
-                         "channels (one per tracked output), or a controller that tracks "
-                         f"{n_r} (the IDRNN: controlled=[...])")
-    raise ValueError(f"reference has {n_r} channel(s) but plant {plant.name!r} has "
-                     f"{plant.n_y} output(s): give 1 to {plant.n_y}, one per output tracked")
-
-
 def _check_memory(plant, steps, preview, record_states, n_signals) -> None:
     """Refuse a run whose recorded arrays (y, u, r, states, one float per recorded signal at
     the least) exceed the memory available, before anything is allocated."""
@@ -374,7 +346,7 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
          every, preview):
     R = as_array(reference, steps + preview)
     n_r = R.shape[1]
-    _check_reference_channels(plant, controller, n_r)
+    check_reference_channels(plant, controller, n_r)
     scaling = plant.scaling
     if scaled:
         Rn = (R - scaling.y_offset[:n_r]) / scaling.y_scale[:n_r]
@@ -441,7 +413,7 @@ def _run(plant, controller, reference, steps, x0, wanted, record_states, scaled,
         if wanted:
             current = controller.signals()
             if k == 0:
-                _check_recorded(controller, wanted, current)
+                check_recorded(controller, wanted, current)
             names = current if wanted == ("all",) else wanted
             for name in names:
                 sig.setdefault(name, []).append(np.array(current.get(name, np.nan), float))
