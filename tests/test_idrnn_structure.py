@@ -182,6 +182,9 @@ def test_line_8_gains_by_algorithm_and_horizon():
     # Algorithm 3 reads future_innovation, not innovation: 0
     assert gains(delay=5) == gains(delay=SHORT_HORIZON) == (0.15, 0.0)
     assert gains(delay=SHORT_HORIZON + 1) == gains(delay=20, learning="lms") == (0.1, 0.0)
-    assert gains(delay=5, tau=0.1, innovation=0.2) == (0.1, 0.2)
+    # given values win (innovation where it is read: Algorithm 3 refuses it, config's check)
+    assert gains(delay=5, tau=0.1) == (0.1, 0.0) and gains(tau=0.1, innovation=0.2) == (0.1, 0.2)
+    with pytest.raises(ValueError, match="innovation=0.2 is read by Algorithm 2 only"):
+        IDRNNConfig(delay=5, innovation=0.2)
     assert PRESETS["paper-literal"].replace(delay=5).resolved().tau == 0.1
     assert PRESETS["paper-literal"].resolved().innovation == 0.0

@@ -39,8 +39,6 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
 import numpy as np
 
 import ideomotor_ctrl as ic
@@ -48,6 +46,7 @@ from ideomotor_ctrl.controllers.idrnn.defaults import SHORT_HORIZON
 from studies.command import run_study
 from studies.control_tasks.goal_read_out import (
     ByPlant,
+    by_variant,
     delayed_errors,
     long_horizon_rows,
     measure,
@@ -112,11 +111,9 @@ def keeps_the_check(check: dict[str, dict[str, float]], label: str) -> bool:
 def report(args) -> str:
     """The study's Markdown: each task's median per variant, the score and the verdict, and
     the two long-horizon checks."""
-    with ProcessPoolExecutor(args.jobs) as pool:
-        results = dict(zip(VARIANTS, pool.map(_measure, VARIANTS), strict=True))
-        oscillator = dict(zip(VARIANTS, pool.map(_oscillator, VARIANTS), strict=True))
-        delayed = dict(zip(VARIANTS, pool.map(_delayed, VARIANTS), strict=True))
-        check = dict(zip(VARIANTS, pool.map(_short_check, VARIANTS), strict=True))
+    results, oscillator, delayed, check = by_variant(args.jobs, VARIANTS, list(VARIANTS),
+                                                     _measure, _oscillator, _delayed,
+                                                     _short_check)
     kept = {label: results[label] for label in VARIANTS if keeps_the_check(check, label)}
     tasks = list(check["default"])
     check_table = ["| short-horizon check (seeds 1000-1004) | " + " | ".join(VARIANTS) + " |",

@@ -26,7 +26,8 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -102,6 +103,20 @@ class ByPlant:
         resolved = ic.IDRNN.resolve(self.given, plant=plant)
         return ic.controllers.make("idrnn", seed=seed, plant=plant,
                                    **(self.rule(self.label, resolved) | self.given))
+
+
+def by_variant(jobs: int, labels: Sequence[str], args: Sequence, *measures: Callable
+               ) -> tuple[dict, ...]:
+    """Each of ``measures`` mapped over ``args`` (one per variant of ``labels``) on ``jobs``
+    processes: per measure, ``{label: its result}``.
+
+    Examples
+    --------
+    >>> by_variant(1, ["a", "b"], [1, 2], abs, str)
+    ({'a': 1, 'b': 2}, {'a': '1', 'b': '2'})
+    """
+    with ProcessPoolExecutor(jobs) as pool:
+        return tuple(dict(zip(labels, pool.map(fn, args), strict=True)) for fn in measures)
 
 
 def oscillator_errors(make: Callable) -> list[float]:

@@ -32,13 +32,12 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
 import numpy as np
 
 from studies.command import run_study
 from studies.control_tasks.goal_read_out import (
     SEEDS,
+    by_variant,
     delayed_errors,
     error,
     load_reference,
@@ -49,6 +48,7 @@ from studies.control_tasks.goal_read_out import (
 )
 from studies.control_tasks.mu_perception import MARGIN, TASKS, arguments
 from studies.control_tasks.mu_with_goal import admissible, idrnn_with
+from studies.control_tasks.regularizer import REGIMES
 
 #: The variants; ``"default"``: the IDRNN before this study (no integral action), pinned so that
 #: the study reruns as it ran.
@@ -97,8 +97,6 @@ def within(results: dict, label: str) -> bool:
     >>> within({"default": {"t": [1.0]}, "x": {"t": [1.06]}}, "x")
     False
     """
-    from studies.control_tasks.regularizer import REGIMES
-
     return all(np.median(v) <= TASK_MARGIN * np.median(results["default"][t])
                for t, v in results[label].items() if t not in REGIMES)
 
@@ -127,11 +125,8 @@ def choose(results: dict) -> str:
 def report(args) -> str:
     """The study's Markdown: each task's median per variant, the scores, the verdict and the
     long-horizon checks."""
-    params = list(VARIANTS.values())
-    with ProcessPoolExecutor(args.jobs) as pool:
-        results = dict(zip(VARIANTS, pool.map(_measure, params), strict=True))
-        oscillator = dict(zip(VARIANTS, pool.map(_oscillator, params), strict=True))
-        delayed = dict(zip(VARIANTS, pool.map(_delayed, params), strict=True))
+    results, oscillator, delayed = by_variant(args.jobs, VARIANTS, list(VARIANTS.values()),
+                                              _measure, _oscillator, _delayed)
     judged = {label: results[label] | {"linear-oscillator": oscillator[label],
                                        "rnn-delayed": delayed[label]} for label in VARIANTS}
     rows = task_rows(results)

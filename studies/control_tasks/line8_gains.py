@@ -41,12 +41,16 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
 import numpy as np
 
 from studies.command import run_study
-from studies.control_tasks.goal_read_out import ByPlant, check_rows, measure, oscillator_errors
+from studies.control_tasks.goal_read_out import (
+    ByPlant,
+    by_variant,
+    check_rows,
+    measure,
+    oscillator_errors,
+)
 from studies.control_tasks.mu_perception import MARGIN, arguments, choose, rows
 from studies.control_tasks.short_horizon import SHORT_HORIZON
 
@@ -98,9 +102,8 @@ def _oscillator(label: str) -> list[float]:
 def report(args) -> str:
     """The study's Markdown: each task's median per variant, the score and the verdict, and
     the linear oscillator's check."""
-    with ProcessPoolExecutor(args.jobs) as pool:
-        results = dict(zip(VARIANTS, pool.map(_measure, VARIANTS), strict=True))
-        oscillator = dict(zip(VARIANTS, pool.map(_oscillator, VARIANTS), strict=True))
+    results, oscillator = by_variant(args.jobs, VARIANTS, list(VARIANTS), _measure,
+                                     _oscillator)
     check = check_rows("linear oscillator, delay 20 (draws 1000-1059)", 0.01, oscillator)
     kept = {label: results[label] for label in VARIANTS if keeps_the_paper(oscillator, label)}
     return ("Line 8's gains by algorithm, TUNING seeds and draws only.\n"

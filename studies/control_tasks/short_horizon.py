@@ -35,11 +35,10 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
 from studies.command import run_study
 from studies.control_tasks.goal_read_out import (
     ByPlant,
+    by_variant,
     delayed_errors,
     long_horizon_rows,
     measure,
@@ -89,10 +88,8 @@ def _delayed(label: str) -> list[float]:
 def report(args) -> str:
     """The study's Markdown: each task's median per variant, the score and the verdict, and
     the two long-horizon checks."""
-    with ProcessPoolExecutor(args.jobs) as pool:
-        results = dict(zip(VARIANTS, pool.map(_measure, VARIANTS), strict=True))
-        oscillator = dict(zip(VARIANTS, pool.map(_oscillator, VARIANTS), strict=True))
-        delayed = dict(zip(VARIANTS, pool.map(_delayed, VARIANTS), strict=True))
+    results, oscillator, delayed = by_variant(args.jobs, VARIANTS, list(VARIANTS), _measure,
+                                              _oscillator, _delayed)
     return ("Algorithm 3's future read-out at short and long horizons, TUNING seeds and draws "
             "only.\nMade by `python -m studies.control_tasks.short_horizon`.  Medians over "
             "seeds 1000-1002 (the random regimes: draws 1000-1059, with the share below 0.01; "

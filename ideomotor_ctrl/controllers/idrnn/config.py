@@ -342,7 +342,15 @@ class IDRNNConfig:
                 if (v := getattr(self, n)) is not None or n not in RESOLVED_LATE]
 
     def _check_extensions(self) -> None:
-        """The LMS steps' range under NLMS, and the fully connected variant's algorithm."""
+        """The LMS steps' range under NLMS, the fully connected variant's algorithm, and each
+        innovation with the algorithm that reads it."""
+        if self.delay and self.innovation:  # Algorithm 3 reads future_innovation
+            raise ValueError(f"innovation={self.innovation!r} is read by Algorithm 2 only: with "
+                             f"delay={self.delay!r} (Algorithm 3) give future_innovation")
+        if self.future_innovation and not self.delay:  # Algorithm 2 reads innovation
+            raise ValueError(f"future_innovation={self.future_innovation!r} is read by "
+                             "Algorithm 3 only: give delay (Algorithm 3), or innovation for "
+                             "Algorithm 2")
         if self.learning == "nlms":
             for name in ("lms_rate_p", "lms_rate_a"):
                 check_real(name, getattr(self, name), low=0.0, high=2.0, low_open=True,

@@ -98,12 +98,6 @@ integral_gain, integral_zone
                  future_innovation: float | None = None,
                  integral_gain: float | None = None, integral_zone: float | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
-        if delay and innovation:  # Algorithm 3 reads future_innovation (tick.motor_step)
-            raise ValueError(f"innovation={innovation!r} is read by Algorithm 2 only: with "
-                             f"delay={delay!r} (Algorithm 3) give future_innovation")
-        if future_innovation and not delay:  # Algorithm 2 reads innovation (tick.motor_step)
-            raise ValueError(f"future_innovation={future_innovation!r} is read by Algorithm 3 "
-                             f"only: give delay (Algorithm 3), or innovation for Algorithm 2")
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
         elif isinstance(controlled, list):
@@ -283,7 +277,7 @@ integral_gain, integral_zone
         """
         y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
         if self._integral:
-            r = integral.shifted(r, self.state.integral)
+            r = integral.shifted(r, self.state.integral, out=self._buffers.shown)
         try:
             return plan(self, y, r).u.copy()
         except rls.NumericalFault as exc:
@@ -309,7 +303,8 @@ integral_gain, integral_zone
         if not all_finite(y, r):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
         W = self._weights
-        shown = integral.shifted(r, s.integral) if self._integral else r
+        shown = (integral.shifted(r, s.integral, out=self._buffers.shown) if self._integral
+                 else r)
         try:
             planned = plan(self, y, shown, tick)
             motor, mus = planned.motor, planned.mus
@@ -355,7 +350,8 @@ integral_gain, integral_zone
             s.v_g[...] = shown
         if self._integral and tick >= self.warmup:
             integral.integrate(s.integral, r, y if self._controls_all else y[self.controlled],
-                               gain=self.integral_gain, zone=self.integral_zone)
+                               gain=self.integral_gain, zone=self.integral_zone,
+                               work=self._buffers.integral_error)
         if self.actuation.widening and tick >= self.warmup:
             self.actuation.widen(s.v_a, s.u_low, s.u_high, s.u_held)
         if self.learn:

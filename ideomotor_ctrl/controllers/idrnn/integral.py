@@ -24,21 +24,21 @@ from __future__ import annotations
 import numpy as np
 
 
-def shifted(r: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """The reference the tick runs on: ``r + z``.
+def shifted(r: np.ndarray, z: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """The reference the tick runs on: ``r + z`` (into ``out`` where given).
 
     Examples
     --------
     >>> shifted(np.array([1.0, 2.0]), np.array([0.1, -0.1])).tolist()
     [1.1, 1.9]
     """
-    return r + z
+    return np.add(r, z, out=out)
 
 
-def integrate(z: np.ndarray, r: np.ndarray, y: np.ndarray, *, gain: float,
-              zone: float) -> np.ndarray:
+def integrate(z: np.ndarray, r: np.ndarray, y: np.ndarray, *, gain: float, zone: float,
+              work: np.ndarray | None = None) -> np.ndarray:
     """``z += gain (r - y)`` in place where ``|r - y| < zone`` in every channel, else ``z``
-    unchanged; returns ``z``.
+    unchanged; returns ``z`` (``work``: a buffer of ``z``'s shape for the error).
 
     Examples
     --------
@@ -46,9 +46,11 @@ def integrate(z: np.ndarray, r: np.ndarray, y: np.ndarray, *, gain: float,
     >>> integrate(z, np.array([1.0, 1.0]), np.array([0.5, 1.0]), gain=0.5, zone=0.75).tolist()
     [0.25, 0.0]
     """
-    error = r - y
-    if np.maximum.reduce(np.abs(error)) < zone:  # every channel (one C call, not np.all's)
-        z += gain * error
+    error = np.subtract(r, y, out=work)
+    # -zone < error < zone in every channel, in two C reductions and without a copy
+    if np.maximum.reduce(error) < zone and np.minimum.reduce(error) > -zone:
+        error *= gain
+        z += error
     return z
 
 

@@ -42,6 +42,7 @@ class TickBuffers:
         self.W_ar, self.motor_error = np.empty((n_u, n_r)), np.empty(n_u)
         self.u = np.empty(n_u)
         self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
+        self.shown, self.integral_error = np.empty(q), np.empty(q)  # module .integral
         self.roll = RollWorkspace(n_r, n_y, n_u, dead_time)
         self.plan = TickPlan()  # what plan() returns, filled anew by each plan
 
@@ -88,7 +89,7 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
     if ctrl.motor_goal == "reward":  # line 8 raises the predicted reward (module .reward)
         target = reward.reward_motor_target(M, ctrl.state.v_a, step=ctrl.reward_step)
     else:
-        tau, beta = ctrl.reservoir.tau, ctrl.innovation if not ctrl.delay else 0.0
+        tau, beta = ctrl.reservoir.tau, ctrl.innovation  # 0 in Algorithm 3 (config)
         W_fp = variants.future_perception(ctrl) if ctrl.delay else None  # Algorithm 3's
         free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=buf.free_state,
                                      into=buf.free, W_fp=W_fp,
