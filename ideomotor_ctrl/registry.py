@@ -86,6 +86,15 @@ class Registry:
         >>> mine.names(), mine.make("p-only", kp=2.0).kp
         (['p-only'], 2.0)
         """
+        if not isinstance(name, str) or not name.strip():
+            raise TypeError(f"name={name!r} must be a non-empty string (the {self.kind}'s "
+                            "registry name)")
+        if not callable(factory):
+            raise TypeError(f"factory={factory!r} must be a callable factory(seed=..., "
+                            f"**params) that makes the {self.kind}")
+        if not isinstance(description, str):
+            raise TypeError(f"description={description!r} must be a string (one line for "
+                            "ideomotor-ctrl list)")
         if resolve is not None and not callable(resolve):
             raise TypeError(f"resolve={resolve!r} must be a callable (params, plant) -> dict "
                             "or None")

@@ -35,6 +35,12 @@ class Target:
     """
 
     def __init__(self, fn: Callable[[np.ndarray], np.ndarray], name: str = "target"):
+        if not callable(fn):
+            raise TypeError(f"fn={fn!r:.80} is not callable: give a function of the ticks "
+                            "fn(ticks) -> values (an array of values is a reference as it is, "
+                            "without a Target)")
+        if not isinstance(name, str):
+            raise TypeError(f"name={name!r} must be a string (the reference's description)")
         self.fn = fn
         self.name = name
 
@@ -66,6 +72,8 @@ def sine(period: float = 100.0, amplitude: float = 1.0, offset: float = 0.0,
 def constant(value: float | Sequence[float]) -> Target:
     """A constant set point (one value per reference channel)."""
     v = check_array("value", np.atleast_1d(value))
+    if v.size == 0:
+        raise ValueError(f"value={value!r} is empty: give one value per reference channel")
     return Target(lambda k: np.broadcast_to(v, (len(k), v.size)), f"constant({v.tolist()})")
 
 

@@ -177,6 +177,37 @@ def check_array(
     return arr
 
 
+def check_vector(value, size: int, name: str, who: str = "", meaning: str = "") -> np.ndarray:
+    """``value`` as a float vector of ``size`` entries, for a controller's ``step(y, r)``:
+    ``value`` itself when it is one already (one type and shape comparison a tick), else
+    converted; a ``ValueError`` naming ``who``, ``name``, the size given and ``size`` (with
+    ``meaning``, what the entries are) when it holds another number of entries.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> check_vector([0.5], 1, "y", "IDRNN")
+    array([0.5])
+    >>> check_vector(np.array([1.0, 2.0]), 1, "y", "IDRNN", "one per plant output")
+    Traceback (most recent call last):
+    ...
+    ValueError: IDRNN got y=array([1., 2.]) of 2 entries: expected 1 (one per plant output)
+    """
+    if type(value) is np.ndarray and value.dtype == _F64 and value.shape == (size,):
+        return value
+    who = f"{who} got " if who else ""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{who}{name}={value!r:.80}, which is not numbers: expected {size} "
+                         "real numbers") from None
+    if arr.size != size:
+        tail = f" ({meaning})" if meaning else ""
+        raise ValueError(f"{who}{name}={value!r:.80} of {arr.size} "
+                         f"entries: expected {size}{tail}")
+    return arr.reshape(size)
+
+
 #: What every plant of the package has (:class:`~ideomotor_ctrl.plants.base.Plant`): what a
 #: controller built for a plant, or a run, reads of it.
 PLANT_ATTRIBUTES = ("update", "output", "scaling", "x0", "n_x", "n_u", "n_y", "dt")

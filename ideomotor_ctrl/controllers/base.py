@@ -49,6 +49,7 @@ from ..protocols import (
     state_floats,
     step_differences,
 )
+from ..validation import check_vector
 
 ADAPTER_NAMES = ("controller_iosystem", "plant_iosystem", "time_response")
 """Names of :mod:`ideomotor_ctrl.iosys` that this module still gives (imported on first use)."""
@@ -158,10 +159,8 @@ def single_loop(who: str, y, r) -> tuple[float, float]:
     >>> single_loop("PID", [0.5], 1.0)
     (0.5, 1.0)
     """
-    y = np.asarray(y, dtype=float).reshape(-1)
-    r = np.asarray(r, dtype=float).reshape(-1)
-    if y.size != 1 or r.size != 1:
-        raise ValueError(f"{who} is single-loop: got y of size {y.size} and r of size {r.size}")
+    y = check_vector(y, 1, "y", who, "single-loop")
+    r = check_vector(r, 1, "r", who, "single-loop")
     return float(y[0]), float(r[0])
 
 

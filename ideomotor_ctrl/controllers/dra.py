@@ -71,6 +71,7 @@ from ..validation import (
     check_int,
     check_plant,
     check_real,
+    check_vector,
 )
 from .base import ControllerFault, StatefulController, normalised_limits, warn_if_short_of_dead_time
 from .idrnn.defaults import BY_ALGORITHM
@@ -243,8 +244,8 @@ class DRA(StatefulController):
 
     # --- the algorithm ----------------------------------------------------------------------
     def _check(self, y, r) -> tuple[np.ndarray, np.ndarray]:
-        y = np.asarray(y, dtype=float).reshape(self.n_y)
-        r = np.asarray(r, dtype=float).reshape(self.n_y)
+        y = check_vector(y, self.n_y, "y", "DRA", "n_y, one per plant output")
+        r = check_vector(r, self.n_y, "r", "DRA", "one per plant output")
         if not (all_finite(y) and all_finite(r)):
             raise ControllerFault(f"DRA got a non-finite input y={y}, r={r} at tick {self.tick}")
         return y, r

@@ -63,7 +63,7 @@ import numpy as np
 
 from ..plants.casadi_form import casadi_functions
 from ..state import StateVector
-from ..validation import check_choice, check_int, check_plant, check_real
+from ..validation import check_choice, check_int, check_plant, check_real, check_vector
 from .base import ControllerFault, StatefulController
 from .epsac import (
     CasadiStep,
@@ -408,8 +408,8 @@ class NEPSAC(StatefulController):
 
     @staticmethod
     def _inputs(y, r, n_y):
-        y = np.asarray(y, dtype=float).reshape(n_y)
-        r = np.asarray(r, dtype=float).reshape(n_y)
+        y = check_vector(y, n_y, "y", "NEPSAC", "n_y, one per plant output")
+        r = check_vector(r, n_y, "r", "NEPSAC", "one per plant output")
         if not (np.isfinite(y).all() and np.isfinite(r).all()):
             raise ControllerFault(f"NEPSAC got a non-finite input y={y}, r={r}")
         return y, r

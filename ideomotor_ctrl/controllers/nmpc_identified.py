@@ -22,7 +22,7 @@ import numpy as np
 from ..identification import EXCITATIONS, identify
 from ..identification import excitation as excitation_signal
 from ..seeding import generator
-from ..validation import check_choice, check_int
+from ..validation import check_choice, check_int, check_vector
 from .base import ControllerFault
 from .nmpc import NEPSAC
 
@@ -117,7 +117,7 @@ class IdentifiedNEPSAC:
 
     def step(self, y, r) -> np.ndarray:
         """One tick: the experiment's action, or (from tick ``ticks`` on) NEPSAC's."""
-        y = np.asarray(y, dtype=float).reshape(1)
+        y = check_vector(y, 1, "y", "IdentifiedNEPSAC", "single-loop")
         if not np.isfinite(y).all():
             raise ControllerFault(f"IdentifiedNEPSAC got a non-finite measurement y={y}")
         k = self._tick

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..state import StateVector
-from ..validation import check_indices
+from ..validation import check_indices, check_vector
 from .base import ControllerFault, StatefulController
 from .pid import PID
 
@@ -89,11 +89,8 @@ class PIDPair(StatefulController):
         self._signals = {}
 
     def _inputs(self, y, r) -> tuple[np.ndarray, np.ndarray]:
-        y = np.asarray(y, dtype=float).reshape(-1)
-        r = np.asarray(r, dtype=float).reshape(-1)
-        if y.size != 2 or r.size != 2:
-            raise ValueError(f"PIDPair is two-loop: got y of size {y.size} and r of size "
-                             f"{r.size}")
+        y = check_vector(y, 2, "y", "PIDPair", "two-loop")
+        r = check_vector(r, 2, "r", "PIDPair", "two-loop")
         return y, r
 
     def output(self, y, r) -> np.ndarray:

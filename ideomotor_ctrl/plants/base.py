@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..ops import NUMPY
-from ..validation import check_array
+from ..validation import check_array, check_plant
 
 
 @dataclass(frozen=True)
@@ -295,6 +295,7 @@ class InputDelay(Plant):
     def __init__(self, plant: Plant, delay: int, *, name: str | None = None):
         from ..validation import check_int
 
+        check_plant("plant", plant)
         self.inner = plant
         self.delay = check_int("delay", delay, low=0)
         x0 = np.concatenate([plant.x0, np.zeros(self.delay * plant.n_u)])
@@ -352,6 +353,7 @@ class StateOutput(Plant):
     """
 
     def __init__(self, plant: Plant, *, name: str | None = None):
+        check_plant("plant", plant)
         self.inner = plant
         s = plant.scaling
         self._setup(

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..seeding import generator
-from ..validation import check_int, check_real
+from ..validation import check_int, check_plant, check_real
 from .base import InputDelay, Plant
 
 
@@ -105,6 +105,10 @@ def regime(plant: Plant, steps: int = 3000, tail: int = 500, big: float = 1e6) -
     >>> regime(RandomRNN(leak=0.0, seed=1)) in ("converging", "oscillatory", "diverging")
     True
     """
+    check_plant("plant", plant)
+    steps = check_int("steps", steps, low=2)
+    tail = check_int("tail", tail, low=1, high=steps // 2)
+    big = check_real("big", big, low=0.0, low_open=True)
     xs, ys = plant.free_response(steps)
     norms = np.linalg.norm(xs, axis=1)
     growing = norms[-tail:].max() > 1.1 * norms[-2 * tail : -tail].max()

@@ -48,9 +48,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..controllers.idrnn.controller import IDRNN
 from ..controllers.idrnn.steps import perception
 from ..simulate import SimulationResult, simulate
-from ..validation import check_int, check_real
+from ..validation import check_int, check_plant, check_real
 
 
 @dataclass
@@ -181,6 +182,11 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
     washout = check_int("washout", washout, low=0)
     ridge = check_real("ridge", ridge, low=0.0, low_open=True)
     p_a = check_real("p_a", p_a, low=0.0, low_open=True)
+    check_plant("plant", plant)
+    if not isinstance(idrnn, IDRNN):
+        raise TypeError(f"idrnn={idrnn!r} is a {type(idrnn).__name__}, not an IDRNN: the fit "
+                        "initialises an ideomotor_ctrl.IDRNN (the teacher may be any "
+                        "controller)")
     d = idrnn.delay
     if washout + d >= ticks:
         raise ValueError(f"ticks={ticks} leaves nothing to fit after washout={washout} and "

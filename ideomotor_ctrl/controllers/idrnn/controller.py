@@ -17,7 +17,7 @@ from ... import rls
 from ...reservoir import Reservoir
 from ...seeding import generator
 from ...state import StateVector
-from ...validation import all_finite, check_plant
+from ...validation import all_finite, check_plant, check_vector
 from ..base import (
     ControllerFault,
     StatefulController,
@@ -275,7 +275,8 @@ integral_gain, integral_zone
         >>> bool(np.array_equal(u, ctrl.step([0.1], [0.2])))
         True
         """
-        y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
+        y = check_vector(y, self.n_y, "y", "IDRNN", "n_y, one per plant output")
+        r = check_vector(r, self.controlled.size, "r", "IDRNN", "one per output in controlled")
         if self._integral:
             r = integral.shifted(r, self.state.integral, out=self._buffers.shown)
         try:
@@ -298,7 +299,8 @@ integral_gain, integral_zone
         >>> ctrl.step([0.0], [0.5]).shape, ctrl.tick
         ((1,), 1)
         """
-        y, r = _as_vector(y, self.n_y), _as_vector(r, self.controlled.size)
+        y = check_vector(y, self.n_y, "y", "IDRNN", "n_y, one per plant output")
+        r = check_vector(r, self.controlled.size, "r", "IDRNN", "one per output in controlled")
         s, tick = self.state, self.tick
         if not all_finite(y, r):
             raise ControllerFault(f"IDRNN got a non-finite input y={y}, r={r} at tick {tick}")
@@ -453,10 +455,3 @@ integral_gain, integral_zone
                 getattr(target, name)[...] = getattr(source, name)
         twin._weights = frozen
         return twin
-
-
-def _as_vector(a, n: int) -> np.ndarray:
-    """``a`` as a float vector of ``n`` entries (itself when it is one already)."""
-    if type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (n,):
-        return a
-    return np.asarray(a, dtype=float).reshape(n)
