@@ -1,11 +1,13 @@
-"""Objects of the wrong kind refused by name (probe42, entry 14): each test gives the
+"""Objects of the wrong kind refused by name (probe42, entries 14 and 17): each test gives the
 probe's input and checks that the message names the parameter, the value and what is allowed
 (they were AttributeErrors or messages of numpy), and that a good input still works."""
 
 import numpy as np
 import pytest
+from compare_helpers import tiny
 
 import ideomotor_ctrl as ic
+from ideomotor_ctrl.cli import main
 from ideomotor_ctrl.controllers import MFAC, MRAC, PIDPair
 from ideomotor_ctrl.registry import Registry
 from ideomotor_ctrl.validation import check_vector
@@ -120,3 +122,28 @@ def test_check_vector_returns_a_float_vector_of_the_size_itself():
     assert check_vector([[0.5, 1.5]], 2, "y").tolist() == [0.5, 1.5]
     with pytest.raises(ValueError, match=r"^y=\[0\.5\] of 1 entries: expected 2$"):
         check_vector([0.5], 2, "y")
+
+
+# --- compare: an empty scheduler address, --check without a committed report ------------------
+
+def test_compare_says_an_empty_scheduler_address_is_empty(tmp_path, capsys):
+    path = tiny(tmp_path, steps=50, seeds=1, n_r=10)
+    assert main(["compare", str(path), "--scheduler", "", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "scheduler='' is an empty address: give the address of a running Dask scheduler" in err
+    assert "leave out --scheduler" in err and "serial" not in err
+    assert not list(tmp_path.rglob("*.npz"))  # refused before any run
+    with pytest.raises(ValueError, match=r"scheduler=5 is not an address \(a string\)"):
+        list(ic.compare.execute([], "dask", scheduler=5))
+
+
+def test_check_without_a_committed_report_names_the_folder(tmp_path, capsys):
+    path = tiny(tmp_path, steps=50, seeds=1, n_r=10)
+    folder = tmp_path / "tiny"
+    assert main(["compare", str(path), "--check"]) == 1
+    out = capsys.readouterr().out
+    assert f"no committed report: {folder} does not exist" in out
+    assert f"--out {folder}" in out and "stale" not in out
+    folder.mkdir()
+    assert main(["compare", str(path), "--check"]) == 1
+    assert f"no committed report: {folder} has no keys.csv" in capsys.readouterr().out

@@ -34,6 +34,8 @@ class Staleness:
     folder: Path
     runs: int
     stale: tuple[str, ...]
+    reported: bool = True
+    """Whether ``folder`` holds a report (its ``keys.csv``); without one every run is stale."""
 
     @property
     def fresh(self) -> bool:
@@ -79,7 +81,8 @@ def check(names: list[str] | None = None, folder: str | Path = "comparisons") ->
         sc = load(path, check=False)
         report = (Path(folder) if name in found else path.parent) / sc.name
         out.append(Staleness(name=name, folder=report, runs=len(sc.tasks()),
-                             stale=tuple(stale_runs(sc, report))))
+                             stale=tuple(stale_runs(sc, report)),
+                             reported=(report / "keys.csv").is_file()))
     return out
 
 

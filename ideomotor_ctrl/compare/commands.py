@@ -6,7 +6,7 @@
     the committed reports are regenerated on purpose with ``--out comparisons/<name>``),
     skipping runs already stored, and write its report there.
 ``ideomotor-ctrl compare --check [NAMES ...]``
-    Which committed reports are stale (:mod:`.check`); exit status 1 if any is.
+    Which committed reports are stale or missing (:mod:`.check`); exit status 1 if any is.
 ``ideomotor-ctrl reproduce [SCENARIO]``
     The same as ``compare`` (the paper's experiments are scenarios like any other).
 ``ideomotor-ctrl list``
@@ -57,13 +57,16 @@ def _add_compare(subparsers, name: str) -> None:
                    help="scenario file or name (default: the embedded 'default', about a "
                         "minute); with --check, any number of names (default: every report)")
     p.add_argument("--check", action="store_true",
-                   help="report which committed reports are stale; exit status 1 if any")
+                   help="report which committed reports are stale or missing; exit status 1 "
+                        "if any")
     p.add_argument("--jobs", type=int, default=1, help="parallel workers (default 1)")
     p.add_argument("--executor", choices=EXECUTORS, default=None,
                    help="serial, process or dask (default: serial for --jobs 1, else process; "
                         "dask with --scheduler)")
     p.add_argument("--scheduler", default=None,
-                   help="address of a Dask scheduler (default: a local cluster for the run)")
+                   help="address of a running Dask scheduler, such as tcp://127.0.0.1:8786 "
+                        "(implies --executor dask; an empty address is an error; default: "
+                        "no scheduler, a local Dask cluster for --executor dask)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default results/<scenario name>/; the committed "
                         "reports: --out comparisons/<scenario name>)")
@@ -110,6 +113,11 @@ def _check(args: argparse.Namespace) -> int:
 
     results = check(args.scenario)
     for r in results:
+        if not r.reported:
+            where = "has no keys.csv" if r.folder.is_dir() else "does not exist"
+            make = shlex.join(["ideomotor-ctrl", "compare", r.name, "--out", str(r.folder)])
+            print(f"{r.name}: no committed report: {r.folder} {where} (make it with {make})")
+            continue
         state = "fresh" if r.fresh else f"stale: {len(r.stale)} of {r.runs} runs changed"
         print(f"{r.name}: {state} ({r.folder})")
         for key in r.stale[:5]:

@@ -61,7 +61,7 @@ def execute(tasks: list[dict], executor: str = "serial", *, jobs: int = 1,
     jobs : int
         Worker processes (``process``) or workers of the local Dask cluster.
     scheduler : str, optional
-        Address of a running Dask scheduler (``dask`` only); else a local cluster.
+        Address of a running Dask scheduler (``dask`` only; not empty); else a local cluster.
     dask_processes : bool
         Local Dask cluster with worker processes (True) or threads in this process.
     on_result : callable, optional
@@ -71,6 +71,11 @@ def execute(tasks: list[dict], executor: str = "serial", *, jobs: int = 1,
     """
     check_choice("executor", executor, EXECUTORS)
     jobs = check_int("jobs", jobs, low=1)
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        what = "an empty address" if isinstance(scheduler, str) else "not an address (a string)"
+        raise ValueError(f"scheduler={scheduler!r} is {what}: give the address of a running "
+                         "Dask scheduler, such as tcp://127.0.0.1:8786, or none for a local "
+                         "cluster (on the command line: leave out --scheduler)")
     if scheduler is not None and executor != "dask":
         raise ValueError(f"scheduler={scheduler!r} is only used with executor='dask', "
                          f"not {executor!r}")
