@@ -110,7 +110,7 @@ def test_step_names_y_or_r_of_the_wrong_size(who):
 def test_two_loop_pid_pair_names_y_of_the_wrong_size():
     pair = PIDPair([ic.PID(kp=1.0), ic.PID(kp=2.0)], (0, 1))
     with pytest.raises(ValueError, match=r"PIDPair got y=\[1\.0\] of 1 entries: expected 2 "
-                                         r"\(two-loop\)"):
+                                         r"\(PIDPair is two-loop\)"):
         pair.step([1.0], [1.0, 2.0])
     # each loop is a P controller: u[i] = kp_i (r[i] - y[i])
     assert pair.step([0.0, 0.0], [1.0, 2.0]).tolist() == [1.0, 4.0]

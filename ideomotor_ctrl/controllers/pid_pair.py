@@ -89,8 +89,8 @@ class PIDPair(StatefulController):
         self._signals = {}
 
     def _inputs(self, y, r) -> tuple[np.ndarray, np.ndarray]:
-        y = check_vector(y, 2, "y", "PIDPair", "two-loop")
-        r = check_vector(r, 2, "r", "PIDPair", "two-loop")
+        y = check_vector(y, 2, "y", "PIDPair", "PIDPair is two-loop")
+        r = check_vector(r, 2, "r", "PIDPair", "PIDPair is two-loop")
         return y, r
 
     def output(self, y, r) -> np.ndarray:
