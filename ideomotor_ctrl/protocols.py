@@ -404,9 +404,9 @@ def state_floats(ctrl, form: str = "learning") -> int:
     >>> state_floats(ctrl), state_floats(ctrl) * 8 / 1e3, state_floats(ctrl, "frozen")
     (20715, 165.72, 102)
     >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3
-    261.68
+    261.84
     >>> state_floats(ic.IDRNN(seed=0, delay=5)) * 8 / 1e3  # reading the perception too
-    251.344
+    251.384
     """
     check_form(form)
     target = ctrl.frozen() if form == "frozen" else ctrl

@@ -22,10 +22,10 @@ def stimuli(ticks: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
 
 def controller(**kw) -> IDRNN:
     """A small Algorithm 3 with the option, line 1 off, line 8 aiming at ``r`` itself (no
-    ``future_innovation``) and no action limits."""
+    ``future_innovation``, no integral action shifting it) and no action limits."""
     kw = {"delay": D, "n_r": N_R, "future_from_perception": True, "warmup": 0, "mu_f": 0.0,
           "mu_p": 0.0, "mu_a": 0.0, "u_start": np.inf, "widen_after": 0,
-          "future_innovation": 0.0} | kw
+          "future_innovation": 0.0, "integral_gain": 0.0} | kw
     return IDRNN(seed=1, **kw)
 
 

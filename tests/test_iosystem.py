@@ -111,7 +111,7 @@ def test_memory_per_tick_is_the_state_size():
     expected = 3 * n * n + (d + 5) * n + 3 + 4
     # the future read-out of the perception: W_fp, P_f on [v_r; v_p], the history of v_p
     expected += 1 + (2 * n + 1) + (d + 1)
-    expected += 1  # the integral action's sum of small errors
+    expected += 1 + d  # the integral action's sum of small errors, the references on their way
     assert state_floats(ctrl) == expected == ctrl.to_iosystem().nstates
     assert state_floats(ctrl, "frozen") == n + 2
 

@@ -125,6 +125,13 @@ def test_labels_do_not_count_but_versions_do(toy, monkeypatch):
     monkeypatch.undo()
     monkeypatch.setattr(keys, "__version__", "99.0")
     assert keys.config_hash(task) != h
+    monkeypatch.undo()
+    name = task["controller"]["name"]
+    assert name not in keys.CONTROLLER_NUMERICS  # at 0: nothing added to the hash
+    monkeypatch.setitem(keys.CONTROLLER_NUMERICS, "another", 5)
+    assert keys.config_hash(task) == h  # another controller's version leaves this key alone
+    monkeypatch.setitem(keys.CONTROLLER_NUMERICS, name, 1)
+    assert keys.config_hash(task) != h  # its own does not
 
 
 def test_registry_resolve_rejects_a_resolver_that_is_no_callable_or_returns_no_dict():

@@ -3,10 +3,10 @@
 A run's configuration hash (:func:`config_hash`) is made from the parts of its task that fix
 its numbers: the plant (name and parameters), the controller (name and *resolved* parameters,
 :meth:`ideomotor_ctrl.registry.Registry.resolve`), the reference, the ticks, the seed and the
-seed rule, the metrics settings, the recorded signals, ``ideomotor_ctrl.__version__`` and
-:data:`NUMERICS_VERSION`.  Never the bytes of the source: a docstring or comment edit leaves
-every stored run fresh.  Labels and the spelling of the parameters (a default given or left
-out) do not count either.
+seed rule, the metrics settings, the recorded signals, ``ideomotor_ctrl.__version__``,
+:data:`NUMERICS_VERSION` and the controller's own entry of :data:`CONTROLLER_NUMERICS`.
+Never the bytes of the source: a docstring or comment edit leaves every stored run fresh.
+Labels and the spelling of the parameters (a default given or left out) do not count either.
 
 Examples
 --------
@@ -34,6 +34,14 @@ from .._version import __version__
 #: stale (``ideomotor-ctrl compare --check``).  Refactors that keep the numbers leave it alone.
 NUMERICS_VERSION = 1
 
+#: The numerics version of one controller, by registry name: bump it in the commit that
+#: changes that controller's results on purpose (a fixed bug in it), so that only its runs
+#: become stale and the others' keys stay as they were (a name absent here is at 0, which adds
+#: nothing to the hash).
+#: ``idrnn``, ``idrnn-from-dra`` 1: the integral action sums ``r[k] - y[k]`` where the
+#: reference is shown ahead (it compared ``y[k]`` with ``r[k + preview]``).
+CONTROLLER_NUMERICS = {"idrnn": 1, "idrnn-from-dra": 1}
+
 #: Task entries that name a run but do not change its numbers.
 NOT_HASHED = ("key", "config_hash", "scenario", "imports")
 
@@ -50,6 +58,9 @@ def hashed_body(task: dict) -> dict:
     body["plant"], body["controller"] = plant, ctrl
     body["version"] = __version__
     body["numerics"] = NUMERICS_VERSION
+    own = CONTROLLER_NUMERICS.get(ctrl.get("name"), 0)
+    if own:
+        body["controller_numerics"] = own
     return body
 
 
@@ -59,4 +70,5 @@ def config_hash(task: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-__all__ = ["NOT_HASHED", "NUMERICS_VERSION", "config_hash", "hashed_body"]
+__all__ = ["CONTROLLER_NUMERICS", "NOT_HASHED", "NUMERICS_VERSION", "config_hash",
+           "hashed_body"]

@@ -231,11 +231,12 @@ class IDRNNConfig:
         refused: Algorithm 2 reads ``innovation``.
     integral_gain, integral_zone : float
         Integral action (not in the paper): the tick is run on ``r + z`` in place of ``r``,
-        and after warm-up ``z += integral_gain (r - y)`` on each tick whose error is below
-        ``integral_zone`` in every channel (normalised units), so transients never wind it up
+        and after warm-up ``z += integral_gain (r[k] - y[k])`` on each tick whose error is
+        below ``integral_zone`` in every channel (normalised units; ``r[k]`` the reference shown
+        ``preview`` ticks before), so transients never wind it up
         (:mod:`~ideomotor_ctrl.controllers.idrnn.integral`).  Default ``None``: 0.03 where RLS
         tracks with Algorithm 2 or 3 (``studies/control_tasks/integral_action.md``), else 0
-        (off); zone 0.01.
+        (off); zone 0.005.
 
     Examples
     --------
@@ -300,7 +301,7 @@ class IDRNNConfig:
     trajectory_pole: float = 0.0
     future_innovation: float | None = None
     integral_gain: float | None = None
-    integral_zone: float = 0.01
+    integral_zone: float = 0.005
 
     def __post_init__(self) -> None:
         for name, value in self._given(_INTS):

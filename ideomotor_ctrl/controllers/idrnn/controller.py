@@ -350,10 +350,14 @@ integral_gain, integral_zone
         s.v_a[...] = planned.u  # line 16 [19]
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9
             s.v_g[...] = shown
-        if self._integral and tick >= self.warmup:
-            integral.integrate(s.integral, r, y if self._controls_all else y[self.controlled],
-                               gain=self.integral_gain, zone=self.integral_zone,
-                               work=self._buffers.integral_error)
+        if self._integral:  # r[k] - y[k], r[k] shown preview ticks ago (module .integral)
+            due = (integral.due(s.integral_queue, r, tick, self._buffers.due)
+                   if self.preview else r)
+            if tick >= self.warmup and tick >= self.preview:
+                integral.integrate(s.integral, due,
+                                   y if self._controls_all else y[self.controlled],
+                                   gain=self.integral_gain, zone=self.integral_zone,
+                                   work=self._buffers.integral_error)
         if self.actuation.widening and tick >= self.warmup:
             self.actuation.widen(s.v_a, s.u_low, s.u_high, s.u_held)
         if self.learn:

@@ -37,7 +37,7 @@ BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
 }
 
 #: The integral action's gain per tick where RLS tracks with Algorithm 2 or 3 (its zone: the
-#: field's default, 0.01; studies/control_tasks/integral_action.md).
+#: field's default, 0.005; studies/control_tasks/integral_action.md).
 INTEGRAL_GAIN = 0.03
 
 #: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's

@@ -5,7 +5,10 @@ shifted by ``z``, the sum of the small tracking errors, so an offset the learned
 The sum grows only on ticks whose error lies within a zone in every channel: conditional
 integration, the anti-windup of Astrom and Hagglund (*Advanced PID Control*, 2006, sec. 3.5),
 so the large errors of a set-point step or a load never wind it up and the learned inverse
-handles those alone.
+handles those alone.  The error is the tracking error ``r[k] - y[k]``: a controller shown the
+reference ``preview`` ticks ahead keeps the references on their way (:func:`due`), so it
+compares ``y[k]`` with the reference it was shown ``preview`` ticks before, not with
+``r[k + preview]``.
 
 Examples
 --------
@@ -54,4 +57,21 @@ def integrate(z: np.ndarray, r: np.ndarray, y: np.ndarray, *, gain: float, zone:
     return z
 
 
-__all__ = ["integrate", "shifted"]
+def due(queue: np.ndarray, r: np.ndarray, tick: int, out: np.ndarray) -> np.ndarray:
+    """The reference due at ``tick`` (``r[tick]``) from ``queue``, the last ``preview =
+    len(queue)`` references shown, ``r`` (``r[tick + preview]``) put in its place; into
+    ``out``.  Before ``preview`` ticks have passed, the slot holds what the queue started with.
+
+    Examples
+    --------
+    >>> queue, out = np.zeros((2, 1)), np.empty(1)
+    >>> [due(queue, np.array([float(k + 2)]), k, out).item() for k in range(5)]
+    [0.0, 0.0, 2.0, 3.0, 4.0]
+    """
+    slot = queue[tick % queue.shape[0]]
+    out[...] = slot
+    slot[...] = r
+    return out
+
+
+__all__ = ["due", "integrate", "shifted"]

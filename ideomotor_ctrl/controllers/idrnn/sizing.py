@@ -155,8 +155,10 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         layout["history"] = (cfg.delay + 1, n)
     if fp:
         layout["history_p"] = (cfg.delay + 1, fp)
-    if cfg.integral_gain:  # the sum of the small errors (module .integral)
-        layout["integral"] = (q,)
+    if cfg.integral_gain:  # the sum of the small errors, the references on their way
+        layout["integral"] = (q,)  # (module .integral)
+        if cfg.preview:
+            layout["integral_queue"] = (cfg.preview, q)
     if widening:  # the range in use, and ticks held at each limit
         layout |= {"u_low": (n_u,), "u_high": (n_u,), "u_held": (2, n_u)}
     return layout

@@ -43,6 +43,7 @@ class TickBuffers:
         self.u = np.empty(n_u)
         self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
         self.shown, self.integral_error = np.empty(q), np.empty(q)  # module .integral
+        self.due = np.empty(q)
         self.roll = RollWorkspace(n_r, n_y, n_u, dead_time)
         self.plan = TickPlan()  # what plan() returns, filled anew by each plan
 
