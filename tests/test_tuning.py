@@ -116,3 +116,20 @@ def test_tune_command_prints_a_table(capsys, tmp_path):
     text = capsys.readouterr().out
     assert rc == 0 and "| score | seeds |" in text and out.exists()
     assert cli.main(["tune", "rnn-converging", "--seeds", "x"]) == 2
+
+
+def test_every_study_scenario_runs_tuning_seeds_only_and_has_its_report():
+    """The studies that choose a default run TUNING seeds (studies/run_toml.py refuses others);
+    each scenario file loads and its report, made by that command, sits beside it."""
+    from pathlib import Path
+
+    from ideomotor_ctrl.compare import load
+    from studies.run_toml import check_tuning_seeds
+
+    files = sorted((Path(__file__).parents[1] / "studies").rglob("*.toml"))
+    assert len(files) >= 4
+    for path in files:
+        sc = load(path)
+        check_tuning_seeds(sc.name, sc.seeds)
+        assert min(sc.seeds) >= tuning.TUNING_SEEDS.start
+        assert path.with_suffix(".md").read_text().startswith(f"# Controller comparison: {sc.name}")
