@@ -40,6 +40,20 @@ def test_check_counts_a_report_without_keys_as_stale_and_names_unknown_scenarios
     assert "scenario 'nope' is unknown" in capsys.readouterr().err
 
 
+def test_check_reads_the_report_of_out_and_refuses_options_that_would_do_nothing(folder,
+                                                                                   capsys):
+    assert cli.main(["compare", "tiny", "--out", "elsewhere"]) == 0
+    capsys.readouterr()
+    assert cli.main(["compare", "--check", "tiny", "--out", "elsewhere"]) == 0
+    assert "tiny: fresh (elsewhere)" in capsys.readouterr().out
+    assert cli.main(["compare", "--check", "tiny", "--out", "nowhere"]) == 1
+    assert "tiny: no committed report: nowhere does not exist" in capsys.readouterr().out
+    assert cli.main(["compare", "--check", "--out", "elsewhere"]) == 2
+    assert "checked against one scenario, not 0" in capsys.readouterr().err
+    assert cli.main(["compare", "--check", "tiny", "--jobs", "2", "--seeds", "1"]) == 2
+    assert "--check runs nothing, so --jobs, --seeds would do nothing" in capsys.readouterr().err
+
+
 def test_reproduce_is_compare(folder):
     assert cli.main(["reproduce", "tiny", "--out", "again"]) == 0
     a = (folder / "comparisons" / "tiny" / "runs.csv").read_text()

@@ -38,13 +38,15 @@ def test_regime_refuses_a_tail_its_run_cannot_hold():
 
 # --- initialise_from ---------------------------------------------------------------------------
 
-def test_initialise_from_refuses_a_missing_plant_and_a_student_that_is_not_an_idrnn():
+def test_initialise_from_refuses_a_missing_plant_a_teacher_and_a_student_of_the_wrong_kind():
     idrnn = ic.IDRNN(seed=0, preset="paper-literal")
     with pytest.raises(TypeError, match=r"plant=None is not a plant of the package"):
         ic.procedures.initialise_from(ic.PID(kp=0.5), None, 0.5, idrnn, ticks=300)
     plant = ic.plants.make("rnn-converging", seed=0)
     with pytest.raises(TypeError, match=r"idrnn=PID\(.*\) is a PID, not an IDRNN"):
         ic.procedures.initialise_from(ic.PID(kp=0.5), plant, 0.5, ic.PID(kp=0.5), ticks=300)
+    with pytest.raises(TypeError, match=r"teacher='pid-relay' has no step\(y, r\): the teacher"):
+        ic.procedures.initialise_from("pid-relay", plant, 0.5, idrnn, ticks=300)
 
 
 # --- registry ----------------------------------------------------------------------------------

@@ -62,11 +62,17 @@ def stale_runs(scenario: Scenario, folder: str | Path) -> list[str]:
     return changed + gone
 
 
-def check(names: list[str] | None = None, folder: str | Path = "comparisons") -> list[Staleness]:
+def check(names: list[str] | None = None, folder: str | Path = "comparisons",
+          report: str | Path | None = None) -> list[Staleness]:
     """The staleness of the reports of ``names`` (default: every scenario in ``folder`` that
     has a report folder ``folder/<name>/``); a name may also be the path of a scenario file,
-    whose report is the folder of its name beside it."""
+    whose report is the folder of its name beside it.  ``report``: the folder of the one
+    scenario's report, in place of that default (``compare --check NAME --out FOLDER``)."""
     found = available(folder)
+    if report is not None and len(names or ()) != 1:
+        raise ValueError(f"a report folder ({report}) is checked against one scenario, not "
+                         f"{len(names or ())}: give its name (compare --check NAME --out "
+                         "FOLDER)")
     if names:
         unknown = [n for n in names if n not in found and not _is_file(n)]
         if unknown:
@@ -79,10 +85,11 @@ def check(names: list[str] | None = None, folder: str | Path = "comparisons") ->
     for name in names:
         path = Path(name) if name not in found else found[name]
         sc = load(path, check=False)
-        report = (Path(folder) if name in found else path.parent) / sc.name
-        out.append(Staleness(name=name, folder=report, runs=len(sc.tasks()),
-                             stale=tuple(stale_runs(sc, report)),
-                             reported=(report / "keys.csv").is_file()))
+        where = (Path(report) if report is not None else
+                 (Path(folder) if name in found else path.parent) / sc.name)
+        out.append(Staleness(name=name, folder=where, runs=len(sc.tasks()),
+                             stale=tuple(stale_runs(sc, where)),
+                             reported=(where / "keys.csv").is_file()))
     return out
 
 

@@ -58,7 +58,7 @@ def _add_compare(subparsers, name: str) -> None:
                         "minute); with --check, any number of names (default: every report)")
     p.add_argument("--check", action="store_true",
                    help="report which committed reports are stale or missing; exit status 1 "
-                        "if any")
+                        "if any (with --out, the report in that folder, of one scenario)")
     p.add_argument("--jobs", type=int, default=1, help="parallel workers (default 1)")
     p.add_argument("--executor", choices=EXECUTORS, default=None,
                    help="serial, process or dask (default: serial for --jobs 1, else process; "
@@ -111,7 +111,15 @@ def _add_list_and_run(subparsers) -> None:
 def _check(args: argparse.Namespace) -> int:
     from .check import check
 
-    results = check(args.scenario)
+    idle = [flag for flag, given in [("--jobs", args.jobs != 1), ("--executor", args.executor),
+                                     ("--scheduler", args.scheduler is not None),
+                                     ("--seeds", args.seeds is not None),
+                                     ("--overwrite", args.overwrite),
+                                     ("--no-report", args.no_report)] if given]
+    if idle:
+        raise ValueError(f"--check runs nothing, so {', '.join(idle)} would do nothing: "
+                         "leave it out (--check takes scenario names and --out)")
+    results = check(args.scenario, report=args.out)
     for r in results:
         if not r.reported:
             where = "has no keys.csv" if r.folder.is_dir() else "does not exist"

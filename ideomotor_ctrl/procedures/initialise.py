@@ -183,6 +183,10 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
     ridge = check_real("ridge", ridge, low=0.0, low_open=True)
     p_a = check_real("p_a", p_a, low=0.0, low_open=True)
     check_plant("plant", plant)
+    if not callable(getattr(teacher, "step", None)):
+        raise TypeError(f"teacher={teacher!r} has no step(y, r): the teacher is the controller "
+                        "whose run the IDRNN is fitted to, such as ideomotor_ctrl.controllers."
+                        "make('pid-relay', plant=plant)")
     if not isinstance(idrnn, IDRNN):
         raise TypeError(f"idrnn={idrnn!r} is a {type(idrnn).__name__}, not an IDRNN: the fit "
                         "initialises an ideomotor_ctrl.IDRNN (the teacher may be any "
