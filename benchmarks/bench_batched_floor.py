@@ -89,6 +89,18 @@ def idrnn_tick_us(n_r: int, ticks: int, repeats: int) -> float:
     return best * 1e6
 
 
+def measure(n_r: int = 100, batches=(1, 8, 32, 128), seed_ticks: int = 4096,
+            repeats: int = 5) -> list[dict]:
+    """Per batch size: the speed-up per seed-tick over B = 1 and the IDRNN's tick over the
+    batch's time per seed-tick, with one BLAS thread."""
+    with threadpool_limits(limits=1):
+        tick = idrnn_tick_us(n_r, 500, repeats)
+        times = {b: per_seed_tick_us(b, n_r, max(seed_ticks // b, 10), repeats)
+                 for b in (1, *batches)}
+    return [{"batch": b, "over_b1": times[1] / times[b], "tick_over": tick / times[b]}
+            for b in batches]
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n-r", type=int, default=100)
@@ -97,15 +109,11 @@ def main(argv=None) -> None:
                         help="seed-ticks per timed block (default 4096)")
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args(argv)
-    with threadpool_limits(limits=1):
-        tick = idrnn_tick_us(args.n_r, 500, args.repeats)
-        times = {b: per_seed_tick_us(b, args.n_r, max(args.seed_ticks // b, 10), args.repeats)
-                 for b in args.batches}
-    base = times.get(1, times[min(times)])
+    rows = measure(args.n_r, args.batches, args.seed_ticks, args.repeats)
     print(f"n_r = {args.n_r}, one BLAS thread; per seed-tick, as ratios")
     print(f"{'B':>5s} {'B=1 / B':>9s} {'IDRNN tick / B':>15s}")
-    for b, t in times.items():
-        print(f"{b:5d} {base / t:9.2f} {tick / t:15.2f}")
+    for r in rows:
+        print(f"{r['batch']:5d} {r['over_b1']:9.2f} {r['tick_over']:15.2f}")
 
 
 if __name__ == "__main__":

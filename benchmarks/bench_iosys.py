@@ -9,6 +9,13 @@ python-control's own code, the adapters (``ideomotor_ctrl/iosys``) and the contr
 ``step``, to say where the time goes, with the number of ``step`` runs a tick (1: the adapter
 plans each tick once).  simulate's own share: the same loop with a constant action in place of
 the IDRNN, against the IDRNN's loop (the part of simulate's tick spent outside the controller).
+Each timed call runs with the garbage collector paused (:func:`timed`) and the ratio is of the
+best of the repeats: python-control's run allocates its state trajectory anew (83 MB at 500
+ticks), and whether the allocator hands back memory already touched depends on what the
+process ran before, so a median read 6 to 18 on one machine.  The 500 ticks are the
+issue's own measure and the IDRNN's warm-up (motor learning starts at tick 500); longer runs
+are dominated by python-control storing the state trajectory (20 715 floats a tick, about
+250 MB at 1500 ticks).
 
 Printed: ratios only (python-control / simulate; shares of the python-control run; steps a
 tick; constant-action loop / IDRNN loop).
@@ -20,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import gc
 import pstats
 import time
 
@@ -41,18 +49,28 @@ def _pair(ticks: int):
     return plant, ctrl, loop, T, R
 
 
+def timed(fn, *args) -> tuple[float, object]:
+    """Process time of ``fn(*args)`` and its result, the garbage collector collected before and
+    paused during the call (as ``timeit`` does), so the objects earlier work left in the
+    process do not slow one side's collections more than the other's."""
+    gc.collect()
+    gc.disable()
+    try:
+        t0 = time.process_time()
+        out = fn(*args)
+        return time.process_time() - t0, out
+    finally:
+        gc.enable()
+
+
 def time_simulate(ticks: int) -> tuple[float, object]:
     plant, ctrl, *_ = _pair(ticks)
-    t0 = time.process_time()
-    run = ic.simulate(plant, ctrl, REF, steps=ticks)
-    return time.process_time() - t0, run
+    return timed(lambda: ic.simulate(plant, ctrl, REF, steps=ticks))
 
 
 def time_iosys(ticks: int) -> tuple[float, object]:
     _, _, loop, T, R = _pair(ticks)
-    t0 = time.process_time()
-    resp = control.input_output_response(loop, T, R, X0=loop.x0)
-    return time.process_time() - t0, resp
+    return timed(lambda: control.input_output_response(loop, T, R, X0=loop.x0))
 
 
 class Constant:
@@ -107,17 +125,18 @@ def shares(ticks: int) -> tuple[dict[str, float], float]:
 
 
 def run(ticks: int = 500, repeats: int = 3) -> dict:
-    """Median ratio python-control / simulate, the equality check and the shares."""
-    ratios = []
+    """The ratio of the best of ``repeats`` times, python-control's over simulate's, the
+    equality check and the shares."""
+    best = {"sim": np.inf, "ios": np.inf}
     with threadpool_limits(limits=1):
         for _ in range(repeats):
             t_sim, sim = time_simulate(ticks)
             t_ios, resp = time_iosys(ticks)
-            ratios.append(t_ios / t_sim)
+            best = {"sim": min(best["sim"], t_sim), "ios": min(best["ios"], t_ios)}
         equal = bool(np.allclose(resp.outputs[1], sim.u[:, 0], rtol=0, atol=1e-10)
                      and np.allclose(resp.outputs[0], sim.y[:, 0], rtol=0, atol=1e-10))
         parts, steps = shares(ticks)
-        return {"ticks": ticks, "ratio": float(np.median(ratios)), "equal": equal,
+        return {"ticks": ticks, "ratio": best["ios"] / best["sim"], "equal": equal,
                 "shares": parts, "steps_per_tick": steps,
                 "loop_share": loop_share(ticks, repeats)}
 

@@ -23,6 +23,7 @@ HERE = Path(__file__).resolve().parent
 PAGE = HERE.parent / "docs" / "benchmarks.rst"
 sys.path.insert(0, str(HERE))
 
+import bench_batched_floor  # noqa: E402
 import bench_blas_threads  # noqa: E402
 import bench_idrnn  # noqa: E402
 import bench_iosys  # noqa: E402
@@ -86,7 +87,8 @@ def iosys_section(quick: bool) -> str:
     rows = [[name, f"{share:.0%}"] for name, share in out["shares"].items()]
     return section("simulate against input_output_response", (
         f"``benchmarks/bench_iosys.py``: {out['ticks']} ticks of the default IDRNN on "
-        f"``rnn-oscillatory`` (CPU time, same process).  ``input_output_response`` of "
+        f"``rnn-oscillatory``, its warm-up (CPU time, the best of 3 each, same process, the "
+        f"garbage collector paused).  ``input_output_response`` of "
         f"``closed_loop(plant, ctrl)`` takes **{out['ratio']:.1f}** times as long as "
         f"``simulate`` (goal: at least 20); trajectories equal to 1e-10: {out['equal']}.  "
         f"Where python-control's run spends its time:\n\n"
@@ -146,8 +148,22 @@ def threads_section(quick: bool) -> str:
         + _table(["ratio of median times", "ratio"], rows)))
 
 
+def batched_section(quick: bool) -> str:
+    rows = [[str(r["batch"]), f"{r['over_b1']:.2f}", f"{r['tick_over']:.2f}"]
+            for r in bench_batched_floor.measure(seed_ticks=512 if quick else 4096,
+                                                 repeats=1 if quick else 5)]
+    return section("What batching seeds could buy", (
+        "``benchmarks/bench_batched_floor.py``: the bare linear algebra of Algorithm 2's tick "
+        "(the reservoir step, the gains, rank-one downdates and weight updates of ``P_p`` and "
+        "``P_a``, the read-outs) stacked over B seeds in numpy, ``n_r = 100``, per seed-tick; "
+        "a batched IDRNN would add its bookkeeping to it.  Goal of a batched IDRNN: B = 32 at "
+        "least 5 times B = 1 (not built: the bare work reaches the speed-up in the second "
+        "column at best).\n\n"
+        + _table(["B", "speed-up over B = 1", "IDRNN tick / batched per seed-tick"], rows)))
+
+
 SECTIONS = (idrnn_section, iosys_section, memory_section, nmpc_section, sweep_section,
-            threads_section)
+            threads_section, batched_section)
 
 
 def main(argv=None) -> int:
