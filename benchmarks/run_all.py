@@ -83,12 +83,13 @@ def idrnn_section(quick: bool) -> str:
 
 
 def iosys_section(quick: bool) -> str:
-    out = bench_iosys.run(ticks=200 if quick else 500, repeats=1 if quick else 3)
+    repeats = 1 if quick else 3
+    out = bench_iosys.run(ticks=200 if quick else 500, repeats=repeats)
     rows = [[name, f"{share:.0%}"] for name, share in out["shares"].items()]
     return section("simulate against input_output_response", (
         f"``benchmarks/bench_iosys.py``: {out['ticks']} ticks of the default IDRNN on "
-        f"``rnn-oscillatory``, its warm-up (CPU time, the best of 3 each, same process, the "
-        f"garbage collector paused).  ``input_output_response`` of "
+        f"``rnn-oscillatory``, its warm-up (CPU time, the best of {repeats} each, same "
+        f"process, the garbage collector paused).  ``input_output_response`` of "
         f"``closed_loop(plant, ctrl)`` takes **{out['ratio']:.1f}** times as long as "
         f"``simulate`` (goal: at least 20); trajectories equal to 1e-10: {out['equal']}.  "
         f"Where python-control's run spends its time:\n\n"
