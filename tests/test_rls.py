@@ -212,3 +212,27 @@ def test_trace_max_scales_a_wound_up_P_down_and_leaves_the_step_s_weights():
         assert np.linalg.eigvalsh(P_b).min() > 0
     assert P_e.trace() > 1e5  # unbounded, it wound up toward 8 (1 - lambda) / mu
     np.testing.assert_allclose(W_b @ basis, np.ones((1, n)) @ basis, rtol=1e-4)  # still learns
+
+
+def test_the_batched_floor_benchmark_does_algorithm_1s_lines_2_and_3_for_each_seed():
+    """benchmarks/bench_batched_floor.py times a stacked form of the RLS step: for every seed
+    of the batch it is rls_step without line 1 (mu = 0), to round-off."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_batched_floor.py"
+    spec = importlib.util.spec_from_file_location("bench_batched_floor", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    state = bench.make_state(3, 6)
+    for _ in range(5):
+        bench.stacked_tick(state)  # P away from the identity
+    before = {k: v.copy() for k, v in state.items()}
+    bench.stacked_tick(state, lam=0.99)
+    for b in range(3):
+        v = state["v"][b]  # the reservoir stepped first, then the RLS steps on it
+        for P_name, W_name in (("P_p", "W_p"), ("P_a", "W_a")):
+            P, W = before[P_name][b].copy(), before[W_name][b].copy()
+            rls.rls_step(P, W, np.array([0.01]), v, mu=0.0, lam=0.99, symmetrize=False)
+            np.testing.assert_allclose(state[P_name][b], P, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(state[W_name][b], W, rtol=1e-12, atol=1e-12)
