@@ -73,7 +73,8 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     if cfg.innovation is None:  # studies/control_tasks/line8_gains.md; Algorithm 3 has its own
         fill["innovation"] = (1.0 if tracks and cfg.algorithm == "instantaneous" else
                               0.0 if cfg.algorithm == "delayed" else 0.5)
-    if cfg.integral_gain is None:  # studies/control_tasks/integral_action.md
+    if cfg.integral_gain is None:  # studies/control_tasks/integral_action.md (and, through a
+        # dead time, dead_time_integral.md)
         fill["integral_gain"] = INTEGRAL_GAIN if tracks and not cfg.dead_time else 0.0
     if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md
         fill["future_innovation"] = 0.5 if short else 0.0
