@@ -49,15 +49,15 @@ def _pair(ticks: int):
     return plant, ctrl, loop, T, R
 
 
-def timed(fn, *args) -> tuple[float, object]:
-    """Process time of ``fn(*args)`` and its result, the garbage collector collected before and
+def timed(fn) -> tuple[float, object]:
+    """Process time of ``fn()`` and its result, the garbage collector collected before and
     paused during the call (as ``timeit`` does), so the objects earlier work left in the
     process do not slow one side's collections more than the other's."""
     gc.collect()
     gc.disable()
     try:
         t0 = time.process_time()
-        out = fn(*args)
+        out = fn()
         return time.process_time() - t0, out
     finally:
         gc.enable()

@@ -1,11 +1,13 @@
 """Tuning engine: search spaces, disjoint seeds, score, successive halving, the tune command;
 every run through the comparisons' executors and result store."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from ideomotor_ctrl import cli, tuning
-from ideomotor_ctrl.compare import executors
+from ideomotor_ctrl.compare import executors, load
 from ideomotor_ctrl.compare.store import ResultStore
 from ideomotor_ctrl.tuning import (
     Choice,
@@ -19,6 +21,7 @@ from ideomotor_ctrl.tuning import (
     score,
     tune,
 )
+from studies.run_toml import check_tuning_seeds
 
 
 def test_spaces_draw_inside_their_bounds_and_reject_bad_bounds():
@@ -121,11 +124,6 @@ def test_tune_command_prints_a_table(capsys, tmp_path):
 def test_every_study_scenario_runs_tuning_seeds_only_and_has_its_report():
     """The studies that choose a default run TUNING seeds (studies/run_toml.py refuses others);
     each scenario file loads and its report, made by that command, sits beside it."""
-    from pathlib import Path
-
-    from ideomotor_ctrl.compare import load
-    from studies.run_toml import check_tuning_seeds
-
     files = sorted((Path(__file__).parents[1] / "studies").rglob("*.toml"))
     assert len(files) >= 4
     for path in files:

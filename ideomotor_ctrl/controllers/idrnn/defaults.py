@@ -74,7 +74,7 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
         fill["innovation"] = (1.0 if tracks and cfg.algorithm == "instantaneous" else
                               0.0 if cfg.algorithm == "delayed" else 0.5)
     if cfg.integral_gain is None:  # studies/control_tasks/integral_action.md (and, through a
-        # dead time, dead_time_integral.md)
+        # dead time, dead_time_form.md)
         fill["integral_gain"] = INTEGRAL_GAIN if tracks and not cfg.dead_time else 0.0
     if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md
         fill["future_innovation"] = 0.5 if short else 0.0
