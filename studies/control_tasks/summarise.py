@@ -1,7 +1,10 @@
 """A one-page summary of the task suite's committed reports: on each test task, the default
 IDRNN's median error against the best of the relay-tuned PID and the adaptive peers (MRAC,
-MFAC), where it wins, where it loses and by how much.  Reads ``comparisons/tasks-*/summary.csv``
-(written by ``ideomotor-ctrl compare``); run from the repository's root::
+MFAC), where it wins, where it loses and by how much; its recovery from each step disturbance
+against twice the relay-tuned PID's; and the suite's goals for the reference-model task, the
+heating tank and the paper's random networks, each read from its report and marked met or not.
+Reads ``comparisons/*/summary.csv`` (written by ``ideomotor-ctrl compare``); run from the
+repository's root::
 
     python -m studies.control_tasks.summarise --out studies/control_tasks/summary.md
 
@@ -9,6 +12,9 @@ Examples
 --------
 >>> ratio_word(0.5), ratio_word(1.5), ratio_word(3.0)
 ('wins', 'within 2x', 'loses')
+>>> GOALS[0].text
+'first-order-lag reference model, median error at most 0.02'
+
 """
 
 from __future__ import annotations
@@ -16,10 +22,63 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 FAMILIES = ("tasks-setpoint", "tasks-tracking", "tasks-disturbance", "tasks-reference-model")
 PEERS = ("pid-relay", "mrac", "mfac")
+#: The least share of the test tasks on which the IDRNN's error is within twice the best peer's.
+SHARE_GOAL = 0.8
+#: The peer whose recovery time, doubled, a disturbance's recovery is judged against.
+RECOVERY_PEER = "pid-relay"
+
+
+@dataclass(frozen=True)
+class Goal:
+    """A goal read off one cell of a report's ``summary.csv``: ``column`` of the row
+    (``plant``, ``controller``) of ``family`` at most (``"max"``) or at least (``"min"``)
+    ``bound``."""
+
+    family: str
+    plant: str
+    controller: str
+    column: str
+    kind: str
+    bound: float
+    what: str
+
+    @property
+    def text(self) -> str:
+        """The goal in words."""
+        word = "at most" if self.kind == "max" else "at least"
+        return f"{self.what} {word} {self.bound:g}"
+
+    def met(self, value: float) -> bool:
+        """Whether ``value`` meets the goal (a missing or NaN value does not)."""
+        if math.isnan(value):
+            return False
+        return value <= self.bound if self.kind == "max" else value >= self.bound
+
+
+#: The suite's goals outside the error table (the test parts of their scenarios).
+GOALS = (
+    Goal("tasks-reference-model", "first-order-lag", "idrnn", "median", "max", 0.02,
+         "first-order-lag reference model, median error"),
+    Goal("tasks-reference-model", "first-order-lag", "idrnn", "diverged", "max", 0.0,
+         "first-order-lag reference model, share of runs diverged"),
+    Goal("tasks-reference-model", "first-order-lag", "idrnn", "max:learn_time", "max", 200.0,
+         "first-order-lag reference model, slowest time to learn (s)"),
+    Goal("heating-tank", "heating-tank", "idrnn-default", "median:index_at_50000", "max", 0.5,
+         "heating tank, median index at 50 000 ticks (degC), no parameter given"),
+    Goal("quality", "rnn-converging", "idrnn-default", "frac<0.01", "min", 0.90,
+         "rnn-converging, share of the test draws below 0.01"),
+    Goal("quality", "rnn-oscillatory", "idrnn-default", "frac<0.01", "min", 0.90,
+         "rnn-oscillatory, share of the test draws below 0.01"),
+    Goal("quality", "rnn-diverging", "idrnn-default", "frac<0.01", "min", 0.90,
+         "rnn-diverging, share of the test draws below 0.01"),
+    Goal("quality", "rnn-delayed", "idrnn-default", "frac<0.05", "min", 0.73,
+         "rnn-delayed, share of the test draws below 0.05"),
+)
 
 
 def ratio_word(ratio: float) -> str:
@@ -56,14 +115,61 @@ def summary(root: Path) -> str:
             lines.append(f"| {family} | {plant} | {ours:.3g} | {best} {peers[best]:.3g} | "
                          f"{ratio:.3g} | {word} | {ctrls['idrnn'].get('median:failed', '-')} |")
     total = sum(counts.values())
+    within = counts["wins"] + counts["within 2x"]
     head = [f"Test tasks: {total}. The default IDRNN's median error (over the last part of each "
             f"run, see each report) against the best of {', '.join(PEERS)}: wins on "
             f"{counts['wins']}, within twice on {counts['within 2x']}, loses by more on "
             f"{counts['loses']} (within twice or better: "
-            f"{counts['wins'] + counts['within 2x']} of {total}).",
+            f"{within} of {total}; the goal, at least {SHARE_GOAL:.0%} of the tasks: "
+            f"{'met' if within >= SHARE_GOAL * total else 'not met'}).",
             "Made by `python -m studies.control_tasks.summarise` from "
-            "`comparisons/tasks-*/summary.csv`.", ""]
-    return "\n".join(head + lines) + "\n"
+            "`comparisons/*/summary.csv`.", ""]
+    return "\n".join(head + lines + [""] + recovery_section(root) + [""]
+                     + goal_section(root)) + "\n"
+
+
+def _number(text: str | None) -> float:
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def recovery_section(root: Path) -> list[str]:
+    """The recovery of each step disturbance: the IDRNN's median time back under the
+    threshold against twice :data:`RECOVERY_PEER`'s (the tasks whose reports measure it)."""
+    lines = [f"Recovery after each step disturbance (s, median over the seeds): the IDRNN "
+             f"against twice {RECOVERY_PEER}'s time.", "",
+             f"| family | task | idrnn | {RECOVERY_PEER} | goal (twice) | verdict |",
+             "|---|---|---|---|---|---|"]
+    met = total = 0
+    for family in FAMILIES:
+        for plant, ctrls in _rows(root, family).items():
+            if "idrnn" not in ctrls or RECOVERY_PEER not in ctrls:
+                continue
+            ours = _number(ctrls["idrnn"].get("median:recovery_time"))
+            peer = _number(ctrls[RECOVERY_PEER].get("median:recovery_time"))
+            if math.isnan(ours) or math.isnan(peer):
+                continue
+            ok = ours <= 2 * peer
+            met, total = met + ok, total + 1
+            lines.append(f"| {family} | {plant} | {ours:.3g} | {peer:.3g} | {2 * peer:.3g} | "
+                         f"{'met' if ok else 'not met'} |")
+    lines[0] += f" Met on {met} of {total}."
+    return lines
+
+
+def goal_section(root: Path) -> list[str]:
+    """Each of :data:`GOALS` with the value its report holds and whether it is met."""
+    lines = ["The suite's other goals, each read from its report:", "",
+             "| goal | controller | report | value | verdict |", "|---|---|---|---|---|"]
+    for goal in GOALS:
+        row = _rows(root, goal.family).get(goal.plant, {}).get(goal.controller, {})
+        value = _number(row.get(goal.column))
+        lines.append(f"| {goal.text} | {goal.controller} | `comparisons/{goal.family}` | "
+                     f"{value:.3g} | "
+                     f"{'met' if goal.met(value) else 'not met'} |")
+    return lines
 
 
 def main(argv=None) -> None:
