@@ -208,3 +208,51 @@ def test_the_summary_judges_recovery_against_twice_the_relay_pid_and_reads_its_g
     assert len(goals[4:]) == len(summarise.GOALS)
     assert summarise.GOALS[0].met(0.02) and not summarise.GOALS[0].met(0.021)
     assert summarise.GOALS[-1].met(0.73) and not summarise.GOALS[-1].met(0.72)
+
+
+@pytest.mark.filterwarnings("ignore:IDRNN.for_plant")  # delay 0 on fopdt's dead time, meant
+def test_the_ablation_runs_the_suites_tasks_with_each_variant_only_where_it_changes_something():
+    ablation = pytest.importorskip("studies.control_tasks.ablation")
+    root = Path(__file__).resolve().parents[1] / "comparisons"
+    family = ic.compare.load(root / "tasks-setpoint.toml")
+    sc = ablation.ablation_scenario("tasks-setpoint", root)
+    assert sc.name == "ablation-tasks-setpoint" and sc.seeds == family.seeds
+    assert [p.label for p in sc.plants] == [p.label for p in family.plants]
+    assert [p.reference for p in sc.plants] == [p.reference for p in family.plants]
+    by_label = {c.label: c for c in sc.controllers}
+    assert by_label["default"].params == {} and by_label["default"].plants is None
+    # the reference trajectory is on only where a plant shows an inverse response
+    assert by_label["no-reference-trajectory"].plants == ("non-minimum-phase",)
+    assert by_label["no-integral-action"].params == {"integral_gain": 0.0}
+    for c in sc.controllers[1:]:
+        for p in family.plants:
+            assert (p.label in c.plants) == ablation.applies(p, c.params)
+
+
+def test_the_ablation_table_gives_each_variant_over_the_default_and_its_recovery():
+    ablation = pytest.importorskip("studies.control_tasks.ablation")
+    row = {"median": "0.02", "median:recovery_time": "1.5"}
+    results = {"tasks-x": {"lag-load": {"default": {"median": "0.01",
+                                                    "median:recovery_time": "1.0"},
+                                        "no-integral-action": row}}}
+    text = "\n".join(ablation.tables(results))
+    cells = ["-"] * len(ablation.VARIANTS)
+    cells[list(ablation.VARIANTS).index("no-integral-action")] = "2"
+    assert "| tasks-x | lag-load | 0.01 | " + " | ".join(cells) + " |" in text
+    cells[list(ablation.VARIANTS).index("no-integral-action")] = "1.5"
+    assert "| lag-load | 1 | " + " | ".join(cells) + " |" in text
+
+
+def test_the_committed_ablations_default_is_the_committed_reports_idrnn():
+    # the ablation's default runs the reports' very tasks and seeds: a regenerated report
+    # (its numbers moved) needs a regenerated ablation
+    summarise = pytest.importorskip("studies.control_tasks.summarise")
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "studies" / "control_tasks" / "ablation.md").read_text(encoding="utf-8")
+    shown = {(cells[0].removeprefix("| "), cells[1]): cells[2] for cells in
+             (line.split(" | ") for line in text.splitlines() if line.startswith("| tasks-"))}
+    expected = {(family, plant): f"{float(rows['idrnn']['median']):.3g}"
+                for family in summarise.FAMILIES
+                for plant, rows in summarise._rows(root / "comparisons", family).items()}
+    assert shown == expected, (
+        "stale: python -m studies.control_tasks.ablation --out studies/control_tasks/ablation.md")
