@@ -78,6 +78,10 @@ def results_lines(root: Path = ROOT) -> list[str]:
     if summary.exists():  # the task suite on one page, from the tasks-* reports above
         lines += _table_section(summary, "tasks-* summary", "python -m studies.control_tasks"
                                 ".summarise --out studies/control_tasks/summary.md", "-")
+    ablation = root / "studies" / "control_tasks" / "ablation.md"
+    if ablation.exists():  # the default's mechanisms one at a time, on the same test tasks
+        lines += _table_section(ablation, "tasks-* ablation", "python -m studies.control_tasks"
+                                ".ablation --out studies/control_tasks/ablation.md --jobs 2", "-")
     others = sorted(p for p in comparisons.rglob("*.md") if p not in reports)
     if others:
         lines += ["Other generated tables", "-" * 22, ""]
