@@ -402,7 +402,7 @@ def state_floats(ctrl, form: str = "learning") -> int:
     >>> import ideomotor_ctrl as ic
     >>> ctrl = ic.IDRNN(seed=0)          # n_r = 100: about 160 kB a tick in python-control
     >>> state_floats(ctrl), state_floats(ctrl) * 8 / 1e3, state_floats(ctrl, "frozen")
-    (20715, 165.72, 102)
+    (20719, 165.752, 102)
     >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3
     261.84
     >>> state_floats(ic.IDRNN(seed=0, delay=5)) * 8 / 1e3  # reading the perception too

@@ -10,7 +10,9 @@ import ideomotor_ctrl as ic
 from ideomotor_ctrl.controllers.idrnn import IDRNN
 from ideomotor_ctrl.controllers.idrnn.steps import reference_trajectory
 
-SMALL = {"n_r": 20, "warmup": 5, "motor_from_goal": False}
+# surprise_ratio 0: the surprise judges the reference given, not the one the tick runs on, so
+# a twin shown the trajectory would keep another in its state
+SMALL = {"n_r": 20, "warmup": 5, "motor_from_goal": False, "surprise_ratio": 0.0}
 
 
 def stimuli(ticks: int = 60, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:

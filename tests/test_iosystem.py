@@ -20,10 +20,12 @@ REF = ic.targets.sine(period=100)
 # motor learning starts at tick 100 (default warm-up 500 would leave 500 ticks of babbling)
 OVERRIDES = {"idrnn": {"warmup": 100}, "idrnn-delayed": {"warmup": 100, "delay": 20},
              "idrnn-dead-time": {"warmup": 100, "dead_time": 4},
+             "idrnn-surprise": {"warmup": 100, "surprise_ratio": 1.5},  # it acts at 4 ticks
              "nepsac-look-ahead": {"look_ahead": True, "Nu": 31}}
 REGISTERED = {"idrnn-delayed": "idrnn", "idrnn-dead-time": "idrnn",  # cases of one entry
+              "idrnn-surprise": "idrnn",
               "nepsac-look-ahead": "nepsac"}
-FAST = {"idrnn", "idrnn-delayed", "idrnn-dead-time", "pid"}
+FAST = {"idrnn", "idrnn-delayed", "idrnn-dead-time", "idrnn-surprise", "pid"}
 
 
 def _make(case, plant):

@@ -121,7 +121,7 @@ def controller_iosystem(ctrl, name: str | None = None, dt=True, inputs=None, out
     >>> ctrl = ic.IDRNN(seed=0, warmup=10)
     >>> sys = ctrl.to_iosystem(name="idrnn")
     >>> sys.input_labels, sys.output_labels, sys.nstates
-    (['y[0]', 'r[0]'], ['u[0]'], 20715)
+    (['y[0]', 'r[0]'], ['u[0]'], 20719)
     >>> x1 = sys.dynamics(0, sys.x0, [0.1, 0.5])     # runs ctrl's own step on a copy
     >>> bool(np.array_equal(x1, sys.x0)), ctrl.tick  # ctrl itself is unchanged
     (False, 0)

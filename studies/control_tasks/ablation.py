@@ -43,6 +43,7 @@ VARIANTS: dict[str, dict] = {
     "no-future-innovation": {"future_innovation": 0.0},
     "no-reference-trajectory": {"trajectory_pole": 0.0},
     "no-integral-action": {"integral_gain": 0.0},
+    "no-surprise-action": {"surprise_ratio": 0.0},
 }
 #: What each variant turns off.
 MEANING = {
@@ -60,6 +61,8 @@ MEANING = {
     "no-reference-trajectory": "line 8 aims at r, not along a trajectory from y "
                                "(`trajectory_pole` 0)",
     "no-integral-action": "no integral action (`integral_gain` 0)",
+    "no-surprise-action": "the action after a surprise left to the read-out "
+                          "(`surprise_ratio` 0)",
 }
 DEFAULT = "default"
 

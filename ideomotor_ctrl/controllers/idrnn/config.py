@@ -53,9 +53,11 @@ _REALS = {
     "future_innovation": (0.0, 1.0, False, False, False),
     "integral_gain": (0.0, math.inf, False, False, False),
     "integral_zone": (0.0, math.inf, True, False, False),
+    "surprise_ratio": (0.0, math.inf, False, False, False),
 }
 _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
-         "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0}
+         "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0,
+         "surprise_ticks": 1, "surprise_hold": 0}
 _BOOLS = ("learn", "symmetrize", "p_reset", "motor_from_perception", "motor_from_goal",
           "future_from_perception")
 _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
@@ -65,12 +67,14 @@ _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
 EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_perception",
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
                     "motor_from_goal", "future_from_perception", "trajectory_pole",
-                    "future_innovation", "integral_gain", "integral_zone")
+                    "future_innovation", "integral_gain", "integral_zone", "surprise_ratio",
+                    "surprise_ticks", "surprise_hold")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "innovation",
                  "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p",
-                 "future_from_perception", "future_innovation", "integral_gain")
+                 "future_from_perception", "future_innovation", "integral_gain",
+                 "surprise_ratio")
 
 
 def _is_real(value) -> bool:
@@ -237,6 +241,14 @@ class IDRNNConfig:
         (:mod:`~ideomotor_ctrl.controllers.idrnn.integral`).  Default ``None``: 0.03 where RLS
         tracks with Algorithm 2 or 3 (``studies/control_tasks/integral_action.md``), else 0
         (off); zone 0.005.
+    surprise_ratio, surprise_ticks, surprise_hold : float, int, int
+        Acting on line 8's target after a surprise (not in the paper): after warm-up, when the
+        perception's squared error on ``y[k]`` exceeds ``surprise_ratio`` times its running
+        mean and the reference has held still ``surprise_hold`` ticks, the action of that tick
+        and the next ``surprise_ticks - 1`` is line 8's motor target itself
+        (:mod:`~ideomotor_ctrl.controllers.idrnn.surprise`).  Default ``None``: 100 where RLS
+        tracks with Algorithm 2 (``studies/control_tasks/surprise_action.md``), else 0 (off);
+        5 ticks; a hold of 10 ticks.  Not through a dead time.
 
     Examples
     --------
@@ -302,6 +314,9 @@ class IDRNNConfig:
     future_innovation: float | None = None
     integral_gain: float | None = None
     integral_zone: float = 0.005
+    surprise_ratio: float | None = None
+    surprise_ticks: int = 5
+    surprise_hold: int = 10
 
     def __post_init__(self) -> None:
         for name, value in self._given(_INTS):
@@ -352,6 +367,10 @@ class IDRNNConfig:
             raise ValueError(f"future_innovation={self.future_innovation!r} is read by "
                              "Algorithm 3 only: give delay (Algorithm 3), or innovation for "
                              "Algorithm 2")
+        if self.surprise_ratio and self.dead_time:
+            raise ValueError(f"surprise_ratio={self.surprise_ratio!r} needs dead_time=0, got "
+                             f"dead_time={self.dead_time}: the perception's error on y[k] is "
+                             "read from line 11's reservoir, which a dead time rolls past")
         if self.learning == "nlms":
             for name in ("lms_rate_p", "lms_rate_a"):
                 check_real(name, getattr(self, name), low=0.0, high=2.0, low_open=True,
@@ -451,7 +470,7 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
     reward form's fields while tracking, ``motor_damping`` and ``trajectory_pole`` at 0,
     ``future_from_perception`` and ``future_innovation`` off or without ``delay``, the
-    integral action off.  The
+    integral action and the surprise's action off.  The
     parameters a run's key and a checkpoint's fingerprint are made of.
 
     Examples
@@ -482,6 +501,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused.add("future_from_perception")
     if not (cfg.integral_gain and cfg.learn):
         unused |= {"integral_gain", "integral_zone"}
+    if not (cfg.surprise_ratio and cfg.learn):
+        unused |= {"surprise_ratio", "surprise_ticks", "surprise_hold"}
     return {k: v for k, v in cfg.as_dict().items() if k not in unused}
 
 

@@ -24,7 +24,7 @@ from ..base import (
     declared_dead_time,
     warn_if_short_of_dead_time,
 )
-from . import integral, steps, variants
+from . import integral, steps, surprise, variants
 from .actuation import Actuation, babble_sequence
 from .config import IDRNNConfig, field_names, identifying_params
 from .diagnostics import diagnose
@@ -56,11 +56,12 @@ regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
 motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_innovation, \
-integral_gain, integral_zone
+integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
         As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
         ``motor_from_goal`` and ``future_from_perception``:
         :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`;
-        ``integral_gain`` and ``integral_zone``: :mod:`.integral`).
+        ``integral_gain`` and ``integral_zone``: :mod:`.integral`; ``surprise_ratio`` to
+        ``surprise_hold``: :mod:`.surprise`).
 
     Examples
     --------
@@ -96,7 +97,9 @@ integral_gain, integral_zone
                  future_from_perception: bool | None = None,
                  trajectory_pole: float | None = None,
                  future_innovation: float | None = None,
-                 integral_gain: float | None = None, integral_zone: float | None = None):
+                 integral_gain: float | None = None, integral_zone: float | None = None,
+                 surprise_ratio: float | None = None, surprise_ticks: int | None = None,
+                 surprise_hold: int | None = None):
         given = {k: v for k, v in locals().items() if k in field_names() and v is not None}
         if isinstance(controlled, np.ndarray):
             given["controlled"] = tuple(controlled.tolist())
@@ -172,6 +175,7 @@ integral_gain, integral_zone
         q = self.controlled.size
         self._controls_all = bool(np.array_equal(self.controlled, np.arange(cfg.n_y)))
         self._integral = bool(cfg.integral_gain and cfg.learn)  # module .integral
+        self._surprise = bool(cfg.surprise_ratio and cfg.learn)  # module .surprise
         self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q, cfg.dead_time)
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
         self._future = variants.FutureBuffers(cfg) if "history_p" in self.state.layout else None
@@ -358,6 +362,11 @@ integral_gain, integral_zone
                                    y if self._controls_all else y[self.controlled],
                                    gain=self.integral_gain, zone=self.integral_zone,
                                    work=self._buffers.integral_error)
+        if self._surprise and tick >= self.warmup:  # module .surprise
+            surprise.commit(s.surprise, planned.error2, fired=planned.surprised,
+                            ticks=self.surprise_ticks, first=tick == self.warmup)
+        if self._surprise:  # the reference as given, without the integral's shift
+            surprise.held(s.surprise, s.surprise_reference, r)
         if self.actuation.widening and tick >= self.warmup:
             self.actuation.widen(s.v_a, s.u_low, s.u_high, s.u_held)
         if self.learn:

@@ -40,6 +40,10 @@ BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
 #: field's default, 0.005; studies/control_tasks/integral_action.md).
 INTEGRAL_GAIN = 0.03
 
+#: The ratio of a surprise where RLS tracks with Algorithm 2 (its ticks and hold: the fields'
+#: defaults, 5 and 10; studies/control_tasks/surprise_action.md).
+SURPRISE_RATIO = 100.0
+
 #: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's
 #: ``tau`` (``studies/control_tasks/line8_gains.md``) and its future read-out reads the
 #: perception, regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
@@ -49,7 +53,8 @@ SHORT_HORIZON = 10
 def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     """``cfg`` with no ``None`` left: :data:`BY_ALGORITHM`'s values for its algorithm, and where
     RLS tracks the fully connected variant, Algorithm 2's ``innovation`` 1 (Algorithm 3's 0:
-    it reads ``future_innovation``), the integral action (not through a dead time) and the
+    it reads ``future_innovation``), the integral action (not through a dead time), the action
+    after a surprise (Algorithm 2) and the
     short horizon's ``tau``, future read-out and ``mu_f``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
     (the reward form's 1e-10), ``lambda_f = lambda_p``, ``preview = delay + dead_time``; the
     reward form's ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
@@ -76,6 +81,9 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     if cfg.integral_gain is None:  # studies/control_tasks/integral_action.md (and, through a
         # dead time, dead_time_form.md)
         fill["integral_gain"] = INTEGRAL_GAIN if tracks and not cfg.dead_time else 0.0
+    if cfg.surprise_ratio is None:  # studies/control_tasks/surprise_action.md
+        fill["surprise_ratio"] = (SURPRISE_RATIO if tracks and cfg.algorithm == "instantaneous"
+                                  else 0.0)
     if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md
         fill["future_innovation"] = 0.5 if short else 0.0
     if cfg.motor_from_goal is None:

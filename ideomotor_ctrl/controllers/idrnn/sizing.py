@@ -159,6 +159,8 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         layout["integral"] = (q,)  # (module .integral)
         if cfg.preview:
             layout["integral_queue"] = (cfg.preview, q)
+    if cfg.surprise_ratio and cfg.learn:  # mean, ticks left, ticks held; the last reference
+        layout |= {"surprise": (3,), "surprise_reference": (q,)}
     if widening:  # the range in use, and ticks held at each limit
         layout |= {"u_low": (n_u,), "u_high": (n_u,), "u_held": (2, n_u)}
     return layout

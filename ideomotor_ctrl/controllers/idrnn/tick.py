@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import reward, steps, variants
+from . import reward, steps, surprise, variants
 from .dead_time import RollWorkspace, roll_through_dead_time
 from .steps import MotorStatus, MotorStep
 
@@ -44,6 +44,7 @@ class TickBuffers:
         self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
         self.shown, self.integral_error = np.empty(q), np.empty(q)  # module .integral
         self.due = np.empty(q)
+        self.seen = np.empty(n_y)  # module .surprise: W_pr v_r, the perception's y[k]
         self.roll = RollWorkspace(n_r, n_y, n_u, dead_time)
         self.plan = TickPlan()  # what plan() returns, filled anew by each plan
 
@@ -62,6 +63,8 @@ class TickPlan:
     u: np.ndarray | None = None
     perception: variants.PlannedPerception | None = None  # the fully connected variant's
     mus: tuple[float, float, float] = NO_LINE1  # line 1's (mu_a, mu_p, mu_f)
+    error2: float = 0.0  # module .surprise: the perception's squared error on y[k]
+    surprised: bool = False  # and whether the action is line 8's target for it
 
 
 def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.ndarray,
@@ -155,6 +158,17 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> 
             variants.add_perception(ctrl, u, motor, perceived, r)
         u = ctrl.actuation.limit(u, bounds, s.v_a)
     p = buf.plan
+    p.error2, p.surprised = 0.0, False
+    if ctrl._surprise and tick >= ctrl.warmup:  # module .surprise
+        seen = (perceived.prediction if perceived is not None and perceived.prediction
+                is not None else ctrl._weights.W_pr.dot(v_act, buf.seen))
+        p.error2 = surprise.squared_error(y, seen)
+        if (tick > ctrl.warmup and motor.target is not None
+                and surprise.acts(s.surprise, p.error2, ratio=ctrl.surprise_ratio,
+                                  hold=ctrl.surprise_hold)):
+            p.surprised = True
+            u[...] = motor.target
+            u = ctrl.actuation.limit(u, bounds, s.v_a)
     p.v_r, p.v_act, p.v_now, p.prediction = v_r, v_act, v_now, prediction
     p.motor, p.u, p.perception, p.mus = motor, u, perceived, mus
     return p
