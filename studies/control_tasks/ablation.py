@@ -22,7 +22,6 @@ Examples
 
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 
@@ -31,7 +30,7 @@ import numpy as np
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.compare import load, loads, run_scenario
 from studies.command import run_study
-from studies.control_tasks.summarise import FAMILIES
+from studies.control_tasks.summarise import FAMILIES, number, read_summary
 
 #: Each mechanism of the default turned off (the default itself: no parameter given).
 VARIANTS: dict[str, dict] = {
@@ -109,21 +108,6 @@ def ablation_scenario(family: str, root: Path = Path("comparisons")):
     return loads(head + "\n".join(blocks), source=f"studies/control_tasks/ablation.py ({path})")
 
 
-def _summary(out: Path) -> dict[str, dict[str, dict]]:
-    rows: dict[str, dict[str, dict]] = {}
-    with (out / "summary.csv").open(encoding="utf-8") as fh:
-        for row in csv.DictReader(fh):
-            rows.setdefault(row["plant"], {})[row["controller"]] = row
-    return rows
-
-
-def _number(text) -> float:
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return math.nan
-
-
 def tables(results: dict[str, dict[str, dict[str, dict]]]) -> list[str]:
     """The Markdown tables of ``{family: {task: {variant: summary row}}}``: each variant's
     median error over the default's, the recovery times, and per variant the tasks it makes
@@ -135,20 +119,20 @@ def tables(results: dict[str, dict[str, dict[str, dict]]]) -> list[str]:
     ratios: dict[str, list[float]] = {v: [] for v in labels}
     for family, tasks in results.items():
         for task, rows in tasks.items():
-            base = _number(rows[DEFAULT]["median"])
+            base = number(rows[DEFAULT]["median"])
             cells = []
             for v in labels:
                 if v not in rows:
                     cells.append("-")
                     continue
-                ratio = _number(rows[v]["median"]) / base if base > 0 else math.inf
+                ratio = number(rows[v]["median"]) / base if base > 0 else math.inf
                 ratios[v].append(ratio)
                 cells.append(f"{ratio:.3g}")
             err.append(f"| {family} | {task} | {base:.3g} | " + " | ".join(cells) + " |")
-            base_rec = _number(rows[DEFAULT].get("median:recovery_time"))
+            base_rec = number(rows[DEFAULT].get("median:recovery_time"))
             if not math.isnan(base_rec):
                 rec.append(f"| {task} | {base_rec:.3g} | " + " | ".join(
-                    f"{_number(rows[v].get('median:recovery_time')):.3g}" if v in rows else "-"
+                    f"{number(rows[v].get('median:recovery_time')):.3g}" if v in rows else "-"
                     for v in labels) + " |")
     worse = [sum(r > 1.1 for r in ratios[v]) for v in labels]
     better = [sum(r < 1 / 1.1 for r in ratios[v]) for v in labels]
@@ -173,7 +157,7 @@ def report(args) -> str:
         out = Path("results/studies") / sc.name
         run_scenario(sc, out, executor="process" if args.jobs > 1 else "serial",
                      jobs=args.jobs, command="python -m studies.control_tasks.ablation")
-        results[family] = _summary(out)
+        results[family] = read_summary(out / "summary.csv")
     return ("The default IDRNN's mechanisms one at a time, on the TEST part of the task suite "
             "(the tasks and seeds of `comparisons/tasks-*.toml`); a judgement, not a choice "
             "(each was chosen on tuning seeds by its own study, `docs/idrnn-defaults.md`).\n"

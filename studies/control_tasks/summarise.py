@@ -86,15 +86,19 @@ def ratio_word(ratio: float) -> str:
     return "wins" if ratio < 1 else "within 2x" if ratio <= 2 else "loses"
 
 
-def _rows(root: Path, family: str) -> dict[str, dict[str, dict]]:
+def read_summary(path: Path) -> dict[str, dict[str, dict]]:
+    """A report's ``summary.csv`` as ``{plant: {controller: row}}`` (empty if it is absent)."""
     out: dict[str, dict[str, dict]] = {}
-    path = root / family / "summary.csv"
     if not path.exists():
         return out
     with path.open(encoding="utf-8") as fh:
         for row in csv.DictReader(fh):
             out.setdefault(row["plant"], {})[row["controller"]] = row
     return out
+
+
+def _rows(root: Path, family: str) -> dict[str, dict[str, dict]]:
+    return read_summary(root / family / "summary.csv")
 
 
 def summary(root: Path) -> str:
@@ -128,7 +132,14 @@ def summary(root: Path) -> str:
                      + goal_section(root)) + "\n"
 
 
-def _number(text: str | None) -> float:
+def number(text: str | None) -> float:
+    """A cell of a summary as a float (NaN where it holds none).
+
+    Examples
+    --------
+    >>> number("0.5"), number("-"), number(None)
+    (0.5, nan, nan)
+    """
     try:
         return float(text)
     except (TypeError, ValueError):
@@ -147,8 +158,8 @@ def recovery_section(root: Path) -> list[str]:
         for plant, ctrls in _rows(root, family).items():
             if "idrnn" not in ctrls or RECOVERY_PEER not in ctrls:
                 continue
-            ours = _number(ctrls["idrnn"].get("median:recovery_time"))
-            peer = _number(ctrls[RECOVERY_PEER].get("median:recovery_time"))
+            ours = number(ctrls["idrnn"].get("median:recovery_time"))
+            peer = number(ctrls[RECOVERY_PEER].get("median:recovery_time"))
             if math.isnan(ours) or math.isnan(peer):
                 continue
             ok = ours <= 2 * peer
@@ -165,7 +176,7 @@ def goal_section(root: Path) -> list[str]:
              "| goal | controller | report | value | verdict |", "|---|---|---|---|---|"]
     for goal in GOALS:
         row = _rows(root, goal.family).get(goal.plant, {}).get(goal.controller, {})
-        value = _number(row.get(goal.column))
+        value = number(row.get(goal.column))
         lines.append(f"| {goal.text} | {goal.controller} | `comparisons/{goal.family}` | "
                      f"{value:.3g} | "
                      f"{'met' if goal.met(value) else 'not met'} |")
