@@ -1,22 +1,15 @@
 """Acting on line 8's motor target after a surprise (not in the paper).
 
-When the perception's squared error on ``y[k]`` jumps above ``ratio`` times its running mean,
-the action of that tick and of the next ``ticks - 1`` is line 8's motor target itself, not the
-learned read-out's.  An unmeasured disturbance, a load at the plant's input, shows as such a
-surprise, for the perception knows the actions but not the load.  A change of the reference
-mostly does not, for the perception predicts the plant's answer to the actions whatever the
-reference; the first ticks after a large set-point step can (the action then swings far from
-the activity the perception has learned on), and the target is then acted on as well.  After a
-long hold the read-out follows a new target slowly: one RLS step along an activity it has seen
-many times moves it a small share ``v'Pv / (lambda + v'Pv)`` of the way, where line 8's target
-is the model's one-step inverse at once.
+When the perception's squared error on ``y[k]`` jumps above ``ratio`` times its running mean
+and the reference has held still ``hold`` ticks, the action of that tick and of the next
+``ticks - 1`` is line 8's motor target itself, the model's one-step inverse, not the learned
+read-out's.  A load at the plant's input surprises the perception, which knows the actions but
+not the load; so can the swing of the action just after a set-point step, which the hold keeps
+out (why and how well: ``docs/idrnn-defaults.md``).
 
-With ``hold`` above 0 a surprise counts only once the reference has held still ``hold`` ticks:
-the swing of the action after a set-point step is not a disturbance.
-
-The state holds ``[mean, left, held]``: the running mean of the squared error (a memory of
+The state holds ``[mean, left, held]``, the running mean of the squared error (a memory of
 :data:`MEMORY`, started on the first tick after warm-up), the ticks the surprise still acts and
-the ticks the reference has held still; and the reference of the last tick.
+the ticks the reference has held still, and the last tick's reference.
 
 Examples
 --------
