@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.controllers.idrnn.config import field_names
+from ideomotor_ctrl.controllers.idrnn import field_names
 from ideomotor_ctrl.controllers.idrnn.presets import PRESETS
 
 default, literal = PRESETS["default"].resolved(), PRESETS["paper-literal"].resolved()

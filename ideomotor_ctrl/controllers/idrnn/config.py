@@ -62,13 +62,6 @@ _BOOLS = ("learn", "symmetrize", "p_reset", "motor_from_perception", "motor_from
           "future_from_perception")
 _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
             "regularizer": REGULARIZERS, "learning": LEARNING_RULES, "motor_goal": MOTOR_GOALS}
-#: The fields added after the first run keys were made: left out of
-#: :func:`identifying_params` where they change nothing, so every earlier run keeps its key.
-EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_perception",
-                    "motor_goal", "reward_index", "reward_step", "motor_damping",
-                    "motor_from_goal", "future_from_perception", "trajectory_pole",
-                    "future_innovation", "integral_gain", "integral_zone", "surprise_ratio",
-                    "surprise_ticks", "surprise_hold")
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "innovation",
@@ -463,47 +456,6 @@ class IDRNNConfig:
         """
         return {f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v
                 for f in dataclasses.fields(self)}
-
-
-def identifying_params(cfg: IDRNNConfig) -> dict:
-    """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
-    ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
-    reward form's fields while tracking, ``motor_damping`` and ``trajectory_pole`` at 0,
-    ``future_from_perception`` and ``future_innovation`` off or without ``delay``, the
-    integral action and the surprise's action off.  The
-    parameters a run's key and a checkpoint's fingerprint are made of.
-
-    Examples
-    --------
-    >>> "learning" in identifying_params(IDRNNConfig())
-    False
-    >>> sorted(set(identifying_params(IDRNNConfig(learning="lms"))) & set(EXTENSION_FIELDS))
-    ['learning', 'lms_rate_a', 'lms_rate_p']
-    >>> "reward_step" in identifying_params(IDRNNConfig())
-    False
-    >>> identifying_params(IDRNNConfig(motor_damping=0.1))["motor_damping"]
-    0.1
-    """
-    unused = {"learning", "lms_rate_p", "lms_rate_a"} if cfg.learning == "rls" else set()
-    if not cfg.motor_from_perception:
-        unused.add("motor_from_perception")
-    if not cfg.motor_from_goal:
-        unused.add("motor_from_goal")
-    if cfg.motor_goal == "track":
-        unused |= {"motor_goal", "reward_index", "reward_step"}
-    if cfg.motor_damping == 0.0:
-        unused.add("motor_damping")
-    if cfg.trajectory_pole == 0.0:
-        unused.add("trajectory_pole")
-    if not (cfg.future_innovation and cfg.delay):
-        unused.add("future_innovation")
-    if not (cfg.future_from_perception and cfg.delay):
-        unused.add("future_from_perception")
-    if not (cfg.integral_gain and cfg.learn):
-        unused |= {"integral_gain", "integral_zone"}
-    if not (cfg.surprise_ratio and cfg.learn):
-        unused |= {"surprise_ratio", "surprise_ticks", "surprise_hold"}
-    return {k: v for k, v in cfg.as_dict().items() if k not in unused}
 
 
 def field_names() -> list[str]:

@@ -26,8 +26,9 @@ from ..base import (
 )
 from . import integral, steps, surprise, variants
 from .actuation import Actuation, babble_sequence
-from .config import IDRNNConfig, field_names, identifying_params
+from .config import IDRNNConfig, field_names
 from .diagnostics import diagnose
+from .identity import identifying_params
 from .presets import preset_config
 from .sizing import plant_params, resolve_params, state_layout
 from .steps import MotorStatus

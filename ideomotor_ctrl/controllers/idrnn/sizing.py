@@ -21,7 +21,8 @@ from ..base import (
     onset_ratio,
     step_differences,
 )
-from .config import IDRNNConfig, identifying_params
+from .config import IDRNNConfig
+from .identity import identifying_params
 from .presets import preset_config, through_dead_time
 
 #: Ticks of Algorithm 3's ``delay`` beyond the ticks before the plant's response goes the way it
@@ -98,7 +99,7 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
 
 def resolve_params(params: dict, *, plant=None) -> dict:
     """Every parameter, resolved, of ``IDRNN(**params)`` (``IDRNN.for_plant(plant,
-    **params)`` with ``plant``), as :func:`~.config.identifying_params`; ``preset`` and
+    **params)`` with ``plant``), as :func:`~.identity.identifying_params`; ``preset`` and
     ``seed`` are read, not returned.
 
     Examples
