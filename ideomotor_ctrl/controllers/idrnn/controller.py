@@ -363,10 +363,10 @@ integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
                                    y if self._controls_all else y[self.controlled],
                                    gain=self.integral_gain, zone=self.integral_zone,
                                    work=self._buffers.integral_error)
-        if self._surprise and tick >= self.warmup:  # module .surprise
-            surprise.commit(s.surprise, planned.error2, fired=planned.surprised,
-                            ticks=self.surprise_ticks, first=tick == self.warmup)
-        if self._surprise:  # the reference as given, without the integral's shift
+        if self._surprise:  # module .surprise; r: the reference as given, not shifted
+            if tick >= self.warmup:
+                surprise.commit(s.surprise, planned.error2, fired=planned.surprised,
+                                ticks=self.surprise_ticks, first=tick == self.warmup)
             surprise.held(s.surprise, s.surprise_reference, r)
         if self.actuation.widening and tick >= self.warmup:
             self.actuation.widen(s.v_a, s.u_low, s.u_high, s.u_held)

@@ -37,18 +37,6 @@ import numpy as np
 MEMORY = 0.99
 
 
-def squared_error(y: np.ndarray, prediction: np.ndarray) -> float:
-    """``|y - prediction|^2``, the perception's squared error on ``y[k]``.
-
-    Examples
-    --------
-    >>> squared_error(np.array([1.0, 2.0]), np.array([0.0, 0.0]))
-    5.0
-    """
-    d = y - prediction
-    return float(d.dot(d))
-
-
 def acts(memory: np.ndarray, error2: float, *, ratio: float, hold: int) -> bool:
     """Whether the surprise's action applies this tick: ticks are left of a surprise, or the
     reference has held still ``hold`` ticks and ``error2`` exceeds ``ratio`` times the running
@@ -78,4 +66,4 @@ def held(memory: np.ndarray, last: np.ndarray, r: np.ndarray) -> np.ndarray:
     return memory
 
 
-__all__ = ["MEMORY", "acts", "commit", "held", "squared_error"]
+__all__ = ["MEMORY", "acts", "commit", "held"]

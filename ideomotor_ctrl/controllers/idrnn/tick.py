@@ -44,7 +44,7 @@ class TickBuffers:
         self.prediction, self.perception_error = np.empty(n_y), np.empty(n_y)
         self.shown, self.integral_error = np.empty(q), np.empty(q)  # module .integral
         self.due = np.empty(q)
-        self.seen = np.empty(n_y)  # module .surprise: W_pr v_r, the perception's y[k]
+        self.seen = np.empty(n_y)  # module .surprise: y[k] - W_pr v_r
         self.roll = RollWorkspace(n_r, n_y, n_u, dead_time)
         self.plan = TickPlan()  # what plan() returns, filled anew by each plan
 
@@ -160,9 +160,9 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> 
     p = buf.plan
     p.error2, p.surprised = 0.0, False
     if ctrl._surprise and tick >= ctrl.warmup:  # module .surprise
-        seen = (perceived.prediction if perceived is not None and perceived.prediction
-                is not None else ctrl._weights.W_pr.dot(v_act, buf.seen))
-        p.error2 = surprise.squared_error(y, seen)
+        error = (perceived.error if perceived is not None and perceived.error is not None
+                 else np.subtract(y, ctrl._weights.W_pr.dot(v_act, buf.seen), out=buf.seen))
+        p.error2 = float(error.dot(error))  # the fully connected plan's y - W_pr v_r, reused
         if (tick > ctrl.warmup and motor.target is not None
                 and surprise.acts(s.surprise, p.error2, ratio=ctrl.surprise_ratio,
                                   hold=ctrl.surprise_hold)):
