@@ -30,6 +30,7 @@ import numpy as np
 import ideomotor_ctrl as ic
 from ideomotor_ctrl.compare import load, loads, run_scenario
 from studies.command import run_study
+from studies.control_tasks.mu_perception import arguments
 from studies.control_tasks.summarise import FAMILIES, number, read_summary
 
 #: Each mechanism of the default turned off (the default itself: no parameter given).
@@ -166,11 +167,6 @@ def report(args) -> str:
             "-: the variant changes nothing on that task and is not run.\n\n"
             + "\n".join(f"- `{v}`: {MEANING[v]}." for v in VARIANTS) + "\n\n"
             + "\n".join(tables(results)) + "\n")
-
-
-def arguments(parser) -> None:
-    """The study's own option: ``--jobs``."""
-    parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
 
 
 def main(argv=None) -> None:
