@@ -256,3 +256,24 @@ def test_the_committed_ablations_default_is_the_committed_reports_idrnn():
                 for plant, rows in summarise._rows(root / "comparisons", family).items()}
     assert shown == expected, (
         "stale: python -m studies.control_tasks.ablation --out studies/control_tasks/ablation.md")
+
+
+def test_the_seen_share_is_the_part_of_the_horizon_error_the_prediction_carries():
+    study = pytest.importorskip("studies.control_tasks.future_read_out")
+    k = np.arange(200)
+    shown = np.where(k < 100, 0.0, 1.0)  # the reference for y[k + 5], changed at tick 100
+    y = np.where(k < 125, 0.0, 0.8)  # the output answers 20 ticks late and stops short
+    came = shown - np.r_[y[5:], np.zeros(5)]  # shown[k] - y[k + 5]
+    future = shown - 0.5 * came  # a prediction of y[k + 5] that carries half the error
+    got = study.seen_share(shown, y, future, horizon=5, start=0)
+    held = np.array([t for t in range(195) if 10 <= t < 100 or t >= 110])  # 10 ticks still
+    assert got["ticks"] == held.size
+    assert got["share"] == pytest.approx(0.5)
+    assert got["error"] == pytest.approx(np.abs(came[held]).mean())
+    assert got["seen"] == pytest.approx(0.5 * got["error"])
+    late = study.seen_share(shown, y, future, horizon=5, start=0, held_for=50)
+    assert late["ticks"] == 50 + 45 and late["share"] == pytest.approx(0.5)  # 50-99, 150-194
+    window = study.seen_share(shown, y, shown.copy(), horizon=5, start=150, stop=170)
+    assert window["ticks"] == 20 and window["share"] == 0.0  # it predicts the set point
+    assert math.isnan(study.seen_share(shown, np.r_[np.zeros(5), shown[:-5]], shown,
+                                       horizon=5, start=0)["share"])  # no error came
