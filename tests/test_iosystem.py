@@ -21,11 +21,13 @@ REF = ic.targets.sine(period=100)
 OVERRIDES = {"idrnn": {"warmup": 100}, "idrnn-delayed": {"warmup": 100, "delay": 20},
              "idrnn-dead-time": {"warmup": 100, "dead_time": 4},
              "idrnn-surprise": {"warmup": 100, "surprise_ratio": 1.5},  # it acts at 4 ticks
+             "idrnn-future-moves": {"warmup": 100, "delay": 20, "future_moves": True},
              "nepsac-look-ahead": {"look_ahead": True, "Nu": 31}}
 REGISTERED = {"idrnn-delayed": "idrnn", "idrnn-dead-time": "idrnn",  # cases of one entry
-              "idrnn-surprise": "idrnn",
+              "idrnn-surprise": "idrnn", "idrnn-future-moves": "idrnn",
               "nepsac-look-ahead": "nepsac"}
-FAST = {"idrnn", "idrnn-delayed", "idrnn-dead-time", "idrnn-surprise", "pid"}
+FAST = {"idrnn", "idrnn-delayed", "idrnn-dead-time", "idrnn-surprise", "idrnn-future-moves",
+        "pid"}
 
 
 def _make(case, plant):

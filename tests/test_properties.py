@@ -126,7 +126,9 @@ def test_idrnn_real_parameters(name, data):
 def test_idrnn_boolean_parameters(name, value):
     if value is None:
         return
-    check_case(lambda: ic.IDRNN(seed=0, **SMALL, **{name: value}), name,
+    # future_moves is Algorithm 3's at a long horizon (refused without delay, by name too)
+    algorithm = {"delay": 12} if name == "future_moves" else {}
+    check_case(lambda: ic.IDRNN(seed=0, **SMALL, **algorithm, **{name: value}), name,
                isinstance(value, bool))
 
 

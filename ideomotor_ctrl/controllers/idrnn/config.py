@@ -59,7 +59,7 @@ _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after"
          "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0,
          "surprise_ticks": 1, "surprise_hold": 0}
 _BOOLS = ("learn", "symmetrize", "p_reset", "motor_from_perception", "motor_from_goal",
-          "future_from_perception")
+          "future_from_perception", "future_moves")
 _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
             "regularizer": REGULARIZERS, "learning": LEARNING_RULES, "motor_goal": MOTOR_GOALS}
 #: Fields a preset may leave ``None``, filled by :meth:`IDRNNConfig.resolved`.
@@ -213,6 +213,13 @@ class IDRNNConfig:
         paper); changes nothing without ``delay``.  Default ``None``: on in Algorithm 3 where
         RLS tracks with a ``delay`` of at most :data:`~.defaults.SHORT_HORIZON`
         (``studies/control_tasks/short_horizon.md``), else off.
+    future_moves : bool
+        Algorithm 3's future read-out is learned as an open-loop predictor (not in the paper):
+        its observation also holds the changes of the actions after the activity,
+        ``u[t + j] - u[t - 1]`` for ``j < delay``, whose weights ``W_fu`` line 8's prediction
+        leaves out, so it predicts the output with the action held
+        (:func:`~.variants.learn_future`).  Needs ``delay`` and RLS; not with
+        ``future_innovation``.  Default False.
     trajectory_pole : float
         ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at
         ``r - a^h (r - y[k])`` for the output ``h`` ticks ahead (1, or ``delay``), instead of
@@ -303,6 +310,7 @@ class IDRNNConfig:
     motor_damping: float = 0.0
     motor_from_goal: bool | None = None
     future_from_perception: bool | None = None
+    future_moves: bool = False
     trajectory_pole: float = 0.0
     future_innovation: float | None = None
     integral_gain: float | None = None
@@ -360,6 +368,15 @@ class IDRNNConfig:
             raise ValueError(f"future_innovation={self.future_innovation!r} is read by "
                              "Algorithm 3 only: give delay (Algorithm 3), or innovation for "
                              "Algorithm 2")
+        if self.future_moves and not (self.delay and self.learning == "rls"):
+            raise ValueError(f"future_moves=True is Algorithm 3's future read-out learned by RLS: "
+                             f"it needs delay > 0 and learning='rls', got delay={self.delay!r}, "
+                             f"learning={self.learning!r}")
+        if self.future_moves and self.future_innovation:
+            raise ValueError(f"future_moves=True needs future_innovation=0, got "
+                             f"{self.future_innovation!r}: the innovation reads the prediction "
+                             "without the actions' changes (at a delay of at most 10 it is 0.5 "
+                             "by default: give future_innovation=0)")
         if self.surprise_ratio and self.dead_time:
             raise ValueError(f"surprise_ratio={self.surprise_ratio!r} needs dead_time=0, got "
                              f"dead_time={self.dead_time}: the perception's error on y[k] is "

@@ -56,10 +56,10 @@ lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, 
 regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
-motor_damping, motor_from_goal, future_from_perception, trajectory_pole, future_innovation, \
-integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
+motor_damping, motor_from_goal, future_from_perception, future_moves, trajectory_pole, \
+future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
         As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
-        ``motor_from_goal`` and ``future_from_perception``:
+        ``motor_from_goal``, ``future_from_perception`` and ``future_moves``:
         :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`;
         ``integral_gain`` and ``integral_zone``: :mod:`.integral`; ``surprise_ratio`` to
         ``surprise_hold``: :mod:`.surprise`).
@@ -96,6 +96,7 @@ integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
                  reward_index: int | None = None, reward_step: float | None = None,
                  motor_damping: float | None = None, motor_from_goal: bool | None = None,
                  future_from_perception: bool | None = None,
+                 future_moves: bool | None = None,
                  trajectory_pole: float | None = None,
                  future_innovation: float | None = None,
                  integral_gain: float | None = None, integral_zone: float | None = None,
@@ -179,7 +180,8 @@ integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
         self._surprise = bool(cfg.surprise_ratio and cfg.learn)  # module .surprise
         self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q, cfg.dead_time)
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
-        self._future = variants.FutureBuffers(cfg) if "history_p" in self.state.layout else None
+        stacked = {"history_p", "history_u"} & set(self.state.layout)  # [15]'s observation
+        self._future = variants.FutureBuffers(cfg) if stacked else None
         self._signals, self._cond = {}, math.nan
         # the motor target signal while motor learning is off (read-only: one for every tick)
         self._no_motor_target = np.full(cfg.n_u, math.nan)
@@ -353,6 +355,8 @@ integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
             s.pipeline[:-1] = s.pipeline[1:]
             s.pipeline[-1] = s.v_a
         s.v_a[...] = planned.u  # line 16 [19]
+        if self.future_moves:  # u[k], for [15]'s actions' changes (steps.action_changes)
+            s.history_u[tick % (self.delay + 1)] = planned.u
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9
             s.v_g[...] = shown
         if self._integral:  # r[k] - y[k], r[k] shown preview ticks ago (module .integral)
@@ -401,14 +405,18 @@ integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
         d = self.delay
         if d:
             s.history[tick % (d + 1)] = s.v_r
-            if self._future is not None:  # the perception that drove v_r (line [11])
+            if self.future_from_perception:  # the perception that drove v_r (line [11])
                 s.history_p[tick % (d + 1)] = s.v_p
             if tick >= d:
                 past = steps.oldest_slot(tick, d)
                 x = y if self._controls_all else y[self.controlled]
                 if self._future is not None:
-                    self.p_resets += variants.learn_future(self, x, s.history[past],
-                                                           s.history_p[past], mus[2])
+                    changes = (steps.action_changes(s.history_u, tick, self._future.changes)
+                               if self.future_moves else None)
+                    self.p_resets += variants.learn_future(
+                        self, x, s.history[past],
+                        s.history_p[past] if self.future_from_perception else None, mus[2],
+                        changes)
                 else:
                     self.p_resets += variants.learn_readout(self, "P_f", s.W_fr, x,
                                                             s.history[past], mu=mus[2],

@@ -18,13 +18,14 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
                     "motor_from_goal", "future_from_perception", "trajectory_pole",
                     "future_innovation", "integral_gain", "integral_zone", "surprise_ratio",
-                    "surprise_ticks", "surprise_hold")
+                    "surprise_ticks", "surprise_hold", "future_moves")
 
 def identifying_params(cfg: IDRNNConfig) -> dict:
     """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
     ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
     reward form's fields while tracking, ``motor_damping`` and ``trajectory_pole`` at 0,
-    ``future_from_perception`` and ``future_innovation`` off or without ``delay``, the
+    ``future_from_perception`` and ``future_innovation`` off or without ``delay``,
+    ``future_moves`` off, the
     integral action and the surprise's action off.  The
     parameters a run's key and a checkpoint's fingerprint are made of.
 
@@ -54,6 +55,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused.add("future_innovation")
     if not (cfg.future_from_perception and cfg.delay):
         unused.add("future_from_perception")
+    if not cfg.future_moves:
+        unused.add("future_moves")
     if not (cfg.integral_gain and cfg.learn):
         unused |= {"integral_gain", "integral_zone"}
     if not (cfg.surprise_ratio and cfg.learn):

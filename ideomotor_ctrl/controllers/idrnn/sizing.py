@@ -121,7 +121,9 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
     time); learning, also the clock, read-outs (``W_ap`` in the fully connected variant), RLS
     matrices (none under LMS; ``P_a`` over ``[v_r; v_p]`` in the fully connected variant), the
     history of ``v_r`` for Algorithm 3 (with ``future_from_perception`` also ``W_fp``, ``P_f``
-    over ``[v_r; v_p]`` and the history of ``v_p``) and the range in use where it widens
+    over ``[v_r; v_p]`` and the history of ``v_p``; with ``future_moves`` also ``W_fu``, ``P_f``
+    over the actions' changes too and the history of the actions) and the range in use where it
+    widens
     (``widening``).
 
     Examples
@@ -142,20 +144,25 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
     if cfg.motor_from_goal:  # its weights, and the goal the previous action was read with
         layout |= {"W_ag": (n_u, q), "v_g": (q,)}
     fp = cfg.n_y if cfg.delay and cfg.future_from_perception else 0
+    moves = cfg.delay * cfg.n_u if cfg.delay and cfg.future_moves else 0
     if cfg.delay:
         layout["W_fr"] = (q, n)
     if fp:
         layout["W_fp"] = (q, fp)
+    if moves:  # the weights of the actions' changes (.variants.learn_future)
+        layout["W_fu"] = (q, moves)
     if cfg.learning == "rls":
         n_a = n + (cfg.n_y if cfg.motor_from_perception else 0) + (q if cfg.motor_from_goal
                                                                    else 0)
         layout |= {"P_p": (n, n), "P_a": (n_a, n_a)}
         if cfg.delay:
-            layout["P_f"] = (n + fp, n + fp)
+            layout["P_f"] = (n + fp + moves, n + fp + moves)
     if cfg.delay:
         layout["history"] = (cfg.delay + 1, n)
     if fp:
         layout["history_p"] = (cfg.delay + 1, fp)
+    if moves:  # the actions u[k - delay - 1] .. u[k - 1], u[t] at row t % (delay + 1)
+        layout["history_u"] = (cfg.delay + 1, cfg.n_u)
     if cfg.integral_gain:  # the sum of the small errors, the references on their way
         layout["integral"] = (q,)  # (module .integral)
         if cfg.preview:

@@ -439,6 +439,27 @@ def oldest_slot(tick: int, delay: int) -> int:
     return (tick + 1) % (delay + 1)
 
 
+def action_changes(history_u: np.ndarray, tick: int, out: np.ndarray) -> np.ndarray:
+    """``u[t + j] - u[t - 1]`` for ``j`` in ``0 .. delay - 1``, ``t = tick - delay``: how the
+    actions moved after the activity of ``delay`` ticks ago, which held ``u[t - 1]`` (the
+    observation ``future_moves`` adds to [15], not in the paper: the future inputs of a
+    multi-step predictor learned in closed loop, so that the read-out of the activity is the
+    prediction with the action held).  ``history_u``: ``delay + 1`` rows, ``u[s]`` at row ``s
+    % (delay + 1)``, holding ``u[tick - delay - 1] .. u[tick - 1]``; into ``out`` (``delay``
+    rows).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> history = np.array([[3.0], [1.0], [2.0]])  # delay 2 at tick 3: u[0], u[1], u[2]
+    >>> action_changes(history, 3, np.empty((2, 1))).ravel().tolist()  # u[1] - u[0], u[2] - u[0]
+    [-2.0, -1.0]
+    """
+    rows = history_u.shape[0]
+    after = history_u.take((tick + 1 + np.arange(rows - 1)) % rows, axis=0)
+    return np.subtract(after, history_u[tick % rows], out=out)
+
+
 def horizon_error(y_controlled: np.ndarray, W_fr: np.ndarray, v_past: np.ndarray,
                   W_fp: np.ndarray | None = None,
                   v_p_past: np.ndarray | None = None) -> np.ndarray:

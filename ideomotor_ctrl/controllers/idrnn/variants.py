@@ -53,6 +53,16 @@ read-out of the next reservoir, which line [11] drives with the perception held 
 free prediction is ``W_fr ((1 - l tau) v_r + tau drive) + W_fp v_p`` and the action still
 enters through ``v_r`` alone: ``M = W_fr W_ra`` as before (:func:`~.steps.free_prediction`).
 
+**Future moves** (``future_moves``, Algorithm 3, not in the paper and not the default).
+[15] also reads the changes of the actions after the activity, ``du = [u[t] - u[t-1]; ...;
+u[t+delta-1] - u[t-1]]`` (:func:`~.steps.action_changes`; ``v_r[t]`` holds ``u[t-1]``)::
+
+    y[t + delta]  ~  W_fr v_r[t] + W_fu du[t]
+
+so that ``W_fr`` alone, which line 8 reads, is the prediction with the action held: fit in
+closed loop without ``du``, the read-out learns that the loop brings the output back to the
+set point.  :func:`learn_future` stacks ``[v_r; v_p; du]``, the parts a configuration has.
+
 Examples
 --------
 >>> import numpy as np
@@ -108,21 +118,28 @@ def future_perception(ctrl: IDRNN) -> np.ndarray | None:
 
 
 class FutureBuffers:
-    """Arrays [15] writes with ``future_from_perception``, allocated once: the stacked
-    observation ``[v_r; v_p]``, weights ``[W_fr W_fp]`` and their RLS workspace."""
+    """Arrays [15] writes with ``future_from_perception`` or ``future_moves``, allocated once:
+    the stacked observation ``[v_r; v_p; du]`` (the parts the configuration has), the weights
+    ``[W_fr W_fp W_fu]``, the actions' changes ``du`` and their RLS workspace."""
 
     def __init__(self, cfg: IDRNNConfig):
-        m = cfg.n_r + cfg.n_y
+        fp = cfg.n_y if cfg.future_from_perception else 0
+        moves = cfg.delay * cfg.n_u if cfg.future_moves else 0
+        m = cfg.n_r + fp + moves
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.observation, self.weights = np.empty(m), np.empty((q, m))
+        self.changes = np.empty((cfg.delay, cfg.n_u)) if moves else None
+        self.parts = (cfg.n_r, cfg.n_r + fp, m)  # where v_r, v_p and du end
         self.work = rls.RLSWorkspace(m)
 
 
-def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray,
-                 mu: float) -> bool:
-    """[15] with ``future_from_perception``: ``[W_fr W_fp]`` to ``x = y[k]|`` on the stacked
-    observation ``[v_r; v_p]`` of ``delay`` ticks ago, ``v_p`` the perception that drove
-    ``v_r`` (:func:`learn_readout`, line 1's ``mu``), in place.  True on a reset of ``P_f``.
+def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray | None,
+                 mu: float, changes: np.ndarray | None = None) -> bool:
+    """[15] on a stacked observation: ``[W_fr W_fp W_fu]`` (the parts ``ctrl`` has) to ``x =
+    y[k]`` on ``[v_r; v_p; du]`` of ``delay`` ticks ago, ``v_p`` the perception that drove
+    ``v_r`` (``future_from_perception``) and ``du`` the changes of the actions after it
+    (``future_moves``, :func:`~.steps.action_changes`), by :func:`learn_readout` with line 1's
+    ``mu``, in place.  True on a reset of ``P_f``.
 
     Examples
     --------
@@ -135,12 +152,20 @@ def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray,
     >>> ctrl.state.W_fr.tolist(), ctrl.state.W_fp.tolist()
     ([[1.0, 0.0]], [[1.0]])
     """
-    s, buf, n = ctrl.state, ctrl._future, v_r.size
-    v = steps.motor_observation(v_r, v_p, buf.observation)
-    W = buf.weights
-    W[:, :n], W[:, n:] = s.W_fr, s.W_fp
+    s, buf = ctrl.state, ctrl._future
+    n, n_p, m = buf.parts
+    v, W = buf.observation, buf.weights
+    v[:n], W[:, :n] = v_r, s.W_fr
+    if n_p > n:
+        v[n:n_p], W[:, n:n_p] = v_p, s.W_fp
+    if m > n_p:
+        v[n_p:], W[:, n_p:] = changes.ravel(), s.W_fu
     reset = learn_readout(ctrl, "P_f", W, x, v, mu=mu, lam=ctrl.lambda_f, work=buf.work)
-    s.W_fr[...], s.W_fp[...] = W[:, :n], W[:, n:]
+    s.W_fr[...] = W[:, :n]
+    if n_p > n:
+        s.W_fp[...] = W[:, n:n_p]
+    if m > n_p:
+        s.W_fu[...] = W[:, n_p:]
     return reset
 
 
