@@ -37,16 +37,13 @@ Examples
 
 from __future__ import annotations
 
-import copy
-from pathlib import Path
-
 import numpy as np
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.compare import load
 from ideomotor_ctrl.compare.runner import run_task
 from ideomotor_ctrl.controllers.idrnn.defaults import SHORT_HORIZON
 from studies.command import run_study
+from studies.control_tasks.future_read_out import heating_tank_task
 from studies.control_tasks.goal_read_out import (
     SEEDS,
     by_variant,
@@ -58,9 +55,8 @@ from studies.control_tasks.goal_read_out import (
     oscillator_errors,
     task_rows,
 )
-from studies.control_tasks.integral_action import DRIFT, choose, score, within
+from studies.control_tasks.integral_action import DRIFT, choose, verdict_rows, with_checks
 from studies.control_tasks.mu_perception import arguments
-from studies.control_tasks.mu_with_goal import admissible
 
 #: What each variant gives where the registry's IDRNN runs Algorithm 3 beyond the short horizon.
 VARIANTS = {"default": {},
@@ -69,7 +65,6 @@ VARIANTS = {"default": {},
 #: The heating tank's seeds and ticks.
 HEATING_TANK_SEEDS = (1000, 1001, 1002, 1003, 1004)
 HEATING_TANK_TICKS = 50_000
-ROOT = Path(__file__).resolve().parents[2]
 
 
 class Moves:
@@ -108,11 +103,7 @@ def heating_tank(variant: dict, seed: int) -> float:
     """The heating tank's index at :data:`HEATING_TANK_TICKS` (degC) of the heating-tank
     comparison's ``idrnn-default`` row with the variant's parameters (its plant runs Algorithm
     3 at ``delay`` 17), on ``seed``."""
-    scenario = load(ROOT / "comparisons" / "heating-tank.toml")
-    task = next(t for t in scenario.tasks() if t["key"].split("--")[1] == "idrnn-default")
-    task = copy.deepcopy(task) | {"seed": seed, "steps": HEATING_TANK_TICKS,
-                                  "key": f"future-moves-{seed}"}
-    task["controller"]["params"] = dict(task["controller"]["params"]) | variant
+    task = heating_tank_task(seed, HEATING_TANK_TICKS, variant, key=f"future-moves-{seed}")
     return float(run_task(task)["meta"]["metrics"]["index_final"])
 
 
@@ -129,15 +120,8 @@ def report(args) -> str:
     jobs = [(v, s) for v in variants for s in HEATING_TANK_SEEDS]
     tank = by_variant(args.jobs, [f"{label}|{s}" for label in labels
                                   for s in HEATING_TANK_SEEDS], jobs, _heating_tank)[0]
-    judged = {label: errors[label] | {"linear-oscillator": oscillator[label],
-                                      "rnn-delayed": delayed[label]} for label in labels}
-    ok = {v: v == "default" or (admissible(judged, v) and within(judged, v)) for v in labels}
-    rows = task_rows(errors)
-    rows.append("| geometric mean over the twelve tasks and the drift, against the default | "
-                + " | ".join(f"{score(errors, v):.2f}" for v in labels) + " |")
-    rows.append("| admissible (regimes, failures, every median within 1.05 of the default's, "
-                "the checks below included) | " + " | ".join(
-                    "yes" if ok[v] else "no" for v in labels) + " |")
+    judged = with_checks(errors, oscillator, delayed)
+    rows = task_rows(errors) + verdict_rows(errors, judged)
     rows.append("| heating tank, median index at 50 000 ticks (degC, seeds 1000-1004; "
                 "reported, not judged) | " + " | ".join(
                     f"{np.median([tank[f'{v}|{s}'] for s in HEATING_TANK_SEEDS]):.3g}"

@@ -109,13 +109,21 @@ def textbook_run(task: str, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return shown, run.y[:, 0], run.signals["future"][:, 0], ctrl.delay
 
 
+def heating_tank_task(seed: int, steps: int, params: dict | None = None, **fields) -> dict:
+    """The heating-tank comparison's ``idrnn-default`` task on ``seed`` for ``steps`` ticks,
+    ``params`` added to its controller's and ``fields`` to the task's (``record``, ``key``)."""
+    scenario = load(ROOT / "comparisons" / "heating-tank.toml")
+    task = next(t for t in scenario.tasks() if t["key"].split("--")[1] == "idrnn-default")
+    task = copy.deepcopy(task) | {"seed": seed, "steps": steps} | fields
+    task["controller"]["params"] = dict(task["controller"]["params"]) | (params or {})
+    return task
+
+
 def heating_tank_run(seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """``(shown, y, future, delay)`` of the heating-tank comparison's ``idrnn-default`` row on
     ``seed`` for :data:`HEATING_TANK_TICKS` (that comparison shows ``z[k]`` at tick ``k``)."""
-    scenario = load(ROOT / "comparisons" / "heating-tank.toml")
-    task = next(t for t in scenario.tasks() if t["key"].split("--")[1] == "idrnn-default")
-    task = copy.deepcopy(task) | {"seed": seed, "steps": HEATING_TANK_TICKS,
-                                  "record": ["future"], "key": f"future-read-out-{seed}"}
+    task = heating_tank_task(seed, HEATING_TANK_TICKS, record=["future"],
+                             key=f"future-read-out-{seed}")
     out = run_task(task)
     delay = int(task["controller"]["resolved"]["delay"])
     a = out["arrays"]

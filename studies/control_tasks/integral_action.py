@@ -122,20 +122,38 @@ def choose(results: dict) -> str:
     return best
 
 
+def with_checks(errors: dict, oscillator: dict, delayed: dict) -> dict:
+    """Each variant's errors with the two long-horizon checks, as the rule judges them."""
+    return {label: errors[label] | {"linear-oscillator": oscillator[label],
+                                    "rnn-delayed": delayed[label]} for label in errors}
+
+
+def verdict_rows(errors: dict, judged: dict) -> list[str]:
+    """The table's rows under the tasks: each variant's :func:`score` and whether it is
+    admissible (``judged``: :func:`with_checks`).
+
+    Examples
+    --------
+    >>> from studies.control_tasks.regularizer import REGIMES
+    >>> base = {t: [1.0] for t in SCORED} | {g: [1e-6] for g in REGIMES}
+    >>> verdict_rows({"default": base}, {"default": base})[0].endswith("| 1.00 |")
+    True
+    """
+    return ["| geometric mean over the twelve tasks and the drift, against the default | "
+            + " | ".join(f"{score(errors, v):.2f}" for v in errors) + " |",
+            f"| admissible (regimes, failures, every median within {TASK_MARGIN} of the "
+            "default's, the checks below included) | " + " | ".join(
+                "yes" if v == "default" or (admissible(judged, v) and within(judged, v))
+                else "no" for v in errors) + " |"]
+
+
 def report(args) -> str:
     """The study's Markdown: each task's median per variant, the scores, the verdict and the
     long-horizon checks."""
     results, oscillator, delayed = by_variant(args.jobs, VARIANTS, list(VARIANTS.values()),
                                               _measure, _oscillator, _delayed)
-    judged = {label: results[label] | {"linear-oscillator": oscillator[label],
-                                       "rnn-delayed": delayed[label]} for label in VARIANTS}
-    rows = task_rows(results)
-    rows.append("| geometric mean over the twelve tasks and the drift, against the default | "
-                + " | ".join(f"{score(results, v):.2f}" for v in VARIANTS) + " |")
-    rows.append(f"| admissible (regimes, failures, every median within {TASK_MARGIN} of the "
-                "default's, the checks below included) | " + " | ".join(
-                    "yes" if v == "default" or (admissible(judged, v) and within(judged, v))
-                    else "no" for v in VARIANTS) + " |")
+    judged = with_checks(results, oscillator, delayed)
+    rows = task_rows(results) + verdict_rows(results, judged)
     return ("Integral action, TUNING seeds and draws only.\n"
             "Made by `python -m studies.control_tasks.integral_action`.  Medians over seeds "
             "1000-1002 (the random regimes: draws 1000-1059, with the share below 0.01; the "

@@ -59,7 +59,13 @@ from studies.control_tasks.goal_read_out import (
     oscillator_errors,
     task_rows,
 )
-from studies.control_tasks.integral_action import DRIFT, score, within
+from studies.control_tasks.integral_action import (
+    DRIFT,
+    score,
+    verdict_rows,
+    with_checks,
+    within,
+)
 from studies.control_tasks.mu_perception import arguments
 from studies.control_tasks.mu_with_goal import admissible
 
@@ -181,15 +187,8 @@ def report(args) -> str:
     errors, recoveries, oscillator, delayed = by_variant(
         args.jobs, labels, variants, _measure, _recoveries, _oscillator, _delayed)
     pid = pid_recoveries()
-    judged = {label: errors[label] | {"linear-oscillator": oscillator[label],
-                                      "rnn-delayed": delayed[label]} for label in labels}
-    rows = task_rows(errors)
-    rows.append("| geometric mean over the twelve tasks and the drift, against the default | "
-                + " | ".join(f"{score(errors, v):.2f}" for v in labels) + " |")
-    rows.append("| admissible (regimes, failures, every median within 1.05 of the default's, "
-                "the checks below included) | " + " | ".join(
-                    "yes" if v == "default" or (admissible(judged, v) and within(judged, v))
-                    else "no" for v in labels) + " |")
+    judged = with_checks(errors, oscillator, delayed)
+    rows = task_rows(errors) + verdict_rows(errors, judged)
     rec = ["| load: median recovery (s) | relay PID | " + " | ".join(labels) + " |",
            "|---" * (len(labels) + 2) + "|"]
     for t in pid:
