@@ -1,14 +1,16 @@
 """Algorithm 3's future read-out learned as an open-loop predictor (``future_moves``): [15]'s
-observation holds the changes of the actions after the activity, line 8's prediction leaves
-their weights out; one RLS step on the stacked observation, the actions' ring read right, the
-state resumed from a checkpoint, off it leaves no trace, bad combinations refused by name."""
+observation holds the changes of the actions after the activity, line 8's prediction reads the
+moves the reference drives (module ``move_plan``) and leaves the others out; one RLS step on
+the stacked observation and one on the plan's, the rings read right, a held reference planning
+the action held, a sine followed, the state resumed from a checkpoint, off it leaves no trace,
+bad combinations refused by name."""
 
 import numpy as np
 import pytest
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
-from ideomotor_ctrl.controllers.idrnn import IDRNN, steps
+from ideomotor_ctrl.controllers.idrnn import IDRNN, move_plan, steps
 from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
 from ideomotor_ctrl.controllers.idrnn.identity import identifying_params
 
@@ -45,12 +47,54 @@ def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step():
                  symmetrize=ctrl.symmetrize)
     np.testing.assert_allclose(np.hstack([s.W_fr, s.W_fu]), W, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(s.P_f, P, rtol=1e-12, atol=1e-15)
-    # line 8 predicts with the action held: the future read-out is W_fr's alone
+    # a reference held: the plan is the action held, and the future read-out is W_fr's alone
     assert np.array_equal(ctrl.signals()["future"], s.W_fr.dot(s.v_r))
 
 
+def _on_a_sine(ticks: int) -> IDRNN:
+    ctrl = IDRNN(seed=0, **KW)
+    ref = ic.targets.sine(period=50, amplitude=0.4)
+    ic.simulate(ic.plants.make("fopdt", seed=1), ctrl, ref, steps=ticks)
+    return ctrl
+
+
+def test_the_plan_learns_the_moves_from_the_references_changes_by_one_rls_step():
+    ctrl = _on_a_sine(120)
+    s, d, tick = ctrl.state, ctrl.delay, ctrl.tick
+    P, W, goals = s.P_g.copy(), s.W_ug.copy(), s.history_g.copy()
+    du = steps.action_changes(s.history_u, tick, np.empty((d, 1)))
+    ctrl.step(np.array([0.1]), np.array([0.25]))
+    g = move_plan.goal_changes(goals, tick - d - 1, np.empty(move_plan.CHANGES))
+    assert np.all(g != 0.0)  # the sine's changes, r[s] at row s % rows
+    rls.rls_step(P, W, du.ravel(), g, mu=0.0, lam=move_plan.FORGETTING)
+    np.testing.assert_allclose(s.W_ug, W, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(s.P_g, P, rtol=1e-12, atol=1e-15)
+    assert s.history_g[tick % move_plan.rows(d)] == 0.25  # the reference as given
+
+
+def test_line_8_predicts_with_the_moves_the_reference_drives():
+    ctrl = _on_a_sine(120)
+    s, tick = ctrl.state, ctrl.tick
+    ctrl.step(np.array([0.1]), np.array([0.25]))
+    g = move_plan.goal_changes(s.history_g, tick - 1, np.empty(move_plan.CHANGES))
+    planned = s.W_fu.dot(s.W_ug.dot(g))
+    assert np.abs(planned).max() > 1e-6
+    np.testing.assert_allclose(ctrl.signals()["future"], s.W_fr.dot(s.v_r) + planned,
+                               rtol=1e-12, atol=1e-15)
+
+
+def test_with_the_plan_it_follows_a_sine_the_action_held_lagged():
+    # the studies' long-horizon check, one tuning draw: holding the action over the horizon
+    # lagged the sine by 6 ticks (error 0.22, studies/control_tasks/future_moves.md)
+    plant = ic.plants.make("linear-oscillator", seed=ic.seeding.seed_streams(1000)[0])
+    ctrl = ic.IDRNN.for_plant(plant, seed=ic.seeding.seed_streams(1000)[1], delay=20,
+                              lambda_f=0.995, future_moves=True)
+    run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), 3000)
+    assert run.finished and run.mae(last=100) < 0.01
+
+
 def test_its_state_resumes_from_a_checkpoint_and_off_it_leaves_no_trace():
-    ref = ic.targets.square_wave(period=200, amplitude=0.5)(np.arange(300)).reshape(-1, 1)
+    ref = ic.targets.sine(period=60, amplitude=0.5)(np.arange(300)).reshape(-1, 1)
     on = IDRNN(seed=2, **KW)
     for k in range(150):
         on.step(np.array([0.01 * k % 0.3]), ref[k])
@@ -60,7 +104,7 @@ def test_its_state_resumes_from_a_checkpoint_and_off_it_leaves_no_trace():
         y = np.array([0.2 * np.sin(k / 9.0)])
         assert np.array_equal(on.step(y, ref[k]), twin.step(y, ref[k]))
     off = IDRNN(seed=2, delay=12, n_r=20)
-    assert not {"W_fu", "history_u"} & set(off.state.layout)
+    assert not {"W_fu", "history_u", "W_ug", "P_g", "history_g"} & set(off.state.layout)
     assert "future_moves" not in identifying_params(IDRNNConfig(delay=12).resolved())
     assert identifying_params(IDRNNConfig(delay=12, future_moves=True).resolved())[
         "future_moves"] is True

@@ -5,10 +5,15 @@ TUNING seeds and draws only.
 hold at long horizons: the future read-out, fit in closed loop, predicts the set point, for the
 loop has always brought the output back there.  A multi-step predictor learned in closed loop
 needs the inputs that came after its observation: with ``future_moves`` [15] also reads the
-changes of the actions over the horizon, and line 8 predicts with them left out, the action
-held (:func:`ideomotor_ctrl.controllers.idrnn.steps.action_changes`).  A prototype around the
-registry's IDRNN (scratch) came first, on these tasks and seeds: the fopdt and
-non-minimum-phase steps and the heating tank better, the non-minimum-phase load worse.
+changes of the actions over the horizon
+(:func:`ideomotor_ctrl.controllers.idrnn.steps.action_changes`), and line 8 predicts with the
+moves the reference drives, learned from the reference's changes, and the others left out
+(:mod:`ideomotor_ctrl.controllers.idrnn.move_plan`).  A prototype around the registry's IDRNN
+(scratch) came first, on these tasks and seeds: the fopdt and non-minimum-phase steps and the
+heating tank better, the non-minimum-phase load worse.  The option's first form held the
+action over the whole horizon: it lagged a sine by 6 ticks (the linear oscillator 0.218, no
+draw below 0.01) and failed ``rnn-delayed`` at ``delta`` 55 (0.391); this page is the second
+form's, run again under the same rule.
 
 Variants, where the registry's IDRNN runs Algorithm 3 beyond
 :data:`~ideomotor_ctrl.controllers.idrnn.defaults.SHORT_HORIZON` (the fopdt, the

@@ -216,10 +216,10 @@ class IDRNNConfig:
     future_moves : bool
         Algorithm 3's future read-out is learned as an open-loop predictor (not in the paper):
         its observation also holds the changes of the actions after the activity,
-        ``u[t + j] - u[t - 1]`` for ``j < delay``, whose weights ``W_fu`` line 8's prediction
-        leaves out, so it predicts the output with the action held
-        (:func:`~.variants.learn_future`).  Needs ``delay`` and RLS; not with
-        ``future_innovation``.  Default False.
+        ``u[t + j] - u[t - 1]`` for ``j < delay``, with weights ``W_fu``
+        (:func:`~.variants.learn_future`); line 8 predicts with the moves the reference drives,
+        learned from its changes, and the others left out (:mod:`.move_plan`).  Needs
+        ``delay`` and RLS; not with ``future_innovation``.  Default False.
     trajectory_pole : float
         ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at
         ``r - a^h (r - y[k])`` for the output ``h`` ticks ahead (1, or ``delay``), instead of

@@ -24,7 +24,7 @@ from ..base import (
     declared_dead_time,
     warn_if_short_of_dead_time,
 )
-from . import integral, steps, surprise, variants
+from . import integral, move_plan, steps, surprise, variants
 from .actuation import Actuation, babble_sequence
 from .config import IDRNNConfig, field_names
 from .diagnostics import diagnose
@@ -236,6 +236,8 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
         for name in ("P_p", "P_a") + (("P_f",) if self.delay else ()):
             if name in s.layout:  # no P under LMS
                 np.fill_diagonal(getattr(s, name), self.eta)
+        if self.future_moves:
+            np.fill_diagonal(s.P_g, move_plan.PRIOR)
         if self.actuation.widening:
             s.u_low[...], s.u_high[...] = self.actuation.start
 
@@ -345,6 +347,8 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
         future = None
         if self.delay:  # [18], on v_r and the perception that drove it ([17] writes the next)
             future = steps.future(W.W_fr, s.v_r, variants.future_perception(self), s.v_p)
+            if self.future_moves:  # and the moves the reference drives, as line 8 planned
+                move_plan.add_planned_effect(self, tick, future)
         if planned.perception is not None:  # line 15 as the fully connected plan formed it,
             v_p = s.v_p                       # on the weights line 13 has just written
             v_p[...] = planned.perception.v_p
@@ -355,8 +359,9 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
             s.pipeline[:-1] = s.pipeline[1:]
             s.pipeline[-1] = s.v_a
         s.v_a[...] = planned.u  # line 16 [19]
-        if self.future_moves:  # u[k], for [15]'s actions' changes (steps.action_changes)
+        if self.future_moves:  # u[k] and r[k], for [15]'s actions' changes and their plan
             s.history_u[tick % (self.delay + 1)] = planned.u
+            s.history_g[tick % s.history_g.shape[0]] = r
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9
             s.v_g[...] = shown
         if self._integral:  # r[k] - y[k], r[k] shown preview ticks ago (module .integral)
@@ -417,6 +422,8 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                         self, x, s.history[past],
                         s.history_p[past] if self.future_from_perception else None, mus[2],
                         changes)
+                    if changes is not None:
+                        move_plan.learn_plan(self, changes, tick)
                 else:
                     self.p_resets += variants.learn_readout(self, "P_f", s.W_fr, x,
                                                             s.history[past], mu=mus[2],

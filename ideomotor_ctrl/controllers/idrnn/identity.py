@@ -10,6 +10,7 @@ False
 
 from __future__ import annotations
 
+from . import move_plan
 from .config import IDRNNConfig
 
 #: The fields added after the first run keys were made: left out of
@@ -25,9 +26,10 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     ``learning`` and ``motor_from_perception`` at their defaults, the LMS steps under RLS, the
     reward form's fields while tracking, ``motor_damping`` and ``trajectory_pole`` at 0,
     ``future_from_perception`` and ``future_innovation`` off or without ``delay``,
-    ``future_moves`` off, the
-    integral action and the surprise's action off.  The
-    parameters a run's key and a checkpoint's fingerprint are made of.
+    ``future_moves`` off, the integral action and the surprise's action off; with
+    ``future_moves``, also ``move_plan``, the constants of :mod:`.move_plan`, which fix a run's
+    numbers as the parameters do.  The parameters a run's key and a checkpoint's fingerprint
+    are made of.
 
     Examples
     --------
@@ -39,6 +41,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     False
     >>> identifying_params(IDRNNConfig(motor_damping=0.1))["motor_damping"]
     0.1
+    >>> identifying_params(IDRNNConfig(delay=20, future_moves=True).resolved())["move_plan"]
+    {'changes': 3, 'forgetting': 0.995, 'prior': 100.0}
     """
     unused = {"learning", "lms_rate_p", "lms_rate_a"} if cfg.learning == "rls" else set()
     if not cfg.motor_from_perception:
@@ -61,7 +65,11 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused |= {"integral_gain", "integral_zone"}
     if not (cfg.surprise_ratio and cfg.learn):
         unused |= {"surprise_ratio", "surprise_ticks", "surprise_hold"}
-    return {k: v for k, v in cfg.as_dict().items() if k not in unused}
+    out = {k: v for k, v in cfg.as_dict().items() if k not in unused}
+    if cfg.future_moves:
+        out["move_plan"] = {"changes": move_plan.CHANGES, "forgetting": move_plan.FORGETTING,
+                            "prior": move_plan.PRIOR}
+    return out
 
 
 __all__ = ["EXTENSION_FIELDS", "identifying_params"]

@@ -21,6 +21,7 @@ from ..base import (
     onset_ratio,
     step_differences,
 )
+from . import move_plan
 from .config import IDRNNConfig
 from .identity import identifying_params
 from .presets import preset_config, through_dead_time
@@ -122,9 +123,8 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
     matrices (none under LMS; ``P_a`` over ``[v_r; v_p]`` in the fully connected variant), the
     history of ``v_r`` for Algorithm 3 (with ``future_from_perception`` also ``W_fp``, ``P_f``
     over ``[v_r; v_p]`` and the history of ``v_p``; with ``future_moves`` also ``W_fu``, ``P_f``
-    over the actions' changes too and the history of the actions) and the range in use where it
-    widens
-    (``widening``).
+    over the actions' changes too, the history of the actions, and the plan of
+    :mod:`.move_plan`) and the range in use where it widens (``widening``).
 
     Examples
     --------
@@ -161,8 +161,11 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         layout["history"] = (cfg.delay + 1, n)
     if fp:
         layout["history_p"] = (cfg.delay + 1, fp)
-    if moves:  # the actions u[k - delay - 1] .. u[k - 1], u[t] at row t % (delay + 1)
-        layout["history_u"] = (cfg.delay + 1, cfg.n_u)
+    if moves:  # the actions u[k - delay - 1] .. u[k - 1], u[t] at row t % (delay + 1); the
+        # moves the reference drives, their RLS matrix and the references (module .move_plan)
+        g = move_plan.CHANGES * q
+        layout |= {"history_u": (cfg.delay + 1, cfg.n_u), "W_ug": (moves, g), "P_g": (g, g),
+                   "history_g": (move_plan.rows(cfg.delay), q)}
     if cfg.integral_gain:  # the sum of the small errors, the references on their way
         layout["integral"] = (q,)  # (module .integral)
         if cfg.preview:

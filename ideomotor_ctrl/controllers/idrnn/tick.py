@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import reward, steps, surprise, variants
+from . import move_plan, reward, steps, surprise, variants
 from .dead_time import RollWorkspace, roll_through_dead_time
 from .steps import MotorStatus, MotorStep
 
@@ -98,6 +98,8 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
         free = steps.free_prediction(W, ctrl.reservoir, v_r, drive, out=buf.free_state,
                                      into=buf.free, W_fp=W_fp,
                                      v_p=ctrl.state.v_p)  # the perception driving it
+        if ctrl.future_moves:  # and the moves the reference drives (module .move_plan)
+            move_plan.add_planned_effect(ctrl, tick, free)
         y_c = y if ctrl._controls_all else y[ctrl.controlled]
         if ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay:
             beta, s = ctrl.future_innovation, ctrl.state

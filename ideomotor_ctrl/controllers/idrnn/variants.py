@@ -59,9 +59,10 @@ u[t+delta-1] - u[t-1]]`` (:func:`~.steps.action_changes`; ``v_r[t]`` holds ``u[t
 
     y[t + delta]  ~  W_fr v_r[t] + W_fu du[t]
 
-so that ``W_fr`` alone, which line 8 reads, is the prediction with the action held: fit in
-closed loop without ``du``, the read-out learns that the loop brings the output back to the
-set point.  :func:`learn_future` stacks ``[v_r; v_p; du]``, the parts a configuration has.
+so that ``W_fr`` alone is the prediction with the action held: fit in closed loop without
+``du``, the read-out learns that the loop brings the output back to the set point.  Line 8
+adds the moves the reference drives (:mod:`.move_plan`).  :func:`learn_future` stacks ``[v_r;
+v_p; du]``, the parts a configuration has.
 
 Examples
 --------
@@ -82,7 +83,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ... import rls
-from . import steps
+from . import move_plan, steps
 from .config import IDRNNConfig
 from .steps import MotorStatus, MotorStep
 
@@ -131,6 +132,7 @@ class FutureBuffers:
         self.changes = np.empty((cfg.delay, cfg.n_u)) if moves else None
         self.parts = (cfg.n_r, cfg.n_r + fp, m)  # where v_r, v_p and du end
         self.work = rls.RLSWorkspace(m)
+        self.plan = move_plan.PlanBuffers(cfg) if moves else None  # module .move_plan
 
 
 def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray | None,
