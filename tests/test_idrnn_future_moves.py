@@ -108,6 +108,9 @@ def test_its_state_resumes_from_a_checkpoint_and_off_it_leaves_no_trace():
     assert "future_moves" not in identifying_params(IDRNNConfig(delay=12).resolved())
     assert identifying_params(IDRNNConfig(delay=12, future_moves=True).resolved())[
         "future_moves"] is True
+    frozen = on.frozen()  # learning off: no ring, no plan, and a tick runs
+    assert not {"history_u", "W_ug"} & set(frozen.state.layout)
+    assert np.isfinite(frozen.step(np.array([0.1]), ref[0])).all()
 
 
 @pytest.mark.parametrize("kw, match", [

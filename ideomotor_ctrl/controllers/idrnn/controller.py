@@ -347,8 +347,8 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
         future = None
         if self.delay:  # [18], on v_r and the perception that drove it ([17] writes the next)
             future = steps.future(W.W_fr, s.v_r, variants.future_perception(self), s.v_p)
-            if self.future_moves:  # and the moves the reference drives, as line 8 planned
-                move_plan.add_planned_effect(self, tick, future)
+            if self.future_moves and self.learn:  # and the moves the reference drives, as
+                move_plan.add_planned_effect(self, tick, future)  # line 8 planned them
         if planned.perception is not None:  # line 15 as the fully connected plan formed it,
             v_p = s.v_p                       # on the weights line 13 has just written
             v_p[...] = planned.perception.v_p
@@ -359,7 +359,7 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
             s.pipeline[:-1] = s.pipeline[1:]
             s.pipeline[-1] = s.v_a
         s.v_a[...] = planned.u  # line 16 [19]
-        if self.future_moves:  # u[k] and r[k], for [15]'s actions' changes and their plan
+        if self.future_moves and self.learn:  # u[k], r[k]: [15]'s actions' changes, their plan
             s.history_u[tick % (self.delay + 1)] = planned.u
             s.history_g[tick % s.history_g.shape[0]] = r
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9
