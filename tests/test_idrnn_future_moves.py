@@ -2,8 +2,8 @@
 observation holds the changes of the actions after the activity, line 8's prediction reads the
 moves the reference drives (module ``move_plan``) and leaves the others out; one RLS step on
 the stacked observation and one on the plan's, the rings read right, a held reference planning
-the action held, a sine followed, the state resumed from a checkpoint, off it leaves no trace,
-bad combinations refused by name."""
+the action held, a sine followed, the output disturbance fed back in holds, the state resumed
+from a checkpoint, off it leaves no trace, bad combinations refused by name."""
 
 import numpy as np
 import pytest
@@ -116,16 +116,36 @@ def test_its_state_resumes_from_a_checkpoint_and_off_it_leaves_no_trace():
 @pytest.mark.parametrize("kw, match", [
     ({"future_moves": True}, "future_moves=True is Algorithm 3's future read-out"),
     ({"future_moves": True, "delay": 20, "learning": "lms"}, "learning='lms'"),
-    ({"future_moves": True, "delay": 5}, "future_moves=True needs future_innovation=0, got 0.5"),
-    ({"future_moves": True, "delay": 20, "future_innovation": 0.2}, "got 0.2"),
     ({"future_moves": 1, "delay": 20}, "future_moves=1 must be True or False")])
 def test_bad_combinations_are_refused_by_name(kw, match):
     with pytest.raises((TypeError, ValueError), match=match):
         IDRNN(**kw)
 
 
-def test_at_a_short_horizon_it_runs_beside_the_perception_once_the_innovation_is_off():
-    ctrl = IDRNN(seed=0, n_r=20, warmup=30, delay=5, future_moves=True, future_innovation=0.0)
+def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in_holds():
+    ctrl = IDRNN(seed=0, **KW)
+    assert ctrl.future_innovation == 1.0  # resolved with future_moves
+    plant = ic.plants.make("fopdt", seed=1)
+    ic.simulate(plant, ctrl, 0.3, steps=100)
+    s, d, tick = ctrl.state, ctrl.delay, ctrl.tick
+    assert s.innovation_held == tick - 1  # the reference has held since tick 0
+    assert move_plan.fed_back(ctrl) == (tick - 1 >= move_plan.INNOVATION_HOLD * d)
+    past = steps.oldest_slot(tick, d)
+    du = steps.action_changes(s.history_u, tick, np.empty((d, 1))).ravel()
+    y = np.array([0.1])
+    error = y - (s.W_fr.dot(s.history[past]) + s.W_fu.dot(du))
+    expected = move_plan.INNOVATION_FILTER * s.innovation + (
+        1.0 - move_plan.INNOVATION_FILTER) * error
+    ctrl.step(y, np.array([0.3]))
+    np.testing.assert_allclose(s.innovation, expected, rtol=1e-12, atol=1e-15)
+    ctrl.step(y, np.array([0.4]))  # the reference moved: held 0 ticks, not fed back
+    assert s.innovation_held == 0 and not move_plan.fed_back(ctrl)
+    off = IDRNN(seed=0, **KW, future_innovation=0.0)
+    assert not {"innovation", "innovation_held"} & set(off.state.layout)
+
+
+def test_at_a_short_horizon_it_runs_beside_the_perception():
+    ctrl = IDRNN(seed=0, n_r=20, warmup=30, delay=5, future_moves=True)
     assert ctrl.future_from_perception and ctrl.state.P_f.shape == (26, 26)
     run = ic.simulate(ic.plants.make("second-order", seed=1), ctrl, 0.3, steps=200)
     assert run.status == "finished" and np.abs(ctrl.state.W_fp).sum() > 0

@@ -12,8 +12,11 @@ moves the reference drives, learned from the reference's changes, and the others
 (scratch) came first, on these tasks and seeds: the fopdt and non-minimum-phase steps and the
 heating tank better, the non-minimum-phase load worse.  The option's first form held the
 action over the whole horizon: it lagged a sine by 6 ticks (the linear oscillator 0.218, no
-draw below 0.01) and failed ``rnn-delayed`` at ``delta`` 55 (0.391); this page is the second
-form's, run again under the same rule.
+draw below 0.01) and failed ``rnn-delayed`` at ``delta`` 55 (0.391); its second form
+planned the moves the reference drives (the oscillator 0.00173, ``delta`` 55 0.0501, the
+non-minimum-phase load still 0.159); this page is the third form's, which also feeds back the
+output disturbance in holds (``future_innovation`` 1 by default with the option), run again
+under the same rule.
 
 Variants, where the registry's IDRNN runs Algorithm 3 beyond
 :data:`~ideomotor_ctrl.controllers.idrnn.defaults.SHORT_HORIZON` (the fopdt, the

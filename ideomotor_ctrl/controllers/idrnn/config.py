@@ -218,8 +218,9 @@ class IDRNNConfig:
         its observation also holds the changes of the actions after the activity,
         ``u[t + j] - u[t - 1]`` for ``j < delay``, with weights ``W_fu``
         (:func:`~.variants.learn_future`); line 8 predicts with the moves the reference drives,
-        learned from its changes, and the others left out (:mod:`.move_plan`).  Needs
-        ``delay`` and RLS; not with ``future_innovation``.  Default False.
+        learned from its changes, and the others left out; ``future_innovation`` is then the
+        output disturbance's, fed back in holds (:mod:`.move_plan`).  Needs ``delay`` and RLS.
+        Default False.
     trajectory_pole : float
         ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at
         ``r - a^h (r - y[k])`` for the output ``h`` ticks ahead (1, or ``delay``), instead of
@@ -230,7 +231,9 @@ class IDRNNConfig:
         ``beta`` in ``[0, 1]`` of Algorithm 3: line 8 aims at ``r - beta (y[k] - yhat[k])``
         with ``yhat[k]`` the future read-out's prediction of ``y[k]`` from ``delay`` ticks
         before (:func:`~ideomotor_ctrl.controllers.idrnn.steps.horizon_error`; not in the
-        paper).  Default ``None``: 0.5 where RLS tracks with a ``delay`` of at most
+        paper); with ``future_moves`` the prediction reads the actions' changes too, and line 8
+        feeds it back low-passed, in holds (:mod:`.move_plan`).  Default ``None``: 1 with
+        ``future_moves``, 0.5 where RLS tracks with a ``delay`` of at most
         :data:`~.defaults.SHORT_HORIZON`, else 0.  Given above 0 without ``delay`` it is
         refused: Algorithm 2 reads ``innovation``.
     integral_gain, integral_zone : float
@@ -372,11 +375,6 @@ class IDRNNConfig:
             raise ValueError(f"future_moves=True is Algorithm 3's future read-out learned by RLS: "
                              f"it needs delay > 0 and learning='rls', got delay={self.delay!r}, "
                              f"learning={self.learning!r}")
-        if self.future_moves and self.future_innovation:
-            raise ValueError(f"future_moves=True needs future_innovation=0, got "
-                             f"{self.future_innovation!r}: the innovation reads the prediction "
-                             "without the actions' changes (at a delay of at most 10 it is 0.5 "
-                             "by default: give future_innovation=0)")
         if self.surprise_ratio and self.dead_time:
             raise ValueError(f"surprise_ratio={self.surprise_ratio!r} needs dead_time=0, got "
                              f"dead_time={self.dead_time}: the perception's error on y[k] is "

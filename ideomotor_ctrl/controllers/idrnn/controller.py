@@ -341,6 +341,9 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                 s.v_r[...] = planned.v_act
                 W.W_pr.dot(s.v_r, prediction)
             if self.learn:
+                if self.future_moves and self.future_innovation:  # module .move_plan
+                    move_plan.commit_disturbance(
+                        self, y if self._controls_all else y[self.controlled], r, tick)
                 self._learn_perception(y, tick, prediction, mus, planned.perception)
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc

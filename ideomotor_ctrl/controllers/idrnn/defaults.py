@@ -44,6 +44,11 @@ INTEGRAL_GAIN = 0.03
 #: defaults, 5 and 10; studies/control_tasks/surprise_action.md).
 SURPRISE_RATIO = 100.0
 
+#: Algorithm 3's ``future_innovation`` with ``future_moves``: line 8 feeds back all of the
+#: output disturbance, low-passed, in holds (module .move_plan;
+#: studies/control_tasks/future_moves.md).
+FUTURE_MOVES_INNOVATION = 1.0
+
 #: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's
 #: ``tau`` (``studies/control_tasks/line8_gains.md``) and its future read-out reads the
 #: perception, regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
@@ -84,8 +89,10 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     if cfg.surprise_ratio is None:  # studies/control_tasks/surprise_action.md
         fill["surprise_ratio"] = (SURPRISE_RATIO if tracks and cfg.algorithm == "instantaneous"
                                   else 0.0)
-    if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md
-        fill["future_innovation"] = 0.5 if short else 0.0
+    if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md and, with
+        # future_moves, future_moves.md
+        fill["future_innovation"] = (FUTURE_MOVES_INNOVATION if cfg.future_moves
+                                     else 0.5 if short else 0.0)
     if cfg.motor_from_goal is None:
         fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)
                                        and fill.get("motor_from_perception",

@@ -41,8 +41,9 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     False
     >>> identifying_params(IDRNNConfig(motor_damping=0.1))["motor_damping"]
     0.1
-    >>> identifying_params(IDRNNConfig(delay=20, future_moves=True).resolved())["move_plan"]
-    {'changes': 3, 'forgetting': 0.995, 'prior': 100.0}
+    >>> sorted(identifying_params(IDRNNConfig(delay=20, future_moves=True).resolved())[
+    ...     "move_plan"])
+    ['changes', 'forgetting', 'innovation_filter', 'innovation_hold', 'prior']
     """
     unused = {"learning", "lms_rate_p", "lms_rate_a"} if cfg.learning == "rls" else set()
     if not cfg.motor_from_perception:
@@ -68,7 +69,9 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     out = {k: v for k, v in cfg.as_dict().items() if k not in unused}
     if cfg.future_moves:
         out["move_plan"] = {"changes": move_plan.CHANGES, "forgetting": move_plan.FORGETTING,
-                            "prior": move_plan.PRIOR}
+                            "prior": move_plan.PRIOR,
+                            "innovation_filter": move_plan.INNOVATION_FILTER,
+                            "innovation_hold": move_plan.INNOVATION_HOLD}
     return out
 
 

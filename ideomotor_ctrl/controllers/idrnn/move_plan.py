@@ -18,6 +18,13 @@ action held.  Line 8 of tick ``t`` forms the action the activity of tick ``t`` s
 with (the ideomotor hindsight of the paper), the one after ``u[t - 1]``, so its plan is
 ``du[t]`` from ``g[t - 1]``, as learned.
 
+A load the model does not know shows as its error at the horizon, ``e[k] = y[k] - (W_fr
+v_r[k - delta] + W_fu du[k - delta])``: dynamic matrix control's output disturbance (Cutler and
+Ramaker 1980).  Line 8 aims at ``r - beta d[k]`` (``beta = future_innovation``), ``d`` the
+error low-passed (pole :data:`INNOVATION_FILTER` a tick), once the reference has held still
+:data:`INNOVATION_HOLD` horizons: after a set-point change the model's error is its own, not
+a load's.
+
 Examples
 --------
 >>> import numpy as np
@@ -33,6 +40,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ... import rls
+from . import steps
 
 if TYPE_CHECKING:
     from .config import IDRNNConfig
@@ -46,6 +54,11 @@ FORGETTING = 0.995
 #: ``P_g <- PRIOR I`` at start: a reference's change per tick is small (a sine of period 100 and
 #: amplitude 1 moves at most 0.063 a tick), so the plan's weights start free to move.
 PRIOR = 100.0
+#: The pole per tick of the low-pass on the horizon's error, the output disturbance line 8 feeds
+#: back (studies/control_tasks/future_moves.md).
+INNOVATION_FILTER = 0.9
+#: The horizons (``delay`` ticks each) a reference holds still before line 8 feeds it back.
+INNOVATION_HOLD = 10
 
 
 def rows(delay: int) -> int:
@@ -68,6 +81,7 @@ class PlanBuffers:
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.changes, self.moves = np.empty(CHANGES * q), np.empty(cfg.delay * cfg.n_u)
         self.work = rls.RLSWorkspace(CHANGES * q)
+        self.disturbance = np.empty(q)
 
 
 def goal_changes(history_g: np.ndarray, tick: int, out: np.ndarray) -> np.ndarray:
@@ -102,5 +116,39 @@ def learn_plan(ctrl: IDRNN, changes: np.ndarray, tick: int) -> None:
     rls.rls_step(s.P_g, s.W_ug, changes.ravel(), g, mu=0.0, lam=FORGETTING, work=buf.work)
 
 
-__all__ = ["CHANGES", "FORGETTING", "PRIOR", "add_planned_effect", "goal_changes",
-           "learn_plan", "rows"]
+def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int) -> np.ndarray:
+    """``d[tick]``: the state's ``d`` low-passed with the horizon's error ``y[tick] - (W_fr
+    v_r[t] + W_fp v_p[t] + W_fu du[t])``, ``t = tick - delay``, on the weights before [15]'s
+    step (a buffer, overwritten by the next call; ``tick >= delay``)."""
+    s, buf, d = ctrl.state, ctrl._future, ctrl.delay
+    past = steps.oldest_slot(tick, d)
+    fp = s.W_fp if ctrl.future_from_perception else None
+    error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], fp,
+                                None if fp is None else s.history_p[past])
+    error -= s.W_fu.dot(steps.action_changes(s.history_u, tick, buf.changes).ravel())
+    out = buf.plan.disturbance
+    np.multiply(s.innovation, INNOVATION_FILTER, out=out)
+    out += (1.0 - INNOVATION_FILTER) * error
+    return out
+
+
+def fed_back(ctrl: IDRNN) -> bool:
+    """Whether line 8 feeds the disturbance back: the reference has held still
+    :data:`INNOVATION_HOLD` horizons before this tick."""
+    return bool(ctrl.state.innovation_held >= INNOVATION_HOLD * ctrl.delay)
+
+
+def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tick: int) -> None:
+    """The tick's :func:`disturbance` into the state (before [15]'s step), and the ticks the
+    reference ``r`` (as given) has held still (before ``r`` joins the ring of references)."""
+    s = ctrl.state
+    if tick >= ctrl.delay:
+        s.innovation[...] = disturbance(ctrl, y_controlled, tick)
+    last = s.history_g[(tick - 1) % s.history_g.shape[0]]
+    s.innovation_held[()] = (s.innovation_held + 1.0
+                             if tick and r.tolist() == last.tolist() else 0.0)
+
+
+__all__ = ["CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD", "PRIOR",
+           "add_planned_effect", "commit_disturbance", "disturbance", "fed_back",
+           "goal_changes", "learn_plan", "rows"]

@@ -166,6 +166,8 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         g = move_plan.CHANGES * q
         layout |= {"history_u": (cfg.delay + 1, cfg.n_u), "W_ug": (moves, g), "P_g": (g, g),
                    "history_g": (move_plan.rows(cfg.delay), q)}
+        if cfg.future_innovation:  # the output disturbance, the ticks the reference held
+            layout |= {"innovation": (q,), "innovation_held": ()}
     if cfg.integral_gain:  # the sum of the small errors, the references on their way
         layout["integral"] = (q,)  # (module .integral)
         if cfg.preview:

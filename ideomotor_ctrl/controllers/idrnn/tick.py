@@ -101,7 +101,10 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
         if ctrl.future_moves:  # and the moves the reference drives (module .move_plan)
             move_plan.add_planned_effect(ctrl, tick, free)
         y_c = y if ctrl._controls_all else y[ctrl.controlled]
-        if ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay:
+        if ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay and ctrl.future_moves:
+            error = move_plan.disturbance(ctrl, y_c, tick)  # fed back in holds (.move_plan)
+            beta = ctrl.future_innovation if move_plan.fed_back(ctrl) else 0.0
+        elif ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay:
             beta, s = ctrl.future_innovation, ctrl.state
             past = steps.oldest_slot(tick, ctrl.delay)  # the activity of tick - delay
             error = steps.horizon_error(y_c, W, s.history[past], W_fp,
