@@ -1,5 +1,5 @@
-"""The moves the reference drives, planned over Algorithm 3's horizon with ``future_moves``
-(not in the paper).
+"""Line 8's plan with ``future_moves`` (not in the paper): the moves the reference drives over
+Algorithm 3's horizon, and the output disturbance fed back in holds.
 
 With ``future_moves`` the future read-out predicts ``y[t + delta]`` from the activity and the
 changes of the actions after it, ``du[t] = [u[t + j] - u[t - 1]]`` for ``j < delta``

@@ -61,8 +61,9 @@ u[t+delta-1] - u[t-1]]`` (:func:`~.steps.action_changes`; ``v_r[t]`` holds ``u[t
 
 so that ``W_fr`` alone is the prediction with the action held: fit in closed loop without
 ``du``, the read-out learns that the loop brings the output back to the set point.  Line 8
-adds the moves the reference drives (:mod:`.move_plan`).  :func:`learn_future` stacks ``[v_r;
-v_p; du]``, the parts a configuration has.
+adds the moves the reference drives and feeds back the output disturbance in holds
+(:mod:`.move_plan`).  :func:`learn_future` stacks ``[v_r; v_p; du]``, the parts a
+configuration has.
 
 Examples
 --------
