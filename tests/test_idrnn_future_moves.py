@@ -149,3 +149,17 @@ def test_at_a_short_horizon_it_runs_beside_the_perception():
     assert ctrl.future_from_perception and ctrl.state.P_f.shape == (26, 26)
     run = ic.simulate(ic.plants.make("second-order", seed=1), ctrl, 0.3, steps=200)
     assert run.status == "finished" and np.abs(ctrl.state.W_fp).sum() > 0
+
+
+@pytest.mark.parametrize("n_y, n_u, controlled", [(2, 2, None), (2, 1, (1,))])
+def test_it_runs_with_several_channels_and_a_controlled_subset(n_y, n_u, controlled):
+    ctrl = IDRNN(seed=0, n_y=n_y, n_u=n_u, controlled=controlled, delay=6, future_moves=True,
+                 n_r=20, warmup=30)
+    q = n_y if controlled is None else len(controlled)
+    s = ctrl.state
+    assert s.W_ug.shape == (6 * n_u, move_plan.CHANGES * q) and s.innovation.shape == (q,)
+    for k in range(150):
+        y = 0.2 * np.sin(k / np.arange(5.0, 5.0 + n_y))
+        u = ctrl.step(y, 0.3 * np.sin(k / np.arange(9.0, 9.0 + q)))
+        assert u.shape == (n_u,) and np.isfinite(u).all()
+    assert np.abs(s.W_ug).sum() > 0
