@@ -122,6 +122,16 @@ def _reward(out):
     assert end > 0.95 and end > babbling
 
 
+@check("plot_11_future_moves.py")
+def _future_moves(out):
+    (default,) = _floats(r"default: .* over the last 1000 ticks (\S+)", out)
+    (option,) = _floats(r"future_moves=True: .* over the last 1000 ticks (\S+)", out)
+    assert option < default
+    seen, came = _floats(r"default: in the holds, the mean error line 8 sees (\S+), the mean "
+                         r"error that came (\S+)", out)
+    assert seen < came
+
+
 def test_every_example_is_tested():
     scripts = sorted(p.name for p in EXAMPLES.glob("*.py"))
     assert scripts == sorted(CHECKS)

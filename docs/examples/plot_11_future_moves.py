@@ -76,6 +76,7 @@ plt.show()
 # half.  The default's prediction is, in closed loop, the loop's usual answer; the option's is
 # the output with the action held (the reference does not move in a hold), so it shows what the
 # held action would leave undone, which line 8 then corrects.
+holds = {}
 for label, run in runs.items():
     d = delays[label]
     r = run.r[:, 0]
@@ -83,7 +84,16 @@ for label, run in runs.items():
     since = np.arange(STEPS) - changed[np.searchsorted(changed, np.arange(STEPS), "right") - 1]
     ticks = np.arange(STEPS // 2, STEPS - d)
     ticks = ticks[since[ticks] > 2 * d]
-    seen = r[ticks + d] - run.signals["future"][ticks, 0]
-    came = r[ticks + d] - run.y[ticks + d, 0]
-    print(f"{label}: in the holds, the mean error line 8 sees {np.abs(seen).mean():.4f}, the "
-          f"mean error that came {np.abs(came).mean():.4f}")
+    seen = np.abs(r[ticks + d] - run.signals["future"][ticks, 0]).mean()
+    came = np.abs(r[ticks + d] - run.y[ticks + d, 0]).mean()
+    holds[label] = seen, came
+    print(f"{label}: in the holds, the mean error line 8 sees {seen:.4f}, the mean error that "
+          f"came {came:.4f}")
+
+# %%
+# The page's claims, checked
+# --------------------------
+seen, came = holds["default"]
+assert seen < came  # the default's line 8 sees less of the hold's error than came
+assert runs["future_moves=True"].mae(last=STEPS // 2) < runs["default"].mae(last=STEPS // 2)
+assert holds["future_moves=True"][1] < came  # and the option's error in the holds is smaller
