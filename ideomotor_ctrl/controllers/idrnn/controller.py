@@ -178,6 +178,7 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
         self._controls_all = bool(np.array_equal(self.controlled, np.arange(cfg.n_y)))
         self._integral = bool(cfg.integral_gain and cfg.learn)  # module .integral
         self._surprise = bool(cfg.surprise_ratio and cfg.learn)  # module .surprise
+        self._moves = bool(cfg.future_moves and cfg.learn)  # modules .variants, .move_plan
         self._buffers = TickBuffers(cfg.n_r, cfg.n_y, cfg.n_u, q, cfg.dead_time)
         self._variant = variants.VariantBuffers(cfg) if variants.needed(cfg) else None
         stacked = {"history_p", "history_u"} & set(self.state.layout)  # [15]'s observation
@@ -341,17 +342,18 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                 s.v_r[...] = planned.v_act
                 W.W_pr.dot(s.v_r, prediction)
             if self.learn:
-                if self.future_moves and self.future_innovation:  # module .move_plan
+                if self._moves and self.future_innovation:  # module .move_plan
                     move_plan.commit_disturbance(
-                        self, y if self._controls_all else y[self.controlled], r, tick)
+                        self, y if self._controls_all else y[self.controlled], r, tick,
+                        planned.disturbance, variants.future_perception(self))
                 self._learn_perception(y, tick, prediction, mus, planned.perception)
         except rls.NumericalFault as exc:
             raise ControllerFault(f"IDRNN at tick {tick}: {exc}") from exc
         future = None
         if self.delay:  # [18], on v_r and the perception that drove it ([17] writes the next)
             future = steps.future(W.W_fr, s.v_r, variants.future_perception(self), s.v_p)
-            if self.future_moves and self.learn:  # and the moves the reference drives, as
-                move_plan.add_planned_effect(self, tick, future)  # line 8 planned them
+            if self._moves:  # and the moves the reference drives, as line 8 planned them
+                move_plan.add_planned_effect(self, tick, future)
         if planned.perception is not None:  # line 15 as the fully connected plan formed it,
             v_p = s.v_p                       # on the weights line 13 has just written
             v_p[...] = planned.perception.v_p
@@ -362,7 +364,7 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
             s.pipeline[:-1] = s.pipeline[1:]
             s.pipeline[-1] = s.v_a
         s.v_a[...] = planned.u  # line 16 [19]
-        if self.future_moves and self.learn:  # u[k], r[k]: [15]'s actions' changes, their plan
+        if self._moves:  # u[k] and r[k]: [15]'s actions' changes and their plan
             s.history_u[tick % (self.delay + 1)] = planned.u
             s.history_g[tick % s.history_g.shape[0]] = r
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9

@@ -116,15 +116,16 @@ def learn_plan(ctrl: IDRNN, changes: np.ndarray, tick: int) -> None:
     rls.rls_step(s.P_g, s.W_ug, changes.ravel(), g, mu=0.0, lam=FORGETTING, work=buf.work)
 
 
-def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int) -> np.ndarray:
+def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
+                W_fp: np.ndarray | None) -> np.ndarray:
     """``d[tick]``: the state's ``d`` low-passed with the horizon's error ``y[tick] - (W_fr
     v_r[t] + W_fp v_p[t] + W_fu du[t])``, ``t = tick - delay``, on the weights before [15]'s
-    step (a buffer, overwritten by the next call; ``tick >= delay``)."""
+    step (``W_fp``: :func:`~.variants.future_perception`; a buffer, overwritten by the next
+    call; ``tick >= delay``)."""
     s, buf, d = ctrl.state, ctrl._future, ctrl.delay
     past = steps.oldest_slot(tick, d)
-    fp = s.W_fp if ctrl.future_from_perception else None
-    error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], fp,
-                                None if fp is None else s.history_p[past])
+    error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], W_fp,
+                                None if W_fp is None else s.history_p[past])
     error -= s.W_fu.dot(steps.action_changes(s.history_u, tick, buf.changes).ravel())
     out = buf.plan.disturbance
     np.multiply(s.innovation, INNOVATION_FILTER, out=out)
@@ -138,12 +139,15 @@ def fed_back(ctrl: IDRNN) -> bool:
     return bool(ctrl.state.innovation_held >= INNOVATION_HOLD * ctrl.delay)
 
 
-def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tick: int) -> None:
-    """The tick's :func:`disturbance` into the state (before [15]'s step), and the ticks the
+def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tick: int,
+                       formed: np.ndarray | None, W_fp: np.ndarray | None) -> None:
+    """The tick's :func:`disturbance` into the state (before [15]'s step): ``formed``, line 8's
+    of this tick, or formed here where line 8 did not run (warm-up); and the ticks the
     reference ``r`` (as given) has held still (before ``r`` joins the ring of references)."""
     s = ctrl.state
     if tick >= ctrl.delay:
-        s.innovation[...] = disturbance(ctrl, y_controlled, tick)
+        s.innovation[...] = (formed if formed is not None
+                             else disturbance(ctrl, y_controlled, tick, W_fp))
     last = s.history_g[(tick - 1) % s.history_g.shape[0]]
     s.innovation_held[()] = (s.innovation_held + 1.0
                              if tick and r.tolist() == last.tolist() else 0.0)

@@ -64,6 +64,7 @@ class TickPlan:
     perception: variants.PlannedPerception | None = None  # the fully connected variant's
     mus: tuple[float, float, float] = NO_LINE1  # line 1's (mu_a, mu_p, mu_f)
     error2: float = 0.0  # module .surprise: the perception's squared error on y[k]
+    disturbance: np.ndarray | None = None  # module .move_plan: d[k], where line 8 formed it
     surprised: bool = False  # and whether the action is line 8's target for it
 
 
@@ -101,14 +102,15 @@ def motor_step(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int, v_r: np.nda
         if ctrl.future_moves:  # and the moves the reference drives (module .move_plan)
             move_plan.add_planned_effect(ctrl, tick, free)
         y_c = y if ctrl._controls_all else y[ctrl.controlled]
-        if ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay and ctrl.future_moves:
-            error = move_plan.disturbance(ctrl, y_c, tick)  # fed back in holds (.move_plan)
-            beta = ctrl.future_innovation if move_plan.fed_back(ctrl) else 0.0
-        elif ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay:
+        if ctrl.delay and ctrl.future_innovation and tick >= ctrl.delay:
             beta, s = ctrl.future_innovation, ctrl.state
-            past = steps.oldest_slot(tick, ctrl.delay)  # the activity of tick - delay
-            error = steps.horizon_error(y_c, W, s.history[past], W_fp,
-                                        None if W_fp is None else s.history_p[past])
+            if ctrl.future_moves:  # the output disturbance, fed back in holds (.move_plan)
+                error = buf.plan.disturbance = move_plan.disturbance(ctrl, y_c, tick, W_fp)
+                beta = beta if move_plan.fed_back(ctrl) else 0.0
+            else:
+                past = steps.oldest_slot(tick, ctrl.delay)  # the activity of tick - delay
+                error = steps.horizon_error(y_c, W, s.history[past], W_fp,
+                                            None if W_fp is None else s.history_p[past])
         elif beta and error is None:
             error = steps.prediction_error(y_c, free, M, ctrl.state.v_a, tau=tau)
         if ctrl.trajectory_pole:  # the output line 8 aims at, delay (or 1 + dead_time) ahead
@@ -142,6 +144,7 @@ def plan(ctrl: IDRNN, y: np.ndarray, r: np.ndarray, tick: int | None = None) -> 
     mus = ctrl._line1_mus if tick % ctrl.regularize_every == 0 else NO_LINE1
     bounds = ctrl._bounds()
     v_r, v_p, error, v_now, prediction = s.v_r, s.v_p, None, None, None
+    buf.plan.disturbance = None  # line 8 sets it (module .move_plan)
     if ctrl.dead_time:
         v_r, v_p, v_now, prediction = roll_through_dead_time(
             ctrl.reservoir, s.v_r, s.v_p, s.pipeline, ctrl._weights.W_pr, y,
