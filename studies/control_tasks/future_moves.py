@@ -20,10 +20,19 @@ under the same rule.
 
 Variants, where the registry's IDRNN runs Algorithm 3 beyond
 :data:`~ideomotor_ctrl.controllers.idrnn.defaults.SHORT_HORIZON` (the fopdt, the
-non-minimum-phase plant, the heating tank and the long-horizon checks): ``future_moves``, and
-``future_moves`` with ``tau`` 0.2 (line 8 gentler, where the prototype's heating tank did best).
-Beside the twelve control tasks, the drift task and the checks, the heating tank's index at
-50 000 ticks (seeds 1000-1004, the heating-tank comparison's ``idrnn-default`` row).
+non-minimum-phase plant, the heating tank and the long-horizon checks): ``future_moves``,
+``future_moves`` with ``tau`` 0.2 (line 8 gentler, where the prototype's heating tank did best),
+and ``future_moves`` with a longer memory of the future read-out, ``lambda_f`` 0.995 and 0.999
+(``lambda_p``'s 0.99 otherwise).  The last two were added after a scratch trace of the
+non-minimum-phase load (tuning seed 1007): after the load the option's motor gain ``M`` fell
+from 7.5 to 4.2 within 300 ticks, the loop shaking ever harder on it, as a read-out fit over
+100 ticks of closed loop attributes the load's offset to the action; an open-loop predictor
+may keep a longer memory than the perception, which must track.  The longer memory is a
+setting a user may give, not the option's: the rule below judges these variants as the others,
+against the default.  Beside the twelve control tasks, the drift task and the checks, the
+heating tank's index at 50 000 ticks (seeds 1000-1004, the heating-tank comparison's
+``idrnn-default`` row) and the non-minimum-phase load's recovery time
+(:func:`studies.control_tasks.surprise_action.recovery`, seeds 1000-1009), reported, not judged.
 
 The rule, written before this study's run: a variant is admissible when it meets
 :func:`studies.control_tasks.mu_with_goal.admissible`'s conditions and keeps every task's
@@ -39,8 +48,8 @@ judged.  Run from the repository's root::
 
 Examples
 --------
->>> sorted(VARIANTS)
-['default', 'future_moves', 'future_moves, tau 0.2']
+>>> sorted(VARIANTS)[:3]
+['default', 'future_moves', 'future_moves, lambda_f 0.995']
 """
 
 from __future__ import annotations
@@ -65,11 +74,16 @@ from studies.control_tasks.goal_read_out import (
 )
 from studies.control_tasks.integral_action import DRIFT, choose, verdict_rows, with_checks
 from studies.control_tasks.mu_perception import arguments
+from studies.control_tasks.surprise_action import recovery
 
 #: What each variant gives where the registry's IDRNN runs Algorithm 3 beyond the short horizon.
 VARIANTS = {"default": {},
             "future_moves": {"future_moves": True},
-            "future_moves, tau 0.2": {"future_moves": True, "tau": 0.2}}
+            "future_moves, tau 0.2": {"future_moves": True, "tau": 0.2},
+            "future_moves, lambda_f 0.995": {"future_moves": True, "lambda_f": 0.995},
+            "future_moves, lambda_f 0.999": {"future_moves": True, "lambda_f": 0.999}}
+#: The seeds of the non-minimum-phase load's recovery time (reported, not judged).
+RECOVERY_SEEDS = tuple(range(1000, 1010))
 #: The heating tank's seeds and ticks.
 HEATING_TANK_SEEDS = (1000, 1001, 1002, 1003, 1004)
 HEATING_TANK_TICKS = 50_000
@@ -119,6 +133,11 @@ def _heating_tank(job: tuple[dict, int]) -> float:
     return heating_tank(*job)
 
 
+def _recovery(job: tuple[dict, int]) -> float:
+    variant, seed = job
+    return recovery("non-minimum-phase", seed, Moves(variant))
+
+
 def report(args) -> str:
     """The study's Markdown: each task's median error per variant, the scores, the verdict,
     the long-horizon checks and the heating tank."""
@@ -128,11 +147,18 @@ def report(args) -> str:
     jobs = [(v, s) for v in variants for s in HEATING_TANK_SEEDS]
     tank = by_variant(args.jobs, [f"{label}|{s}" for label in labels
                                   for s in HEATING_TANK_SEEDS], jobs, _heating_tank)[0]
+    jobs = [(v, s) for v in variants for s in RECOVERY_SEEDS]
+    recoveries = by_variant(args.jobs, [f"{label}|{s}" for label in labels
+                                        for s in RECOVERY_SEEDS], jobs, _recovery)[0]
     judged = with_checks(errors, oscillator, delayed)
     rows = task_rows(errors) + verdict_rows(errors, judged)
     rows.append("| heating tank, median index at 50 000 ticks (degC, seeds 1000-1004; "
                 "reported, not judged) | " + " | ".join(
                     f"{np.median([tank[f'{v}|{s}'] for s in HEATING_TANK_SEEDS]):.3g}"
+                    for v in labels) + " |")
+    rows.append("| non-minimum-phase load, median recovery time to 0.05 (s, seeds 1000-1009; "
+                "reported, not judged) | " + " | ".join(
+                    f"{np.median([recoveries[f'{v}|{s}'] for s in RECOVERY_SEEDS]):.3g}"
                     for v in labels) + " |")
     return ("Algorithm 3's future read-out learned as an open-loop predictor, TUNING seeds "
             "and draws only.\nMade by `python -m studies.control_tasks.future_moves`.  "
