@@ -5,6 +5,8 @@ the stacked observation and one on the plan's, the rings read right, a held refe
 the action held, a sine followed, the output disturbance fed back in holds, the state resumed
 from a checkpoint, off it leaves no trace, bad combinations refused by name."""
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -43,12 +45,30 @@ def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step():
     ctrl.step(y, np.array([0.3]))
     # the activity of delay ticks ago and the actions' changes after it, as the tick saw them
     x = np.concatenate([history[past], steps.action_changes(ring, tick, np.empty((d, 1)))[:, 0]])
-    rls.rls_step(P, W, y, x, mu=mu, lam=ctrl.lambda_f, regularizer=ctrl.regularizer,
+    assert move_plan.forgetting(ctrl, tick) == ctrl.lambda_p  # the short memory, early on
+    rls.rls_step(P, W, y, x, mu=mu, lam=ctrl.lambda_p, regularizer=ctrl.regularizer,
                  symmetrize=ctrl.symmetrize)
     np.testing.assert_allclose(np.hstack([s.W_fr, s.W_fu]), W, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(s.P_f, P, rtol=1e-12, atol=1e-15)
     # a reference held: the plan is the action held, and the future read-out is W_fr's alone
     assert np.array_equal(ctrl.signals()["future"], s.W_fr.dot(s.v_r))
+
+
+def test_the_future_read_out_forgets_at_lambda_p_then_at_its_longer_lambda_f():
+    assert IDRNN.resolve({"delay": 20, "future_moves": True})["lambda_f"] == 0.997
+    assert IDRNN.resolve({"delay": 20})["lambda_f"] == 0.99  # lambda_p's, without the option
+    ctrl = IDRNN(seed=0, delay=20, future_moves=True, warmup=30, lambda_p=0.98, lambda_f=0.999)
+    switch = 30 + move_plan.SHORT_MEMORY_TICKS
+    assert [move_plan.forgetting(ctrl, t) for t in (0, switch - 1, switch)] == [0.98, 0.98, 0.999]
+    # a tick past the switch learns [15] at lambda_f: the same step with lambda_p differs
+    plant = ic.plants.make("fopdt", seed=1)
+    ic.simulate(plant, ctrl, 0.3, steps=switch + 5)
+    twin = copy.deepcopy(ctrl)
+    P = ctrl.state.P_f.copy()
+    ctrl.step([0.3], [0.3])
+    twin.lambda_f = twin.lambda_p
+    twin.step([0.3], [0.3])
+    assert not np.allclose(ctrl.state.P_f, twin.state.P_f) and not np.array_equal(P, ctrl.state.P_f)
 
 
 def _on_a_sine(ticks: int) -> IDRNN:

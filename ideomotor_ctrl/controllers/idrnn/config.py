@@ -122,7 +122,10 @@ class IDRNNConfig:
         ``P_p, P_a, P_f <- eta I`` at start, ``> 0``.  Default 1.
     lambda_p, lambda_a, lambda_f : float, optional
         Forgetting factors in ``(0, 1]`` (Algorithm 1); ``lambda_p=None``: by algorithm,
-        ``lambda_f=None``: ``lambda_p``.  ``lambda_a`` default 0.9.
+        ``lambda_f=None``: ``lambda_p`` (with ``future_moves`` 0.997).  With
+        ``future_moves`` [15] forgets at ``lambda_p`` until
+        :data:`~.move_plan.SHORT_MEMORY_TICKS` after the warm-up, at ``lambda_f`` afterwards.
+        ``lambda_a`` default 0.9.
     mu_p, mu_a, mu_f : float, optional
         Non-fading regularisation ``>= 0`` (Algorithm 1, line 1).  Defaults ``None``:
         ``mu_p`` 1e-7 and ``mu_a`` 1e-4 (both 1e-10 for the reward form, which was not

@@ -426,7 +426,7 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                     self.p_resets += variants.learn_future(
                         self, x, s.history[past],
                         s.history_p[past] if self.future_from_perception else None, mus[2],
-                        changes)
+                        changes, move_plan.forgetting(self, tick) if self.future_moves else None)
                     if changes is not None:
                         move_plan.learn_plan(self, changes, tick)
                 else:

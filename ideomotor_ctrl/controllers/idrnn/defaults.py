@@ -49,6 +49,10 @@ SURPRISE_RATIO = 100.0
 #: studies/control_tasks/future_moves.md).
 FUTURE_MOVES_INNOVATION = 1.0
 
+#: ``lambda_f`` with ``future_moves``: the open-loop predictor's memory once the loop has run
+#: (module .move_plan; studies/control_tasks/future_moves.md).
+FUTURE_MOVES_LAMBDA_F = 0.997
+
 #: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's
 #: ``tau`` (``studies/control_tasks/line8_gains.md``) and its future read-out reads the
 #: perception, regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
@@ -61,7 +65,8 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     it reads ``future_innovation``), the integral action (not through a dead time), the action
     after a surprise (Algorithm 2) and the
     short horizon's ``tau``, future read-out and ``mu_f``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
-    (the reward form's 1e-10), ``lambda_f = lambda_p``, ``preview = delay + dead_time``; the
+    (the reward form's 1e-10), ``lambda_f = lambda_p`` (with ``future_moves``
+    :data:`FUTURE_MOVES_LAMBDA_F`), ``preview = delay + dead_time``; the
     reward form's ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
     Examples
@@ -102,8 +107,8 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     reward = cfg.motor_goal == "reward"  # the reward form's steps were chosen at 1e-10
     if cfg.mu_p is None:  # studies/control_tasks/mu_perception.md
         late["mu_p"] = 1e-10 if reward else 1e-7
-    if cfg.lambda_f is None:
-        late["lambda_f"] = cfg.lambda_p
+    if cfg.lambda_f is None:  # with future_moves: studies/control_tasks/future_moves.md
+        late["lambda_f"] = FUTURE_MOVES_LAMBDA_F if cfg.future_moves else cfg.lambda_p
     if cfg.mu_f is None:  # studies/control_tasks/short_horizon.md
         late["mu_f"] = 1e-4 if cfg.future_from_perception and short_horizon else 1e-3
     if cfg.preview is None:

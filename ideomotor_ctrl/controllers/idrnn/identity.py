@@ -71,7 +71,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         out["move_plan"] = {"changes": move_plan.CHANGES, "forgetting": move_plan.FORGETTING,
                             "prior": move_plan.PRIOR,
                             "innovation_filter": move_plan.INNOVATION_FILTER,
-                            "innovation_hold": move_plan.INNOVATION_HOLD}
+                            "innovation_hold": move_plan.INNOVATION_HOLD,
+                            "short_memory_ticks": move_plan.SHORT_MEMORY_TICKS}
     return out
 
 

@@ -59,6 +59,26 @@ PRIOR = 100.0
 INNOVATION_FILTER = 0.9
 #: The horizons (``delay`` ticks each) a reference holds still before line 8 feeds it back.
 INNOVATION_HOLD = 10
+#: The ticks after the warm-up through which [15] forgets at ``lambda_p`` (the babbling's
+#: excursions and the first closed-loop transients forgotten), at ``lambda_f`` afterwards
+#: (studies/control_tasks/future_moves.md).
+SHORT_MEMORY_TICKS = 500
+
+
+def forgetting(ctrl: IDRNN, tick: int) -> float:
+    """[15]'s forgetting factor at ``tick``: ``lambda_p`` until :data:`SHORT_MEMORY_TICKS` past
+    the warm-up, then ``lambda_f``, the open-loop predictor's longer memory (a read-out fit over
+    few ticks of closed loop takes a load's offset for the action's effect).
+
+    Examples
+    --------
+    >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
+    >>> ctrl = IDRNN(seed=0, delay=20, future_moves=True, warmup=100)
+    >>> forgetting(ctrl, 599), forgetting(ctrl, 600)
+    (0.99, 0.997)
+    """
+    late = tick >= ctrl.warmup + SHORT_MEMORY_TICKS
+    return ctrl.lambda_f if late else ctrl.lambda_p
 
 
 def rows(delay: int) -> int:
@@ -154,5 +174,5 @@ def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tic
 
 
 __all__ = ["CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD", "PRIOR",
-           "add_planned_effect", "commit_disturbance", "disturbance", "fed_back",
-           "goal_changes", "learn_plan", "rows"]
+           "SHORT_MEMORY_TICKS", "add_planned_effect", "commit_disturbance", "disturbance",
+           "fed_back", "forgetting", "goal_changes", "learn_plan", "rows"]

@@ -137,12 +137,14 @@ class FutureBuffers:
 
 
 def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray | None,
-                 mu: float, changes: np.ndarray | None = None) -> bool:
+                 mu: float, changes: np.ndarray | None = None,
+                 lam: float | None = None) -> bool:
     """[15] on a stacked observation: ``[W_fr W_fp W_fu]`` (the parts ``ctrl`` has) to ``x =
     y[k]`` on ``[v_r; v_p; du]`` of ``delay`` ticks ago, ``v_p`` the perception that drove
     ``v_r`` (``future_from_perception``) and ``du`` the changes of the actions after it
     (``future_moves``, :func:`~.steps.action_changes`), by :func:`learn_readout` with line 1's
-    ``mu``, in place.  True on a reset of ``P_f``.
+    ``mu`` and the forgetting factor ``lam`` (default ``lambda_f``), in place.  True on a reset
+    of ``P_f``.
 
     Examples
     --------
@@ -163,7 +165,8 @@ def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray | 
         v[n:n_p], W[:, n:n_p] = v_p, s.W_fp
     if m > n_p:
         v[n_p:], W[:, n_p:] = changes.ravel(), s.W_fu
-    reset = learn_readout(ctrl, "P_f", W, x, v, mu=mu, lam=ctrl.lambda_f, work=buf.work)
+    reset = learn_readout(ctrl, "P_f", W, x, v, mu=mu,
+                          lam=ctrl.lambda_f if lam is None else lam, work=buf.work)
     s.W_fr[...] = W[:, :n]
     if n_p > n:
         s.W_fp[...] = W[:, n:n_p]
