@@ -124,11 +124,11 @@ def _reward(out):
 
 @check("plot_11_future_moves.py")
 def _future_moves(out):
+    (closed,) = _floats(r"future_moves=False: .* over the last 1000 ticks (\S+)", out)
     (default,) = _floats(r"default: .* over the last 1000 ticks (\S+)", out)
-    (option,) = _floats(r"future_moves=True: .* over the last 1000 ticks (\S+)", out)
-    assert option < default
-    seen, came = _floats(r"default: in the holds, the mean error line 8 sees (\S+), the mean "
-                         r"error that came (\S+)", out)
+    assert default < closed
+    seen, came = _floats(r"future_moves=False: in the holds, the mean error line 8 sees (\S+), "
+                         r"the mean error that came (\S+)", out)
     assert seen < came
 
 

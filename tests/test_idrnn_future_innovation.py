@@ -50,12 +50,12 @@ def test_oldest_slot_holds_the_activity_of_delay_ticks_before():
 
 
 def test_zero_is_the_idrnn_without_it_and_keeps_run_keys():
-    fopdt = ic.plants.make("fopdt")
-    assert "future_innovation" not in ic.controllers.resolve("idrnn", {}, plant=fopdt)
+    fopdt, off = ic.plants.make("fopdt"), {"future_moves": False}
+    assert "future_innovation" not in ic.controllers.resolve("idrnn", off, plant=fopdt)
     assert "future_innovation" not in ic.controllers.resolve("idrnn", {})
-    long = 12  # beyond SHORT_HORIZON: the default is 0
-    a = IDRNN(seed=1, delay=long, n_r=20, warmup=5, future_innovation=0.0)
-    b = IDRNN(seed=1, delay=long, n_r=20, warmup=5)
+    long = 12  # beyond SHORT_HORIZON, without future_moves (there 1): the default is 0
+    a = IDRNN(seed=1, delay=long, n_r=20, warmup=5, future_innovation=0.0, **off)
+    b = IDRNN(seed=1, delay=long, n_r=20, warmup=5, **off)
     assert b.future_innovation == 0.0
     for y, r in zip(*stimuli(), strict=True):
         assert np.array_equal(a.step(y, r), b.step(y, r))

@@ -56,7 +56,7 @@ def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step():
 
 def test_the_future_read_out_forgets_at_lambda_p_then_at_its_longer_lambda_f():
     assert IDRNN.resolve({"delay": 20, "future_moves": True})["lambda_f"] == 0.997
-    assert IDRNN.resolve({"delay": 20})["lambda_f"] == 0.99  # lambda_p's, without the option
+    assert IDRNN.resolve({"delay": 20, "future_moves": False})["lambda_f"] == 0.99  # lambda_p's
     ctrl = IDRNN(seed=0, delay=20, future_moves=True, warmup=30, lambda_p=0.98, lambda_f=0.999)
     switch = 30 + move_plan.SHORT_MEMORY_TICKS
     assert [move_plan.forgetting(ctrl, t) for t in (0, switch - 1, switch)] == [0.98, 0.98, 0.999]
@@ -123,11 +123,10 @@ def test_its_state_resumes_from_a_checkpoint_and_off_it_leaves_no_trace():
     for k in range(150, 300):
         y = np.array([0.2 * np.sin(k / 9.0)])
         assert np.array_equal(on.step(y, ref[k]), twin.step(y, ref[k]))
-    off = IDRNN(seed=2, delay=12, n_r=20)
+    off = IDRNN(seed=2, delay=12, n_r=20, future_moves=False)
     assert not {"W_fu", "history_u", "W_ug", "P_g", "history_g"} & set(off.state.layout)
-    assert "future_moves" not in identifying_params(IDRNNConfig(delay=12).resolved())
-    assert identifying_params(IDRNNConfig(delay=12, future_moves=True).resolved())[
-        "future_moves"] is True
+    assert "future_moves" not in identifying_params(IDRNNConfig(delay=10).resolved())
+    assert identifying_params(IDRNNConfig(delay=12).resolved())["future_moves"] is True
     frozen = on.frozen()  # learning off: no ring, no plan, and a tick runs
     assert not {"history_u", "W_ug"} & set(frozen.state.layout)
     assert np.isfinite(frozen.step(np.array([0.1]), ref[0])).all()

@@ -85,7 +85,8 @@ def test_presets_are_config_values_and_resolve_by_algorithm():
                                       "lambda_f", "mu_f", "preview"))
     assert (resolved["instantaneous"].tau, resolved["delayed"].tau) == (0.15, 0.1)
     assert resolved["dead-time"].preview == 50 and resolved["delayed"].preview == 20
-    assert resolved["delayed"].lambda_f == resolved["delayed"].lambda_p == 0.99
+    assert resolved["delayed"].future_moves and resolved["delayed"].lambda_p == 0.99
+    assert resolved["delayed"].lambda_f == 0.997  # future_moves' (move_plan.forgetting)
     literal = PRESETS["paper-literal"].replace(delay=20).resolved()
     assert literal.preview == 0 and literal.mu_f == literal.mu_p == 1e-6
     assert IDRNN(seed=0, preset="paper-literal").config == PRESETS["paper-literal"].resolved()

@@ -18,7 +18,8 @@ def one_blas_thread():
 
 def paper_idrnn(**kw):
     """The network the fit initialises: the paper's (the action read from the reservoir)."""
-    return ic.IDRNN(motor_from_perception=False, future_from_perception=False, **kw)
+    return ic.IDRNN(motor_from_perception=False, future_from_perception=False, future_moves=False,
+                    **kw)
 
 
 @pytest.mark.parametrize("lam", [1.0, 0.99])
@@ -55,8 +56,7 @@ def test_an_idrnn_initialised_from_a_copy_of_itself_reproduces_it():
 
 def test_hand_over_state():
     plant = ic.plants.make("heating-tank")
-    idrnn = ic.IDRNN(seed=1, delay=20, warmup=0, u_min=-1, u_max=1, motor_from_perception=False,
-                     future_from_perception=False)
+    idrnn = paper_idrnn(seed=1, delay=20, warmup=0, u_min=-1, u_max=1)
     init = initialise_from(DRA.for_plant(plant, seed=0), plant, ic.targets.heating_tank_profile(),
                            idrnn, ticks=500, ridge=1e-3)
     s = idrnn.state

@@ -109,7 +109,8 @@ def test_controller_system_signals_state_and_purity():
 
 
 def test_memory_per_tick_is_the_state_size():
-    ctrl = ic.IDRNN(seed=0, delay=20, motor_from_perception=False, future_from_perception=True)
+    ctrl = ic.IDRNN(seed=0, delay=20, motor_from_perception=False, future_from_perception=True,
+                    future_moves=False)
     n, d = ctrl.n_r, ctrl.delay
     # v_r, W_pr, W_ar, W_fr, history; v_p, v_a, tick; the action range and its hold counts
     expected = 3 * n * n + (d + 5) * n + 3 + 4

@@ -1,6 +1,6 @@
 """
-What line 8 sees at a long horizon, and the future_moves option
-===============================================================
+What line 8 sees at a long horizon, with and without future_moves
+=================================================================
 
 Where the plant answers late (a dead time, an inverse response, a slow lag), the IDRNN runs
 Algorithm 3: line 8 aims the future read-out's prediction of ``y[k + delay]`` at the reference
@@ -9,23 +9,24 @@ after an activity are the controller's own answers to what the output did, and t
 always brought the output back to the set point.  So it learns to predict the set point, and
 in a hold line 8 sees little of an error that lasts (``studies/control_tasks/future_read_out.md``).
 
-The option ``future_moves=True`` (docs/learning-variants.rst) learns the read-out open loop,
-from the activity *and* the changes of the actions after it, and line 8 predicts with the
-moves the reference drives (learned from the reference's changes) and the others left out; in
-a long hold it also feeds back the model's error at the horizon, the output disturbance of
-dynamic matrix control.  It is not the default: ``docs/idrnn-defaults.md`` says where it wins
+So beyond a horizon of 10 ticks the default learns the read-out open loop (``future_moves``,
+docs/learning-variants.rst): from the activity *and* the changes of the actions after it, and
+line 8 predicts with the moves the reference drives (learned from the reference's changes) and
+the others left out; in a long hold it also feeds back the model's error at the horizon, the
+output disturbance of dynamic matrix control.  ``docs/idrnn-defaults.md`` says where it wins
 and where it loses.
 
-This page runs the default and the option on the first-order plus dead time plant
-(docs/plants.rst), whose lag the default reads as a horizon of 15 ticks, on set-point steps
-every 30 s, and draws, for each, the error line 8 sees (the reference less its prediction of
-``y[k + delay]``) beside the error that came (the reference less ``y[k + delay]``).
+This page runs the default and the same IDRNN with ``future_moves=False`` (the paper's [15],
+fit in closed loop) on the first-order plus dead time plant (docs/plants.rst), whose lag the
+default reads as a horizon of 15 ticks, on set-point steps every 30 s, and draws, for each, the
+error line 8 sees (the reference less its prediction of ``y[k + delay]``) beside the error that
+came (the reference less ``y[k + delay]``).
 
-What to see: in a hold the default's line 8 sees no error (the dashed line flat at zero) while
-the error that came drifts away from zero; the option's line 8 sees one (what the action, held,
-would leave undone), answers it, and the error that came stays nearer zero.  The printed means
-say the same over the holds of the second half, and the option's error over the second half is
-lower.
+What to see: in a hold the closed-loop read-out's line 8 sees no error (the dashed line flat at
+zero) while the error that came drifts away from zero; the default's line 8 sees one (what the
+action, held, would leave undone), answers it, and the error that came stays nearer zero.  The
+printed means say the same over the holds of the second half, and the default's error over the
+second half is lower.
 """
 
 # %%
@@ -39,7 +40,7 @@ import ideomotor_ctrl as ic
 STEPS = 2000
 reference = ic.targets.random_steps(duration=300, amplitude=1.0, seed=3)
 runs, delays = {}, {}
-for label, params in {"default": {}, "future_moves=True": {"future_moves": True}}.items():
+for label, params in {"future_moves=False": {"future_moves": False}, "default": {}}.items():
     plant = ic.plants.make("fopdt", seed=11)
     ctrl = ic.controllers.make("idrnn", seed=12, plant=plant, **params)
     runs[label] = ic.simulate(plant, ctrl, reference, STEPS, record=["future"])
@@ -73,8 +74,8 @@ plt.show()
 # The same in the holds, averaged
 # -------------------------------
 # On the ticks more than ``2 delay`` after the last change of the reference, in the second
-# half.  The default's prediction is, in closed loop, the loop's usual answer; the option's is
-# the output with the action held (the reference does not move in a hold), so it shows what the
+# half.  The closed-loop read-out's prediction is the loop's usual answer; the default's is the
+# output with the action held (the reference does not move in a hold), so it shows what the
 # held action would leave undone, which line 8 then corrects.
 holds = {}
 for label, run in runs.items():
@@ -93,7 +94,7 @@ for label, run in runs.items():
 # %%
 # The page's claims, checked
 # --------------------------
-seen, came = holds["default"]
-assert seen < came  # the default's line 8 sees less of the hold's error than came
-assert runs["future_moves=True"].mae(last=STEPS // 2) < runs["default"].mae(last=STEPS // 2)
-assert holds["future_moves=True"][1] < came  # and the option's error in the holds is smaller
+seen, came = holds["future_moves=False"]
+assert seen < came  # the closed-loop read-out's line 8 sees less of the hold's error than came
+assert runs["default"].mae(last=STEPS // 2) < runs["future_moves=False"].mae(last=STEPS // 2)
+assert holds["default"][1] < came  # and the default's error in the holds is smaller

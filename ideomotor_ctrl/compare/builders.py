@@ -184,12 +184,18 @@ def resolved_params(spec: Mapping, plant) -> dict:
 
 
 # --- controllers that need a closed loop ------------------------------------------------------
+#: What :func:`idrnn_from_dra`'s IDRNN is unless given: the paper's network, which the fit
+#: initialises (the action and the future read from the reservoir alone).
+PAPER_NETWORK = {"motor_from_perception": False, "future_from_perception": False,
+                 "future_moves": False}
+
+
 def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
                    ticks: int = 3000, teacher_delay: int = 20, ridge: float = 1e-4,
                    washout: int = 100, p_a: float = 0.002, **params) -> Continuation:
     """An IDRNN (``IDRNN(seed=seed, **params)``, the paper's network: ``params`` may not
-    make ``motor_from_perception`` or ``future_from_perception`` true) initialised from
-    ``ticks`` ticks of the DRA ``DRA.for_plant(plant, seed=teacher_seed,
+    make ``motor_from_perception``, ``future_from_perception`` or ``future_moves`` true)
+    initialised from ``ticks`` ticks of the DRA ``DRA.for_plant(plant, seed=teacher_seed,
     delay=teacher_delay)`` controlling ``plant`` (``initialise_from`` with ``ridge``,
     ``washout`` and ``P_a <- p_a I``); the teacher is shown ``reference[k]`` at tick ``k``
     (the announced timing).
@@ -209,9 +215,7 @@ def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
     if plant is None or reference is None:
         raise ValueError("idrnn-from-dra needs plant=... and reference=...: it records a DRA "
                          "controlling the plant")
-    params.setdefault("motor_from_perception", False)  # the fit is the paper's network's
-    params.setdefault("future_from_perception", False)
-    idrnn = controllers.IDRNN(seed=seed, **params)
+    idrnn = controllers.IDRNN(seed=seed, **(PAPER_NETWORK | params))
     teacher = controllers.DRA.for_plant(plant, seed=teacher_seed, delay=teacher_delay)
     preview = int(getattr(teacher, "preview", 0) or 0)
     shown = reference(np.arange(-preview, ticks))
@@ -244,7 +248,7 @@ def nepsac_identified(seed=None, plant=None, **params):
 def resolve_idrnn_from_dra(params: dict, plant) -> dict:
     """The resolved parameters of :func:`idrnn_from_dra`: its own keywords with their
     defaults, and its IDRNN's as the registry resolves ``idrnn`` without a plant (the IDRNN
-    is made as ``IDRNN(seed=..., **params)``).
+    is made as ``IDRNN(seed=..., **(PAPER_NETWORK | params))``).
 
     Examples
     --------
@@ -256,7 +260,7 @@ def resolve_idrnn_from_dra(params: dict, plant) -> dict:
     given = {k: v for k, v in params.items() if k in own}
     rest = {k: v for k, v in params.items() if k not in own and k not in FILLED_IN
             and k != "teacher_seed"}
-    return own | given | controllers.resolve("idrnn", rest, None)
+    return own | given | controllers.resolve("idrnn", PAPER_NETWORK | rest, None)
 
 
 def register_closed_loop_controllers() -> None:

@@ -172,7 +172,8 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
     >>> from ideomotor_ctrl.controllers.dra import DRA
     >>> plant = ic.plants.make("heating-tank")
     >>> idrnn = ic.IDRNN(seed=1, delay=20, warmup=0, u_min=-1, u_max=1,
-    ...                  motor_from_perception=False, future_from_perception=False)
+    ...                  motor_from_perception=False, future_from_perception=False,
+    ...                  future_moves=False)
     >>> init = initialise_from(DRA.for_plant(plant, seed=0), plant,
     ...                        ic.targets.heating_tank_profile(), idrnn, ticks=400)
     >>> init.controller.tick, sorted(init.fit_error)
@@ -198,13 +199,14 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
     if not idrnn.learn:
         raise ValueError("idrnn is a frozen form (learn=False): initialise a learning IDRNN")
     if (idrnn.motor_from_perception or idrnn.learning != "rls"
-            or (idrnn.delay and idrnn.future_from_perception)):
+            or (idrnn.delay and (idrnn.future_from_perception or idrnn.future_moves))):
         raise ValueError(f"idrnn has motor_from_perception={idrnn.motor_from_perception}, "
                          f"future_from_perception={idrnn.future_from_perception}, "
+                         f"future_moves={idrnn.future_moves}, "
                          f"learning={idrnn.learning!r}: the fit initialises the paper's network "
                          "(RLS, the action and the future read from the reservoir alone); make "
                          "it with motor_from_perception=False, future_from_perception=False, "
-                         "learning='rls'")
+                         "future_moves=False, learning='rls'")
     if idrnn.warmup > ticks:
         raise ValueError(f"idrnn has warmup={idrnn.warmup} > ticks={ticks}: it would babble "
                          "after the initialisation; make it with warmup=0")

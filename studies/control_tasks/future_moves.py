@@ -14,25 +14,31 @@ heating tank better, the non-minimum-phase load worse.  The option's first form 
 action over the whole horizon: it lagged a sine by 6 ticks (the linear oscillator 0.218, no
 draw below 0.01) and failed ``rnn-delayed`` at ``delta`` 55 (0.391); its second form
 planned the moves the reference drives (the oscillator 0.00173, ``delta`` 55 0.0501, the
-non-minimum-phase load still 0.159); this page is the third form's, which also feeds back the
-output disturbance in holds (``future_innovation`` 1 by default with the option), run again
-under the same rule.
+non-minimum-phase load still 0.159); its third form also fed back the output disturbance in
+holds (``future_innovation`` 1 by default with the option: the fopdt steps 0.0192, the
+non-minimum-phase steps 0.0525 and load 0.101, ``delta`` 55 0.0501, a score of 0.95, not
+admissible).  A scratch trace of the non-minimum-phase load (tuning seed 1007) then showed the
+option's motor gain ``M`` falling from 7.5 to 4.2 within 300 ticks of the load, the loop
+shaking ever harder on it: a read-out fit over 100 ticks of closed loop (``lambda_f =
+lambda_p`` 0.99) takes the load's offset for the action's effect.  An open-loop predictor may
+keep a longer memory than the perception, which must track; but from the start a long memory
+also keeps the babbling's excursions (on the page of 759456c ``lambda_f`` 0.999 took that load
+to 0.0753 and its recovery from 14.6 to 9.7 s, and the fopdt steps from 0.0192 to 0.0317).
+This page is the fourth form's: [15] forgets at ``lambda_p`` through the warm-up and
+:data:`~ideomotor_ctrl.controllers.idrnn.move_plan.SHORT_MEMORY_TICKS` ticks after it, then at
+``lambda_f``, 0.997 by default with the option (scratch, on these seeds and draws: a switch
+after 500 ticks beat ramps of the forgetting factor and a reset of ``P_f`` at the warm-up's
+end), run again under the same rule.
 
 Variants, where the registry's IDRNN runs Algorithm 3 beyond
 :data:`~ideomotor_ctrl.controllers.idrnn.defaults.SHORT_HORIZON` (the fopdt, the
 non-minimum-phase plant, the heating tank and the long-horizon checks): ``future_moves``,
 ``future_moves`` with ``tau`` 0.2 (line 8 gentler, where the prototype's heating tank did best),
-and ``future_moves`` with a longer memory of the future read-out, ``lambda_f`` 0.995 and 0.999
-(``lambda_p``'s 0.99 otherwise).  The last two were added after a scratch trace of the
-non-minimum-phase load (tuning seed 1007): after the load the option's motor gain ``M`` fell
-from 7.5 to 4.2 within 300 ticks, the loop shaking ever harder on it, as a read-out fit over
-100 ticks of closed loop attributes the load's offset to the action; an open-loop predictor
-may keep a longer memory than the perception, which must track.  The longer memory is a
-setting a user may give, not the option's: the rule below judges these variants as the others,
-against the default.  Beside the twelve control tasks, the drift task and the checks, the
-heating tank's index at 50 000 ticks (seeds 1000-1004, the heating-tank comparison's
-``idrnn-default`` row) and the non-minimum-phase load's recovery time
-(:func:`studies.control_tasks.surprise_action.recovery`, seeds 1000-1009), reported, not judged.
+and ``future_moves`` with ``lambda_f`` 0.99 (the third form) and 0.999.  Beside the twelve
+control tasks, the drift task and the checks, the heating tank's index at 50 000 ticks (seeds
+1000-1004, the heating-tank comparison's ``idrnn-default`` row) and the non-minimum-phase
+load's recovery time (:func:`studies.control_tasks.surprise_action.recovery`, seeds
+1000-1009), reported, not judged.
 
 The rule, written before this study's run: a variant is admissible when it meets
 :func:`studies.control_tasks.mu_with_goal.admissible`'s conditions and keeps every task's
@@ -49,7 +55,7 @@ judged.  Run from the repository's root::
 Examples
 --------
 >>> sorted(VARIANTS)[:3]
-['default', 'future_moves', 'future_moves, lambda_f 0.995']
+['default', 'future_moves', 'future_moves, lambda_f 0.99']
 """
 
 from __future__ import annotations
@@ -80,7 +86,7 @@ from studies.control_tasks.surprise_action import recovery
 VARIANTS = {"default": {},
             "future_moves": {"future_moves": True},
             "future_moves, tau 0.2": {"future_moves": True, "tau": 0.2},
-            "future_moves, lambda_f 0.995": {"future_moves": True, "lambda_f": 0.995},
+            "future_moves, lambda_f 0.99": {"future_moves": True, "lambda_f": 0.99},
             "future_moves, lambda_f 0.999": {"future_moves": True, "lambda_f": 0.999}}
 #: The seeds of the non-minimum-phase load's recovery time (reported, not judged).
 RECOVERY_SEEDS = tuple(range(1000, 1010))

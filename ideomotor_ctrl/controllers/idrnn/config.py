@@ -66,8 +66,8 @@ _CHOICES = {"reservoir_scale": SCALES, "motor_target": MOTOR_TARGETS,
 RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_f", "mu_f",
                  "innovation",
                  "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p",
-                 "future_from_perception", "future_innovation", "integral_gain",
-                 "surprise_ratio")
+                 "future_from_perception", "future_moves", "future_innovation",
+                 "integral_gain", "surprise_ratio")
 
 
 def _is_real(value) -> bool:
@@ -216,14 +216,15 @@ class IDRNNConfig:
         paper); changes nothing without ``delay``.  Default ``None``: on in Algorithm 3 where
         RLS tracks with a ``delay`` of at most :data:`~.defaults.SHORT_HORIZON`
         (``studies/control_tasks/short_horizon.md``), else off.
-    future_moves : bool
+    future_moves : bool, optional
         Algorithm 3's future read-out is learned as an open-loop predictor (not in the paper):
         its observation also holds the changes of the actions after the activity,
         ``u[t + j] - u[t - 1]`` for ``j < delay``, with weights ``W_fu``
         (:func:`~.variants.learn_future`); line 8 predicts with the moves the reference drives,
         learned from its changes, and the others left out; ``future_innovation`` is then the
         output disturbance's, fed back in holds (:mod:`.move_plan`).  Needs ``delay`` and RLS.
-        Default False.
+        Default ``None``: on where RLS tracks with a ``delay`` beyond
+        :data:`~.defaults.SHORT_HORIZON` (``studies/control_tasks/future_moves.md``), else off.
     trajectory_pole : float
         ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at
         ``r - a^h (r - y[k])`` for the output ``h`` ticks ahead (1, or ``delay``), instead of
@@ -316,7 +317,7 @@ class IDRNNConfig:
     motor_damping: float = 0.0
     motor_from_goal: bool | None = None
     future_from_perception: bool | None = None
-    future_moves: bool = False
+    future_moves: bool | None = None
     trajectory_pole: float = 0.0
     future_innovation: float | None = None
     integral_gain: float | None = None

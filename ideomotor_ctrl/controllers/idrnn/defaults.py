@@ -9,6 +9,8 @@ Examples
 (0.15, True, 0.0001)
 >>> resolve(IDRNNConfig(delay=20)).tau, resolve(IDRNNConfig()).innovation
 (0.1, 1.0)
+>>> resolve(IDRNNConfig(delay=20)).future_moves, resolve(IDRNNConfig(delay=5)).future_moves
+(True, False)
 """
 
 from __future__ import annotations
@@ -61,10 +63,10 @@ SHORT_HORIZON = 10
 
 def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     """``cfg`` with no ``None`` left: :data:`BY_ALGORITHM`'s values for its algorithm, and where
-    RLS tracks the fully connected variant, Algorithm 2's ``innovation`` 1 (Algorithm 3's 0:
-    it reads ``future_innovation``), the integral action (not through a dead time), the action
-    after a surprise (Algorithm 2) and the
-    short horizon's ``tau``, future read-out and ``mu_f``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
+    RLS tracks the fully connected variant, Algorithm 2's ``innovation`` 1 (Algorithm 3's 0: it
+    reads ``future_innovation``), the integral action (not through a dead time), the action
+    after a surprise (Algorithm 2), the short horizon's ``tau``, future read-out and ``mu_f``
+    and, beyond it, ``future_moves``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
     (the reward form's 1e-10), ``lambda_f = lambda_p`` (with ``future_moves``
     :data:`FUTURE_MOVES_LAMBDA_F`), ``preview = delay + dead_time``; the
     reward form's ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
@@ -77,6 +79,9 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     """
     fill = {k: v for k, v in BY_ALGORITHM[cfg.algorithm].items() if getattr(cfg, k) is None}
     tracks = cfg.learning == "rls" and cfg.motor_goal == "track"
+    if cfg.future_moves is None:  # studies/control_tasks/future_moves.md
+        fill["future_moves"] = tracks and cfg.delay > SHORT_HORIZON and not cfg.dead_time
+    moves = fill.get("future_moves", cfg.future_moves)
     if cfg.motor_from_perception is None and not tracks:
         fill["motor_from_perception"] = False  # fully connected where measured: RLS tracking
     short_horizon = 0 < cfg.delay <= SHORT_HORIZON
@@ -96,7 +101,7 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
                                   else 0.0)
     if cfg.future_innovation is None:  # studies/control_tasks/future_innovation.md and, with
         # future_moves, future_moves.md
-        fill["future_innovation"] = (FUTURE_MOVES_INNOVATION if cfg.future_moves
+        fill["future_innovation"] = (FUTURE_MOVES_INNOVATION if moves
                                      else 0.5 if short else 0.0)
     if cfg.motor_from_goal is None:
         fill["motor_from_goal"] = bool(fill.get("motor_from_goal", False)

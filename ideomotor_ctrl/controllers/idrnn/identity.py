@@ -43,7 +43,7 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     0.1
     >>> sorted(identifying_params(IDRNNConfig(delay=20, future_moves=True).resolved())[
     ...     "move_plan"])
-    ['changes', 'forgetting', 'innovation_filter', 'innovation_hold', 'prior']
+    ['changes', 'forgetting', 'innovation_filter', 'innovation_hold', 'prior', 'short_memory_ticks']
     """
     unused = {"learning", "lms_rate_p", "lms_rate_a"} if cfg.learning == "rls" else set()
     if not cfg.motor_from_perception:

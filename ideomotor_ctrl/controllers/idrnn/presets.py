@@ -19,7 +19,8 @@ PAPER_LITERAL = IDRNNConfig(
     motor_target="printed", symmetrize=False, regularizer="first-order", mu_p=1e-6, mu_a=1e-3,
     mu_f=1e-6, p_a_trace_max=math.inf, u_start=math.inf, widen_after=0, innovation=0.0,
     warmup=0, preview=0, p_reset=False, regularize_every=1, motor_from_perception=False,
-    motor_from_goal=False, future_from_perception=False, integral_gain=0.0, surprise_ratio=0.0)
+    motor_from_goal=False, future_from_perception=False, future_moves=False, integral_gain=0.0,
+    surprise_ratio=0.0)
 
 #: The presets: the default (the best measured, docs/idrnn-defaults.md) and the paper's.
 PRESETS: dict[str, IDRNNConfig] = {"default": IDRNNConfig(), "paper-literal": PAPER_LITERAL}
