@@ -37,8 +37,9 @@ from ideomotor_ctrl import rls
 
 #: (label, plant, IDRNN parameters) of each configuration measured: the default (the fully
 #: connected network with its goal read-out, whose ``P_a`` is ``n_r + n_y + q`` square) and the
-#: paper's network (the action read from the reservoir alone).
-PAPER_NETWORK = {"motor_from_perception": False}
+#: paper's network (the action read from the reservoir alone, Algorithm 3's future read-out fit
+#: in closed loop as printed).
+PAPER_NETWORK = {"motor_from_perception": False, "future_moves": False}
 CASES: list[tuple[str, str, dict]] = [
     ("default (fully connected, line 1 every 10 ticks)", "rnn-converging", {}),
     ("Algorithm 2 (line 1 every 10 ticks)", "rnn-converging", PAPER_NETWORK),

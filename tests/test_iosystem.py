@@ -18,10 +18,11 @@ from ideomotor_ctrl.protocols import state_floats
 PLANT_NAMES = ["rnn-oscillatory", "linear-oscillator", "rnn-delayed"]
 REF = ic.targets.sine(period=100)
 # motor learning starts at tick 100 (default warm-up 500 would leave 500 ticks of babbling)
-OVERRIDES = {"idrnn": {"warmup": 100}, "idrnn-delayed": {"warmup": 100, "delay": 20},
+OVERRIDES = {"idrnn": {"warmup": 100},
+             "idrnn-delayed": {"warmup": 100, "delay": 20, "future_moves": False},  # the paper's
              "idrnn-dead-time": {"warmup": 100, "dead_time": 4},
              "idrnn-surprise": {"warmup": 100, "surprise_ratio": 1.5},  # it acts at 4 ticks
-             "idrnn-future-moves": {"warmup": 100, "delay": 20, "future_moves": True},
+             "idrnn-future-moves": {"warmup": 100, "delay": 20},  # the default at delay 20
              "nepsac-look-ahead": {"look_ahead": True, "Nu": 31}}
 REGISTERED = {"idrnn-delayed": "idrnn", "idrnn-dead-time": "idrnn",  # cases of one entry
               "idrnn-surprise": "idrnn", "idrnn-future-moves": "idrnn",

@@ -53,7 +53,8 @@ read-out of the next reservoir, which line [11] drives with the perception held 
 free prediction is ``W_fr ((1 - l tau) v_r + tau drive) + W_fp v_p`` and the action still
 enters through ``v_r`` alone: ``M = W_fr W_ra`` as before (:func:`~.steps.free_prediction`).
 
-**Future moves** (``future_moves``, Algorithm 3, not in the paper and not the default).
+**Future moves** (``future_moves``, Algorithm 3, not in the paper; the default beyond the
+short horizon).
 [15] also reads the changes of the actions after the activity, ``du = [u[t] - u[t-1]; ...;
 u[t+delta-1] - u[t-1]]`` (:func:`~.steps.action_changes`; ``v_r[t]`` holds ``u[t-1]``)::
 
@@ -62,7 +63,9 @@ u[t+delta-1] - u[t-1]]`` (:func:`~.steps.action_changes`; ``v_r[t]`` holds ``u[t
 so that ``W_fr`` alone is the prediction with the action held: fit in closed loop without
 ``du``, the read-out learns that the loop brings the output back to the set point.  Line 8
 adds the moves the reference drives and feeds back the output disturbance in holds
-(:mod:`.move_plan`).  :func:`learn_future` stacks ``[v_r; v_p; du]``, the parts a
+(:mod:`.move_plan`); [15] forgets at ``lambda_p`` until
+:data:`~.move_plan.SHORT_MEMORY_TICKS` after the warm-up, then at ``lambda_f``
+(:func:`~.move_plan.forgetting`).  :func:`learn_future` stacks ``[v_r; v_p; du]``, the parts a
 configuration has.
 
 Examples
