@@ -25,7 +25,7 @@ BUDGET_S = 60.0
 STEPS = 50_000
 DELTA = 20  # the paper's delta on the heating tank
 PAPER = {"lambda_p": 0.9999, "lambda_a": 0.9999, "lambda_f": 0.9999, "mu_p": 1e-6,
-         "mu_a": 1e-6, "mu_f": 1e-6}  # the paper's heating-tank settings
+         "mu_a": 1e-6, "mu_f": 1e-6, "future_moves": False}  # the paper's heating-tank settings
 
 
 def make(name: str, plant):

@@ -2,7 +2,8 @@
 would store for the same run.
 
 ``simulate`` stores ``y``, ``u``, ``r`` (and chosen signals) per tick, never the controller's
-state, so a 50 000-tick delayed-IDRNN run (the paper's ``rnn-delayed``, ``delay=50``) needs
+state, so a 50 000-tick delayed-IDRNN run (the paper's ``rnn-delayed``, ``delay=50``, the
+paper's Algorithm 3: ``future_moves=False``) needs
 little beyond the controller itself.  ``input_output_response`` of the learning form stores the
 whole state at every tick (every RLS matrix), which the second line prints for comparison:
 that is why long runs belong to ``simulate``.
@@ -31,7 +32,7 @@ def measure(ticks: int = 50_000, delay: int = 50) -> dict:
     """Peak allocations and resident memory of one long run, and what python-control would
     store for it, in MB and as ratios to :data:`LIMIT_MB`."""
     plant = ic.plants.make("rnn-delayed", seed=1)
-    ctrl = ic.IDRNN(seed=0, delay=delay)
+    ctrl = ic.IDRNN(seed=0, delay=delay, future_moves=False)
     tracemalloc.start()
     run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=ticks,
                       record=("prediction",))
@@ -51,8 +52,8 @@ def main(argv=None) -> int:
     ap.add_argument("--delay", type=int, default=50)
     args = ap.parse_args(argv)
     m = measure(args.ticks, args.delay)
-    print(f"simulate: {m['ticks']} ticks of IDRNN(delay={m['delay']}) on rnn-delayed, "
-          f"status {m['status']}")
+    print(f"simulate: {m['ticks']} ticks of IDRNN(delay={m['delay']}, future_moves=False) on "
+          f"rnn-delayed, status {m['status']}")
     print(f"  peak allocations during the run (tracemalloc): {m['peak_mb']:.1f} MB, "
           f"ratio to {LIMIT_MB:.0f} MB: {m['peak_mb'] / LIMIT_MB:.3f}")
     print(f"  peak resident memory of the process (resource): {m['rss_mb']:.1f} MB, "

@@ -106,7 +106,8 @@ def memory_section(quick: bool) -> str:
              f"{m['iosys_mb'] / m['limit_mb']:.0f}"]]
     return section("Memory of a long run", (
         f"``benchmarks/bench_memory.py``: ``simulate`` of {m['ticks']} ticks of "
-        f"``IDRNN(delay={m['delay']})`` on ``rnn-delayed`` (status {m['status']}), against "
+        f"``IDRNN(delay={m['delay']}, future_moves=False)`` on ``rnn-delayed`` (status "
+        f"{m['status']}), against "
         f"a limit of {m['limit_mb']:.0f} MB.\n\n"
         + _table(["measure", "MB", f"ratio to {m['limit_mb']:.0f} MB"], rows)))
 
