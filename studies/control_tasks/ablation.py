@@ -41,6 +41,7 @@ VARIANTS: dict[str, dict] = {
     "no-goal-read-out": {"motor_from_goal": False},
     "no-innovation": {"innovation": 0.0},
     "no-future-innovation": {"future_innovation": 0.0},
+    "no-future-moves": {"future_moves": False},
     "no-reference-trajectory": {"trajectory_pole": 0.0},
     "no-integral-action": {"integral_gain": 0.0},
     "no-surprise-action": {"surprise_ratio": 0.0},
@@ -58,6 +59,8 @@ MEANING = {
                      "(`innovation` 0)",
     "no-future-innovation": "Algorithm 3's line 8 without the error of the future read-out "
                             "(`future_innovation` 0)",
+    "no-future-moves": "Algorithm 3's future read-out fit in closed loop, the paper's [15], "
+                       "not open loop with the actions' changes (`future_moves` false)",
     "no-reference-trajectory": "line 8 aims at r, not along a trajectory from y "
                                "(`trajectory_pole` 0)",
     "no-integral-action": "no integral action (`integral_gain` 0)",

@@ -25,6 +25,11 @@ error low-passed (pole :data:`INNOVATION_FILTER` a tick), once the reference has
 :data:`INNOVATION_HOLD` horizons: after a set-point change the model's error is its own, not
 a load's.
 
+An open-loop model may remember longer than the perception, which must track: [15] forgets at
+``lambda_p`` until :data:`SHORT_MEMORY_TICKS` past the warm-up (the babbling's excursions
+forgotten), then at ``lambda_f`` (:func:`forgetting`), for a read-out fit over the last 100
+ticks of closed loop takes a load's offset for the action's effect.
+
 Examples
 --------
 >>> import numpy as np
