@@ -51,9 +51,11 @@ def test_pole_zero_is_the_idrnn_without_it_and_keeps_run_keys():
         assert np.array_equal(a.step(y, r), b.step(y, r))
 
 
-def test_for_plant_gives_a_plant_with_an_inverse_response_its_pole():
+def test_for_plant_aims_at_r_and_keeps_a_pole_given():
+    # studies/control_tasks/reference_trajectory.md: with future_moves no pole is better on
+    # the plant with an inverse response, where 0.9 was the default before
     plant = ic.plants.make("non-minimum-phase")
-    assert ic.controllers.resolve("idrnn", {}, plant=plant)["trajectory_pole"] == 0.9
+    assert "trajectory_pole" not in ic.controllers.resolve("idrnn", {}, plant=plant)
     given = ic.controllers.resolve("idrnn", {"trajectory_pole": 0.5}, plant=plant)
     assert given["trajectory_pole"] == 0.5
     assert "trajectory_pole" not in ic.controllers.resolve("idrnn", {"delay": 10}, plant=plant)

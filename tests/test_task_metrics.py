@@ -221,8 +221,8 @@ def test_the_ablation_runs_the_suites_tasks_with_each_variant_only_where_it_chan
     assert [p.reference for p in sc.plants] == [p.reference for p in family.plants]
     by_label = {c.label: c for c in sc.controllers}
     assert by_label["default"].params == {} and by_label["default"].plants is None
-    # the reference trajectory is on only where a plant shows an inverse response
-    assert by_label["no-reference-trajectory"].plants == ("non-minimum-phase",)
+    # the open-loop future read-out is on only beyond the short horizon
+    assert by_label["no-future-moves"].plants == ("fopdt", "non-minimum-phase")
     assert by_label["no-integral-action"].params == {"integral_gain": 0.0}
     for c in sc.controllers[1:]:
         for p in family.plants:

@@ -5,8 +5,8 @@ This study chooses nothing: every mechanism was chosen by its own study on tunin
 tasks (``docs/idrnn-defaults.md``), and this one judges them afterwards on the test part, the
 very tasks and seeds of ``comparisons/tasks-*.toml`` (their plants, references, metrics and
 seeds are read from those files, their controllers replaced by :data:`VARIANTS`).  A variant
-runs only on the tasks where it changes the resolved parameters (the reference trajectory,
-say, is on only where a plant shows an inverse response).  Each family runs through the
+runs only on the tasks where it changes the resolved parameters (the open-loop future read-out,
+say, is on only beyond the short horizon).  Each family runs through the
 package's one runner into ``results/studies/ablation-FAMILY/`` (git-ignored).  Run from the
 repository's root::
 
@@ -42,7 +42,6 @@ VARIANTS: dict[str, dict] = {
     "no-innovation": {"innovation": 0.0},
     "no-future-innovation": {"future_innovation": 0.0},
     "no-future-moves": {"future_moves": False},
-    "no-reference-trajectory": {"trajectory_pole": 0.0},
     "no-integral-action": {"integral_gain": 0.0},
     "no-surprise-action": {"surprise_ratio": 0.0},
 }
@@ -61,8 +60,6 @@ MEANING = {
                             "(`future_innovation` 0)",
     "no-future-moves": "Algorithm 3's future read-out fit in closed loop, the paper's [15], "
                        "not open loop with the actions' changes (`future_moves` false)",
-    "no-reference-trajectory": "line 8 aims at r, not along a trajectory from y "
-                               "(`trajectory_pole` 0)",
     "no-integral-action": "no integral action (`integral_gain` 0)",
     "no-surprise-action": "the action after a surprise left to the read-out "
                           "(`surprise_ratio` 0)",

@@ -23,6 +23,12 @@ its load.  The rule, the package's rule for a default
 ``for_plant``'s default for a plant that shows an inverse response only if its geometric mean
 over the non-minimum-phase plant's four tuning tasks of its median error over the default's is
 at most 0.95; the lowest such.  The other plants show what the pole does as a user's option.
+The first run chose 0.9 (score 0.862: the steps 0.208 / 0.364 to 0.0858 / 0.134, the sine
+0.0125 to 0.0445, the load 0.0948 to 0.097).  This page is its run again under the same rule
+after the default learned Algorithm 3's future read-out open loop beyond the short horizon
+(``future_moves``, ``studies/control_tasks/future_moves.md``), which changed what line 8 sees
+at a step; the test part's ablation (``studies/control_tasks/ablation.md``) had read the pole
+as near neutral there on the non-minimum-phase steps and load, and six times worse on its sine.
 Run from the repository's root::
 
     python -m studies.control_tasks.reference_trajectory \

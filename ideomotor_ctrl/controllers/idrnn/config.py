@@ -229,8 +229,7 @@ class IDRNNConfig:
         ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at
         ``r - a^h (r - y[k])`` for the output ``h`` ticks ahead (1, or ``delay``), instead of
         at ``r`` (:func:`~ideomotor_ctrl.controllers.idrnn.steps.reference_trajectory`; not in
-        the paper).  Default 0: ``r``; ``for_plant`` gives a plant with an inverse response
-        :data:`~.sizing.INVERSE_RESPONSE_POLE`.
+        the paper).  Default 0: ``r`` (``studies/control_tasks/reference_trajectory.md``).
     future_innovation : float, optional
         ``beta`` in ``[0, 1]`` of Algorithm 3: line 8 aims at ``r - beta (y[k] - yhat[k])``
         with ``yhat[k]`` the future read-out's prediction of ``y[k]`` from ``delay`` ticks

@@ -37,9 +37,6 @@ DEAD_TIME_MARGIN = 5
 #: 0.01), and Algorithm 3 runs instead; 7 of 3000 tuning draws of the paper's random networks,
 #: those of a tiny one-step gain, are below it (studies/control_tasks/slow_onset.md).
 SLOW_ONSET = 0.02
-#: The pole per tick of line 8's reference trajectory (``trajectory_pole``) on a plant with an
-#: inverse response (studies/control_tasks/reference_trajectory.md).
-INVERSE_RESPONSE_POLE = 0.9
 
 
 def plant_params(plant, params: dict, preset: str = "default") -> dict:
@@ -52,8 +49,7 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     :data:`DEAD_TIME_MARGIN` ticks beyond a dead time it shows but does not declare
     (:func:`~ideomotor_ctrl.protocols.measured_dead_time`: the heating tank's pipe) or beyond
     the turn of an inverse response (:func:`~ideomotor_ctrl.protocols.inverse_response`: the
-    non-minimum-phase plant, whose line 8 then aims along a reference trajectory of pole
-    :data:`INVERSE_RESPONSE_POLE`), or with ``delay`` :data:`DEAD_TIME_MARGIN` where its action's
+    non-minimum-phase plant), or with ``delay`` :data:`DEAD_TIME_MARGIN` where its action's
     onset is slow (:func:`~ideomotor_ctrl.protocols.onset_ratio` below :data:`SLOW_ONSET`:
     the second-order plants), else Algorithm 2.
 
@@ -68,9 +64,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     17
     >>> plant_params(ic.plants.make("second-order"), {})["delay"]
     5
-    >>> p = plant_params(ic.plants.make("non-minimum-phase"), {})
-    >>> p["delay"], p["trajectory_pole"]
-    (18, 0.9)
+    >>> plant_params(ic.plants.make("non-minimum-phase"), {})["delay"]
+    18
     """
     lo, hi = normalised_limits(plant)
     out = dict(params)
@@ -93,8 +88,6 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
         # ticks is skipped in ``seen``
         if dead_shown or turn or onset_ratio(plant) < SLOW_ONSET:
             out["delay"] = (dead_shown or turn) + DEAD_TIME_MARGIN
-        if turn:
-            out.setdefault("trajectory_pole", INVERSE_RESPONSE_POLE)
     return out
 
 
