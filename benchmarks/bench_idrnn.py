@@ -34,12 +34,12 @@ from threadpoolctl import threadpool_limits
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
+from ideomotor_ctrl.controllers.idrnn.presets import PAPER_NETWORK
 
 #: (label, plant, IDRNN parameters) of each configuration measured: the default (the fully
 #: connected network with its goal read-out, whose ``P_a`` is ``n_r + n_y + q`` square) and the
-#: paper's network (the action read from the reservoir alone, Algorithm 3's future read-out fit
-#: in closed loop as printed).
-PAPER_NETWORK = {"motor_from_perception": False, "future_moves": False}
+#: paper's network (``PAPER_NETWORK``: the action read from the reservoir alone, Algorithm 3's
+#: future read-out fit in closed loop as printed).
 CASES: list[tuple[str, str, dict]] = [
     ("default (fully connected, line 1 every 10 ticks)", "rnn-converging", {}),
     ("Algorithm 2 (line 1 every 10 ticks)", "rnn-converging", PAPER_NETWORK),

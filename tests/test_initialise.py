@@ -7,6 +7,7 @@ from threadpoolctl import threadpool_limits
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
 from ideomotor_ctrl.controllers.dra import DRA
+from ideomotor_ctrl.controllers.idrnn.presets import PAPER_NETWORK
 from ideomotor_ctrl.procedures.initialise import initialise_from, ridge_fit, teacher_forced_states
 
 
@@ -18,8 +19,7 @@ def one_blas_thread():
 
 def paper_idrnn(**kw):
     """The network the fit initialises: the paper's (the action read from the reservoir)."""
-    return ic.IDRNN(motor_from_perception=False, future_from_perception=False, future_moves=False,
-                    **kw)
+    return ic.IDRNN(**PAPER_NETWORK, **kw)
 
 
 @pytest.mark.parametrize("lam", [1.0, 0.99])

@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import controllers, plants, targets
+from ..controllers.idrnn.presets import PAPER_NETWORK
 from ..seeding import seed_streams
 
 REFERENCES = {
@@ -184,12 +185,6 @@ def resolved_params(spec: Mapping, plant) -> dict:
 
 
 # --- controllers that need a closed loop ------------------------------------------------------
-#: What :func:`idrnn_from_dra`'s IDRNN is unless given: the paper's network, which the fit
-#: initialises (the action and the future read from the reservoir alone).
-PAPER_NETWORK = {"motor_from_perception": False, "future_from_perception": False,
-                 "future_moves": False}
-
-
 def idrnn_from_dra(seed=None, plant=None, reference=None, *, teacher_seed=None,
                    ticks: int = 3000, teacher_delay: int = 20, ridge: float = 1e-4,
                    washout: int = 100, p_a: float = 0.002, **params) -> Continuation:

@@ -22,6 +22,12 @@ PAPER_LITERAL = IDRNNConfig(
     motor_from_goal=False, future_from_perception=False, future_moves=False, integral_gain=0.0,
     surprise_ratio=0.0)
 
+#: The paper's network inside the default preset, for what stands for it (the network
+#: ``initialise_from`` fits, benchmarks of the paper's algorithms): the action and the future
+#: read from the reservoir alone, [15] fit in closed loop as printed.
+PAPER_NETWORK = {"motor_from_perception": False, "future_from_perception": False,
+                 "future_moves": False}
+
 #: The presets: the default (the best measured, docs/idrnn-defaults.md) and the paper's.
 PRESETS: dict[str, IDRNNConfig] = {"default": IDRNNConfig(), "paper-literal": PAPER_LITERAL}
 
