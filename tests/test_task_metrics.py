@@ -195,14 +195,16 @@ def test_the_summary_judges_recovery_against_twice_the_relay_pid_and_reads_its_g
     family = tmp_path / "tasks-disturbance"
     family.mkdir()
     (family / "summary.csv").write_text(
-        "plant,controller,median,diverged,median:recovery_time\n"
-        "lag-load,idrnn,0.01,0.0,2.5\nlag-load,pid-relay,0.02,0.0,1.4\n"
-        "noise,idrnn,0.01,0.0,nan\nnoise,pid-relay,0.02,0.0,nan\n"
-        "slow-load,idrnn,0.01,0.0,inf\nslow-load,pid-relay,0.02,0.0,2.0\n", encoding="utf-8")
+        "plant,controller,median,diverged,median:recovery_time,max:recovery_time\n"
+        "lag-load,idrnn,0.01,0.0,2.5,2.7\nlag-load,pid-relay,0.02,0.0,1.4,1.4\n"
+        "noise,idrnn,0.01,0.0,nan,nan\nnoise,pid-relay,0.02,0.0,nan,nan\n"
+        "one-slow-load,idrnn,0.01,0.0,2.0,inf\none-slow-load,pid-relay,0.02,0.0,2.0,2.0\n",
+        encoding="utf-8")
     lines = summarise.recovery_section(tmp_path)
     assert lines[0].endswith("Met on 1 of 2.")  # the task without a recovery is left out
-    assert lines[-2:] == ["| tasks-disturbance | lag-load | 2.5 | 1.4 | 2.8 | met |",
-                          "| tasks-disturbance | slow-load | inf | 2 | 4 | not met |"]
+    assert lines[-2:] == [  # every seed judged: one that never recovers fails its task
+        "| tasks-disturbance | lag-load | 2.5 | 2.7 | 1.4 | 2.8 | met |",
+        "| tasks-disturbance | one-slow-load | 2 | inf | 2 | 4 | not met |"]
     goals = summarise.goal_section(tmp_path)  # no report of the goals here: none is met
     assert all(line.endswith("| nan | not met |") for line in goals[4:])
     assert len(goals[4:]) == len(summarise.GOALS)

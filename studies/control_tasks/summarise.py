@@ -1,8 +1,9 @@
 """A one-page summary of the task suite's committed reports: on each test task, the default
 IDRNN's median error against the best of the relay-tuned PID and the adaptive peers (MRAC,
-MFAC), where it wins, where it loses and by how much; its recovery from each step disturbance
-against twice the relay-tuned PID's; and the suite's goals for the reference-model task, the
-heating tank and the paper's random networks, each read from its report and marked met or not.
+MFAC), where it wins, where it loses and by how much; its recovery from each step disturbance,
+on its slowest seed, against twice the relay-tuned PID's; and the suite's goals for the
+reference-model task, the heating tank and the paper's random networks, each read from its
+report and marked met or not.
 Reads ``comparisons/*/summary.csv`` (written by ``ideomotor-ctrl compare``); run from the
 repository's root::
 
@@ -147,25 +148,27 @@ def number(text: str | None) -> float:
 
 
 def recovery_section(root: Path) -> list[str]:
-    """The recovery of each step disturbance: the IDRNN's median time back under the
-    threshold against twice :data:`RECOVERY_PEER`'s (the tasks whose reports measure it)."""
-    lines = [f"Recovery after each step disturbance (s, median over the seeds): the IDRNN "
-             f"against twice {RECOVERY_PEER}'s time.", "",
-             f"| family | task | idrnn | {RECOVERY_PEER} | goal (twice) | verdict |",
-             "|---|---|---|---|---|---|"]
+    """The recovery of each step disturbance: the IDRNN's median and slowest time over the
+    seeds back under the threshold, the slowest judged against twice :data:`RECOVERY_PEER`'s
+    (the tasks whose reports measure it)."""
+    lines = [f"Recovery after each step disturbance (s, over the seeds): the IDRNN's slowest "
+             f"seed against twice {RECOVERY_PEER}'s time.", "",
+             f"| family | task | idrnn (median) | idrnn (slowest) | {RECOVERY_PEER} | "
+             "goal (twice) | verdict |", "|---|---|---|---|---|---|---|"]
     met = total = 0
     for family in FAMILIES:
         for plant, ctrls in _rows(root, family).items():
             if "idrnn" not in ctrls or RECOVERY_PEER not in ctrls:
                 continue
             ours = number(ctrls["idrnn"].get("median:recovery_time"))
+            slowest = number(ctrls["idrnn"].get("max:recovery_time"))
             peer = number(ctrls[RECOVERY_PEER].get("median:recovery_time"))
             if math.isnan(ours) or math.isnan(peer):
                 continue
-            ok = ours <= 2 * peer
+            ok = slowest <= 2 * peer
             met, total = met + ok, total + 1
-            lines.append(f"| {family} | {plant} | {ours:.3g} | {peer:.3g} | {2 * peer:.3g} | "
-                         f"{'met' if ok else 'not met'} |")
+            lines.append(f"| {family} | {plant} | {ours:.3g} | {slowest:.3g} | {peer:.3g} | "
+                         f"{2 * peer:.3g} | {'met' if ok else 'not met'} |")
     lines[0] += f" Met on {met} of {total}."
     return lines
 
