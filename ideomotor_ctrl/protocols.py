@@ -396,8 +396,9 @@ def state_floats(ctrl, form: str = "learning") -> int:
     default: ``P_a`` on ``[v_r; v_p]`` and ``W_ap``) and ``(2 n_r + 2 n_y + q + n_u + 1) q``
     more for its goal read-out (Algorithm 2's default: ``P_a`` on ``[v_r; v_p; r]``, ``W_ag``
     and the goal kept); beyond a horizon of 10 the default's ``future_moves`` adds the actions'
-    changes over the horizon to ``P_f``'s observation, with ``W_fu``, the plan's ``W_ug`` and
-    ``P_g`` and the rings of actions and references.  The frozen form stores the activity only.
+    changes over the horizon and a constant to ``P_f``'s observation, with ``W_fu``, the
+    output's offset, the plan's ``W_ug`` and ``P_g`` and the rings of actions and references.
+    The frozen form stores the activity only.
 
     Examples
     --------
@@ -405,8 +406,8 @@ def state_floats(ctrl, form: str = "learning") -> int:
     >>> ctrl = ic.IDRNN(seed=0)          # n_r = 100: about 160 kB a tick in python-control
     >>> state_floats(ctrl), state_floats(ctrl) * 8 / 1e3, state_floats(ctrl, "frozen")
     (20719, 165.752, 102)
-    >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3  # future_moves: P_f is 120-square
-    298.128
+    >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3  # future_moves: P_f is 121-square
+    300.072
     >>> state_floats(ic.IDRNN(seed=0, delay=5)) * 8 / 1e3  # reading the perception too
     251.384
     """

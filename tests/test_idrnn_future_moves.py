@@ -1,8 +1,10 @@
 """Algorithm 3's future read-out learned as an open-loop predictor (``future_moves``): [15]'s
-observation holds the changes of the actions after the activity, line 8's prediction reads the
-moves the reference drives (module ``move_plan``) and leaves the others out; one RLS step on
+observation holds the changes of the actions after the activity and a constant, whose weight
+is the output's offset, line 8's prediction reads the moves the reference drives (module
+``move_plan``) and leaves the others out; one RLS step on
 the stacked observation and one on the plan's, the rings read right, a held reference planning
-the action held, a sine followed, the output disturbance fed back in holds, the state resumed
+the action held, a sine followed, the output disturbance fed back in holds, the offset walking
+in holds and a load rejected without unlearning the moves, the state resumed
 from a checkpoint, off it leaves no trace, bad combinations refused by name."""
 
 import copy
@@ -35,23 +37,27 @@ def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step():
     plant = ic.plants.make("fopdt", seed=1)
     ic.simulate(plant, ctrl, 0.3, steps=80)  # into motor learning, W_fu learned from babbling
     s, d = ctrl.state, ctrl.delay
-    assert s.P_f.shape == (20 + d, 20 + d) and np.abs(s.W_fu).sum() > 0
+    assert s.P_f.shape == (21 + d, 21 + d) and np.abs(s.W_fu).sum() > 0
+    assert s.offset == 0 and s.P_f[-1, -1] == 0 and not s.P_f[-1].any()  # no load yet
     tick, y = ctrl.tick, np.array([0.1])
-    P, W = s.P_f.copy(), np.hstack([s.W_fr, s.W_fu])
+    assert not move_plan.fed_back(ctrl)  # no walk of the offset: the reference held 79 ticks
+    P, W = s.P_f.copy(), np.hstack([s.W_fr, s.W_fu, s.offset[:, None]])
     past = steps.oldest_slot(tick, d)
     ring = s.history_u.copy()
     history = s.history.copy()
     mu = ctrl._line1_mus[2] if tick % ctrl.regularize_every == 0 else 0.0
     ctrl.step(y, np.array([0.3]))
     # the activity of delay ticks ago and the actions' changes after it, as the tick saw them
-    x = np.concatenate([history[past], steps.action_changes(ring, tick, np.empty((d, 1)))[:, 0]])
+    x = np.concatenate([history[past], steps.action_changes(ring, tick, np.empty((d, 1)))[:, 0],
+                        [1.0]])
     assert move_plan.forgetting(ctrl, tick) == ctrl.lambda_p  # the short memory, early on
     rls.rls_step(P, W, y, x, mu=mu, lam=ctrl.lambda_p, regularizer=ctrl.regularizer,
                  symmetrize=ctrl.symmetrize)
-    np.testing.assert_allclose(np.hstack([s.W_fr, s.W_fu]), W, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(np.hstack([s.W_fr, s.W_fu, s.offset[:, None]]), W, rtol=1e-12,
+                               atol=1e-15)
     np.testing.assert_allclose(s.P_f, P, rtol=1e-12, atol=1e-15)
-    # a reference held: the plan is the action held, and the future read-out is W_fr's alone
-    assert np.array_equal(ctrl.signals()["future"], s.W_fr.dot(s.v_r))
+    # a reference held: the plan is the action held, the future read-out W_fr's and the offset
+    assert np.array_equal(ctrl.signals()["future"], s.W_fr.dot(s.v_r) + s.offset)
 
 
 def test_the_future_read_out_forgets_at_lambda_p_then_at_its_longer_lambda_f():
@@ -99,7 +105,7 @@ def test_line_8_predicts_with_the_moves_the_reference_drives():
     g = move_plan.goal_changes(s.history_g, tick - 1, np.empty(move_plan.CHANGES))
     planned = s.W_fu.dot(s.W_ug.dot(g))
     assert np.abs(planned).max() > 1e-6
-    np.testing.assert_allclose(ctrl.signals()["future"], s.W_fr.dot(s.v_r) + planned,
+    np.testing.assert_allclose(ctrl.signals()["future"], s.W_fr.dot(s.v_r) + s.offset + planned,
                                rtol=1e-12, atol=1e-15)
 
 
@@ -152,7 +158,7 @@ def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in
     past = steps.oldest_slot(tick, d)
     du = steps.action_changes(s.history_u, tick, np.empty((d, 1))).ravel()
     y = np.array([0.1])
-    error = y - (s.W_fr.dot(s.history[past]) + s.W_fu.dot(du))
+    error = y - (s.W_fr.dot(s.history[past]) + s.W_fu.dot(du) + s.offset)
     expected = move_plan.INNOVATION_FILTER * s.innovation + (
         1.0 - move_plan.INNOVATION_FILTER) * error
     ctrl.step(y, np.array([0.3]))
@@ -165,7 +171,7 @@ def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in
 
 def test_at_a_short_horizon_it_runs_beside_the_perception():
     ctrl = IDRNN(seed=0, n_r=20, warmup=30, delay=5, future_moves=True)
-    assert ctrl.future_from_perception and ctrl.state.P_f.shape == (26, 26)
+    assert ctrl.future_from_perception and ctrl.state.P_f.shape == (27, 27)
     run = ic.simulate(ic.plants.make("second-order", seed=1), ctrl, 0.3, steps=200)
     assert run.status == "finished" and np.abs(ctrl.state.W_fp).sum() > 0
 
@@ -182,3 +188,55 @@ def test_it_runs_with_several_channels_and_a_controlled_subset(n_y, n_u, control
         u = ctrl.step(y, 0.3 * np.sin(k / np.arange(9.0, 9.0 + q)))
         assert u.shape == (n_u,) and np.isfinite(u).all()
     assert np.abs(s.W_ug).sum() > 0
+
+
+def test_the_offset_walks_where_the_disturbance_stands_out_in_a_hold():
+    ctrl = IDRNN(seed=0, **KW)
+    ic.simulate(ic.plants.make("fopdt", seed=1), ctrl, 0.3, steps=130)  # fed back from 120 on
+    assert move_plan.fed_back(ctrl) and ctrl.state.disturbance_power > 0
+    usual, quiet, moved = (copy.deepcopy(ctrl) for _ in range(3))
+    ctrl.state.disturbance_power[()] = 1e-30  # any disturbance now stands out
+    usual.state.disturbance_power[()] = 1e30  # none does
+    y = np.array([0.1])
+    for c in (ctrl, usual):
+        c.step(y, np.array([0.3]))
+    np.testing.assert_allclose(ctrl.state.P_f[-1, -1] - usual.state.P_f[-1, -1],
+                               move_plan.OFFSET_WALK, rtol=1e-9)
+    np.testing.assert_array_equal(ctrl.state.P_f[:-1, :-1], usual.state.P_f[:-1, :-1])
+    assert ctrl.state.disturbance_power == 1e-30  # its mean leaves out what stood out
+    quiet.state.disturbance_power[()] = 1e30
+    quiet.step(y, np.array([0.3]))
+    assert quiet.state.disturbance_power < 1e30  # the mean moved
+    moved.state.disturbance_power[()] = 1e-30
+    moved.step(y, np.array([0.4]))  # the reference moved: not a hold, no walk
+    np.testing.assert_allclose(moved.state.P_f[-1, -1], usual.state.P_f[-1, -1], rtol=1e-12)
+
+
+def _load_run(seed: int) -> tuple[float, list[float]]:
+    """The recovery time (s) after the non-minimum-phase load task's 1 V load at tick 2500, and
+    the step response of the learned moves over the horizon (the sum of ``W_fu``) each tick."""
+    ss = ic.seeding.seed_streams(seed)
+    plant = ic.plants.make("non-minimum-phase", seed=ss[0], load=1.0, load_time=250.0)
+    ctrl = ic.controllers.make("idrnn", seed=ss[1], plant=plant)
+    gains, step = [], ctrl.step
+
+    def recording(y, r):
+        u = step(y, r)
+        gains.append(float(ctrl.state.W_fu.sum()))
+        return u
+
+    ctrl.step = recording
+    run = ic.simulate(plant, ctrl, ic.targets.square_wave(period=2000, amplitude=0.5), 3000)
+    assert run.finished
+    return ic.metrics.recovery_time(run.y, run.r, at=2500, threshold=0.05, dt=plant.dt,
+                                    lookahead=ctrl.preview), gains
+
+
+def test_a_load_is_rejected_without_unlearning_the_moves(monkeypatch):
+    # tuning seed 1007 of the non-minimum-phase load task (studies/control_tasks/output_offset.py)
+    recovery, gains = _load_run(1007)
+    assert recovery < 20.0  # seconds; the relay-tuned PID's time on the test seeds, twice: 15.8
+    assert min(gains[2500:]) > 0.4 * gains[2499] > 0  # the moves still move the output
+    monkeypatch.setattr(move_plan, "OFFSET_WALK", 0.0)  # an offset that does not walk
+    recovery, gains = _load_run(1007)
+    assert recovery == np.inf and min(gains[2500:]) < 0.1 * gains[2499]  # the moves unlearnt

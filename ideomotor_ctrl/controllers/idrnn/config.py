@@ -220,9 +220,10 @@ class IDRNNConfig:
         Algorithm 3's future read-out is learned as an open-loop predictor (not in the paper):
         its observation also holds the changes of the actions after the activity,
         ``u[t + j] - u[t - 1]`` for ``j < delay``, with weights ``W_fu``
-        (:func:`~.variants.learn_future`); line 8 predicts with the moves the reference drives,
-        learned from its changes, and the others left out; ``future_innovation`` is then the
-        output disturbance's, fed back in holds (:mod:`.move_plan`).  Needs ``delay`` and RLS.
+        and a constant, the output's offset (:func:`~.variants.learn_future`); line 8 predicts
+        with the moves the reference drives, learned from its changes, and the others left
+        out; ``future_innovation`` is then the output disturbance's, fed back in holds
+        (:mod:`.move_plan`).  Needs ``delay`` and RLS.
         Default ``None``: on where RLS tracks with a ``delay`` beyond
         :data:`~.defaults.SHORT_HORIZON` (``studies/control_tasks/future_moves.md``), else off.
     trajectory_pole : float

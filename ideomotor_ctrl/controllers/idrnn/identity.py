@@ -41,9 +41,11 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     False
     >>> identifying_params(IDRNNConfig(motor_damping=0.1))["motor_damping"]
     0.1
-    >>> sorted(identifying_params(IDRNNConfig(delay=20, future_moves=True).resolved())[
-    ...     "move_plan"])
-    ['changes', 'forgetting', 'innovation_filter', 'innovation_hold', 'prior', 'short_memory_ticks']
+    >>> plan = identifying_params(IDRNNConfig(delay=20, future_moves=True).resolved())["move_plan"]
+    >>> sorted(plan)[:4]
+    ['changes', 'forgetting', 'innovation_filter', 'innovation_hold']
+    >>> sorted(plan)[4:]
+    ['offset_prior', 'offset_surprise', 'offset_walk', 'power_pole', 'prior', 'short_memory_ticks']
     """
     unused = {"learning", "lms_rate_p", "lms_rate_a"} if cfg.learning == "rls" else set()
     if not cfg.motor_from_perception:
@@ -72,7 +74,11 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
                             "prior": move_plan.PRIOR,
                             "innovation_filter": move_plan.INNOVATION_FILTER,
                             "innovation_hold": move_plan.INNOVATION_HOLD,
-                            "short_memory_ticks": move_plan.SHORT_MEMORY_TICKS}
+                            "short_memory_ticks": move_plan.SHORT_MEMORY_TICKS,
+                            "offset_prior": move_plan.OFFSET_PRIOR,
+                            "offset_walk": move_plan.OFFSET_WALK,
+                            "offset_surprise": move_plan.OFFSET_SURPRISE,
+                            "power_pole": move_plan.POWER_POLE}
     return out
 
 

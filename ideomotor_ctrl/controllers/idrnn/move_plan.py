@@ -25,6 +25,18 @@ error low-passed (pole :data:`INNOVATION_FILTER` a tick), once the reference has
 :data:`INNOVATION_HOLD` horizons: after a set-point change the model's error is its own, not
 a load's.
 
+A load the model does not know also biases [15]'s fit: in closed loop the actions that reject
+it come with an output that does not move, and the read-out learns that they do nothing (the
+motor gain falls, and the loop shakes ever harder on it).  [15] therefore also reads a constant,
+whose weight ``offset`` is the output's offset, added to every prediction over the horizon.  Its
+variance in ``P_f`` starts at :data:`OFFSET_PRIOR`, 0, so that until a load the fit is the one
+without it; where the disturbance fed back stands out in a hold (its square above
+:data:`OFFSET_SURPRISE` times its running mean over the hold's other ticks), the variance grows
+by :data:`OFFSET_WALK` a tick (:func:`walk_offset`): the covariance resetting of RLS on a
+detected change (Goodwin and Sin 1984), so the fit puts the new offset on the constant, and not
+on the actions' weights (an integrating output disturbance, as offset-free model predictive
+control estimates one, Muske and Badgwell 2002).
+
 An open-loop model may remember longer than the perception, which must track: [15] forgets at
 ``lambda_p`` until :data:`SHORT_MEMORY_TICKS` past the warm-up (the babbling's excursions
 forgotten), then at ``lambda_f`` (:func:`forgetting`), for a read-out fit over the last 100
@@ -64,6 +76,16 @@ PRIOR = 100.0
 INNOVATION_FILTER = 0.9
 #: The horizons (``delay`` ticks each) a reference holds still before line 8 feeds it back.
 INNOVATION_HOLD = 10
+#: The offset's variance in ``P_f`` at start: no offset expected before a load.
+OFFSET_PRIOR = 0.0
+#: The variance the output's offset gains in ``P_f`` each tick the disturbance stands out
+#: (studies/control_tasks/output_offset.md).
+OFFSET_WALK = 1.0
+#: How far the squared disturbance stands out of its running mean in a hold, as a ratio
+#: (studies/control_tasks/output_offset.py: 10 to 100 measured alike in scratch).
+OFFSET_SURPRISE = 30.0
+#: The pole per tick of the running mean of the squared disturbance.
+POWER_POLE = 0.99
 #: The ticks after the warm-up through which [15] forgets at ``lambda_p`` (the babbling's
 #: excursions and the first closed-loop transients forgotten), at ``lambda_f`` afterwards
 #: (studies/control_tasks/future_moves.md).
@@ -84,6 +106,38 @@ def forgetting(ctrl: IDRNN, tick: int) -> float:
     """
     late = tick >= ctrl.warmup + SHORT_MEMORY_TICKS
     return ctrl.lambda_f if late else ctrl.lambda_p
+
+
+def walk_offset(ctrl: IDRNN) -> None:
+    """After [15]'s step in a hold (:func:`fed_back`): ``P_f``'s variance of the output's offset
+    (its last row and column) grown by :data:`OFFSET_WALK` where the squared disturbance ``|d|^2``
+    stands out, above :data:`OFFSET_SURPRISE` times its running mean (pole :data:`POWER_POLE`);
+    else that mean updated.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
+    >>> ctrl = IDRNN(seed=0, delay=20, n_r=4)
+    >>> s = ctrl.state
+    >>> s.innovation_held[()] = 200.0  # ten horizons of a held reference
+    >>> s.innovation[...], s.disturbance_power[()] = 0.01, 1e-4  # as usual
+    >>> walk_offset(ctrl)
+    >>> float(s.P_f[-1, -1]), round(float(s.disturbance_power), 8)  # no variance before a load
+    (0.0, 0.0001)
+    >>> s.innovation[...] = 0.1  # a load: 100 times the usual power
+    >>> walk_offset(ctrl)
+    >>> float(s.P_f[-1, -1]) == OFFSET_WALK
+    True
+    """
+    if not (ctrl.future_innovation and fed_back(ctrl)):
+        return
+    s = ctrl.state
+    power, mean = float(s.innovation.dot(s.innovation)), float(s.disturbance_power)
+    if mean and power > OFFSET_SURPRISE * mean:
+        s.P_f[-1, -1] += OFFSET_WALK
+    else:
+        s.disturbance_power[()] = POWER_POLE * mean + (1.0 - POWER_POLE) * power if mean else power
 
 
 def rows(delay: int) -> int:
@@ -120,11 +174,13 @@ def goal_changes(history_g: np.ndarray, tick: int, out: np.ndarray) -> np.ndarra
 
 
 def add_planned_effect(ctrl: IDRNN, tick: int, prediction: np.ndarray) -> np.ndarray:
-    """``prediction += W_fu W_ug g[tick - 1]``, in place: the effect at the horizon of the moves
-    the reference drives, as line 8 of ``tick`` plans them (nothing before ``m + 1`` ticks)."""
+    """``prediction += offset + W_fu W_ug g[tick - 1]``, in place: the output's offset and the
+    effect at the horizon of the moves the reference drives, as line 8 of ``tick`` plans them
+    (no moves before ``m + 1`` ticks)."""
+    s, buf = ctrl.state, ctrl._future.plan
+    prediction += s.offset
     if tick <= CHANGES:
         return prediction
-    s, buf = ctrl.state, ctrl._future.plan
     g = goal_changes(s.history_g, tick - 1, buf.changes)
     prediction += s.W_fu.dot(s.W_ug.dot(g, buf.moves))
     return prediction
@@ -144,7 +200,8 @@ def learn_plan(ctrl: IDRNN, changes: np.ndarray, tick: int) -> None:
 def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
                 W_fp: np.ndarray | None) -> np.ndarray:
     """``d[tick]``: the state's ``d`` low-passed with the horizon's error ``y[tick] - (W_fr
-    v_r[t] + W_fp v_p[t] + W_fu du[t])``, ``t = tick - delay``, on the weights before [15]'s
+    v_r[t] + W_fp v_p[t] + W_fu du[t] + offset)``, ``t = tick - delay``, on the weights before
+    [15]'s
     step (``W_fp``: :func:`~.variants.future_perception`; a buffer, overwritten by the next
     call; ``tick >= delay``)."""
     s, buf, d = ctrl.state, ctrl._future, ctrl.delay
@@ -152,6 +209,7 @@ def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
     error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], W_fp,
                                 None if W_fp is None else s.history_p[past])
     error -= s.W_fu.dot(steps.action_changes(s.history_u, tick, buf.changes).ravel())
+    error -= s.offset
     out = buf.plan.disturbance
     np.multiply(s.innovation, INNOVATION_FILTER, out=out)
     out += (1.0 - INNOVATION_FILTER) * error
@@ -178,6 +236,7 @@ def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tic
                              if tick and r.tolist() == last.tolist() else 0.0)
 
 
-__all__ = ["CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD", "PRIOR",
-           "SHORT_MEMORY_TICKS", "add_planned_effect", "commit_disturbance", "disturbance",
-           "fed_back", "forgetting", "goal_changes", "learn_plan", "rows"]
+__all__ = ["CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD", "OFFSET_PRIOR",
+           "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR", "SHORT_MEMORY_TICKS",
+           "add_planned_effect", "commit_disturbance", "disturbance", "fed_back", "forgetting",
+           "goal_changes", "learn_plan", "rows", "walk_offset"]

@@ -115,9 +115,10 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
     time); learning, also the clock, read-outs (``W_ap`` in the fully connected variant), RLS
     matrices (none under LMS; ``P_a`` over ``[v_r; v_p]`` in the fully connected variant), the
     history of ``v_r`` for Algorithm 3 (with ``future_from_perception`` also ``W_fp``, ``P_f``
-    over ``[v_r; v_p]`` and the history of ``v_p``; with ``future_moves`` also ``W_fu``, ``P_f``
-    over the actions' changes too, the history of the actions, and the plan of
-    :mod:`.move_plan`) and the range in use where it widens (``widening``).
+    over ``[v_r; v_p]`` and the history of ``v_p``; with ``future_moves`` also ``W_fu`` and the
+    output's ``offset``, ``P_f`` over the actions' changes and a constant too, the history of
+    the actions, and the plan of :mod:`.move_plan`) and the range in use where it widens
+    (``widening``).
 
     Examples
     --------
@@ -142,14 +143,15 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         layout["W_fr"] = (q, n)
     if fp:
         layout["W_fp"] = (q, fp)
-    if moves:  # the weights of the actions' changes (.variants.learn_future)
-        layout["W_fu"] = (q, moves)
+    if moves:  # the weights of the actions' changes and the output's offset (.move_plan)
+        layout |= {"W_fu": (q, moves), "offset": (q,)}
     if cfg.learning == "rls":
         n_a = n + (cfg.n_y if cfg.motor_from_perception else 0) + (q if cfg.motor_from_goal
                                                                    else 0)
         layout |= {"P_p": (n, n), "P_a": (n_a, n_a)}
         if cfg.delay:
-            layout["P_f"] = (n + fp + moves, n + fp + moves)
+            f = n + fp + moves + (1 if moves else 0)
+            layout["P_f"] = (f, f)
     if cfg.delay:
         layout["history"] = (cfg.delay + 1, n)
     if fp:
@@ -159,8 +161,9 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         g = move_plan.CHANGES * q
         layout |= {"history_u": (cfg.delay + 1, cfg.n_u), "W_ug": (moves, g), "P_g": (g, g),
                    "history_g": (move_plan.rows(cfg.delay), q)}
-        if cfg.future_innovation:  # the output disturbance, the ticks the reference held
-            layout |= {"innovation": (q,), "innovation_held": ()}
+        if cfg.future_innovation:  # the output disturbance, the ticks the reference held,
+            # the running mean of the disturbance's square (.move_plan.walk_offset)
+            layout |= {"innovation": (q,), "innovation_held": (), "disturbance_power": ()}
     if cfg.integral_gain:  # the sum of the small errors, the references on their way
         layout["integral"] = (q,)  # (module .integral)
         if cfg.preview:

@@ -58,15 +58,15 @@ short horizon).
 [15] also reads the changes of the actions after the activity, ``du = [u[t] - u[t-1]; ...;
 u[t+delta-1] - u[t-1]]`` (:func:`~.steps.action_changes`; ``v_r[t]`` holds ``u[t-1]``)::
 
-    y[t + delta]  ~  W_fr v_r[t] + W_fu du[t]
+    y[t + delta]  ~  W_fr v_r[t] + W_fu du[t] + offset
 
 so that ``W_fr`` alone is the prediction with the action held: fit in closed loop without
 ``du``, the read-out learns that the loop brings the output back to the set point.  Line 8
-adds the moves the reference drives and feeds back the output disturbance in holds
-(:mod:`.move_plan`); [15] forgets at ``lambda_p`` until
-:data:`~.move_plan.SHORT_MEMORY_TICKS` after the warm-up, then at ``lambda_f``
-(:func:`~.move_plan.forgetting`).  :func:`learn_future` stacks ``[v_r; v_p; du]``, the parts a
-configuration has.
+adds the moves the reference drives and feeds back the output disturbance in holds; the
+``offset``, the weight of a constant, takes a load's offset (:mod:`.move_plan`); [15] forgets
+at ``lambda_p`` until :data:`~.move_plan.SHORT_MEMORY_TICKS` after the warm-up, then at
+``lambda_f`` (:func:`~.move_plan.forgetting`).  :func:`learn_future` stacks ``[v_r; v_p; du;
+1]``, the parts a configuration has.
 
 Examples
 --------
@@ -124,17 +124,17 @@ def future_perception(ctrl: IDRNN) -> np.ndarray | None:
 
 class FutureBuffers:
     """Arrays [15] writes with ``future_from_perception`` or ``future_moves``, allocated once:
-    the stacked observation ``[v_r; v_p; du]`` (the parts the configuration has), the weights
-    ``[W_fr W_fp W_fu]``, the actions' changes ``du`` and their RLS workspace."""
+    the stacked observation ``[v_r; v_p; du; 1]`` (the parts the configuration has), the
+    weights ``[W_fr W_fp W_fu offset]``, the actions' changes ``du`` and their RLS workspace."""
 
     def __init__(self, cfg: IDRNNConfig):
         fp = cfg.n_y if cfg.future_from_perception else 0
         moves = cfg.delay * cfg.n_u if cfg.future_moves else 0
-        m = cfg.n_r + fp + moves
+        m = cfg.n_r + fp + moves + (1 if moves else 0)  # the output's offset (.move_plan)
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.observation, self.weights = np.empty(m), np.empty((q, m))
         self.changes = np.empty((cfg.delay, cfg.n_u)) if moves else None
-        self.parts = (cfg.n_r, cfg.n_r + fp, m)  # where v_r, v_p and du end
+        self.parts = (cfg.n_r, cfg.n_r + fp, cfg.n_r + fp + moves)  # where v_r, v_p, du end
         self.work = rls.RLSWorkspace(m)
         self.plan = move_plan.PlanBuffers(cfg) if moves else None  # module .move_plan
 
@@ -142,12 +142,12 @@ class FutureBuffers:
 def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray | None,
                  mu: float, changes: np.ndarray | None = None,
                  lam: float | None = None) -> bool:
-    """[15] on a stacked observation: ``[W_fr W_fp W_fu]`` (the parts ``ctrl`` has) to ``x =
-    y[k]`` on ``[v_r; v_p; du]`` of ``delay`` ticks ago, ``v_p`` the perception that drove
-    ``v_r`` (``future_from_perception``) and ``du`` the changes of the actions after it
-    (``future_moves``, :func:`~.steps.action_changes`), by :func:`learn_readout` with line 1's
-    ``mu`` and the forgetting factor ``lam`` (default ``lambda_f``), in place.  True on a reset
-    of ``P_f``.
+    """[15] on a stacked observation: ``[W_fr W_fp W_fu offset]`` (the parts ``ctrl`` has) to
+    ``x = y[k]`` on ``[v_r; v_p; du; 1]`` of ``delay`` ticks ago, ``v_p`` the perception that
+    drove ``v_r`` (``future_from_perception``), ``du`` the changes of the actions after it and
+    ``1`` the constant of the output's offset (``future_moves``, :func:`~.steps.action_changes`,
+    :func:`~.move_plan.walk_offset`), by :func:`learn_readout` with line 1's ``mu`` and the
+    forgetting factor ``lam`` (default ``lambda_f``), in place.  True on a reset of ``P_f``.
 
     Examples
     --------
@@ -167,14 +167,17 @@ def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray | 
     if n_p > n:
         v[n:n_p], W[:, n:n_p] = v_p, s.W_fp
     if m > n_p:
-        v[n_p:], W[:, n_p:] = changes.ravel(), s.W_fu
+        v[n_p:m], W[:, n_p:m] = changes.ravel(), s.W_fu
+        v[m], W[:, m] = 1.0, s.offset
     reset = learn_readout(ctrl, "P_f", W, x, v, mu=mu,
                           lam=ctrl.lambda_f if lam is None else lam, work=buf.work)
     s.W_fr[...] = W[:, :n]
     if n_p > n:
         s.W_fp[...] = W[:, n:n_p]
     if m > n_p:
-        s.W_fu[...] = W[:, n_p:]
+        s.W_fu[...] = W[:, n_p:m]
+        s.offset[...] = W[:, m]
+        move_plan.walk_offset(ctrl)
     return reset
 
 
