@@ -1,11 +1,11 @@
 """Algorithm 3's future read-out learned as an open-loop predictor (``future_moves``): [15]'s
-observation holds the changes of the actions after the activity and a constant, whose weight
-is the output's offset, line 8's prediction reads the moves the reference drives (module
-``move_plan``) and leaves the others out; one RLS step on
-the stacked observation and one on the plan's, the rings read right, a held reference planning
-the action held, a sine followed, the output disturbance fed back in holds, the offset walking
-in holds and a load rejected without unlearning the moves, the state resumed
-from a checkpoint, off it leaves no trace, bad combinations refused by name."""
+observation holds the changes of the actions after the activity and a constant, whose weight is
+the output's offset; line 8's prediction reads the moves the reference drives (module
+``move_plan``) and leaves the others out; one RLS step on the stacked observation and one on
+the plan's, the rings read right, a held reference planning the action held, a sine followed,
+the output disturbance fed back in holds, the offset opening where a disturbance stands out in
+a hold and a load rejected without unlearning the moves, the state resumed from a checkpoint,
+off it leaves no trace, bad combinations refused by name."""
 
 import copy
 
@@ -237,6 +237,6 @@ def test_a_load_is_rejected_without_unlearning_the_moves(monkeypatch):
     recovery, gains = _load_run(1007)
     assert recovery < 20.0  # seconds; the relay-tuned PID's time on the test seeds, twice: 15.8
     assert min(gains[2500:]) > 0.4 * gains[2499] > 0  # the moves still move the output
-    monkeypatch.setattr(move_plan, "OFFSET_WALK", 0.0)  # an offset that does not walk
-    recovery, gains = _load_run(1007)
+    monkeypatch.setattr(move_plan, "OFFSET_WALK", 0.0)  # the offset never opens: the fit of
+    recovery, gains = _load_run(1007)                   # the default before it
     assert recovery == np.inf and min(gains[2500:]) < 0.1 * gains[2499]  # the moves unlearnt

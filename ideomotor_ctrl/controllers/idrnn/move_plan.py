@@ -116,7 +116,6 @@ def walk_offset(ctrl: IDRNN) -> None:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from ideomotor_ctrl.controllers.idrnn import IDRNN
     >>> ctrl = IDRNN(seed=0, delay=20, n_r=4)
     >>> s = ctrl.state
@@ -201,9 +200,8 @@ def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
                 W_fp: np.ndarray | None) -> np.ndarray:
     """``d[tick]``: the state's ``d`` low-passed with the horizon's error ``y[tick] - (W_fr
     v_r[t] + W_fp v_p[t] + W_fu du[t] + offset)``, ``t = tick - delay``, on the weights before
-    [15]'s
-    step (``W_fp``: :func:`~.variants.future_perception`; a buffer, overwritten by the next
-    call; ``tick >= delay``)."""
+    [15]'s step (``W_fp``: :func:`~.variants.future_perception`; a buffer, overwritten by the
+    next call; ``tick >= delay``)."""
     s, buf, d = ctrl.state, ctrl._future, ctrl.delay
     past = steps.oldest_slot(tick, d)
     error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], W_fp,
