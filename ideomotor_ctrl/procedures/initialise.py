@@ -170,10 +170,9 @@ def initialise_from(teacher, plant, reference, idrnn, ticks: int = 3000, *, ridg
     --------
     >>> import ideomotor_ctrl as ic
     >>> from ideomotor_ctrl.controllers.dra import DRA
+    >>> from ideomotor_ctrl.controllers.idrnn.presets import PAPER_NETWORK
     >>> plant = ic.plants.make("heating-tank")
-    >>> idrnn = ic.IDRNN(seed=1, delay=20, warmup=0, u_min=-1, u_max=1,
-    ...                  motor_from_perception=False, future_from_perception=False,
-    ...                  future_moves=False)
+    >>> idrnn = ic.IDRNN(seed=1, delay=20, warmup=0, u_min=-1, u_max=1, **PAPER_NETWORK)
     >>> init = initialise_from(DRA.for_plant(plant, seed=0), plant,
     ...                        ic.targets.heating_tank_profile(), idrnn, ticks=400)
     >>> init.controller.tick, sorted(init.fit_error)

@@ -25,6 +25,7 @@ from . import move_plan
 from .config import IDRNNConfig
 from .identity import identifying_params
 from .presets import preset_config, through_dead_time
+from .variants import future_parts
 
 #: Ticks of Algorithm 3's ``delay`` beyond the ticks before the plant's response goes the way it
 #: settles (the paper's margin: ``delay`` 55 behind rnn-delayed's dead time of 50): beyond a
@@ -149,8 +150,8 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         n_a = n + (cfg.n_y if cfg.motor_from_perception else 0) + (q if cfg.motor_from_goal
                                                                    else 0)
         layout |= {"P_p": (n, n), "P_a": (n_a, n_a)}
-        if cfg.delay:
-            f = n + fp + moves + (1 if moves else 0)
+        if cfg.delay:  # over [15]'s stacked observation (.variants.future_parts)
+            f = future_parts(cfg)[-1]
             layout["P_f"] = (f, f)
     if cfg.delay:
         layout["history"] = (cfg.delay + 1, n)

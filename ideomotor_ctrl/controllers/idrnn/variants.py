@@ -122,19 +122,36 @@ def future_perception(ctrl: IDRNN) -> np.ndarray | None:
     return ctrl._weights.W_fp if ctrl.delay and ctrl.future_from_perception else None
 
 
+def future_parts(cfg: IDRNNConfig) -> tuple[int, int, int, int]:
+    """Where ``v_r``, ``v_p`` and ``du`` end in [15]'s stacked observation ``[v_r; v_p; du;
+    1]``, and its size (the parts ``cfg`` has; the constant of the output's offset comes with
+    ``du``): ``P_f`` is that size square.
+
+    Examples
+    --------
+    >>> future_parts(IDRNNConfig(n_r=4, delay=3, future_moves=True).resolved())  # v_p: 1
+    (4, 5, 8, 9)
+    >>> future_parts(IDRNNConfig(n_r=4, delay=20).resolved())  # future_moves, no v_p
+    (4, 4, 24, 25)
+    """
+    n = cfg.n_r
+    n_p = n + (cfg.n_y if cfg.delay and cfg.future_from_perception else 0)
+    n_u = n_p + (cfg.delay * cfg.n_u if cfg.delay and cfg.future_moves else 0)
+    return n, n_p, n_u, n_u + (1 if n_u > n_p else 0)
+
+
 class FutureBuffers:
     """Arrays [15] writes with ``future_from_perception`` or ``future_moves``, allocated once:
     the stacked observation ``[v_r; v_p; du; 1]`` (the parts the configuration has), the
     weights ``[W_fr W_fp W_fu offset]``, the actions' changes ``du`` and their RLS workspace."""
 
     def __init__(self, cfg: IDRNNConfig):
-        fp = cfg.n_y if cfg.future_from_perception else 0
+        n, n_p, n_u, m = future_parts(cfg)
+        self.parts = (n, n_p, n_u)  # where v_r, v_p and du end
         moves = cfg.delay * cfg.n_u if cfg.future_moves else 0
-        m = cfg.n_r + fp + moves + (1 if moves else 0)  # the output's offset (.move_plan)
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.observation, self.weights = np.empty(m), np.empty((q, m))
         self.changes = np.empty((cfg.delay, cfg.n_u)) if moves else None
-        self.parts = (cfg.n_r, cfg.n_r + fp, cfg.n_r + fp + moves)  # where v_r, v_p, du end
         self.work = rls.RLSWorkspace(m)
         self.plan = move_plan.PlanBuffers(cfg) if moves else None  # module .move_plan
 
