@@ -1,0 +1,180 @@
+"""Where the heating tank's index comes from, on TUNING seeds only: a diagnosis, which chooses
+nothing.
+
+The heating-tank comparison (``comparisons/heating-tank.toml``) reads the paper's index, the
+mean ``|z[k] - y[k + 20]|`` over the last 900 reference ticks, one period of the benchmark
+profile.  A period holds ramps, holds and two steps: a rise of about 9 degC and a fall of
+about 11 degC.  This study splits the index at 50 000 ticks into three parts:
+
+- the **rise**: from 25 ticks before the up step is due to 100 ticks after it;
+- the **fall**: the same window around the down step;
+- the **rest**: the ramps and holds.
+
+Each part is its sum of ``|z[k] - y[k + 20]|`` over the window, divided by 900, so the three
+add up to the index.  The study also reads how each controller drives the fall, on the last
+down step that ends inside the run:
+
+- the ticks the flow spends at its upper limit in the fall's window;
+- how far the output still had to fall (degC, to the new level) when the flow left that limit
+  for the last time.
+
+It runs three rows of that comparison: the registry's IDRNN given no parameter
+(``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
+with the plant's own equations as its model (``nepsac``) and the relay-tuned PID
+(``pid-relay``).  Run from the repository's root::
+
+    python -m studies.control_tasks.heating_tank_error \\
+        --out studies/control_tasks/heating_tank_error.md --jobs 2
+
+Examples
+--------
+>>> import numpy as np
+>>> goal = np.r_[np.zeros(1000), np.full(1000, 5.0)]  # one up step, due at tick 1000 + 20
+>>> y = np.r_[np.zeros(1030), np.full(970, 5.0)]      # arrives 10 ticks late
+>>> p = index_parts(goal, y, delay=20, window=900)
+>>> round(p["rise"] * 900), p["fall"], round(p["rest"] * 900)
+(0, 0.0, 0)
+>>> p = index_parts(goal, y, delay=20, window=1500)
+>>> round(p["rise"] * 1500), p["fall"], p["rest"]
+(50, 0.0, 0.0)
+"""
+
+from __future__ import annotations
+
+import copy
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from ideomotor_ctrl.compare import load
+from ideomotor_ctrl.compare.builders import build_plant
+from ideomotor_ctrl.compare.runner import run_task
+from studies.command import run_study
+from studies.control_tasks.mu_perception import arguments
+
+ROOT = Path(__file__).resolve().parents[2]
+#: Tuning seeds of the IDRNN (the comparison's test seeds are 0-11).
+SEEDS = (1000, 1001, 1002, 1003, 1004)
+#: The comparison's rows read, each with its seeds (the deterministic ones once).
+ROWS = {"idrnn-default": SEEDS, "nepsac": SEEDS[:1], "pid-relay": SEEDS[:1]}
+TICKS = 50_000
+#: The window around a step that counts as the step's (ticks before, ticks after it is due).
+BEFORE, AFTER = 25, 100
+#: A change of the goal in one tick larger than this is a step (the profile's ramps move
+#: about 0.04 degC a tick, its steps 9 and 11 degC).
+STEP = 1.0
+#: How close to its upper limit the action counts as at it (L/min).
+AT_LIMIT = 0.01
+
+
+def steps_due(goal: np.ndarray, delay: int) -> np.ndarray:
+    """The ticks ``j`` at which a step of the goal of ``y[j]`` (``goal[j - delay]``) is due, and
+    its sign: an array of rows ``(j, +1 or -1)``.
+
+    Examples
+    --------
+    >>> steps_due(np.r_[np.zeros(5), np.full(5, 9.0), np.zeros(5)], 2).tolist()
+    [[7, 1], [12, -1]]
+    """
+    jumps = np.flatnonzero(np.abs(np.diff(goal)) > STEP) + 1
+    return np.column_stack([jumps + delay, np.sign(goal[jumps] - goal[jumps - 1])]).astype(int)
+
+
+def index_parts(goal: np.ndarray, y: np.ndarray, *, delay: int, window: int) -> dict:
+    """The index over the last ``window`` ticks of ``y`` (mean ``|goal[j - delay] - y[j]|``)
+    split into the rise, the fall and the rest (module docstring): a dict of the three parts,
+    which add up to the index."""
+    n = len(y)
+    j = np.arange(n - window, n)
+    error = np.abs(goal[j - delay] - y[j])
+    label = np.zeros(window, int)  # 0 rest, 1 rise, -1 fall
+    for due, sign in steps_due(goal, delay):
+        label[(j >= due - BEFORE) & (j < due + AFTER)] = sign
+    return {"rise": float(error[label == 1].sum() / window),
+            "fall": float(error[label == -1].sum() / window),
+            "rest": float(error[label == 0].sum() / window)}
+
+
+def fall_drive(goal: np.ndarray, y: np.ndarray, u: np.ndarray, *, delay: int,
+               u_max: float) -> dict:
+    """On the last down step whose window ends inside the run: the ticks the action spends at
+    ``u_max`` (within :data:`AT_LIMIT`) in the window, and the output's remaining fall to the
+    new level on the tick after the last of them (NaN if it never reaches it).
+
+    Examples
+    --------
+    >>> goal = np.r_[np.full(50, 5.0), np.zeros(150)]
+    >>> y = np.r_[np.full(60, 5.0), np.linspace(5, 0, 20), np.zeros(120)]
+    >>> u = np.r_[np.zeros(60), np.ones(10), np.zeros(130)]
+    >>> d = fall_drive(goal, y, u, delay=10, u_max=1.0)
+    >>> d["ticks_at_limit"], round(d["left_to_fall"], 2)
+    (10, 2.37)
+    """
+    falls = [due for due, sign in steps_due(goal, delay) if sign < 0 and due + AFTER <= len(y)]
+    due = falls[-1]
+    lo, hi = due - BEFORE, due + AFTER
+    at_limit = np.flatnonzero(u[lo:hi] >= u_max - AT_LIMIT)
+    left = (float(y[lo + at_limit[-1] + 1] - goal[due - delay]) if at_limit.size
+            else float("nan"))
+    return {"ticks_at_limit": int(at_limit.size), "left_to_fall": left}
+
+
+def comparison_task(label: str, seed: int) -> dict:
+    """The heating-tank comparison's task of row ``label`` on ``seed`` for :data:`TICKS`."""
+    scenario = load(ROOT / "comparisons" / "heating-tank.toml")
+    task = next(t for t in scenario.tasks() if t["key"].split("--")[1] == label)
+    return copy.deepcopy(task) | {"seed": seed, "steps": TICKS,
+                                  "key": f"heating-tank-error-{label}-{seed}"}
+
+
+def measure(job: tuple[str, int]) -> dict:
+    """One row and seed: its index at :data:`TICKS`, the index's parts and the fall's drive."""
+    label, seed = job
+    task = comparison_task(label, seed)
+    out = run_task(task)
+    a, delay = out["arrays"], int(task["metrics"]["delay"])
+    goal, y, u = a["r"][:, 0], a["y"][:, 0], a["u"][:, 0]
+    u_max = float(build_plant(task["plant"], None).u_max[0])
+    return ({"label": label, "seed": seed, "status": out["meta"]["status"],
+             "index": out["meta"]["metrics"]["index_final"]}
+            | index_parts(goal, y, delay=delay, window=int(task["metrics"]["window"]))
+            | fall_drive(goal, y, u, delay=delay, u_max=u_max))
+
+
+COLUMNS = ("index", "rise", "fall", "rest", "ticks_at_limit", "left_to_fall")
+
+
+def table(rows: list[dict]) -> str:
+    """The Markdown table: per row, the medians over its seeds."""
+    lines = ["| row | runs | index | rise | fall | rest | fall: ticks at the upper flow limit "
+             "| fall: still to fall when the flow last leaves it (degC) |",
+             "|---|---|" + "---|" * 6]
+    for label in ROWS:
+        group = [row for row in rows if row["label"] == label]
+        assert all(row["status"] == "finished" for row in group), group
+        med = [float(np.median([row[c] for row in group])) for c in COLUMNS]
+        lines.append(f"| {label} | {len(group)} | " + " | ".join(f"{v:.3g}" for v in med) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def make_text(args) -> str:
+    """The study's page."""
+    jobs = [(label, seed) for label, seeds in ROWS.items() for seed in seeds]
+    with ProcessPoolExecutor(args.jobs) as pool:
+        rows = list(pool.map(measure, jobs))
+    return ("# Where the heating tank's index comes from\n\n"
+            "Made by `python -m studies.control_tasks.heating_tank_error --out "
+            "studies/control_tasks/heating_tank_error.md --jobs 2`: the index at 50 000 "
+            "ticks (degC) and its parts (the module docstring), medians over tuning seeds "
+            f"{SEEDS[0]}-{SEEDS[-1]} for the IDRNN, one run each for the deterministic rows. "
+            "It chooses nothing.\n\n" + table(rows))
+
+
+def main(argv=None) -> str:
+    """The command line (module docstring)."""
+    return run_study(__doc__, make_text, argv, add_arguments=arguments)
+
+
+if __name__ == "__main__":
+    main()
