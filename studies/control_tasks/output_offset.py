@@ -114,15 +114,22 @@ def run(args: tuple) -> tuple[float, float]:
     return out.mae(last=last), rec
 
 
-def check(args: tuple) -> float:
-    """The error over the last 100 ticks of the paper's sine of a check's draw with walk."""
-    walk, index, draw = args
-    move_plan.OFFSET_WALK = walk
+def check_error(index: int, draw: int, params: dict | None = None) -> float:
+    """The error over the last 100 ticks of the paper's sine of the check ``CHECKS[index]`` on
+    ``draw``, the registry's ``idrnn`` given the check's parameters and ``params``."""
     _, plant_name, given, ticks, _, _ = CHECKS[index]
     plant = ic.plants.make(plant_name, seed=seed_streams(draw)[0])
-    ctrl = ic.controllers.make("idrnn", seed=seed_streams(draw)[1], plant=plant, **given)
+    ctrl = ic.controllers.make("idrnn", seed=seed_streams(draw)[1], plant=plant,
+                               **(given | (params or {})))
     out = ic.simulate(plant, ctrl, ic.targets.sine(period=100), ticks)
     return out.mae(last=100) if out.finished else float("inf")
+
+
+def check(args: tuple) -> float:
+    """:func:`check_error` of a check's draw with walk (``(walk, index, draw)``)."""
+    walk, index, draw = args
+    move_plan.OFFSET_WALK = walk
+    return check_error(index, draw)
 
 
 def tank(args: tuple) -> float:
