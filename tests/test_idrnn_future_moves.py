@@ -212,6 +212,20 @@ def test_the_offset_walks_where_the_disturbance_stands_out_in_a_hold():
     np.testing.assert_allclose(moved.state.P_f[-1, -1], usual.state.P_f[-1, -1], rtol=1e-12)
 
 
+def test_a_reset_of_p_f_closes_the_offset_again_as_at_the_start():
+    ctrl = IDRNN(seed=0, **KW)
+    ic.simulate(ic.plants.make("fopdt", seed=1), ctrl, 0.3, steps=80)
+    s, resets = ctrl.state, ctrl.p_resets
+    s.P_f[...] = -np.eye(s.P_f.shape[0])  # no longer definite: [15]'s step resets it
+    s.offset[...] = 0.25
+    ctrl.step(np.array([0.1]), np.array([0.3]))
+    assert ctrl.p_resets == resets + 1
+    expected = np.eye(s.P_f.shape[0]) * ctrl.eta
+    expected[-1, -1] = move_plan.OFFSET_PRIOR
+    np.testing.assert_array_equal(s.P_f, expected)  # eta I, the offset's variance at its prior
+    assert s.offset == 0.25  # the weights kept
+
+
 def _load_run(seed: int) -> tuple[float, list[float]]:
     """The recovery time (s) after the non-minimum-phase load task's 1 V load at tick 2500, and
     the step response of the learned moves over the horizon (the sum of ``W_fu``) each tick."""

@@ -239,7 +239,7 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                 np.fill_diagonal(getattr(s, name), self.eta)
         if self.future_moves:
             np.fill_diagonal(s.P_g, move_plan.PRIOR)
-            s.P_f[-1, -1] = move_plan.OFFSET_PRIOR  # the output offset's variance (.move_plan)
+            move_plan.close_offset(s.P_f)  # the output offset's variance (.move_plan)
         if self.actuation.widening:
             s.u_low[...], s.u_high[...] = self.actuation.start
 

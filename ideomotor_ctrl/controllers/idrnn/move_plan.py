@@ -139,6 +139,23 @@ def walk_offset(ctrl: IDRNN) -> None:
         s.disturbance_power[()] = POWER_POLE * mean + (1.0 - POWER_POLE) * power if mean else power
 
 
+def close_offset(P_f: np.ndarray) -> None:
+    """``P_f``'s variance of the output's offset (its last row and column) back to
+    :data:`OFFSET_PRIOR`, in place: at the start, and after a reset of ``P_f`` to ``eta I``
+    (the ``p_reset`` remedy), which would otherwise open the offset to the whole error.
+
+    Examples
+    --------
+    >>> P = np.eye(3)
+    >>> close_offset(P)
+    >>> P.diagonal().tolist()
+    [1.0, 1.0, 0.0]
+    """
+    P_f[-1, :] = 0.0
+    P_f[:, -1] = 0.0
+    P_f[-1, -1] = OFFSET_PRIOR
+
+
 def rows(delay: int) -> int:
     """The rows of the ring of references: ``r[k - delay - m - 1] .. r[k - 1]`` at tick ``k``
     (``r[s]`` at row ``s % rows``), what [15]'s plan step reads before ``r[k]`` is written.

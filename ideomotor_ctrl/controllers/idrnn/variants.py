@@ -194,6 +194,8 @@ def learn_future(ctrl: IDRNN, x: np.ndarray, v_r: np.ndarray, v_p: np.ndarray | 
     if m > n_p:
         s.W_fu[...] = W[:, n_p:m]
         s.offset[...] = W[:, m]
+        if reset:  # P_f <- eta I: the offset closed again, as at the start
+            move_plan.close_offset(s.P_f)
         move_plan.walk_offset(ctrl)
     return reset
 
