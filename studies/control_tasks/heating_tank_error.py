@@ -129,15 +129,18 @@ def comparison_task(label: str, seed: int) -> dict:
 
 
 def measure(job: tuple[str, int]) -> dict:
-    """One row and seed: its index at :data:`TICKS`, the index's parts and the fall's drive."""
+    """One row and seed: its status, and where it finished its index at :data:`TICKS`, the
+    index's parts and the fall's drive."""
     label, seed = job
     task = comparison_task(label, seed)
     out = run_task(task)
+    row = {"label": label, "seed": seed, "status": out["meta"]["status"]}
+    if row["status"] != "finished":
+        return row
     a, delay = out["arrays"], int(task["metrics"]["delay"])
     goal, y, u = a["r"][:, 0], a["y"][:, 0], a["u"][:, 0]
     u_max = float(build_plant(task["plant"], None).u_max[0])
-    return ({"label": label, "seed": seed, "status": out["meta"]["status"],
-             "index": out["meta"]["metrics"]["index_final"]}
+    return (row | {"index": out["meta"]["metrics"]["index_final"]}
             | index_parts(goal, y, delay=delay, window=int(task["metrics"]["window"]))
             | fall_drive(goal, y, u, delay=delay, u_max=u_max))
 
@@ -146,15 +149,15 @@ COLUMNS = ("index", "rise", "fall", "rest", "ticks_at_limit", "left_to_fall")
 
 
 def table(rows: list[dict]) -> str:
-    """The Markdown table: per row, the medians over its seeds."""
-    lines = ["| row | runs | index | rise | fall | rest | fall: ticks at the upper flow limit "
-             "| fall: still to fall when the flow last leaves it (degC) |",
+    """The Markdown table: per row, the medians over its seeds that finished."""
+    lines = ["| row | runs finished | index | rise | fall | rest | fall: ticks at the upper flow "
+             "limit | fall: still to fall when the flow last leaves it (degC) |",
              "|---|---|" + "---|" * 6]
     for label in ROWS:
         group = [row for row in rows if row["label"] == label]
-        assert all(row["status"] == "finished" for row in group), group
-        med = [float(np.median([row[c] for row in group])) for c in COLUMNS]
-        lines.append(f"| {label} | {len(group)} | " + " | ".join(f"{v:.3g}" for v in med) + " |")
+        done = [row for row in group if row["status"] == "finished"]
+        med = [f"{np.median([row[c] for row in done]):.3g}" if done else "-" for c in COLUMNS]
+        lines.append(f"| {label} | {len(done)} of {len(group)} | " + " | ".join(med) + " |")
     return "\n".join(lines) + "\n"
 
 
