@@ -18,6 +18,11 @@ down step that ends inside the run:
 - how far the output still had to fall (degC, to the new level) when the flow left that limit
   for the last time.
 
+For the IDRNN it also reads its future read-out's error at its horizon, ``yhat[k + delay] -
+y[k + delay]`` (the signal ``future`` made at tick ``k``), from tick :data:`LEARNED` on, by the
+flow ``u[k]`` of the tick it was made at (:data:`FLOW_BINS`, L/min): how well the model it plans
+with knows each part of the action's range.
+
 It runs three rows of that comparison: the registry's IDRNN given no parameter
 (``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
 with the plant's own equations as its model (``nepsac``) and the relay-tuned PID
@@ -66,6 +71,10 @@ BEFORE, AFTER = 25, 100
 STEP = 1.0
 #: How close to its upper limit the action counts as at it (L/min).
 AT_LIMIT = 0.01
+#: The first tick of the future read-out's error by flow (after the first 20 periods).
+LEARNED = 20_000
+#: The edges of the flow's bins (L/min), the plant's limits at the ends.
+FLOW_BINS = (2.0, 2.5, 3.5, 5.0, 7.0, 9.5, 10.0)
 
 
 def steps_due(goal: np.ndarray, delay: int) -> np.ndarray:
@@ -120,6 +129,33 @@ def fall_drive(goal: np.ndarray, y: np.ndarray, u: np.ndarray, *, delay: int,
     return {"ticks_at_limit": int(at_limit.size), "left_to_fall": left}
 
 
+def error_by_flow(future: np.ndarray, y: np.ndarray, u: np.ndarray, *, horizon: int,
+                  start: int) -> list[dict]:
+    """Per bin of :data:`FLOW_BINS` (the last one closed), over the ticks ``k >= start``: the
+    share of the ticks, and the mean and mean absolute ``future[k] - y[k + horizon]`` of those
+    whose flow ``u[k]`` lies in it (NaN for an empty bin).
+
+    Examples
+    --------
+    >>> u = np.r_[np.full(10, 2.0), np.full(10, 10.0)]
+    >>> y = np.zeros(20)
+    >>> bins = error_by_flow(np.r_[np.zeros(10), np.ones(10)], y, u, horizon=2, start=0)
+    >>> [(round(b["share"], 2), b["mean"]) for b in bins if b["share"]]  # 18 ticks counted
+    [(0.56, 0.0), (0.44, 1.0)]
+    """
+    k = np.arange(start, len(y) - horizon)
+    error, flow = future[k] - y[k + horizon], u[k]
+    out = []
+    for i, (lo, hi) in enumerate(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True)):
+        last = i == len(FLOW_BINS) - 2
+        inside = (flow >= lo) & ((flow <= hi) if last else (flow < hi))
+        e = error[inside]
+        out.append({"share": float(inside.sum() / k.size),
+                    "mean": float(e.mean()) if e.size else float("nan"),
+                    "abs": float(np.abs(e).mean()) if e.size else float("nan")})
+    return out
+
+
 def comparison_task(label: str, seed: int) -> dict:
     """The heating-tank comparison's task of row ``label`` on ``seed`` for :data:`TICKS`."""
     scenario = load(ROOT / "comparisons" / "heating-tank.toml")
@@ -133,13 +169,17 @@ def measure(job: tuple[str, int]) -> dict:
     index's parts and the fall's drive."""
     label, seed = job
     task = comparison_task(label, seed)
-    out = run_task(task)
+    learns = task["controller"]["name"] == "idrnn"
+    out = run_task(task | ({"record": ["future"]} if learns else {}))
     row = {"label": label, "seed": seed, "status": out["meta"]["status"]}
     if row["status"] != "finished":
         return row
     a, delay = out["arrays"], int(task["metrics"]["delay"])
     goal, y, u = a["r"][:, 0], a["y"][:, 0], a["u"][:, 0]
     u_max = float(build_plant(task["plant"], None).u_max[0])
+    if learns:
+        row["by_flow"] = error_by_flow(a["signal.future"][:, 0], y, u, start=LEARNED,
+                                       horizon=int(task["controller"]["resolved"]["delay"]))
     return (row | {"index": out["meta"]["metrics"]["index_final"]}
             | index_parts(goal, y, delay=delay, window=int(task["metrics"]["window"]))
             | fall_drive(goal, y, u, delay=delay, u_max=u_max))
@@ -161,6 +201,20 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def flow_table(rows: list[dict]) -> str:
+    """The Markdown table of the IDRNN's future read-out's error by flow: medians over its
+    seeds that finished."""
+    done = [row for row in rows if row["status"] == "finished" and "by_flow" in row]
+    lines = ["| flow u[k] (L/min) | share of the ticks | mean yhat - y (degC) "
+             "| mean \\|yhat - y\\| (degC) |", "|---|---|---|---|"]
+    for i, (lo, hi) in enumerate(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True)):
+        med = {c: float(np.nanmedian([row["by_flow"][i][c] for row in done]))
+               for c in ("share", "mean", "abs")}
+        lines.append(f"| {lo:g}-{hi:g} | {med['share']:.3f} | {med['mean']:+.3g} | "
+                     f"{med['abs']:.3g} |")
+    return "\n".join(lines) + "\n"
+
+
 def make_text(args) -> str:
     """The study's page."""
     jobs = [(label, seed) for label, seeds in ROWS.items() for seed in seeds]
@@ -171,7 +225,10 @@ def make_text(args) -> str:
             "studies/control_tasks/heating_tank_error.md --jobs 2`: the index at 50 000 "
             "ticks (degC) and its parts (the module docstring), medians over tuning seeds "
             f"{SEEDS[0]}-{SEEDS[-1]} for the IDRNN, one run each for the deterministic rows. "
-            "It chooses nothing.\n\n" + table(rows))
+            "It chooses nothing.\n\n" + table(rows)
+            + "\nThe IDRNN's future read-out: its prediction of `y[k + delay]` made at tick "
+            f"`k` against what came, from tick {LEARNED} on, by the flow at tick `k` "
+            "(medians over its seeds).\n\n" + flow_table(rows))
 
 
 def main(argv=None) -> str:
