@@ -95,13 +95,11 @@ CHECKS = (("linear oscillator, delay 20", "linear-oscillator", {"delay": 20, "la
 LOAD_TICK = 2500
 
 
-def run(args: tuple) -> tuple[float, float]:
-    """``(error, recovery time)`` of the registry's ``idrnn`` with ``OFFSET_WALK = walk`` on
-    ``(walk, plant, kind, seed)``: the mean absolute error of :func:`reference_trajectory.task
+def task_run(plant_name: str, kind: str, seed: int) -> tuple[float, float]:
+    """``(error, recovery time)`` of the registry's ``idrnn`` on a task kind for ``seed``: the
+    mean absolute error of :func:`reference_trajectory.task
     <studies.control_tasks.reference_trajectory.task>` (``inf`` if the run did not finish) and,
     for a load, the recovery time (s) to 0.05 after it (``nan`` otherwise)."""
-    walk, plant_name, kind, seed = args
-    move_plan.OFFSET_WALK = walk  # this worker's runs
     ref, ticks, last, plant_params = task(plant_name, kind)
     ss = seed_streams(seed)
     plant = ic.plants.make(plant_name, seed=ss[0], **plant_params)
@@ -112,6 +110,13 @@ def run(args: tuple) -> tuple[float, float]:
     rec = (metrics.recovery_time(out.y, out.r, at=LOAD_TICK, threshold=0.05, dt=plant.dt,
                                  lookahead=ctrl.preview) if kind == "load" else float("nan"))
     return out.mae(last=last), rec
+
+
+def run(args: tuple) -> tuple[float, float]:
+    """:func:`task_run` with ``OFFSET_WALK = walk`` on ``(walk, plant, kind, seed)``."""
+    walk, plant_name, kind, seed = args
+    move_plan.OFFSET_WALK = walk  # this worker's runs
+    return task_run(plant_name, kind, seed)
 
 
 def check_error(index: int, draw: int, params: dict | None = None) -> float:

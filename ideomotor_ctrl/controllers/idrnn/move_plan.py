@@ -74,7 +74,8 @@ PRIOR = 100.0
 #: The pole per tick of the low-pass on the horizon's error, the output disturbance line 8 feeds
 #: back (studies/control_tasks/future_moves.md).
 INNOVATION_FILTER = 0.9
-#: The horizons (``delay`` ticks each) a reference holds still before line 8 feeds it back.
+#: The horizons (``delay`` ticks each) a reference holds still before line 8 feeds it back
+#: (studies/control_tasks/innovation_hold.md: 5 and 20 measured no better).
 INNOVATION_HOLD = 10
 #: The offset's variance in ``P_f`` at start: no offset expected before a load.
 OFFSET_PRIOR = 0.0

@@ -1,0 +1,165 @@
+"""How long the reference holds still before line 8 feeds the output disturbance back
+(``move_plan.INNOVATION_HOLD``), on TUNING seeds, tasks and draws only.
+
+With ``future_moves`` line 8 aims at ``r - d``, ``d`` the low-passed error of the future
+read-out at its horizon, once the reference has held still ``INNOVATION_HOLD`` horizons
+(``delay`` ticks each; 10 since the option was made, never measured): after a set-point change
+the read-out's error is the model's own, not a load's.  The hold also gates the walk of the
+output's offset (``studies/control_tasks/output_offset.md``).
+
+A probe in scratch before this study, on the heating tank's seeds 1000-1004 (``delay`` 17; the
+benchmark's holds last 225 ticks, so at 10 horizons the disturbance is fed back in each hold's
+last 55 ticks), read these median indices at 50 000 ticks (degC): hold 1, 0.566; 2, 0.521; 5,
+0.518; 7, 0.506; 10, 0.515; 100 (never fed back there), 0.499; with the offset's walk at 0 and
+the hold at 10, 0.515 again (the offset never walks there).  The seeds did not agree: from 10 to
+100, two fell by 0.013-0.018, two rose by 0.006.  That is what this study measures, with the
+tuning tasks the hold also acts on.
+
+The variable: the hold, 5, 10 (the default) or 20 horizons.  At 20 the 300-tick set points of
+the steps tasks are never fed back (``delay`` 15 and 18), nor the heating tank's holds; the
+loads come 500 ticks into a hold, and are.  The tasks are those of the two textbook plants
+where ``for_plant`` gives ``future_moves``, the fopdt and the non-minimum-phase plant, of
+:mod:`studies.control_tasks.reference_trajectory` (set-point steps on reference seeds 11 and 12,
+the sine and, on the non-minimum-phase plant only, the input load: the fopdt's load is a test
+task), over seeds 1000-1009, and the heating tank's index at 50 000 ticks (seeds 1000-1009).
+The long-horizon checks of the other studies (the linear oscillator, ``rnn-delayed``) follow a
+sine, which never holds still: the hold cannot change them, and they are not run.
+
+The rule, written before this study's run: a hold is admissible when none of its runs fails,
+each task's median is within :data:`~studies.control_tasks.integral_action.TASK_MARGIN` of 10's,
+and the median recovery time after the non-minimum-phase load is at most ``TASK_MARGIN`` times
+10's; the chosen hold is the admissible one of the lowest median heating-tank index, if at most
+:data:`~studies.control_tasks.delayed_tau.GAIN` of 10's; else 10.  Run from the repository's
+root::
+
+    python -m studies.control_tasks.innovation_hold \\
+        --out studies/control_tasks/innovation_hold.md --jobs 2
+
+Examples
+--------
+>>> HOLDS[0], [k for p, k in CASES if p == "fopdt"]
+(10, ['steps-11', 'steps-12', 'sine'])
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from ideomotor_ctrl.controllers.idrnn import move_plan
+from studies.command import run_study
+from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
+from studies.control_tasks.future_moves import heating_tank
+from studies.control_tasks.integral_action import TASK_MARGIN
+from studies.control_tasks.mu_perception import arguments
+from studies.control_tasks.output_offset import task_run
+
+#: The holds (horizons), the default first (the baseline).
+HOLDS = (10, 5, 20)
+
+
+def run(args: tuple) -> tuple[float, float]:
+    """``(error, recovery time)`` with ``INNOVATION_HOLD = hold`` on ``(hold, plant, kind,
+    seed)`` (:func:`~studies.control_tasks.output_offset.task_run`)."""
+    hold, plant_name, kind, seed = args
+    move_plan.INNOVATION_HOLD = hold  # this worker's runs
+    return task_run(plant_name, kind, seed)
+
+
+def tank(args: tuple) -> float:
+    """The heating tank's index at 50 000 ticks with ``INNOVATION_HOLD = hold`` on a seed."""
+    hold, seed = args
+    move_plan.INNOVATION_HOLD = hold
+    return heating_tank({}, seed)
+
+
+def measure(jobs: int) -> dict:
+    """Every run of every hold: ``{"runs": {(hold, plant, kind): [(error, recovery)]}, "tank":
+    {hold: [index]}}``."""
+    cases = [(h, p, k, s) for h in HOLDS for p, k in CASES for s in SEEDS]
+    tanks = [(h, s) for h in HOLDS for s in TANK_SEEDS]
+    with ProcessPoolExecutor(jobs) as pool:
+        runs = list(pool.map(run, cases, chunksize=4))
+        indices = list(pool.map(tank, tanks))
+    out: dict = {"runs": {}, "tank": {}}
+    for (h, p, k, _), r in zip(cases, runs, strict=True):
+        out["runs"].setdefault((h, p, k), []).append(r)
+    for (h, _), x in zip(tanks, indices, strict=True):
+        out["tank"].setdefault(h, []).append(x)
+    return out
+
+
+def median(results: dict, hold: int, plant_name: str, kind: str) -> float:
+    """The median error of a hold on a task."""
+    return float(np.median([e for e, _ in results["runs"][hold, plant_name, kind]]))
+
+
+def recovery(results: dict, hold: int) -> float:
+    """The median recovery time (s) after the non-minimum-phase load with a hold."""
+    return float(np.median([r for _, r in results["runs"][hold, "non-minimum-phase", "load"]]))
+
+
+def tank_index(results: dict, hold: int) -> float:
+    """The median heating-tank index with a hold."""
+    return float(np.median(results["tank"][hold]))
+
+
+def admissible(results: dict, hold: int) -> bool:
+    """The rule's conditions: no failed run, each task and the load's recovery within
+    ``TASK_MARGIN`` of 10's medians."""
+    base = HOLDS[0]
+    runs = [e for p, k in CASES for e, _ in results["runs"][hold, p, k]]
+    return (all(np.isfinite(runs)) and all(np.isfinite(results["tank"][hold]))
+            and all(median(results, hold, p, k) <= TASK_MARGIN * median(results, base, p, k)
+                    for p, k in CASES)
+            and recovery(results, hold) <= TASK_MARGIN * recovery(results, base))
+
+
+def choose(results: dict) -> int:
+    """The module's rule: the admissible hold of the lowest median heating-tank index, if at
+    most ``GAIN`` of 10's; else 10."""
+    best, best_index = HOLDS[0], GAIN * tank_index(results, HOLDS[0])
+    for hold in HOLDS[1:]:
+        if admissible(results, hold) and tank_index(results, hold) <= best_index:
+            best, best_index = hold, tank_index(results, hold)
+    return best
+
+
+def rows(results: dict) -> list[str]:
+    """The table: per task the median of each hold, the recovery, the heating tank and the
+    verdicts."""
+    head = " | ".join(f"hold {h}" for h in HOLDS)
+    out = [f"| plant | task | {head} |", "|---|---|" + "---|" * len(HOLDS)]
+    for p, k in CASES:
+        out.append(f"| {p} | {k} | " + " | ".join(
+            f"{median(results, h, p, k):.3g}" for h in HOLDS) + " |")
+    out.append("| non-minimum-phase | load, median recovery time to 0.05 (s) | " + " | ".join(
+        f"{recovery(results, h):.3g}" for h in HOLDS) + " |")
+    out.append(f"| heating tank | median index at 50 000 ticks (degC, seeds {TANK_SEEDS[0]}-"
+               f"{TANK_SEEDS[-1]}) | " + " | ".join(f"{tank_index(results, h):.3g}"
+                                                   for h in HOLDS) + " |")
+    out.append("| admissible (no failure, each task and the recovery within "
+               f"{TASK_MARGIN} of hold 10's) | | " + " | ".join(
+                   "yes" if h == HOLDS[0] or admissible(results, h) else "no" for h in HOLDS)
+               + " |")
+    return out
+
+
+def report(args) -> str:
+    """The study's Markdown: the medians, the verdict."""
+    results = measure(args.jobs)
+    return ("The hold before line 8 feeds the output disturbance back, TUNING seeds, tasks and "
+            "draws only.\nMade by `python -m studies.control_tasks.innovation_hold`.  Medians "
+            "over seeds 1000-1009 of the mean absolute error (set points and sine: the last "
+            "1000 of 2000 ticks; the load: the last 500 of 3000, the load at tick 2500).  "
+            "The rule: the module docstring.\n\n" + "\n".join(rows(results))
+            + f"\n\nBy the rule: hold {choose(results)} horizons.\n")
+
+
+def main(argv=None) -> None:
+    run_study(__doc__, report, argv, arguments)
+
+
+if __name__ == "__main__":
+    main()
