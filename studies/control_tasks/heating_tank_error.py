@@ -20,8 +20,14 @@ down step that ends inside the run:
 
 For the IDRNN it also reads its future read-out's error at its horizon, ``yhat[k + delay] -
 y[k + delay]`` (the signal ``future`` made at tick ``k``), from tick :data:`LEARNED` on, by the
-flow ``u[k]`` of the tick it was made at (:data:`FLOW_BINS`, L/min): how well the model it plans
-with knows each part of the action's range.
+flow ``u[k]`` of the tick it was made at (:data:`FLOW_BINS`, L/min).  That signal is line 8's
+plan: the prediction with the moves the errors drive held at zero, the reference's planned
+moves added.  Its miss is therefore the model's error plus the effect of the moves the loop
+made after tick ``k``; where the flow is reached only in a transient (the upper flows, in the
+falls) the second may dominate, and the table does not tell the two apart.  In its last fall,
+it also reads whether the full flow is let go by line 8 or by the action read out of the
+reservoir: the ticks its motor target sits at the upper limit, and those of them in which the
+action stays more than :data:`LET_GO` below it.
 
 It runs three rows of that comparison: the registry's IDRNN given no parameter
 (``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
@@ -71,6 +77,8 @@ BEFORE, AFTER = 25, 100
 STEP = 1.0
 #: How close to its upper limit the action counts as at it (L/min).
 AT_LIMIT = 0.01
+#: How far below line 8's target at the upper limit the action counts as let go (L/min).
+LET_GO = 0.5
 #: The first tick of the future read-out's error by flow (after the first 20 periods).
 LEARNED = 20_000
 #: The edges of the flow's bins (L/min), the plant's limits at the ends.
@@ -129,6 +137,27 @@ def fall_drive(goal: np.ndarray, y: np.ndarray, u: np.ndarray, *, delay: int,
     return {"ticks_at_limit": int(at_limit.size), "left_to_fall": left}
 
 
+def fall_target(goal: np.ndarray, u: np.ndarray, target: np.ndarray, *, delay: int,
+                u_max: float) -> dict:
+    """On the last down step whose window ends inside the run: the ticks line 8's motor target
+    is at ``u_max`` (within :data:`AT_LIMIT`), and of them those whose action is more than
+    :data:`LET_GO` below it.
+
+    Examples
+    --------
+    >>> goal = np.r_[np.full(50, 5.0), np.zeros(150)]
+    >>> target = np.r_[np.zeros(60), np.ones(10), np.zeros(130)]
+    >>> u = np.r_[np.zeros(60), np.ones(5), np.full(5, 0.2), np.zeros(130)]
+    >>> d = fall_target(goal, u, target, delay=10, u_max=1.0)
+    >>> d["target_at_limit"], d["let_go"]
+    (10, 5)
+    """
+    falls = [due for due, sign in steps_due(goal, delay) if sign < 0 and due + AFTER <= len(u)]
+    k = np.arange(falls[-1] - BEFORE, falls[-1] + AFTER)
+    k = k[target[k] >= u_max - AT_LIMIT]
+    return {"target_at_limit": int(k.size), "let_go": int(np.sum(u[k] < target[k] - LET_GO))}
+
+
 def error_by_flow(future: np.ndarray, y: np.ndarray, u: np.ndarray, *, horizon: int,
                   start: int) -> list[dict]:
     """Per bin of :data:`FLOW_BINS` (the last one closed), over the ticks ``k >= start``: the
@@ -170,7 +199,7 @@ def measure(job: tuple[str, int]) -> dict:
     label, seed = job
     task = comparison_task(label, seed)
     learns = task["controller"]["name"] == "idrnn"
-    out = run_task(task | ({"record": ["future"]} if learns else {}))
+    out = run_task(task | ({"record": ["future", "motor_target"]} if learns else {}))
     row = {"label": label, "seed": seed, "status": out["meta"]["status"]}
     if row["status"] != "finished":
         return row
@@ -178,8 +207,11 @@ def measure(job: tuple[str, int]) -> dict:
     goal, y, u = a["r"][:, 0], a["y"][:, 0], a["u"][:, 0]
     u_max = float(build_plant(task["plant"], None).u_max[0])
     if learns:
+        horizon = int(task["controller"]["resolved"]["delay"])
         row["by_flow"] = error_by_flow(a["signal.future"][:, 0], y, u, start=LEARNED,
-                                       horizon=int(task["controller"]["resolved"]["delay"]))
+                                       horizon=horizon)
+        row["fall_target"] = fall_target(goal, u, a["signal.motor_target"][:, 0], delay=delay,
+                                         u_max=u_max)
     return (row | {"index": out["meta"]["metrics"]["index_final"]}
             | index_parts(goal, y, delay=delay, window=int(task["metrics"]["window"]))
             | fall_drive(goal, y, u, delay=delay, u_max=u_max))
@@ -215,6 +247,21 @@ def flow_table(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def target_table(rows: list[dict]) -> str:
+    """The Markdown table of line 8's target in the IDRNN's last fall: per seed that finished
+    and their median."""
+    done = [row for row in rows if row["status"] == "finished" and "fall_target" in row]
+    lines = ["| seed | ticks line 8's target is at the upper limit | of them, ticks the action "
+             f"is more than {LET_GO:g} L/min below it |", "|---|---|---|"]
+    cells = [(str(row["seed"]), row["fall_target"]) for row in done]
+    if done:
+        cells.append(("median", {c: float(np.median([row["fall_target"][c] for row in done]))
+                                 for c in ("target_at_limit", "let_go")}))
+    for label, f in cells:
+        lines.append(f"| {label} | {f['target_at_limit']:g} | {f['let_go']:g} |")
+    return "\n".join(lines) + "\n"
+
+
 def make_text(args) -> str:
     """The study's page."""
     jobs = [(label, seed) for label, seeds in ROWS.items() for seed in seeds]
@@ -228,7 +275,13 @@ def make_text(args) -> str:
             "It chooses nothing.\n\n" + table(rows)
             + "\nThe IDRNN's future read-out: its prediction of `y[k + delay]` made at tick "
             f"`k` against what came, from tick {LEARNED} on, by the flow at tick `k` "
-            "(medians over its seeds).\n\n" + flow_table(rows))
+            "(medians over its seeds).  It is the prediction with the action held (and the "
+            "reference's planned moves): its miss holds the model's error and the moves made "
+            "after tick `k`, which this table does not separate.\n\n" + flow_table(rows)
+            + "\nThe IDRNN's last fall: the ticks of its window in which line 8's motor target "
+            "is at the upper flow limit, those in which the action, read out of the reservoir "
+            "by line 16, stays more than "
+            f"{LET_GO:g} L/min below that target.\n\n" + target_table(rows))
 
 
 def main(argv=None) -> str:
