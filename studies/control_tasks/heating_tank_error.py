@@ -22,12 +22,15 @@ For the IDRNN it also reads its future read-out's error at its horizon, ``yhat[k
 y[k + delay]`` (the signal ``future`` made at tick ``k``), from tick :data:`LEARNED` on, by the
 flow ``u[k]`` of the tick it was made at (:data:`FLOW_BINS`, L/min).  That signal is line 8's
 plan: the prediction with the moves the errors drive held at zero, the reference's planned
-moves added.  Its miss is therefore the model's error plus the effect of the moves the loop
-made after tick ``k``; where the flow is reached only in a transient (the upper flows, in the
-falls) the second may dominate, and the table does not tell the two apart.  In its last fall,
-it also reads whether the full flow is let go by line 8 or by the action read out of the
-reservoir: the ticks its motor target sits at the upper limit, and those of them in which the
-action stays more than :data:`LET_GO` below it.
+moves added.  Its miss of the output that came is therefore the model's error plus the effect
+of the moves the loop made after tick ``k``.  The table tells the two apart with ``y_held[k]``
+(:func:`held_outputs`): the plant's own output at ``k + delay`` from its state at ``k`` with
+the action the plan holds, ``u[k - 1]`` (the activity of tick ``k`` came with it,
+:func:`~ideomotor_ctrl.controllers.idrnn.steps.action_changes`), the states replayed through
+the plant's equations with the run's actions; ``yhat - y_held`` is the model's error alone.
+In its last fall, it also reads whether the full flow is let go by line 8 or by the action
+read out of the reservoir: the ticks its motor target sits at the upper limit, and those of
+them in which the action stays more than :data:`LET_GO` below it.
 
 It runs three rows of that comparison: the registry's IDRNN given no parameter
 (``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
@@ -61,6 +64,7 @@ import numpy as np
 from ideomotor_ctrl.compare import load
 from ideomotor_ctrl.compare.builders import build_plant
 from ideomotor_ctrl.compare.runner import run_task
+from ideomotor_ctrl.seeding import seed_streams
 from studies.command import run_study
 from studies.control_tasks.mu_perception import arguments
 
@@ -158,11 +162,46 @@ def fall_target(goal: np.ndarray, u: np.ndarray, target: np.ndarray, *, delay: i
     return {"target_at_limit": int(k.size), "let_go": int(np.sum(u[k] < target[k] - LET_GO))}
 
 
+def held_outputs(plant, u: np.ndarray, y: np.ndarray, *, horizon: int, start: int) -> np.ndarray:
+    """``held[k]``, for ``max(start, 1) <= k < len(u) - horizon``: the output ``plant`` gives at
+    ``k + horizon`` from its state at ``k`` with the action ``u[k - 1]`` held over ticks ``k ..
+    k + horizon - 1`` (NaN elsewhere), the states replayed from ``plant.x0`` with the run's
+    actions ``u`` (``(n, n_u)``), which must give back its outputs ``y`` (``(n, n_y)``; a
+    ``RuntimeError`` if not).
+
+    Examples
+    --------
+    >>> from ideomotor_ctrl.plants.textbook import FirstOrderLag
+    >>> plant = FirstOrderLag()
+    >>> u = np.ones((30, 1))
+    >>> x, ys = plant.x0, []
+    >>> for k in range(30):
+    ...     ys.append(plant.output(x)); x = plant.update(x, u[k])
+    >>> held = held_outputs(plant, u, np.array(ys), horizon=5, start=10)
+    >>> bool(np.isnan(held[9])), bool(np.isclose(held[10], ys[15][0]))  # u held anyway
+    (True, True)
+    """
+    n = len(u)
+    held = np.full(n, np.nan)
+    x = plant.x0
+    for k in range(n):
+        if not np.allclose(plant.output(x, t=k * plant.dt), y[k], rtol=0.0, atol=1e-9):
+            raise RuntimeError(f"held_outputs: the replay leaves the run's output at tick {k}")
+        if max(start, 1) <= k < n - horizon:
+            z = x
+            for j in range(horizon):
+                z = plant.update(z, u[k - 1], t=(k + j) * plant.dt)
+            held[k] = plant.output(z, t=(k + horizon) * plant.dt)[0]
+        x = plant.update(x, u[k], t=k * plant.dt)
+    return held
+
+
 def error_by_flow(future: np.ndarray, y: np.ndarray, u: np.ndarray, *, horizon: int,
-                  start: int) -> list[dict]:
+                  start: int, held: np.ndarray | None = None) -> list[dict]:
     """Per bin of :data:`FLOW_BINS` (the last one closed), over the ticks ``k >= start``: the
     share of the ticks, and the mean and mean absolute ``future[k] - y[k + horizon]`` of those
-    whose flow ``u[k]`` lies in it (NaN for an empty bin).
+    whose flow ``u[k]`` lies in it (NaN for an empty bin); with ``held``
+    (:func:`held_outputs`), also those of ``future[k] - held[k]``.
 
     Examples
     --------
@@ -182,6 +221,10 @@ def error_by_flow(future: np.ndarray, y: np.ndarray, u: np.ndarray, *, horizon: 
         out.append({"share": float(inside.sum() / k.size),
                     "mean": float(e.mean()) if e.size else float("nan"),
                     "abs": float(np.abs(e).mean()) if e.size else float("nan")})
+        if held is not None:
+            m = future[k][inside] - held[k][inside]
+            out[-1] |= {"held_mean": float(m.mean()) if m.size else float("nan"),
+                        "held_abs": float(np.abs(m).mean()) if m.size else float("nan")}
     return out
 
 
@@ -208,8 +251,10 @@ def measure(job: tuple[str, int]) -> dict:
     u_max = float(build_plant(task["plant"], None).u_max[0])
     if learns:
         horizon = int(task["controller"]["resolved"]["delay"])
+        plant = build_plant(task["plant"], seed_streams(seed)[0])
+        held = held_outputs(plant, a["u"], a["y"], horizon=horizon, start=LEARNED)
         row["by_flow"] = error_by_flow(a["signal.future"][:, 0], y, u, start=LEARNED,
-                                       horizon=horizon)
+                                       horizon=horizon, held=held)
         row["fall_target"] = fall_target(goal, u, a["signal.motor_target"][:, 0], delay=delay,
                                          u_max=u_max)
     return (row | {"index": out["meta"]["metrics"]["index_final"]}
@@ -238,12 +283,13 @@ def flow_table(rows: list[dict]) -> str:
     seeds that finished."""
     done = [row for row in rows if row["status"] == "finished" and "by_flow" in row]
     lines = ["| flow u[k] (L/min) | share of the ticks | mean yhat - y (degC) "
-             "| mean \\|yhat - y\\| (degC) |", "|---|---|---|---|"]
+             "| mean \\|yhat - y\\| (degC) | mean yhat - y_held (degC) "
+             "| mean \\|yhat - y_held\\| (degC) |", "|---|---|---|---|---|---|"]
     for i, (lo, hi) in enumerate(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True)):
         med = {c: float(np.nanmedian([row["by_flow"][i][c] for row in done]))
-               for c in ("share", "mean", "abs")}
+               for c in ("share", "mean", "abs", "held_mean", "held_abs")}
         lines.append(f"| {lo:g}-{hi:g} | {med['share']:.3f} | {med['mean']:+.3g} | "
-                     f"{med['abs']:.3g} |")
+                     f"{med['abs']:.3g} | {med['held_mean']:+.3g} | {med['held_abs']:.3g} |")
     return "\n".join(lines) + "\n"
 
 
@@ -276,8 +322,10 @@ def make_text(args) -> str:
             + "\nThe IDRNN's future read-out: its prediction of `y[k + delay]` made at tick "
             f"`k` against what came, from tick {LEARNED} on, by the flow at tick `k` "
             "(medians over its seeds).  It is the prediction with the action held (and the "
-            "reference's planned moves): its miss holds the model's error and the moves made "
-            "after tick `k`, which this table does not separate.\n\n" + flow_table(rows)
+            "reference's planned moves): its miss of the output `y` that came holds the moves "
+            "made after tick `k` too; `y_held` is the plant's own output at the horizon with "
+            "`u[k - 1]` held from its state at `k` (the action the plan holds), so `yhat - y_held` "
+            "is the model's error alone.\n\n" + flow_table(rows)
             + "\nThe IDRNN's last fall: the ticks of its window in which line 8's motor target "
             "is at the upper flow limit, those in which the action, read out of the reservoir "
             "by line 16, stays more than "
