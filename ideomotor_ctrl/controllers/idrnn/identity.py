@@ -79,6 +79,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
                             "offset_walk": move_plan.OFFSET_WALK,
                             "offset_surprise": move_plan.OFFSET_SURPRISE,
                             "power_pole": move_plan.POWER_POLE}
+        if move_plan.SCALED_MOVES:
+            out["move_plan"]["action_mean_pole"] = move_plan.ACTION_MEAN_POLE
     return out
 
 

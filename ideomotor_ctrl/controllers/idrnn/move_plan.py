@@ -37,6 +37,20 @@ detected change (Goodwin and Sin 1984), so the fit puts the new offset on the co
 on the actions' weights (an integrating output disturbance, as offset-free model predictive
 control estimates one, Muske and Badgwell 2002).
 
+A plant's response to a move may depend on where the action stands (the heating tank's static
+gain at its lowest flow is 25 times that at its highest), while ``W_fu du`` is one linear
+response.  With :data:`SCALED_MOVES` [15] also reads the moves scaled by where the action stood
+before them, ``c du[t]`` with ``c = (u[t - 1] - ubar) / h``, ``h`` half the action's range and
+``ubar`` the actions' running mean (pole :data:`ACTION_MEAN_POLE`, the exact mean over the
+first ticks): the response's first-order change with the operating point, as a bilinear model
+has it (Mohler 1973).  Centred on the mean, the scaled moves are nearly uncorrelated with the
+moves where the action keeps near one level, as on a linear plant's sine, where they would
+otherwise be nearly collinear with them.  Line 8 plans the reference's moves the same way, at
+the action of the tick before.  Off by default: on the tuning tasks it took the heating tank
+from 0.516 to 0.500 and kept every textbook task, but ``rnn-delayed`` at ``delta`` 55 lost one
+of its 20 draws below 0.05, which its study's rule does not allow
+(studies/control_tasks/scaled_moves.md).
+
 An open-loop model may remember longer than the perception, which must track: [15] forgets at
 ``lambda_p`` until :data:`SHORT_MEMORY_TICKS` past the warm-up (the babbling's excursions
 forgotten), then at ``lambda_f`` (:func:`forgetting`), for a read-out fit over the last 100
@@ -91,6 +105,11 @@ POWER_POLE = 0.99
 #: excursions and the first closed-loop transients forgotten), at ``lambda_f`` afterwards
 #: (studies/control_tasks/future_moves.md).
 SHORT_MEMORY_TICKS = 500
+#: Whether [15] also reads the moves scaled by where the action stood before them (module
+#: docstring; off: studies/control_tasks/scaled_moves.md measured it no better by its rule).
+SCALED_MOVES = False
+#: The pole per tick of the action's running mean the scaled moves are centred on.
+ACTION_MEAN_POLE = 0.999
 
 
 def forgetting(ctrl: IDRNN, tick: int) -> float:
@@ -107,6 +126,53 @@ def forgetting(ctrl: IDRNN, tick: int) -> float:
     """
     late = tick >= ctrl.warmup + SHORT_MEMORY_TICKS
     return ctrl.lambda_f if late else ctrl.lambda_p
+
+
+def move_rows(delay: int) -> int:
+    """The rows of [15]'s moves: ``delay`` changes of the actions, and as many scaled ones with
+    :data:`SCALED_MOVES`.
+
+    Examples
+    --------
+    >>> move_rows(20) == (40 if SCALED_MOVES else 20)
+    True
+    """
+    return 2 * delay if SCALED_MOVES else delay
+
+
+def action_scale(u: np.ndarray, mean: np.ndarray,
+                 bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """``c = (u - ubar) / h``: where the action ``u`` stands from its running ``mean``, in half
+    ranges ``h`` of the action's ``bounds`` (:data:`SCALED_MOVES`).
+
+    Examples
+    --------
+    >>> action_scale(np.array([1.0]), np.zeros(1), (np.array([-2.0]), np.array([2.0]))).tolist()
+    [0.5]
+    """
+    lo, hi = bounds
+    return (u - mean) / (0.5 * (hi - lo))
+
+
+def scale_moves(ctrl: IDRNN, moves: np.ndarray, u_before: np.ndarray) -> np.ndarray:
+    """``moves[delay:] = c moves[:delay]``, in place (``moves``: :func:`move_rows` rows of
+    ``n_u``; ``c`` the :func:`action_scale` of ``u_before``, the action before them, from the
+    actions' running mean); nothing without :data:`SCALED_MOVES`."""
+    if SCALED_MOVES:
+        d = ctrl.delay
+        c = action_scale(u_before, ctrl.state.action_mean, ctrl.action_range)
+        np.multiply(moves[:d], c, out=moves[d:])
+    return moves
+
+
+def commit_action_mean(ctrl: IDRNN, u: np.ndarray, tick: int) -> None:
+    """The action's running mean with ``u[tick]``: the mean of the actions so far while
+    ``1 - 1 / (tick + 1)`` is below :data:`ACTION_MEAN_POLE`, then low-passed at that pole."""
+    if SCALED_MOVES:
+        pole = min(ACTION_MEAN_POLE, 1.0 - 1.0 / (tick + 1))
+        m = ctrl.state.action_mean
+        m *= pole
+        m += (1.0 - pole) * u
 
 
 def walk_offset(ctrl: IDRNN) -> None:
@@ -175,7 +241,8 @@ class PlanBuffers:
 
     def __init__(self, cfg: IDRNNConfig):
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
-        self.changes, self.moves = np.empty(CHANGES * q), np.empty(cfg.delay * cfg.n_u)
+        self.changes, self.moves = np.empty(CHANGES * q), np.empty((move_rows(cfg.delay),
+                                                                    cfg.n_u))
         self.work = rls.RLSWorkspace(CHANGES * q)
         self.disturbance = np.empty(q)
 
@@ -193,13 +260,16 @@ def goal_changes(history_g: np.ndarray, tick: int, out: np.ndarray) -> np.ndarra
 def add_planned_effect(ctrl: IDRNN, tick: int, prediction: np.ndarray) -> np.ndarray:
     """``prediction += offset + W_fu W_ug g[tick - 1]``, in place: the output's offset and the
     effect at the horizon of the moves the reference drives, as line 8 of ``tick`` plans them
-    (no moves before ``m + 1`` ticks)."""
+    (no moves before ``m + 1`` ticks; scaled at ``u[tick - 1]`` too, :func:`scale_moves`)."""
     s, buf = ctrl.state, ctrl._future.plan
     prediction += s.offset
     if tick <= CHANGES:
         return prediction
     g = goal_changes(s.history_g, tick - 1, buf.changes)
-    prediction += s.W_fu.dot(s.W_ug.dot(g, buf.moves))
+    moves = buf.moves
+    s.W_ug.dot(g, moves[:ctrl.delay].reshape(-1))
+    scale_moves(ctrl, moves, s.history_u[(tick - 1) % s.history_u.shape[0]])
+    prediction += s.W_fu.dot(moves.reshape(-1))
     return prediction
 
 
@@ -211,7 +281,8 @@ def learn_plan(ctrl: IDRNN, changes: np.ndarray, tick: int) -> None:
         return
     s, buf = ctrl.state, ctrl._future.plan
     g = goal_changes(s.history_g, t - 1, buf.changes)
-    rls.rls_step(s.P_g, s.W_ug, changes.ravel(), g, mu=0.0, lam=FORGETTING, work=buf.work)
+    rls.rls_step(s.P_g, s.W_ug, changes[:ctrl.delay].ravel(), g, mu=0.0, lam=FORGETTING,
+                 work=buf.work)
 
 
 def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
@@ -224,12 +295,21 @@ def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
     past = steps.oldest_slot(tick, d)
     error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], W_fp,
                                 None if W_fp is None else s.history_p[past])
-    error -= s.W_fu.dot(steps.action_changes(s.history_u, tick, buf.changes).ravel())
+    error -= s.W_fu.dot(moves_after(ctrl, tick).ravel())
     error -= s.offset
     out = buf.plan.disturbance
     np.multiply(s.innovation, INNOVATION_FILTER, out=out)
     out += (1.0 - INNOVATION_FILTER) * error
     return out
+
+
+def moves_after(ctrl: IDRNN, tick: int) -> np.ndarray:
+    """[15]'s moves at ``tick``: the changes of the actions after the activity of ``tick -
+    delay`` (:func:`~.steps.action_changes`), and those scaled (:func:`scale_moves`), into the
+    controller's buffer (:func:`move_rows` rows; overwritten by the next call)."""
+    s, moves = ctrl.state, ctrl._future.changes
+    steps.action_changes(s.history_u, tick, moves[:ctrl.delay])
+    return scale_moves(ctrl, moves, s.history_u[tick % s.history_u.shape[0]])
 
 
 def fed_back(ctrl: IDRNN) -> bool:
@@ -252,7 +332,9 @@ def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tic
                              if tick and r.tolist() == last.tolist() else 0.0)
 
 
-__all__ = ["CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD", "OFFSET_PRIOR",
-           "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR", "SHORT_MEMORY_TICKS",
-           "add_planned_effect", "commit_disturbance", "disturbance", "fed_back", "forgetting",
-           "goal_changes", "learn_plan", "rows", "walk_offset"]
+__all__ = ["ACTION_MEAN_POLE", "CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD",
+           "OFFSET_PRIOR", "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR",
+           "SCALED_MOVES", "SHORT_MEMORY_TICKS", "action_scale", "add_planned_effect",
+           "commit_action_mean", "commit_disturbance", "disturbance", "fed_back", "forgetting",
+           "goal_changes", "learn_plan", "move_rows", "moves_after", "rows", "scale_moves",
+           "walk_offset"]

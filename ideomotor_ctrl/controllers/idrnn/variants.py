@@ -136,7 +136,8 @@ def future_parts(cfg: IDRNNConfig) -> tuple[int, int, int, int]:
     """
     n = cfg.n_r
     n_p = n + (cfg.n_y if cfg.delay and cfg.future_from_perception else 0)
-    n_u = n_p + (cfg.delay * cfg.n_u if cfg.delay and cfg.future_moves else 0)
+    n_u = n_p + (move_plan.move_rows(cfg.delay) * cfg.n_u if cfg.delay and cfg.future_moves
+                 else 0)
     return n, n_p, n_u, n_u + (1 if n_u > n_p else 0)
 
 
@@ -151,7 +152,7 @@ class FutureBuffers:
         moves = cfg.delay * cfg.n_u if cfg.future_moves else 0
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.observation, self.weights = np.empty(m), np.empty((q, m))
-        self.changes = np.empty((cfg.delay, cfg.n_u)) if moves else None
+        self.changes = np.empty((move_plan.move_rows(cfg.delay), cfg.n_u)) if moves else None
         self.work = rls.RLSWorkspace(m)
         self.plan = move_plan.PlanBuffers(cfg) if moves else None  # module .move_plan
 

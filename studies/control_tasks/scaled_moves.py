@@ -1,0 +1,189 @@
+"""[15] reading the moves scaled by where the action stood (``move_plan.SCALED_MOVES``), on
+TUNING seeds, tasks and draws only.
+
+``studies/control_tasks/heating_tank_error.md`` measures the model line 8 plans with against
+the heating tank's own output with the action held: 2.2 degC off where the flow is at 9.5-10
+L/min, 1.1 at 7-9.5, 0.11-0.24 at 2.5-7.  The plant's static gain at 2 L/min is 25 times that
+at 10 L/min, and ``W_fu du`` is one linear response to the moves.  With ``SCALED_MOVES`` [15]
+also reads ``c du``, ``c = (u[t - 1] - ubar) / h`` where the action stood before the moves
+from its running mean ``ubar``, in half ranges ``h``: the response's first-order change with
+the operating point (the module docstring of ``move_plan``).
+
+Probes in scratch before this study (tuning seeds 1000-1009 for the tasks, 1000-1004 for the
+heating tank): ``c`` from the middle of the action's range read a heating-tank index of 0.480
+against 0.515 (every seed lower) and the recovery after the non-minimum-phase load 7.75 s
+against 8.1, with the linear oscillator at ``delay`` 20 at 0.00173 (all 60 draws below 0.01)
+and ``rnn-delayed`` at ``delta`` 55 at 0.0318 (0.55 below 0.05), but the fopdt's sine from
+0.00558 to 0.0059: from the middle of the range, where a linear plant's action keeps near one
+level, ``c du`` is nearly collinear with ``du``.  The same with the reference's planned moves
+left unscaled: the sines 0.00585 and 0.0106 (from 0.0101); one scaled mean move in place of
+``delta`` scaled moves: 0.00601 and 0.0109; the plan of the reference's moves scaled instead
+(``W_ug`` on ``g`` and ``g c``): the heating tank 0.513, the non-minimum-phase sine 0.0135.
+Centred on the running mean (this form): the heating tank 0.486, the fopdt's sine 0.00585, the
+non-minimum-phase's 0.0103, every other task within 1.3 % of the default's or better.
+
+The variable: ``SCALED_MOVES`` off (the default) or on.  The tasks are those of the two
+textbook plants where ``for_plant`` gives ``future_moves``, the fopdt and the non-minimum-phase
+plant, of :mod:`studies.control_tasks.reference_trajectory` (set-point steps on reference seeds
+11 and 12, the sine and, on the non-minimum-phase plant only, the input load: the fopdt's load
+is a test task), over seeds 1000-1009; the long-horizon checks of the other studies (the
+linear oscillator at ``delay`` 20, draws 1000-1059; ``rnn-delayed`` at ``delta`` 55, draws
+1000-1019); and the heating tank's index at 50 000 ticks (seeds 1000-1009).
+
+The rule, written before this study's run: the scaled moves are admissible when none of their
+runs fails, each task's median is within
+:data:`~studies.control_tasks.integral_action.TASK_MARGIN` of the default's, the median
+recovery time after the non-minimum-phase load is at most ``TASK_MARGIN`` times the default's
+and each check's share below its threshold is at least the default's; they are chosen when
+admissible and their median heating-tank index is at most
+:data:`~studies.control_tasks.delayed_tau.GAIN` of the default's.  Run from the repository's
+root::
+
+    python -m studies.control_tasks.scaled_moves \\
+        --out studies/control_tasks/scaled_moves.md --jobs 2
+
+Examples
+--------
+>>> FORMS, [k for p, k in CASES if p == "non-minimum-phase"]
+((False, True), ['steps-11', 'steps-12', 'sine', 'load'])
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from ideomotor_ctrl.controllers.idrnn import move_plan
+from studies.command import run_study
+from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
+from studies.control_tasks.future_moves import heating_tank
+from studies.control_tasks.integral_action import TASK_MARGIN
+from studies.control_tasks.mu_perception import arguments
+from studies.control_tasks.output_offset import CHECKS, check_error, task_run
+
+#: ``SCALED_MOVES`` off (the default, the baseline) and on.
+FORMS = (False, True)
+
+
+def run(args: tuple) -> tuple[float, float]:
+    """``(error, recovery time)`` with ``SCALED_MOVES = form`` on ``(form, plant, kind,
+    seed)`` (:func:`~studies.control_tasks.output_offset.task_run`)."""
+    form, plant_name, kind, seed = args
+    move_plan.SCALED_MOVES = form  # this worker's runs
+    return task_run(plant_name, kind, seed)
+
+
+def check(args: tuple) -> float:
+    """A check's error with ``SCALED_MOVES = form`` on ``(form, check index, draw)``."""
+    form, index, draw = args
+    move_plan.SCALED_MOVES = form
+    return check_error(index, draw)
+
+
+def tank(args: tuple) -> float:
+    """The heating tank's index at 50 000 ticks with ``SCALED_MOVES = form`` on a seed."""
+    form, seed = args
+    move_plan.SCALED_MOVES = form
+    return heating_tank({}, seed)
+
+
+def measure(jobs: int) -> dict:
+    """Every run of both forms: ``{"runs": {(form, plant, kind): [(error, recovery)]},
+    "checks": {(form, index): [error]}, "tank": {form: [index]}}``."""
+    cases = [(f, p, k, s) for f in FORMS for p, k in CASES for s in SEEDS]
+    checks = [(f, i, d) for f in FORMS for i, c in enumerate(CHECKS) for d in c[4]]
+    tanks = [(f, s) for f in FORMS for s in TANK_SEEDS]
+    with ProcessPoolExecutor(jobs) as pool:
+        runs = list(pool.map(run, cases, chunksize=4))
+        errors = list(pool.map(check, checks, chunksize=4))
+        indices = list(pool.map(tank, tanks))
+    out: dict = {"runs": {}, "checks": {}, "tank": {}}
+    for (f, p, k, _), r in zip(cases, runs, strict=True):
+        out["runs"].setdefault((f, p, k), []).append(r)
+    for (f, i, _), e in zip(checks, errors, strict=True):
+        out["checks"].setdefault((f, i), []).append(e)
+    for (f, _), x in zip(tanks, indices, strict=True):
+        out["tank"].setdefault(f, []).append(x)
+    return out
+
+
+def median(results: dict, form: bool, plant_name: str, kind: str) -> float:
+    """The median error of a form on a task."""
+    return float(np.median([e for e, _ in results["runs"][form, plant_name, kind]]))
+
+
+def recovery(results: dict, form: bool) -> float:
+    """The median recovery time (s) after the non-minimum-phase load with a form."""
+    return float(np.median([r for _, r in results["runs"][form, "non-minimum-phase", "load"]]))
+
+
+def share(results: dict, form: bool, index: int) -> float:
+    """The share of a check's draws below its threshold with a form."""
+    return float(np.mean(np.asarray(results["checks"][form, index]) < CHECKS[index][5]))
+
+
+def tank_index(results: dict, form: bool) -> float:
+    """The median heating-tank index with a form."""
+    return float(np.median(results["tank"][form]))
+
+
+def admissible(results: dict) -> bool:
+    """The rule's conditions for the scaled moves: no failed run, each task and the load's
+    recovery within ``TASK_MARGIN`` of the default's medians, each check's share kept."""
+    runs = [e for p, k in CASES for e, _ in results["runs"][True, p, k]]
+    return (all(np.isfinite(runs)) and all(np.isfinite(results["tank"][True]))
+            and all(median(results, True, p, k) <= TASK_MARGIN * median(results, False, p, k)
+                    for p, k in CASES)
+            and recovery(results, True) <= TASK_MARGIN * recovery(results, False)
+            and all(share(results, True, i) >= share(results, False, i)
+                    for i in range(len(CHECKS))))
+
+
+def choose(results: dict) -> bool:
+    """The module's rule: the scaled moves if admissible and their median heating-tank index
+    is at most ``GAIN`` of the default's."""
+    return admissible(results) and tank_index(results, True) <= GAIN * tank_index(results,
+                                                                                   False)
+
+
+def rows(results: dict) -> list[str]:
+    """The table: per task both forms' medians, the recovery, the checks, the heating tank and
+    the verdict."""
+    out = ["| plant | task | default | scaled moves |", "|---|---|---|---|"]
+    for p, k in CASES:
+        out.append(f"| {p} | {k} | " + " | ".join(
+            f"{median(results, f, p, k):.3g}" for f in FORMS) + " |")
+    out.append("| non-minimum-phase | load, median recovery time to 0.05 (s) | " + " | ".join(
+        f"{recovery(results, f):.3g}" for f in FORMS) + " |")
+    for i, c in enumerate(CHECKS):
+        out.append(f"| {c[0]} | median (share below {c[5]:g}) | " + " | ".join(
+            f"{np.median(results['checks'][f, i]):.3g} ({share(results, f, i):.2f})"
+            for f in FORMS) + " |")
+    out.append(f"| heating tank | median index at 50 000 ticks (degC, seeds {TANK_SEEDS[0]}-"
+               f"{TANK_SEEDS[-1]}) | " + " | ".join(f"{tank_index(results, f):.3g}"
+                                                   for f in FORMS) + " |")
+    out.append("| admissible (no failure, each task and the recovery within "
+               f"{TASK_MARGIN} of the default's, the checks' shares kept) | | yes | "
+               + ("yes" if admissible(results) else "no") + " |")
+    return out
+
+
+def report(args) -> str:
+    """The study's Markdown: the medians, the verdict."""
+    results = measure(args.jobs)
+    verdict = "on" if choose(results) else "off"
+    return ("[15] reading the moves scaled by where the action stood, TUNING seeds, tasks and "
+            "draws only.\nMade by `python -m studies.control_tasks.scaled_moves`.  Medians over "
+            "seeds 1000-1009 of the mean absolute error (set points and sine: the last 1000 of "
+            "2000 ticks; the load: the last 500 of 3000, the load at tick 2500).  The rule: "
+            "the module docstring.\n\n" + "\n".join(rows(results))
+            + f"\n\nBy the rule: the scaled moves {verdict}.\n")
+
+
+def main(argv=None) -> None:
+    run_study(__doc__, report, argv, arguments)
+
+
+if __name__ == "__main__":
+    main()
