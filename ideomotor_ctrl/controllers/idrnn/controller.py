@@ -367,7 +367,8 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
         s.v_a[...] = planned.u  # line 16 [19]
         if self._moves:  # u[k] and r[k]: [15]'s actions' changes and their plan
             s.history_u[tick % (self.delay + 1)] = planned.u
-            move_plan.commit_action_mean(self, planned.u, tick)
+            if move_plan.SCALED_MOVES:
+                move_plan.commit_action_mean(self, planned.u, tick)
             s.history_g[tick % s.history_g.shape[0]] = r
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9
             s.v_g[...] = shown
@@ -423,7 +424,10 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                 past = steps.oldest_slot(tick, d)
                 x = y if self._controls_all else y[self.controlled]
                 if self._future is not None:
-                    changes = move_plan.moves_after(self, tick) if self.future_moves else None
+                    changes = (steps.action_changes(s.history_u, tick, self._future.du)
+                               if self.future_moves else None)
+                    if move_plan.SCALED_MOVES and changes is not None:
+                        changes = move_plan.scaled_after(self, tick)
                     self.p_resets += variants.learn_future(
                         self, x, s.history[past],
                         s.history_p[past] if self.future_from_perception else None, mus[2],

@@ -155,24 +155,32 @@ def action_scale(u: np.ndarray, mean: np.ndarray,
 
 
 def scale_moves(ctrl: IDRNN, moves: np.ndarray, u_before: np.ndarray) -> np.ndarray:
-    """``moves[delay:] = c moves[:delay]``, in place (``moves``: :func:`move_rows` rows of
-    ``n_u``; ``c`` the :func:`action_scale` of ``u_before``, the action before them, from the
-    actions' running mean); nothing without :data:`SCALED_MOVES`."""
-    if SCALED_MOVES:
-        d = ctrl.delay
-        c = action_scale(u_before, ctrl.state.action_mean, ctrl.action_range)
-        np.multiply(moves[:d], c, out=moves[d:])
+    """``moves[delay:] = c moves[:delay]``, in place (``moves``: ``2 delay`` rows of ``n_u``;
+    ``c`` the :func:`action_scale` of ``u_before``, the action before them, from the actions'
+    running mean; :data:`SCALED_MOVES` only)."""
+    d = ctrl.delay
+    c = action_scale(u_before, ctrl.state.action_mean, ctrl.action_range)
+    np.multiply(moves[:d], c, out=moves[d:])
     return moves
 
 
+def scaled_after(ctrl: IDRNN, tick: int) -> np.ndarray:
+    """[15]'s moves at ``tick`` with :data:`SCALED_MOVES`: the controller's buffer of
+    :func:`move_rows` rows, its first ``delay`` the changes of the actions after the activity
+    of ``tick - delay`` (:func:`~.steps.action_changes` wrote them there), the rest those
+    scaled at the action before them (:func:`scale_moves`)."""
+    s = ctrl.state
+    return scale_moves(ctrl, ctrl._future.changes, s.history_u[tick % s.history_u.shape[0]])
+
+
 def commit_action_mean(ctrl: IDRNN, u: np.ndarray, tick: int) -> None:
-    """The action's running mean with ``u[tick]``: the mean of the actions so far while
-    ``1 - 1 / (tick + 1)`` is below :data:`ACTION_MEAN_POLE`, then low-passed at that pole."""
-    if SCALED_MOVES:
-        pole = min(ACTION_MEAN_POLE, 1.0 - 1.0 / (tick + 1))
-        m = ctrl.state.action_mean
-        m *= pole
-        m += (1.0 - pole) * u
+    """The action's running mean with ``u[tick]`` (:data:`SCALED_MOVES`): the mean of the
+    actions so far while ``1 - 1 / (tick + 1)`` is below :data:`ACTION_MEAN_POLE`, then
+    low-passed at that pole."""
+    pole = min(ACTION_MEAN_POLE, 1.0 - 1.0 / (tick + 1))
+    m = ctrl.state.action_mean
+    m *= pole
+    m += (1.0 - pole) * u
 
 
 def walk_offset(ctrl: IDRNN) -> None:
@@ -241,8 +249,9 @@ class PlanBuffers:
 
     def __init__(self, cfg: IDRNNConfig):
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
-        self.changes, self.moves = np.empty(CHANGES * q), np.empty((move_rows(cfg.delay),
-                                                                    cfg.n_u))
+        self.changes = np.empty(CHANGES * q)
+        self.moves = np.empty(move_rows(cfg.delay) * cfg.n_u)  # the reference's moves planned,
+        self.planned = self.moves[:cfg.delay * cfg.n_u]  # and scaled (SCALED_MOVES)
         self.work = rls.RLSWorkspace(CHANGES * q)
         self.disturbance = np.empty(q)
 
@@ -266,10 +275,11 @@ def add_planned_effect(ctrl: IDRNN, tick: int, prediction: np.ndarray) -> np.nda
     if tick <= CHANGES:
         return prediction
     g = goal_changes(s.history_g, tick - 1, buf.changes)
-    moves = buf.moves
-    s.W_ug.dot(g, moves[:ctrl.delay].reshape(-1))
-    scale_moves(ctrl, moves, s.history_u[(tick - 1) % s.history_u.shape[0]])
-    prediction += s.W_fu.dot(moves.reshape(-1))
+    s.W_ug.dot(g, buf.planned)
+    if SCALED_MOVES:
+        scale_moves(ctrl, buf.moves.reshape(-1, ctrl.n_u),
+                    s.history_u[(tick - 1) % s.history_u.shape[0]])
+    prediction += s.W_fu.dot(buf.moves)
     return prediction
 
 
@@ -295,21 +305,13 @@ def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
     past = steps.oldest_slot(tick, d)
     error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], W_fp,
                                 None if W_fp is None else s.history_p[past])
-    error -= s.W_fu.dot(moves_after(ctrl, tick).ravel())
+    moves = steps.action_changes(s.history_u, tick, buf.du)
+    error -= s.W_fu.dot((scaled_after(ctrl, tick) if SCALED_MOVES else moves).ravel())
     error -= s.offset
     out = buf.plan.disturbance
     np.multiply(s.innovation, INNOVATION_FILTER, out=out)
     out += (1.0 - INNOVATION_FILTER) * error
     return out
-
-
-def moves_after(ctrl: IDRNN, tick: int) -> np.ndarray:
-    """[15]'s moves at ``tick``: the changes of the actions after the activity of ``tick -
-    delay`` (:func:`~.steps.action_changes`), and those scaled (:func:`scale_moves`), into the
-    controller's buffer (:func:`move_rows` rows; overwritten by the next call)."""
-    s, moves = ctrl.state, ctrl._future.changes
-    steps.action_changes(s.history_u, tick, moves[:ctrl.delay])
-    return scale_moves(ctrl, moves, s.history_u[tick % s.history_u.shape[0]])
 
 
 def fed_back(ctrl: IDRNN) -> bool:
@@ -336,5 +338,5 @@ __all__ = ["ACTION_MEAN_POLE", "CHANGES", "FORGETTING", "INNOVATION_FILTER", "IN
            "OFFSET_PRIOR", "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR",
            "SCALED_MOVES", "SHORT_MEMORY_TICKS", "action_scale", "add_planned_effect",
            "commit_action_mean", "commit_disturbance", "disturbance", "fed_back", "forgetting",
-           "goal_changes", "learn_plan", "move_rows", "moves_after", "rows", "scale_moves",
+           "goal_changes", "learn_plan", "move_rows", "rows", "scale_moves", "scaled_after",
            "walk_offset"]
