@@ -45,11 +45,8 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
-import numpy as np
-
 from studies.command import run_study
+from studies.control_tasks import sweep
 from studies.control_tasks.future_moves import heating_tank
 from studies.control_tasks.integral_action import TASK_MARGIN
 from studies.control_tasks.mu_perception import arguments
@@ -86,60 +83,24 @@ def tank(args: tuple) -> float:
     return heating_tank({"tau": tau}, seed)
 
 
-def measure(jobs: int) -> dict:
-    """Every run of every ``tau``: ``{"runs": {(tau, plant, kind): [error]}, "checks": {(tau,
-    index): [error]}, "tank": {tau: [index]}}``."""
-    cases = [(t, p, k, s) for t in TAUS for p, k in CASES for s in SEEDS]
-    checks = [(t, i, d) for t in TAUS for i, c in enumerate(CHECKS) for d in c[4]]
-    tanks = [(t, s) for t in TAUS for s in TANK_SEEDS]
-    with ProcessPoolExecutor(jobs) as pool:
-        errors = list(pool.map(run, cases, chunksize=4))
-        check_errors = list(pool.map(check, checks, chunksize=4))
-        indices = list(pool.map(tank, tanks))
-    out: dict = {"runs": {}, "checks": {}, "tank": {}}
-    for (t, p, k, _), e in zip(cases, errors, strict=True):
-        out["runs"].setdefault((t, p, k), []).append(e)
-    for (t, i, _), e in zip(checks, check_errors, strict=True):
-        out["checks"].setdefault((t, i), []).append(e)
-    for (t, _), x in zip(tanks, indices, strict=True):
-        out["tank"].setdefault(t, []).append(x)
-    return out
-
-
-def median(results: dict, tau: float, plant_name: str, kind: str) -> float:
-    """The median error of ``tau`` on a task."""
-    return float(np.median(results["runs"][tau, plant_name, kind]))
-
-
-def share(results: dict, tau: float, index: int) -> float:
-    """The share of a check's draws below its threshold with ``tau``."""
-    return float(np.mean(np.asarray(results["checks"][tau, index]) < CHECKS[index][5]))
-
-
-def tank_index(results: dict, tau: float) -> float:
-    """The median heating-tank index with ``tau``."""
-    return float(np.median(results["tank"][tau]))
-
-
 def admissible(results: dict, tau: float) -> bool:
     """The rule's conditions: no failed run, each task within ``TASK_MARGIN`` of 0.1's median,
     each check's share at least 0.1's."""
     base = TAUS[0]
-    runs = [e for p, k in CASES for e in results["runs"][tau, p, k]]
-    return (all(np.isfinite(runs)) and all(np.isfinite(results["tank"][tau]))
-            and all(median(results, tau, p, k) <= TASK_MARGIN * median(results, base, p, k)
-                    for p, k in CASES)
-            and all(share(results, tau, i) >= share(results, base, i)
+    return (sweep.finite(results, tau, CASES)
+            and all(sweep.median(results, tau, p, k)
+                    <= TASK_MARGIN * sweep.median(results, base, p, k) for p, k in CASES)
+            and all(sweep.share(results, tau, i, CHECKS) >= sweep.share(results, base, i, CHECKS)
                     for i in range(len(CHECKS))))
 
 
 def choose(results: dict) -> float:
     """The module's rule: the admissible ``tau`` of the lowest median heating-tank index, if at
     most ``GAIN`` of 0.1's; else 0.1."""
-    best, best_index = TAUS[0], GAIN * tank_index(results, TAUS[0])
+    best, best_index = TAUS[0], GAIN * sweep.tank_index(results, TAUS[0])
     for tau in TAUS[1:]:
-        if admissible(results, tau) and tank_index(results, tau) <= best_index:
-            best, best_index = tau, tank_index(results, tau)
+        if admissible(results, tau) and sweep.tank_index(results, tau) <= best_index:
+            best, best_index = tau, sweep.tank_index(results, tau)
     return best
 
 
@@ -147,27 +108,20 @@ def rows(results: dict) -> list[str]:
     """The tables: per task the median of each ``tau``, the checks, the heating tank and the
     verdicts."""
     head = " | ".join(f"tau {t:g}" for t in TAUS)
-    out = [f"| plant | task | {head} |", "|---|---|" + "---|" * len(TAUS)]
-    for p, k in CASES:
-        out.append(f"| {p} | {k} | " + " | ".join(
-            f"{median(results, t, p, k):.3g}" for t in TAUS) + " |")
-    for i, c in enumerate(CHECKS):
-        out.append(f"| {c[0]} | median (share below {c[5]:g}) | " + " | ".join(
-            f"{np.median(results['checks'][t, i]):.3g} ({share(results, t, i):.2f})"
-            for t in TAUS) + " |")
-    out.append(f"| heating tank | median index at 50 000 ticks (degC, seeds {TANK_SEEDS[0]}-"
-               f"{TANK_SEEDS[-1]}) | " + " | ".join(f"{tank_index(results, t):.3g}"
-                                                   for t in TAUS) + " |")
-    out.append("| admissible (no failure, each task within "
+    return ([f"| plant | task | {head} |", "|---|---|" + "---|" * len(TAUS)]
+            + sweep.task_rows(results, TAUS, CASES) + sweep.check_rows(results, TAUS, CHECKS)
+            + [sweep.tank_row(results, TAUS, "median index at 50 000 ticks (degC, seeds "
+                                             f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
+               "| admissible (no failure, each task within "
                f"{TASK_MARGIN} of tau 0.1's, the checks' shares kept) | | " + " | ".join(
                    "yes" if t == TAUS[0] or admissible(results, t) else "no" for t in TAUS)
-               + " |")
-    return out
+               + " |"])
 
 
 def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
-    results = measure(args.jobs)
+    results = sweep.measure(TAUS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
+                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
     return ("Algorithm 3's tau beyond the short horizon, TUNING seeds, tasks and draws only.\n"
             "Made by `python -m studies.control_tasks.delayed_tau`.  Medians over seeds "
             "1000-1009 of the mean absolute error (set points and sine: the last 1000 of 2000 "

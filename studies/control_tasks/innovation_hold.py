@@ -43,12 +43,9 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
-import numpy as np
-
 from ideomotor_ctrl.controllers.idrnn import move_plan
 from studies.command import run_study
+from studies.control_tasks import sweep
 from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
 from studies.control_tasks.future_moves import heating_tank
 from studies.control_tasks.integral_action import TASK_MARGIN
@@ -74,55 +71,23 @@ def tank(args: tuple) -> float:
     return heating_tank({}, seed)
 
 
-def measure(jobs: int) -> dict:
-    """Every run of every hold: ``{"runs": {(hold, plant, kind): [(error, recovery)]}, "tank":
-    {hold: [index]}}``."""
-    cases = [(h, p, k, s) for h in HOLDS for p, k in CASES for s in SEEDS]
-    tanks = [(h, s) for h in HOLDS for s in TANK_SEEDS]
-    with ProcessPoolExecutor(jobs) as pool:
-        runs = list(pool.map(run, cases, chunksize=4))
-        indices = list(pool.map(tank, tanks))
-    out: dict = {"runs": {}, "tank": {}}
-    for (h, p, k, _), r in zip(cases, runs, strict=True):
-        out["runs"].setdefault((h, p, k), []).append(r)
-    for (h, _), x in zip(tanks, indices, strict=True):
-        out["tank"].setdefault(h, []).append(x)
-    return out
-
-
-def median(results: dict, hold: int, plant_name: str, kind: str) -> float:
-    """The median error of a hold on a task."""
-    return float(np.median([e for e, _ in results["runs"][hold, plant_name, kind]]))
-
-
-def recovery(results: dict, hold: int) -> float:
-    """The median recovery time (s) after the non-minimum-phase load with a hold."""
-    return float(np.median([r for _, r in results["runs"][hold, "non-minimum-phase", "load"]]))
-
-
-def tank_index(results: dict, hold: int) -> float:
-    """The median heating-tank index with a hold."""
-    return float(np.median(results["tank"][hold]))
-
-
 def admissible(results: dict, hold: int) -> bool:
     """The rule's conditions: no failed run, each task and the load's recovery within
     ``TASK_MARGIN`` of 10's medians."""
     base = HOLDS[0]
-    runs = [e for p, k in CASES for e, _ in results["runs"][hold, p, k]]
-    return (all(np.isfinite(runs)) and all(np.isfinite(results["tank"][hold]))
-            and all(median(results, hold, p, k) <= TASK_MARGIN * median(results, base, p, k)
-                    for p, k in CASES)
-            and recovery(results, hold) <= TASK_MARGIN * recovery(results, base))
+    return (sweep.finite(results, hold, CASES)
+            and all(sweep.median(results, hold, p, k)
+                    <= TASK_MARGIN * sweep.median(results, base, p, k) for p, k in CASES)
+            and sweep.recovery(results, hold) <= TASK_MARGIN * sweep.recovery(results, base))
 
 
 def choose(results: dict) -> int:
     """The module's rule: the admissible hold of the lowest median heating-tank index, if at
     most ``GAIN`` of 10's; else 10."""
-    best, best_index = HOLDS[0], GAIN * tank_index(results, HOLDS[0])
+    best, best_index = HOLDS[0], GAIN * sweep.tank_index(results, HOLDS[0])
     for hold in HOLDS[1:]:
-        if admissible(results, hold) and tank_index(results, hold) <= best_index:
-            best, best_index = hold, tank_index(results, hold)
+        if admissible(results, hold) and sweep.tank_index(results, hold) <= best_index:
+            best, best_index = hold, sweep.tank_index(results, hold)
     return best
 
 
@@ -130,25 +95,20 @@ def rows(results: dict) -> list[str]:
     """The table: per task the median of each hold, the recovery, the heating tank and the
     verdicts."""
     head = " | ".join(f"hold {h}" for h in HOLDS)
-    out = [f"| plant | task | {head} |", "|---|---|" + "---|" * len(HOLDS)]
-    for p, k in CASES:
-        out.append(f"| {p} | {k} | " + " | ".join(
-            f"{median(results, h, p, k):.3g}" for h in HOLDS) + " |")
-    out.append("| non-minimum-phase | load, median recovery time to 0.05 (s) | " + " | ".join(
-        f"{recovery(results, h):.3g}" for h in HOLDS) + " |")
-    out.append(f"| heating tank | median index at 50 000 ticks (degC, seeds {TANK_SEEDS[0]}-"
-               f"{TANK_SEEDS[-1]}) | " + " | ".join(f"{tank_index(results, h):.3g}"
-                                                   for h in HOLDS) + " |")
-    out.append("| admissible (no failure, each task and the recovery within "
+    return ([f"| plant | task | {head} |", "|---|---|" + "---|" * len(HOLDS)]
+            + sweep.task_rows(results, HOLDS, CASES) + [sweep.recovery_row(results, HOLDS)]
+            + [sweep.tank_row(results, HOLDS, "median index at 50 000 ticks (degC, seeds "
+                                              f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
+               "| admissible (no failure, each task and the recovery within "
                f"{TASK_MARGIN} of hold 10's) | | " + " | ".join(
                    "yes" if h == HOLDS[0] or admissible(results, h) else "no" for h in HOLDS)
-               + " |")
-    return out
+               + " |"])
 
 
 def report(args) -> str:
     """The study's Markdown: the medians, the verdict."""
-    results = measure(args.jobs)
+    results = sweep.measure(HOLDS, args.jobs, run=run, cases=CASES, seeds=SEEDS, tank=tank,
+                            tank_seeds=TANK_SEEDS)
     return ("The hold before line 8 feeds the output disturbance back, TUNING seeds, tasks and "
             "draws only.\nMade by `python -m studies.control_tasks.innovation_hold`.  Medians "
             "over seeds 1000-1009 of the mean absolute error (set points and sine: the last "

@@ -67,15 +67,12 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
-import numpy as np
-
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import metrics
 from ideomotor_ctrl.controllers.idrnn import move_plan
 from ideomotor_ctrl.seeding import seed_streams
 from studies.command import run_study
+from studies.control_tasks import sweep
 from studies.control_tasks.future_moves import HEATING_TANK_SEEDS, heating_tank
 from studies.control_tasks.goal_read_out import DRAWS
 from studies.control_tasks.integral_action import TASK_MARGIN
@@ -144,59 +141,23 @@ def tank(args: tuple) -> float:
     return heating_tank({}, seed)
 
 
-def measure(jobs: int) -> dict:
-    """Every run of every walk: ``{"runs": {(walk, plant, kind): [(error, recovery)]},
-    "checks": {(walk, index): [error]}, "tank": {walk: [index]}}``."""
-    cases = [(w, p, k, s) for w in WALKS for p, k in CASES for s in SEEDS]
-    checks = [(w, i, d) for w in WALKS for i, c in enumerate(CHECKS) for d in c[4]]
-    tanks = [(w, s) for w in WALKS for s in HEATING_TANK_SEEDS]
-    with ProcessPoolExecutor(jobs) as pool:
-        runs, errors = list(pool.map(run, cases, chunksize=4)), list(
-            pool.map(check, checks, chunksize=4))
-        indices = list(pool.map(tank, tanks))
-    out: dict = {"runs": {}, "checks": {}, "tank": {}}
-    for (w, p, k, _), r in zip(cases, runs, strict=True):
-        out["runs"].setdefault((w, p, k), []).append(r)
-    for (w, i, _), e in zip(checks, errors, strict=True):
-        out["checks"].setdefault((w, i), []).append(e)
-    for (w, _), x in zip(tanks, indices, strict=True):
-        out["tank"].setdefault(w, []).append(x)
-    return out
-
-
-def median_error(results: dict, walk: float, plant_name: str, kind: str) -> float:
-    """The median error of a walk on a task."""
-    return float(np.median([e for e, _ in results["runs"][walk, plant_name, kind]]))
-
-
-def recovery(results: dict, walk: float) -> float:
-    """The median recovery time (s) after the non-minimum-phase load with walk."""
-    return float(np.median([r for _, r in results["runs"][walk, "non-minimum-phase", "load"]]))
-
-
-def share(results: dict, walk: float, index: int) -> float:
-    """The share of a check's draws below its threshold with walk."""
-    return float(np.mean(np.asarray(results["checks"][walk, index]) < CHECKS[index][5]))
-
-
 def admissible(results: dict, walk: float) -> bool:
     """The rule's conditions: no failed run, each task within ``TASK_MARGIN`` of walk 0's
     median, each check's share at least walk 0's."""
-    runs = [e for p, k in CASES for e, _ in results["runs"][walk, p, k]]
-    return (all(np.isfinite(runs))
-            and all(median_error(results, walk, p, k)
-                    <= TASK_MARGIN * median_error(results, 0.0, p, k) for p, k in CASES)
-            and all(share(results, walk, i) >= share(results, 0.0, i)
+    return (sweep.finite(results, walk, CASES, tank=False)
+            and all(sweep.median(results, walk, p, k)
+                    <= TASK_MARGIN * sweep.median(results, 0.0, p, k) for p, k in CASES)
+            and all(sweep.share(results, walk, i, CHECKS) >= sweep.share(results, 0.0, i, CHECKS)
                     for i in range(len(CHECKS))))
 
 
 def choose(results: dict) -> float:
     """The module's rule: the admissible walk of the shortest median recovery, if at most
     ``MARGIN`` of walk 0's; else 0."""
-    best, best_time = 0.0, MARGIN * recovery(results, 0.0)
+    best, best_time = 0.0, MARGIN * sweep.recovery(results, 0.0)
     for walk in WALKS[1:]:
-        if admissible(results, walk) and recovery(results, walk) <= best_time:
-            best, best_time = walk, recovery(results, walk)
+        if admissible(results, walk) and sweep.recovery(results, walk) <= best_time:
+            best, best_time = walk, sweep.recovery(results, walk)
     return best
 
 
@@ -204,31 +165,24 @@ def rows(results: dict) -> list[str]:
     """The tables: per task the median of each walk, the recovery, the verdicts, the checks and
     the heating tank."""
     head = " | ".join(f"walk {w:g}" for w in WALKS)
-    out = [f"| plant | task | {head} |", "|---|---|" + "---|" * len(WALKS)]
-    for p, k in CASES:
-        out.append(f"| {p} | {k} | " + " | ".join(
-            f"{median_error(results, w, p, k):.3g}" for w in WALKS) + " |")
-    out.append("| non-minimum-phase | load, median recovery time to 0.05 (s) | " + " | ".join(
-        f"{recovery(results, w):.3g}" for w in WALKS) + " |")
-    out.append("| non-minimum-phase | load, slowest recovery time to 0.05 (s) | " + " | ".join(
+    slowest = ("| non-minimum-phase | load, slowest recovery time to 0.05 (s) | " + " | ".join(
         f"{max(r for _, r in results['runs'][w, 'non-minimum-phase', 'load']):.3g}"
         for w in WALKS) + " |")
-    for i, c in enumerate(CHECKS):
-        out.append(f"| {c[0]} | median (share below {c[5]:g}) | " + " | ".join(
-            f"{np.median(results['checks'][w, i]):.3g} ({share(results, w, i):.2f})"
-            for w in WALKS) + " |")
-    out.append("| admissible (no failure, each task within "
+    return ([f"| plant | task | {head} |", "|---|---|" + "---|" * len(WALKS)]
+            + sweep.task_rows(results, WALKS, CASES)
+            + [sweep.recovery_row(results, WALKS), slowest]
+            + sweep.check_rows(results, WALKS, CHECKS)
+            + ["| admissible (no failure, each task within "
                f"{TASK_MARGIN} of walk 0's, the checks' shares kept) | | " + " | ".join(
-                   "yes" if w == 0.0 or admissible(results, w) else "no" for w in WALKS) + " |")
-    out.append("| heating tank | median index at 50 000 ticks (degC, seeds 1000-1004; reported, "
-               "not judged) | " + " | ".join(f"{np.median(results['tank'][w]):.3g}"
-                                             for w in WALKS) + " |")
-    return out
+                   "yes" if w == 0.0 or admissible(results, w) else "no" for w in WALKS) + " |",
+               sweep.tank_row(results, WALKS, "median index at 50 000 ticks (degC, seeds "
+                                              "1000-1004; reported, not judged)")])
 
 
 def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
-    results = measure(args.jobs)
+    results = sweep.measure(WALKS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
+                            checks=CHECKS, tank=tank, tank_seeds=HEATING_TANK_SEEDS)
     return ("The walk of the output's offset in [15], TUNING seeds, tasks and draws only.\n"
             "Made by `python -m studies.control_tasks.output_offset`.  Medians over seeds "
             "1000-1009 of the mean absolute error (set points and sine: the last 1000 of 2000 "

@@ -50,12 +50,9 @@ Examples
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
-import numpy as np
-
 from ideomotor_ctrl.controllers.idrnn import move_plan
 from studies.command import run_study
+from studies.control_tasks import sweep
 from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
 from studies.control_tasks.future_moves import heating_tank
 from studies.control_tasks.integral_action import TASK_MARGIN
@@ -88,90 +85,42 @@ def tank(args: tuple) -> float:
     return heating_tank({}, seed)
 
 
-def measure(jobs: int) -> dict:
-    """Every run of both forms: ``{"runs": {(form, plant, kind): [(error, recovery)]},
-    "checks": {(form, index): [error]}, "tank": {form: [index]}}``."""
-    cases = [(f, p, k, s) for f in FORMS for p, k in CASES for s in SEEDS]
-    checks = [(f, i, d) for f in FORMS for i, c in enumerate(CHECKS) for d in c[4]]
-    tanks = [(f, s) for f in FORMS for s in TANK_SEEDS]
-    with ProcessPoolExecutor(jobs) as pool:
-        runs = list(pool.map(run, cases, chunksize=4))
-        errors = list(pool.map(check, checks, chunksize=4))
-        indices = list(pool.map(tank, tanks))
-    out: dict = {"runs": {}, "checks": {}, "tank": {}}
-    for (f, p, k, _), r in zip(cases, runs, strict=True):
-        out["runs"].setdefault((f, p, k), []).append(r)
-    for (f, i, _), e in zip(checks, errors, strict=True):
-        out["checks"].setdefault((f, i), []).append(e)
-    for (f, _), x in zip(tanks, indices, strict=True):
-        out["tank"].setdefault(f, []).append(x)
-    return out
-
-
-def median(results: dict, form: bool, plant_name: str, kind: str) -> float:
-    """The median error of a form on a task."""
-    return float(np.median([e for e, _ in results["runs"][form, plant_name, kind]]))
-
-
-def recovery(results: dict, form: bool) -> float:
-    """The median recovery time (s) after the non-minimum-phase load with a form."""
-    return float(np.median([r for _, r in results["runs"][form, "non-minimum-phase", "load"]]))
-
-
-def share(results: dict, form: bool, index: int) -> float:
-    """The share of a check's draws below its threshold with a form."""
-    return float(np.mean(np.asarray(results["checks"][form, index]) < CHECKS[index][5]))
-
-
-def tank_index(results: dict, form: bool) -> float:
-    """The median heating-tank index with a form."""
-    return float(np.median(results["tank"][form]))
-
-
 def admissible(results: dict) -> bool:
     """The rule's conditions for the scaled moves: no failed run, each task and the load's
     recovery within ``TASK_MARGIN`` of the default's medians, each check's share kept."""
-    runs = [e for p, k in CASES for e, _ in results["runs"][True, p, k]]
-    return (all(np.isfinite(runs)) and all(np.isfinite(results["tank"][True]))
-            and all(median(results, True, p, k) <= TASK_MARGIN * median(results, False, p, k)
-                    for p, k in CASES)
-            and recovery(results, True) <= TASK_MARGIN * recovery(results, False)
-            and all(share(results, True, i) >= share(results, False, i)
+    return (sweep.finite(results, True, CASES)
+            and all(sweep.median(results, True, p, k)
+                    <= TASK_MARGIN * sweep.median(results, False, p, k) for p, k in CASES)
+            and sweep.recovery(results, True) <= TASK_MARGIN * sweep.recovery(results, False)
+            and all(sweep.share(results, True, i, CHECKS) >= sweep.share(results, False, i,
+                                                                         CHECKS)
                     for i in range(len(CHECKS))))
 
 
 def choose(results: dict) -> bool:
     """The module's rule: the scaled moves if admissible and their median heating-tank index
     is at most ``GAIN`` of the default's."""
-    return admissible(results) and tank_index(results, True) <= GAIN * tank_index(results,
-                                                                                   False)
+    return admissible(results) and (sweep.tank_index(results, True)
+                                    <= GAIN * sweep.tank_index(results, False))
 
 
 def rows(results: dict) -> list[str]:
     """The table: per task both forms' medians, the recovery, the checks, the heating tank and
     the verdict."""
-    out = ["| plant | task | default | scaled moves |", "|---|---|---|---|"]
-    for p, k in CASES:
-        out.append(f"| {p} | {k} | " + " | ".join(
-            f"{median(results, f, p, k):.3g}" for f in FORMS) + " |")
-    out.append("| non-minimum-phase | load, median recovery time to 0.05 (s) | " + " | ".join(
-        f"{recovery(results, f):.3g}" for f in FORMS) + " |")
-    for i, c in enumerate(CHECKS):
-        out.append(f"| {c[0]} | median (share below {c[5]:g}) | " + " | ".join(
-            f"{np.median(results['checks'][f, i]):.3g} ({share(results, f, i):.2f})"
-            for f in FORMS) + " |")
-    out.append(f"| heating tank | median index at 50 000 ticks (degC, seeds {TANK_SEEDS[0]}-"
-               f"{TANK_SEEDS[-1]}) | " + " | ".join(f"{tank_index(results, f):.3g}"
-                                                   for f in FORMS) + " |")
-    out.append("| admissible (no failure, each task and the recovery within "
+    return (["| plant | task | default | scaled moves |", "|---|---|---|---|"]
+            + sweep.task_rows(results, FORMS, CASES) + [sweep.recovery_row(results, FORMS)]
+            + sweep.check_rows(results, FORMS, CHECKS)
+            + [sweep.tank_row(results, FORMS, "median index at 50 000 ticks (degC, seeds "
+                                              f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
+               "| admissible (no failure, each task and the recovery within "
                f"{TASK_MARGIN} of the default's, the checks' shares kept) | | yes | "
-               + ("yes" if admissible(results) else "no") + " |")
-    return out
+               + ("yes" if admissible(results) else "no") + " |"])
 
 
 def report(args) -> str:
     """The study's Markdown: the medians, the verdict."""
-    results = measure(args.jobs)
+    results = sweep.measure(FORMS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
+                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
     verdict = "on" if choose(results) else "off"
     return ("[15] reading the moves scaled by where the action stood, TUNING seeds, tasks and "
             "draws only.\nMade by `python -m studies.control_tasks.scaled_moves`.  Medians over "

@@ -1,0 +1,110 @@
+"""The sweep the studies of Algorithm 3's constants share: each value of one variable on the
+tuning tasks, the long-horizon checks and the heating tank, run in a process pool and grouped
+by value, and the medians, shares and table rows their rules and reports read.
+
+A task run returns its error, or ``(error, recovery time)`` where the study reads the load's
+recovery (:func:`~studies.control_tasks.output_offset.task_run`).
+
+Examples
+--------
+>>> results = {"runs": {(1, "fopdt", "sine"): [(0.2, 1.0), (0.4, 3.0)]},
+...            "checks": {(1, 0): [0.001, 0.5]}, "tank": {1: [0.5, 0.6, 0.7]}}
+>>> median(results, 1, "fopdt", "sine"), tank_index(results, 1)
+(0.30000000000000004, 0.6)
+>>> share(results, 1, 0, (("a check", "linear-oscillator", {}, 3000, (0, 1), 0.01),))
+0.5
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+
+def measure(values: Sequence, jobs: int, *, run: Callable, cases: Sequence, seeds: Sequence,
+            check: Callable | None = None, checks: Sequence = (), tank: Callable | None = None,
+            tank_seeds: Sequence = ()) -> dict:
+    """Every run of every value: ``run((value, plant, kind, seed))`` for the ``cases`` (pairs
+    of plant and task kind) and ``seeds``, ``check((value, index, draw))`` for each check's
+    draws (a check: ``(name, plant, parameters, ticks, draws, threshold)``) and ``tank((value,
+    seed))`` for ``tank_seeds``, in ``jobs`` processes; ``{"runs": {(value, plant, kind):
+    [run]}, "checks": {(value, index): [error]}, "tank": {value: [index]}}``."""
+    runs = [(v, p, k, s) for v in values for p, k in cases for s in seeds]
+    draws = [(v, i, d) for v in values for i, c in enumerate(checks) for d in c[4]]
+    tanks = [(v, s) for v in values for s in tank_seeds] if tank is not None else []
+    with ProcessPoolExecutor(jobs) as pool:
+        done = list(pool.map(run, runs, chunksize=4))
+        errors = list(pool.map(check, draws, chunksize=4)) if draws else []
+        indices = list(pool.map(tank, tanks)) if tanks else []
+    out: dict = {"runs": {}, "checks": {}, "tank": {}}
+    for (v, p, k, _), r in zip(runs, done, strict=True):
+        out["runs"].setdefault((v, p, k), []).append(r)
+    for (v, i, _), e in zip(draws, errors, strict=True):
+        out["checks"].setdefault((v, i), []).append(e)
+    for (v, _), x in zip(tanks, indices, strict=True):
+        out["tank"].setdefault(v, []).append(x)
+    return out
+
+
+def errors(results: dict, value, plant_name: str, kind: str) -> list[float]:
+    """The errors of a value's runs on a task."""
+    return [r[0] if isinstance(r, tuple) else r for r in results["runs"][value, plant_name, kind]]
+
+
+def median(results: dict, value, plant_name: str, kind: str) -> float:
+    """The median error of a value on a task."""
+    return float(np.median(errors(results, value, plant_name, kind)))
+
+
+def recovery(results: dict, value) -> float:
+    """The median recovery time (s) after the non-minimum-phase load with a value."""
+    return float(np.median([r for _, r in results["runs"][value, "non-minimum-phase", "load"]]))
+
+
+def share(results: dict, value, index: int, checks: Sequence) -> float:
+    """The share of a check's draws below its threshold with a value."""
+    return float(np.mean(np.asarray(results["checks"][value, index]) < checks[index][5]))
+
+
+def tank_index(results: dict, value) -> float:
+    """The median heating-tank index with a value."""
+    return float(np.median(results["tank"][value]))
+
+
+def finite(results: dict, value, cases: Sequence, *, tank: bool = True) -> bool:
+    """Whether every run of a value on the ``cases`` finished, and on the heating tank too
+    where ``tank`` (a study that only reports the tank passes False)."""
+    runs = [e for p, k in cases for e in errors(results, value, p, k)]
+    return bool(all(np.isfinite(runs))
+                and (not tank or all(np.isfinite(results["tank"].get(value, [])))))
+
+
+def task_rows(results: dict, values: Sequence, cases: Sequence) -> list[str]:
+    """The rows of the tasks: per task each value's median."""
+    return [f"| {p} | {k} | " + " | ".join(f"{median(results, v, p, k):.3g}" for v in values)
+            + " |" for p, k in cases]
+
+
+def check_rows(results: dict, values: Sequence, checks: Sequence) -> list[str]:
+    """The rows of the checks: per check each value's median and share below its threshold."""
+    return [f"| {c[0]} | median (share below {c[5]:g}) | " + " | ".join(
+        f"{np.median(results['checks'][v, i]):.3g} ({share(results, v, i, checks):.2f})"
+        for v in values) + " |" for i, c in enumerate(checks)]
+
+
+def recovery_row(results: dict, values: Sequence) -> str:
+    """The row of the median recovery after the non-minimum-phase load."""
+    return ("| non-minimum-phase | load, median recovery time to 0.05 (s) | "
+            + " | ".join(f"{recovery(results, v):.3g}" for v in values) + " |")
+
+
+def tank_row(results: dict, values: Sequence, label: str) -> str:
+    """The row of the heating tank's median index, ``label`` its second cell."""
+    return (f"| heating tank | {label} | "
+            + " | ".join(f"{tank_index(results, v):.3g}" for v in values) + " |")
+
+
+__all__ = ["check_rows", "errors", "finite", "measure", "median", "recovery", "recovery_row",
+           "share", "tank_index", "tank_row", "task_rows"]
