@@ -97,11 +97,7 @@ def admissible(results: dict, tau: float) -> bool:
 def choose(results: dict) -> float:
     """The module's rule: the admissible ``tau`` of the lowest median heating-tank index, if at
     most ``GAIN`` of 0.1's; else 0.1."""
-    best, best_index = TAUS[0], GAIN * sweep.tank_index(results, TAUS[0])
-    for tau in TAUS[1:]:
-        if admissible(results, tau) and sweep.tank_index(results, tau) <= best_index:
-            best, best_index = tau, sweep.tank_index(results, tau)
-    return best
+    return sweep.lowest_tank(results, TAUS, admissible, GAIN)
 
 
 def rows(results: dict) -> list[str]:

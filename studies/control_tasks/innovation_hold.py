@@ -84,11 +84,7 @@ def admissible(results: dict, hold: int) -> bool:
 def choose(results: dict) -> int:
     """The module's rule: the admissible hold of the lowest median heating-tank index, if at
     most ``GAIN`` of 10's; else 10."""
-    best, best_index = HOLDS[0], GAIN * sweep.tank_index(results, HOLDS[0])
-    for hold in HOLDS[1:]:
-        if admissible(results, hold) and sweep.tank_index(results, hold) <= best_index:
-            best, best_index = hold, sweep.tank_index(results, hold)
-    return best
+    return sweep.lowest_tank(results, HOLDS, admissible, GAIN)
 
 
 def rows(results: dict) -> list[str]:

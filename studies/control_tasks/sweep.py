@@ -81,6 +81,24 @@ def finite(results: dict, value, cases: Sequence, *, tank: bool = True) -> bool:
                 and (not tank or all(np.isfinite(results["tank"].get(value, [])))))
 
 
+def lowest_tank(results: dict, values: Sequence, admissible: Callable, gain: float):
+    """The rule of the studies that judge by the heating tank: of ``values[1:]`` those
+    ``admissible(results, value)``, the one of the lowest median heating-tank index if at most
+    ``gain`` times the baseline's, ``values[0]``; else the baseline.
+
+    Examples
+    --------
+    >>> results = {"tank": {0: [0.5], 1: [0.45], 2: [0.4]}}
+    >>> lowest_tank(results, (0, 1, 2), lambda r, v: v != 2, 0.98)
+    1
+    """
+    best, best_index = values[0], gain * tank_index(results, values[0])
+    for value in values[1:]:
+        if admissible(results, value) and tank_index(results, value) <= best_index:
+            best, best_index = value, tank_index(results, value)
+    return best
+
+
 def task_rows(results: dict, values: Sequence, cases: Sequence) -> list[str]:
     """The rows of the tasks: per task each value's median."""
     return [f"| {p} | {k} | " + " | ".join(f"{median(results, v, p, k):.3g}" for v in values)
@@ -106,5 +124,5 @@ def tank_row(results: dict, values: Sequence, label: str) -> str:
             + " | ".join(f"{tank_index(results, v):.3g}" for v in values) + " |")
 
 
-__all__ = ["check_rows", "errors", "finite", "measure", "median", "recovery", "recovery_row",
-           "share", "tank_index", "tank_row", "task_rows"]
+__all__ = ["check_rows", "errors", "finite", "lowest_tank", "measure", "median", "recovery",
+           "recovery_row", "share", "tank_index", "tank_row", "task_rows"]
