@@ -3,6 +3,8 @@ default: studies/control_tasks/scaled_moves.md): the widths it adds, the scaled 
 observation of one RLS step, the running mean of the actions, the plan of the reference's moves
 scaled alike, ``output`` equal to ``step``, a checkpoint resumed, and off it leaves no trace."""
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -69,17 +71,18 @@ def test_line_8_plans_the_references_moves_scaled_at_the_last_action(scaled):
                                rtol=1e-12, atol=1e-15)
 
 
-def test_output_is_step_and_a_checkpoint_resumes(scaled):
+def test_output_is_step_and_a_checkpoint_or_a_copy_resumes(scaled):
     ref = ic.targets.sine(period=60, amplitude=0.5)(np.arange(300)).reshape(-1, 1)
     on = IDRNN(seed=2, **KW)
     for k in range(150):
         y = np.array([0.01 * k % 0.3])
         assert np.array_equal(on.output(y, ref[k]), on.step(y, ref[k]))
-    twin = IDRNN(seed=2, **KW)
+    twin, clone = IDRNN(seed=2, **KW), copy.deepcopy(on)  # python-control's systems copy it
     twin.set_state(on.get_state())
     for k in range(150, 300):
         y = np.array([0.2 * np.sin(k / 9.0)])
-        assert np.array_equal(on.step(y, ref[k]), twin.step(y, ref[k]))
+        u = on.step(y, ref[k])
+        assert np.array_equal(u, twin.step(y, ref[k])) and np.array_equal(u, clone.step(y, ref[k]))
 
 
 def test_on_it_changes_the_identity_and_off_it_leaves_no_trace(monkeypatch):

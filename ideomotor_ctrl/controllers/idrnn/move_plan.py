@@ -165,12 +165,13 @@ def scale_moves(ctrl: IDRNN, moves: np.ndarray, u_before: np.ndarray) -> np.ndar
 
 
 def scaled_after(ctrl: IDRNN, tick: int) -> np.ndarray:
-    """[15]'s moves at ``tick`` with :data:`SCALED_MOVES`: the controller's buffer of
-    :func:`move_rows` rows, its first ``delay`` the changes of the actions after the activity
-    of ``tick - delay`` (:func:`~.steps.action_changes` wrote them there), the rest those
-    scaled at the action before them (:func:`scale_moves`)."""
-    s = ctrl.state
-    return scale_moves(ctrl, ctrl._future.changes, s.history_u[tick % s.history_u.shape[0]])
+    """[15]'s moves at ``tick`` with :data:`SCALED_MOVES`, into the controller's buffer of
+    :func:`move_rows` rows: the changes of the actions after the activity of ``tick - delay``
+    (:func:`~.steps.action_changes`), then those scaled at the action before them
+    (:func:`scale_moves`)."""
+    s, moves = ctrl.state, ctrl._future.changes
+    steps.action_changes(s.history_u, tick, moves[:ctrl.delay])
+    return scale_moves(ctrl, moves, s.history_u[tick % s.history_u.shape[0]])
 
 
 def commit_action_mean(ctrl: IDRNN, u: np.ndarray, tick: int) -> None:
@@ -250,8 +251,7 @@ class PlanBuffers:
     def __init__(self, cfg: IDRNNConfig):
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.changes = np.empty(CHANGES * q)
-        self.moves = np.empty(move_rows(cfg.delay) * cfg.n_u)  # the reference's moves planned,
-        self.planned = self.moves[:cfg.delay * cfg.n_u]  # and scaled (SCALED_MOVES)
+        self.moves = np.empty(move_rows(cfg.delay) * cfg.n_u)  # planned, and scaled
         self.work = rls.RLSWorkspace(CHANGES * q)
         self.disturbance = np.empty(q)
 
@@ -275,10 +275,12 @@ def add_planned_effect(ctrl: IDRNN, tick: int, prediction: np.ndarray) -> np.nda
     if tick <= CHANGES:
         return prediction
     g = goal_changes(s.history_g, tick - 1, buf.changes)
-    s.W_ug.dot(g, buf.planned)
-    if SCALED_MOVES:
-        scale_moves(ctrl, buf.moves.reshape(-1, ctrl.n_u),
-                    s.history_u[(tick - 1) % s.history_u.shape[0]])
+    if not SCALED_MOVES:
+        prediction += s.W_fu.dot(s.W_ug.dot(g, buf.moves))
+        return prediction
+    moves = buf.moves.reshape(-1, ctrl.n_u)
+    s.W_ug.dot(g, moves[:ctrl.delay].reshape(-1))
+    scale_moves(ctrl, moves, s.history_u[(tick - 1) % s.history_u.shape[0]])
     prediction += s.W_fu.dot(buf.moves)
     return prediction
 
@@ -305,8 +307,9 @@ def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
     past = steps.oldest_slot(tick, d)
     error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], W_fp,
                                 None if W_fp is None else s.history_p[past])
-    moves = steps.action_changes(s.history_u, tick, buf.du)
-    error -= s.W_fu.dot((scaled_after(ctrl, tick) if SCALED_MOVES else moves).ravel())
+    moves = (scaled_after(ctrl, tick) if SCALED_MOVES
+             else steps.action_changes(s.history_u, tick, buf.changes))
+    error -= s.W_fu.dot(moves.ravel())
     error -= s.offset
     out = buf.plan.disturbance
     np.multiply(s.innovation, INNOVATION_FILTER, out=out)

@@ -153,7 +153,6 @@ class FutureBuffers:
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.observation, self.weights = np.empty(m), np.empty((q, m))
         self.changes = np.empty((move_plan.move_rows(cfg.delay), cfg.n_u)) if moves else None
-        self.du = self.changes[:cfg.delay] if moves else None  # the changes alone, a view
         self.work = rls.RLSWorkspace(m)
         self.plan = move_plan.PlanBuffers(cfg) if moves else None  # module .move_plan
 
