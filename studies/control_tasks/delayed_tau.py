@@ -103,15 +103,13 @@ def choose(results: dict) -> float:
 def rows(results: dict) -> list[str]:
     """The tables: per task the median of each ``tau``, the checks, the heating tank and the
     verdicts."""
-    head = " | ".join(f"tau {t:g}" for t in TAUS)
-    return ([f"| plant | task | {head} |", "|---|---|" + "---|" * len(TAUS)]
+    return (sweep.header([f"tau {t:g}" for t in TAUS])
             + sweep.task_rows(results, TAUS, CASES) + sweep.check_rows(results, TAUS, CHECKS)
             + [sweep.tank_row(results, TAUS, "median index at 50 000 ticks (degC, seeds "
                                              f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
-               "| admissible (no failure, each task within "
-               f"{TASK_MARGIN} of tau 0.1's, the checks' shares kept) | | " + " | ".join(
-                   "yes" if t == TAUS[0] or admissible(results, t) else "no" for t in TAUS)
-               + " |"])
+               sweep.verdict_row(f"admissible (no failure, each task within {TASK_MARGIN} of "
+                                 "tau 0.1's, the checks' shares kept)", TAUS,
+                                 lambda t: admissible(results, t))])
 
 
 def report(args) -> str:

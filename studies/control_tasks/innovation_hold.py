@@ -90,15 +90,13 @@ def choose(results: dict) -> int:
 def rows(results: dict) -> list[str]:
     """The table: per task the median of each hold, the recovery, the heating tank and the
     verdicts."""
-    head = " | ".join(f"hold {h}" for h in HOLDS)
-    return ([f"| plant | task | {head} |", "|---|---|" + "---|" * len(HOLDS)]
+    return (sweep.header([f"hold {h}" for h in HOLDS])
             + sweep.task_rows(results, HOLDS, CASES) + [sweep.recovery_row(results, HOLDS)]
             + [sweep.tank_row(results, HOLDS, "median index at 50 000 ticks (degC, seeds "
                                               f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
-               "| admissible (no failure, each task and the recovery within "
-               f"{TASK_MARGIN} of hold 10's) | | " + " | ".join(
-                   "yes" if h == HOLDS[0] or admissible(results, h) else "no" for h in HOLDS)
-               + " |"])
+               sweep.verdict_row("admissible (no failure, each task and the recovery within "
+                                 f"{TASK_MARGIN} of hold 10's)", HOLDS,
+                                 lambda h: admissible(results, h))])
 
 
 def report(args) -> str:

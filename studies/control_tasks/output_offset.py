@@ -164,17 +164,15 @@ def choose(results: dict) -> float:
 def rows(results: dict) -> list[str]:
     """The tables: per task the median of each walk, the recovery, the verdicts, the checks and
     the heating tank."""
-    head = " | ".join(f"walk {w:g}" for w in WALKS)
     slowest = ("| non-minimum-phase | load, slowest recovery time to 0.05 (s) | " + " | ".join(
         f"{max(r for _, r in results['runs'][w, 'non-minimum-phase', 'load']):.3g}"
         for w in WALKS) + " |")
-    return ([f"| plant | task | {head} |", "|---|---|" + "---|" * len(WALKS)]
-            + sweep.task_rows(results, WALKS, CASES)
+    return (sweep.header([f"walk {w:g}" for w in WALKS]) + sweep.task_rows(results, WALKS, CASES)
             + [sweep.recovery_row(results, WALKS), slowest]
             + sweep.check_rows(results, WALKS, CHECKS)
-            + ["| admissible (no failure, each task within "
-               f"{TASK_MARGIN} of walk 0's, the checks' shares kept) | | " + " | ".join(
-                   "yes" if w == 0.0 or admissible(results, w) else "no" for w in WALKS) + " |",
+            + [sweep.verdict_row(f"admissible (no failure, each task within {TASK_MARGIN} of "
+                                 "walk 0's, the checks' shares kept)", WALKS,
+                                 lambda w: admissible(results, w)),
                sweep.tank_row(results, WALKS, "median index at 50 000 ticks (degC, seeds "
                                               "1000-1004; reported, not judged)")])
 

@@ -107,14 +107,14 @@ def choose(results: dict) -> bool:
 def rows(results: dict) -> list[str]:
     """The table: per task both forms' medians, the recovery, the checks, the heating tank and
     the verdict."""
-    return (["| plant | task | default | scaled moves |", "|---|---|---|---|"]
+    return (sweep.header(["default", "scaled moves"])
             + sweep.task_rows(results, FORMS, CASES) + [sweep.recovery_row(results, FORMS)]
             + sweep.check_rows(results, FORMS, CHECKS)
             + [sweep.tank_row(results, FORMS, "median index at 50 000 ticks (degC, seeds "
                                               f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
-               "| admissible (no failure, each task and the recovery within "
-               f"{TASK_MARGIN} of the default's, the checks' shares kept) | | yes | "
-               + ("yes" if admissible(results) else "no") + " |"])
+               sweep.verdict_row("admissible (no failure, each task and the recovery within "
+                                 f"{TASK_MARGIN} of the default's, the checks' shares kept)",
+                                 FORMS, lambda _: admissible(results))])
 
 
 def report(args) -> str:

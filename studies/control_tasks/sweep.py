@@ -99,6 +99,18 @@ def lowest_tank(results: dict, values: Sequence, admissible: Callable, gain: flo
     return best
 
 
+def header(labels: Sequence[str]) -> list[str]:
+    """The table's head: the columns plant and task, then one per label."""
+    return ["| plant | task | " + " | ".join(labels) + " |", "|---|---|" + "---|" * len(labels)]
+
+
+def verdict_row(text: str, values: Sequence, admissible: Callable) -> str:
+    """The row of the rule's conditions: ``yes`` for the baseline ``values[0]``, else whether
+    ``admissible(value)``."""
+    return (f"| {text} | | " + " | ".join(
+        "yes" if v == values[0] or admissible(v) else "no" for v in values) + " |")
+
+
 def task_rows(results: dict, values: Sequence, cases: Sequence) -> list[str]:
     """The rows of the tasks: per task each value's median."""
     return [f"| {p} | {k} | " + " | ".join(f"{median(results, v, p, k):.3g}" for v in values)
@@ -124,5 +136,6 @@ def tank_row(results: dict, values: Sequence, label: str) -> str:
             + " | ".join(f"{tank_index(results, v):.3g}" for v in values) + " |")
 
 
-__all__ = ["check_rows", "errors", "finite", "lowest_tank", "measure", "median", "recovery",
-           "recovery_row", "share", "tank_index", "tank_row", "task_rows"]
+__all__ = ["check_rows", "errors", "finite", "header", "lowest_tank", "measure", "median",
+           "recovery", "recovery_row", "share", "tank_index", "tank_row", "task_rows",
+           "verdict_row"]

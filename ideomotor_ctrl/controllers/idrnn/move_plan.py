@@ -278,9 +278,9 @@ def add_planned_effect(ctrl: IDRNN, tick: int, prediction: np.ndarray) -> np.nda
     if not SCALED_MOVES:
         prediction += s.W_fu.dot(s.W_ug.dot(g, buf.moves))
         return prediction
-    moves = buf.moves.reshape(-1, ctrl.n_u)
-    s.W_ug.dot(g, moves[:ctrl.delay].reshape(-1))
-    scale_moves(ctrl, moves, s.history_u[(tick - 1) % s.history_u.shape[0]])
+    s.W_ug.dot(g, buf.moves[:ctrl.delay * ctrl.n_u])
+    scale_moves(ctrl, buf.moves.reshape(-1, ctrl.n_u),
+                s.history_u[(tick - 1) % s.history_u.shape[0]])
     prediction += s.W_fu.dot(buf.moves)
     return prediction
 
