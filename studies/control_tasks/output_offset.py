@@ -92,15 +92,16 @@ CHECKS = (("linear oscillator, delay 20", "linear-oscillator", {"delay": 20, "la
 LOAD_TICK = 2500
 
 
-def task_run(plant_name: str, kind: str, seed: int) -> tuple[float, float]:
-    """``(error, recovery time)`` of the registry's ``idrnn`` on a task kind for ``seed``: the
-    mean absolute error of :func:`reference_trajectory.task
+def task_run(plant_name: str, kind: str, seed: int,
+             params: dict | None = None) -> tuple[float, float]:
+    """``(error, recovery time)`` of the registry's ``idrnn`` (given ``params``) on a task kind
+    for ``seed``: the mean absolute error of :func:`reference_trajectory.task
     <studies.control_tasks.reference_trajectory.task>` (``inf`` if the run did not finish) and,
     for a load, the recovery time (s) to 0.05 after it (``nan`` otherwise)."""
     ref, ticks, last, plant_params = task(plant_name, kind)
     ss = seed_streams(seed)
     plant = ic.plants.make(plant_name, seed=ss[0], **plant_params)
-    ctrl = ic.controllers.make("idrnn", seed=ss[1], plant=plant)
+    ctrl = ic.controllers.make("idrnn", seed=ss[1], plant=plant, **(params or {}))
     out = ic.simulate(plant, ctrl, ref, ticks)
     if not out.finished:
         return float("inf"), float("inf")
