@@ -20,7 +20,10 @@ left unscaled: the sines 0.00585 and 0.0106 (from 0.0101); one scaled mean move 
 ``delta`` scaled moves: 0.00601 and 0.0109; the plan of the reference's moves scaled instead
 (``W_ug`` on ``g`` and ``g c``): the heating tank 0.513, the non-minimum-phase sine 0.0135.
 Centred on the running mean (this form): the heating tank 0.486, the fopdt's sine 0.00585, the
-non-minimum-phase's 0.0103, every other task within 1.3 % of the default's or better.
+non-minimum-phase's 0.0103, every other task within 1.3 % of the default's or better.  After
+this study, in scratch under its rule: one scaled mean move centred on the running mean (one
+more row of [15] in place of ``delta``) kept ``rnn-delayed``'s draws (0.55 below 0.05) but took
+the sines to 0.00601 and 0.0108 and the heating tank only to 0.506: not admissible.
 
 The variable: ``SCALED_MOVES`` off (the default) or on.  The tasks are those of the two
 textbook plants where ``for_plant`` gives ``future_moves``, the fopdt and the non-minimum-phase
