@@ -8,11 +8,13 @@ about 11 degC.  This study splits the index at 50 000 ticks into three parts:
 
 - the **rise**: from 25 ticks before the up step is due to 100 ticks after it;
 - the **fall**: the same window around the down step;
-- the **rest**: the ramps and holds.
+- the **rest**: the ramps and holds, also read apart: the **holds** (the ticks of the rest
+  whose goal holds still) and the **ramps** (those whose goal moves).
 
-Each part is its sum of ``|z[k] - y[k + 20]|`` over the window, divided by 900, so the three
-add up to the index.  The study also reads how each controller drives the fall, on the last
-down step that ends inside the run:
+Each part is its sum of ``|z[k] - y[k + 20]|`` over the window, divided by 900, so the rise,
+the fall and the rest add up to the index, and the holds and the ramps to the rest.  The
+study also reads how each controller drives the fall, on the last down step that ends inside
+the run:
 
 - the ticks the flow spends at its upper limit in the fall's window;
 - how far the output still had to fall (degC, to the new level) when the flow left that limit
@@ -31,6 +33,21 @@ the plant's equations with the run's actions; ``yhat - y_held`` is the model's e
 In its last fall, it also reads whether the full flow is let go by line 8 or by the action
 read out of the reservoir: the ticks its motor target sits at the upper limit, and those of
 them in which the action stays more than :data:`LET_GO` below it.
+
+Last, it sets the gain line 8 inverts beside the plant's.  Line 8 of Algorithm 3 aims the
+action at ``(r - free) / (tau M)``, ``M = W_fr W_ra`` (the ``motor_gain`` signal): ``tau M``
+is the network's gain from the action it holds to its prediction at the horizon, linear in
+the action, so one number whatever the flow.  The plant's own gain at the horizon,
+:func:`horizon_gain`, is the change of ``y[k + delay]`` from its state at ``k`` when ``u[k -
+1] + nudge`` is held in place of ``u[k - 1]`` (:data:`NUDGE` L/min toward the middle of the
+flow's range), divided by the nudge; both in degC per L/min, by the held flow ``u[k - 1]``,
+every :data:`GAIN_EVERY` ticks from :data:`LEARNED` on.
+
+A prototype in scratch after the gain table was first read (not kept): [15] also read a term
+quadratic in the held action, ``h c^2 / 2`` with ``c`` of ``move_plan.action_scale``, and
+line 8 inverted ``tau M + w c`` at the last action.  Its learned gain rose with the flow, as
+the plant's does, but on tuning seeds 1000 and 1001 the index went from 0.538 and 0.488 to
+0.698 and 0.767: near the lowest flows line 8 inverted the tiny gain there.
 
 It runs three rows of that comparison: the registry's IDRNN given no parameter
 (``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
@@ -87,6 +104,10 @@ LET_GO = 0.5
 LEARNED = 20_000
 #: The edges of the flow's bins (L/min), the plant's limits at the ends.
 FLOW_BINS = (2.0, 2.5, 3.5, 5.0, 7.0, 9.5, 10.0)
+#: The change of the held flow that measures the plant's gain at the horizon (L/min).
+NUDGE = 0.1
+#: The plant's gain is measured every this many ticks.
+GAIN_EVERY = 10
 
 
 def steps_due(goal: np.ndarray, delay: int) -> np.ndarray:
@@ -104,17 +125,21 @@ def steps_due(goal: np.ndarray, delay: int) -> np.ndarray:
 
 def index_parts(goal: np.ndarray, y: np.ndarray, *, delay: int, window: int) -> dict:
     """The index over the last ``window`` ticks of ``y`` (mean ``|goal[j - delay] - y[j]|``)
-    split into the rise, the fall and the rest (module docstring): a dict of the three parts,
-    which add up to the index."""
+    split into the rise, the fall and the rest, and the rest into its holds and ramps (module
+    docstring): a dict of the five parts."""
     n = len(y)
     j = np.arange(n - window, n)
     error = np.abs(goal[j - delay] - y[j])
     label = np.zeros(window, int)  # 0 rest, 1 rise, -1 fall
     for due, sign in steps_due(goal, delay):
         label[(j >= due - BEFORE) & (j < due + AFTER)] = sign
+    still = goal[j - delay] == goal[j - delay - 1]
+    rest = label == 0
     return {"rise": float(error[label == 1].sum() / window),
             "fall": float(error[label == -1].sum() / window),
-            "rest": float(error[label == 0].sum() / window)}
+            "rest": float(error[rest].sum() / window),
+            "hold": float(error[rest & still].sum() / window),
+            "ramp": float(error[rest & ~still].sum() / window)}
 
 
 def fall_drive(goal: np.ndarray, y: np.ndarray, u: np.ndarray, *, delay: int,
@@ -162,12 +187,13 @@ def fall_target(goal: np.ndarray, u: np.ndarray, target: np.ndarray, *, delay: i
     return {"target_at_limit": int(k.size), "let_go": int(np.sum(u[k] < target[k] - LET_GO))}
 
 
-def held_outputs(plant, u: np.ndarray, y: np.ndarray, *, horizon: int, start: int) -> np.ndarray:
-    """``held[k]``, for ``max(start, 1) <= k < len(u) - horizon``: the output ``plant`` gives at
-    ``k + horizon`` from its state at ``k`` with the action ``u[k - 1]`` held over ticks ``k ..
-    k + horizon - 1`` (NaN elsewhere), the states replayed from ``plant.x0`` with the run's
-    actions ``u`` (``(n, n_u)``), which must give back its outputs ``y`` (``(n, n_y)``; a
-    ``RuntimeError`` if not).
+def held_outputs(plant, u: np.ndarray, y: np.ndarray, *, horizon: int, start: int,
+                 shift: np.ndarray | None = None, every: int = 1) -> np.ndarray:
+    """``held[k]``, for ``max(start, 1) <= k < len(u) - horizon`` (and ``k`` a multiple of
+    ``every``): the output ``plant`` gives at ``k + horizon`` from its state at ``k`` with the
+    action ``u[k - 1]`` (plus ``shift[k]`` where given) held over ticks ``k .. k + horizon - 1``
+    (NaN elsewhere), the states replayed from ``plant.x0`` with the run's actions ``u`` (``(n,
+    n_u)``), which must give back its outputs ``y`` (``(n, n_y)``; a ``RuntimeError`` if not).
 
     Examples
     --------
@@ -187,13 +213,63 @@ def held_outputs(plant, u: np.ndarray, y: np.ndarray, *, horizon: int, start: in
     for k in range(n):
         if not np.allclose(plant.output(x, t=k * plant.dt), y[k], rtol=0.0, atol=1e-9):
             raise RuntimeError(f"held_outputs: the replay leaves the run's output at tick {k}")
-        if max(start, 1) <= k < n - horizon:
-            z = x
+        if max(start, 1) <= k < n - horizon and k % every == 0:
+            z, hold = x, (u[k - 1] if shift is None else u[k - 1] + shift[k])
             for j in range(horizon):
-                z = plant.update(z, u[k - 1], t=(k + j) * plant.dt)
+                z = plant.update(z, hold, t=(k + j) * plant.dt)
             held[k] = plant.output(z, t=(k + horizon) * plant.dt)[0]
         x = plant.update(x, u[k], t=k * plant.dt)
     return held
+
+
+def horizon_gain(plant, u: np.ndarray, y: np.ndarray, *, horizon: int, start: int,
+                 every: int = GAIN_EVERY, nudge: float = NUDGE) -> np.ndarray:
+    """The plant's gain at the horizon, per tick ``k`` of :func:`held_outputs` (NaN elsewhere):
+    the change of its output at ``k + horizon`` when ``u[k - 1] + d`` is held in place of ``u[k
+    - 1]``, divided by ``d``, ``d = nudge`` toward the middle of the plant's action range.
+
+    Examples
+    --------
+    >>> from ideomotor_ctrl.plants.textbook import FirstOrderLag
+    >>> plant = FirstOrderLag()
+    >>> u = np.ones((40, 1))
+    >>> x, ys = plant.x0, []
+    >>> for k in range(40):
+    ...     ys.append(plant.output(x)); x = plant.update(x, u[k])
+    >>> gain = horizon_gain(plant, u, np.array(ys), horizon=5, start=10, every=10)
+    >>> bool(np.isnan(gain[15])), bool(0.0 < gain[10] < 1.0)  # a part of the static gain 1
+    (True, True)
+    """
+    middle = 0.5 * (np.asarray(plant.u_min, float) + np.asarray(plant.u_max, float))
+    previous = np.vstack([u[:1], u[:-1]])
+    shift = np.where(previous < middle, nudge, -nudge)
+    base = held_outputs(plant, u, y, horizon=horizon, start=start, every=every)
+    moved = held_outputs(plant, u, y, horizon=horizon, start=start, every=every, shift=shift)
+    return (moved - base) / shift[:, 0]
+
+
+def gain_by_flow(plant_gain: np.ndarray, model_gain: np.ndarray, u: np.ndarray) -> list[dict]:
+    """Per bin of :data:`FLOW_BINS` of the held flow ``u[k - 1]``, over the ticks where
+    ``plant_gain`` is measured: the medians of the plant's and of the model's gain (NaN for an
+    empty bin).
+
+    Examples
+    --------
+    >>> u = np.r_[np.full(5, 2.0), np.full(5, 8.0)]
+    >>> plant_gain = np.r_[np.nan, np.ones(4), np.full(5, 3.0)]
+    >>> bins = gain_by_flow(plant_gain, np.zeros(10), u)  # flow 2-2.5 and 7-9.5 L/min
+    >>> bins[0]["plant"], bins[4]["plant"]
+    (1.0, 3.0)
+    """
+    k = np.flatnonzero(np.isfinite(plant_gain))
+    flow = u[k - 1]
+    out = []
+    for i, (lo, hi) in enumerate(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True)):
+        last = i == len(FLOW_BINS) - 2
+        inside = k[(flow >= lo) & ((flow <= hi) if last else (flow < hi))]
+        out.append({"plant": float(np.median(plant_gain[inside])) if inside.size else np.nan,
+                    "model": float(np.median(model_gain[inside])) if inside.size else np.nan})
+    return out
 
 
 def error_by_flow(future: np.ndarray, y: np.ndarray, u: np.ndarray, *, horizon: int,
@@ -242,7 +318,11 @@ def measure(job: tuple[str, int]) -> dict:
     label, seed = job
     task = comparison_task(label, seed)
     learns = task["controller"]["name"] == "idrnn"
-    out = run_task(task | ({"record": ["future", "motor_target"]} if learns else {}))
+    if learns:  # line 8's signals, and the motor gain it inverts (diagnostics)
+        task |= {"record": ["future", "motor_target", "motor_gain"],
+                 "controller": task["controller"] | {"params": task["controller"]["params"]
+                                                     | {"diagnostics": TICKS}}}
+    out = run_task(task)
     row = {"label": label, "seed": seed, "status": out["meta"]["status"]}
     if row["status"] != "finished":
         return row
@@ -255,6 +335,11 @@ def measure(job: tuple[str, int]) -> dict:
         held = held_outputs(plant, a["u"], a["y"], horizon=horizon, start=LEARNED)
         row["by_flow"] = error_by_flow(a["signal.future"][:, 0], y, u, start=LEARNED,
                                        horizon=horizon, held=held)
+        scale = plant.scaling.y_scale[0] / plant.scaling.u_scale[0]  # to degC per L/min
+        tau = float(task["controller"]["resolved"]["tau"])
+        row["gain"] = gain_by_flow(
+            horizon_gain(plant, a["u"], a["y"], horizon=horizon, start=LEARNED),
+            tau * scale * a["signal.motor_gain"][:, 0], u)
         row["fall_target"] = fall_target(goal, u, a["signal.motor_target"][:, 0], delay=delay,
                                          u_max=u_max)
     return (row | {"index": out["meta"]["metrics"]["index_final"]}
@@ -262,14 +347,14 @@ def measure(job: tuple[str, int]) -> dict:
             | fall_drive(goal, y, u, delay=delay, u_max=u_max))
 
 
-COLUMNS = ("index", "rise", "fall", "rest", "ticks_at_limit", "left_to_fall")
+COLUMNS = ("index", "rise", "fall", "rest", "hold", "ramp", "ticks_at_limit", "left_to_fall")
 
 
 def table(rows: list[dict]) -> str:
     """The Markdown table: per row, the medians over its seeds that finished."""
-    lines = ["| row | runs finished | index | rise | fall | rest | fall: ticks at the upper flow "
-             "limit | fall: still to fall when the flow last leaves it (degC) |",
-             "|---|---|" + "---|" * 6]
+    lines = ["| row | runs finished | index | rise | fall | rest | rest: holds | rest: ramps "
+             "| fall: ticks at the upper flow limit | fall: still to fall when the flow last "
+             "leaves it (degC) |", "|---|---|" + "---|" * len(COLUMNS)]
     for label in ROWS:
         group = [row for row in rows if row["label"] == label]
         done = [row for row in group if row["status"] == "finished"]
@@ -290,6 +375,20 @@ def flow_table(rows: list[dict]) -> str:
                for c in ("share", "mean", "abs", "held_mean", "held_abs")}
         lines.append(f"| {lo:g}-{hi:g} | {med['share']:.3f} | {med['mean']:+.3g} | "
                      f"{med['abs']:.3g} | {med['held_mean']:+.3g} | {med['held_abs']:.3g} |")
+    return "\n".join(lines) + "\n"
+
+
+def gain_table(rows: list[dict]) -> str:
+    """The Markdown table of the gains at the horizon by held flow: medians over the IDRNN's
+    seeds that finished."""
+    done = [row for row in rows if row["status"] == "finished" and "gain" in row]
+    lines = ["| held flow u[k - 1] (L/min) | the plant's gain at the horizon (degC per L/min) "
+             "| line 8's gain tau M (degC per L/min) | the plant's over line 8's |",
+             "|---|---|---|---|"]
+    for i, (lo, hi) in enumerate(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True)):
+        plant, model = (float(np.nanmedian([row["gain"][i][c] for row in done]))
+                        for c in ("plant", "model"))
+        lines.append(f"| {lo:g}-{hi:g} | {plant:+.3g} | {model:+.3g} | {plant / model:.2g} |")
     return "\n".join(lines) + "\n"
 
 
@@ -329,7 +428,11 @@ def make_text(args) -> str:
             + "\nThe IDRNN's last fall: the ticks of its window in which line 8's motor target "
             "is at the upper flow limit, those in which the action, read out of the reservoir "
             "by line 16, stays more than "
-            f"{LET_GO:g} L/min below that target.\n\n" + target_table(rows))
+            f"{LET_GO:g} L/min below that target.\n\n" + target_table(rows)
+            + "\nThe gain line 8 inverts, `tau M`, against the plant's own gain at the "
+            "IDRNN's horizon (the module docstring), by the flow held, from tick "
+            f"{LEARNED} on, every {GAIN_EVERY} ticks (medians over its seeds).\n\n"
+            + gain_table(rows))
 
 
 def main(argv=None) -> str:
