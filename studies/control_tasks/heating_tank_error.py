@@ -47,7 +47,11 @@ A prototype in scratch after the gain table was first read (not kept): [15] also
 quadratic in the held action, ``h c^2 / 2`` with ``c`` of ``move_plan.action_scale``, and
 line 8 inverted ``tau M + w c`` at the last action.  Its learned gain rose with the flow, as
 the plant's does, but on tuning seeds 1000 and 1001 the index went from 0.538 and 0.488 to
-0.698 and 0.767: near the lowest flows line 8 inverted the tiny gain there.
+0.698 and 0.767: near the lowest flows line 8 inverted the tiny gain there.  Two more probes
+in scratch: a longer horizon (``delay`` 20 and 23 in place of 17; the index reads the output
+20 ticks after the goal) read 0.522 and 0.536 against 0.516 (tuning seeds 1000-1009); and the
+move model's own gain for a held move, the sum of ``W_fu``, is no better a guide than ``tau
+M`` (seed 1000: -0.65 degC per L/min at 2-2.5 L/min, -0.92 at 3.5-5).
 
 It runs three rows of that comparison: the registry's IDRNN given no parameter
 (``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
