@@ -230,7 +230,8 @@ def horizon_gain(plant, u: np.ndarray, y: np.ndarray, *, horizon: int, start: in
                  every: int = GAIN_EVERY, nudge: float = NUDGE) -> np.ndarray:
     """The plant's gain at the horizon, per tick ``k`` of :func:`held_outputs` (NaN elsewhere):
     the change of its output at ``k + horizon`` when ``u[k - 1] + d`` is held in place of ``u[k
-    - 1]``, divided by ``d``, ``d = nudge`` toward the middle of the plant's action range.
+    - 1]``, divided by ``d``, ``d = nudge`` toward the middle of the plant's action range
+    (down where the range is unbounded).
 
     Examples
     --------
