@@ -51,7 +51,10 @@ the plant's does, but on tuning seeds 1000 and 1001 the index went from 0.538 an
 in scratch: a longer horizon (``delay`` 20 and 23 in place of 17; the index reads the output
 20 ticks after the goal) read 0.522 and 0.536 against 0.516 (tuning seeds 1000-1009); and the
 move model's own gain for a held move, the sum of ``W_fu``, is no better a guide than ``tau
-M`` (seed 1000: -0.65 degC per L/min at 2-2.5 L/min, -0.92 at 3.5-5).
+M`` (seed 1000: -0.65 degC per L/min at 2-2.5 L/min, -0.92 at 3.5-5).  Nor does detuning line
+8 in the holds: its target moved only half way from the last action once the reference had
+held 2 or 4 horizons read 0.526 and 0.523 (seeds 1000-1009); why was not looked into (line 9
+then fits the action read-out to the halved moves).
 
 It runs three rows of that comparison: the registry's IDRNN given no parameter
 (``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
