@@ -54,7 +54,11 @@ move model's own gain for a held move, the sum of ``W_fu``, is no better a guide
 M`` (seed 1000: -0.65 degC per L/min at 2-2.5 L/min, -0.92 at 3.5-5).  Nor does detuning line
 8 in the holds: its target moved only half way from the last action once the reference had
 held 2 or 4 horizons read 0.526 and 0.523 (seeds 1000-1009); why was not looked into (line 9
-then fits the action read-out to the halved moves).
+then fits the action read-out to the halved moves).  Nor a second point of the plan in the
+holds: line 8 also aimed the output ``delay`` ticks beyond the horizon, predicted by rolling
+the reservoir forward with the action held and its perception's own predictions, and took
+the least-squares action of the two points (the second weighted 0.05 or 0.1; at 1 it ruled
+alone, its gain four times the first's): 0.517 and 0.522 (seeds 1000-1009).
 
 It runs three rows of that comparison: the registry's IDRNN given no parameter
 (``idrnn-default``) on tuning seeds 1000-1004, and, once each (both are deterministic), NEPSAC
