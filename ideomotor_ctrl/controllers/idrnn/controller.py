@@ -424,11 +424,8 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                 past = steps.oldest_slot(tick, d)
                 x = y if self._controls_all else y[self.controlled]
                 if self._future is not None:
-                    changes = None
-                    if self.future_moves:  # [15]'s moves (module .move_plan)
-                        changes = (move_plan.scaled_after(self, tick) if move_plan.SCALED_MOVES
-                                   else steps.action_changes(s.history_u, tick,
-                                                             self._future.changes))
+                    changes = (move_plan.moves_after(self, tick) if self.future_moves
+                               else None)  # [15]'s moves (module .move_plan)
                     self.p_resets += variants.learn_future(
                         self, x, s.history[past],
                         s.history_p[past] if self.future_from_perception else None, mus[2],

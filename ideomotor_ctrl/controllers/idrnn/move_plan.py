@@ -174,6 +174,15 @@ def scaled_after(ctrl: IDRNN, tick: int) -> np.ndarray:
     return scale_moves(ctrl, moves, s.history_u[tick % s.history_u.shape[0]])
 
 
+def moves_after(ctrl: IDRNN, tick: int) -> np.ndarray:
+    """[15]'s moves at ``tick``, into the controller's buffer: the changes of the actions after
+    the activity of ``tick - delay`` (:func:`~.steps.action_changes`), and with
+    :data:`SCALED_MOVES` also the scaled ones (:func:`scaled_after`)."""
+    if SCALED_MOVES:
+        return scaled_after(ctrl, tick)
+    return steps.action_changes(ctrl.state.history_u, tick, ctrl._future.changes)
+
+
 def commit_action_mean(ctrl: IDRNN, u: np.ndarray, tick: int) -> None:
     """The action's running mean with ``u[tick]`` (:data:`SCALED_MOVES`): the mean of the
     actions so far while ``1 - 1 / (tick + 1)`` is below :data:`ACTION_MEAN_POLE`, then
@@ -307,9 +316,7 @@ def disturbance(ctrl: IDRNN, y_controlled: np.ndarray, tick: int,
     past = steps.oldest_slot(tick, d)
     error = steps.horizon_error(y_controlled, s.W_fr, s.history[past], W_fp,
                                 None if W_fp is None else s.history_p[past])
-    moves = (scaled_after(ctrl, tick) if SCALED_MOVES
-             else steps.action_changes(s.history_u, tick, buf.changes))
-    error -= s.W_fu.dot(moves.ravel())
+    error -= s.W_fu.dot(moves_after(ctrl, tick).ravel())
     error -= s.offset
     out = buf.plan.disturbance
     np.multiply(s.innovation, INNOVATION_FILTER, out=out)
@@ -341,5 +348,5 @@ __all__ = ["ACTION_MEAN_POLE", "CHANGES", "FORGETTING", "INNOVATION_FILTER", "IN
            "OFFSET_PRIOR", "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR",
            "SCALED_MOVES", "SHORT_MEMORY_TICKS", "action_scale", "add_planned_effect",
            "commit_action_mean", "commit_disturbance", "disturbance", "fed_back", "forgetting",
-           "goal_changes", "learn_plan", "move_rows", "rows", "scale_moves", "scaled_after",
-           "walk_offset"]
+           "goal_changes", "learn_plan", "move_rows", "moves_after", "rows", "scale_moves",
+           "scaled_after", "walk_offset"]
