@@ -99,12 +99,8 @@ def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
     results = sweep.measure(LAMBDAS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
                             checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
-    return ("Algorithm 3's lambda_a beyond the short horizon, TUNING seeds, tasks and draws "
-            "only.\nMade by `python -m studies.control_tasks.delayed_lambda_a`.  Medians over "
-            "seeds 1000-1009 of the mean absolute error (set points and sine: the last 1000 of "
-            "2000 ticks; the load: the last 500 of 3000, the load at tick 2500).  The rule: "
-            "the module docstring.\n\n" + "\n".join(rows(results))
-            + f"\n\nBy the rule: lambda_a {choose(results):g}.\n")
+    return sweep.page("Algorithm 3's lambda_a beyond the short horizon", "delayed_lambda_a",
+                      rows(results), f"lambda_a {choose(results):g}", SEEDS)
 
 
 def main(argv=None) -> None:

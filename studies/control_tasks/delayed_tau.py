@@ -50,15 +50,11 @@ from studies.control_tasks import sweep
 from studies.control_tasks.future_moves import heating_tank
 from studies.control_tasks.integral_action import TASK_MARGIN
 from studies.control_tasks.mu_perception import arguments
-from studies.control_tasks.output_offset import CHECKS, check_error
-from studies.control_tasks.reference_trajectory import kinds, run_error
+from studies.control_tasks.output_offset import CASES, CHECKS, SEEDS, check_error
+from studies.control_tasks.reference_trajectory import run_error
 
 #: The values of ``tau`` beyond the short horizon, the default first (the baseline).
 TAUS = (0.1, 0.125, 0.15, 0.175)
-#: The (plant, task kind) pairs judged: where ``for_plant`` runs Algorithm 3 beyond the short
-#: horizon.
-CASES = tuple((p, k) for p in ("fopdt", "non-minimum-phase") for k in kinds(p))
-SEEDS = tuple(range(1000, 1010))
 #: The heating tank's seeds.
 TANK_SEEDS = tuple(range(1000, 1010))
 #: A ``tau`` is chosen only if its median heating-tank index is at most this share of 0.1's.
@@ -116,12 +112,8 @@ def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
     results = sweep.measure(TAUS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
                             checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
-    return ("Algorithm 3's tau beyond the short horizon, TUNING seeds, tasks and draws only.\n"
-            "Made by `python -m studies.control_tasks.delayed_tau`.  Medians over seeds "
-            "1000-1009 of the mean absolute error (set points and sine: the last 1000 of 2000 "
-            "ticks; the load: the last 500 of 3000, the load at tick 2500).  The rule: the "
-            "module docstring.\n\n" + "\n".join(rows(results))
-            + f"\n\nBy the rule: tau {choose(results):g}.\n")
+    return sweep.page("Algorithm 3's tau beyond the short horizon", "delayed_tau",
+                      rows(results), f"tau {choose(results):g}", SEEDS)
 
 
 def main(argv=None) -> None:

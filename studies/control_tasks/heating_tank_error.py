@@ -260,6 +260,19 @@ def horizon_gain(plant, u: np.ndarray, y: np.ndarray, *, horizon: int, start: in
     return (moved - base) / shift[:, 0]
 
 
+def in_bins(flow: np.ndarray) -> list[np.ndarray]:
+    """Per bin of :data:`FLOW_BINS`, which entries of ``flow`` lie in it (the last bin closed).
+
+    Examples
+    --------
+    >>> [m.tolist() for m in in_bins(np.array([2.0, 9.6, 10.0]))][::5]
+    [[True, False, False], [False, True, True]]
+    """
+    edges = list(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True))
+    return [(flow >= lo) & ((flow <= hi) if i == len(edges) - 1 else (flow < hi))
+            for i, (lo, hi) in enumerate(edges)]
+
+
 def gain_by_flow(plant_gain: np.ndarray, model_gain: np.ndarray, u: np.ndarray) -> list[dict]:
     """Per bin of :data:`FLOW_BINS` of the held flow ``u[k - 1]``, over the ticks where
     ``plant_gain`` is measured: the medians of the plant's and of the model's gain (NaN for an
@@ -276,9 +289,8 @@ def gain_by_flow(plant_gain: np.ndarray, model_gain: np.ndarray, u: np.ndarray) 
     k = np.flatnonzero(np.isfinite(plant_gain))
     flow = u[k - 1]
     out = []
-    for i, (lo, hi) in enumerate(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True)):
-        last = i == len(FLOW_BINS) - 2
-        inside = k[(flow >= lo) & ((flow <= hi) if last else (flow < hi))]
+    for mask in in_bins(flow):
+        inside = k[mask]
         out.append({"plant": float(np.median(plant_gain[inside])) if inside.size else np.nan,
                     "model": float(np.median(model_gain[inside])) if inside.size else np.nan})
     return out
@@ -302,9 +314,7 @@ def error_by_flow(future: np.ndarray, y: np.ndarray, u: np.ndarray, *, horizon: 
     k = np.arange(start, len(y) - horizon)
     error, flow = future[k] - y[k + horizon], u[k]
     out = []
-    for i, (lo, hi) in enumerate(zip(FLOW_BINS[:-1], FLOW_BINS[1:], strict=True)):
-        last = i == len(FLOW_BINS) - 2
-        inside = (flow >= lo) & ((flow <= hi) if last else (flow < hi))
+    for inside in in_bins(flow):
         e = error[inside]
         out.append({"share": float(inside.sum() / k.size),
                     "mean": float(e.mean()) if e.size else float("nan"),

@@ -103,12 +103,9 @@ def report(args) -> str:
     """The study's Markdown: the medians, the verdict."""
     results = sweep.measure(HOLDS, args.jobs, run=run, cases=CASES, seeds=SEEDS, tank=tank,
                             tank_seeds=TANK_SEEDS)
-    return ("The hold before line 8 feeds the output disturbance back, TUNING seeds, tasks and "
-            "draws only.\nMade by `python -m studies.control_tasks.innovation_hold`.  Medians "
-            "over seeds 1000-1009 of the mean absolute error (set points and sine: the last "
-            "1000 of 2000 ticks; the load: the last 500 of 3000, the load at tick 2500).  "
-            "The rule: the module docstring.\n\n" + "\n".join(rows(results))
-            + f"\n\nBy the rule: hold {choose(results)} horizons.\n")
+    return sweep.page("The hold before line 8 feeds the output disturbance back",
+                      "innovation_hold", rows(results), f"hold {choose(results)} horizons",
+                      SEEDS)
 
 
 def main(argv=None) -> None:

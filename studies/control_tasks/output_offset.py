@@ -182,12 +182,8 @@ def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
     results = sweep.measure(WALKS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
                             checks=CHECKS, tank=tank, tank_seeds=HEATING_TANK_SEEDS)
-    return ("The walk of the output's offset in [15], TUNING seeds, tasks and draws only.\n"
-            "Made by `python -m studies.control_tasks.output_offset`.  Medians over seeds "
-            "1000-1009 of the mean absolute error (set points and sine: the last 1000 of 2000 "
-            "ticks; the load: the last 500 of 3000, the load at tick 2500).  The rule: the "
-            "module docstring.\n\n" + "\n".join(rows(results))
-            + f"\n\nBy the rule: walk {choose(results):g}.\n")
+    return sweep.page("The walk of the output's offset in [15]", "output_offset",
+                      rows(results), f"walk {choose(results):g}", SEEDS)
 
 
 def main(argv=None) -> None:

@@ -124,13 +124,9 @@ def report(args) -> str:
     """The study's Markdown: the medians, the verdict."""
     results = sweep.measure(FORMS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
                             checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
-    verdict = "on" if choose(results) else "off"
-    return ("[15] reading the moves scaled by where the action stood, TUNING seeds, tasks and "
-            "draws only.\nMade by `python -m studies.control_tasks.scaled_moves`.  Medians over "
-            "seeds 1000-1009 of the mean absolute error (set points and sine: the last 1000 of "
-            "2000 ticks; the load: the last 500 of 3000, the load at tick 2500).  The rule: "
-            "the module docstring.\n\n" + "\n".join(rows(results))
-            + f"\n\nBy the rule: the scaled moves {verdict}.\n")
+    return sweep.page("[15] reading the moves scaled by where the action stood",
+                      "scaled_moves", rows(results),
+                      f"the scaled moves {'on' if choose(results) else 'off'}", SEEDS)
 
 
 def main(argv=None) -> None:

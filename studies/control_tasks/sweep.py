@@ -136,6 +136,24 @@ def tank_row(results: dict, values: Sequence, label: str) -> str:
             + " | ".join(f"{tank_index(results, v):.3g}" for v in values) + " |")
 
 
+def page(subject: str, module: str, rows: Sequence[str], verdict: str,
+         seeds: Sequence[int]) -> str:
+    """A sweep study's Markdown: what it varies (``subject``), the command of ``module``, its
+    table ``rows`` and the rule's ``verdict``, the medians taken over ``seeds``.
+
+    Examples
+    --------
+    >>> text = page("A gain", "gain", ["| a |"], "gain 1", range(1000, 1010))
+    >>> text.splitlines()[0], text.splitlines()[-1]
+    ('A gain, TUNING seeds, tasks and draws only.', 'By the rule: gain 1.')
+    """
+    return (f"{subject}, TUNING seeds, tasks and draws only.\nMade by `python -m "
+            f"studies.control_tasks.{module}`.  Medians over seeds {seeds[0]}-{seeds[-1]} of the "
+            "mean absolute error (set points and sine: the last 1000 of 2000 ticks; the load: "
+            "the last 500 of 3000, the load at tick 2500).  The rule: the module docstring.\n\n"
+            + "\n".join(rows) + f"\n\nBy the rule: {verdict}.\n")
+
+
 __all__ = ["check_rows", "errors", "finite", "header", "lowest_tank", "measure", "median",
-           "recovery", "recovery_row", "share", "tank_index", "tank_row", "task_rows",
+           "page", "recovery", "recovery_row", "share", "tank_index", "tank_row", "task_rows",
            "verdict_row"]
