@@ -81,6 +81,7 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
                             "power_pole": move_plan.POWER_POLE}
         if move_plan.SCALED_MOVES:
             out["move_plan"]["action_mean_pole"] = move_plan.ACTION_MEAN_POLE
+            out["move_plan"]["scaled_weight"] = move_plan.SCALED_WEIGHT
     return out
 
 

@@ -110,6 +110,11 @@ SHORT_MEMORY_TICKS = 500
 SCALED_MOVES = False
 #: The pole per tick of the action's running mean the scaled moves are centred on.
 ACTION_MEAN_POLE = 0.999
+#: ``s``, the scaled moves' weight in [15]'s observation (:func:`action_scale`): a regressor
+#: scaled by ``s`` has ``s^2`` times the prior variance and ``1 / s^2`` times the
+#: regularisation of its weight, so a smaller ``s`` lets the fit use the scaled moves only
+#: where the data ask for them (studies/control_tasks/scaled_weight.md).
+SCALED_WEIGHT = 1.0
 
 
 def forgetting(ctrl: IDRNN, tick: int) -> float:
@@ -142,16 +147,18 @@ def move_rows(delay: int) -> int:
 
 def action_scale(u: np.ndarray, mean: np.ndarray,
                  bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
-    """``c = (u - ubar) / h``: where the action ``u`` stands from its running ``mean``, in half
-    ranges ``h`` of the action's ``bounds`` (:data:`SCALED_MOVES`).
+    """``c = s (u - ubar) / h``: where the action ``u`` stands from its running ``mean``, in half
+    ranges ``h`` of the action's ``bounds``, weighted by ``s`` = :data:`SCALED_WEIGHT`
+    (:data:`SCALED_MOVES`).
 
     Examples
     --------
-    >>> action_scale(np.array([1.0]), np.zeros(1), (np.array([-2.0]), np.array([2.0]))).tolist()
-    [0.5]
+    >>> c = action_scale(np.array([1.0]), np.zeros(1), (np.array([-2.0]), np.array([2.0])))
+    >>> c.tolist() == [0.5 * SCALED_WEIGHT]
+    True
     """
     lo, hi = bounds
-    return (u - mean) / (0.5 * (hi - lo))
+    return (SCALED_WEIGHT / (0.5 * (hi - lo))) * (u - mean)
 
 
 def scale_moves(ctrl: IDRNN, moves: np.ndarray, u_before: np.ndarray) -> np.ndarray:
@@ -346,7 +353,7 @@ def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tic
 
 __all__ = ["ACTION_MEAN_POLE", "CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD",
            "OFFSET_PRIOR", "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR",
-           "SCALED_MOVES", "SHORT_MEMORY_TICKS", "action_scale", "add_planned_effect",
-           "commit_action_mean", "commit_disturbance", "disturbance", "fed_back", "forgetting",
-           "goal_changes", "learn_plan", "move_rows", "moves_after", "rows", "scale_moves",
-           "scaled_after", "walk_offset"]
+           "SCALED_MOVES", "SCALED_WEIGHT", "SHORT_MEMORY_TICKS", "action_scale",
+           "add_planned_effect", "commit_action_mean", "commit_disturbance", "disturbance",
+           "fed_back", "forgetting", "goal_changes", "learn_plan", "move_rows", "moves_after",
+           "rows", "scale_moves", "scaled_after", "walk_offset"]
