@@ -406,8 +406,8 @@ def state_floats(ctrl, form: str = "learning") -> int:
     >>> ctrl = ic.IDRNN(seed=0)          # n_r = 100: about 160 kB a tick in python-control
     >>> state_floats(ctrl), state_floats(ctrl) * 8 / 1e3, state_floats(ctrl, "frozen")
     (20719, 165.752, 102)
-    >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3  # future_moves: P_f is 121-square
-    300.072
+    >>> state_floats(ic.IDRNN(seed=0, delay=20)) * 8 / 1e3  # future_moves: P_f is 141-square
+    342.16
     >>> state_floats(ic.IDRNN(seed=0, delay=5)) * 8 / 1e3  # reading the perception too
     251.384
     """

@@ -5,7 +5,9 @@ the output's offset; line 8's prediction reads the moves the reference drives (m
 the plan's, the rings read right, a held reference planning the action held, a sine followed,
 the output disturbance fed back in holds, the offset opening where a disturbance stands out in
 a hold and a load rejected without unlearning the moves, the state resumed from a checkpoint,
-off it leaves no trace, bad combinations refused by name."""
+off it leaves no trace, bad combinations refused by name.  The formulas of [15]'s observation are
+those of the plain moves here (``plain``); the moves also scaled, the default:
+test_idrnn_scaled_moves.py."""
 
 import copy
 
@@ -21,6 +23,12 @@ from ideomotor_ctrl.controllers.idrnn.identity import identifying_params
 KW = {"n_r": 20, "warmup": 30, "delay": 12, "future_moves": True}
 
 
+@pytest.fixture
+def plain(monkeypatch):
+    """[15] on the plain moves alone (``move_plan.SCALED_MOVES`` off)."""
+    monkeypatch.setattr(move_plan, "SCALED_MOVES", False)
+
+
 def test_the_actions_changes_are_read_from_the_ring_of_the_last_delay_plus_one_actions():
     delay, u = 3, np.arange(20.0).reshape(-1, 1) ** 2  # u[s] = s^2
     ring, out = np.zeros((delay + 1, 1)), np.empty((delay, 1))
@@ -32,7 +40,7 @@ def test_the_actions_changes_are_read_from_the_ring_of_the_last_delay_plus_one_a
         np.testing.assert_array_equal(steps.action_changes(ring, tick, out), expected)
 
 
-def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step():
+def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step(plain):
     ctrl = IDRNN(seed=0, **KW)
     plant = ic.plants.make("fopdt", seed=1)
     ic.simulate(plant, ctrl, 0.3, steps=80)  # into motor learning, W_fu learned from babbling
@@ -98,7 +106,7 @@ def test_the_plan_learns_the_moves_from_the_references_changes_by_one_rls_step()
     assert s.history_g[tick % move_plan.rows(d)] == 0.25  # the reference as given
 
 
-def test_line_8_predicts_with_the_moves_the_reference_drives():
+def test_line_8_predicts_with_the_moves_the_reference_drives(plain):
     ctrl = _on_a_sine(120)
     s, tick = ctrl.state, ctrl.tick
     ctrl.step(np.array([0.1]), np.array([0.25]))
@@ -147,7 +155,7 @@ def test_bad_combinations_are_refused_by_name(kw, match):
         IDRNN(**kw)
 
 
-def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in_holds():
+def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in_holds(plain):
     ctrl = IDRNN(seed=0, **KW)
     assert ctrl.future_innovation == 1.0  # resolved with future_moves
     plant = ic.plants.make("fopdt", seed=1)
@@ -169,7 +177,7 @@ def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in
     assert not {"innovation", "innovation_held"} & set(off.state.layout)
 
 
-def test_at_a_short_horizon_it_runs_beside_the_perception():
+def test_at_a_short_horizon_it_runs_beside_the_perception(plain):
     ctrl = IDRNN(seed=0, n_r=20, warmup=30, delay=5, future_moves=True)
     assert ctrl.future_from_perception and ctrl.state.P_f.shape == (27, 27)
     run = ic.simulate(ic.plants.make("second-order", seed=1), ctrl, 0.3, steps=200)

@@ -1,7 +1,8 @@
-"""[15] reading the moves scaled by where the action stood (``move_plan.SCALED_MOVES``, off by
-default: studies/control_tasks/scaled_moves.md): the widths it adds, the scaled moves in the
-observation of one RLS step, the running mean of the actions, the plan of the reference's moves
-scaled alike, ``output`` equal to ``step``, a checkpoint resumed, and off it leaves no trace."""
+"""[15] reading the moves scaled by where the action stood (``move_plan.SCALED_MOVES``, on by
+default at ``SCALED_WEIGHT`` 0.1: studies/control_tasks/scaled_weight_seeds.md): the widths it
+adds, the scaled moves in the observation of one RLS step, the running mean of the actions, the
+plan of the reference's moves scaled alike, ``output`` equal to ``step``, a checkpoint resumed,
+and off it leaves no trace."""
 
 import copy
 
@@ -86,8 +87,10 @@ def test_output_is_step_and_a_checkpoint_or_a_copy_resumes(scaled):
 
 
 def test_on_it_changes_the_identity_and_off_it_leaves_no_trace(monkeypatch):
+    monkeypatch.setattr(move_plan, "SCALED_MOVES", False)
     cfg = IDRNNConfig(delay=12).resolved()
     assert "action_mean_pole" not in identifying_params(cfg)["move_plan"]
     assert "action_mean" not in IDRNN(seed=0, **KW).state.layout
     monkeypatch.setattr(move_plan, "SCALED_MOVES", True)
     assert identifying_params(cfg)["move_plan"]["action_mean_pole"] == move_plan.ACTION_MEAN_POLE
+    assert identifying_params(cfg)["move_plan"]["scaled_weight"] == move_plan.SCALED_WEIGHT

@@ -25,7 +25,8 @@ this study, in scratch under its rule: one scaled mean move centred on the runni
 more row of [15] in place of ``delta``) kept ``rnn-delayed``'s draws (0.55 below 0.05) but took
 the sines to 0.00601 and 0.0108 and the heating tank only to 0.506: not admissible.
 
-The variable: ``SCALED_MOVES`` off (the default) or on.  The tasks are those of the two
+The variable: ``SCALED_MOVES`` off (the default then) or on at weight 1 (``SCALED_WEIGHT``;
+studies/control_tasks/scaled_weight_seeds.md later chose 0.1).  The tasks are those of the two
 textbook plants where ``for_plant`` gives ``future_moves``, the fopdt and the non-minimum-phase
 plant, of :mod:`studies.control_tasks.reference_trajectory` (set-point steps on reference seeds
 11 and 12, the sine and, on the non-minimum-phase plant only, the input load: the fopdt's load
@@ -62,7 +63,7 @@ from studies.control_tasks.integral_action import TASK_MARGIN
 from studies.control_tasks.mu_perception import arguments
 from studies.control_tasks.output_offset import CHECKS, check_error, task_run
 
-#: ``SCALED_MOVES`` off (the default, the baseline) and on.
+#: ``SCALED_MOVES`` off (the default then, the baseline) and on at weight 1.
 FORMS = (False, True)
 
 
@@ -70,21 +71,21 @@ def run(args: tuple) -> tuple[float, float]:
     """``(error, recovery time)`` with ``SCALED_MOVES = form`` on ``(form, plant, kind,
     seed)`` (:func:`~studies.control_tasks.output_offset.task_run`)."""
     form, plant_name, kind, seed = args
-    move_plan.SCALED_MOVES = form  # this worker's runs
+    move_plan.SCALED_MOVES, move_plan.SCALED_WEIGHT = form, 1.0  # this worker's runs
     return task_run(plant_name, kind, seed)
 
 
 def check(args: tuple) -> float:
     """A check's error with ``SCALED_MOVES = form`` on ``(form, check index, draw)``."""
     form, index, draw = args
-    move_plan.SCALED_MOVES = form
+    move_plan.SCALED_MOVES, move_plan.SCALED_WEIGHT = form, 1.0
     return check_error(index, draw)
 
 
 def tank(args: tuple) -> float:
     """The heating tank's index at 50 000 ticks with ``SCALED_MOVES = form`` on a seed."""
     form, seed = args
-    move_plan.SCALED_MOVES = form
+    move_plan.SCALED_MOVES, move_plan.SCALED_WEIGHT = form, 1.0
     return heating_tank({}, seed)
 
 

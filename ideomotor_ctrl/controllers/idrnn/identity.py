@@ -42,10 +42,12 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     >>> identifying_params(IDRNNConfig(motor_damping=0.1))["motor_damping"]
     0.1
     >>> plan = identifying_params(IDRNNConfig(delay=20, future_moves=True).resolved())["move_plan"]
-    >>> sorted(plan)[:4]
-    ['changes', 'forgetting', 'innovation_filter', 'innovation_hold']
-    >>> sorted(plan)[4:]
-    ['offset_prior', 'offset_surprise', 'offset_walk', 'power_pole', 'prior', 'short_memory_ticks']
+    >>> sorted(plan)[:5]
+    ['action_mean_pole', 'changes', 'forgetting', 'innovation_filter', 'innovation_hold']
+    >>> sorted(plan)[5:9]
+    ['offset_prior', 'offset_surprise', 'offset_walk', 'power_pole']
+    >>> sorted(plan)[9:]
+    ['prior', 'scaled_weight', 'short_memory_ticks']
     """
     unused = {"learning", "lms_rate_p", "lms_rate_a"} if cfg.learning == "rls" else set()
     if not cfg.motor_from_perception:

@@ -40,16 +40,17 @@ control estimates one, Muske and Badgwell 2002).
 A plant's response to a move may depend on where the action stands (the heating tank's static
 gain at its lowest flow is 25 times that at its highest), while ``W_fu du`` is one linear
 response.  With :data:`SCALED_MOVES` [15] also reads the moves scaled by where the action stood
-before them, ``c du[t]`` with ``c = (u[t - 1] - ubar) / h``, ``h`` half the action's range and
+before them, ``c du[t]`` with ``c = s (u[t - 1] - ubar) / h``, ``h`` half the action's range,
 ``ubar`` the actions' running mean (pole :data:`ACTION_MEAN_POLE`, the exact mean over the
-first ticks): the response's first-order change with the operating point, as a bilinear model
-has it (Mohler 1973).  Centred on the mean, the scaled moves are nearly uncorrelated with the
-moves where the action keeps near one level, as on a linear plant's sine, where they would
-otherwise be nearly collinear with them.  Line 8 plans the reference's moves the same way, at
-the action of the tick before.  Off by default: on the tuning tasks it took the heating tank
-from 0.516 to 0.500 and kept every textbook task, but ``rnn-delayed`` at ``delta`` 55 lost one
-of its 20 draws below 0.05, which its study's rule does not allow
-(studies/control_tasks/scaled_moves.md).
+first ticks) and ``s`` = :data:`SCALED_WEIGHT`: the response's first-order change with the
+operating point, as a bilinear model has it (Mohler 1973).  Centred on the mean, the scaled
+moves are nearly uncorrelated with the moves where the action keeps near one level, as on a
+linear plant's sine, where they would otherwise be nearly collinear with them; weighted by
+``s``, their weights have ``s^2`` times the prior variance and ``1 / s^2`` times the
+regularisation of the moves' own, so the fit leans on them only where the data ask for them.
+Line 8 plans the reference's moves the same way, at the action of the tick before.  On by
+default at ``s = 0.1``, chosen on tuning tasks (studies/control_tasks/scaled_weight_seeds.md;
+at ``s = 1`` ``rnn-delayed`` at ``delta`` 55 lost draws, studies/control_tasks/scaled_moves.md).
 
 An open-loop model may remember longer than the perception, which must track: [15] forgets at
 ``lambda_p`` until :data:`SHORT_MEMORY_TICKS` past the warm-up (the babbling's excursions
@@ -106,15 +107,15 @@ POWER_POLE = 0.99
 #: (studies/control_tasks/future_moves.md).
 SHORT_MEMORY_TICKS = 500
 #: Whether [15] also reads the moves scaled by where the action stood before them (module
-#: docstring; off: studies/control_tasks/scaled_moves.md measured it no better by its rule).
-SCALED_MOVES = False
+#: docstring; studies/control_tasks/scaled_weight_seeds.md).
+SCALED_MOVES = True
 #: The pole per tick of the action's running mean the scaled moves are centred on.
 ACTION_MEAN_POLE = 0.999
 #: ``s``, the scaled moves' weight in [15]'s observation (:func:`action_scale`): a regressor
 #: scaled by ``s`` has ``s^2`` times the prior variance and ``1 / s^2`` times the
 #: regularisation of its weight, so a smaller ``s`` lets the fit use the scaled moves only
-#: where the data ask for them (studies/control_tasks/scaled_weight.md).
-SCALED_WEIGHT = 1.0
+#: where the data ask for them (studies/control_tasks/scaled_weight_seeds.md).
+SCALED_WEIGHT = 0.1
 
 
 def forgetting(ctrl: IDRNN, tick: int) -> float:

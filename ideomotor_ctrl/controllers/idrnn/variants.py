@@ -124,15 +124,16 @@ def future_perception(ctrl: IDRNN) -> np.ndarray | None:
 
 def future_parts(cfg: IDRNNConfig) -> tuple[int, int, int, int]:
     """Where ``v_r``, ``v_p`` and ``du`` end in [15]'s stacked observation ``[v_r; v_p; du;
-    1]``, and its size (the parts ``cfg`` has; the constant of the output's offset comes with
+    1]``, and its size (the parts ``cfg`` has; ``du`` holds the moves and, with
+    ``move_plan.SCALED_MOVES``, the scaled ones; the constant of the output's offset comes with
     ``du``): ``P_f`` is that size square.
 
     Examples
     --------
     >>> future_parts(IDRNNConfig(n_r=4, delay=3, future_moves=True).resolved())  # v_p: 1
-    (4, 5, 8, 9)
+    (4, 5, 11, 12)
     >>> future_parts(IDRNNConfig(n_r=4, delay=20).resolved())  # future_moves, no v_p
-    (4, 4, 24, 25)
+    (4, 4, 44, 45)
     """
     n = cfg.n_r
     n_p = n + (cfg.n_y if cfg.delay and cfg.future_from_perception else 0)
