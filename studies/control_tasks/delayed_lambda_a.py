@@ -65,15 +65,8 @@ def tank(args: tuple) -> float:
 
 
 def admissible(results: dict, lam: float) -> bool:
-    """The rule's conditions: no failed run, each task and the load's recovery within
-    ``TASK_MARGIN`` of 0.9's medians, each check's share at least 0.9's."""
-    base = LAMBDAS[0]
-    return (sweep.finite(results, lam, CASES)
-            and all(sweep.median(results, lam, p, k)
-                    <= TASK_MARGIN * sweep.median(results, base, p, k) for p, k in CASES)
-            and sweep.recovery(results, lam) <= TASK_MARGIN * sweep.recovery(results, base)
-            and all(sweep.share(results, lam, i, CHECKS) >= sweep.share(results, base, i, CHECKS)
-                    for i in range(len(CHECKS))))
+    """The rule's conditions against 0.9 (:func:`~studies.control_tasks.sweep.kept`)."""
+    return sweep.kept(results, lam, LAMBDAS[0], CASES, CHECKS, TASK_MARGIN)
 
 
 def choose(results: dict) -> float:
@@ -85,14 +78,11 @@ def choose(results: dict) -> float:
 def rows(results: dict) -> list[str]:
     """The table: per task each value's median, the recovery, the checks, the heating tank and
     the verdict."""
-    return (sweep.header([f"lambda_a {v:g}" for v in LAMBDAS])
-            + sweep.task_rows(results, LAMBDAS, CASES) + [sweep.recovery_row(results, LAMBDAS)]
-            + sweep.check_rows(results, LAMBDAS, CHECKS)
-            + [sweep.tank_row(results, LAMBDAS, "median index at 50 000 ticks (degC, seeds "
-                                                f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
-               sweep.verdict_row(f"admissible (no failure, each task and the recovery within "
-                                 f"{TASK_MARGIN} of lambda_a 0.9's, the checks' shares kept)",
-                                 LAMBDAS, lambda v: admissible(results, v))])
+    return sweep.table(results, LAMBDAS, [f"lambda_a {v:g}" for v in LAMBDAS], cases=CASES,
+                       checks=CHECKS, tank_seeds=TANK_SEEDS,
+                       verdict=f"admissible (no failure, each task and the recovery within "
+                               f"{TASK_MARGIN} of lambda_a 0.9's, the checks' shares kept)",
+                       admissible=lambda v: admissible(results, v))
 
 
 def report(args) -> str:

@@ -82,15 +82,8 @@ def tank(args: tuple) -> float:
 
 
 def admissible(results: dict, weight: float) -> bool:
-    """The rule's conditions: no failed run, each task and the load's recovery within
-    ``TASK_MARGIN`` of the baseline's medians, each check's share at least the baseline's."""
-    base = WEIGHTS[0]
-    return (sweep.finite(results, weight, CASES)
-            and all(sweep.median(results, weight, p, k)
-                    <= TASK_MARGIN * sweep.median(results, base, p, k) for p, k in CASES)
-            and sweep.recovery(results, weight) <= TASK_MARGIN * sweep.recovery(results, base)
-            and all(sweep.share(results, weight, i, CHECKS)
-                    >= sweep.share(results, base, i, CHECKS) for i in range(len(CHECKS))))
+    """The rule's conditions against the baseline (:func:`~studies.control_tasks.sweep.kept`)."""
+    return sweep.kept(results, weight, WEIGHTS[0], CASES, CHECKS, TASK_MARGIN)
 
 
 def choose(results: dict) -> float:
@@ -103,24 +96,26 @@ def rows(results: dict) -> list[str]:
     """The table: per task each weight's median, the recovery, the checks, the heating tank
     and the verdict."""
     labels = ["off"] + [f"weight {w:g}" for w in WEIGHTS[1:]]
-    return (sweep.header(labels)
-            + sweep.task_rows(results, WEIGHTS, CASES) + [sweep.recovery_row(results, WEIGHTS)]
-            + sweep.check_rows(results, WEIGHTS, CHECKS)
-            + [sweep.tank_row(results, WEIGHTS, "median index at 50 000 ticks (degC, seeds "
-                                                f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
-               sweep.verdict_row(f"admissible (no failure, each task and the recovery within "
-                                 f"{TASK_MARGIN} of off's, the checks' shares kept)",
-                                 WEIGHTS, lambda w: admissible(results, w))])
+    return sweep.table(results, WEIGHTS, labels, cases=CASES, checks=CHECKS,
+                       tank_seeds=TANK_SEEDS,
+                       verdict=f"admissible (no failure, each task and the recovery within "
+                               f"{TASK_MARGIN} of off's, the checks' shares kept)",
+                       admissible=lambda w: admissible(results, w))
+
+
+def page(args, seeds, subject: str, module: str) -> str:
+    """A study's Markdown for the tasks' ``seeds``: the medians, the checks, the verdict."""
+    results = sweep.measure(WEIGHTS, args.jobs, run=run, cases=CASES, seeds=seeds, check=check,
+                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
+    chosen = choose(results)
+    return sweep.page(subject, module, rows(results),
+                      f"the scaled moves at weight {chosen:g}" if chosen else
+                      "the scaled moves off", seeds)
 
 
 def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
-    results = sweep.measure(WEIGHTS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
-                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
-    chosen = choose(results)
-    return sweep.page("The weight of the scaled moves in [15]", "scaled_weight", rows(results),
-                      f"the scaled moves at weight {chosen:g}" if chosen else
-                      "the scaled moves off", SEEDS)
+    return page(args, SEEDS, "The weight of the scaled moves in [15]", "scaled_weight")
 
 
 def main(argv=None) -> None:

@@ -27,11 +27,8 @@ Examples
 from __future__ import annotations
 
 from studies.command import run_study
-from studies.control_tasks import sweep
-from studies.control_tasks.delayed_tau import CASES, TANK_SEEDS
 from studies.control_tasks.mu_perception import arguments
-from studies.control_tasks.output_offset import CHECKS
-from studies.control_tasks.scaled_weight import WEIGHTS, check, choose, rows, run, tank
+from studies.control_tasks.scaled_weight import page
 
 #: The tasks' seeds: scaled_weight's ten and ten new.
 SEEDS = tuple(range(1000, 1020))
@@ -39,13 +36,8 @@ SEEDS = tuple(range(1000, 1020))
 
 def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
-    results = sweep.measure(WEIGHTS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
-                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
-    chosen = choose(results)
-    return sweep.page("The weight of the scaled moves in [15], twenty seeds of the tasks",
-                      "scaled_weight_seeds", rows(results),
-                      f"the scaled moves at weight {chosen:g}" if chosen else
-                      "the scaled moves off", SEEDS)
+    return page(args, SEEDS, "The weight of the scaled moves in [15], twenty seeds of the tasks",
+                "scaled_weight_seeds")
 
 
 def main(argv=None) -> None:

@@ -99,6 +99,32 @@ def lowest_tank(results: dict, values: Sequence, admissible: Callable, gain: flo
     return best
 
 
+def kept(results: dict, value, base, cases: Sequence, checks: Sequence, margin: float) -> bool:
+    """The conditions of the studies that weigh a value against the baseline ``base``: no
+    failed run, each task's median and the non-minimum-phase load's median recovery within
+    ``margin`` of the baseline's, each check's share below its threshold at least the
+    baseline's."""
+    return (finite(results, value, cases)
+            and all(median(results, value, p, k) <= margin * median(results, base, p, k)
+                    for p, k in cases)
+            and recovery(results, value) <= margin * recovery(results, base)
+            and all(share(results, value, i, checks) >= share(results, base, i, checks)
+                    for i in range(len(checks))))
+
+
+def table(results: dict, values: Sequence, labels: Sequence[str], *, cases: Sequence,
+          checks: Sequence, tank_seeds: Sequence[int], verdict: str,
+          admissible: Callable) -> list[str]:
+    """The rows of a study judged by :func:`kept`: per task each value's median, the load's
+    recovery, the checks, the heating tank over ``tank_seeds`` and the ``verdict`` row of
+    ``admissible(value)``."""
+    return (header(labels) + task_rows(results, values, cases) + [recovery_row(results, values)]
+            + check_rows(results, values, checks)
+            + [tank_row(results, values, "median index at 50 000 ticks (degC, seeds "
+                                         f"{tank_seeds[0]}-{tank_seeds[-1]})"),
+               verdict_row(verdict, values, admissible)])
+
+
 def header(labels: Sequence[str]) -> list[str]:
     """The table's head: the columns plant and task, then one per label."""
     return ["| plant | task | " + " | ".join(labels) + " |", "|---|---|" + "---|" * len(labels)]
@@ -154,6 +180,6 @@ def page(subject: str, module: str, rows: Sequence[str], verdict: str,
             + "\n".join(rows) + f"\n\nBy the rule: {verdict}.\n")
 
 
-__all__ = ["check_rows", "errors", "finite", "header", "lowest_tank", "measure", "median",
-           "page", "recovery", "recovery_row", "share", "tank_index", "tank_row", "task_rows",
-           "verdict_row"]
+__all__ = ["check_rows", "errors", "finite", "header", "kept", "lowest_tank", "measure",
+           "median", "page", "recovery", "recovery_row", "share", "table", "tank_index",
+           "tank_row", "task_rows", "verdict_row"]
