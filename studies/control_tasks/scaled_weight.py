@@ -14,11 +14,13 @@ moves only where the data ask for them.
 Probes in scratch before this study (``rnn-delayed`` at ``delta`` 55, draws 1000-1019; the
 heating tank, seeds 1000-1009): ``s`` 0.3 kept 11 draws below 0.05 (median 0.0298; draw 1011
 0.019 at ``s`` 0, 0.109 at 1, 0.013 at 0.3) and read a heating-tank index of 0.494; ``s`` 0.5
-read 0.4996.  The IDRNN shown the reference 20 ticks ahead (``preview = 20``, the index's
-delay, its ``delay`` 17 kept) read 0.515 against 0.516: the three ticks by which the default
-aims early under the heating tank's announced timing do not matter.
+read 0.4996.  The two draws ``s = 1`` made worst (1000: 0.46 to 1.55, 1014: 0.15 to 1.43)
+keep their action range at +-10 to the end, so no jump of ``h`` explains them.  The IDRNN
+shown the reference 20 ticks ahead (``preview = 20``, the index's delay, its ``delay`` 17
+kept) read 0.515 against 0.516: the three ticks by which the default aims early under the
+heating tank's announced timing do not matter.
 
-The variable: ``SCALED_WEIGHT`` ``s``, 0 (the scaled moves off, the default, the baseline) and
+The variable: ``SCALED_WEIGHT`` ``s``, 0 (the scaled moves off, the default then, the baseline) and
 0.1, 0.2, 0.3 and 0.5.  The tasks, checks and heating-tank seeds are those of
 :mod:`studies.control_tasks.scaled_moves`.
 
