@@ -90,15 +90,9 @@ def tank(args: tuple) -> float:
 
 
 def admissible(results: dict) -> bool:
-    """The rule's conditions for the scaled moves: no failed run, each task and the load's
-    recovery within ``TASK_MARGIN`` of the default's medians, each check's share kept."""
-    return (sweep.finite(results, True, CASES)
-            and all(sweep.median(results, True, p, k)
-                    <= TASK_MARGIN * sweep.median(results, False, p, k) for p, k in CASES)
-            and sweep.recovery(results, True) <= TASK_MARGIN * sweep.recovery(results, False)
-            and all(sweep.share(results, True, i, CHECKS) >= sweep.share(results, False, i,
-                                                                         CHECKS)
-                    for i in range(len(CHECKS))))
+    """The rule's conditions for the scaled moves against the default
+    (:func:`~studies.control_tasks.sweep.kept`)."""
+    return sweep.kept(results, True, False, CASES, CHECKS, TASK_MARGIN)
 
 
 def choose(results: dict) -> bool:
@@ -111,14 +105,11 @@ def choose(results: dict) -> bool:
 def rows(results: dict) -> list[str]:
     """The table: per task both forms' medians, the recovery, the checks, the heating tank and
     the verdict."""
-    return (sweep.header(["default", "scaled moves"])
-            + sweep.task_rows(results, FORMS, CASES) + [sweep.recovery_row(results, FORMS)]
-            + sweep.check_rows(results, FORMS, CHECKS)
-            + [sweep.tank_row(results, FORMS, "median index at 50 000 ticks (degC, seeds "
-                                              f"{TANK_SEEDS[0]}-{TANK_SEEDS[-1]})"),
-               sweep.verdict_row("admissible (no failure, each task and the recovery within "
-                                 f"{TASK_MARGIN} of the default's, the checks' shares kept)",
-                                 FORMS, lambda _: admissible(results))])
+    return sweep.table(results, FORMS, ["default", "scaled moves"], cases=CASES, checks=CHECKS,
+                       tank_seeds=TANK_SEEDS,
+                       verdict="admissible (no failure, each task and the recovery within "
+                               f"{TASK_MARGIN} of the default's, the checks' shares kept)",
+                       admissible=lambda _: admissible(results))
 
 
 def report(args) -> str:
