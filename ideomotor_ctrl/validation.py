@@ -76,7 +76,7 @@ def check_real(
         lb = "(" if low_open else "["
         hb = ")" if high_open else "]"
         raise ValueError(f"{name}={value!r} is out of range: allowed {lb}{low}, {high}{hb}")
-    return v
+    return v + 0.0  # -0.0 as 0.0: numpy refuses a scale of -0.0
 
 
 def check_int(name: str, value: int, *, low: int | None = None, high: int | None = None) -> int:

@@ -121,6 +121,12 @@ def test_idrnn_real_parameters(name, data):
     check_case(lambda: ic.IDRNN(seed=0, **SMALL, **algorithm, **{name: value}), name, inside)
 
 
+def test_a_negative_zero_is_zero():
+    # found by test_idrnn_real_parameters: numpy refuses the babbling's scale of -0.0
+    assert math.copysign(1.0, ic.validation.check_real("x", -0.0, low=0.0)) == 1.0
+    assert ic.IDRNN(seed=0, **SMALL, babble_amplitude=-0.0).step([0.0], [0.1]).shape == (1,)
+
+
 @settings(FAST, max_examples=100)
 @given(name=st.sampled_from(sorted(_BOOLS)), value=anything())
 def test_idrnn_boolean_parameters(name, value):
