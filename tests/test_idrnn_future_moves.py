@@ -6,7 +6,7 @@ the plan's, the rings read right, a held reference planning the action held, a s
 the output disturbance fed back in holds, the offset opening where a disturbance stands out in
 a hold and a load rejected without unlearning the moves, the state resumed from a checkpoint,
 off it leaves no trace, bad combinations refused by name.  The formulas of [15]'s observation are
-those of the plain moves here (``plain``); the moves also scaled, the default:
+those of the plain moves here (``scaled_weight`` 0); the moves also scaled, the default:
 test_idrnn_scaled_moves.py."""
 
 import copy
@@ -20,13 +20,8 @@ from ideomotor_ctrl.controllers.idrnn import IDRNN, move_plan, steps
 from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
 from ideomotor_ctrl.controllers.idrnn.identity import identifying_params
 
-KW = {"n_r": 20, "warmup": 30, "delay": 12, "future_moves": True}
-
-
-@pytest.fixture
-def plain(monkeypatch):
-    """[15] on the plain moves alone (``move_plan.SCALED_MOVES`` off)."""
-    monkeypatch.setattr(move_plan, "SCALED_MOVES", False)
+#: [15] on the plain moves alone (the scaled moves off).
+KW = {"n_r": 20, "warmup": 30, "delay": 12, "future_moves": True, "scaled_weight": 0.0}
 
 
 def test_the_actions_changes_are_read_from_the_ring_of_the_last_delay_plus_one_actions():
@@ -40,7 +35,7 @@ def test_the_actions_changes_are_read_from_the_ring_of_the_last_delay_plus_one_a
         np.testing.assert_array_equal(steps.action_changes(ring, tick, out), expected)
 
 
-def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step(plain):
+def test_a_tick_learns_the_future_on_the_stacked_observation_by_one_rls_step():
     ctrl = IDRNN(seed=0, **KW)
     plant = ic.plants.make("fopdt", seed=1)
     ic.simulate(plant, ctrl, 0.3, steps=80)  # into motor learning, W_fu learned from babbling
@@ -106,7 +101,7 @@ def test_the_plan_learns_the_moves_from_the_references_changes_by_one_rls_step()
     assert s.history_g[tick % move_plan.rows(d)] == 0.25  # the reference as given
 
 
-def test_line_8_predicts_with_the_moves_the_reference_drives(plain):
+def test_line_8_predicts_with_the_moves_the_reference_drives():
     ctrl = _on_a_sine(120)
     s, tick = ctrl.state, ctrl.tick
     ctrl.step(np.array([0.1]), np.array([0.25]))
@@ -155,7 +150,7 @@ def test_bad_combinations_are_refused_by_name(kw, match):
         IDRNN(**kw)
 
 
-def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in_holds(plain):
+def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in_holds():
     ctrl = IDRNN(seed=0, **KW)
     assert ctrl.future_innovation == 1.0  # resolved with future_moves
     plant = ic.plants.make("fopdt", seed=1)
@@ -177,8 +172,8 @@ def test_the_output_disturbance_is_the_horizons_error_low_passed_and_fed_back_in
     assert not {"innovation", "innovation_held"} & set(off.state.layout)
 
 
-def test_at_a_short_horizon_it_runs_beside_the_perception(plain):
-    ctrl = IDRNN(seed=0, n_r=20, warmup=30, delay=5, future_moves=True)
+def test_at_a_short_horizon_it_runs_beside_the_perception():
+    ctrl = IDRNN(seed=0, n_r=20, warmup=30, delay=5, future_moves=True, scaled_weight=0.0)
     assert ctrl.future_from_perception and ctrl.state.P_f.shape == (27, 27)
     run = ic.simulate(ic.plants.make("second-order", seed=1), ctrl, 0.3, steps=200)
     assert run.status == "finished" and np.abs(ctrl.state.W_fp).sum() > 0

@@ -117,7 +117,8 @@ def test_idrnn_real_parameters(name, data):
     if value is None:
         return
     inside = is_real(value, low, high, low_open, high_open, allow_inf)
-    algorithm = {"delay": 2} if name == "future_innovation" else {}  # read by Algorithm 3 only
+    # future_innovation is read by Algorithm 3 only, scaled_weight by its future_moves
+    algorithm = {"future_innovation": {"delay": 2}, "scaled_weight": {"delay": 12}}.get(name, {})
     check_case(lambda: ic.IDRNN(seed=0, **SMALL, **algorithm, **{name: value}), name, inside)
 
 

@@ -1,10 +1,10 @@
-"""[15] reading the moves scaled by where the action stood (``move_plan.SCALED_MOVES``), on
-TUNING seeds, tasks and draws only.
+"""[15] reading the moves scaled by where the action stood (the IDRNN's ``scaled_weight``, then
+a module constant), on TUNING seeds, tasks and draws only.
 
 ``studies/control_tasks/heating_tank_error.md`` measures the model line 8 plans with against
 the heating tank's own output with the action held: 2.2 degC off where the flow is at 9.5-10
 L/min, 1.1 at 7-9.5, 0.11-0.24 at 2.5-7.  The plant's static gain at 2 L/min is 25 times that
-at 10 L/min, and ``W_fu du`` is one linear response to the moves.  With ``SCALED_MOVES`` [15]
+at 10 L/min, and ``W_fu du`` is one linear response to the moves.  With the scaled moves [15]
 also reads ``c du``, ``c = (u[t - 1] - ubar) / h`` where the action stood before the moves
 from its running mean ``ubar``, in half ranges ``h``: the response's first-order change with
 the operating point (the module docstring of ``move_plan``).
@@ -25,8 +25,8 @@ this study, in scratch under its rule: one scaled mean move centred on the runni
 more row of [15] in place of ``delta``) kept ``rnn-delayed``'s draws (0.55 below 0.05) but took
 the sines to 0.00601 and 0.0108 and the heating tank only to 0.506: not admissible.
 
-The variable: ``SCALED_MOVES`` off (the default then) or on at weight 1 (``SCALED_WEIGHT``;
-studies/control_tasks/scaled_weight_seeds.md later chose 0.1).  The tasks are those of the two
+The variable: the scaled moves off (the default then, ``scaled_weight`` 0) or on at weight 1
+(studies/control_tasks/scaled_weight_seeds.md later chose 0.1).  The tasks are those of the two
 textbook plants where ``for_plant`` gives ``future_moves``, the fopdt and the non-minimum-phase
 plant, of :mod:`studies.control_tasks.reference_trajectory` (set-point steps on reference seeds
 11 and 12, the sine and, on the non-minimum-phase plant only, the input load: the fopdt's load
@@ -54,7 +54,6 @@ Examples
 
 from __future__ import annotations
 
-from ideomotor_ctrl.controllers.idrnn import move_plan
 from studies.command import run_study
 from studies.control_tasks import sweep
 from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
@@ -63,30 +62,32 @@ from studies.control_tasks.integral_action import TASK_MARGIN
 from studies.control_tasks.mu_perception import arguments
 from studies.control_tasks.output_offset import CHECKS, check_error, task_run
 
-#: ``SCALED_MOVES`` off (the default then, the baseline) and on at weight 1.
+#: The scaled moves off (the default then, the baseline) and on at weight 1.
 FORMS = (False, True)
 
 
+def scaled(form: bool) -> dict:
+    """The IDRNN's parameters of a form: ``scaled_weight`` 1 on, 0 off."""
+    return {"scaled_weight": 1.0 if form else 0.0}
+
+
 def run(args: tuple) -> tuple[float, float]:
-    """``(error, recovery time)`` with ``SCALED_MOVES = form`` on ``(form, plant, kind,
-    seed)`` (:func:`~studies.control_tasks.output_offset.task_run`)."""
+    """``(error, recovery time)`` of a form on ``(form, plant, kind, seed)``
+    (:func:`~studies.control_tasks.output_offset.task_run`)."""
     form, plant_name, kind, seed = args
-    move_plan.SCALED_MOVES, move_plan.SCALED_WEIGHT = form, 1.0  # this worker's runs
-    return task_run(plant_name, kind, seed)
+    return task_run(plant_name, kind, seed, scaled(form))
 
 
 def check(args: tuple) -> float:
-    """A check's error with ``SCALED_MOVES = form`` on ``(form, check index, draw)``."""
+    """A check's error of a form on ``(form, check index, draw)``."""
     form, index, draw = args
-    move_plan.SCALED_MOVES, move_plan.SCALED_WEIGHT = form, 1.0
-    return check_error(index, draw)
+    return check_error(index, draw, scaled(form))
 
 
 def tank(args: tuple) -> float:
-    """The heating tank's index at 50 000 ticks with ``SCALED_MOVES = form`` on a seed."""
+    """The heating tank's index at 50 000 ticks of a form on a seed."""
     form, seed = args
-    move_plan.SCALED_MOVES, move_plan.SCALED_WEIGHT = form, 1.0
-    return heating_tank({}, seed)
+    return heating_tank(scaled(form), seed)
 
 
 def admissible(results: dict) -> bool:

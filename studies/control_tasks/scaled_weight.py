@@ -1,5 +1,5 @@
-"""The weight of the scaled moves in [15] (``move_plan.SCALED_WEIGHT``), on TUNING seeds, tasks
-and draws only.
+"""The weight of the scaled moves in [15] (the IDRNN's ``scaled_weight``, then a module
+constant), on TUNING seeds, tasks and draws only.
 
 :mod:`studies.control_tasks.scaled_moves` measured [15] reading the moves scaled by where the
 action stood, ``c du`` with ``c = (u[t - 1] - ubar) / h``: the heating tank from 0.516 to
@@ -20,8 +20,8 @@ shown the reference 20 ticks ahead (``preview = 20``, the index's delay, its ``d
 kept) read 0.515 against 0.516: the three ticks by which the default aims early under the
 heating tank's announced timing do not matter.
 
-The variable: ``SCALED_WEIGHT`` ``s``, 0 (the scaled moves off, the default then, the baseline) and
-0.1, 0.2, 0.3 and 0.5.  The tasks, checks and heating-tank seeds are those of
+The variable: ``scaled_weight`` ``s``, 0 (the scaled moves off, the default then, the baseline)
+and 0.1, 0.2, 0.3 and 0.5.  The tasks, checks and heating-tank seeds are those of
 :mod:`studies.control_tasks.scaled_moves`.
 
 The rule, written before this study's run: a weight is admissible when none of its runs fails,
@@ -43,7 +43,6 @@ Examples
 
 from __future__ import annotations
 
-from ideomotor_ctrl.controllers.idrnn import move_plan
 from studies.command import run_study
 from studies.control_tasks import sweep
 from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
@@ -56,31 +55,22 @@ from studies.control_tasks.output_offset import CHECKS, check_error, task_run
 WEIGHTS = (0.0, 0.1, 0.2, 0.3, 0.5)
 
 
-def weigh(weight: float) -> None:
-    """This worker's scaled moves: off at 0, else on at ``weight``."""
-    move_plan.SCALED_MOVES = weight > 0.0
-    move_plan.SCALED_WEIGHT = weight if weight > 0.0 else 1.0
-
-
 def run(args: tuple) -> tuple[float, float]:
     """``(error, recovery time)`` with the weight on ``(weight, plant, kind, seed)``."""
     weight, plant_name, kind, seed = args
-    weigh(weight)
-    return task_run(plant_name, kind, seed)
+    return task_run(plant_name, kind, seed, {"scaled_weight": weight})
 
 
 def check(args: tuple) -> float:
     """A check's error with the weight on ``(weight, check index, draw)``."""
     weight, index, draw = args
-    weigh(weight)
-    return check_error(index, draw)
+    return check_error(index, draw, {"scaled_weight": weight})
 
 
 def tank(args: tuple) -> float:
     """The heating tank's index at 50 000 ticks with the weight on a seed."""
     weight, seed = args
-    weigh(weight)
-    return heating_tank({}, seed)
+    return heating_tank({"scaled_weight": weight}, seed)
 
 
 def admissible(results: dict, weight: float) -> bool:

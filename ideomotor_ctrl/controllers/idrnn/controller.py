@@ -56,13 +56,14 @@ lambda_p, lambda_a, lambda_f, mu_p, mu_a, mu_f, p_a_trace_max, reservoir_scale, 
 regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max, innovation, \
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
-motor_damping, motor_from_goal, future_from_perception, future_moves, trajectory_pole, \
-future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks, surprise_hold
+motor_damping, motor_from_goal, future_from_perception, future_moves, scaled_weight, \
+trajectory_pole, future_innovation, integral_gain, integral_zone, surprise_ratio, \
+surprise_ticks, surprise_hold
         As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
         ``motor_from_goal``, ``future_from_perception`` and ``future_moves``:
-        :mod:`.variants`; ``motor_goal`` to ``reward_step``: :mod:`.reward`;
-        ``integral_gain`` and ``integral_zone``: :mod:`.integral`; ``surprise_ratio`` to
-        ``surprise_hold``: :mod:`.surprise`).
+        :mod:`.variants`; ``scaled_weight``: :mod:`.move_plan`; ``motor_goal`` to
+        ``reward_step``: :mod:`.reward`; ``integral_gain`` and ``integral_zone``:
+        :mod:`.integral`; ``surprise_ratio`` to ``surprise_hold``: :mod:`.surprise`).
 
     Examples
     --------
@@ -96,7 +97,7 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
                  reward_index: int | None = None, reward_step: float | None = None,
                  motor_damping: float | None = None, motor_from_goal: bool | None = None,
                  future_from_perception: bool | None = None,
-                 future_moves: bool | None = None,
+                 future_moves: bool | None = None, scaled_weight: float | None = None,
                  trajectory_pole: float | None = None,
                  future_innovation: float | None = None,
                  integral_gain: float | None = None, integral_zone: float | None = None,
@@ -367,7 +368,7 @@ future_innovation, integral_gain, integral_zone, surprise_ratio, surprise_ticks,
         s.v_a[...] = planned.u  # line 16 [19]
         if self._moves:  # u[k] and r[k]: [15]'s actions' changes and their plan
             s.history_u[tick % (self.delay + 1)] = planned.u
-            if move_plan.SCALED_MOVES:
+            if self.scaled_weight:
                 move_plan.commit_action_mean(self, planned.u, tick)
             s.history_g[tick % s.history_g.shape[0]] = r
         if self.motor_from_goal and self.learn:  # the goal u[k] was read with, for line 9

@@ -55,6 +55,12 @@ FUTURE_MOVES_INNOVATION = 1.0
 #: (module .move_plan; studies/control_tasks/future_moves.md).
 FUTURE_MOVES_LAMBDA_F = 0.997
 
+#: ``scaled_weight`` with ``future_moves``: a regressor weighted by ``s`` has ``s^2`` times the
+#: prior variance of its weight and ``1 / s^2`` times its regularisation, so the fit leans on the
+#: scaled moves only where the data ask (studies/control_tasks/scaled_weight_seeds.md; at 1
+#: ``rnn-delayed`` at ``delta`` 55 lost draws, studies/control_tasks/scaled_moves.md).
+SCALED_WEIGHT = 0.1
+
 #: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's
 #: ``tau`` (``studies/control_tasks/line8_gains.md``) and its future read-out reads the
 #: perception, regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
@@ -68,7 +74,7 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     after a surprise (Algorithm 2), the short horizon's ``tau``, future read-out and ``mu_f``
     and, beyond it, ``future_moves``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
     (the reward form's 1e-10), ``lambda_f = lambda_p`` (with ``future_moves``
-    :data:`FUTURE_MOVES_LAMBDA_F`), ``preview = delay + dead_time``; the
+    :data:`FUTURE_MOVES_LAMBDA_F`, and :data:`SCALED_WEIGHT`), ``preview = delay + dead_time``; the
     reward form's ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
     Examples
@@ -116,6 +122,12 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
         late["lambda_f"] = FUTURE_MOVES_LAMBDA_F if cfg.future_moves else cfg.lambda_p
     if cfg.mu_f is None:  # studies/control_tasks/short_horizon.md
         late["mu_f"] = 1e-4 if cfg.future_from_perception and short_horizon else 1e-3
+    if cfg.scaled_weight is None:  # studies/control_tasks/scaled_weight_seeds.md
+        late["scaled_weight"] = SCALED_WEIGHT if cfg.future_moves else 0.0
+    elif cfg.scaled_weight and not cfg.future_moves:
+        raise ValueError(f"scaled_weight={cfg.scaled_weight!r} weighs the scaled moves of "
+                         "future_moves, which is off here: give future_moves=True (with delay "
+                         "and RLS), or leave scaled_weight None")
     if cfg.preview is None:
         late["preview"] = cfg.delay + cfg.dead_time
     if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md

@@ -19,7 +19,7 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
                     "motor_from_goal", "future_from_perception", "trajectory_pole",
                     "future_innovation", "integral_gain", "integral_zone", "surprise_ratio",
-                    "surprise_ticks", "surprise_hold", "future_moves")
+                    "surprise_ticks", "surprise_hold", "future_moves", "scaled_weight")
 
 def identifying_params(cfg: IDRNNConfig) -> dict:
     """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
@@ -28,7 +28,8 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     ``future_from_perception`` and ``future_innovation`` off or without ``delay``,
     ``future_moves`` off, the integral action and the surprise's action off; with
     ``future_moves``, also ``move_plan``, the constants of :mod:`.move_plan`, which fix a run's
-    numbers as the parameters do.  The parameters a run's key and a checkpoint's fingerprint
+    numbers as the parameters do, and there the ``scaled_weight`` above 0 (where the keys had it
+    when it was one of them).  The parameters a run's key and a checkpoint's fingerprint
     are made of.
 
     Examples
@@ -70,6 +71,7 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused |= {"integral_gain", "integral_zone"}
     if not (cfg.surprise_ratio and cfg.learn):
         unused |= {"surprise_ratio", "surprise_ticks", "surprise_hold"}
+    unused.add("scaled_weight")  # in move_plan, below
     out = {k: v for k, v in cfg.as_dict().items() if k not in unused}
     if cfg.future_moves:
         out["move_plan"] = {"changes": move_plan.CHANGES, "forgetting": move_plan.FORGETTING,
@@ -81,9 +83,9 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
                             "offset_walk": move_plan.OFFSET_WALK,
                             "offset_surprise": move_plan.OFFSET_SURPRISE,
                             "power_pole": move_plan.POWER_POLE}
-        if move_plan.SCALED_MOVES:
+        if cfg.scaled_weight:
             out["move_plan"]["action_mean_pole"] = move_plan.ACTION_MEAN_POLE
-            out["move_plan"]["scaled_weight"] = move_plan.SCALED_WEIGHT
+            out["move_plan"]["scaled_weight"] = cfg.scaled_weight
     return out
 
 

@@ -39,18 +39,17 @@ control estimates one, Muske and Badgwell 2002).
 
 A plant's response to a move may depend on where the action stands (the heating tank's static
 gain at its lowest flow is 25 times that at its highest), while ``W_fu du`` is one linear
-response.  With :data:`SCALED_MOVES` [15] also reads the moves scaled by where the action stood
-before them, ``c du[t]`` with ``c = s (u[t - 1] - ubar) / h``, ``h`` half the action's range,
+response.  With ``scaled_weight`` ``s > 0`` [15] also reads the moves scaled by where the action
+stood before them, ``c du[t]`` with ``c = s (u[t - 1] - ubar) / h``, ``h`` half the action's range,
 ``ubar`` the actions' running mean (pole :data:`ACTION_MEAN_POLE`, the exact mean over the
-first ticks) and ``s`` = :data:`SCALED_WEIGHT`: the response's first-order change with the
+first ticks): the response's first-order change with the
 operating point, as a bilinear model has it (Mohler 1973).  Centred on the mean, the scaled
 moves are nearly uncorrelated with the moves where the action keeps near one level, as on a
 linear plant's sine, where they would otherwise be nearly collinear with them; weighted by
 ``s``, their weights have ``s^2`` times the prior variance and ``1 / s^2`` times the
 regularisation of the moves' own, so the fit leans on them only where the data ask for them.
 Line 8 plans the reference's moves the same way, at the action of the tick before.  On by
-default at ``s = 0.1``, chosen on tuning tasks (studies/control_tasks/scaled_weight_seeds.md;
-at ``s = 1`` ``rnn-delayed`` at ``delta`` 55 lost draws, studies/control_tasks/scaled_moves.md).
+default at ``s = 0.1`` (:data:`~.defaults.SCALED_WEIGHT`).
 
 An open-loop model may remember longer than the perception, which must track: [15] forgets at
 ``lambda_p`` until :data:`SHORT_MEMORY_TICKS` past the warm-up (the babbling's excursions
@@ -106,16 +105,8 @@ POWER_POLE = 0.99
 #: excursions and the first closed-loop transients forgotten), at ``lambda_f`` afterwards
 #: (studies/control_tasks/future_moves.md).
 SHORT_MEMORY_TICKS = 500
-#: Whether [15] also reads the moves scaled by where the action stood before them (module
-#: docstring; studies/control_tasks/scaled_weight_seeds.md).
-SCALED_MOVES = True
 #: The pole per tick of the action's running mean the scaled moves are centred on.
 ACTION_MEAN_POLE = 0.999
-#: ``s``, the scaled moves' weight in [15]'s observation (:func:`action_scale`): a regressor
-#: scaled by ``s`` has ``s^2`` times the prior variance and ``1 / s^2`` times the
-#: regularisation of its weight, so a smaller ``s`` lets the fit use the scaled moves only
-#: where the data ask for them (studies/control_tasks/scaled_weight_seeds.md).
-SCALED_WEIGHT = 0.1
 
 
 def forgetting(ctrl: IDRNN, tick: int) -> float:
@@ -134,46 +125,46 @@ def forgetting(ctrl: IDRNN, tick: int) -> float:
     return ctrl.lambda_f if late else ctrl.lambda_p
 
 
-def move_rows(delay: int) -> int:
+def move_rows(cfg: IDRNNConfig) -> int:
     """The rows of [15]'s moves: ``delay`` changes of the actions, and as many scaled ones with
-    :data:`SCALED_MOVES`.
+    a ``scaled_weight`` above 0.
 
     Examples
     --------
-    >>> move_rows(20) == (40 if SCALED_MOVES else 20)
-    True
+    >>> from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
+    >>> move_rows(IDRNNConfig(delay=20).resolved()), move_rows(IDRNNConfig(delay=20,
+    ...                                                                    scaled_weight=0.0))
+    (40, 20)
     """
-    return 2 * delay if SCALED_MOVES else delay
+    return 2 * cfg.delay if cfg.scaled_weight else cfg.delay
 
 
-def action_scale(u: np.ndarray, mean: np.ndarray,
-                 bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+def action_scale(u: np.ndarray, mean: np.ndarray, bounds: tuple[np.ndarray, np.ndarray],
+                 weight: float) -> np.ndarray:
     """``c = s (u - ubar) / h``: where the action ``u`` stands from its running ``mean``, in half
-    ranges ``h`` of the action's ``bounds``, weighted by ``s`` = :data:`SCALED_WEIGHT`
-    (:data:`SCALED_MOVES`).
+    ranges ``h`` of the action's ``bounds``, weighted by ``s`` = ``weight`` (``scaled_weight``).
 
     Examples
     --------
-    >>> c = action_scale(np.array([1.0]), np.zeros(1), (np.array([-2.0]), np.array([2.0])))
-    >>> c.tolist() == [0.5 * SCALED_WEIGHT]
-    True
+    >>> action_scale(np.array([1.0]), np.zeros(1), (np.array([-2.0]), np.array([2.0])), 0.1)
+    array([0.05])
     """
     lo, hi = bounds
-    return (SCALED_WEIGHT / (0.5 * (hi - lo))) * (u - mean)
+    return (weight / (0.5 * (hi - lo))) * (u - mean)
 
 
 def scale_moves(ctrl: IDRNN, moves: np.ndarray, u_before: np.ndarray) -> np.ndarray:
     """``moves[delay:] = c moves[:delay]``, in place (``moves``: ``2 delay`` rows of ``n_u``;
     ``c`` the :func:`action_scale` of ``u_before``, the action before them, from the actions'
-    running mean; :data:`SCALED_MOVES` only)."""
+    running mean; with a ``scaled_weight`` above 0 only)."""
     d = ctrl.delay
-    c = action_scale(u_before, ctrl.state.action_mean, ctrl.action_range)
+    c = action_scale(u_before, ctrl.state.action_mean, ctrl.action_range, ctrl.scaled_weight)
     np.multiply(moves[:d], c, out=moves[d:])
     return moves
 
 
 def scaled_after(ctrl: IDRNN, tick: int) -> np.ndarray:
-    """[15]'s moves at ``tick`` with :data:`SCALED_MOVES`, into the controller's buffer of
+    """[15]'s moves at ``tick`` with the scaled moves, into the controller's buffer of
     :func:`move_rows` rows: the changes of the actions after the activity of ``tick - delay``
     (:func:`~.steps.action_changes`), then those scaled at the action before them
     (:func:`scale_moves`)."""
@@ -185,14 +176,14 @@ def scaled_after(ctrl: IDRNN, tick: int) -> np.ndarray:
 def moves_after(ctrl: IDRNN, tick: int) -> np.ndarray:
     """[15]'s moves at ``tick``, into the controller's buffer: the changes of the actions after
     the activity of ``tick - delay`` (:func:`~.steps.action_changes`), and with
-    :data:`SCALED_MOVES` also the scaled ones (:func:`scaled_after`)."""
-    if SCALED_MOVES:
+    a ``scaled_weight`` above 0 also the scaled ones (:func:`scaled_after`)."""
+    if ctrl.scaled_weight:
         return scaled_after(ctrl, tick)
     return steps.action_changes(ctrl.state.history_u, tick, ctrl._future.changes)
 
 
 def commit_action_mean(ctrl: IDRNN, u: np.ndarray, tick: int) -> None:
-    """The action's running mean with ``u[tick]`` (:data:`SCALED_MOVES`): the mean of the
+    """The action's running mean with ``u[tick]`` (the scaled moves'): the mean of the
     actions so far while ``1 - 1 / (tick + 1)`` is below :data:`ACTION_MEAN_POLE`, then
     low-passed at that pole."""
     pole = min(ACTION_MEAN_POLE, 1.0 - 1.0 / (tick + 1))
@@ -268,7 +259,7 @@ class PlanBuffers:
     def __init__(self, cfg: IDRNNConfig):
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.changes = np.empty(CHANGES * q)
-        self.moves = np.empty(move_rows(cfg.delay) * cfg.n_u)  # planned, and scaled
+        self.moves = np.empty(move_rows(cfg) * cfg.n_u)  # planned, and scaled
         self.work = rls.RLSWorkspace(CHANGES * q)
         self.disturbance = np.empty(q)
 
@@ -292,7 +283,7 @@ def add_planned_effect(ctrl: IDRNN, tick: int, prediction: np.ndarray) -> np.nda
     if tick <= CHANGES:
         return prediction
     g = goal_changes(s.history_g, tick - 1, buf.changes)
-    if not SCALED_MOVES:
+    if not ctrl.scaled_weight:
         prediction += s.W_fu.dot(s.W_ug.dot(g, buf.moves))
         return prediction
     s.W_ug.dot(g, buf.moves[:ctrl.delay * ctrl.n_u])
@@ -354,7 +345,7 @@ def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tic
 
 __all__ = ["ACTION_MEAN_POLE", "CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD",
            "OFFSET_PRIOR", "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR",
-           "SCALED_MOVES", "SCALED_WEIGHT", "SHORT_MEMORY_TICKS", "action_scale",
+           "SHORT_MEMORY_TICKS", "action_scale",
            "add_planned_effect", "commit_action_mean", "commit_disturbance", "disturbance",
            "fed_back", "forgetting", "goal_changes", "learn_plan", "move_rows", "moves_after",
            "rows", "scale_moves", "scaled_after", "walk_offset"]

@@ -145,7 +145,7 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
     if fp:
         layout["W_fp"] = (q, fp)
     if moves:  # the weights of the actions' changes and the output's offset (.move_plan)
-        layout |= {"W_fu": (q, move_plan.move_rows(cfg.delay) * cfg.n_u), "offset": (q,)}
+        layout |= {"W_fu": (q, move_plan.move_rows(cfg) * cfg.n_u), "offset": (q,)}
     if cfg.learning == "rls":
         n_a = n + (cfg.n_y if cfg.motor_from_perception else 0) + (q if cfg.motor_from_goal
                                                                    else 0)
@@ -162,7 +162,7 @@ def state_layout(cfg: IDRNNConfig, *, widening: bool) -> dict[str, tuple[int, ..
         g = move_plan.CHANGES * q
         layout |= {"history_u": (cfg.delay + 1, cfg.n_u), "W_ug": (moves, g), "P_g": (g, g),
                    "history_g": (move_plan.rows(cfg.delay), q)}
-        if move_plan.SCALED_MOVES:  # the actions' running mean (.move_plan.action_scale)
+        if cfg.scaled_weight:  # the actions' running mean (.move_plan.action_scale)
             layout["action_mean"] = (cfg.n_u,)
         if cfg.future_innovation:  # the output disturbance, the ticks the reference held,
             # the running mean of the disturbance's square (.move_plan.walk_offset)

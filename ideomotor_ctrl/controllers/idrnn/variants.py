@@ -125,7 +125,7 @@ def future_perception(ctrl: IDRNN) -> np.ndarray | None:
 def future_parts(cfg: IDRNNConfig) -> tuple[int, int, int, int]:
     """Where ``v_r``, ``v_p`` and ``du`` end in [15]'s stacked observation ``[v_r; v_p; du;
     1]``, and its size (the parts ``cfg`` has; ``du`` holds the moves and, with
-    ``move_plan.SCALED_MOVES``, the scaled ones; the constant of the output's offset comes with
+    a ``scaled_weight`` above 0, the scaled ones; the constant of the output's offset comes with
     ``du``): ``P_f`` is that size square.
 
     Examples
@@ -137,7 +137,7 @@ def future_parts(cfg: IDRNNConfig) -> tuple[int, int, int, int]:
     """
     n = cfg.n_r
     n_p = n + (cfg.n_y if cfg.delay and cfg.future_from_perception else 0)
-    n_u = n_p + (move_plan.move_rows(cfg.delay) * cfg.n_u if cfg.delay and cfg.future_moves
+    n_u = n_p + (move_plan.move_rows(cfg) * cfg.n_u if cfg.delay and cfg.future_moves
                  else 0)
     return n, n_p, n_u, n_u + (1 if n_u > n_p else 0)
 
@@ -153,7 +153,7 @@ class FutureBuffers:
         moves = cfg.delay * cfg.n_u if cfg.future_moves else 0
         q = cfg.n_y if cfg.controlled is None else len(cfg.controlled)
         self.observation, self.weights = np.empty(m), np.empty((q, m))
-        self.changes = np.empty((move_plan.move_rows(cfg.delay), cfg.n_u)) if moves else None
+        self.changes = np.empty((move_plan.move_rows(cfg), cfg.n_u)) if moves else None
         self.work = rls.RLSWorkspace(m)
         self.plan = move_plan.PlanBuffers(cfg) if moves else None  # module .move_plan
 
