@@ -15,7 +15,16 @@ swing around 0: with ``rho > 1`` a deviation there grows by ``rho^50`` over the 
 before the first action that answers it arrives (``rho = 1.1``: 117 times), the known limit of
 predictor-based control of an unstable plant with a long dead time.  It runs the dead-time form
 as ``dead_time_form.toml``'s ``idrnn-default`` row runs it, on draws 1000-1059 for 6000 ticks,
-and tabulates the error over the last 100 ticks by ``rho``.  Run from the repository's root::
+and tabulates the error over the last 100 ticks by ``rho``.
+
+Probed in scratch after this study (tuning draws, none kept): the perception's own error one
+tick ahead, ``|y[k] - W_pr v_r|``, is 0.3-0.75 per tick over ticks 4000-6000 on the failing
+draws 1016 and 1021 (the output's mean ``|y|`` 1.5-3), against 0.013-0.02 on draw 1000, which
+tracks: where it fails, the model fails too, not the inverse alone.  None of ``alpha`` 0.3 and
+0.7 (the measured output in the perception, 0 by default through the dead time),
+``lambda_p`` 0.9999, a warm-up of 2000 ticks or ``n_r`` 200 brought any of five failing draws
+(1010, 1016, 1020, 1021, 1030) below 0.05; ``alpha`` kept three tracking draws (1000-1002)
+within 0.0015 of their errors.  Run from the repository's root::
 
     python -m studies.control_tasks.dead_time_failures \\
         --out studies/control_tasks/dead_time_failures.md --jobs 2
