@@ -42,6 +42,7 @@ VARIANTS: dict[str, dict] = {
     "no-innovation": {"innovation": 0.0},
     "no-future-innovation": {"future_innovation": 0.0},
     "no-future-moves": {"future_moves": False},
+    "no-scaled-moves": {"scaled_weight": 0.0},
     "no-integral-action": {"integral_gain": 0.0},
     "no-surprise-action": {"surprise_ratio": 0.0},
 }
@@ -60,6 +61,8 @@ MEANING = {
                             "(`future_innovation` 0)",
     "no-future-moves": "Algorithm 3's future read-out fit in closed loop, the paper's [15], "
                        "not open loop with the actions' changes (`future_moves` false)",
+    "no-scaled-moves": "the open-loop future read-out without the moves scaled by where the "
+                       "action stood (`scaled_weight` 0)",
     "no-integral-action": "no integral action (`integral_gain` 0)",
     "no-surprise-action": "the action after a surprise left to the read-out "
                           "(`surprise_ratio` 0)",
