@@ -74,8 +74,9 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     after a surprise (Algorithm 2), the short horizon's ``tau``, future read-out and ``mu_f``
     and, beyond it, ``future_moves``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
     (the reward form's 1e-10), ``lambda_f = lambda_p`` (with ``future_moves``
-    :data:`FUTURE_MOVES_LAMBDA_F`, and :data:`SCALED_WEIGHT`), ``preview = delay + dead_time``; the
-    reward form's ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
+    :data:`FUTURE_MOVES_LAMBDA_F`), ``scaled_weight`` :data:`SCALED_WEIGHT` with
+    ``future_moves`` (else 0), ``preview = delay + dead_time``; the reward form's
+    ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
     Examples
     --------
@@ -127,7 +128,7 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     elif cfg.scaled_weight and not cfg.future_moves:
         raise ValueError(f"scaled_weight={cfg.scaled_weight!r} weighs the scaled moves of "
                          "future_moves, which is off here: give future_moves=True (with delay "
-                         "and RLS), or leave scaled_weight None")
+                         "and RLS), or give scaled_weight 0 or None")
     if cfg.preview is None:
         late["preview"] = cfg.delay + cfg.dead_time
     if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md

@@ -28,9 +28,9 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     ``future_from_perception`` and ``future_innovation`` off or without ``delay``,
     ``future_moves`` off, the integral action and the surprise's action off; with
     ``future_moves``, also ``move_plan``, the constants of :mod:`.move_plan`, which fix a run's
-    numbers as the parameters do, and there the ``scaled_weight`` above 0 (where the keys had it
-    when it was one of them).  The parameters a run's key and a checkpoint's fingerprint
-    are made of.
+    numbers as the parameters do, and there a ``scaled_weight`` above 0 (one of those constants
+    until it became a parameter, so every earlier key stays).  The parameters a run's key and a
+    checkpoint's fingerprint are made of.
 
     Examples
     --------

@@ -39,11 +39,11 @@ control estimates one, Muske and Badgwell 2002).
 
 A plant's response to a move may depend on where the action stands (the heating tank's static
 gain at its lowest flow is 25 times that at its highest), while ``W_fu du`` is one linear
-response.  With ``scaled_weight`` ``s > 0`` [15] also reads the moves scaled by where the action
-stood before them, ``c du[t]`` with ``c = s (u[t - 1] - ubar) / h``, ``h`` half the action's range,
-``ubar`` the actions' running mean (pole :data:`ACTION_MEAN_POLE`, the exact mean over the
-first ticks): the response's first-order change with the
-operating point, as a bilinear model has it (Mohler 1973).  Centred on the mean, the scaled
+response.  With ``scaled_weight`` ``s > 0`` [15] also reads the moves scaled by where the
+action stood before them, ``c du[t]`` with ``c = s (u[t - 1] - ubar) / h``, ``h`` half the
+action's range, ``ubar`` the actions' running mean (pole :data:`ACTION_MEAN_POLE`, the exact
+mean over the first ticks): the response's first-order change with the operating point, as a
+bilinear model has it (Mohler 1973).  Centred on the mean, the scaled
 moves are nearly uncorrelated with the moves where the action keeps near one level, as on a
 linear plant's sine, where they would otherwise be nearly collinear with them; weighted by
 ``s``, their weights have ``s^2`` times the prior variance and ``1 / s^2`` times the
