@@ -16,7 +16,7 @@ import pytest
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import rls
-from ideomotor_ctrl.controllers.idrnn import IDRNN, move_plan, steps
+from ideomotor_ctrl.controllers.idrnn import IDRNN, defaults, move_plan, steps
 from ideomotor_ctrl.controllers.idrnn.config import IDRNNConfig
 from ideomotor_ctrl.controllers.idrnn.identity import identifying_params
 
@@ -204,7 +204,7 @@ def test_the_offset_walks_where_the_disturbance_stands_out_in_a_hold():
     for c in (ctrl, usual):
         c.step(y, np.array([0.3]))
     np.testing.assert_allclose(ctrl.state.P_f[-1, -1] - usual.state.P_f[-1, -1],
-                               move_plan.OFFSET_WALK, rtol=1e-9)
+                               ctrl.offset_walk, rtol=1e-9)
     np.testing.assert_array_equal(ctrl.state.P_f[:-1, :-1], usual.state.P_f[:-1, :-1])
     assert ctrl.state.disturbance_power == 1e-30  # its mean leaves out what stood out
     quiet.state.disturbance_power[()] = 1e30
@@ -229,12 +229,13 @@ def test_a_reset_of_p_f_closes_the_offset_again_as_at_the_start():
     assert s.offset == 0.25  # the weights kept
 
 
-def _load_run(seed: int) -> tuple[float, list[float]]:
+def _load_run(seed: int, **params) -> tuple[float, list[float]]:
     """The recovery time (s) after the non-minimum-phase load task's 1 V load at tick 2500, and
-    the step response of the learned moves over the horizon (the sum of ``W_fu``) each tick."""
+    the step response of the learned moves over the horizon (the sum of ``W_fu``) each tick, of
+    the registry's IDRNN given ``params``."""
     ss = ic.seeding.seed_streams(seed)
     plant = ic.plants.make("non-minimum-phase", seed=ss[0], load=1.0, load_time=250.0)
-    ctrl = ic.controllers.make("idrnn", seed=ss[1], plant=plant)
+    ctrl = ic.controllers.make("idrnn", seed=ss[1], plant=plant, **params)
     gains, step = [], ctrl.step
 
     def recording(y, r):
@@ -249,11 +250,20 @@ def _load_run(seed: int) -> tuple[float, list[float]]:
                                     lookahead=ctrl.preview), gains
 
 
-def test_a_load_is_rejected_without_unlearning_the_moves(monkeypatch):
+def test_the_walk_is_a_parameter_kept_in_the_identity_as_the_constant_was():
+    cfg = IDRNNConfig(delay=12).resolved()
+    assert cfg.offset_walk == defaults.OFFSET_WALK and "offset_walk" not in identifying_params(cfg)
+    assert identifying_params(cfg)["move_plan"]["offset_walk"] == defaults.OFFSET_WALK
+    still = IDRNNConfig(delay=12, offset_walk=0.0).resolved()
+    assert identifying_params(still)["move_plan"]["offset_walk"] == 0.0
+    assert IDRNNConfig(delay=5).resolved().offset_walk == 0.0  # no future_moves: unused
+
+
+def test_a_load_is_rejected_without_unlearning_the_moves():
     # tuning seed 1007 of the non-minimum-phase load task (studies/control_tasks/output_offset.py)
     recovery, gains = _load_run(1007)
     assert recovery < 20.0  # seconds; the relay-tuned PID's time on the test seeds, twice: 15.8
     assert min(gains[2500:]) > 0.4 * gains[2499] > 0  # the moves still move the output
-    monkeypatch.setattr(move_plan, "OFFSET_WALK", 0.0)  # the offset never opens: the fit of
-    recovery, gains = _load_run(1007)                   # the default before it
+    recovery, gains = _load_run(1007, offset_walk=0.0)  # the offset never opens: the fit of
+    # the default before it
     assert recovery == np.inf and min(gains[2500:]) < 0.1 * gains[2499]  # the moves unlearnt

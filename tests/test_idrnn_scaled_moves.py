@@ -100,8 +100,9 @@ def test_on_it_changes_the_identity_and_off_it_leaves_no_trace():
 
 
 @pytest.mark.parametrize("kw, match", [
-    ({"delay": 5, "scaled_weight": 0.2}, "scaled_weight=0.2 weighs the scaled moves of "
-                                         "future_moves, which is off here"),
+    ({"delay": 5, "scaled_weight": 0.2}, "scaled_weight=0.2 is read by future_moves' future "
+                                         "read-out, which is off here"),
+    ({"delay": 5, "offset_walk": 1.0}, "offset_walk=1.0 is read by future_moves'"),
     ({"delay": 20, "future_moves": False, "scaled_weight": 1.0}, "give future_moves=True"),
     ({"delay": 20, "scaled_weight": -0.1}, r"scaled_weight=-0.1 is out of range"),
     ({"delay": 20, "scaled_weight": "0.1"}, "scaled_weight='0.1' must be a real number")])

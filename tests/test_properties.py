@@ -117,8 +117,10 @@ def test_idrnn_real_parameters(name, data):
     if value is None:
         return
     inside = is_real(value, low, high, low_open, high_open, allow_inf)
-    # future_innovation is read by Algorithm 3 only, scaled_weight by its future_moves
-    algorithm = {"future_innovation": {"delay": 2}, "scaled_weight": {"delay": 12}}.get(name, {})
+    # future_innovation is read by Algorithm 3 only, scaled_weight and offset_walk by its
+    # future_moves
+    algorithm = {"future_innovation": {"delay": 2}, "scaled_weight": {"delay": 12},
+                 "offset_walk": {"delay": 12}}.get(name, {})
     check_case(lambda: ic.IDRNN(seed=0, **SMALL, **algorithm, **{name: value}), name, inside)
 
 

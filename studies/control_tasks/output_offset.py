@@ -1,5 +1,5 @@
-"""The walk of the output's offset in [15] (``move_plan.OFFSET_WALK``), on TUNING seeds, tasks
-and draws only.
+"""The walk of the output's offset in [15] (the IDRNN's ``offset_walk``, then a module
+constant), on TUNING seeds, tasks and draws only.
 
 With ``future_moves`` Algorithm 3's future read-out is an open-loop predictor fit in closed
 loop.  A step load it does not know biases that fit: the actions that reject the load come with
@@ -69,7 +69,6 @@ from __future__ import annotations
 
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import metrics
-from ideomotor_ctrl.controllers.idrnn import move_plan
 from ideomotor_ctrl.seeding import seed_streams
 from studies.command import run_study
 from studies.control_tasks import sweep
@@ -111,10 +110,9 @@ def task_run(plant_name: str, kind: str, seed: int,
 
 
 def run(args: tuple) -> tuple[float, float]:
-    """:func:`task_run` with ``OFFSET_WALK = walk`` on ``(walk, plant, kind, seed)``."""
+    """:func:`task_run` with ``offset_walk = walk`` on ``(walk, plant, kind, seed)``."""
     walk, plant_name, kind, seed = args
-    move_plan.OFFSET_WALK = walk  # this worker's runs
-    return task_run(plant_name, kind, seed)
+    return task_run(plant_name, kind, seed, {"offset_walk": walk})
 
 
 def check_error(index: int, draw: int, params: dict | None = None) -> float:
@@ -131,15 +129,13 @@ def check_error(index: int, draw: int, params: dict | None = None) -> float:
 def check(args: tuple) -> float:
     """:func:`check_error` of a check's draw with walk (``(walk, index, draw)``)."""
     walk, index, draw = args
-    move_plan.OFFSET_WALK = walk
-    return check_error(index, draw)
+    return check_error(index, draw, {"offset_walk": walk})
 
 
 def tank(args: tuple) -> float:
     """The heating tank's index at 50 000 ticks with walk, on a seed."""
     walk, seed = args
-    move_plan.OFFSET_WALK = walk
-    return heating_tank({}, seed)
+    return heating_tank({"offset_walk": walk}, seed)
 
 
 def admissible(results: dict, walk: float) -> bool:

@@ -55,6 +55,7 @@ _REALS = {
     "integral_zone": (0.0, math.inf, True, False, False),
     "surprise_ratio": (0.0, math.inf, False, False, False),
     "scaled_weight": (0.0, math.inf, False, False, False),
+    "offset_walk": (0.0, math.inf, False, False, False),
 }
 _INTS = {"delay": 0, "dead_time": 0, "n_y": 1, "n_u": 1, "n_r": 1, "widen_after": 0,
          "warmup": 0, "regularize_every": 1, "diagnostics": 0, "preview": 0,
@@ -68,7 +69,7 @@ RESOLVED_LATE = ("sigma", "kappa", "gamma", "tau", "alpha", "lambda_p", "lambda_
                  "innovation",
                  "preview", "motor_from_perception", "motor_from_goal", "mu_a", "mu_p",
                  "future_from_perception", "future_moves", "future_innovation",
-                 "integral_gain", "surprise_ratio", "scaled_weight")
+                 "integral_gain", "surprise_ratio", "scaled_weight", "offset_walk")
 
 
 def _is_real(value) -> bool:
@@ -227,11 +228,12 @@ class IDRNNConfig:
         (:mod:`.move_plan`).  Needs ``delay`` and RLS.
         Default ``None``: on where RLS tracks with a ``delay`` beyond
         :data:`~.defaults.SHORT_HORIZON` (``studies/control_tasks/future_moves.md``), else off.
-    scaled_weight : float, optional
-        ``s >= 0``: with ``future_moves`` [15] also reads the moves scaled by where the action
-        stood, ``c du`` with ``c = s (u[t - 1] - ubar) / h`` (:mod:`.move_plan`; not in the
-        paper); 0: off.  Default ``None``: :data:`~.defaults.SCALED_WEIGHT` with
-        ``future_moves``, else 0.
+    scaled_weight, offset_walk : float, optional
+        With ``future_moves`` (:mod:`.move_plan`; not in the paper), ``>= 0``: the weight ``s``
+        of the moves [15] also reads scaled by where the action stood, ``c du`` with ``c = s
+        (u[t - 1] - ubar) / h``, and the growth of the output offset's variance each tick the
+        disturbance stands out in a hold; 0: off.  Defaults ``None``:
+        :data:`~.defaults.SCALED_WEIGHT` and :data:`~.defaults.OFFSET_WALK`, else 0.
     trajectory_pole : float
         ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at
         ``r - a^h (r - y[k])`` for the output ``h`` ticks ahead (1, or ``delay``), instead of
@@ -325,6 +327,7 @@ class IDRNNConfig:
     future_from_perception: bool | None = None
     future_moves: bool | None = None
     scaled_weight: float | None = None
+    offset_walk: float | None = None
     trajectory_pole: float = 0.0
     future_innovation: float | None = None
     integral_gain: float | None = None

@@ -57,13 +57,13 @@ regularizer, symmetrize, pr_init_std, u_min, u_max, u_start, widen_after, du_max
 warmup, babble_amplitude, babble_coefficient, preview, p_reset, regularize_every, diagnostics, \
 learning, lms_rate_p, lms_rate_a, motor_from_perception, motor_goal, reward_index, reward_step, \
 motor_damping, motor_from_goal, future_from_perception, future_moves, scaled_weight, \
-trajectory_pole, future_innovation, integral_gain, integral_zone, surprise_ratio, \
+offset_walk, trajectory_pole, future_innovation, integral_gain, integral_zone, surprise_ratio, \
 surprise_ticks, surprise_hold
         As :class:`~.config.IDRNNConfig` (``learning`` to ``motor_from_perception``,
-        ``motor_from_goal``, ``future_from_perception`` and ``future_moves``:
-        :mod:`.variants`; ``scaled_weight``: :mod:`.move_plan`; ``motor_goal`` to
-        ``reward_step``: :mod:`.reward`; ``integral_gain`` and ``integral_zone``:
-        :mod:`.integral`; ``surprise_ratio`` to ``surprise_hold``: :mod:`.surprise`).
+        ``motor_from_goal``, ``future_from_perception`` and ``future_moves``: :mod:`.variants`;
+        ``scaled_weight``, ``offset_walk``: :mod:`.move_plan`; ``motor_goal`` to ``reward_step``:
+        :mod:`.reward`; ``integral_gain`` and ``integral_zone``: :mod:`.integral`;
+        ``surprise_ratio`` to ``surprise_hold``: :mod:`.surprise`).
 
     Examples
     --------
@@ -98,6 +98,7 @@ surprise_ticks, surprise_hold
                  motor_damping: float | None = None, motor_from_goal: bool | None = None,
                  future_from_perception: bool | None = None,
                  future_moves: bool | None = None, scaled_weight: float | None = None,
+                 offset_walk: float | None = None,
                  trajectory_pole: float | None = None,
                  future_innovation: float | None = None,
                  integral_gain: float | None = None, integral_zone: float | None = None,

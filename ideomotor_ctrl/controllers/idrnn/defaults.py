@@ -61,6 +61,11 @@ FUTURE_MOVES_LAMBDA_F = 0.997
 #: ``rnn-delayed`` at ``delta`` 55 lost draws, studies/control_tasks/scaled_moves.md).
 SCALED_WEIGHT = 0.1
 
+#: ``offset_walk`` with ``future_moves``: the variance the output's offset gains in ``P_f`` each
+#: tick the disturbance stands out in a hold (module .move_plan;
+#: studies/control_tasks/output_offset.md).
+OFFSET_WALK = 1.0
+
 #: The longest ``delay`` of a short horizon, where Algorithm 3 runs by default at Algorithm 2's
 #: ``tau`` (``studies/control_tasks/line8_gains.md``) and its future read-out reads the
 #: perception, regularised by ``mu_f`` 1e-4 (``studies/control_tasks/short_horizon.md``).
@@ -74,8 +79,9 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     after a surprise (Algorithm 2), the short horizon's ``tau``, future read-out and ``mu_f``
     and, beyond it, ``future_moves``; ``mu_p`` 1e-7 and ``mu_a`` 1e-4
     (the reward form's 1e-10), ``lambda_f = lambda_p`` (with ``future_moves``
-    :data:`FUTURE_MOVES_LAMBDA_F`), ``scaled_weight`` :data:`SCALED_WEIGHT` with
-    ``future_moves`` (else 0), ``preview = delay + dead_time``; the reward form's
+    :data:`FUTURE_MOVES_LAMBDA_F`), ``scaled_weight`` :data:`SCALED_WEIGHT` and
+    ``offset_walk`` :data:`OFFSET_WALK` with ``future_moves`` (else 0), ``preview = delay +
+    dead_time``; the reward form's
     ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
 
     Examples
@@ -123,12 +129,15 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
         late["lambda_f"] = FUTURE_MOVES_LAMBDA_F if cfg.future_moves else cfg.lambda_p
     if cfg.mu_f is None:  # studies/control_tasks/short_horizon.md
         late["mu_f"] = 1e-4 if cfg.future_from_perception and short_horizon else 1e-3
-    if cfg.scaled_weight is None:  # studies/control_tasks/scaled_weight_seeds.md
-        late["scaled_weight"] = SCALED_WEIGHT if cfg.future_moves else 0.0
-    elif cfg.scaled_weight and not cfg.future_moves:
-        raise ValueError(f"scaled_weight={cfg.scaled_weight!r} weighs the scaled moves of "
-                         "future_moves, which is off here: give future_moves=True (with delay "
-                         "and RLS), or give scaled_weight 0 or None")
+    # studies/control_tasks/scaled_weight_seeds.md and output_offset.md
+    for name, value in (("scaled_weight", SCALED_WEIGHT), ("offset_walk", OFFSET_WALK)):
+        given = getattr(cfg, name)
+        if given is None:
+            late[name] = value if cfg.future_moves else 0.0
+        elif given and not cfg.future_moves:
+            raise ValueError(f"{name}={given!r} is read by future_moves' future read-out, "
+                             "which is off here: give future_moves=True (with delay and RLS), "
+                             f"or give {name} 0 or None")
     if cfg.preview is None:
         late["preview"] = cfg.delay + cfg.dead_time
     if cfg.mu_a is None:  # studies/control_tasks/mu_with_goal.md

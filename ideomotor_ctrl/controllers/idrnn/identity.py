@@ -19,7 +19,8 @@ EXTENSION_FIELDS = ("learning", "lms_rate_p", "lms_rate_a", "motor_from_percepti
                     "motor_goal", "reward_index", "reward_step", "motor_damping",
                     "motor_from_goal", "future_from_perception", "trajectory_pole",
                     "future_innovation", "integral_gain", "integral_zone", "surprise_ratio",
-                    "surprise_ticks", "surprise_hold", "future_moves", "scaled_weight")
+                    "surprise_ticks", "surprise_hold", "future_moves", "scaled_weight",
+                    "offset_walk")
 
 def identifying_params(cfg: IDRNNConfig) -> dict:
     """:meth:`IDRNNConfig.as_dict` without the :data:`EXTENSION_FIELDS` that change nothing:
@@ -28,9 +29,9 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
     ``future_from_perception`` and ``future_innovation`` off or without ``delay``,
     ``future_moves`` off, the integral action and the surprise's action off; with
     ``future_moves``, also ``move_plan``, the constants of :mod:`.move_plan`, which fix a run's
-    numbers as the parameters do, and there a ``scaled_weight`` above 0 (one of those constants
-    until it became a parameter, so every earlier key stays).  The parameters a run's key and a
-    checkpoint's fingerprint are made of.
+    numbers as the parameters do, and there ``offset_walk`` and a ``scaled_weight`` above 0
+    (constants of it until they became parameters, so every earlier key stays).  The
+    parameters a run's key and a checkpoint's fingerprint are made of.
 
     Examples
     --------
@@ -71,7 +72,7 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
         unused |= {"integral_gain", "integral_zone"}
     if not (cfg.surprise_ratio and cfg.learn):
         unused |= {"surprise_ratio", "surprise_ticks", "surprise_hold"}
-    unused.add("scaled_weight")  # in move_plan, below
+    unused |= {"scaled_weight", "offset_walk"}  # in move_plan, below
     out = {k: v for k, v in cfg.as_dict().items() if k not in unused}
     if cfg.future_moves:
         out["move_plan"] = {"changes": move_plan.CHANGES, "forgetting": move_plan.FORGETTING,
@@ -80,7 +81,7 @@ def identifying_params(cfg: IDRNNConfig) -> dict:
                             "innovation_hold": move_plan.INNOVATION_HOLD,
                             "short_memory_ticks": move_plan.SHORT_MEMORY_TICKS,
                             "offset_prior": move_plan.OFFSET_PRIOR,
-                            "offset_walk": move_plan.OFFSET_WALK,
+                            "offset_walk": cfg.offset_walk,
                             "offset_surprise": move_plan.OFFSET_SURPRISE,
                             "power_pole": move_plan.POWER_POLE}
         if cfg.scaled_weight:

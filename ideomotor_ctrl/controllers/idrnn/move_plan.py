@@ -32,7 +32,7 @@ whose weight ``offset`` is the output's offset, added to every prediction over t
 variance in ``P_f`` starts at :data:`OFFSET_PRIOR`, 0, so that until a load the fit is the one
 without it; where the disturbance fed back stands out in a hold (its square above
 :data:`OFFSET_SURPRISE` times its running mean over the hold's other ticks), the variance grows
-by :data:`OFFSET_WALK` a tick (:func:`walk_offset`): the covariance resetting of RLS on a
+by ``offset_walk`` a tick (:func:`walk_offset`): the covariance resetting of RLS on a
 detected change (Goodwin and Sin 1984), so the fit puts the new offset on the constant, and not
 on the actions' weights (an integrating output disturbance, as offset-free model predictive
 control estimates one, Muske and Badgwell 2002).
@@ -93,9 +93,6 @@ INNOVATION_FILTER = 0.9
 INNOVATION_HOLD = 10
 #: The offset's variance in ``P_f`` at start: no offset expected before a load.
 OFFSET_PRIOR = 0.0
-#: The variance the output's offset gains in ``P_f`` each tick the disturbance stands out
-#: (studies/control_tasks/output_offset.md).
-OFFSET_WALK = 1.0
 #: How far the squared disturbance stands out of its running mean in a hold, as a ratio
 #: (studies/control_tasks/output_offset.py: 10 to 100 measured alike in scratch).
 OFFSET_SURPRISE = 30.0
@@ -194,7 +191,7 @@ def commit_action_mean(ctrl: IDRNN, u: np.ndarray, tick: int) -> None:
 
 def walk_offset(ctrl: IDRNN) -> None:
     """After [15]'s step in a hold (:func:`fed_back`): ``P_f``'s variance of the output's offset
-    (its last row and column) grown by :data:`OFFSET_WALK` where the squared disturbance ``|d|^2``
+    (its last row and column) grown by ``offset_walk`` where the squared disturbance ``|d|^2``
     stands out, above :data:`OFFSET_SURPRISE` times its running mean (pole :data:`POWER_POLE`);
     else that mean updated.
 
@@ -210,7 +207,7 @@ def walk_offset(ctrl: IDRNN) -> None:
     (0.0, 0.0001)
     >>> s.innovation[...] = 0.1  # a load: 100 times the usual power
     >>> walk_offset(ctrl)
-    >>> float(s.P_f[-1, -1]) == OFFSET_WALK
+    >>> float(s.P_f[-1, -1]) == ctrl.offset_walk == 1.0
     True
     """
     if not (ctrl.future_innovation and fed_back(ctrl)):
@@ -218,7 +215,7 @@ def walk_offset(ctrl: IDRNN) -> None:
     s = ctrl.state
     power, mean = float(s.innovation.dot(s.innovation)), float(s.disturbance_power)
     if mean and power > OFFSET_SURPRISE * mean:
-        s.P_f[-1, -1] += OFFSET_WALK
+        s.P_f[-1, -1] += ctrl.offset_walk
     else:
         s.disturbance_power[()] = POWER_POLE * mean + (1.0 - POWER_POLE) * power if mean else power
 
@@ -344,7 +341,7 @@ def commit_disturbance(ctrl: IDRNN, y_controlled: np.ndarray, r: np.ndarray, tic
 
 
 __all__ = ["ACTION_MEAN_POLE", "CHANGES", "FORGETTING", "INNOVATION_FILTER", "INNOVATION_HOLD",
-           "OFFSET_PRIOR", "OFFSET_SURPRISE", "OFFSET_WALK", "POWER_POLE", "PRIOR",
+           "OFFSET_PRIOR", "OFFSET_SURPRISE", "POWER_POLE", "PRIOR",
            "SHORT_MEMORY_TICKS", "action_scale",
            "add_planned_effect", "commit_action_mean", "commit_disturbance", "disturbance",
            "fed_back", "forgetting", "goal_changes", "learn_plan", "move_rows", "moves_after",
