@@ -43,6 +43,7 @@ VARIANTS: dict[str, dict] = {
     "no-future-innovation": {"future_innovation": 0.0},
     "no-future-moves": {"future_moves": False},
     "no-scaled-moves": {"scaled_weight": 0.0},
+    "no-offset-walk": {"offset_walk": 0.0},
     "no-integral-action": {"integral_gain": 0.0},
     "no-surprise-action": {"surprise_ratio": 0.0},
 }
@@ -63,6 +64,8 @@ MEANING = {
                        "not open loop with the actions' changes (`future_moves` false)",
     "no-scaled-moves": "the open-loop future read-out without the moves scaled by where the "
                        "action stood (`scaled_weight` 0)",
+    "no-offset-walk": "the open-loop future read-out's output offset kept closed, so a load is "
+                      "fit into the moves' weights (`offset_walk` 0)",
     "no-integral-action": "no integral action (`integral_gain` 0)",
     "no-surprise-action": "the action after a surprise left to the read-out "
                           "(`surprise_ratio` 0)",
