@@ -232,7 +232,7 @@ class IDRNNConfig:
         With ``future_moves`` (:mod:`.move_plan`; not in the paper), ``>= 0``: the weight ``s``
         of the moves [15] also reads scaled by where the action stood, ``c du`` with ``c = s
         (u[t - 1] - ubar) / h``, and the growth of the output offset's variance each tick the
-        disturbance stands out in a hold; 0: off.  Defaults ``None``:
+        disturbance stands out in a hold; 0: off.  Defaults ``None``: with ``future_moves``
         :data:`~.defaults.SCALED_WEIGHT` and :data:`~.defaults.OFFSET_WALK`, else 0.
     trajectory_pole : float
         ``a`` in ``[0, 1)``: line 8 aims along a reference trajectory from the output, at

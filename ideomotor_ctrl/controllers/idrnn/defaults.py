@@ -81,8 +81,8 @@ def resolve(cfg: IDRNNConfig) -> IDRNNConfig:
     (the reward form's 1e-10), ``lambda_f = lambda_p`` (with ``future_moves``
     :data:`FUTURE_MOVES_LAMBDA_F`), ``scaled_weight`` :data:`SCALED_WEIGHT` and
     ``offset_walk`` :data:`OFFSET_WALK` with ``future_moves`` (else 0), ``preview = delay +
-    dead_time``; the reward form's
-    ``reward_index`` (``n_y - 1``) and ``controlled = (reward_index,)``.
+    dead_time``; the reward form's ``reward_index`` (``n_y - 1``) and ``controlled =
+    (reward_index,)``.
 
     Examples
     --------
