@@ -37,31 +37,13 @@ from __future__ import annotations
 from studies.command import run_study
 from studies.control_tasks import sweep
 from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
-from studies.control_tasks.future_moves import heating_tank
 from studies.control_tasks.integral_action import TASK_MARGIN
 from studies.control_tasks.mu_perception import arguments
-from studies.control_tasks.output_offset import CHECKS, check_error, task_run
+from studies.control_tasks.output_offset import CHECKS, ParameterRuns
 
 #: The values of ``lambda_a`` beyond the short horizon, the default first (the baseline).
 LAMBDAS = (0.9, 0.8, 0.85, 0.95)
-
-
-def run(args: tuple) -> tuple[float, float]:
-    """``(error, recovery time)`` with ``lambda_a`` on ``(lambda_a, plant, kind, seed)``."""
-    lam, plant_name, kind, seed = args
-    return task_run(plant_name, kind, seed, {"lambda_a": lam})
-
-
-def check(args: tuple) -> float:
-    """A check's error with ``lambda_a`` on ``(lambda_a, check index, draw)``."""
-    lam, index, draw = args
-    return check_error(index, draw, {"lambda_a": lam})
-
-
-def tank(args: tuple) -> float:
-    """The heating tank's index at 50 000 ticks with ``lambda_a`` on a seed."""
-    lam, seed = args
-    return heating_tank({"lambda_a": lam}, seed)
+RUNS = ParameterRuns("lambda_a")
 
 
 def admissible(results: dict, lam: float) -> bool:
@@ -87,8 +69,9 @@ def rows(results: dict) -> list[str]:
 
 def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
-    results = sweep.measure(LAMBDAS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
-                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
+    results = sweep.measure(LAMBDAS, args.jobs, run=RUNS.run, cases=CASES, seeds=SEEDS,
+                            check=RUNS.check, checks=CHECKS, tank=RUNS.tank,
+                            tank_seeds=TANK_SEEDS)
     return sweep.page("Algorithm 3's lambda_a beyond the short horizon", "delayed_lambda_a",
                       rows(results), f"lambda_a {choose(results):g}", SEEDS)
 

@@ -67,6 +67,8 @@ Examples
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import ideomotor_ctrl as ic
 from ideomotor_ctrl import metrics
 from ideomotor_ctrl.seeding import seed_streams
@@ -109,12 +111,6 @@ def task_run(plant_name: str, kind: str, seed: int,
     return out.mae(last=last), rec
 
 
-def run(args: tuple) -> tuple[float, float]:
-    """:func:`task_run` with ``offset_walk = walk`` on ``(walk, plant, kind, seed)``."""
-    walk, plant_name, kind, seed = args
-    return task_run(plant_name, kind, seed, {"offset_walk": walk})
-
-
 def check_error(index: int, draw: int, params: dict | None = None) -> float:
     """The error over the last 100 ticks of the paper's sine of the check ``CHECKS[index]`` on
     ``draw``, the registry's ``idrnn`` given the check's parameters and ``params``."""
@@ -126,16 +122,44 @@ def check_error(index: int, draw: int, params: dict | None = None) -> float:
     return out.mae(last=100) if out.finished else float("inf")
 
 
-def check(args: tuple) -> float:
-    """:func:`check_error` of a check's draw with walk (``(walk, index, draw)``)."""
-    walk, index, draw = args
-    return check_error(index, draw, {"offset_walk": walk})
+@dataclass(frozen=True)
+class ParameterRuns:
+    """The ``run``, ``check`` and ``tank`` of :func:`sweep.measure
+    <studies.control_tasks.sweep.measure>` for one parameter ``name`` of the registry's
+    ``idrnn``: a swept value given as ``{name: value}``, or, with ``values`` (pairs of a swept
+    value and the parameter's), as its pair's.  Its methods pickle, for the process pool.
+
+    Examples
+    --------
+    >>> ParameterRuns("offset_walk").params(0.5), ParameterRuns("w", ((True, 1.0),)).params(True)
+    ({'offset_walk': 0.5}, {'w': 1.0})
+    """
+
+    name: str
+    values: tuple = ()
+
+    def params(self, value) -> dict:
+        """The parameters of a swept value."""
+        return {self.name: dict(self.values)[value] if self.values else value}
+
+    def run(self, args: tuple) -> tuple[float, float]:
+        """:func:`task_run` of ``(value, plant, kind, seed)``."""
+        value, plant_name, kind, seed = args
+        return task_run(plant_name, kind, seed, self.params(value))
+
+    def check(self, args: tuple) -> float:
+        """:func:`check_error` of ``(value, check index, draw)``."""
+        value, index, draw = args
+        return check_error(index, draw, self.params(value))
+
+    def tank(self, args: tuple) -> float:
+        """The heating tank's index at 50 000 ticks of ``(value, seed)``."""
+        value, seed = args
+        return heating_tank(self.params(value), seed)
 
 
-def tank(args: tuple) -> float:
-    """The heating tank's index at 50 000 ticks with walk, on a seed."""
-    walk, seed = args
-    return heating_tank({"offset_walk": walk}, seed)
+#: This study's runs: the walk of the output's offset.
+RUNS = ParameterRuns("offset_walk")
 
 
 def admissible(results: dict, walk: float) -> bool:
@@ -176,8 +200,9 @@ def rows(results: dict) -> list[str]:
 
 def report(args) -> str:
     """The study's Markdown: the medians, the checks, the verdict."""
-    results = sweep.measure(WALKS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
-                            checks=CHECKS, tank=tank, tank_seeds=HEATING_TANK_SEEDS)
+    results = sweep.measure(WALKS, args.jobs, run=RUNS.run, cases=CASES, seeds=SEEDS,
+                            check=RUNS.check, checks=CHECKS, tank=RUNS.tank,
+                            tank_seeds=HEATING_TANK_SEEDS)
     return sweep.page("The walk of the output's offset in [15]", "output_offset",
                       rows(results), f"walk {choose(results):g}", SEEDS)
 

@@ -57,37 +57,13 @@ from __future__ import annotations
 from studies.command import run_study
 from studies.control_tasks import sweep
 from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
-from studies.control_tasks.future_moves import heating_tank
 from studies.control_tasks.integral_action import TASK_MARGIN
 from studies.control_tasks.mu_perception import arguments
-from studies.control_tasks.output_offset import CHECKS, check_error, task_run
+from studies.control_tasks.output_offset import CHECKS, ParameterRuns
 
 #: The scaled moves off (the default then, the baseline) and on at weight 1.
 FORMS = (False, True)
-
-
-def scaled(form: bool) -> dict:
-    """The IDRNN's parameters of a form: ``scaled_weight`` 1 on, 0 off."""
-    return {"scaled_weight": 1.0 if form else 0.0}
-
-
-def run(args: tuple) -> tuple[float, float]:
-    """``(error, recovery time)`` of a form on ``(form, plant, kind, seed)``
-    (:func:`~studies.control_tasks.output_offset.task_run`)."""
-    form, plant_name, kind, seed = args
-    return task_run(plant_name, kind, seed, scaled(form))
-
-
-def check(args: tuple) -> float:
-    """A check's error of a form on ``(form, check index, draw)``."""
-    form, index, draw = args
-    return check_error(index, draw, scaled(form))
-
-
-def tank(args: tuple) -> float:
-    """The heating tank's index at 50 000 ticks of a form on a seed."""
-    form, seed = args
-    return heating_tank(scaled(form), seed)
+RUNS = ParameterRuns("scaled_weight", ((False, 0.0), (True, 1.0)))
 
 
 def admissible(results: dict) -> bool:
@@ -115,8 +91,9 @@ def rows(results: dict) -> list[str]:
 
 def report(args) -> str:
     """The study's Markdown: the medians, the verdict."""
-    results = sweep.measure(FORMS, args.jobs, run=run, cases=CASES, seeds=SEEDS, check=check,
-                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
+    results = sweep.measure(FORMS, args.jobs, run=RUNS.run, cases=CASES, seeds=SEEDS,
+                            check=RUNS.check, checks=CHECKS, tank=RUNS.tank,
+                            tank_seeds=TANK_SEEDS)
     return sweep.page("[15] reading the moves scaled by where the action stood",
                       "scaled_moves", rows(results),
                       f"the scaled moves {'on' if choose(results) else 'off'}", SEEDS)

@@ -46,31 +46,15 @@ from __future__ import annotations
 from studies.command import run_study
 from studies.control_tasks import sweep
 from studies.control_tasks.delayed_tau import CASES, GAIN, SEEDS, TANK_SEEDS
-from studies.control_tasks.future_moves import heating_tank
 from studies.control_tasks.integral_action import TASK_MARGIN
 from studies.control_tasks.mu_perception import arguments
-from studies.control_tasks.output_offset import CHECKS, check_error, task_run
+from studies.control_tasks.output_offset import CHECKS, ParameterRuns
 
 #: The scaled moves' weights, 0 (off, the default) first (the baseline).
 WEIGHTS = (0.0, 0.1, 0.2, 0.3, 0.5)
 
 
-def run(args: tuple) -> tuple[float, float]:
-    """``(error, recovery time)`` with the weight on ``(weight, plant, kind, seed)``."""
-    weight, plant_name, kind, seed = args
-    return task_run(plant_name, kind, seed, {"scaled_weight": weight})
-
-
-def check(args: tuple) -> float:
-    """A check's error with the weight on ``(weight, check index, draw)``."""
-    weight, index, draw = args
-    return check_error(index, draw, {"scaled_weight": weight})
-
-
-def tank(args: tuple) -> float:
-    """The heating tank's index at 50 000 ticks with the weight on a seed."""
-    weight, seed = args
-    return heating_tank({"scaled_weight": weight}, seed)
+RUNS = ParameterRuns("scaled_weight")
 
 
 def admissible(results: dict, weight: float) -> bool:
@@ -97,8 +81,9 @@ def rows(results: dict) -> list[str]:
 
 def page(args, seeds, subject: str, module: str) -> str:
     """A study's Markdown for the tasks' ``seeds``: the medians, the checks, the verdict."""
-    results = sweep.measure(WEIGHTS, args.jobs, run=run, cases=CASES, seeds=seeds, check=check,
-                            checks=CHECKS, tank=tank, tank_seeds=TANK_SEEDS)
+    results = sweep.measure(WEIGHTS, args.jobs, run=RUNS.run, cases=CASES, seeds=seeds,
+                            check=RUNS.check, checks=CHECKS, tank=RUNS.tank,
+                            tank_seeds=TANK_SEEDS)
     chosen = choose(results)
     return sweep.page(subject, module, rows(results),
                       f"the scaled moves at weight {chosen:g}" if chosen else

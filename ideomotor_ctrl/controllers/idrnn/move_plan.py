@@ -155,28 +155,21 @@ def scale_moves(ctrl: IDRNN, moves: np.ndarray, u_before: np.ndarray) -> np.ndar
     ``c`` the :func:`action_scale` of ``u_before``, the action before them, from the actions'
     running mean; with a ``scaled_weight`` above 0 only)."""
     d = ctrl.delay
-    c = action_scale(u_before, ctrl.state.action_mean, ctrl.action_range, ctrl.scaled_weight)
+    c = action_scale(u_before, ctrl.state.action_mean, ctrl._bounds(), ctrl.scaled_weight)
     np.multiply(moves[:d], c, out=moves[d:])
     return moves
 
 
-def scaled_after(ctrl: IDRNN, tick: int) -> np.ndarray:
-    """[15]'s moves at ``tick`` with the scaled moves, into the controller's buffer of
-    :func:`move_rows` rows: the changes of the actions after the activity of ``tick - delay``
-    (:func:`~.steps.action_changes`), then those scaled at the action before them
-    (:func:`scale_moves`)."""
+def moves_after(ctrl: IDRNN, tick: int) -> np.ndarray:
+    """[15]'s moves at ``tick``, into the controller's buffer of :func:`move_rows` rows: the
+    changes of the actions after the activity of ``tick - delay``
+    (:func:`~.steps.action_changes`), and with a ``scaled_weight`` above 0 those scaled at the
+    action before them (:func:`scale_moves`)."""
     s, moves = ctrl.state, ctrl._future.changes
     steps.action_changes(s.history_u, tick, moves[:ctrl.delay])
-    return scale_moves(ctrl, moves, s.history_u[tick % s.history_u.shape[0]])
-
-
-def moves_after(ctrl: IDRNN, tick: int) -> np.ndarray:
-    """[15]'s moves at ``tick``, into the controller's buffer: the changes of the actions after
-    the activity of ``tick - delay`` (:func:`~.steps.action_changes`), and with
-    a ``scaled_weight`` above 0 also the scaled ones (:func:`scaled_after`)."""
     if ctrl.scaled_weight:
-        return scaled_after(ctrl, tick)
-    return steps.action_changes(ctrl.state.history_u, tick, ctrl._future.changes)
+        scale_moves(ctrl, moves, s.history_u[tick % s.history_u.shape[0]])
+    return moves
 
 
 def commit_action_mean(ctrl: IDRNN, u: np.ndarray, tick: int) -> None:
@@ -280,12 +273,10 @@ def add_planned_effect(ctrl: IDRNN, tick: int, prediction: np.ndarray) -> np.nda
     if tick <= CHANGES:
         return prediction
     g = goal_changes(s.history_g, tick - 1, buf.changes)
-    if not ctrl.scaled_weight:
-        prediction += s.W_fu.dot(s.W_ug.dot(g, buf.moves))
-        return prediction
     s.W_ug.dot(g, buf.moves[:ctrl.delay * ctrl.n_u])
-    scale_moves(ctrl, buf.moves.reshape(-1, ctrl.n_u),
-                s.history_u[(tick - 1) % s.history_u.shape[0]])
+    if ctrl.scaled_weight:
+        scale_moves(ctrl, buf.moves.reshape(-1, ctrl.n_u),
+                    s.history_u[(tick - 1) % s.history_u.shape[0]])
     prediction += s.W_fu.dot(buf.moves)
     return prediction
 
@@ -345,4 +336,4 @@ __all__ = ["ACTION_MEAN_POLE", "CHANGES", "FORGETTING", "INNOVATION_FILTER", "IN
            "SHORT_MEMORY_TICKS", "action_scale",
            "add_planned_effect", "commit_action_mean", "commit_disturbance", "disturbance",
            "fed_back", "forgetting", "goal_changes", "learn_plan", "move_rows", "moves_after",
-           "rows", "scale_moves", "scaled_after", "walk_offset"]
+           "rows", "scale_moves", "walk_offset"]
