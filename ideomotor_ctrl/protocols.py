@@ -263,6 +263,63 @@ def apparent_lag(plant, *, dead_time: int, window: int = 200, step: float = 0.1,
     return quickest
 
 
+#: :func:`unstable_zero`: a step response is a linear system's where a recursion of order at
+#: most :data:`ZERO_ORDER` reproduces its differences to this share of their size (round-off;
+#: the small-step responses of the nonlinear plants, the random networks and the tank, stay
+#: above 1e-9).
+EXACT_FIT = 1e-9
+#: :func:`unstable_zero`: the highest order of the recursion tried.
+ZERO_ORDER = 6
+
+
+def unstable_zero(plant, *, window: int = 200, step: float = 0.1,
+                  differences: list | None = None) -> float:
+    """The largest zero outside the unit circle of a single-input single-output ``plant``'s
+    step response (:func:`step_differences`) where that response is a linear system's, else 0.
+
+    At each level the impulse response ``g`` (the step response's differences) is fitted by
+    the lowest order ``n`` whose recursion ``g[k] = a_1 g[k-1] + ... + a_n g[k-n]`` holds past
+    ``k = n`` to :data:`EXACT_FIT`; the numerator ``b_1 z^(n-1) + ... + b_n`` follows from the
+    first ``n`` terms, and its roots are the zeros.  Outside the unit circle, a one-step inverse
+    grows ``|z|`` times a tick.  A zero counts when its mode grows e-fold within ``window``
+    ticks (``|z| > exp(1 / window)``); the least over the levels counts, and a level with no
+    exact fit, or a plant of more inputs or outputs, gives 0.  ``differences``:
+    :func:`step_differences` of this ``window`` and ``step``, when the caller has them.
+
+    Examples
+    --------
+    >>> import ideomotor_ctrl as ic
+    >>> [round(unstable_zero(ic.plants.make(name)), 3) for name in ("linear-oscillator",
+    ...                                                             "first-order-lag")]
+    [1.045, 0.0]
+    """
+    if plant.n_u != 1 or plant.n_y != 1:
+        return 0.0
+    if differences is None:
+        differences = list(step_differences(plant, window=window, step=step))
+    least = None
+    for moves in differences:
+        zero = _largest_zero(np.diff(moves[0][:, 0]))
+        least = zero if least is None else min(least, zero)
+    return least if least and least > math.exp(1.0 / window) else 0.0
+
+
+def _largest_zero(g: np.ndarray) -> float:
+    """:func:`unstable_zero` of one impulse response ``g`` (``g[0]``: the first tick's)."""
+    size = np.abs(g).max(initial=0.0)
+    if not (np.isfinite(g).all() and size > 0.0):
+        return 0.0
+    g = g / size
+    for n in range(1, ZERO_ORDER + 1):
+        past = np.lib.stride_tricks.sliding_window_view(g[:-1], n)[:, ::-1]  # g[k-1] .. g[k-n]
+        a = np.linalg.lstsq(past, g[n:], rcond=None)[0]
+        if np.linalg.norm(past @ a - g[n:]) <= EXACT_FIT * np.linalg.norm(g[n:]):
+            padded = np.r_[np.zeros(n), g[:n]]  # b_k = g[k-1] - sum_i a_i g[k-1-i]
+            b = [padded[n + k] - a @ padded[n + k - 1 - np.arange(n)] for k in range(n)]
+            return float(np.abs(np.roots(b)).max(initial=0.0)) if np.any(b) else 0.0
+    return 0.0
+
+
 def _turning_tick(d: np.ndarray) -> int:
     """:func:`inverse_response` of one signed response ``d`` (0 where it does not count)."""
     if not np.isfinite(d).all():

@@ -1,7 +1,8 @@
 """How a plant's step response starts: how much of it shows one tick after an action
 (``protocols.onset_ratio``), whether it first goes the wrong way
-(``protocols.inverse_response``) and how long it lags behind a dead time
-(``protocols.apparent_lag``), from which ``IDRNN.for_plant`` runs Algorithm 3 on a plant of
+(``protocols.inverse_response``), how long it lags behind a dead time
+(``protocols.apparent_lag``) and whether it shows a zero outside the unit circle
+(``protocols.unstable_zero``), from which ``IDRNN.for_plant`` runs Algorithm 3 on a plant of
 relative degree two, with a non-minimum-phase zero, or whose lag dominates its dead time."""
 
 from __future__ import annotations
@@ -13,7 +14,12 @@ import numpy as np
 import pytest
 
 import ideomotor_ctrl as ic
-from ideomotor_ctrl.controllers.idrnn.sizing import DEAD_TIME_MARGIN, SLOW_ONSET, plant_params
+from ideomotor_ctrl.controllers.idrnn.sizing import (
+    DEAD_TIME_MARGIN,
+    SLOW_ONSET,
+    plant_params,
+    zero_horizon,
+)
 from ideomotor_ctrl.plants import InputDelay
 from ideomotor_ctrl.protocols import (
     LAG_POINT,
@@ -21,6 +27,7 @@ from ideomotor_ctrl.protocols import (
     apparent_lag,
     inverse_response,
     onset_ratio,
+    unstable_zero,
 )
 
 
@@ -125,3 +132,41 @@ def test_behind_a_declared_dead_time_the_lag_chooses_the_algorithm():
     # a choice given by the caller, or the paper's preset, is left alone
     assert plant_params(lagging, {"dead_time": 10})["dead_time"] == 10
     assert "dead_time" not in plant_params(lagging, {}, preset="paper-literal")
+
+
+@pytest.mark.parametrize("num, den, expected", [
+    ([1.0, -1.2], [1.0, -1.5, 0.7], 1.2),             # a zero outside
+    ([1.0, 0.5, -0.5], [1.0, -1.8, 1.05, -0.2], 0.0),  # zeros at 0.5 and -1: none outside
+    ([0.3, 0.1], [1.0, -1.3, 0.4], 0.0),              # a zero inside
+    ([1.0, -3.0, 2.24], [1.0, -1.2, 0.5, -0.1], 1.6),  # a pair 1.4, 1.6: the larger
+])
+def test_the_zero_outside_is_python_controls_zero_of_the_same_system(num, den, expected):
+    sys = control.tf(num, den, 1.0)
+    plant = ic.plants.from_iosystem(control.ss(sys), u_min=-1, u_max=1)
+    outside = [abs(z) for z in control.zeros(sys) if abs(z) > 1.0]
+    assert max(outside, default=0.0) == pytest.approx(expected, rel=1e-9)
+    assert unstable_zero(plant) == pytest.approx(expected, rel=1e-6)
+
+
+def test_the_linear_oscillator_shows_its_zero_and_for_plant_runs_algorithm_3():
+    # [y; x][k+1] = A [y; x][k] + 0.1 [1; 0.5] u[k]: y's zero at 1.045, whose one-step inverse
+    # (Algorithm 2) grows 1.045 times a tick; for_plant runs Algorithm 3 over its e-fold ticks
+    plant = ic.plants.make("linear-oscillator")
+    zero = control.ss(plant.A, plant.B, plant.C, 0, 1.0).zeros()
+    assert unstable_zero(plant) == pytest.approx(float(np.abs(zero).max()), rel=1e-9)
+    assert zero_horizon(unstable_zero(plant)) == 23
+    ctrl = ic.IDRNN.for_plant(plant, seed=1000)
+    assert ctrl.delay == 23
+    run = ic.simulate(plant, ctrl, ic.targets.sine(period=100), steps=3000)
+    assert run.mae(last=100) < 0.01  # Algorithm 2 here ends near 1e5
+
+
+def test_no_zero_is_read_off_a_nonlinear_or_multivariable_response():
+    for name in ("rnn-converging", "rnn-oscillatory", "rnn-diverging"):
+        for seed in range(1, 6):
+            assert unstable_zero(ic.plants.make(name, seed=seed)) == 0.0, (name, seed)
+    for name in ("tank", "quadruple-tank-nonmin-phase", "first-order-lag", "fopdt"):
+        assert unstable_zero(ic.plants.make(name)) == 0.0, name
+    # a zero barely outside, whose mode grows e-fold only after the 200-tick window: none
+    slow = control.tf([1.0, -1.001], [1.0, -1.2, 0.35], 1.0)
+    assert unstable_zero(ic.plants.from_iosystem(control.ss(slow), u_min=-1, u_max=1)) == 0.0

@@ -48,6 +48,7 @@ from ..protocols import (
     signal_counts,
     state_floats,
     step_differences,
+    unstable_zero,
 )
 from ..validation import check_vector
 
@@ -402,5 +403,5 @@ __all__ = ["CHECKPOINT_FORMAT", "FORMS", "Checkpoint", "Controller", "Controller
            "IOSystemMixin", "StatefulController", "apparent_lag",
            "declared_dead_time", "inverse_response", "measured_dead_time", "normalised_limits",
            "onset_ratio", "signal_counts", "step_differences",
-           "state_floats",
+           "state_floats", "unstable_zero",
            "warn_if_short_of_dead_time"]

@@ -10,6 +10,8 @@ Examples
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..base import (
@@ -20,6 +22,7 @@ from ..base import (
     normalised_limits,
     onset_ratio,
     step_differences,
+    unstable_zero,
 )
 from . import move_plan
 from .config import IDRNNConfig
@@ -40,6 +43,20 @@ DEAD_TIME_MARGIN = 5
 SLOW_ONSET = 0.02
 
 
+def zero_horizon(zero: float) -> int:
+    """Algorithm 3's ``delay`` for a plant whose step response shows a zero ``zero`` outside
+    the unit circle and no turn (:func:`~ideomotor_ctrl.protocols.unstable_zero`): the ticks
+    over which the zero's mode grows e-fold, ``ceil(1 / ln zero)`` (the better of it and 5 ticks
+    more on the linear oscillator's tuning seeds, studies/control_tasks/zero_horizon.md).
+
+    Examples
+    --------
+    >>> zero_horizon(1.045)  # the linear oscillator's
+    23
+    """
+    return math.ceil(1.0 / math.log(zero))
+
+
 def plant_params(plant, params: dict, preset: str = "default") -> dict:
     """``params`` for ``plant``: its sizes, its actuator limits where ``params`` give none, and
     the algorithm where the default preset is given neither ``delay`` nor ``dead_time``:
@@ -52,7 +69,9 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     the turn of an inverse response (:func:`~ideomotor_ctrl.protocols.inverse_response`: the
     non-minimum-phase plant), or with ``delay`` :data:`DEAD_TIME_MARGIN` where its action's
     onset is slow (:func:`~ideomotor_ctrl.protocols.onset_ratio` below :data:`SLOW_ONSET`:
-    the second-order plants), else Algorithm 2.
+    the second-order plants), Algorithm 3 with ``delay`` :func:`zero_horizon` where its step
+    response shows a zero outside the unit circle but no turn
+    (:func:`~ideomotor_ctrl.protocols.unstable_zero`: the linear oscillator), else Algorithm 2.
 
     Examples
     --------
@@ -67,6 +86,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
     5
     >>> plant_params(ic.plants.make("non-minimum-phase"), {})["delay"]
     18
+    >>> plant_params(ic.plants.make("linear-oscillator"), {})["delay"]
+    23
     """
     lo, hi = normalised_limits(plant)
     out = dict(params)
@@ -89,6 +110,8 @@ def plant_params(plant, params: dict, preset: str = "default") -> dict:
         # ticks is skipped in ``seen``
         if dead_shown or turn or onset_ratio(plant) < SLOW_ONSET:
             out["delay"] = (dead_shown or turn) + DEAD_TIME_MARGIN
+        elif zero := unstable_zero(plant, differences=seen):  # a zero outside, no turn seen
+            out["delay"] = zero_horizon(zero)
     return out
 
 
