@@ -212,6 +212,22 @@ def test_the_summary_judges_recovery_against_twice_the_relay_pid_and_reads_its_g
     assert summarise.GOALS[-1].met(0.73) and not summarise.GOALS[-1].met(0.72)
 
 
+def test_the_summary_names_each_plant_where_a_report_gives_the_default_a_parameter(tmp_path):
+    summarise = pytest.importorskip("studies.control_tasks.summarise")
+    for name, rows in {"typed": ['idrnn-default,osc,idrnn,"{""delay"": 20}"',
+                                 "idrnn-default,rnn,idrnn,{}", 'pid,osc,pid,"{""kp"": 1}"'],
+                       "plain": ["idrnn,lag,idrnn,{}"],
+                       "variants": ['idrnn-lms,lag,idrnn,"{""learning"": ""nlms""}"']}.items():
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "settings.csv").write_text(
+            "controller,plant,name,params,recorded\n" + "".join(r + ",{}\n" for r in rows),
+            encoding="utf-8")
+    lines = summarise.default_section(tmp_path)
+    assert lines[4:] == [  # a report without the default's row is left out; a peer's ignored
+        "| `comparisons/plain` | 1 | none | met |",
+        '| `comparisons/typed` | 2 | osc `{"delay": 20}` | not met |']
+
+
 @pytest.mark.filterwarnings("ignore:IDRNN.for_plant")  # delay 0 on fopdt's dead time, meant
 def test_the_ablation_runs_the_suites_tasks_with_each_variant_only_where_it_changes_something():
     ablation = pytest.importorskip("studies.control_tasks.ablation")

@@ -12,10 +12,13 @@ to the output depends on *when* one looks:
 
 The instantaneous IDRNN (Algorithm 2) learns and inverts the one-tick effect: to move the
 output by a given amount next tick it asks for a large action, whose later, opposite effect
-the next ticks must then undo with larger actions still.  The delayed IDRNN
-(Algorithm 3, ``delay=20``) learns what an action does over 20 ticks and chooses actions for
-the reference 20 ticks ahead (``simulate`` gives it that preview), so it sees the whole
-response before it acts.
+the next ticks must then undo with larger actions still.  In transfer-function terms the
+output has a zero at 1.045, outside the unit circle, and a one-step inverse grows 1.045 times
+a tick.  The delayed IDRNN (Algorithm 3) learns what an action does over ``delay`` ticks and
+chooses actions for the reference that far ahead (``simulate`` gives it that preview), so it
+sees the whole response before it acts.  ``IDRNN.for_plant`` reads the zero off the plant's
+step response (``ic.protocols.unstable_zero``) and chooses ``delay`` 23 itself, the ticks over
+which that zero's mode grows e-fold (the paper used 20); ``delay=0`` asks for Algorithm 2.
 
 What to see: the impulse response changes sign after a dozen ticks (left); the instantaneous
 IDRNN's error grows by orders of magnitude while the delayed one's falls (right).
@@ -45,12 +48,13 @@ print(f"impulse response: y[1] = {h[1]:+.3f}, first negative at k = {first_negat
 # --------------------------------
 STEPS = 3000
 reference = ic.targets.sine(period=100)
+print(f"the zero outside the unit circle: {ic.protocols.unstable_zero(plant):.3f}")
+delayed_ctrl = ic.IDRNN.for_plant(plant, seed=0)  # Algorithm 3, delay from the zero
 runs = {
-    "instantaneous (Algorithm 2)": ic.simulate(plant, ic.IDRNN.for_plant(plant, seed=0),
+    "instantaneous (Algorithm 2)": ic.simulate(plant, ic.IDRNN.for_plant(plant, seed=0, delay=0),
                                                reference, steps=STEPS),
-    "delayed, delay=20 (Algorithm 3)": ic.simulate(plant,
-                                                   ic.IDRNN.for_plant(plant, seed=0, delay=20),
-                                                   reference, steps=STEPS),
+    f"delayed, delay={delayed_ctrl.delay} (Algorithm 3)": ic.simulate(plant, delayed_ctrl,
+                                                                     reference, steps=STEPS),
 }
 errors = {}
 for label, run in runs.items():

@@ -3,9 +3,10 @@ IDRNN's median error against the best of the relay-tuned PID and the adaptive pe
 MFAC), where it wins, where it loses and by how much; its recovery from each step disturbance,
 on its slowest seed, against twice the relay-tuned PID's; and the suite's goals for the
 reference-model task, the heating tank and the paper's random networks, each read from its
-report and marked met or not.
-Reads ``comparisons/*/summary.csv`` (written by ``ideomotor-ctrl compare``); run from the
-repository's root::
+report and marked met or not; and whether every report runs the default IDRNN with no
+parameter on every plant (one default).
+Reads ``comparisons/*/summary.csv`` and ``settings.csv`` (written by ``ideomotor-ctrl
+compare``); run from the repository's root::
 
     python -m studies.control_tasks.summarise --out studies/control_tasks/summary.md
 
@@ -32,6 +33,8 @@ PEERS = ("pid-relay", "mrac", "mfac")
 SHARE_GOAL = 0.8
 #: The peer whose recovery time, doubled, a disturbance's recovery is judged against.
 RECOVERY_PEER = "pid-relay"
+#: The labels the reports give the default IDRNN (the registry's ``idrnn``).
+DEFAULT_LABELS = ("idrnn", "idrnn-default")
 
 
 @dataclass(frozen=True)
@@ -130,7 +133,7 @@ def summary(root: Path) -> str:
             "Made by `python -m studies.control_tasks.summarise` from "
             "`comparisons/*/summary.csv`.", ""]
     return "\n".join(head + lines + [""] + recovery_section(root) + [""]
-                     + goal_section(root)) + "\n"
+                     + goal_section(root) + [""] + default_section(root)) + "\n"
 
 
 def number(text: str | None) -> float:
@@ -183,6 +186,25 @@ def goal_section(root: Path) -> list[str]:
         lines.append(f"| {goal.text} | {goal.controller} | `comparisons/{goal.family}` | "
                      f"{value:.3g} | "
                      f"{'met' if goal.met(value) else 'not met'} |")
+    return lines
+
+
+def default_section(root: Path) -> list[str]:
+    """Per report, the plants on which it gives the default IDRNN (a row of
+    :data:`DEFAULT_LABELS` of the registry's ``idrnn``) a parameter, read from its
+    ``settings.csv``; the goal is none anywhere."""
+    lines = ["One default: the plants on which each report gives the default IDRNN "
+             f"({' or '.join(DEFAULT_LABELS)}, the registry's idrnn) a parameter.", "",
+             "| report | plants | given a parameter | verdict |", "|---|---|---|---|"]
+    for path in sorted(root.glob("*/settings.csv")):
+        with path.open(encoding="utf-8") as fh:
+            rows = [r for r in csv.DictReader(fh)
+                    if r["controller"] in DEFAULT_LABELS and r["name"] == "idrnn"]
+        if not rows:
+            continue
+        given = sorted({f"{r['plant']} `{r['params']}`" for r in rows if r["params"] != "{}"})
+        lines.append(f"| `comparisons/{path.parent.name}` | {len({r['plant'] for r in rows})} "
+                     f"| {'; '.join(given) or 'none'} | {'not met' if given else 'met'} |")
     return lines
 
 
