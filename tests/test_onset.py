@@ -161,6 +161,20 @@ def test_the_linear_oscillator_shows_its_zero_and_for_plant_runs_algorithm_3():
     assert run.mae(last=100) < 0.01  # Algorithm 2 here ends near 1e5
 
 
+def test_a_zero_far_outside_with_too_shallow_a_dip_for_a_turn_gets_a_short_horizon():
+    # (0.1 z - 0.3) / (z^2 - 1.2 z + 0.35): the step response dips 0.1 against a settled -1.33,
+    # below UNDERSHOOT, so no turn shows; the zero at 3 gives delay ceil(1 / ln 3) = 1
+    sys = control.tf([0.1, -0.3], [1.0, -1.2, 0.35], 1.0)
+    plant = ic.plants.from_iosystem(control.ss(sys), u_min=-10, u_max=10)
+    assert inverse_response(plant) == 0 and unstable_zero(plant) == pytest.approx(3.0)
+    reference = ic.targets.sine(period=100)
+    ctrl = ic.IDRNN.for_plant(plant, seed=1000)
+    assert ctrl.delay == 1
+    chosen, algorithm_2 = (ic.simulate(plant, c, reference, steps=3000).mae(last=100) for c in
+                           (ctrl, ic.IDRNN.for_plant(plant, seed=1000, delay=0)))
+    assert chosen < 0.01 and algorithm_2 > 1.0
+
+
 def test_no_zero_is_read_off_a_nonlinear_or_multivariable_response():
     for name in ("rnn-converging", "rnn-oscillatory", "rnn-diverging"):
         for seed in range(1, 6):
