@@ -61,9 +61,10 @@ def _learning(out):
 
 @check("plot_02_instantaneous_and_delayed.py")
 def _oscillator(out):
-    (delayed,) = _floats(r"delayed, delay=20 \(Algorithm 3\): status finished, mean \|y - r\| "
-                         r"over the last 100 ticks (\S+),", out)
-    assert delayed < 0.05
+    (zero,) = _floats(r"the zero outside the unit circle: (\S+)", out)
+    (delayed,) = _floats(r"delayed, delay=23 \(Algorithm 3\): status finished, mean \|y - r\| "
+                         r"over the last 100 ticks (\S+),", out)  # for_plant's, from the zero
+    assert zero == 1.045 and delayed < 0.05
 
 
 @check("plot_03_interconnection.py")
