@@ -297,11 +297,8 @@ def unstable_zero(plant, *, window: int = 200, step: float = 0.1,
         return 0.0
     if differences is None:
         differences = list(step_differences(plant, window=window, step=step))
-    least = None
-    for moves in differences:
-        zero = _largest_zero(np.diff(moves[0][:, 0]))
-        least = zero if least is None else min(least, zero)
-    return least if least and least > math.exp(1.0 / window) else 0.0
+    least = min((_largest_zero(np.diff(moves[0][:, 0])) for moves in differences), default=0.0)
+    return least if least > math.exp(1.0 / window) else 0.0
 
 
 def _largest_zero(g: np.ndarray) -> float:
@@ -314,8 +311,7 @@ def _largest_zero(g: np.ndarray) -> float:
         past = np.lib.stride_tricks.sliding_window_view(g[:-1], n)[:, ::-1]  # g[k-1] .. g[k-n]
         a = np.linalg.lstsq(past, g[n:], rcond=None)[0]
         if np.linalg.norm(past @ a - g[n:]) <= EXACT_FIT * np.linalg.norm(g[n:]):
-            padded = np.r_[np.zeros(n), g[:n]]  # b_k = g[k-1] - sum_i a_i g[k-1-i]
-            b = [padded[n + k] - a @ padded[n + k - 1 - np.arange(n)] for k in range(n)]
+            b = g[:n] - np.convolve(np.r_[0.0, a], g[:n])[:n]  # b_k = g_k - sum_i a_i g_(k-i)
             return float(np.abs(np.roots(b)).max(initial=0.0)) if np.any(b) else 0.0
     return 0.0
 
