@@ -206,10 +206,15 @@ def test_the_summary_judges_recovery_against_twice_the_relay_pid_and_reads_its_g
         "| tasks-disturbance | lag-load | 2.5 | 2.7 | 1.4 | 2.8 | met |",
         "| tasks-disturbance | one-slow-load | 2 | inf | 2 | 4 | not met |"]
     goals = summarise.goal_section(tmp_path)  # no report of the goals here: none is met
-    assert all(line.endswith("| nan | not met |") for line in goals[4:])
+    assert all(line.endswith("| nan | - | not met |") for line in goals[4:])
     assert len(goals[4:]) == len(summarise.GOALS)
     assert summarise.GOALS[0].met(0.02) and not summarise.GOALS[0].met(0.021)
     assert summarise.GOALS[-1].met(0.73) and not summarise.GOALS[-1].met(0.72)
+    quality = tmp_path / "quality"  # a share's goal gives its Wilson interval over its runs
+    quality.mkdir()
+    (quality / "summary.csv").write_text(
+        "plant,controller,runs,frac<0.05\nrnn-delayed,idrnn-default,100,0.72\n", encoding="utf-8")
+    assert summarise.goal_section(tmp_path)[-1].endswith("| 0.72 | 0.63-0.80 of 100 | not met |")
 
 
 def test_the_summary_names_each_plant_where_a_report_gives_the_default_a_parameter(tmp_path):

@@ -27,6 +27,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from scipy.stats import binomtest
+
 FAMILIES = ("tasks-setpoint", "tasks-tracking", "tasks-disturbance", "tasks-reference-model")
 PEERS = ("pid-relay", "mrac", "mfac")
 #: The least share of the test tasks on which the IDRNN's error is within twice the best peer's.
@@ -176,15 +178,35 @@ def recovery_section(root: Path) -> list[str]:
     return lines
 
 
+def share_interval(share: float, runs: float) -> str:
+    """The Wilson 95 % interval of a share of ``runs`` draws (``-`` where either is missing):
+    how far the share of another ``runs`` draws may fall from it by chance.
+
+    Examples
+    --------
+    >>> share_interval(0.72, 100), share_interval(math.nan, 100)
+    ('0.63-0.80 of 100', '-')
+    """
+    if math.isnan(share) or math.isnan(runs) or runs < 1:
+        return "-"
+    ci = binomtest(round(share * runs), round(runs)).proportion_ci(0.95, method="wilson")
+    return f"{ci.low:.2f}-{ci.high:.2f} of {runs:.0f}"
+
+
 def goal_section(root: Path) -> list[str]:
-    """Each of :data:`GOALS` with the value its report holds and whether it is met."""
-    lines = ["The suite's other goals, each read from its report:", "",
-             "| goal | controller | report | value | verdict |", "|---|---|---|---|---|"]
+    """Each of :data:`GOALS` with the value its report holds, for a share of draws its 95 %
+    interval (:func:`share_interval`), and whether it is met (by the value)."""
+    lines = ["The suite's other goals, each read from its report (a share's 95 % interval: "
+             "the Wilson interval over its draws; the verdict reads the share itself):", "",
+             "| goal | controller | report | value | 95 % interval | verdict |",
+             "|---|---|---|---|---|---|"]
     for goal in GOALS:
         row = _rows(root, goal.family).get(goal.plant, {}).get(goal.controller, {})
         value = number(row.get(goal.column))
+        interval = (share_interval(value, number(row.get("runs")))
+                    if goal.column.startswith("frac<") else "-")
         lines.append(f"| {goal.text} | {goal.controller} | `comparisons/{goal.family}` | "
-                     f"{value:.3g} | "
+                     f"{value:.3g} | {interval} | "
                      f"{'met' if goal.met(value) else 'not met'} |")
     return lines
 
