@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
 from . import tuning
 from .compare import commands
@@ -58,9 +59,36 @@ def error_line(exc: BaseException) -> str:
     return "ideomotor-ctrl: error: " + " ".join(text.split())
 
 
+def warning_line(message: Warning | str, category: type[Warning] = UserWarning) -> str:
+    """The one line the command prints for a warning (its category where it is not a
+    :class:`UserWarning`; no source line: a user of the command did not write it).
+
+    Examples
+    --------
+    >>> warning_line(UserWarning("dead_time=49 on rnn-delayed"))
+    'ideomotor-ctrl: warning: dead_time=49 on rnn-delayed'
+    >>> warning_line("overflow", RuntimeWarning)
+    'ideomotor-ctrl: warning (RuntimeWarning): overflow'
+    """
+    kind = "" if category is UserWarning else f" ({category.__name__})"
+    return f"ideomotor-ctrl: warning{kind}: " + " ".join(str(message).split())
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(warning_line(message, category), file=sys.stderr if file is None else file)
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status (2 for an error, 130 when interrupted)."""
+    """Run the command line; returns the exit status (2 for an error, 130 when interrupted).
+    Warnings print as one ``ideomotor-ctrl: warning: ...`` line (whole with ``--traceback``)."""
     args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    with warnings.catch_warnings():
+        if not args.traceback:
+            warnings.showwarning = _show_warning
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         return int(args.func(args) or 0)
     except FORESEEABLE as exc:

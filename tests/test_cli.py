@@ -84,3 +84,15 @@ def test_no_module_of_the_package_starts_worker_processes_but_the_executors():
                 if any(w in p.read_text() for w in ("ProcessPoolExecutor", "get_context",
                                                     "import multiprocessing"))]
     assert starters == ["compare/executors.py"]
+
+
+def test_a_warning_prints_as_one_line_of_the_command(tmp_path, capsys):
+    # a dead time one tick short of the plant's: for_plant warns, the run goes on
+    assert cli.main(["run", "rnn-delayed", "idrnn", "-p", "dead_time=49", "--steps", "10",
+                     "--out", str(tmp_path / "out")]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert [line for line in err if "dead_time=49" in line] == [
+        "ideomotor-ctrl: warning: IDRNN.for_plant: dead_time=49 on rnn-delayed, whose input is "
+        "delayed 50 ticks: Algorithm 2 through the dead time needs the plant's to the tick; "
+        "pass dead_time=50"]
+    assert not [line for line in err if "return cls.for_plant" in line]  # no source line
