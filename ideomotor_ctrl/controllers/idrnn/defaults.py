@@ -33,7 +33,7 @@ BY_ALGORITHM: dict[str, dict[str, float | bool]] = {
                       | {"motor_from_goal": True, "future_from_perception": False}),
     "delayed": ({"kappa": 0.1, "gamma": 0.1, "sigma": 0.8, "tau": 0.1} | _PERCEPTION
                 | _FULLY_CONNECTED | {"motor_from_goal": False}),
-    "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.999,
+    "dead-time": _INSTANTANEOUS | {"gamma": 3.0, "alpha": 0.0, "lambda_p": 0.995,
                                    "motor_from_perception": False, "motor_from_goal": False,
                                    "future_from_perception": False},
 }
