@@ -24,7 +24,13 @@ tracks: where it fails, the model fails too, not the inverse alone.  None of ``a
 0.7 (the measured output in the perception, 0 by default through the dead time),
 ``lambda_p`` 0.9999, a warm-up of 2000 ticks or ``n_r`` 200 brought any of five failing draws
 (1010, 1016, 1020, 1021, 1030) below 0.05; ``alpha`` kept three tracking draws (1000-1002)
-within 0.0015 of their errors.  Run from the repository's root::
+within 0.0015 of their errors.  Probed in scratch later (tuning draws 1137 and 1230, which
+end at 0.06-0.1, none kept): a linear model of 5 past outputs and actions fit online by RLS
+predicts the output one tick ahead to 0.005-0.012, where the form's perception reads 0.10-0.15,
+but 49 ticks ahead to 0.78-1.2, little better than holding the output (1.2-1.3); its predictions
+fed through the roll in place of the perception's took both draws to 0.56-0.60.  The
+innovation ``y - W_pr v_r`` 51 ticks ahead is predicted by a linear filter of its own past no
+better than by 0.  Run from the repository's root::
 
     python -m studies.control_tasks.dead_time_failures \\
         --out studies/control_tasks/dead_time_failures.md --jobs 2
