@@ -180,7 +180,7 @@ def recovery_section(root: Path) -> list[str]:
 
 def share_interval(share: float, runs: float) -> str:
     """The Wilson 95 % interval of a share of ``runs`` draws (``-`` where either is missing):
-    how far the share of another ``runs`` draws may fall from it by chance.
+    the shares over all draws with which the one measured is consistent.
 
     Examples
     --------
